@@ -1,0 +1,46 @@
+# irrt — every target sets itself up on a fresh machine (Debian, Rust, Python 3.11).
+#   make demo    set up, then run the main job
+#   make test    set up, then cargo test + pytest
+#   make bench   set up, then the benchmarks against OMPL + FCL (when built)
+
+PYTHON ?= python3
+VENV := .venv
+PY := $(VENV)/bin/python
+PIP := $(VENV)/bin/pip
+STAMP := $(VENV)/.deps-stamp
+EXT_STAMP := $(VENV)/.ext-stamp
+RUST_SOURCES := $(shell find crates -name '*.rs' -o -name Cargo.toml) Cargo.toml Cargo.lock
+
+.PHONY: setup demo test test-rust test-python bench clean
+
+setup: $(EXT_STAMP)
+
+$(STAMP): pyproject.toml
+	test -x $(PY) || $(PYTHON) -m venv $(VENV)
+	$(PIP) install -q --upgrade pip
+	$(PIP) install -q "maturin>=1.5,<2"
+	$(PY) scripts/deps.py test > $(VENV)/requirements.txt
+	$(PIP) install -q -r $(VENV)/requirements.txt
+	touch $@
+
+$(EXT_STAMP): $(STAMP) $(RUST_SOURCES)
+	$(VENV)/bin/maturin develop --release -q
+	touch $@
+
+demo: setup
+	$(VENV)/bin/irrt plan slot --planner rrtconnect --seed 1 --simplify
+
+test: setup test-rust test-python
+
+test-rust:
+	cargo test --release --workspace --exclude irrt-py -q
+
+test-python: setup
+	$(PY) -m pytest
+
+bench: setup
+	$(PY) benchmarks/collision_throughput.py
+	$(PY) benchmarks/planners.py
+
+clean:
+	rm -rf $(VENV) target

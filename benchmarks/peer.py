@@ -1,0 +1,78 @@
+"""The OMPL + FCL peer (`shared/tools/ompl_fcl_bench`), run beside irrt in the same benchmark.
+
+Found at ``$IRRT_PEER_BENCH``, else ``/tmp/ompl_fcl/ompl_fcl_bench`` (where its
+README's build lines put it). Build it with::
+
+    apt-get install -y libompl-dev libfcl-dev libassimp-dev libccd-dev libeigen3-dev \
+        libboost-serialization-dev libboost-filesystem-dev cmake g++
+    mkdir -p /tmp/ompl_fcl && cd /tmp/ompl_fcl && \
+        cmake PATH/TO/shared/tools/ompl_fcl_bench -DCMAKE_BUILD_TYPE=Release && make
+"""
+
+from __future__ import annotations
+
+import os
+import re
+import subprocess
+from dataclasses import dataclass
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+OMPLAPP = Path(os.environ.get("IRRT_OMPLAPP", HERE.parents[1] / "shared" / "benchmarks" / "omplapp"))
+
+#: Every shared problem, in the order of the peer's README table.
+PROBLEMS = [
+    "2D/Maze_planar.cfg", "2D/BugTrap_planar.cfg", "2D/RandomPolygons_planar.cfg", "2D/Barriers.cfg",
+    "2D/UniqueSolutionMaze.cfg", "3D/Easy.cfg", "3D/cubicles.cfg", "3D/Abstract.cfg", "3D/Home.cfg",
+    "3D/alpha-1.5.cfg", "3D/Twistycool.cfg", "3D/bugtrap.cfg", "3D/Apartment.cfg",
+]
+
+
+def peer_binary() -> Path | None:
+    path = Path(os.environ.get("IRRT_PEER_BENCH", "/tmp/ompl_fcl/ompl_fcl_bench"))
+    return path if path.is_file() and os.access(path, os.X_OK) else None
+
+
+def require_omplapp() -> None:
+    if not OMPLAPP.is_dir():
+        raise SystemExit(f"OMPL.app problems not found at {OMPLAPP} (set IRRT_OMPLAPP)")
+
+
+def peer_missing_message() -> str:
+    return "OMPL + FCL peer not built: skipping its columns (see benchmarks/peer.py for the build lines)"
+
+
+@dataclass
+class PeerStates:
+    checks_per_s: float
+    valid: list[bool]
+
+
+def peer_states(cfg: Path, states_file: Path, out_file: Path) -> PeerStates:
+    """The peer's validity verdicts (and checks/s) on the states of a .path-layout file."""
+    binary = peer_binary()
+    assert binary is not None
+    p = subprocess.run([str(binary), str(cfg), "--states", str(states_file), str(out_file)],
+                       capture_output=True, text=True, check=True)
+    m = re.search(r"checks_per_s=([0-9.]+)", p.stdout)
+    if m is None:
+        raise RuntimeError(f"unexpected peer output: {p.stdout!r} {p.stderr!r}")
+    valid = [line.strip() == "1" for line in out_file.read_text().split()]
+    return PeerStates(float(m.group(1)), valid)
+
+
+@dataclass
+class PeerRun:
+    solved: bool
+    time_s: float
+    checks: int
+
+
+def peer_benchmark(cfg: Path, planner: str, runs: int, time_limit: float, seed: int) -> list[PeerRun]:
+    """One peer run per row of its CSV output (`ompl_fcl_bench CFG PLANNER RUNS TIME SEED`)."""
+    binary = peer_binary()
+    assert binary is not None
+    p = subprocess.run([str(binary), str(cfg), planner, str(runs), str(time_limit), str(seed)],
+                       capture_output=True, text=True, check=True)
+    rows = [line.split(",") for line in p.stdout.splitlines() if line and not line.startswith(("#", "problem,"))]
+    return [PeerRun(solved=r[5] == "1", time_s=float(r[7]), checks=int(r[9])) for r in rows]

@@ -1,0 +1,21 @@
+//! irrt-core: the native engine of irrt (no Python here).
+//!
+//! Layers, bottom up (see ARCHITECTURE.md): random numbers and errors
+//! (`rng`, `error`); configuration spaces (`space`); mesh collision checking
+//! (`collision`); nearest neighbours (`nn`); validity and motion checking
+//! (`validity`, `motion`, `path`); the query (`problem`); planners
+//! (`planner`).
+
+pub mod collision;
+pub mod error;
+pub mod motion;
+pub mod nn;
+pub mod path;
+pub mod planner;
+pub mod problem;
+pub mod rng;
+pub mod space;
+pub mod validity;
+
+pub use error::{IrrtError, Result};
+pub use problem::Problem;

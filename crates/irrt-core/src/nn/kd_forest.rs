@@ -1,0 +1,164 @@
+//! The default nearest-neighbour structure: Bentley–Saxe's logarithmic
+//! method over static k-d trees.
+//!
+//! New points go to a small linear buffer; when it holds `BUFFER` points it
+//! is merged with the trees of sizes `BUFFER · 2^0, 2^1, ...` that are all
+//! present (binary carry) into one rebuilt tree, so slot `j` holds either
+//! nothing or exactly `BUFFER · 2^j` points. Insertion costs amortised
+//! O(log² n); a query searches every tree (largest first, to tighten the
+//! bound early) and the buffer against one shared best bound.
+//!
+//! OMPL's default for these planners is GNAT (`NearestNeighborsGNAT`), a
+//! metric tree; here the spaces provide a Euclidean embedding whose
+//! distances bound theirs from below (`StateSpace::embed`), which lets
+//! plain k-d trees prune exactly, re-ranking survivors with
+//! `Space::distance`. SE(3) queries are embedded with both quaternion signs.
+
+use super::kd_tree::KdTree;
+use super::{pruning_slack, state_of, Best1, BestK, Collector, NearestNeighbors, Query};
+use crate::space::{Space, StateSpace};
+
+/// Points kept unindexed; also the size of the smallest tree.
+const BUFFER: usize = 32;
+/// Embedding lengths up to this use stack scratch for queries.
+const STACK_M: usize = 16;
+
+#[derive(Clone, Debug)]
+pub struct KdForest {
+    m: usize,
+    split: usize,
+    nsign: usize,
+    state_len: usize,
+    slack: f64,
+    buf_ids: Vec<u32>,
+    buf_emb: Vec<f64>,
+    /// Slot `j`: empty or `BUFFER << j` points.
+    trees: Vec<KdTree>,
+    len: usize,
+}
+
+impl KdForest {
+    /// An empty forest for states of `space` (the same space must be passed to every call).
+    pub fn new(space: &Space) -> Self {
+        let m = space.embedding_len();
+        KdForest {
+            m,
+            split: space.embedding_split(),
+            nsign: if space.embedding_has_sign() { 2 } else { 1 },
+            state_len: space.state_len(),
+            slack: pruning_slack(space),
+            buf_ids: Vec::with_capacity(BUFFER),
+            buf_emb: Vec::with_capacity(BUFFER * m),
+            trees: Vec::new(),
+            len: 0,
+        }
+    }
+
+    /// Bytes of heap memory held, for reporting (per point: `8 m + 4` plus
+    /// a fraction of a byte for inner nodes, plus capacity slack).
+    pub fn heap_bytes(&self) -> usize {
+        self.buf_ids.capacity() * 4
+            + self.buf_emb.capacity() * 8
+            + self.trees.iter().map(KdTree::heap_bytes).sum::<usize>()
+    }
+
+    /// Merges the buffer with the run of occupied smallest slots into one tree.
+    fn flush(&mut self) {
+        let mut j = 0;
+        let mut total = self.buf_ids.len();
+        while j < self.trees.len() && !self.trees[j].is_empty() {
+            total += self.trees[j].len();
+            j += 1;
+        }
+        let mut ids = Vec::with_capacity(total);
+        let mut emb = Vec::with_capacity(total * self.m);
+        ids.append(&mut self.buf_ids);
+        emb.append(&mut self.buf_emb);
+        for t in &mut self.trees[..j] {
+            let t = std::mem::take(t);
+            ids.extend_from_slice(&t.ids);
+            emb.extend_from_slice(&t.emb);
+        }
+        let tree = KdTree::build(&ids, &emb, self.m);
+        if j == self.trees.len() {
+            self.trees.push(tree);
+        } else {
+            self.trees[j] = tree;
+        }
+    }
+
+    /// Embeds `q` (both signs where needed) and runs `col` over every tree and the buffer.
+    fn search<C: Collector>(&self, q: &[f64], states: &[f64], space: &Space, col: &mut C) {
+        let (m, ns) = (self.m, self.nsign);
+        // Query embeddings (ns · m) then offsets (2 · m), on the stack when small.
+        let mut stack = [0.0; 4 * STACK_M];
+        let mut heap = Vec::new();
+        let scratch: &mut [f64] = if m <= STACK_M {
+            &mut stack[..4 * m]
+        } else {
+            heap.resize(4 * m, 0.0);
+            &mut heap
+        };
+        let (qe, off) = scratch.split_at_mut(2 * m);
+        for s in 0..ns {
+            let sign = if s == 0 { 1.0 } else { -1.0 };
+            space.embed(q, sign, &mut qe[s * m..(s + 1) * m]);
+        }
+        let qy = Query {
+            space,
+            states,
+            state_len: self.state_len,
+            q,
+            qe: &qe[..ns * m],
+            m,
+            split: self.split,
+            nsign: ns,
+            slack: self.slack,
+        };
+        for t in self.trees.iter().rev() {
+            t.search(&qy, off, col);
+        }
+        qy.scan(&self.buf_ids, &self.buf_emb, col);
+    }
+}
+
+impl NearestNeighbors for KdForest {
+    fn add(&mut self, id: u32, states: &[f64], space: &Space) {
+        let s = state_of(states, id, self.state_len);
+        let at = self.buf_emb.len();
+        self.buf_emb.resize(at + self.m, 0.0);
+        space.embed(s, 1.0, &mut self.buf_emb[at..]);
+        self.buf_ids.push(id);
+        self.len += 1;
+        if self.buf_ids.len() >= BUFFER {
+            self.flush();
+            self.buf_ids.reserve(BUFFER);
+            self.buf_emb.reserve(BUFFER * self.m);
+        }
+    }
+
+    fn nearest(&self, q: &[f64], states: &[f64], space: &Space) -> Option<(u32, f64)> {
+        let mut col = Best1 { best: None };
+        self.search(q, states, space, &mut col);
+        col.best
+    }
+
+    fn k_nearest(&self, q: &[f64], k: usize, states: &[f64], space: &Space, out: &mut Vec<(u32, f64)>) {
+        let mut col = BestK::new(k, out);
+        if k > 0 {
+            self.search(q, states, space, &mut col);
+        }
+        col.finish();
+    }
+
+    fn len(&self) -> usize {
+        self.len
+    }
+
+    fn clear(&mut self) {
+        self.buf_ids.clear();
+        self.buf_emb.clear();
+        self.trees.clear();
+        self.len = 0;
+    }
+}

@@ -1,0 +1,199 @@
+//! A static, balanced k-d tree over embedded points, in flat arrays.
+//!
+//! Points are stored in tree order: the node covering rows `[lo, hi)`
+//! splits at `mid = lo + (hi - lo) / 2` on dimension `dims[node]` (implicit
+//! heap numbering, children `2n + 1` and `2n + 2`), with rows `[lo, mid)`
+//! at or below the node's cut and rows `[mid, hi)` at or above it (the cut
+//! is the median's coordinate, kept per node because deeper partitions move
+//! the median row). Ranges of at most `LEAF` rows are scanned linearly. No
+//! pointers, no per-node allocation: ids, embedded rows, and a dimension and
+//! a cut per inner node.
+//!
+//! Search is the usual branch and bound with per-dimension offsets to the
+//! node's region (Arya & Mount's incremental distance), except the bound
+//! follows the embed contract: `|off_T| + min_sign |off_R(sign)|`, the query
+//! embedded once per sign (SE(3)'s q and -q) so each point is visited once.
+
+use super::{Collector, Query};
+
+/// Rows per leaf: small enough to prune well, large enough to amortise the descent.
+pub(crate) const LEAF: usize = 16;
+
+#[derive(Clone, Debug, Default)]
+pub(crate) struct KdTree {
+    pub ids: Vec<u32>,
+    /// Row `i` (embedding length `m`) belongs to `ids[i]`.
+    pub emb: Vec<f64>,
+    dims: Vec<u16>,
+    cuts: Vec<f64>,
+}
+
+impl KdTree {
+    pub fn len(&self) -> usize {
+        self.ids.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.ids.is_empty()
+    }
+
+    /// Builds from rows `emb` (`ids.len() * m` values) belonging to `ids`.
+    pub fn build(ids: &[u32], emb: &[f64], m: usize) -> KdTree {
+        let n = ids.len();
+        let mut inner = 1usize;
+        let mut size = n;
+        while size > LEAF {
+            // The left child is the smaller; depth is set by the right (ceil).
+            size = size - size / 2;
+            inner = 2 * inner + 1;
+        }
+        let mut dims = vec![0u16; inner / 2];
+        let mut cuts = vec![0.0; inner / 2];
+        let mut perm: Vec<u32> = (0..n as u32).collect();
+        split(&mut perm, 0, 0, n, emb, m, &mut dims, &mut cuts);
+        let mut tree = KdTree { ids: Vec::with_capacity(n), emb: Vec::with_capacity(n * m), dims, cuts };
+        for &p in &perm {
+            let p = p as usize;
+            tree.ids.push(ids[p]);
+            tree.emb.extend_from_slice(&emb[p * m..(p + 1) * m]);
+        }
+        tree
+    }
+
+    /// Bytes held (excluding the struct itself).
+    pub fn heap_bytes(&self) -> usize {
+        self.ids.capacity() * 4 + self.emb.capacity() * 8 + self.dims.capacity() * 2 + self.cuts.capacity() * 8
+    }
+
+    /// Offers every point that may beat the collector's bound.
+    pub fn search<C: Collector>(&self, qy: &Query, off: &mut [f64], col: &mut C) {
+        if self.ids.is_empty() {
+            return;
+        }
+        off.fill(0.0);
+        self.visit(0, 0, self.ids.len(), 0.0, [0.0; 2], qy, off, col);
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn visit<C: Collector>(
+        &self,
+        node: usize,
+        lo: usize,
+        hi: usize,
+        st: f64,
+        sr: [f64; 2],
+        qy: &Query,
+        off: &mut [f64],
+        col: &mut C,
+    ) {
+        let lb = st.sqrt() + sr[0].min(sr[1]).sqrt();
+        if lb > col.bound() + qy.slack {
+            return;
+        }
+        let m = qy.m;
+        if hi - lo <= LEAF {
+            qy.scan(&self.ids[lo..hi], &self.emb[lo * m..hi * m], col);
+            return;
+        }
+        let mid = lo + (hi - lo) / 2;
+        let d = self.dims[node] as usize;
+        let cut = self.cuts[node];
+        // Offsets of the two children along d, per sign; only the child on
+        // the far side of the cut (for that sign) moves away from the query.
+        let mut left = [0.0; 2];
+        let mut right = [0.0; 2];
+        let mut old = [0.0; 2];
+        for s in 0..qy.nsign {
+            let q = qy.qe[s * m + d];
+            let o = off[s * m + d];
+            old[s] = o;
+            left[s] = if q > cut { q - cut } else { o };
+            right[s] = if q < cut { cut - q } else { o };
+        }
+        let (st_l, sr_l) = sums(qy, off, d, &left, st, sr);
+        let (st_r, sr_r) = sums(qy, off, d, &right, st, sr);
+        let lb_l = st_l.sqrt() + sr_l[0].min(sr_l[1]).sqrt();
+        let lb_r = st_r.sqrt() + sr_r[0].min(sr_r[1]).sqrt();
+        let children = [(2 * node + 1, lo, mid, left, st_l, sr_l), (2 * node + 2, mid, hi, right, st_r, sr_r)];
+        let order = if lb_l <= lb_r { [0, 1] } else { [1, 0] };
+        for c in order {
+            let (child, clo, chi, o, cst, csr) = children[c];
+            for s in 0..qy.nsign {
+                off[s * m + d] = o[s];
+            }
+            self.visit(child, clo, chi, cst, csr, qy, off, col);
+        }
+        for s in 0..qy.nsign {
+            off[s * m + d] = old[s];
+        }
+    }
+}
+
+/// Group sums of squared offsets after replacing dimension `d` by `new`.
+/// Recomputed over the group rather than updated by subtraction, which
+/// could cancel and overstate the bound.
+#[inline]
+fn sums(qy: &Query, off: &[f64], d: usize, new: &[f64; 2], st: f64, sr: [f64; 2]) -> (f64, [f64; 2]) {
+    let (m, split) = (qy.m, qy.split);
+    if d < split {
+        // Translation coordinates do not depend on the sign.
+        let mut acc = 0.0;
+        for (k, &o) in off[..split].iter().enumerate() {
+            let o = if k == d { new[0] } else { o };
+            acc += o * o;
+        }
+        (acc, sr)
+    } else {
+        let mut out = [0.0; 2];
+        for (s, slot) in out.iter_mut().enumerate().take(qy.nsign) {
+            let row = &off[s * m..(s + 1) * m];
+            let mut acc = 0.0;
+            for (k, &o) in row.iter().enumerate().skip(split) {
+                let o = if k == d { new[s] } else { o };
+                acc += o * o;
+            }
+            *slot = acc;
+        }
+        if qy.nsign == 1 {
+            out[1] = out[0];
+        }
+        (st, out)
+    }
+}
+
+/// Recursively partitions `perm[lo..hi]` around its median on the
+/// dimension of largest spread.
+#[allow(clippy::too_many_arguments)]
+fn split(
+    perm: &mut [u32],
+    node: usize,
+    lo: usize,
+    hi: usize,
+    emb: &[f64],
+    m: usize,
+    dims: &mut [u16],
+    cuts: &mut [f64],
+) {
+    if hi - lo <= LEAF {
+        return;
+    }
+    let mut best = (0usize, f64::NEG_INFINITY);
+    for d in 0..m {
+        let (mut mn, mut mx) = (f64::INFINITY, f64::NEG_INFINITY);
+        for &p in &perm[lo..hi] {
+            let v = emb[p as usize * m + d];
+            mn = mn.min(v);
+            mx = mx.max(v);
+        }
+        if mx - mn > best.1 {
+            best = (d, mx - mn);
+        }
+    }
+    let d = best.0;
+    let mid = lo + (hi - lo) / 2;
+    perm[lo..hi].select_nth_unstable_by(mid - lo, |&a, &b| emb[a as usize * m + d].total_cmp(&emb[b as usize * m + d]));
+    dims[node] = d as u16;
+    cuts[node] = emb[perm[mid] as usize * m + d];
+    split(perm, 2 * node + 1, lo, mid, emb, m, dims, cuts);
+    split(perm, 2 * node + 2, mid, hi, emb, m, dims, cuts);
+}

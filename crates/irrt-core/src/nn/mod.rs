@@ -1,0 +1,215 @@
+//! Exact nearest-neighbour search over the nodes of a tree.
+//!
+//! Node `i`'s state lives at `states[i * state_len .. (i + 1) * state_len]`
+//! in one flat array owned by the planner; the structures here keep node ids
+//! (and, for the k-d forest, embedded copies of the states) and are handed
+//! `states` back at every call. Nodes are added one at a time and queried in
+//! between, as in OMPL's planners (`NearestNeighbors::add` / `nearest` /
+//! `nearestK`).
+//!
+//! Results are exact with respect to `Space::distance` and deterministic:
+//! ordered by distance, ties broken by the smaller id, so every structure
+//! returns exactly what brute force (`LinearNearest`) returns.
+//!
+//! - `LinearNearest`: brute force, the reference, and fine for tiny trees.
+//! - `KdForest`: the default; static k-d trees over the spaces' embedding
+//!   (`StateSpace::embed`) maintained by the Bentley–Saxe logarithmic method.
+
+mod kd_forest;
+mod kd_tree;
+mod linear;
+#[cfg(test)]
+mod tests;
+
+pub use kd_forest::KdForest;
+pub use linear::LinearNearest;
+
+use crate::space::{Space, StateSpace};
+
+/// The nearest-neighbour structure a planner holds for one tree.
+pub trait NearestNeighbors: Send {
+    /// Adds node `id`, whose state is `states[id * state_len ..][.. state_len]`.
+    fn add(&mut self, id: u32, states: &[f64], space: &Space);
+    /// The closest node to `q` and its distance; `None` when empty.
+    fn nearest(&self, q: &[f64], states: &[f64], space: &Space) -> Option<(u32, f64)>;
+    /// The `k` closest nodes (all of them if fewer), ascending by distance
+    /// then id, written to `out` (cleared first; reuse it to avoid allocation).
+    fn k_nearest(&self, q: &[f64], k: usize, states: &[f64], space: &Space, out: &mut Vec<(u32, f64)>);
+    fn len(&self) -> usize;
+    fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+    fn clear(&mut self);
+}
+
+/// The state of node `id` in the planner's flat array.
+#[inline]
+pub(crate) fn state_of(states: &[f64], id: u32, len: usize) -> &[f64] {
+    let i = id as usize * len;
+    &states[i..i + len]
+}
+
+/// Strict order on candidates: by distance, then by id.
+#[inline]
+fn better(d: f64, id: u32, than_d: f64, than_id: u32) -> bool {
+    d < than_d || (d == than_d && id < than_id)
+}
+
+/// Receives candidates; `bound` is the distance beyond which nothing can be accepted.
+pub(crate) trait Collector {
+    fn bound(&self) -> f64;
+    fn offer(&mut self, id: u32, d: f64);
+}
+
+/// Keeps the single best candidate.
+pub(crate) struct Best1 {
+    pub best: Option<(u32, f64)>,
+}
+
+impl Collector for Best1 {
+    #[inline]
+    fn bound(&self) -> f64 {
+        self.best.map_or(f64::INFINITY, |b| b.1)
+    }
+    #[inline]
+    fn offer(&mut self, id: u32, d: f64) {
+        match self.best {
+            Some((bid, bd)) if !better(d, id, bd, bid) => {}
+            _ => self.best = Some((id, d)),
+        }
+    }
+}
+
+/// Keeps the `k` best candidates in a max-heap (worst on top) stored in the
+/// caller's `out` vector, so steady-state queries do not allocate.
+pub(crate) struct BestK<'a> {
+    k: usize,
+    heap: &'a mut Vec<(u32, f64)>,
+}
+
+impl<'a> BestK<'a> {
+    pub fn new(k: usize, out: &'a mut Vec<(u32, f64)>) -> Self {
+        out.clear();
+        BestK { k, heap: out }
+    }
+
+    /// Sorts the kept candidates ascending (distance, then id).
+    pub fn finish(self) {
+        self.heap.sort_unstable_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)));
+    }
+
+    #[inline]
+    fn worse(&self, i: usize, j: usize) -> bool {
+        let (a, b) = (self.heap[i], self.heap[j]);
+        better(b.1, b.0, a.1, a.0)
+    }
+
+    fn sift_down(&mut self, mut i: usize) {
+        let n = self.heap.len();
+        loop {
+            let (l, r) = (2 * i + 1, 2 * i + 2);
+            let mut top = i;
+            if l < n && self.worse(l, top) {
+                top = l;
+            }
+            if r < n && self.worse(r, top) {
+                top = r;
+            }
+            if top == i {
+                return;
+            }
+            self.heap.swap(i, top);
+            i = top;
+        }
+    }
+}
+
+impl Collector for BestK<'_> {
+    #[inline]
+    fn bound(&self) -> f64 {
+        if self.heap.len() < self.k {
+            f64::INFINITY
+        } else {
+            self.heap[0].1
+        }
+    }
+
+    fn offer(&mut self, id: u32, d: f64) {
+        if self.heap.len() < self.k {
+            self.heap.push((id, d));
+            let mut i = self.heap.len() - 1;
+            while i > 0 {
+                let p = (i - 1) / 2;
+                if !self.worse(i, p) {
+                    break;
+                }
+                self.heap.swap(i, p);
+                i = p;
+            }
+        } else if self.k > 0 {
+            let (wid, wd) = self.heap[0];
+            if better(d, id, wd, wid) {
+                self.heap[0] = (id, d);
+                self.sift_down(0);
+            }
+        }
+    }
+}
+
+/// One query against embedded points: the query state, its embedding for
+/// each sign (`nsign * m` values), and how to re-rank exactly.
+pub(crate) struct Query<'a> {
+    pub space: &'a Space,
+    pub states: &'a [f64],
+    pub state_len: usize,
+    pub q: &'a [f64],
+    pub qe: &'a [f64],
+    pub m: usize,
+    pub split: usize,
+    pub nsign: usize,
+    /// Pruning margin: the space's `embedding_slack` plus floating-point room.
+    pub slack: f64,
+}
+
+impl Query<'_> {
+    /// The embed contract's lower bound on `distance(q, p)` for a point
+    /// embedded as `e`: `|Δ_T| + min_sign |Δ_R(sign)|`.
+    #[inline]
+    pub fn point_lb(&self, e: &[f64]) -> f64 {
+        let (m, split) = (self.m, self.split);
+        let mut st = 0.0;
+        for (a, b) in self.qe[..split].iter().zip(&e[..split]) {
+            st += (a - b) * (a - b);
+        }
+        let mut sr = f64::INFINITY;
+        for s in 0..self.nsign {
+            let qs = &self.qe[s * m + split..(s + 1) * m];
+            let mut acc = 0.0;
+            for (a, b) in qs.iter().zip(&e[split..m]) {
+                acc += (a - b) * (a - b);
+            }
+            sr = sr.min(acc);
+        }
+        st.sqrt() + sr.sqrt()
+    }
+
+    /// Offers the points `ids` (embedded as consecutive rows of `emb`) whose
+    /// lower bound does not rule them out.
+    #[inline]
+    pub fn scan<C: Collector>(&self, ids: &[u32], emb: &[f64], col: &mut C) {
+        for (i, &id) in ids.iter().enumerate() {
+            let e = &emb[i * self.m..(i + 1) * self.m];
+            if self.point_lb(e) <= col.bound() + self.slack {
+                let d = self.space.distance(self.q, state_of(self.states, id, self.state_len));
+                col.offer(id, d);
+            }
+        }
+    }
+}
+
+/// Floating-point room added to the embedding slack when pruning: rounding
+/// in embeddings and distances is a few ulps of the coordinates' magnitude.
+pub(crate) fn pruning_slack(space: &Space) -> f64 {
+    let scale = 1.0 + space.bounds().max_abs() + space.maximum_extent();
+    space.embedding_slack() + 1e-10 * scale
+}

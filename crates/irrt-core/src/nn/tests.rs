@@ -1,0 +1,272 @@
+//! The k-d forest must return exactly what brute force returns (ids and
+//! distances, ties by smaller id) at every size, with inserts interleaved
+//! with queries, on uniform, clustered, duplicated and tie-heavy data.
+
+use super::*;
+use crate::rng::Rng;
+use proptest::prelude::*;
+
+fn spaces() -> Vec<Space> {
+    vec![
+        Space::real_vector(vec![-1.0, 0.0, -3.0], vec![2.0, 5.0, -1.0]).unwrap(),
+        Space::se2([-2.0, 0.0], [2.0, 3.0]).unwrap(),
+        Space::se3([-1.0, -2.0, 0.0], [1.0, 2.0, 4.0]).unwrap(),
+        Space::se3_weighted([-10.0, -10.0, -10.0], [10.0, 10.0, 10.0], 5.0).unwrap(),
+    ]
+}
+
+#[derive(Clone, Copy, Debug)]
+enum Data {
+    Uniform,
+    /// A few centres with Gaussian spread `10^-e` (down to SE(3)'s distance cutoff).
+    Clustered(u32),
+    /// Every state repeated several times.
+    Duplicates,
+    /// Coordinates on a coarse grid (R^n and SE(2)): many exactly equal distances.
+    Grid,
+}
+
+fn make_state(s: &Space, rng: &mut Rng, data: Data, centres: &[Vec<f64>], prev: &[f64], out: &mut [f64]) {
+    let len = s.state_len();
+    match data {
+        Data::Uniform => s.sample_uniform(rng, out),
+        Data::Clustered(e) => {
+            let c = &centres[rng.below(centres.len())];
+            s.sample_gaussian(rng, c, &vec![10f64.powi(-(e as i32)); s.dimension()], out);
+        }
+        Data::Duplicates => {
+            let n = prev.len() / len;
+            if n > 0 && rng.uniform01() < 0.7 {
+                let i = rng.below(n);
+                out.copy_from_slice(&prev[i * len..(i + 1) * len]);
+            } else {
+                s.sample_uniform(rng, out);
+            }
+        }
+        Data::Grid => {
+            s.sample_uniform(rng, out);
+            let n = s.bounds().len();
+            for (k, v) in out[..n].iter_mut().enumerate() {
+                let lo = s.bounds().low[k];
+                *v = lo + ((*v - lo) * 2.0).floor() * 0.5;
+            }
+            if let Space::Se2(_) = s {
+                out[2] = (out[2] / std::f64::consts::FRAC_PI_2).floor() * std::f64::consts::FRAC_PI_2;
+            }
+            s.enforce_bounds(out);
+        }
+    }
+}
+
+/// Queries: uniform, exactly on stored states, and just next to them.
+fn make_query(s: &Space, rng: &mut Rng, states: &[f64], out: &mut [f64]) {
+    let len = s.state_len();
+    let n = states.len() / len;
+    match rng.below(3) {
+        1 if n > 0 => {
+            let i = rng.below(n);
+            out.copy_from_slice(&states[i * len..(i + 1) * len]);
+        }
+        2 if n > 0 => {
+            let i = rng.below(n);
+            let mean = states[i * len..(i + 1) * len].to_vec();
+            s.sample_gaussian(rng, &mean, &vec![1e-3; s.dimension()], out);
+        }
+        _ => s.sample_uniform(rng, out),
+    }
+}
+
+fn compare(s: &Space, kd: &KdForest, lin: &LinearNearest, q: &[f64], states: &[f64]) -> Result<(), String> {
+    let a = kd.nearest(q, states, s);
+    let b = lin.nearest(q, states, s);
+    if a.map(|x| (x.0, x.1.to_bits())) != b.map(|x| (x.0, x.1.to_bits())) {
+        return Err(format!("nearest at n={}: kd {a:?} vs linear {b:?}", lin.len()));
+    }
+    let (mut ka, mut kb) = (Vec::new(), Vec::new());
+    for k in [0, 1, 2, 10, 50] {
+        kd.k_nearest(q, k, states, s, &mut ka);
+        lin.k_nearest(q, k, states, s, &mut kb);
+        if ka != kb {
+            return Err(format!("k={k} at n={}:\n kd {ka:?}\n lin {kb:?}", lin.len()));
+        }
+        if ka.len() != k.min(lin.len()) {
+            return Err(format!("k={k} returned {} of {}", ka.len(), lin.len()));
+        }
+    }
+    Ok(())
+}
+
+/// Inserts `n` points, querying at the sizes in `checkpoints` (and after every insert up to 40).
+fn run(s: &Space, data: Data, seed: u64, n: usize, checkpoints: &[usize], queries: usize) -> Result<(), String> {
+    let mut rng = Rng::seed_from_u64(seed);
+    let len = s.state_len();
+    let centres: Vec<Vec<f64>> = (0..3)
+        .map(|_| {
+            let mut c = vec![0.0; len];
+            s.sample_uniform(&mut rng, &mut c);
+            c
+        })
+        .collect();
+    let mut states: Vec<f64> = Vec::with_capacity(n * len);
+    let mut kd = KdForest::new(s);
+    let mut lin = LinearNearest::new();
+    let mut x = vec![0.0; len];
+    let mut q = vec![0.0; len];
+    for i in 0..=n {
+        if i < 40 || checkpoints.contains(&i) {
+            let nq = if i < 40 { 3 } else { queries };
+            for _ in 0..nq {
+                make_query(s, &mut rng, &states, &mut q);
+                compare(s, &kd, &lin, &q, &states).map_err(|e| format!("{s:?} {data:?} seed {seed}: {e}"))?;
+            }
+        }
+        if i == n {
+            break;
+        }
+        make_state(s, &mut rng, data, &centres, &states, &mut x);
+        states.extend_from_slice(&x);
+        kd.add(i as u32, &states, s);
+        lin.add(i as u32, &states, s);
+        assert_eq!(kd.len(), i + 1);
+    }
+    Ok(())
+}
+
+#[test]
+fn matches_brute_force_incrementally_up_to_5000() {
+    let cps = [64, 100, 257, 1000, 2048, 5000];
+    for s in spaces() {
+        for (seed, data) in [Data::Uniform, Data::Clustered(3), Data::Duplicates].into_iter().enumerate() {
+            run(&s, data, seed as u64, 5000, &cps, 40).unwrap();
+        }
+    }
+}
+
+#[test]
+fn matches_brute_force_on_tight_clusters_and_grids() {
+    for s in spaces() {
+        for e in [1, 6, 9] {
+            run(&s, Data::Clustered(e), 100 + e as u64, 1500, &[100, 500, 1500], 60).unwrap();
+        }
+        run(&s, Data::Grid, 7, 1500, &[100, 500, 1500], 60).unwrap();
+    }
+}
+
+#[test]
+fn empty_and_small_cases() {
+    let s = Space::se3([0.0; 3], [1.0; 3]).unwrap();
+    let mut kd = KdForest::new(&s);
+    let mut out = vec![(9, 9.0)];
+    let q = [0.5, 0.5, 0.5, 0.0, 0.0, 0.0, 1.0];
+    assert!(kd.is_empty());
+    assert_eq!(kd.nearest(&q, &[], &s), None);
+    kd.k_nearest(&q, 5, &[], &s, &mut out);
+    assert!(out.is_empty(), "out is cleared");
+    let states = [0.1, 0.1, 0.1, 0.0, 0.0, 0.0, 1.0, 0.5, 0.5, 0.5, 0.0, 0.0, 0.0, -1.0];
+    kd.add(0, &states, &s);
+    kd.add(1, &states, &s);
+    // -q is the same rotation: node 1 sits exactly on the query.
+    assert_eq!(kd.nearest(&q, &states, &s), Some((1, 0.0)));
+    kd.k_nearest(&q, 5, &states, &s, &mut out);
+    assert_eq!(out.len(), 2);
+    assert_eq!(out[0], (1, 0.0));
+    kd.clear();
+    assert_eq!(kd.len(), 0);
+    assert_eq!(kd.nearest(&q, &states, &s), None);
+}
+
+#[test]
+fn ties_go_to_the_smallest_id() {
+    let s = Space::real_vector(vec![-2.0], vec![2.0]).unwrap();
+    let states: Vec<f64> = (0..200).map(|i| if i % 2 == 0 { 1.0 } else { -1.0 }).collect();
+    let mut kd = KdForest::new(&s);
+    for i in 0..200 {
+        kd.add(i, &states, &s);
+    }
+    assert_eq!(kd.nearest(&[0.0], &states, &s), Some((0, 1.0)));
+    let mut out = Vec::new();
+    kd.k_nearest(&[0.0], 4, &states, &s, &mut out);
+    assert_eq!(out, vec![(0, 1.0), (1, 1.0), (2, 1.0), (3, 1.0)]);
+    kd.k_nearest(&[-0.5], 3, &states, &s, &mut out);
+    assert_eq!(out, vec![(1, 0.5), (3, 0.5), (5, 0.5)]);
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(48))]
+
+    #[test]
+    fn random_histories_match_brute_force(si in 0usize..4, seed: u64, n in 0usize..400, kind in 0u8..4, e in 1u32..10) {
+        let s = &spaces()[si];
+        let data = match kind {
+            0 => Data::Uniform,
+            1 => Data::Clustered(e),
+            2 => Data::Duplicates,
+            _ => Data::Grid,
+        };
+        let cps: Vec<usize> = (0..=n).step_by(37).collect();
+        if let Err(msg) = run(s, data, seed, n, &cps, 5) {
+            return Err(TestCaseError::fail(msg));
+        }
+    }
+}
+
+/// Throughput and memory on 100k SE(3) points; run with
+/// `cargo test --release -- --ignored --nocapture nn_throughput`.
+#[test]
+#[ignore]
+fn nn_throughput_se3_100k() {
+    use std::time::Instant;
+    let s = Space::se3([-10.0; 3], [10.0; 3]).unwrap();
+    let n = 100_000;
+    let mut rng = Rng::seed_from_u64(1);
+    let mut states = vec![0.0; n * 7];
+    for i in 0..n {
+        s.sample_uniform(&mut rng, &mut states[i * 7..(i + 1) * 7]);
+    }
+    let mut kd = KdForest::new(&s);
+    let mut lin = LinearNearest::new();
+    let t = Instant::now();
+    for i in 0..n as u32 {
+        kd.add(i, &states, &s);
+    }
+    let build = t.elapsed().as_secs_f64();
+    for i in 0..n as u32 {
+        lin.add(i, &states, &s);
+    }
+    let qs: Vec<Vec<f64>> = (0..20_000)
+        .map(|_| {
+            let mut q = vec![0.0; 7];
+            s.sample_uniform(&mut rng, &mut q);
+            q
+        })
+        .collect();
+    let time = |f: &mut dyn FnMut(&[f64]), m: usize| {
+        let t = Instant::now();
+        for q in qs.iter().take(m) {
+            f(q);
+        }
+        m as f64 / t.elapsed().as_secs_f64()
+    };
+    let mut sink = 0.0;
+    let kd1 = time(&mut |q| sink += kd.nearest(q, &states, &s).map_or(0.0, |r| r.1), 20_000);
+    let lin1 = time(&mut |q| sink += lin.nearest(q, &states, &s).map_or(0.0, |r| r.1), 200);
+    let mut out = Vec::new();
+    let kd10 = time(
+        &mut |q| {
+            kd.k_nearest(q, 10, &states, &s, &mut out);
+            sink += out[0].1
+        },
+        20_000,
+    );
+    let lin10 = time(
+        &mut |q| {
+            lin.k_nearest(q, 10, &states, &s, &mut out);
+            sink += out[0].1
+        },
+        200,
+    );
+    println!("SE(3) n={n}: insert {:.0} pts/s ({build:.3} s total)", n as f64 / build);
+    println!("nearest: kd {kd1:.0} q/s, linear {lin1:.0} q/s ({:.0}x)", kd1 / lin1);
+    println!("k=10:    kd {kd10:.0} q/s, linear {lin10:.0} q/s ({:.0}x)", kd10 / lin10);
+    println!("memory: {:.1} bytes/point (sink {sink})", kd.heap_bytes() as f64 / n as f64);
+}

@@ -1,0 +1,89 @@
+//! Planners (OMPL's `Planner`): RRT and RRT-Connect with OMPL's defaults,
+//! and path simplification. Each planner reads like its pseudocode; the
+//! machinery (trees in flat arrays, motion checks, termination) lives in
+//! the sibling modules.
+
+pub mod request;
+pub mod rrt;
+pub mod rrt_connect;
+pub mod simplify;
+pub mod termination;
+pub mod tree;
+
+pub use request::{solve, PlannerChoice};
+pub use rrt::{Rrt, RrtConfig};
+pub use rrt_connect::{RrtConnect, RrtConnectConfig};
+pub use termination::Termination;
+pub use tree::{Tree, NO_PARENT};
+
+use std::time::Duration;
+
+/// Why a planner returned.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Status {
+    /// A path from start to goal was found.
+    ExactSolution,
+    Timeout,
+    IterationLimit,
+    NodeLimit,
+    /// The external stop flag was raised.
+    Stopped,
+}
+
+impl Status {
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Status::ExactSolution => "exact_solution",
+            Status::Timeout => "timeout",
+            Status::IterationLimit => "iteration_limit",
+            Status::NodeLimit => "node_limit",
+            Status::Stopped => "stopped",
+        }
+    }
+}
+
+/// What a planner returns: the path (flat states, start first) and statistics.
+#[derive(Clone, Debug)]
+pub struct PlannerResult {
+    pub status: Status,
+    pub path: Vec<f64>,
+    pub iterations: u64,
+    /// Nodes in all trees.
+    pub nodes: usize,
+    /// State validity checks made by this solve.
+    pub checks: u64,
+    pub elapsed: Duration,
+}
+
+impl PlannerResult {
+    pub fn solved(&self) -> bool {
+        self.status == Status::ExactSolution
+    }
+}
+
+/// OMPL's default range: 20 % of the space's maximum extent
+/// (`magic::MAX_MOTION_LENGTH_AS_SPACE_EXTENT_FRACTION`).
+pub const DEFAULT_RANGE_FRACTION: f64 = 0.2;
+
+/// Trees start with room for this many nodes and grow by doubling.
+pub(crate) const INITIAL_CAPACITY: usize = 4096;
+
+/// Moves from `from` towards `to` by at most `range`; returns whether `to` itself was taken.
+#[inline]
+pub(crate) fn steer(
+    space: &crate::space::Space,
+    from: &[f64],
+    to: &[f64],
+    distance: f64,
+    range: f64,
+    out: &mut [f64],
+) -> bool {
+    use crate::space::StateSpace;
+    if distance > range {
+        space.interpolate(from, to, range / distance, out);
+        false
+    } else {
+        out.copy_from_slice(to);
+        true
+    }
+}

@@ -1,0 +1,124 @@
+//! State validity (OMPL's `StateValidityChecker` + `SpaceInformation`).
+//!
+//! A state is valid when it is inside the space's bounds and the robot at
+//! that pose does not intersect the environment (FCL's default boolean
+//! collision request; no continuous checking) — the semantics of OMPL.app.
+//! Every validity query is counted, as OMPL's benchmark counts them.
+
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::Arc;
+
+use nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector3};
+
+use crate::collision::{collide, Bvh};
+use crate::space::{Space, StateSpace};
+
+/// Decides whether one state is collision-free (bounds are checked by
+/// [`SpaceInformation`]).
+pub trait StateValidityChecker: Send + Sync {
+    fn is_collision_free(&self, state: &[f64]) -> bool;
+}
+
+/// A rigid robot mesh moving among a static environment mesh.
+#[derive(Clone)]
+pub struct RigidBodyChecker {
+    robot: Bvh,
+    env: Bvh,
+    planar: bool,
+}
+
+impl RigidBodyChecker {
+    /// `planar`: states are SE(2) `x y theta` (rotation about z, z = 0);
+    /// otherwise SE(3) `x y z qx qy qz qw`.
+    pub fn new(robot: Bvh, env: Bvh, planar: bool) -> Self {
+        RigidBodyChecker { robot, env, planar }
+    }
+
+    pub fn robot(&self) -> &Bvh {
+        &self.robot
+    }
+
+    pub fn env(&self) -> &Bvh {
+        &self.env
+    }
+
+    /// The robot's pose for a state: rotation and translation in the environment frame.
+    pub fn pose(&self, s: &[f64]) -> (Matrix3<f64>, Vector3<f64>) {
+        pose_of_state(s, self.planar)
+    }
+}
+
+/// Rotation and translation of a rigid-body state (SE(2) about z, or SE(3)).
+pub fn pose_of_state(s: &[f64], planar: bool) -> (Matrix3<f64>, Vector3<f64>) {
+    if planar {
+        let (sn, cs) = s[2].sin_cos();
+        let r = Matrix3::new(cs, -sn, 0.0, sn, cs, 0.0, 0.0, 0.0, 1.0);
+        (r, Vector3::new(s[0], s[1], 0.0))
+    } else {
+        // OMPL stores (x, y, z, w); nalgebra's constructor takes (w, i, j, k).
+        let q = UnitQuaternion::from_quaternion(Quaternion::new(s[6], s[3], s[4], s[5]));
+        (q.to_rotation_matrix().into_inner(), Vector3::new(s[0], s[1], s[2]))
+    }
+}
+
+impl StateValidityChecker for RigidBodyChecker {
+    #[inline]
+    fn is_collision_free(&self, s: &[f64]) -> bool {
+        if self.env.is_empty() || self.robot.is_empty() {
+            return true;
+        }
+        let (r, t) = self.pose(s);
+        !collide(&self.robot, &r, &t, &self.env)
+    }
+}
+
+/// The space, its validity checker and the motion-check resolution, plus
+/// counters (OMPL's `SpaceInformation`).
+pub struct SpaceInformation {
+    pub space: Space,
+    checker: Arc<dyn StateValidityChecker>,
+    /// Longest segment of a motion that is not checked in between
+    /// (OMPL: `longest_valid_segment_fraction` × maximum extent).
+    longest_valid_segment: f64,
+    checks: AtomicU64,
+}
+
+impl SpaceInformation {
+    /// `resolution`: fraction of the maximum extent (OMPL's default 0.01).
+    pub fn new(space: Space, checker: Arc<dyn StateValidityChecker>, resolution: f64) -> Self {
+        let longest_valid_segment = resolution * space.maximum_extent();
+        SpaceInformation { space, checker, longest_valid_segment, checks: AtomicU64::new(0) }
+    }
+
+    pub fn longest_valid_segment(&self) -> f64 {
+        self.longest_valid_segment
+    }
+
+    /// In bounds and collision-free; counted.
+    #[inline]
+    pub fn is_valid(&self, s: &[f64]) -> bool {
+        self.checks.fetch_add(1, Ordering::Relaxed);
+        self.space.satisfies_bounds(s) && self.checker.is_collision_free(s)
+    }
+
+    /// Collision query only (no bounds, not counted): for showing a user's
+    /// object penetrating obstacles, and for diagnostics.
+    pub fn is_collision_free(&self, s: &[f64]) -> bool {
+        self.checker.is_collision_free(s)
+    }
+
+    pub fn checks(&self) -> u64 {
+        self.checks.load(Ordering::Relaxed)
+    }
+
+    pub fn reset_checks(&self) {
+        self.checks.store(0, Ordering::Relaxed);
+    }
+
+    /// OMPL's `validSegmentCount`: intervals a motion of this length is checked in.
+    #[inline]
+    pub fn segment_count(&self, a: &[f64], b: &[f64]) -> usize {
+        let d = self.space.distance(a, b);
+        ((d / self.longest_valid_segment).ceil() as usize).max(1)
+    }
+}

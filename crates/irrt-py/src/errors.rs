@@ -1,0 +1,40 @@
+//! The one mapping from core errors to Python exceptions: each `IrrtError`
+//! variant raises the class of the same meaning from `irrt.errors`, so
+//! Python code catches one hierarchy whatever layer raised.
+
+use irrt_core::IrrtError;
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+fn raise(py: Python<'_>, class: &str, message: String, field: Option<String>) -> PyErr {
+    let built = (|| -> PyResult<PyErr> {
+        let module = py.import("irrt.errors")?;
+        let cls = module.getattr(class)?;
+        let kwargs = PyDict::new(py);
+        if let Some(f) = field {
+            kwargs.set_item("field", f)?;
+        }
+        let exc = cls.call((message.clone(),), Some(&kwargs))?;
+        Ok(PyErr::from_value(exc))
+    })();
+    built.unwrap_or_else(|e| e)
+}
+
+pub fn to_py(err: IrrtError) -> PyErr {
+    Python::attach(|py| match &err {
+        IrrtError::InvalidInput { field, message } => raise(py, "InputError", message.clone(), Some(field.clone())),
+        IrrtError::InvalidMesh { .. } => raise(py, "MeshError", err.to_string(), None),
+        IrrtError::InvalidState { which, .. } => raise(py, "InvalidStateError", err.to_string(), Some(which.clone())),
+        IrrtError::PlannerFailure(_) => raise(py, "PlannerError", err.to_string(), None),
+    })
+}
+
+pub trait IntoPyResult<T> {
+    fn py_err(self) -> PyResult<T>;
+}
+
+impl<T> IntoPyResult<T> for Result<T, IrrtError> {
+    fn py_err(self) -> PyResult<T> {
+        self.map_err(to_py)
+    }
+}

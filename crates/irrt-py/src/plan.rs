@@ -1,0 +1,70 @@
+//! `plan()`: run RRT or RRT-Connect on a `NativeProblem` without the GIL.
+
+use std::time::Duration;
+
+use irrt_core::path::path_length;
+use irrt_core::planner::{solve, PlannerChoice, Termination};
+use irrt_core::space::StateSpace;
+use irrt_core::IrrtError;
+use numpy::IntoPyArray;
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+use crate::errors::IntoPyResult;
+use crate::problem::NativeProblem;
+
+/// Returns a dict: solved, status, time_s, iterations, nodes, checks,
+/// path_length, path ((n, state_len) array).
+#[pyfunction]
+#[pyo3(signature = (problem, planner="rrtconnect", *, seed=0, time_limit=None, max_iterations=None, max_nodes=None,
+                    range=None, goal_bias=None, simplify=false))]
+#[allow(clippy::too_many_arguments)]
+pub fn plan<'py>(
+    py: Python<'py>,
+    problem: &NativeProblem,
+    planner: &str,
+    seed: u64,
+    time_limit: Option<f64>,
+    max_iterations: Option<u64>,
+    max_nodes: Option<usize>,
+    range: Option<f64>,
+    goal_bias: Option<f64>,
+    simplify: bool,
+) -> PyResult<Bound<'py, PyDict>> {
+    let choice = PlannerChoice::from_name(planner, range, goal_bias, seed).py_err()?;
+    let mut ptc = Termination::new();
+    if let Some(t) = time_limit {
+        if !(t.is_finite() && t > 0.0) {
+            return Err(IrrtError::input("time_limit", "must be a positive number of seconds")).py_err();
+        }
+        ptc = ptc.with_time_limit(Duration::from_secs_f64(t));
+    }
+    if let Some(n) = max_iterations {
+        ptc = ptc.with_max_iterations(n);
+    }
+    if let Some(n) = max_nodes {
+        ptc = ptc.with_max_nodes(n);
+    }
+    if time_limit.is_none() && max_iterations.is_none() && max_nodes.is_none() {
+        return Err(IrrtError::input("time_limit", "give a time limit, an iteration budget or a node budget")).py_err();
+    }
+    let p = &problem.problem;
+    let result = py.detach(|| solve(p, &choice, &ptc, simplify)).py_err()?;
+    let n = p.si.space.state_len();
+    let rows = result.path.len() / n;
+    let length = path_length(&p.si, &result.path);
+    let path = numpy::ndarray::Array2::from_shape_vec((rows, n), result.path)
+        .map_err(|e| IrrtError::PlannerFailure(e.to_string()))
+        .py_err()?;
+    let d = PyDict::new(py);
+    d.set_item("planner", choice.name())?;
+    d.set_item("solved", result.status == irrt_core::planner::Status::ExactSolution)?;
+    d.set_item("status", result.status.as_str())?;
+    d.set_item("time_s", result.elapsed.as_secs_f64())?;
+    d.set_item("iterations", result.iterations)?;
+    d.set_item("nodes", result.nodes)?;
+    d.set_item("checks", result.checks)?;
+    d.set_item("path_length", if rows > 0 { Some(length) } else { None })?;
+    d.set_item("path", path.into_pyarray(py))?;
+    Ok(d)
+}

@@ -1,0 +1,261 @@
+//! `NativeProblem`: a rigid-body problem (space, meshes, start, goal) owned
+//! by the core, with batched queries that release the GIL.
+
+use std::sync::Arc;
+
+use irrt_core::collision::{Bvh, TriMesh};
+use irrt_core::path::{path_length, validate_path, PathDefect};
+use irrt_core::rng::Rng;
+use irrt_core::space::{Bounds, Se2Space, Se3Space, Space, StateSpace};
+use irrt_core::validity::{RigidBodyChecker, SpaceInformation};
+use irrt_core::{IrrtError, Problem};
+use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
+use pyo3::prelude::*;
+
+use crate::errors::IntoPyResult;
+
+/// Below this many states a batched query stays on one thread.
+const PARALLEL_MIN_STATES: usize = 2048;
+
+#[pyclass(module = "irrt._core", frozen)]
+pub struct NativeProblem {
+    pub(crate) problem: Problem,
+    space_name: &'static str,
+    robot_triangles: usize,
+    env_triangles: usize,
+}
+
+fn mesh_from(
+    vertices: &PyReadonlyArray2<'_, f64>,
+    triangles: &PyReadonlyArray2<'_, i64>,
+    name: &str,
+) -> Result<TriMesh, IrrtError> {
+    let v = vertices.as_array();
+    let t = triangles.as_array();
+    if v.ncols() != 3 || t.ncols() != 3 {
+        return Err(IrrtError::InvalidMesh { name: name.into(), message: "vertices and triangles must have 3 columns".into() });
+    }
+    let nv = v.nrows() as i64;
+    let verts = v.rows().into_iter().map(|r| [r[0], r[1], r[2]]).collect();
+    let mut tris = Vec::with_capacity(t.nrows());
+    for (i, r) in t.rows().into_iter().enumerate() {
+        if r.iter().any(|&k| k < 0 || k >= nv) {
+            return Err(IrrtError::InvalidMesh { name: name.into(), message: format!("triangle {i} has a vertex index out of range") });
+        }
+        tris.push([r[0] as u32, r[1] as u32, r[2] as u32]);
+    }
+    Ok(TriMesh::new(verts, tris))
+}
+
+/// Rows of a (n, state_len) array as one flat Vec, checking the width.
+pub(crate) fn flat_states(states: &PyReadonlyArray2<'_, f64>, state_len: usize, field: &str) -> Result<Vec<f64>, IrrtError> {
+    if states.shape()[1] != state_len {
+        return Err(IrrtError::input(field, format!("expected {state_len} columns, got {}", states.shape()[1])));
+    }
+    Ok(states.as_array().iter().copied().collect())
+}
+
+fn one_state(s: &PyReadonlyArray1<'_, f64>, state_len: usize, field: &str) -> Result<Vec<f64>, IrrtError> {
+    let v: Vec<f64> = s.as_array().iter().copied().collect();
+    if v.len() != state_len {
+        return Err(IrrtError::input(field, format!("expected {state_len} values, got {}", v.len())));
+    }
+    Ok(v)
+}
+
+/// Applies `f` to each state of `flat`, on up to `threads` threads (default:
+/// the cores) for large batches.
+fn map_states(flat: &[f64], n: usize, threads: Option<usize>, f: impl Fn(&[f64]) -> bool + Sync) -> Vec<bool> {
+    let count = flat.len() / n;
+    let cores = std::thread::available_parallelism().map(|p| p.get()).unwrap_or(1);
+    let threads = threads.unwrap_or(cores).clamp(1, 64);
+    if count < PARALLEL_MIN_STATES || threads < 2 {
+        return flat.chunks_exact(n).map(&f).collect();
+    }
+    let per = count.div_ceil(threads);
+    let mut out = vec![false; count];
+    std::thread::scope(|scope| {
+        for (chunk, dst) in flat.chunks(per * n).zip(out.chunks_mut(per)) {
+            let f = &f;
+            scope.spawn(move || {
+                for (s, d) in chunk.chunks_exact(n).zip(dst.iter_mut()) {
+                    *d = f(s);
+                }
+            });
+        }
+    });
+    out
+}
+
+#[pymethods]
+impl NativeProblem {
+    #[new]
+    #[pyo3(signature = (space, bounds_low, bounds_high, robot_vertices, robot_triangles, env_vertices, env_triangles,
+                        start, goal, *, rotation_weight=None, resolution=0.01, goal_threshold=1e-6))]
+    #[allow(clippy::too_many_arguments)]
+    fn new(
+        py: Python<'_>,
+        space: &str,
+        bounds_low: Vec<f64>,
+        bounds_high: Vec<f64>,
+        robot_vertices: PyReadonlyArray2<'_, f64>,
+        robot_triangles: PyReadonlyArray2<'_, i64>,
+        env_vertices: PyReadonlyArray2<'_, f64>,
+        env_triangles: PyReadonlyArray2<'_, i64>,
+        start: Vec<f64>,
+        goal: Vec<f64>,
+        rotation_weight: Option<f64>,
+        resolution: f64,
+        goal_threshold: f64,
+    ) -> PyResult<Self> {
+        let robot = mesh_from(&robot_vertices, &robot_triangles, "robot").py_err()?;
+        let env = mesh_from(&env_vertices, &env_triangles, "environment").py_err()?;
+        if !(resolution.is_finite() && resolution > 0.0 && resolution <= 1.0) {
+            return Err(IrrtError::input("resolution", "must be in (0, 1]")).py_err();
+        }
+        let bounds = Bounds { low: bounds_low, high: bounds_high };
+        let (space, space_name, planar) = match space {
+            "se2" => (Space::Se2(Se2Space::new(bounds, rotation_weight.unwrap_or(0.5)).py_err()?), "se2", true),
+            "se3" => (Space::Se3(Se3Space::new(bounds, rotation_weight.unwrap_or(1.0)).py_err()?), "se3", false),
+            other => return Err(IrrtError::input("space", format!("unknown space '{other}' (known: se2, se3)"))).py_err(),
+        };
+        let (robot_triangles, env_triangles) = (robot.triangles.len(), env.triangles.len());
+        // Building the trees of a large CAD mesh takes a while: without the GIL.
+        let built = py.detach(|| -> Result<Problem, IrrtError> {
+            let checker = RigidBodyChecker::new(Bvh::build(&robot, "robot")?, Bvh::build(&env, "environment")?, planar);
+            let si = Arc::new(SpaceInformation::new(space, Arc::new(checker), resolution));
+            Problem::new(si, start, goal, goal_threshold)
+        });
+        Ok(NativeProblem { problem: built.py_err()?, space_name, robot_triangles, env_triangles })
+    }
+
+    #[getter]
+    fn space(&self) -> &'static str {
+        self.space_name
+    }
+    #[getter]
+    fn state_len(&self) -> usize {
+        self.problem.state_len()
+    }
+    #[getter]
+    fn dimension(&self) -> usize {
+        self.problem.si.space.dimension()
+    }
+    #[getter]
+    fn maximum_extent(&self) -> f64 {
+        self.problem.si.space.maximum_extent()
+    }
+    #[getter]
+    fn longest_valid_segment(&self) -> f64 {
+        self.problem.si.longest_valid_segment()
+    }
+    #[getter]
+    fn bounds_low(&self) -> Vec<f64> {
+        self.problem.si.space.bounds().low.clone()
+    }
+    #[getter]
+    fn bounds_high(&self) -> Vec<f64> {
+        self.problem.si.space.bounds().high.clone()
+    }
+    #[getter]
+    fn start<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        self.problem.start.clone().into_pyarray(py)
+    }
+    #[getter]
+    fn goal<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        self.problem.goal.clone().into_pyarray(py)
+    }
+    #[getter]
+    fn goal_threshold(&self) -> f64 {
+        self.problem.goal_threshold
+    }
+    #[getter]
+    fn robot_triangles(&self) -> usize {
+        self.robot_triangles
+    }
+    #[getter]
+    fn env_triangles(&self) -> usize {
+        self.env_triangles
+    }
+    /// Validity checks made so far through this problem (all planners).
+    #[getter]
+    fn checks(&self) -> u64 {
+        self.problem.si.checks()
+    }
+
+    /// In bounds and collision-free, for each row.
+    #[pyo3(signature = (states, threads=None))]
+    fn is_valid<'py>(&self, py: Python<'py>, states: PyReadonlyArray2<'py, f64>, threads: Option<usize>) -> PyResult<Bound<'py, PyArray1<bool>>> {
+        let n = self.problem.state_len();
+        let flat = flat_states(&states, n, "states").py_err()?;
+        let si = &self.problem.si;
+        let out = py.detach(|| map_states(&flat, n, threads, |s| si.is_valid(s)));
+        Ok(out.into_pyarray(py))
+    }
+
+    /// Collision-free (bounds ignored, not counted), for each row.
+    #[pyo3(signature = (states, threads=None))]
+    fn is_collision_free<'py>(&self, py: Python<'py>, states: PyReadonlyArray2<'py, f64>, threads: Option<usize>) -> PyResult<Bound<'py, PyArray1<bool>>> {
+        let n = self.problem.state_len();
+        let flat = flat_states(&states, n, "states").py_err()?;
+        let si = &self.problem.si;
+        let out = py.detach(|| map_states(&flat, n, threads, |s| si.is_collision_free(s)));
+        Ok(out.into_pyarray(py))
+    }
+
+    /// Whether the motion a→b is valid at the validation resolution.
+    fn check_motion(&self, py: Python<'_>, a: PyReadonlyArray1<'_, f64>, b: PyReadonlyArray1<'_, f64>) -> PyResult<bool> {
+        let n = self.problem.state_len();
+        let (a, b) = (one_state(&a, n, "a").py_err()?, one_state(&b, n, "b").py_err()?);
+        let si = &self.problem.si;
+        Ok(py.detach(|| si.is_valid(&a) && irrt_core::motion::MotionValidator::new(si).check_motion(si, &a, &b)))
+    }
+
+    /// `(None, None)` when every state and motion is valid, else
+    /// `(index, kind)` of the first defect: kind is "out_of_bounds",
+    /// "collision" (state `index`) or "motion" (from `index` to `index + 1`).
+    fn validate_path(&self, py: Python<'_>, path: PyReadonlyArray2<'_, f64>) -> PyResult<(Option<usize>, Option<&'static str>)> {
+        let n = self.problem.state_len();
+        let flat = flat_states(&path, n, "path").py_err()?;
+        let si = &self.problem.si;
+        Ok(match py.detach(|| validate_path(si, &flat)) {
+            Ok(()) => (None, None),
+            Err(PathDefect::State { index, out_of_bounds: true }) => (Some(index), Some("out_of_bounds")),
+            Err(PathDefect::State { index, .. }) => (Some(index), Some("collision")),
+            Err(PathDefect::Motion { index }) => (Some(index), Some("motion")),
+        })
+    }
+
+    fn path_length(&self, path: PyReadonlyArray2<'_, f64>) -> PyResult<f64> {
+        let flat = flat_states(&path, self.problem.state_len(), "path").py_err()?;
+        Ok(path_length(&self.problem.si, &flat))
+    }
+
+    fn distance(&self, a: PyReadonlyArray1<'_, f64>, b: PyReadonlyArray1<'_, f64>) -> PyResult<f64> {
+        let n = self.problem.state_len();
+        let (a, b) = (one_state(&a, n, "a").py_err()?, one_state(&b, n, "b").py_err()?);
+        Ok(self.problem.si.space.distance(&a, &b))
+    }
+
+    fn interpolate<'py>(&self, py: Python<'py>, a: PyReadonlyArray1<'py, f64>, b: PyReadonlyArray1<'py, f64>, t: f64) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let n = self.problem.state_len();
+        let (a, b) = (one_state(&a, n, "a").py_err()?, one_state(&b, n, "b").py_err()?);
+        let mut out = vec![0.0; n];
+        self.problem.si.space.interpolate(&a, &b, t, &mut out);
+        Ok(out.into_pyarray(py))
+    }
+
+    /// `count` uniform states in the bounds (deterministic for a seed).
+    fn sample_uniform<'py>(&self, py: Python<'py>, count: usize, seed: u64) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let n = self.problem.state_len();
+        let mut rng = Rng::seed_from_u64(seed);
+        let mut flat = vec![0.0; count * n];
+        for s in flat.chunks_exact_mut(n) {
+            self.problem.si.space.sample_uniform(&mut rng, s);
+        }
+        let arr = numpy::ndarray::Array2::from_shape_vec((count, n), flat)
+            .map_err(|e| IrrtError::input("count", e.to_string()))
+            .py_err()?;
+        Ok(arr.into_pyarray(py))
+    }
+}

@@ -1,0 +1,34 @@
+"""irrt — interactive motion planning (I-RRT) for assembly and disassembly in CAD scenes.
+
+The native engine (``irrt._core``, Rust) holds the spaces, the collision
+checker, the nearest-neighbour structures and the planners; this package
+loads problems, runs planners and prints results.
+
+Quick start::
+
+    import irrt
+    problem = irrt.Problem.load("slot")            # a built-in scene, or a .cfg path
+    result = irrt.plan(problem, planner="rrtconnect", seed=1, time_limit=10)
+    assert problem.validate_path(result.path).valid
+"""
+
+from __future__ import annotations
+
+from irrt._core import __version__
+from irrt.errors import InputError, InvalidStateError, IrrtError, MeshError, PlannerError
+from irrt.planning import PLANNERS, Result, plan
+from irrt.problem import PathCheck, Problem
+
+__all__ = [
+    "__version__",
+    "InputError",
+    "InvalidStateError",
+    "IrrtError",
+    "MeshError",
+    "PlannerError",
+    "PLANNERS",
+    "PathCheck",
+    "Problem",
+    "Result",
+    "plan",
+]

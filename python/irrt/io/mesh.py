@@ -1,0 +1,526 @@
+"""Triangle meshes, loaded the way OMPL.app's loader (assimp 5.2) sees them.
+
+The peer tool (OMPL + FCL + assimp) collides exactly the triangles assimp
+produces and re-centres the robot on the mean of assimp's *vertex list*; a
+grazing contact flips when either differs, so both are reproduced here:
+
+* COLLADA goes through :mod:`irrt.io.collada` (assimp's importer, float32)
+  and then assimp's post-processing as the tool requests it
+  (``OptimizeGraph | Triangulate | SortByPType | GenNormals |
+  JoinIdenticalVertices``), each step with assimp's float32 arithmetic and
+  operation order. :attr:`Mesh.vertices` are then the tool's triangle corners
+  and :attr:`Mesh.assimp_vertices` its vertex list (one per distinct
+  position + normal + first texture coordinate, line vertices included).
+* STL, OBJ, PLY and glTF/GLB are read by trimesh; their ``assimp_vertices``
+  follow assimp's generic rule (one vertex per face corner, flat normals,
+  identical ones joined), which matches assimp for STL but can differ from
+  it for files that carry their own normals or texture coordinates.
+
+Zero-area triangles are kept: the collision checker handles them.
+"""
+
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass
+
+import numpy as np
+
+from irrt.errors import MeshError
+from irrt.io.collada import (AiMesh, AiNode, AiScene, ColladaFormatError, acosf, mat_mul, read_collada,
+                             transform_points)  # fmt: skip
+
+F32 = np.float32
+_TRIMESH_FORMATS = {".stl": "stl", ".obj": "obj", ".ply": "ply", ".gltf": "gltf", ".glb": "glb"}
+_EPS2 = F32(1e-5) * F32(1e-5)  # JoinVerticesProcess: squared distance under which attributes are equal
+
+
+@dataclass(frozen=True, eq=False)
+class Mesh:
+    """All triangles of a mesh file, node transforms (and COLLADA's up axis) applied.
+
+    ``vertices`` (N, 3) float64 and ``triangles`` (M, 3) int64 index into them
+    (for COLLADA a triangle soup: exactly the tool's float32 triangle corners);
+    ``assimp_vertices`` (K, 3) float32 is assimp's vertex list, whose mean is
+    OMPL.app's robot centre (see :func:`assimp_vertex_mean`). Arrays are read-only.
+    """
+
+    vertices: np.ndarray
+    triangles: np.ndarray
+    assimp_vertices: np.ndarray
+    path: str
+
+
+def load_mesh(path: str | os.PathLike[str]) -> Mesh:
+    """Load a STL, OBJ, PLY, glTF/GLB or COLLADA file.
+
+    Raises :class:`~irrt.errors.MeshError` naming the file, in one line, for a
+    missing, unreadable, corrupt or empty (no triangle) file or non-finite
+    coordinates; library exceptions never escape.
+    """
+    name = os.fspath(path)
+    ext = os.path.splitext(name)[1].lower()
+    if not os.path.isfile(name):
+        raise MeshError("no such mesh file", file=name)
+    if ext == ".dae":
+        try:
+            corners, verts = _load_collada(name)
+        except (ColladaFormatError, OSError, ValueError) as e:  # lxml's XMLSyntaxError is a ValueError
+            raise MeshError(f"cannot read COLLADA mesh: {_one_line(e)}", file=name) from None
+        tris = np.arange(len(corners), dtype=np.int64).reshape(-1, 3)
+        vertices = corners.astype(np.float64)
+    elif ext in _TRIMESH_FORMATS:
+        vertices, tris = _load_trimesh(name, _TRIMESH_FORMATS[ext])
+        verts = _generic_assimp_vertices(vertices, tris)
+    else:
+        raise MeshError(f"unsupported mesh format {ext or '(no extension)'!r} (use .stl .obj .ply .gltf .glb .dae)",
+                        file=name)  # fmt: skip
+    if not len(tris):
+        raise MeshError("mesh has no triangles", file=name)
+    if not (np.isfinite(vertices).all() and np.isfinite(verts).all()):
+        raise MeshError("mesh has NaN or infinite vertex coordinates", file=name)
+    for a in (vertices, tris, verts):
+        a.setflags(write=False)
+    return Mesh(vertices, tris, verts, name)
+
+
+def assimp_vertex_mean(mesh: Mesh) -> np.ndarray:
+    """OMPL.app's robot centre: float32 running sum in vertex order, times float32 1/n."""
+    v = np.asarray(mesh.assimp_vertices, dtype=F32)
+    if not len(v):
+        raise MeshError("mesh has no vertices to centre on", file=mesh.path)
+    total = np.add.accumulate(v, axis=0, dtype=F32)[-1]
+    return (total * (F32(1) / F32(len(v)))).astype(F32)
+
+
+def _one_line(e: BaseException) -> str:
+    text = " ".join(str(e).split()) or type(e).__name__
+    return text if len(text) <= 200 else text[:197] + "..."
+
+
+# ------------------------------------------------------------------ trimesh formats
+def _load_trimesh(name: str, kind: str) -> tuple[np.ndarray, np.ndarray]:
+    """Vertices and triangles of a trimesh-readable file, scene transforms applied, unprocessed."""
+    try:
+        import trimesh  # noqa: PLC0415  (heavy import, only for these formats)
+
+        loaded = trimesh.load(name, file_type=kind, process=False)
+        if isinstance(loaded, trimesh.Scene):
+            loaded = loaded.to_geometry() if loaded.geometry else None
+        if loaded is None or not hasattr(loaded, "faces"):
+            return np.zeros((0, 3)), np.zeros((0, 3), np.int64)
+        vertices = np.array(loaded.vertices, dtype=np.float64).reshape(-1, 3)
+        tris = np.array(loaded.faces, dtype=np.int64).reshape(-1, 3)
+    except Exception as e:  # noqa: BLE001 - trimesh and its parsers raise anything on corrupt input
+        raise MeshError(f"cannot read {kind.upper()} mesh: {_one_line(e)}", file=name) from None
+    if len(tris) and (tris.min() < 0 or tris.max() >= len(vertices)):
+        raise MeshError("mesh has triangle indices out of range", file=name)
+    return vertices, tris
+
+
+def _generic_assimp_vertices(vertices: np.ndarray, tris: np.ndarray) -> np.ndarray:
+    """assimp's vertex list for a plain triangle list: per-corner, flat normals, joined."""
+    corners = vertices[tris].reshape(-1, 3).astype(F32)
+    mesh = AiMesh(corners, np.full(len(tris), 3), np.arange(len(corners)))
+    _gen_face_normals(mesh)
+    return mesh.positions[_join_vertices(mesh)]
+
+
+# ------------------------------------------------------------------ COLLADA pipeline
+def _load_collada(name: str) -> tuple[np.ndarray, np.ndarray]:
+    """The tool's triangle corners and vertex list, both float32 (see module docstring)."""
+    scene, locked = read_collada(name)
+    scene = optimize_graph(scene, locked)
+    for mesh in scene.meshes:
+        _triangulate(mesh)
+    _sort_by_primitive_type(scene)
+    corners, verts, joined = [], [], {}
+
+    def walk(node: AiNode, parent: np.ndarray) -> None:  # the tool's collectNode()
+        world = mat_mul(parent, node.transform)
+        for m in node.meshes:
+            mesh = scene.meshes[m]
+            if m not in joined:
+                _gen_face_normals(mesh)
+                joined[m] = _join_vertices(mesh)
+            verts.append(transform_points(world, mesh.positions[joined[m]]))
+            tri = mesh.face_sizes == 3
+            if tri.any():
+                starts = np.cumsum(mesh.face_sizes) - mesh.face_sizes
+                corner = (starts[tri][:, None] + np.arange(3)).ravel()
+                corners.append(transform_points(world, mesh.positions[mesh.face_index[corner]]))
+        for c in node.children:
+            walk(c, world)
+
+    walk(scene.root, np.eye(4, dtype=F32))
+    empty = np.zeros((0, 3), F32)
+    return np.concatenate(corners or [empty]), np.concatenate(verts or [empty])
+
+
+def optimize_graph(scene: AiScene, locked: set[str]) -> AiScene:
+    """``aiProcess_OptimizeGraph``: flatten unlocked nodes, join leaves into one node.
+
+    Nodes fold their world transform into their children (float32, innermost
+    last); under a locked node (the dummy root) all childless unlocked nodes
+    without instanced meshes are merged into the first one, their vertices
+    moved into its frame with the float32 inverse of its transform.
+    """
+    refs = [0] * len(scene.meshes)
+
+    def count(n: AiNode) -> None:
+        for m in n.meshes:
+            refs[m] += 1
+        for c in n.children:
+            count(c)
+
+    count(scene.root)
+    reserved = "$Reserved_And_Evil"
+    locked = set(locked) | {reserved}
+    merged = [0]
+
+    def collect(nd: AiNode, out: list[AiNode]) -> None:
+        kids: list[AiNode] = []
+        for c in nd.children:
+            collect(c, kids)
+        if nd.name not in locked:
+            keep = []
+            for c in kids:
+                if c.name not in locked:
+                    c.transform = mat_mul(nd.transform, c.transform)
+                    out.append(c)
+                else:
+                    keep.append(c)
+            kids = keep
+            if not nd.meshes and not kids:
+                return
+            out.append(nd)
+        else:
+            out.append(nd)
+            master, inv, joined, rest = None, None, [], []
+            for c in kids:
+                if not c.children and c.name not in locked and all(refs[m] <= 1 for m in c.meshes):
+                    if master is not None:
+                        c.transform = mat_mul(inv, c.transform)
+                        joined.append(c)
+                        continue
+                    master, inv = c, _inv4(c.transform)
+                rest.append(c)
+            kids = rest
+            if master is not None and joined:
+                master.name = f"$MergedNode_{merged[0]}"
+                merged[0] += 1
+                for j in joined:
+                    for m in j.meshes:
+                        _move_mesh(scene.meshes[m], j.transform)
+                    master.meshes = master.meshes + j.meshes
+        nd.children = kids
+
+    dummy = AiNode(reserved, np.eye(4, dtype=F32), [], [scene.root])
+    collect(dummy, [])
+    if not dummy.children:
+        raise ColladaFormatError("after optimizing the scene graph, no data remains")
+    root = dummy.children[0] if len(dummy.children) == 1 else dummy
+    return AiScene(scene.meshes, root)
+
+
+def _move_mesh(mesh: AiMesh, t: np.ndarray) -> None:
+    """Move a joined mesh into the master's frame (winding flipped for mirrors)."""
+    if _det4(t) < 0:
+        starts = np.concatenate([[0], np.cumsum(mesh.face_sizes)[:-1]])
+        mesh.face_index = np.concatenate(
+            [mesh.face_index[s : s + n][::-1] for s, n in zip(starts, mesh.face_sizes)] or [mesh.face_index]
+        )
+    it = _normal_matrix(t)
+    mesh.positions = transform_points(t, mesh.positions)
+    lin = np.zeros((4, 4), F32)
+    lin[:3, :3] = it
+    if mesh.normals is not None:
+        mesh.normals = transform_points(lin, mesh.normals)
+    if mesh.tangents is not None and mesh.bitangents is not None:
+        mesh.tangents, mesh.bitangents = transform_points(lin, mesh.tangents), transform_points(lin, mesh.bitangents)
+
+
+def _det4(m: np.ndarray) -> np.float32:
+    """aiMatrix4x4::Determinant: the 24-term expansion, left to right."""
+    (a1, a2, a3, a4), (b1, b2, b3, b4), (c1, c2, c3, c4), (d1, d2, d3, d4) = m
+    return (a1*b2*c3*d4 - a1*b2*c4*d3 + a1*b3*c4*d2 - a1*b3*c2*d4 + a1*b4*c2*d3 - a1*b4*c3*d2
+            - a2*b3*c4*d1 + a2*b3*c1*d4 - a2*b4*c1*d3 + a2*b4*c3*d1 - a2*b1*c3*d4 + a2*b1*c4*d3
+            + a3*b4*c1*d2 - a3*b4*c2*d1 + a3*b1*c2*d4 - a3*b1*c4*d2 + a3*b2*c4*d1 - a3*b2*c1*d4
+            - a4*b1*c2*d3 + a4*b1*c3*d2 - a4*b2*c3*d1 + a4*b2*c1*d3 - a4*b3*c1*d2 + a4*b3*c2*d1)  # fmt: skip
+
+
+def _inv4(m: np.ndarray) -> np.ndarray:
+    """aiMatrix4x4::Inverse (cofactors times 1/det, float32; NaN if singular)."""
+    det = _det4(m)
+    if det == 0:
+        return np.full((4, 4), np.nan, F32)
+    i = F32(1) / det
+    (a1, a2, a3, a4), (b1, b2, b3, b4), (c1, c2, c3, c4), (d1, d2, d3, d4) = m
+    return np.array([
+        [i * (b2 * (c3 * d4 - c4 * d3) + b3 * (c4 * d2 - c2 * d4) + b4 * (c2 * d3 - c3 * d2)),
+         -i * (a2 * (c3 * d4 - c4 * d3) + a3 * (c4 * d2 - c2 * d4) + a4 * (c2 * d3 - c3 * d2)),
+         i * (a2 * (b3 * d4 - b4 * d3) + a3 * (b4 * d2 - b2 * d4) + a4 * (b2 * d3 - b3 * d2)),
+         -i * (a2 * (b3 * c4 - b4 * c3) + a3 * (b4 * c2 - b2 * c4) + a4 * (b2 * c3 - b3 * c2))],
+        [-i * (b1 * (c3 * d4 - c4 * d3) + b3 * (c4 * d1 - c1 * d4) + b4 * (c1 * d3 - c3 * d1)),
+         i * (a1 * (c3 * d4 - c4 * d3) + a3 * (c4 * d1 - c1 * d4) + a4 * (c1 * d3 - c3 * d1)),
+         -i * (a1 * (b3 * d4 - b4 * d3) + a3 * (b4 * d1 - b1 * d4) + a4 * (b1 * d3 - b3 * d1)),
+         i * (a1 * (b3 * c4 - b4 * c3) + a3 * (b4 * c1 - b1 * c4) + a4 * (b1 * c3 - b3 * c1))],
+        [i * (b1 * (c2 * d4 - c4 * d2) + b2 * (c4 * d1 - c1 * d4) + b4 * (c1 * d2 - c2 * d1)),
+         -i * (a1 * (c2 * d4 - c4 * d2) + a2 * (c4 * d1 - c1 * d4) + a4 * (c1 * d2 - c2 * d1)),
+         i * (a1 * (b2 * d4 - b4 * d2) + a2 * (b4 * d1 - b1 * d4) + a4 * (b1 * d2 - b2 * d1)),
+         -i * (a1 * (b2 * c4 - b4 * c2) + a2 * (b4 * c1 - b1 * c4) + a4 * (b1 * c2 - b2 * c1))],
+        [-i * (b1 * (c2 * d3 - c3 * d2) + b2 * (c3 * d1 - c1 * d3) + b3 * (c1 * d2 - c2 * d1)),
+         i * (a1 * (c2 * d3 - c3 * d2) + a2 * (c3 * d1 - c1 * d3) + a3 * (c1 * d2 - c2 * d1)),
+         -i * (a1 * (b2 * d3 - b3 * d2) + a2 * (b3 * d1 - b1 * d3) + a3 * (b1 * d2 - b2 * d1)),
+         i * (a1 * (b2 * c3 - b3 * c2) + a2 * (b3 * c1 - b1 * c3) + a3 * (b1 * c2 - b2 * c1))]], F32)  # fmt: skip
+
+
+def _normal_matrix(m: np.ndarray) -> np.ndarray:
+    """aiMatrix3x3(m).Inverse().Transpose(), float32."""
+    (a1, a2, a3), (b1, b2, b3), (c1, c2, c3) = m[:3, :3]
+    det = a1*b2*c3 - a1*b3*c2 + a2*b3*c1 - a2*b1*c3 + a3*b1*c2 - a3*b2*c1  # fmt: skip
+    if det == 0:
+        return np.full((3, 3), np.nan, F32)
+    i = F32(1) / det
+    inv = np.array([[i * (b2 * c3 - b3 * c2), -i * (a2 * c3 - a3 * c2), i * (a2 * b3 - a3 * b2)],
+                    [-i * (b1 * c3 - b3 * c1), i * (a1 * c3 - a3 * c1), -i * (a1 * b3 - a3 * b1)],
+                    [i * (b1 * c2 - b2 * c1), -i * (a1 * c2 - a2 * c1), i * (a1 * b2 - a2 * b1)]], F32)  # fmt: skip
+    return inv.T.copy()
+
+
+# ------------------------------------------------------------------ per-mesh steps
+def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    return np.stack([a[:, 1] * b[:, 2] - a[:, 2] * b[:, 1], a[:, 2] * b[:, 0] - a[:, 0] * b[:, 2],
+                     a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]], axis=1).astype(F32)  # fmt: skip
+
+
+def _scale_by_inverse_length(v: np.ndarray, only_positive: bool) -> np.ndarray:
+    """aiVector3D Normalize/NormalizeSafe: v * (1/|v|), left alone when |v| is 0 (or not > 0)."""
+    n = np.sqrt(v[:, 0] * v[:, 0] + v[:, 1] * v[:, 1] + v[:, 2] * v[:, 2])
+    ok = n > 0 if only_positive else n != 0
+    out = v.copy()
+    out[ok] = v[ok] * (F32(1) / n[ok])[:, None]
+    return out.astype(F32)
+
+
+def _gen_face_normals(mesh: AiMesh) -> None:
+    """aiProcess_GenNormals: flat normals for triangle meshes without normals (last face wins)."""
+    if mesh.normals is not None or not (mesh.face_sizes >= 3).any():
+        return
+    starts = np.cumsum(mesh.face_sizes) - mesh.face_sizes
+    normals = np.zeros_like(mesh.positions)
+    big = mesh.face_sizes >= 3
+    p = mesh.positions
+    i0, i1 = mesh.face_index[starts[big]], mesh.face_index[starts[big] + 1]
+    i2 = mesh.face_index[starts[big] + mesh.face_sizes[big] - 1]
+    n = _scale_by_inverse_length(_cross(p[i1] - p[i0], p[i2] - p[i0]), only_positive=True)
+    face_of = np.repeat(np.arange(len(mesh.face_sizes)), mesh.face_sizes)
+    value = np.full((len(mesh.face_sizes), 3), np.nan, F32)  # points and lines in a mixed mesh
+    value[big] = n
+    flat = mesh.face_index
+    last = len(flat) - 1 - np.unique(flat[::-1], return_index=True)[1]
+    normals[flat[last]] = value[face_of[last]]
+    mesh.normals = normals
+
+
+def _join_vertices(mesh: AiMesh) -> np.ndarray:
+    """aiProcess_JoinIdenticalVertices: indices of the vertices it keeps, in order.
+
+    A used vertex is kept unless an earlier kept vertex has the same position
+    and normal, tangent, bitangent and first texture coordinate within 1e-5
+    (squared distance, float32). The hash map assimp uses only compares
+    vertices of equal position (and rarely, on a bucket collision, positions
+    closer than 1e-5), so equal positions are required here.
+    """
+    used = np.zeros(len(mesh.positions), bool)
+    used[mesh.face_index] = True
+    idx = np.flatnonzero(used)
+    if not len(idx):
+        return idx
+    attrs = [a for a in (mesh.normals, mesh.uv) if a is not None]
+    if mesh.tangents is not None and mesh.bitangents is not None:
+        attrs += [mesh.tangents, mesh.bitangents]
+    pos = mesh.positions[idx] + F32(0)  # -0.0 and 0.0 hash alike
+    key = np.ascontiguousarray(np.concatenate([pos] + [a[idx] for a in attrs], axis=1))
+    first = np.unique(_rows(key), return_index=True)[1]
+    order = np.sort(first)  # one representative per exactly-equal class, in vertex order
+    pcls = np.unique(_rows(pos[order]), return_inverse=True)[1].ravel()
+    keep = np.ones(len(order), bool)
+    counts = np.bincount(pcls)
+    groups: dict[int, list[int]] = {}
+    for k in np.flatnonzero(counts[pcls] > 1):  # same position, attributes not bit-equal
+        groups.setdefault(int(pcls[k]), []).append(int(k))
+    data = [a[idx[order]] for a in attrs]
+    for members in groups.values():
+        kept: list[int] = []
+        for k in members:
+            if any(all(_close(a[k], a[u]) for a in data) for u in kept):
+                keep[k] = False
+            else:
+                kept.append(k)
+    return idx[order[keep]]
+
+
+def _rows(a: np.ndarray) -> np.ndarray:
+    """Each row of a float32 array as one opaque value (for exact row comparisons)."""
+    a = np.ascontiguousarray(a, dtype=F32)
+    return a.view(np.dtype((np.void, 4 * a.shape[1]))).ravel()
+
+
+def _close(a: np.ndarray, b: np.ndarray) -> bool:
+    d = (a - b).astype(F32)
+    return not (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]) > _EPS2
+
+
+def _sort_by_primitive_type(scene: AiScene) -> None:
+    """aiProcess_SortByPType: split meshes mixing points, lines and triangles (copying corners)."""
+    new_meshes: list[AiMesh] = []
+    replace: list[list[int]] = []
+    for mesh in scene.meshes:
+        kinds = [k for k in (1, 2, 3) if (mesh.face_sizes == k).any()]
+        if len(kinds) <= 1:
+            replace.append([len(new_meshes)])
+            new_meshes.append(mesh)
+            continue
+        starts = np.cumsum(mesh.face_sizes) - mesh.face_sizes
+        replace.append([])
+        for k in kinds:
+            sel = np.flatnonzero(mesh.face_sizes == k)
+            src = mesh.face_index[(starts[sel][:, None] + np.arange(k)).ravel()]
+
+            def take(a: np.ndarray | None, src: np.ndarray = src) -> np.ndarray | None:
+                return None if a is None else a[src]
+
+            tangents = take(mesh.tangents)
+            part = AiMesh(mesh.positions[src], np.full(len(sel), k), np.arange(len(src)), take(mesh.normals),
+                          tangents, take(mesh.bitangents) if tangents is not None else None, take(mesh.uv))  # fmt: skip
+            replace[-1].append(len(new_meshes))
+            new_meshes.append(part)
+
+    def update(node: AiNode) -> None:
+        node.meshes = [r for m in node.meshes for r in replace[m]]
+        for c in node.children:
+            update(c)
+
+    scene.meshes[:] = new_meshes
+    update(scene.root)
+
+
+def _triangulate(mesh: AiMesh) -> None:
+    """aiProcess_Triangulate for faces of more than 3 corners (quads fan from the concave corner)."""
+    sizes, flat = mesh.face_sizes, mesh.face_index
+    if not (sizes > 3).any():
+        return
+    starts = np.cumsum(sizes) - sizes
+    out: list[list[int]] = []
+    quads = np.flatnonzero(sizes == 4)
+    q = flat[starts[quads][:, None] + np.arange(4)]
+    first = _quad_start(mesh.positions, q)
+    for f, n in enumerate(sizes):
+        if n <= 3:
+            out.append(list(flat[starts[f] : starts[f] + n]))
+        elif n == 4:
+            t = q[np.searchsorted(quads, f)]
+            s = first[np.searchsorted(quads, f)]
+            out += [[t[s], t[(s + 1) % 4], t[(s + 2) % 4]], [t[s], t[(s + 2) % 4], t[(s + 3) % 4]]]
+        else:
+            poly = flat[starts[f] : starts[f] + n]
+            last = -1
+            for tri in _ear_clip(mesh.positions[poly]):
+                tri = [int(poly[i]) for i in tri]
+                if tri[0] == last:  # assimp's n-gon encoding rotates such triangles
+                    tri = [tri[2], tri[0], tri[1]]
+                last = tri[0]
+                out.append(tri)
+    mesh.face_sizes = np.array([len(t) for t in out], dtype=np.int64)
+    mesh.face_index = np.array([i for t in out for i in t], dtype=np.int64)
+
+
+def _quad_start(p: np.ndarray, q: np.ndarray) -> np.ndarray:
+    """The first corner of each quad whose two angles to the far diagonal sum past pi (else 0)."""
+    start = np.zeros(len(q), np.int64)
+    found = np.zeros(len(q), bool)
+    for i in range(4):
+        v = p[q[:, i]]
+        left, diag, right = (_scale_by_inverse_length((p[q[:, (i + k) % 4]] - v).astype(F32), False) for k in (3, 2, 1))
+        dl, dr = ((a * diag).astype(F32) for a in (left, right))
+        dl, dr = dl[:, 0] + dl[:, 1] + dl[:, 2], dr[:, 0] + dr[:, 1] + dr[:, 2]
+        angle = np.array([acosf(a) + acosf(b) for a, b in zip(dl, dr)], F32)
+        hit = ~found & (angle > F32(3.1415926538))
+        start[hit], found = i, found | hit
+    return start
+
+
+def _ear_clip(p: np.ndarray) -> list[tuple[int, int, int]]:
+    """assimp's ear cutting of one polygon (local indices), in its projection and precision."""
+    num = len(p)
+    ext = np.concatenate([p, p[:2]])
+    s_xy = s_yz = s_zx = F32(0)
+    for t in range(num):  # NewellNormal, float32
+        s_xy = F32(s_xy + ext[t + 1, 0] * (ext[t + 2, 1] - ext[t, 1]))
+        s_yz = F32(s_yz + ext[t + 1, 1] * (ext[t + 2, 2] - ext[t, 2]))
+        s_zx = F32(s_zx + ext[t + 1, 2] * (ext[t + 2, 0] - ext[t, 0]))
+    nx, ny, nz = s_yz, s_zx, s_xy
+    ac, bc, inv = 0, 1, nz
+    if abs(nx) > abs(ny):
+        if abs(nx) > abs(nz):
+            ac, bc, inv = 1, 2, nx
+    elif abs(ny) > abs(nz):
+        ac, bc, inv = 2, 0, ny
+    if inv < 0:
+        ac, bc = bc, ac
+    pts = [(p[t, ac], p[t, bc]) for t in range(num)]
+    done = [False] * num
+    out: list[tuple[int, int, int]] = []
+    prev, nxt, remaining = num - 1, 0, num
+    while remaining > 3:
+        found, ear = 0, nxt
+        while True:
+            nxt = ear + 1
+            while True:
+                nxt = 0 if nxt >= num else nxt
+                if not done[nxt]:
+                    break
+                nxt += 1
+            if nxt < ear:
+                found += 1
+                if found == 2:
+                    break
+            a, b, c = pts[prev], pts[ear], pts[nxt]
+            if not _area2d(a, b, c) > 0 and not any(
+                v != b and v != c and v != a and _in_triangle(a, b, c, v) for v in pts
+            ):
+                break
+            prev, ear = ear, nxt
+        if found == 2:  # not a simple polygon: assimp logs and drops the rest
+            return out
+        out.append((prev, ear, nxt))
+        done[ear] = True
+        remaining -= 1
+    rest = [t for t in range(num) if not done[t]]
+    return out + [tuple(rest)]
+
+
+def _area2d(v1, v2, v3) -> float:
+    """GetArea2D (double from float inputs); > 0 for (prev, ear, next) means 'not convex'."""
+    return 0.5 * (float(v1[0]) * (float(v3[1]) - float(v2[1])) + float(v2[0]) * (float(v1[1]) - float(v3[1]))
+                  + float(v3[0]) * (float(v2[1]) - float(v1[1])))  # fmt: skip
+
+
+def _in_triangle(p0, p1, p2, pp) -> bool:
+    """PointInTriangle2D: float32 differences and dot products, double barycentrics."""
+    v0 = (F32(p1[0] - p0[0]), F32(p1[1] - p0[1]))
+    v1 = (F32(p2[0] - p0[0]), F32(p2[1] - p0[1]))
+    v2 = (F32(pp[0] - p0[0]), F32(pp[1] - p0[1]))
+
+    def dot(a, b) -> float:
+        return float(F32(a[0] * b[0] + a[1] * b[1]))
+
+    d00, d11, d01, d02, d12 = dot(v0, v0), dot(v1, v1), dot(v0, v1), dot(v0, v2), dot(v1, v2)
+    denom = d00 * d11 - d01 * d01
+    if denom == 0.0:
+        return False
+    inv = 1.0 / denom
+    u = (d11 * d02 - d01 * d12) * inv
+    v = (d00 * d12 - d01 * d02) * inv
+    return u > 0 and v > 0 and u + v < 1

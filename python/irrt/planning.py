@@ -1,0 +1,122 @@
+"""Running planners: :func:`plan` and its :class:`Result`."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from irrt import _core
+from irrt.errors import InputError
+from irrt.problem import Problem
+
+#: Planner names (OMPL's).
+PLANNERS = ("rrt", "rrtconnect")
+
+
+@dataclass(frozen=True)
+class Result:
+    """What a planner returns. ``path`` is (n, state_len), start first, goal last."""
+
+    planner: str
+    solved: bool
+    status: str
+    time_s: float
+    iterations: int
+    nodes: int
+    checks: int
+    path_length: float | None
+    path: np.ndarray
+    space: str
+    seed: int
+
+    def to_json(self) -> dict[str, Any]:
+        return {
+            "planner": self.planner,
+            "solved": self.solved,
+            "status": self.status,
+            "time_s": self.time_s,
+            "iterations": self.iterations,
+            "nodes": self.nodes,
+            "checks": self.checks,
+            "path_length": self.path_length,
+            "space": self.space,
+            "seed": self.seed,
+            "path": self.path.tolist(),
+        }
+
+
+def _positive(name: str, value: float | None) -> float | None:
+    if value is None:
+        return None
+    v = float(value)
+    if not math.isfinite(v) or v <= 0:
+        raise InputError(f"must be a positive number, got {value}", field=name)
+    return v
+
+
+def _option(problem: Problem, planner: str, key: str) -> float | None:
+    """A planner option from the problem file (e.g. ``rrt.range=10``), as OMPL.app applies it."""
+    raw = problem.planner_options.get(planner, {}).get(key)
+    if raw is None or raw == "":
+        return None
+    try:
+        return float(raw)
+    except ValueError:
+        raise InputError(f"not a number: {raw!r}", file=problem.source, field=f"planner.{planner}.{key}") from None
+
+
+def plan(
+    problem: Problem,
+    planner: str = "rrtconnect",
+    *,
+    seed: int = 0,
+    time_limit: float | None = None,
+    max_iterations: int | None = None,
+    max_nodes: int | None = None,
+    range: float | None = None,
+    goal_bias: float | None = None,
+    simplify: bool = False,
+) -> Result:
+    """Plans from the problem's start to its goal; the GIL is released meanwhile.
+
+    ``range`` defaults to the problem file's option for this planner, else
+    OMPL's 20 % of the space's maximum extent. At least one of ``time_limit``,
+    ``max_iterations``, ``max_nodes`` must be given.
+    """
+    if planner not in PLANNERS:
+        raise InputError(f"unknown planner {planner!r} (known: {', '.join(PLANNERS)})", field="planner")
+    time_limit = _positive("time_limit", time_limit)
+    range = _positive("range", range if range is not None else _option(problem, planner, "range"))
+    if goal_bias is not None and not (0.0 <= float(goal_bias) <= 1.0):
+        raise InputError(f"must be in [0, 1], got {goal_bias}", field="goal_bias")
+    if max_iterations is not None and max_iterations <= 0:
+        raise InputError("must be positive", field="max_iterations")
+    if seed < 0:
+        raise InputError("must be non-negative", field="seed")
+    raw = _core.plan(
+        problem.native,
+        planner,
+        seed=int(seed),
+        time_limit=time_limit,
+        max_iterations=max_iterations,
+        max_nodes=max_nodes,
+        range=range,
+        goal_bias=goal_bias,
+        simplify=simplify,
+    )
+    return Result(
+        planner=raw["planner"],
+        solved=raw["solved"],
+        status=raw["status"],
+        time_s=raw["time_s"],
+        iterations=raw["iterations"],
+        nodes=raw["nodes"],
+        checks=raw["checks"],
+        path_length=raw["path_length"],
+        path=raw["path"],
+        space=problem.space,
+        seed=int(seed),
+    )

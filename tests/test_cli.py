@@ -1,0 +1,114 @@
+"""The CLI: plan/validate round trip, JSON fields, and one clear line with exit 2 for bad input."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+import trimesh
+
+import irrt
+from fcl_reference import FclChecker
+
+
+def run(*args: str) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, "-m", "irrt", *args], capture_output=True, text=True, timeout=300)
+
+
+def test_plan_json_and_path_file_round_trip(tmp_path, slot):
+    out = tmp_path / "slot.path"
+    p = run("plan", "slot", "--planner", "rrtconnect", "--seed", "2", "--max-iterations", "200000", "--json",
+            "--path-out", str(out))
+    assert p.returncode == 0, p.stderr
+    doc = json.loads(p.stdout)
+    for key in ("solved", "status", "time_s", "iterations", "nodes", "checks", "path_length", "space", "path"):
+        assert key in doc
+    assert doc["solved"] and doc["space"] == "se2"
+    rows = np.loadtxt(out)
+    np.testing.assert_allclose(rows, np.array(doc["path"]), rtol=0, atol=0)
+    assert FclChecker(slot).path_is_valid(slot, rows)
+    v = run("validate", "slot", str(out), "--json")
+    assert v.returncode == 0, v.stdout + v.stderr
+    assert json.loads(v.stdout)["valid"]
+
+
+def test_validate_reports_first_bad_index(tmp_path):
+    path = tmp_path / "bad.path"
+    path.write_text("-6 -5 1.5707963\n0 0 0\n6 5 1.5707963\n")
+    v = run("validate", "slot", str(path))
+    assert v.returncode == 1
+    assert "state 1" in v.stdout
+
+
+def test_help_on_every_command():
+    for args in ([], ["plan"], ["validate"], ["scene"], ["scene", "list"]):
+        p = run(*args, "--help")
+        assert p.returncode == 0 and "usage" in p.stdout.lower()
+
+
+def _write_cfg(tmp_path: Path, **overrides: str) -> Path:
+    """A small SE(2) OMPL.app-style problem with generated meshes."""
+    robot = trimesh.creation.box((1.0, 0.5, 0.5))
+    world = trimesh.creation.box((1.0, 1.0, 1.0))
+    world.apply_translation((0.0, 5.0, 0.0))
+    robot.export(tmp_path / "robot.stl")
+    world.export(tmp_path / "world.stl")
+    keys = {
+        "robot": "robot.stl", "world": "world.stl",
+        "start.x": "0", "start.y": "0", "start.theta": "0",
+        "goal.x": "8", "goal.y": "8", "goal.theta": "0",
+        "volume.min.x": "-10", "volume.min.y": "-10", "volume.max.x": "10", "volume.max.y": "10",
+    }
+    keys.update(overrides)
+    body = "[problem]\n" + "".join(f"{k} = {v}\n" for k, v in keys.items() if v is not None)
+    cfg = tmp_path / "p.cfg"
+    cfg.write_text(body)
+    return cfg
+
+
+def test_generated_cfg_plans(tmp_path):
+    p = run("plan", str(_write_cfg(tmp_path)), "--max-iterations", "100000", "--json")
+    assert p.returncode == 0, p.stderr
+    assert json.loads(p.stdout)["solved"]
+
+
+@pytest.mark.parametrize(
+    "overrides, extra_args, expect",
+    [
+        ({"robot": "missing.stl"}, [], "missing.stl"),
+        ({"goal.x": None}, [], "goal.x"),
+        ({"start.y": "abc"}, [], "start.y"),
+        ({"start.x": "nan"}, [], "start.x"),
+        ({"goal.x": "0", "goal.y": "5"}, [], "goal"),
+        ({"start.y": "5"}, [], "start"),
+        ({}, ["--planner", "prm"], "prm"),
+        ({}, ["--range", "nan"], "range"),
+        ({}, ["--time-limit", "-1"], "time-limit"),
+    ],
+)
+def test_bad_input_one_line_exit_2(tmp_path, overrides, extra_args, expect):
+    cfg = _write_cfg(tmp_path, **overrides)
+    p = run("plan", str(cfg), "--max-iterations", "100", *extra_args)
+    assert p.returncode == 2, (p.stdout, p.stderr)
+    lines = [ln for ln in p.stderr.splitlines() if ln.strip()]
+    assert "Traceback" not in p.stderr
+    assert expect in p.stderr, p.stderr
+    assert len(lines) <= 2, p.stderr  # argparse prints usage + one error line
+
+
+def test_missing_problem_file_exit_2():
+    p = run("plan", "/nonexistent/problem.cfg", "--max-iterations", "10")
+    assert p.returncode == 2 and "problem.cfg" in p.stderr and "Traceback" not in p.stderr
+
+
+def test_scene_list_names_the_builtins():
+    p = run("scene", "list")
+    assert p.returncode == 0
+    from irrt import scenes
+
+    for name in scenes.names():
+        assert name in p.stdout

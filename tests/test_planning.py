@@ -1,0 +1,130 @@
+"""RRT and RRT-Connect: solved paths are valid under an independent FCL query."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import irrt
+from conftest import omplapp_cfg
+from fcl_reference import FclChecker
+
+BUDGET = 200_000  # iterations: the planners stop on counts in tests, never on time
+
+
+@pytest.mark.parametrize("planner", ["rrt", "rrtconnect"])
+def test_planner_solves_slot_and_path_is_valid_under_fcl(slot, planner):
+    result = irrt.plan(slot, planner, seed=3, max_iterations=BUDGET)
+    assert result.solved, result.status
+    assert result.status == "exact_solution"
+    np.testing.assert_allclose(result.path[0], slot.start)
+    assert slot.native.distance(result.path[-1], slot.goal) <= 1e-6
+    assert FclChecker(slot).path_is_valid(slot, result.path)
+    assert result.path_length == pytest.approx(slot.path_length(result.path))
+    assert result.checks > 0 and result.nodes >= len(result.path)
+
+
+def test_rrtconnect_solves_generated_se3_keyhole(keyhole):
+    result = irrt.plan(keyhole, "rrtconnect", seed=2, max_iterations=BUDGET)
+    assert result.solved, result.status
+    assert FclChecker(keyhole).path_is_valid(keyhole, result.path)
+    q = result.path[:, 3:7]
+    np.testing.assert_allclose(np.linalg.norm(q, axis=1), 1.0, atol=1e-9)
+
+
+@pytest.mark.parametrize("planner", ["rrt", "rrtconnect"])
+def test_same_seed_same_path_other_seed_other_path(slot, planner):
+    a = irrt.plan(slot, planner, seed=7, max_iterations=BUDGET)
+    b = irrt.plan(slot, planner, seed=7, max_iterations=BUDGET)
+    c = irrt.plan(slot, planner, seed=8, max_iterations=BUDGET)
+    assert a.iterations == b.iterations and np.array_equal(a.path, b.path)
+    assert a.iterations != c.iterations or not np.array_equal(a.path, c.path)
+
+
+def test_simplified_path_is_no_longer_and_valid(slot):
+    raw = irrt.plan(slot, "rrt", seed=5, max_iterations=BUDGET)
+    short = irrt.plan(slot, "rrt", seed=5, max_iterations=BUDGET, simplify=True)
+    assert raw.solved and short.solved
+    assert short.path_length <= raw.path_length
+    assert len(short.path) <= len(raw.path)
+    np.testing.assert_allclose(short.path[0], slot.start)
+    np.testing.assert_allclose(short.path[-1], raw.path[-1])
+    assert FclChecker(slot).path_is_valid(slot, short.path)
+
+
+def test_iteration_budget_is_respected(slot):
+    result = irrt.plan(slot, "rrt", seed=1, max_iterations=5)
+    assert result.iterations <= 5
+    assert not result.solved and result.status == "iteration_limit"
+    assert result.path.shape == (0, 3)
+
+
+def test_node_budget_is_a_clear_status(slot):
+    result = irrt.plan(slot, "rrtconnect", seed=1, max_nodes=10, max_iterations=BUDGET)
+    assert result.status in ("node_limit", "exact_solution")
+    if result.status == "node_limit":
+        assert result.nodes <= 10
+
+
+def test_rrt_range_limits_edge_length(slot):
+    result = irrt.plan(slot, "rrt", seed=4, max_iterations=BUDGET, range=1.0)
+    assert result.solved
+    steps = [slot.native.distance(a, b) for a, b in zip(result.path[:-1], result.path[1:])]
+    assert max(steps) <= 1.0 + 1e-9
+
+
+def test_start_in_collision_is_refused():
+    base = irrt.Problem.load("slot")
+    v, t = base.env_mesh
+    with pytest.raises(irrt.InvalidStateError, match="start"):
+        bad = irrt.Problem.from_arrays(
+            space="se2", bounds_low=(-10, -10), bounds_high=(10, 10), robot=base.robot_mesh,
+            environment=(v, t), start=(0.0, 5.0, 0.0), goal=(6.0, 5.0, 0.0),
+        )
+        irrt.plan(bad, "rrt", max_iterations=10)
+
+
+def test_bad_arguments_raise_input_errors(slot):
+    with pytest.raises(irrt.InputError, match="planner"):
+        irrt.plan(slot, "prm", max_iterations=10)
+    with pytest.raises(irrt.InputError, match="time_limit"):
+        irrt.plan(slot, "rrt", time_limit=-1.0)
+    with pytest.raises(irrt.InputError, match="range"):
+        irrt.plan(slot, "rrt", max_iterations=10, range=float("nan"))
+    with pytest.raises(irrt.InputError, match="states"):
+        slot.is_valid(np.zeros((2, 7)))
+
+
+def test_cfg_planner_options_are_applied():
+    problem = irrt.Problem.from_cfg(omplapp_cfg("3D/alpha-1.5.cfg"))
+    assert problem.planner_options["rrt"]["range"] == "10"
+    from_cfg = irrt.plan(problem, "rrt", seed=1, max_iterations=2000)
+    explicit = irrt.plan(problem, "rrt", seed=1, max_iterations=2000, range=10.0)
+    default = irrt.plan(problem, "rrt", seed=1, max_iterations=2000, range=0.2 * problem.maximum_extent)
+    assert (from_cfg.nodes, from_cfg.checks) == (explicit.nodes, explicit.checks)
+    assert (from_cfg.nodes, from_cfg.checks) != (default.nodes, default.checks)
+
+
+@pytest.mark.parametrize(
+    "rel",
+    [
+        "2D/Barriers.cfg", "2D/BugTrap_planar.cfg", "2D/Maze_planar.cfg", "2D/RandomPolygons_planar.cfg",
+        "2D/UniqueSolutionMaze.cfg", "3D/Apartment.cfg", "3D/Easy.cfg", "3D/Twistycool.cfg",
+        "3D/alpha-1.5.cfg", "3D/cubicles.cfg",
+    ],
+)
+def test_every_stored_omplapp_path_is_collision_free(rel):
+    from irrt.io.pathfile import read_path
+
+    cfg = omplapp_cfg(rel)
+    problem = irrt.Problem.from_cfg(cfg)
+    path = read_path(cfg.with_suffix(".path"), problem.space)
+    check = problem.validate_path(path)
+    if not check.valid and rel == "2D/Barriers.cfg":
+        # Its last angle is +pi written with more digits than pi: the peer
+        # tool's README notes it is just outside [-pi, pi]. Every motion and
+        # every other state must still be valid.
+        assert check.kind == "out_of_bounds" and check.index == len(path) - 1
+        assert problem.is_collision_free(path).all()
+        return
+    assert check.valid, check.describe()
