@@ -16,11 +16,13 @@ from __future__ import annotations
 
 from irrt._core import __version__
 from irrt.errors import InputError, InvalidStateError, IrrtError, MeshError, PlannerError
+from irrt.interactive import IRRT, Session, SimulatedUser
 from irrt.planning import PLANNERS, Result, plan
 from irrt.problem import PathCheck, Problem
 
 __all__ = [
     "__version__",
+    "IRRT",
     "InputError",
     "InvalidStateError",
     "IrrtError",
@@ -30,5 +32,7 @@ __all__ = [
     "PathCheck",
     "Problem",
     "Result",
+    "Session",
+    "SimulatedUser",
     "plan",
 ]

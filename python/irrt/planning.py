@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 from typing import Any
@@ -12,8 +13,8 @@ from irrt import _core
 from irrt.errors import InputError
 from irrt.problem import Problem
 
-#: Planner names (OMPL's).
-PLANNERS = ("rrt", "rrtconnect")
+#: Planner names: OMPL's two baselines and the paper's interactive planner.
+PLANNERS = ("rrt", "rrtconnect", "irrt")
 
 
 @dataclass(frozen=True)
@@ -31,6 +32,25 @@ class Result:
     path: np.ndarray
     space: str
     seed: int
+    #: I-RRT only: extension counts by class (collision, obstacle, reached).
+    extensions: dict[str, int] | None = None
+
+    @classmethod
+    def from_raw(cls, raw: dict[str, Any], problem: Problem, seed: int) -> Result:
+        return cls(
+            planner=raw["planner"],
+            solved=raw["solved"],
+            status=raw["status"],
+            time_s=raw["time_s"],
+            iterations=raw["iterations"],
+            nodes=raw["nodes"],
+            checks=raw["checks"],
+            path_length=raw["path_length"],
+            path=raw["path"],
+            space=problem.space,
+            seed=int(seed),
+            extensions=raw.get("extensions"),
+        )
 
     def to_json(self) -> dict[str, Any]:
         return {
@@ -44,6 +64,7 @@ class Result:
             "path_length": self.path_length,
             "space": self.space,
             "seed": self.seed,
+            **({"extensions": self.extensions} if self.extensions is not None else {}),
             "path": self.path.tolist(),
         }
 
@@ -70,7 +91,7 @@ def _option(problem: Problem, planner: str, key: str) -> float | None:
 
 def plan(
     problem: Problem,
-    planner: str = "rrtconnect",
+    planner: str | Any = "rrtconnect",
     *,
     seed: int = 0,
     time_limit: float | None = None,
@@ -79,23 +100,49 @@ def plan(
     range: float | None = None,
     goal_bias: float | None = None,
     simplify: bool = False,
+    user: Any | None = None,
 ) -> Result:
     """Plans from the problem's start to its goal; the GIL is released meanwhile.
 
+    ``planner``: ``"rrt"``, ``"rrtconnect"``, ``"irrt"`` or an
+    :class:`irrt.IRRT` (with ``user``, an optional :class:`irrt.SimulatedUser`).
     ``range`` defaults to the problem file's option for this planner, else
     OMPL's 20 % of the space's maximum extent. At least one of ``time_limit``,
     ``max_iterations``, ``max_nodes`` must be given.
     """
-    if planner not in PLANNERS:
+    from irrt.interactive import IRRT
+
+    if planner == "irrt":
+        planner = IRRT()
+    if not isinstance(planner, IRRT) and planner not in PLANNERS:
         raise InputError(f"unknown planner {planner!r} (known: {', '.join(PLANNERS)})", field="planner")
     time_limit = _positive("time_limit", time_limit)
-    range = _positive("range", range if range is not None else _option(problem, planner, "range"))
-    if goal_bias is not None and not (0.0 <= float(goal_bias) <= 1.0):
-        raise InputError(f"must be in [0, 1], got {goal_bias}", field="goal_bias")
     if max_iterations is not None and max_iterations <= 0:
         raise InputError("must be positive", field="max_iterations")
     if seed < 0:
         raise InputError("must be non-negative", field="seed")
+    if isinstance(planner, IRRT):
+        if range is not None or goal_bias is not None:
+            planner = dataclasses.replace(
+                planner,
+                range=_positive("range", range) if range is not None else planner.range,
+                goal_bias=float(goal_bias) if goal_bias is not None else planner.goal_bias,
+            )
+        raw = _core.plan_irrt(
+            problem.native,
+            planner.native(seed),
+            user=user.native(problem) if user is not None else None,
+            time_limit=time_limit,
+            max_iterations=max_iterations,
+            max_nodes=max_nodes,
+            simplify=simplify,
+        )
+        return Result.from_raw(raw, problem, seed)
+    if user is not None:
+        raise InputError("a simulated user needs the irrt planner", field="user")
+    range = _positive("range", range if range is not None else _option(problem, planner, "range"))
+    if goal_bias is not None and not (0.0 <= float(goal_bias) <= 1.0):
+        raise InputError(f"must be in [0, 1], got {goal_bias}", field="goal_bias")
     raw = _core.plan(
         problem.native,
         planner,
@@ -107,16 +154,4 @@ def plan(
         goal_bias=goal_bias,
         simplify=simplify,
     )
-    return Result(
-        planner=raw["planner"],
-        solved=raw["solved"],
-        status=raw["status"],
-        time_s=raw["time_s"],
-        iterations=raw["iterations"],
-        nodes=raw["nodes"],
-        checks=raw["checks"],
-        path_length=raw["path_length"],
-        path=raw["path"],
-        space=problem.space,
-        seed=int(seed),
-    )
+    return Result.from_raw(raw, problem, seed)

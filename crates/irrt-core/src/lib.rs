@@ -8,6 +8,7 @@
 
 pub mod collision;
 pub mod error;
+pub mod interactive;
 pub mod motion;
 pub mod nn;
 pub mod path;

@@ -2,8 +2,10 @@
 //! call that may take long (planning, batched validity) releases the GIL.
 
 mod errors;
+mod irrt_config;
 mod plan;
 mod problem;
+mod session;
 
 use pyo3::prelude::*;
 
@@ -11,6 +13,10 @@ use pyo3::prelude::*;
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add_class::<problem::NativeProblem>()?;
+    m.add_class::<irrt_config::NativeIrrtConfig>()?;
+    m.add_class::<irrt_config::NativeUserPath>()?;
+    m.add_class::<session::NativeSession>()?;
     m.add_function(wrap_pyfunction!(plan::plan, m)?)?;
+    m.add_function(wrap_pyfunction!(plan::plan_irrt, m)?)?;
     Ok(())
 }

@@ -2,8 +2,10 @@
 
 use std::time::Duration;
 
+use irrt_core::interactive::planner::UserSource;
+use irrt_core::interactive::IrrtPlanner;
 use irrt_core::path::path_length;
-use irrt_core::planner::{solve, PlannerChoice, Termination};
+use irrt_core::planner::{solve, PlannerChoice, PlannerResult, Termination};
 use irrt_core::space::StateSpace;
 use irrt_core::IrrtError;
 use numpy::IntoPyArray;
@@ -11,6 +13,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 use crate::errors::IntoPyResult;
+use crate::irrt_config::{NativeIrrtConfig, NativeUserPath};
 use crate::problem::NativeProblem;
 
 /// Returns a dict: solved, status, time_s, iterations, nodes, checks,
@@ -32,6 +35,17 @@ pub fn plan<'py>(
     simplify: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
     let choice = PlannerChoice::from_name(planner, range, goal_bias, seed).py_err()?;
+    let ptc = termination(time_limit, max_iterations, max_nodes)?;
+    let p = &problem.problem;
+    let result = py.detach(|| solve(p, &choice, &ptc, simplify)).py_err()?;
+    result_dict(py, p, result, choice.name(), None)
+}
+
+/// Termination from the Python keywords; at least one limit is required.
+pub(crate) fn termination(time_limit: Option<f64>, max_iterations: Option<u64>, max_nodes: Option<usize>) -> PyResult<Termination> {
+    if time_limit.is_none() && max_iterations.is_none() && max_nodes.is_none() {
+        return Err(IrrtError::input("time_limit", "give a time limit, an iteration budget or a node budget")).py_err();
+    }
     let mut ptc = Termination::new();
     if let Some(t) = time_limit {
         if !(t.is_finite() && t > 0.0) {
@@ -45,20 +59,27 @@ pub fn plan<'py>(
     if let Some(n) = max_nodes {
         ptc = ptc.with_max_nodes(n);
     }
-    if time_limit.is_none() && max_iterations.is_none() && max_nodes.is_none() {
-        return Err(IrrtError::input("time_limit", "give a time limit, an iteration budget or a node budget")).py_err();
-    }
-    let p = &problem.problem;
-    let result = py.detach(|| solve(p, &choice, &ptc, simplify)).py_err()?;
+    Ok(ptc)
+}
+
+/// The result as a dict; `counts`: I-RRT's extension classes.
+pub(crate) fn result_dict<'py>(
+    py: Python<'py>,
+    p: &irrt_core::Problem,
+    result: PlannerResult,
+    planner: &str,
+    counts: Option<[u64; 3]>,
+) -> PyResult<Bound<'py, PyDict>> {
     let n = p.si.space.state_len();
     let rows = result.path.len() / n;
     let length = path_length(&p.si, &result.path);
+    let solved = result.solved();
     let path = numpy::ndarray::Array2::from_shape_vec((rows, n), result.path)
         .map_err(|e| IrrtError::PlannerFailure(e.to_string()))
         .py_err()?;
     let d = PyDict::new(py);
-    d.set_item("planner", choice.name())?;
-    d.set_item("solved", result.status == irrt_core::planner::Status::ExactSolution)?;
+    d.set_item("planner", planner)?;
+    d.set_item("solved", solved)?;
     d.set_item("status", result.status.as_str())?;
     d.set_item("time_s", result.elapsed.as_secs_f64())?;
     d.set_item("iterations", result.iterations)?;
@@ -66,5 +87,52 @@ pub fn plan<'py>(
     d.set_item("checks", result.checks)?;
     d.set_item("path_length", if rows > 0 { Some(length) } else { None })?;
     d.set_item("path", path.into_pyarray(py))?;
+    if let Some(c) = counts {
+        d.set_item("extensions", counts_dict(py, c)?)?;
+    }
     Ok(d)
+}
+
+/// Extension counts by class name.
+pub(crate) fn counts_dict<'py>(py: Python<'py>, c: [u64; 3]) -> PyResult<Bound<'py, PyDict>> {
+    let e = PyDict::new(py);
+    e.set_item("collision", c[0])?;
+    e.set_item("obstacle", c[1])?;
+    e.set_item("reached", c[2])?;
+    Ok(e)
+}
+
+/// I-RRT in the calling thread (GIL released), with an optional simulated
+/// user stepped inside the loop; same dict as `plan` plus `extensions`.
+#[pyfunction]
+#[pyo3(signature = (problem, config, *, user=None, time_limit=None, max_iterations=None, max_nodes=None, simplify=false))]
+pub fn plan_irrt<'py>(
+    py: Python<'py>,
+    problem: &NativeProblem,
+    config: &NativeIrrtConfig,
+    user: Option<&NativeUserPath>,
+    time_limit: Option<f64>,
+    max_iterations: Option<u64>,
+    max_nodes: Option<usize>,
+    simplify: bool,
+) -> PyResult<Bound<'py, PyDict>> {
+    let ptc = termination(time_limit, max_iterations, max_nodes)?;
+    let p = &problem.problem;
+    let cfg = config.config.clone();
+    let mut source = match user {
+        Some(u) => UserSource::Simulated(Box::new(u.build(p, cfg.seed)?)),
+        None => UserSource::None,
+    };
+    let seed = cfg.seed;
+    let (mut result, counts) = py
+        .detach(|| -> irrt_core::Result<_> {
+            let mut planner = IrrtPlanner::new(p.clone(), cfg)?;
+            let r = planner.solve(&ptc, &mut source);
+            Ok((r, planner.counts()))
+        })
+        .py_err()?;
+    if simplify && result.solved() {
+        result.path = py.detach(|| irrt_core::planner::simplify::simplify(&p.si, &result.path, seed));
+    }
+    result_dict(py, p, result, "irrt", Some(counts))
 }

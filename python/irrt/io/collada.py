@@ -237,17 +237,20 @@ def read_collada(path: str) -> tuple[AiScene, set[str]]:
 
     Returns the scene and the node names assimp's graph optimisation must keep
     (nodes of cameras, lights and animations). Raises
-    :class:`ColladaFormatError`, ``OSError`` or lxml's errors for what assimp rejects.
+    :class:`ColladaFormatError` (or ``OSError``) for what assimp rejects.
     """
     with open(path, "rb") as fh:
         return _Document(fh.read()).build_scene()
 
 
 def xml_root(data: bytes):
-    """Parse without network access, entity expansion or comments (lxml errors propagate)."""
+    """Parse without network access, entity expansion or comments."""
     parser = etree.XMLParser(resolve_entities=False, no_network=True, huge_tree=True,
                              remove_comments=True, remove_pis=True)  # fmt: skip
-    return etree.fromstring(data, parser)
+    try:
+        return etree.fromstring(data, parser)
+    except etree.XMLSyntaxError as e:
+        raise ColladaFormatError(f"malformed XML: {e}") from None
 
 
 def _local(el) -> str:

@@ -11,10 +11,11 @@ grazing contact flips when either differs, so both are reproduced here:
   operation order. :attr:`Mesh.vertices` are then the tool's triangle corners
   and :attr:`Mesh.assimp_vertices` its vertex list (one per distinct
   position + normal + first texture coordinate, line vertices included).
-* STL, OBJ, PLY and glTF/GLB are read by trimesh; their ``assimp_vertices``
-  follow assimp's generic rule (one vertex per face corner, flat normals,
-  identical ones joined), which matches assimp for STL but can differ from
-  it for files that carry their own normals or texture coordinates.
+* STL, OBJ, PLY and glTF/GLB are read by trimesh. Their ``assimp_vertices``
+  approximate assimp's: STL and OBJ one vertex per face corner with flat
+  normals, identical ones joined (exact for STL; an OBJ's own normals and
+  texture coordinates are not seen); PLY and glTF the file's vertices, those
+  at one position joined (their normals are not seen).
 
 Zero-area triangles are kept: the collision checker handles them.
 """
@@ -69,9 +70,14 @@ def load_mesh(path: str | os.PathLike[str]) -> Mesh:
             raise MeshError(f"cannot read COLLADA mesh: {_one_line(e)}", file=name) from None
         tris = np.arange(len(corners), dtype=np.int64).reshape(-1, 3)
         vertices = corners.astype(np.float64)
+    elif ext == ".stl" and (stl := _binary_stl(name)) is not None:  # exact: assimp reads these floats as is
+        corners, normals = stl
+        vertices, tris = corners.astype(np.float64), np.arange(len(corners), dtype=np.int64).reshape(-1, 3)
+        mesh = AiMesh(corners, np.full(len(tris), 3), np.arange(len(corners)), normals)
+        verts = corners[_join_vertices(mesh)[0]]
     elif ext in _TRIMESH_FORMATS:
         vertices, tris = _load_trimesh(name, _TRIMESH_FORMATS[ext])
-        verts = _generic_assimp_vertices(vertices, tris)
+        verts = _generic_assimp_vertices(vertices, tris, indexed=ext not in (".stl", ".obj"))
     else:
         raise MeshError(f"unsupported mesh format {ext or '(no extension)'!r} (use .stl .obj .ply .gltf .glb .dae)",
                         file=name)  # fmt: skip
@@ -98,7 +104,20 @@ def _one_line(e: BaseException) -> str:
     return text if len(text) <= 200 else text[:197] + "..."
 
 
-# ------------------------------------------------------------------ trimesh formats
+# ------------------------------------------------------------------ other formats
+def _binary_stl(name: str) -> tuple[np.ndarray, np.ndarray] | None:
+    """(corners, facet normal per corner) of a binary STL as assimp reads it, None if not binary."""
+    try:
+        with open(name, "rb") as fh:
+            data = fh.read()
+    except OSError as e:
+        raise MeshError(f"cannot read STL mesh: {_one_line(e)}", file=name) from None
+    if len(data) < 84 or 84 + 50 * int.from_bytes(data[80:84], "little") != len(data):
+        return None  # assimp's test for binary STL; anything else is read as ASCII
+    rec = np.frombuffer(data, np.dtype([("n", "<f4", 3), ("v", "<f4", (3, 3)), ("a", "<u2")]), offset=84)
+    return rec["v"].reshape(-1, 3).astype(F32), np.repeat(rec["n"], 3, axis=0).astype(F32)
+
+
 def _load_trimesh(name: str, kind: str) -> tuple[np.ndarray, np.ndarray]:
     """Vertices and triangles of a trimesh-readable file, scene transforms applied, unprocessed."""
     try:
@@ -112,24 +131,30 @@ def _load_trimesh(name: str, kind: str) -> tuple[np.ndarray, np.ndarray]:
         vertices = np.array(loaded.vertices, dtype=np.float64).reshape(-1, 3)
         tris = np.array(loaded.faces, dtype=np.int64).reshape(-1, 3)
     except Exception as e:  # noqa: BLE001 - trimesh and its parsers raise anything on corrupt input
-        raise MeshError(f"cannot read {kind.upper()} mesh: {_one_line(e)}", file=name) from None
+        why = "unrecognised content" if isinstance(e, ImportError) else _one_line(e)  # trimesh's text fallback
+        raise MeshError(f"cannot read {kind.upper()} mesh: {why}", file=name) from None
     if len(tris) and (tris.min() < 0 or tris.max() >= len(vertices)):
         raise MeshError("mesh has triangle indices out of range", file=name)
     return vertices, tris
 
 
-def _generic_assimp_vertices(vertices: np.ndarray, tris: np.ndarray) -> np.ndarray:
-    """assimp's vertex list for a plain triangle list: per-corner, flat normals, joined."""
-    corners = vertices[tris].reshape(-1, 3).astype(F32)
-    mesh = AiMesh(corners, np.full(len(tris), 3), np.arange(len(corners)))
-    _gen_face_normals(mesh)
-    return mesh.positions[_join_vertices(mesh)]
+def _generic_assimp_vertices(vertices: np.ndarray, tris: np.ndarray, indexed: bool) -> np.ndarray:
+    """assimp's vertex list, approximately (see the module docstring)."""
+    if indexed:
+        mesh = AiMesh(vertices.astype(F32), np.full(len(tris), 3), tris.ravel())
+    else:
+        corners = vertices[tris].reshape(-1, 3).astype(F32)
+        mesh = AiMesh(corners, np.full(len(tris), 3), np.arange(len(corners)))
+        _gen_face_normals(mesh)
+    return mesh.positions[_join_vertices(mesh)[0]]
 
 
 # ------------------------------------------------------------------ COLLADA pipeline
 def _load_collada(name: str) -> tuple[np.ndarray, np.ndarray]:
     """The tool's triangle corners and vertex list, both float32 (see module docstring)."""
     scene, locked = read_collada(name)
+    if not scene.meshes:  # assimp would substitute a skeleton mesh; there is nothing to collide
+        raise ColladaFormatError("the file has no geometry")
     scene = optimize_graph(scene, locked)
     for mesh in scene.meshes:
         _triangulate(mesh)
@@ -143,12 +168,13 @@ def _load_collada(name: str) -> tuple[np.ndarray, np.ndarray]:
             if m not in joined:
                 _gen_face_normals(mesh)
                 joined[m] = _join_vertices(mesh)
-            verts.append(transform_points(world, mesh.positions[joined[m]]))
+            kept, remap = joined[m]
+            verts.append(transform_points(world, mesh.positions[kept]))
             tri = mesh.face_sizes == 3
             if tri.any():
                 starts = np.cumsum(mesh.face_sizes) - mesh.face_sizes
-                corner = (starts[tri][:, None] + np.arange(3)).ravel()
-                corners.append(transform_points(world, mesh.positions[mesh.face_index[corner]]))
+                corner = mesh.face_index[(starts[tri][:, None] + np.arange(3)).ravel()]
+                corners.append(transform_points(world, mesh.positions[remap[corner]]))
         for c in node.children:
             walk(c, world)
 
@@ -216,11 +242,12 @@ def optimize_graph(scene: AiScene, locked: set[str]) -> AiScene:
         nd.children = kids
 
     dummy = AiNode(reserved, np.eye(4, dtype=F32), [], [scene.root])
+    previous = scene.root.name
     collect(dummy, [])
     if not dummy.children:
         raise ColladaFormatError("after optimizing the scene graph, no data remains")
-    root = dummy.children[0] if len(dummy.children) == 1 else dummy
-    return AiScene(scene.meshes, root)
+    dummy.name = previous
+    return AiScene(scene.meshes, dummy.children[0] if len(dummy.children) == 1 else dummy)
 
 
 def _move_mesh(mesh: AiMesh, t: np.ndarray) -> None:
@@ -323,53 +350,104 @@ def _gen_face_normals(mesh: AiMesh) -> None:
     mesh.normals = normals
 
 
-def _join_vertices(mesh: AiMesh) -> np.ndarray:
-    """aiProcess_JoinIdenticalVertices: indices of the vertices it keeps, in order.
+def _join_vertices(mesh: AiMesh) -> tuple[np.ndarray, np.ndarray]:
+    """aiProcess_JoinIdenticalVertices: (vertices kept, in order; vertex each one maps to).
 
-    A used vertex is kept unless an earlier kept vertex has the same position
-    and normal, tangent, bitangent and first texture coordinate within 1e-5
-    (squared distance, float32). The hash map assimp uses only compares
-    vertices of equal position (and rarely, on a bucket collision, positions
-    closer than 1e-5), so equal positions are required here.
+    assimp 5.2 keeps each used vertex unless an already kept one compares equal:
+    position, normal, first texture coordinate, tangent and bitangent each
+    within 1e-5 (squared float32 distance). Candidates are the vertices in the
+    same bucket of its ``std::unordered_map`` (libstdc++'s hash of the position
+    modulo the bucket count ``reserve(n)`` picks) and the most recently kept
+    equal one wins, so two positions closer than 1e-5 merge only when they
+    share a bucket; all of that is reproduced.
     """
-    used = np.zeros(len(mesh.positions), bool)
+    n = len(mesh.positions)
+    remap = np.arange(n)
+    used = np.zeros(n, bool)
     used[mesh.face_index] = True
     idx = np.flatnonzero(used)
-    if not len(idx):
-        return idx
     attrs = [a for a in (mesh.normals, mesh.uv) if a is not None]
     if mesh.tangents is not None and mesh.bitangents is not None:
         attrs += [mesh.tangents, mesh.bitangents]
-    pos = mesh.positions[idx] + F32(0)  # -0.0 and 0.0 hash alike
-    key = np.ascontiguousarray(np.concatenate([pos] + [a[idx] for a in attrs], axis=1))
-    first = np.unique(_rows(key), return_index=True)[1]
-    order = np.sort(first)  # one representative per exactly-equal class, in vertex order
-    pcls = np.unique(_rows(pos[order]), return_inverse=True)[1].ravel()
-    keep = np.ones(len(order), bool)
-    counts = np.bincount(pcls)
-    groups: dict[int, list[int]] = {}
-    for k in np.flatnonzero(counts[pcls] > 1):  # same position, attributes not bit-equal
-        groups.setdefault(int(pcls[k]), []).append(int(k))
-    data = [a[idx[order]] for a in attrs]
-    for members in groups.values():
-        kept: list[int] = []
-        for k in members:
-            if any(all(_close(a[k], a[u]) for a in data) for u in kept):
-                keep[k] = False
-            else:
-                kept.append(k)
-    return idx[order[keep]]
+    if not len(idx):
+        return idx, remap
+    cols = [mesh.positions[idx] + F32(0)] + [a[idx] for a in attrs]  # + 0 makes -0.0 equal to 0.0
+    _, first, cls = np.unique(_rows(np.concatenate(cols, axis=1)), return_index=True, return_inverse=True)
+    order = np.argsort(first)  # classes of bit-identical vertices, by first appearance
+    rank = np.empty_like(order)
+    rank[order] = np.arange(len(order))
+    rep = idx[first[order]]  # only the first vertex of a class can be kept
+    bucket = _position_hash(mesh.positions[rep]) % np.uint64(_bucket_count(n))
+    srt = np.lexsort((np.arange(len(rep)), bucket))
+    pairs = [np.zeros((0, 2), np.int64)]
+    for d in range(1, len(rep)):  # every pair of representatives sharing a bucket, earlier one first
+        same = np.flatnonzero(bucket[srt[:-d]] == bucket[srt[d:]])
+        if not len(same):
+            break
+        pairs.append(np.stack([srt[same], srt[same + d]], axis=1))
+    p = np.concatenate(pairs)
+    equal = np.ones(len(p), bool)
+    for a in [mesh.positions] + attrs:
+        diff = (a[rep[p[:, 0]]] - a[rep[p[:, 1]]]).astype(F32)
+        equal &= ~((diff[:, 0] * diff[:, 0] + diff[:, 1] * diff[:, 1] + diff[:, 2] * diff[:, 2]) > _EPS2)
+    p = p[equal][np.lexsort((p[equal][:, 0], p[equal][:, 1]))]
+    keep = np.ones(len(rep), bool)
+    for i, j in p:
+        if keep[i]:
+            keep[j] = False
+    remap[idx] = rep[rank[cls.ravel()]]
+    for r in np.flatnonzero(~keep):  # a merged class maps to the latest kept equal vertex so far
+        cand = np.unique(np.concatenate([p[p[:, 1] == r, 0], p[p[:, 0] == r, 1]]))
+        cand = rep[cand[keep[cand]]]
+        members = idx[rank[cls.ravel()] == r]
+        remap[members] = cand[np.searchsorted(cand, members) - 1]
+    return rep[keep], remap
+
+
+_MUL, _SEED = np.uint64(0xC6A4A7935BD1E995), np.uint64(0xC70F6907)
+_PRIMES = np.array([  # libstdc++'s __prime_list (bucket counts), from 17 on
+    17, 19, 23, 29, 31, 37, 41, 43, 47, 53, 59, 61, 67, 71, 73, 79, 83, 89, 97, 103, 109, 113, 127, 137, 139, 149, 157,
+    167, 179, 193, 199, 211, 227, 241, 257, 277, 293, 313, 337, 359, 383, 409, 439, 467, 503, 541, 577, 619, 661, 709,
+    761, 823, 887, 953, 1031, 1109, 1193, 1289, 1381, 1493, 1613, 1741, 1879, 2029, 2179, 2357, 2549, 2753, 2971, 3209,
+    3469, 3739, 4027, 4349, 4703, 5087, 5503, 5953, 6427, 6949, 7517, 8123, 8783, 9497, 10273, 11113, 12011, 12983,
+    14033, 15173, 16411, 17749, 19183, 20753, 22447, 24281, 26267, 28411, 30727, 33223, 35933, 38873, 42043, 45481,
+    49201, 53201, 57557, 62233, 67307, 72817, 78779, 85229, 92203, 99733, 107897, 116731, 126271, 136607, 147793,
+    159871, 172933, 187091, 202409, 218971, 236897, 256279, 277261, 299951, 324503, 351061, 379787, 410857, 444487,
+    480881, 520241, 562841, 608903, 658753, 712697, 771049, 834181, 902483, 976369, 1056323, 1142821, 1236397, 1337629,
+    1447153, 1565659, 1693859, 1832561, 1982627, 2144977, 2320627, 2510653, 2716249, 2938679, 3179303, 3439651, 3721303,
+    4026031, 4355707, 4712381, 5098259, 5515729, 5967347, 6456007, 6984629, 7556579, 8175383, 8844859, 9569143,
+    10352717, 11200489, 12117689, 13109983, 14183539, 15345007, 16601593, 17961079, 19431899, 21023161, 22744717,
+    24607243, 26622317, 28802401, 31160981, 33712729, 36473443, 39460231, 42691603, 46187573, 49969847, 54061849,
+    58488943, 63278561, 68460391, 74066549, 80131819, 86693767, 93793069, 101473717, 109783337, 118773397, 128499677,
+])  # fmt: skip
+
+
+def _bucket_count(n: int) -> int:
+    """Buckets of a fresh libstdc++ unordered_map after ``reserve(n)``."""
+    fast = (2, 2, 2, 3, 5, 5, 7, 7, 11, 11, 11, 11, 13, 13)
+    if n < len(fast):
+        return fast[n]
+    if n > _PRIMES[-1]:
+        raise MeshError(f"mesh too large ({n} vertices)")
+    return int(_PRIMES[np.searchsorted(_PRIMES, n)])
+
+
+def _position_hash(p: np.ndarray) -> np.ndarray:
+    """assimp's hash of a position: std::hash<float> (murmur, 0 for +-0) hash-combined over x, y, z."""
+    seed = np.zeros(len(p), np.uint64)
+    with np.errstate(over="ignore"):
+        for c in range(3):
+            h = (_SEED ^ (np.uint64(4) * _MUL)) ^ p[:, c].astype(F32).view(np.uint32).astype(np.uint64)
+            h = (h * _MUL ^ (h * _MUL >> np.uint64(47))) * _MUL
+            h = np.where(p[:, c] == 0, np.uint64(0), h ^ (h >> np.uint64(47)))
+            seed ^= h + np.uint64(0x9E3779B9) + (seed << np.uint64(6)) + (seed >> np.uint64(2))
+    return seed
 
 
 def _rows(a: np.ndarray) -> np.ndarray:
     """Each row of a float32 array as one opaque value (for exact row comparisons)."""
     a = np.ascontiguousarray(a, dtype=F32)
     return a.view(np.dtype((np.void, 4 * a.shape[1]))).ravel()
-
-
-def _close(a: np.ndarray, b: np.ndarray) -> bool:
-    d = (a - b).astype(F32)
-    return not (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]) > _EPS2
 
 
 def _sort_by_primitive_type(scene: AiScene) -> None:

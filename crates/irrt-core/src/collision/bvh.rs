@@ -12,7 +12,7 @@
 
 use nalgebra::{Matrix3, Vector3};
 
-use super::obb::Obb;
+use super::obb::{covariance_axes, principal_axes, Obb};
 use super::trimesh::TriMesh;
 use crate::error::Result;
 
@@ -91,7 +91,7 @@ impl Bvh {
         while let Some((node, first, end, depth)) = work.pop() {
             bvh.depth = bvh.depth.max(depth);
             let part = &mut ids[first..end];
-            let obb = Obb::fit(|| part.iter().flat_map(|&t| corners[t as usize].iter().copied()));
+            let (obb, split_axis) = fit_node(part, corners);
             if part.len() == 1 {
                 let t = part[0];
                 bvh.nodes[node] = Node { obb, child: 0, tri: bvh.tris.len() as u32 };
@@ -99,7 +99,11 @@ impl Bvh {
                 bvh.source_ids.push(t);
                 continue;
             }
-            let left = split_at_mean(part, &centroids, &obb.axes.column(0).into_owned());
+            let left = if SPLIT_CHOICE {
+                best_split(part, &centroids, corners, &obb, &split_axis)
+            } else {
+                split_at_mean(part, &centroids, &split_axis)
+            };
             let child = bvh.nodes.len();
             bvh.nodes.push(Node::PLACEHOLDER);
             bvh.nodes.push(Node::PLACEHOLDER);
@@ -110,6 +114,114 @@ impl Bvh {
         }
         bvh
     }
+}
+
+const TRY_AREA: bool = true;
+const SPLIT_CHOICE: bool = true;
+const SPLIT_COST: u32 = 1;
+const SPLIT_POSITIONS: usize = 1;
+const SAH: bool = false;
+
+fn split_at_quantile(ids: &mut [u32], centroids: &[Vector3<f64>], axis: &Vector3<f64>, q: f64) -> usize {
+    let k = ((ids.len() as f64 * q) as usize).clamp(1, ids.len() - 1);
+    ids.select_nth_unstable_by(k, |&a, &b| axis.dot(&centroids[a as usize]).total_cmp(&axis.dot(&centroids[b as usize])));
+    k
+}
+
+/// Mean split along each of the three covariance axes; keeps the one whose
+/// children's boxes cost least.
+fn best_split(ids: &mut [u32], centroids: &[Vector3<f64>], corners: &[[Vector3<f64>; 3]], _obb: &Obb, principal: &Vector3<f64>) -> usize {
+    let points = || ids.iter().flat_map(|&t| corners[t as usize].iter().copied());
+    let cov = covariance_axes(&points);
+    let _ = principal;
+    let mut best: Option<(f64, Vec<u32>, usize)> = None;
+    for k in 0..3 * SPLIT_POSITIONS {
+        let mut trial = ids.to_vec();
+        let axis = cov.column(k % 3).into_owned();
+        let left = if k < 3 { split_at_mean(&mut trial, centroids, &axis) } else { split_at_quantile(&mut trial, centroids, &axis, (k / 3) as f64 / SPLIT_POSITIONS as f64) };
+        let (l, r) = trial.split_at(left);
+        let c = |b: Obb| -> f64 { let h = b.half; match SPLIT_COST { 0 => b.cost(), 1 => h[0]*h[1]+h[1]*h[2]+h[2]*h[0], _ => h[0]+h[1]+h[2] } };
+        let cost = if SAH { c(fit_node(l, corners).0) * l.len() as f64 + c(fit_node(r, corners).0) * r.len() as f64 } else { c(fit_node(l, corners).0) + c(fit_node(r, corners).0) };
+        if best.as_ref().is_none_or(|b| cost < b.0) {
+            best = Some((cost, trial, left));
+        }
+    }
+    match best {
+        Some((_, trial, left)) => {
+            ids.copy_from_slice(&trial);
+            left
+        }
+        None => split_at_mean(ids, centroids, principal),
+    }
+}
+const TRY_AABB: bool = false;
+const TRY_EDGES: bool = true;
+
+/// The box of a node and the axis to split it along. The split axis is
+/// FCL's (principal axis of the vertex covariance); the box is the smallest
+/// (`Obb::cost`) of a few orientations: that covariance frame (FCL's box),
+/// the area-weighted covariance frame of the triangles (Gottschalk's
+/// continuous fit, insensitive to uneven tessellation), the world axes
+/// (architecture is mostly axis-aligned) and, for a single triangle, the
+/// three frames along its edges (the smallest rectangle around a triangle
+/// has a side on one of them).
+fn fit_node(ids: &[u32], corners: &[[Vector3<f64>; 3]]) -> (Obb, Vector3<f64>) {
+    let points = || ids.iter().flat_map(|&t| corners[t as usize].iter().copied());
+    let cov = covariance_axes(&points);
+    let split_axis = if SPLIT_CHOICE { cov.column(0).into_owned() } else { cov.column(0).into_owned() };
+    let mut best = Obb::with_axes(cov, points);
+    let mut consider = |axes: Matrix3<f64>| {
+        let b = Obb::with_axes(axes, points);
+        if b.cost() < best.cost() {
+            best = b;
+        }
+    };
+    if TRY_AREA {
+        if let Some(axes) = area_covariance_axes(ids, corners) {
+            consider(axes);
+        }
+    }
+    if TRY_AABB {
+        consider(Matrix3::identity());
+    }
+    if TRY_EDGES && ids.len() == 1 {
+        let t = &corners[ids[0] as usize];
+        if let Some(n) = (t[1] - t[0]).cross(&(t[2] - t[0])).try_normalize(0.0) {
+            for k in 0..3 {
+                if let Some(e) = (t[(k + 1) % 3] - t[k]).try_normalize(0.0) {
+                    consider(Matrix3::from_columns(&[e, n.cross(&e), n]));
+                }
+            }
+        }
+    }
+    (best, split_axis)
+}
+
+/// Principal axes of the triangles as surfaces (area-weighted second
+/// moments, Gottschalk 2000); `None` when they have no area.
+fn area_covariance_axes(ids: &[u32], corners: &[[Vector3<f64>; 3]]) -> Option<Matrix3<f64>> {
+    let mut area = 0.0;
+    let mut first = Vector3::zeros();
+    for &i in ids {
+        let t = &corners[i as usize];
+        let a = 0.5 * (t[1] - t[0]).cross(&(t[2] - t[0])).norm();
+        area += a;
+        first += (t[0] + t[1] + t[2]) * (a / 3.0);
+    }
+    if !(area > 0.0) {
+        return None;
+    }
+    let mean = first / area;
+    let mut second = Matrix3::zeros();
+    for &i in ids {
+        let t = &corners[i as usize];
+        let a = 0.5 * (t[1] - t[0]).cross(&(t[2] - t[0])).norm();
+        let (p, q, r) = (t[0] - mean, t[1] - mean, t[2] - mean);
+        let m = p + q + r;
+        // Second moment of a triangle about `mean`: A/12 (m m' + p p' + q q' + r r').
+        second += (m * m.transpose() + p * p.transpose() + q * q.transpose() + r * r.transpose()) * (a / 12.0);
+    }
+    Some(principal_axes(&(second / area)))
 }
 
 /// Reorders `ids` so that the triangles whose centroid projects on `axis` at

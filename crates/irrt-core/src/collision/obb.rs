@@ -24,6 +24,7 @@ pub(crate) struct Obb {
 
 /// RAPID's / FCL's slack on the absolute rotation entries.
 const ROTATION_EPS: f64 = 1e-6;
+const COST_SURFACE: bool = false;
 
 impl Obb {
     /// The box size FCL compares to decide which box to split (`OBB::size`).
@@ -32,32 +33,22 @@ impl Obb {
         self.half.norm_squared()
     }
 
-    /// Fits a box to `points` (must yield the same points on every call).
-    /// An empty set gives a zero box at the origin.
+    /// Fits a box to `points` in FCL's way: axes from the covariance of the
+    /// points (see [`covariance_axes`]). `points` must yield the same points
+    /// on every call; an empty set gives a zero box at the origin.
     pub fn fit<I>(points: impl Fn() -> I) -> Obb
     where
         I: Iterator<Item = Vector3<f64>>,
     {
-        let mut n = 0usize;
-        let mut sum = Vector3::zeros();
-        for p in points() {
-            sum += p;
-            n += 1;
-        }
-        if n == 0 {
-            return Obb { axes: Matrix3::identity(), center: Vector3::zeros(), half: Vector3::zeros() };
-        }
-        let mean = sum / n as f64;
-        // Two-pass covariance: the one-pass form FCL uses loses the spread of
-        // meshes far from the origin to cancellation.
-        let mut cov = Matrix3::zeros();
-        for p in points() {
-            let d = p - mean;
-            cov += d * d.transpose();
-        }
-        cov /= n as f64;
-        let axes = principal_axes(&cov);
+        Obb::with_axes(covariance_axes(&points), points)
+    }
 
+    /// The smallest box with the given axes (orthonormal, right-handed
+    /// columns) around `points`.
+    pub fn with_axes<I>(axes: Matrix3<f64>, points: impl Fn() -> I) -> Obb
+    where
+        I: Iterator<Item = Vector3<f64>>,
+    {
         let mut lo = Vector3::repeat(f64::INFINITY);
         let mut hi = Vector3::repeat(f64::NEG_INFINITY);
         for p in points() {
@@ -65,12 +56,27 @@ impl Obb {
             lo = lo.inf(&s);
             hi = hi.sup(&s);
         }
+        if lo[0] > hi[0] {
+            return Obb { axes, center: Vector3::zeros(), half: Vector3::zeros() };
+        }
         let mid = (lo + hi) * 0.5;
         // Pad by a few ulps of the coordinates' magnitude so that rounding in
         // the projections and in `axes * mid` never leaves a vertex outside.
         let scale = lo.abs().sup(&hi.abs()).max();
         let half = (hi - lo) * 0.5 + Vector3::repeat(1e-12 * scale);
         Obb { axes, center: axes * mid, half }
+    }
+
+    /// Volume, with flat boxes ranked by area: what the tree builder
+    /// minimises when it has several candidate orientations.
+    pub fn cost(&self) -> f64 {
+        let h = &self.half;
+        if COST_SURFACE {
+            h[0] * h[1] + h[1] * h[2] + h[2] * h[0]
+        } else {
+            let pad = 1e-3 * h.max();
+            (h[0] + pad) * (h[1] + pad) * (h[2] + pad)
+        }
     }
 
     /// Whether this box contains `p`, up to `tol`.
@@ -81,10 +87,36 @@ impl Obb {
     }
 }
 
+/// The eigenvectors of the covariance of `points` (FCL's `getCovariance` +
+/// `eigen_old` + `axisFromEigen`); identity for an empty set.
+pub(crate) fn covariance_axes<I>(points: &impl Fn() -> I) -> Matrix3<f64>
+where
+    I: Iterator<Item = Vector3<f64>>,
+{
+    let mut n = 0usize;
+    let mut sum = Vector3::zeros();
+    for p in points() {
+        sum += p;
+        n += 1;
+    }
+    if n == 0 {
+        return Matrix3::identity();
+    }
+    let mean = sum / n as f64;
+    // Two-pass covariance: the one-pass form FCL uses loses the spread of
+    // meshes far from the origin to cancellation.
+    let mut cov = Matrix3::zeros();
+    for p in points() {
+        let d = p - mean;
+        cov += d * d.transpose();
+    }
+    principal_axes(&(cov / n as f64))
+}
+
 /// Orthonormal right-handed eigenvector frame of a symmetric matrix, largest
 /// eigenvalue first (FCL's `axisFromEigen` order, which makes column 0 the
 /// split axis).
-fn principal_axes(cov: &Matrix3<f64>) -> Matrix3<f64> {
+pub(crate) fn principal_axes(cov: &Matrix3<f64>) -> Matrix3<f64> {
     let eig = SymmetricEigen::new(*cov);
     let mut order = [0usize, 1, 2];
     order.sort_by(|&i, &j| eig.eigenvalues[j].total_cmp(&eig.eigenvalues[i]));

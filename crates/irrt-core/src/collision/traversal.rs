@@ -29,6 +29,7 @@ type Pair = (u32, u32);
 /// Stack depth served from an array on the call stack; deeper trees (odd
 /// meshes) use a per-thread buffer that is allocated once and reused.
 const INLINE_STACK: usize = 128;
+const SKIP_LEAF_BOX: bool = false;
 
 thread_local! {
     static DEEP_STACK: RefCell<Vec<Pair>> = const { RefCell::new(Vec::new()) };
@@ -97,11 +98,11 @@ impl Query<'_> {
             // the relative transform that depends on it is computed once.
             let (a, b, da, db) = if split_robot {
                 let c = rn.child;
-                let (da, db) = self.robot_children_overlap(&en.obb, c);
+                let (da, db) = self.robot_children_overlap(en, c);
                 ((c, e), (c + 1, e), da, db)
             } else {
                 let c = en.child;
-                let (da, db) = self.env_children_overlap(&rn.obb, c);
+                let (da, db) = self.env_children_overlap(rn, c);
                 ((r, c), (r, c + 1), da, db)
             };
             let (near, far) = match (da, db) {
@@ -159,22 +160,26 @@ impl Query<'_> {
     /// environment box `eb`, whose axes and centre are moved into the robot
     /// frame once for both.
     #[inline(always)]
-    fn robot_children_overlap(&self, eb: &Obb, c: u32) -> (Option<f64>, Option<f64>) {
+    fn robot_children_overlap(&self, en: &Node, c: u32) -> (Option<f64>, Option<f64>) {
+        let eb = &en.obb;
         let ri = &self.pose.inv_rot;
         let x = [ri * eb.axes.column(0), ri * eb.axes.column(1), ri * eb.axes.column(2)];
         let off = eb.axes.tr_mul(&(self.pose.trans - eb.center));
-        let test = |rb: &Obb| overlap(&x, &columns(&rb.axes), &rb.center, &off, &eb.half, &rb.half);
-        (test(&self.robot[c as usize].obb), test(&self.robot[c as usize + 1].obb))
+        let el = en.is_leaf();
+        let test = |n: &Node| if SKIP_LEAF_BOX && el && n.is_leaf() { Some(0.0) } else { let rb = &n.obb; overlap(&x, &columns(&rb.axes), &rb.center, &off, &eb.half, &rb.half) };
+        (test(&self.robot[c as usize]), test(&self.robot[c as usize + 1]))
     }
 
     /// [`Self::boxes_overlap`] of environment nodes `c` and `c + 1` against
     /// the robot box `rb`, moved to the environment frame once for both.
     #[inline(always)]
-    fn env_children_overlap(&self, rb: &Obb, c: u32) -> (Option<f64>, Option<f64>) {
+    fn env_children_overlap(&self, rn: &Node, c: u32) -> (Option<f64>, Option<f64>) {
+        let rb = &rn.obb;
         let (y, center) = self.robot_box_in_env(rb);
         let zero = Vector3::zeros();
-        let test = |eb: &Obb| overlap(&columns(&eb.axes), &y, &(center - eb.center), &zero, &eb.half, &rb.half);
-        (test(&self.env[c as usize].obb), test(&self.env[c as usize + 1].obb))
+        let rl = rn.is_leaf();
+        let test = |n: &Node| if SKIP_LEAF_BOX && rl && n.is_leaf() { Some(0.0) } else { let eb = &n.obb; overlap(&columns(&eb.axes), &y, &(center - eb.center), &zero, &eb.half, &rb.half) };
+        (test(&self.env[c as usize]), test(&self.env[c as usize + 1]))
     }
 
     #[inline(always)]

@@ -1,0 +1,90 @@
+//! Weighted tangent coordinates: the tangent vector of `StateSpace::log`
+//! with each rotation coordinate multiplied by the factor that makes its
+//! length count as it does in the space's distance (SE(2): `w`, since the
+//! distance adds `w |Δθ|`; SE(3): `w / 2`, since OMPL's SO(3) distance is
+//! half the rotation angle). In these coordinates the Euclidean length of a
+//! small displacement is its C-space distance (to first order and up to the
+//! sum-vs-norm of the two parts), so σ, `Fu`, `Fa` and `Fr` are all in scene
+//! distance units, as the paper's isotropic Gaussian assumes.
+
+use crate::space::{Space, StateSpace};
+
+/// The per-coordinate factors from `log` coordinates to metric ones.
+pub fn metric_scale(space: &Space) -> Vec<f64> {
+    let d = space.dimension();
+    let mut s = vec![1.0; d];
+    let (first_rot, factor) = match space {
+        Space::RealVector(_) => (d, 1.0),
+        Space::Se2(s2) => (2, s2.rotation_weight()),
+        Space::Se3(s3) => (3, 0.5 * s3.rotation_weight()),
+    };
+    // A zero rotation weight would make rotations free in distance; keep
+    // them at unit scale so sampling still spreads over them.
+    let factor = if factor > 0.0 { factor } else { 1.0 };
+    for v in &mut s[first_rot..] {
+        *v = factor;
+    }
+    s
+}
+
+/// Euclidean norm of a metric tangent vector.
+#[inline]
+pub fn norm(v: &[f64]) -> f64 {
+    v.iter().map(|x| x * x).sum::<f64>().sqrt()
+}
+
+/// `metric = log(a, b) ⊙ scale`.
+pub fn metric_log(space: &Space, scale: &[f64], a: &[f64], b: &[f64], out: &mut [f64]) {
+    space.log(a, b, out);
+    for (o, s) in out.iter_mut().zip(scale) {
+        *o *= s;
+    }
+}
+
+/// `retract(a, metric ⊘ scale)`; `tmp` has `dimension()` entries.
+pub fn metric_retract(space: &Space, scale: &[f64], a: &[f64], v: &[f64], tmp: &mut [f64], out: &mut [f64]) {
+    for ((t, x), s) in tmp.iter_mut().zip(v).zip(scale) {
+        *t = x / s;
+    }
+    space.retract(a, tmp, out);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn metric_length_matches_distance_for_pure_parts() {
+        let se2 = Space::se2([-10.0, -10.0], [10.0, 10.0]).unwrap();
+        let scale = metric_scale(&se2);
+        let a = [0.0, 0.0, 0.0];
+        let b = [0.0, 0.0, 0.3];
+        let mut v = vec![0.0; 3];
+        metric_log(&se2, &scale, &a, &b, &mut v);
+        assert!((norm(&v) - se2.distance(&a, &b)).abs() < 1e-12);
+
+        let se3 = Space::se3([-1.0; 3], [1.0; 3]).unwrap();
+        let scale = metric_scale(&se3);
+        let (s, c) = (0.2f64).sin_cos();
+        let a = [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0];
+        let b = [0.0, 0.0, 0.0, s, 0.0, 0.0, c]; // rotation of 0.4 rad about x
+        let mut v = vec![0.0; 6];
+        metric_log(&se3, &scale, &a, &b, &mut v);
+        assert!((norm(&v) - se3.distance(&a, &b)).abs() < 1e-12);
+        let t = [0.0, 0.3, 0.4, 0.0, 0.0, 0.0, 1.0];
+        metric_log(&se3, &scale, &a, &t, &mut v);
+        assert!((norm(&v) - 0.5).abs() < 1e-12);
+    }
+
+    #[test]
+    fn metric_retract_inverts_metric_log() {
+        let se3 = Space::se3([-1.0; 3], [1.0; 3]).unwrap();
+        let scale = metric_scale(&se3);
+        let a = [0.1, 0.2, 0.3, 0.0, 0.0, 0.0, 1.0];
+        let b = [0.4, -0.2, 0.0, 0.1, 0.2, 0.0, (1.0f64 - 0.05).sqrt()];
+        let (mut v, mut tmp, mut out) = (vec![0.0; 6], vec![0.0; 6], vec![0.0; 7]);
+        metric_log(&se3, &scale, &a, &b, &mut v);
+        metric_retract(&se3, &scale, &a, &v, &mut tmp, &mut out);
+        assert!(se3.distance(&out, &b) < 1e-9);
+    }
+}

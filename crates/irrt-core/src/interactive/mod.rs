@@ -1,0 +1,35 @@
+//! The Interactive RRT (I-RRT) of Taïx, Flavigné and Ferré, "Human
+//! interaction with Motion Planning Algorithm" (§III–V, Algorithm 2), with
+//! the choices of DESIGN.md §1–3.
+//!
+//! - `metric`: the weighted tangent coordinates all pseudo-forces live in;
+//! - `user`: the user state slot written from any thread (§V-A, `Fu`);
+//! - `simulated_user`: a user following a path (§VII);
+//! - `sampler`: the paper's samplers (§V-B and §VII);
+//! - `extend`: extension by ε steps classified Collision/Obstacle/Reached (§V-D);
+//! - `labels`: node labels and the centre-of-mass weights (§V-C, §V-E);
+//! - `force`: `Fa`, `Fr` (§V-A);
+//! - `planner`: one I-RRT iteration and the loop (Algorithm 2);
+//! - `session`: the planner in its own thread, the two loops at once (§III, Fig. 1).
+
+pub mod config;
+pub mod extend;
+pub mod force;
+pub mod labels;
+pub mod metric;
+pub mod planner;
+pub mod publish;
+pub mod sampler;
+pub mod session;
+pub mod simulated_user;
+pub mod user;
+
+#[cfg(test)]
+mod tests;
+
+pub use config::{IrrtConfig, SamplerKind};
+pub use extend::ExtensionClass;
+pub use planner::IrrtPlanner;
+pub use session::Session;
+pub use simulated_user::{SimulatedUser, UserClock};
+pub use user::{UserInput, UserSlot};

@@ -1,0 +1,362 @@
+//! The I-RRT loop (Algorithm 2, with DESIGN.md §2's ten steps):
+//!
+//! ```text
+//! for each iteration:
+//!     q_user, Fu  ← latest user state                    (1)
+//!     Fr          ← α Fu + (1 − α) Fa                      (2)
+//!     q_rand      ← SAMPLED_CONFIG(q_user, Fr)             (3)
+//!     q_near      ← NEAREST_NODE(q_rand)                   (4)
+//!     class, q_new ← EXTEND(q_near → q_rand, ε steps)      (6)
+//!     update labels of q_near, q_new                       (7)
+//!     L_near      ← the p nodes nearest to q_user          (5)
+//!     COM         ← label-weighted centre of L_near        (8)
+//!     Fa          ← gain (COM − q_user), saturated         (9)
+//!     solved if q_new connects to the goal freely          (10)
+//! ```
+//!
+//! `L_near` is kept exact incrementally: recomputed by a k-nearest query
+//! when the user moves, and updated with each new node otherwise.
+
+use std::time::Instant;
+
+use super::config::{IrrtConfig, Resolved};
+use super::extend::{ExtensionClass, Extender};
+use super::force::Forces;
+use super::labels::{com_weight, distance_label, NodeStats};
+use super::metric::metric_scale;
+use super::sampler::{Sampler, Shot};
+use super::simulated_user::{SimulatedUser, UserClock};
+use super::user::{UserInput, UserSlot};
+use crate::error::Result;
+use crate::motion::MotionValidator;
+use crate::planner::{PlannerResult, Status, Termination, Tree, NO_PARENT};
+use crate::problem::Problem;
+use crate::rng::Rng;
+use crate::space::StateSpace;
+
+/// Where the planner reads the user from at each iteration.
+pub enum UserSource {
+    None,
+    /// Written by another thread (a device, the viewer).
+    Slot(std::sync::Arc<UserSlot>),
+    /// Stepped inside the loop (deterministic with the iteration clock).
+    Simulated(Box<SimulatedUser>),
+}
+
+/// What one iteration did.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StepOutcome {
+    pub shot: Shot,
+    pub class: ExtensionClass,
+    pub near: u32,
+    pub new_node: Option<u32>,
+}
+
+pub struct IrrtPlanner {
+    problem: Problem,
+    config: IrrtConfig,
+    res: Resolved,
+    scale: Vec<f64>,
+    tree: Tree,
+    stats: Vec<NodeStats>,
+    classes: Vec<u8>,
+    dist_goal: Vec<f32>,
+    rng: Rng,
+    sampler: Sampler,
+    extender: Extender,
+    motion: MotionValidator,
+    forces: Forces,
+    user: Option<UserInput>,
+    user_moved: bool,
+    l_near: Vec<(u32, f64)>,
+    counts: [u64; 3],
+    iterations: u64,
+    goal_node: Option<u32>,
+    /// Nodes whose labels changed since `take_dirty` was last called.
+    dirty: Vec<u32>,
+    q_rand: Vec<f64>,
+    q_new: Vec<f64>,
+    zero_fu: Vec<f64>,
+    checks: u64,
+}
+
+impl IrrtPlanner {
+    pub fn new(problem: Problem, config: IrrtConfig) -> Result<Self> {
+        config.validate()?;
+        problem.check_start_goal()?;
+        let space = &problem.si.space;
+        let n = space.state_len();
+        let res = config.resolve(space);
+        let mut planner = IrrtPlanner {
+            res,
+            scale: metric_scale(space),
+            tree: Tree::new(space, crate::planner::INITIAL_CAPACITY),
+            stats: Vec::new(),
+            classes: Vec::new(),
+            dist_goal: Vec::new(),
+            rng: Rng::seed_from_u64(config.seed),
+            sampler: Sampler::new(config.sampler, space),
+            extender: Extender::new(&problem.si),
+            motion: MotionValidator::new(&problem.si),
+            forces: Forces::new(space),
+            user: None,
+            user_moved: false,
+            l_near: Vec::with_capacity(config.p + 1),
+            counts: [0; 3],
+            iterations: 0,
+            goal_node: None,
+            dirty: Vec::new(),
+            q_rand: vec![0.0; n],
+            q_new: vec![0.0; n],
+            zero_fu: vec![0.0; space.dimension()],
+            checks: 0,
+            config,
+            problem,
+        };
+        let start = planner.problem.start.clone();
+        planner.add_node(&start, NO_PARENT, ExtensionClass::Reached);
+        Ok(planner)
+    }
+
+    fn add_node(&mut self, q: &[f64], parent: u32, class: ExtensionClass) -> u32 {
+        let space = &self.problem.si.space;
+        let id = self.tree.add(q, parent, space);
+        self.stats.push(NodeStats::new_node(class));
+        self.classes.push(class as u8);
+        self.dist_goal.push(space.distance(q, &self.problem.goal) as f32);
+        if let Some(u) = &self.user {
+            let d = space.distance(&u.q, q);
+            insert_nearest(&mut self.l_near, self.config.p, (id, d));
+        }
+        id
+    }
+
+    /// Replaces the user state (`None`: no user).
+    pub fn set_user(&mut self, input: Option<UserInput>) {
+        self.user = input;
+        self.user_moved = true;
+        if let Some(u) = &self.user {
+            self.sampler.record_user(&self.problem.si.space, &u.q, self.res.sigma);
+        }
+    }
+
+    fn user_mut(&mut self) -> &mut Option<UserInput> {
+        self.user_moved = true;
+        &mut self.user
+    }
+
+    /// One I-RRT iteration.
+    pub fn step(&mut self) -> StepOutcome {
+        let checks0 = self.problem.si.checks();
+        self.iterations += 1;
+        let si = self.problem.si.clone();
+        let space = &si.space;
+        let fu: &[f64] = self.user.as_ref().map_or(&self.zero_fu, |u| &u.fu);
+        self.forces.update_fr(self.config.alpha, fu);
+        let user = self.user.as_ref().map(|u| (&u.q[..], &u.fu[..]));
+        let shot = self.sampler.sample(
+            &mut self.rng,
+            space,
+            &self.scale,
+            &self.config,
+            self.res.sigma,
+            user,
+            &self.forces.fr,
+            &self.problem.goal,
+            &mut self.q_rand,
+        );
+        let (near, _) = self.tree.nearest(&self.q_rand, space).unwrap_or((0, 0.0));
+        let ext = self.extender.extend(&si, self.tree.state(near), &self.q_rand, self.res.range, &mut self.q_new);
+        self.counts[ext.class as usize] += 1;
+        self.stats[near as usize].record(ext.class, ext.covered);
+        self.dirty.push(near);
+        let mut new_node = None;
+        if ext.class != ExtensionClass::Collision {
+            let q_new = std::mem::take(&mut self.q_new);
+            let id = self.add_node(&q_new, near, ext.class);
+            new_node = Some(id);
+            self.try_goal(id, &q_new);
+            self.q_new = q_new;
+        }
+        self.update_fa();
+        self.checks += si.checks() - checks0;
+        StepOutcome { shot, class: ext.class, near, new_node }
+    }
+
+    /// Step 10: the new node connects to the goal with a free motion.
+    fn try_goal(&mut self, id: u32, q_new: &[f64]) {
+        let si = &self.problem.si;
+        let d = si.space.distance(q_new, &self.problem.goal);
+        if d <= self.problem.goal_threshold {
+            self.goal_node = Some(id);
+        } else if d <= self.res.range && self.motion.check_motion(si, q_new, &self.problem.goal) {
+            let goal = self.problem.goal.clone(); // once, on success
+            let g = self.add_node(&goal, id, ExtensionClass::Reached);
+            self.goal_node = Some(g);
+        }
+    }
+
+    /// Steps 5, 8, 9.
+    fn update_fa(&mut self) {
+        let Some(u) = &self.user else {
+            self.forces.clear();
+            return;
+        };
+        let space = &self.problem.si.space;
+        if self.user_moved {
+            self.tree.k_nearest(&u.q, self.config.p, space, &mut self.l_near);
+            self.user_moved = false;
+        }
+        let extent = space.maximum_extent();
+        let (tree, stats, dist) = (&self.tree, &self.stats, &self.dist_goal);
+        let neighbours = self.l_near.iter().map(|&(id, _)| {
+            let w = com_weight(stats[id as usize].collision_label(), distance_label(f64::from(dist[id as usize]), extent));
+            (tree.state(id), w)
+        });
+        self.forces.update_fa(space, &self.scale, &u.q, neighbours, self.config.fa_gain, self.res.fa_saturation);
+    }
+
+    /// Reads the user from `source` (step 1) for clock time `t`.
+    fn read_user(&mut self, source: &mut UserSource, seen: &mut u64, t0: Instant) {
+        match source {
+            UserSource::None => {}
+            UserSource::Slot(slot) => {
+                let v = slot.read_if_newer(*seen, self.user_mut_if(slot.version() != *seen));
+                if v != *seen {
+                    *seen = v;
+                    if let Some(u) = &self.user {
+                        self.sampler.record_user(&self.problem.si.space, &u.q, self.res.sigma);
+                    }
+                }
+            }
+            UserSource::Simulated(sim) => {
+                let t = match sim.clock {
+                    UserClock::Iterations => self.iterations as f64,
+                    UserClock::Seconds => t0.elapsed().as_secs_f64(),
+                };
+                let space = self.problem.si.space.clone();
+                let user = self.user_mut().get_or_insert_with(|| UserInput { q: vec![], fu: vec![] });
+                sim.update(&space, t, user);
+                let q = user.q.clone();
+                self.sampler.record_user(&space, &q, self.res.sigma);
+            }
+        }
+    }
+
+    fn user_mut_if(&mut self, changed: bool) -> &mut Option<UserInput> {
+        if changed {
+            self.user_mut()
+        } else {
+            &mut self.user
+        }
+    }
+
+    /// Runs iterations until solved or `ptc` says stop; `on_step` sees each outcome.
+    pub fn solve_with(
+        &mut self,
+        ptc: &Termination,
+        source: &mut UserSource,
+        mut on_step: impl FnMut(&mut IrrtPlanner, &StepOutcome) -> bool,
+    ) -> PlannerResult {
+        let t0 = Instant::now();
+        let (iter0, checks0) = (self.iterations, self.checks);
+        let mut seen = 0;
+        let status = loop {
+            if self.goal_node.is_some() {
+                break Status::ExactSolution;
+            }
+            if let Some(reason) = ptc.reason(self.iterations - iter0, self.tree.len()) {
+                break reason;
+            }
+            self.read_user(source, &mut seen, t0);
+            let outcome = self.step();
+            if !on_step(self, &outcome) {
+                break Status::Stopped;
+            }
+        };
+        PlannerResult {
+            status,
+            path: self.solution_path(),
+            iterations: self.iterations - iter0,
+            nodes: self.tree.len(),
+            checks: self.checks - checks0,
+            elapsed: t0.elapsed(),
+        }
+    }
+
+    pub fn solve(&mut self, ptc: &Termination, source: &mut UserSource) -> PlannerResult {
+        self.solve_with(ptc, source, |_, _| true)
+    }
+
+    pub fn solution_path(&self) -> Vec<f64> {
+        self.goal_node.map(|g| self.tree.path_to(g)).unwrap_or_default()
+    }
+
+    pub fn solved(&self) -> bool {
+        self.goal_node.is_some()
+    }
+    pub fn tree(&self) -> &Tree {
+        &self.tree
+    }
+    pub fn stats(&self) -> &[NodeStats] {
+        &self.stats
+    }
+    pub fn classes(&self) -> &[u8] {
+        &self.classes
+    }
+    pub fn distance_to_goal(&self) -> &[f32] {
+        &self.dist_goal
+    }
+    /// Extension counts: Collision, Obstacle, Reached.
+    pub fn counts(&self) -> [u64; 3] {
+        self.counts
+    }
+    pub fn iterations(&self) -> u64 {
+        self.iterations
+    }
+    pub fn checks(&self) -> u64 {
+        self.checks
+    }
+    pub fn forces(&self) -> &Forces {
+        &self.forces
+    }
+    pub fn user(&self) -> Option<&UserInput> {
+        self.user.as_ref()
+    }
+    pub fn near_user(&self) -> &[(u32, f64)] {
+        &self.l_near
+    }
+    pub fn resolved(&self) -> &Resolved {
+        &self.res
+    }
+    pub fn problem(&self) -> &Problem {
+        &self.problem
+    }
+    pub fn config(&self) -> &IrrtConfig {
+        &self.config
+    }
+    pub fn sampler(&self) -> &Sampler {
+        &self.sampler
+    }
+    /// Nodes whose labels changed since the last call.
+    pub fn take_dirty(&mut self, out: &mut Vec<u32>) {
+        out.append(&mut self.dirty);
+    }
+    pub fn collision_label(&self, id: u32) -> f64 {
+        self.stats[id as usize].collision_label()
+    }
+    pub fn distance_label(&self, id: u32) -> f64 {
+        distance_label(f64::from(self.dist_goal[id as usize]), self.problem.si.space.maximum_extent())
+    }
+}
+
+/// Keeps `list` the `p` nearest `(id, distance)` pairs, ascending, ties by id.
+fn insert_nearest(list: &mut Vec<(u32, f64)>, p: usize, item: (u32, f64)) {
+    let key = |x: &(u32, f64)| (x.1, x.0);
+    if list.len() == p && list.last().is_some_and(|l| key(&item) >= key(l)) {
+        return;
+    }
+    let pos = list.partition_point(|x| key(x) < key(&item));
+    list.insert(pos, item);
+    list.truncate(p);
+}

@@ -1,0 +1,121 @@
+//! What the planner thread publishes for the interaction loop: the tree's
+//! nodes with their labels (appended incrementally, labels updated in
+//! place) and a feedback snapshot (`Fa`, COM, statistics). The planner only
+//! ever `try_lock`s these, so a reader holding a lock delays publication,
+//! never planning; what could not be published is published next time.
+
+use super::planner::IrrtPlanner;
+
+/// A copy of the tree for readers.
+#[derive(Clone, Debug, Default)]
+pub struct Published {
+    pub state_len: usize,
+    pub states: Vec<f64>,
+    pub parents: Vec<u32>,
+    /// ExtensionClass of the extension that created each node (root: Reached).
+    pub classes: Vec<u8>,
+    pub collision_labels: Vec<f32>,
+    pub distance_labels: Vec<f32>,
+}
+
+/// Nodes `start..start + parents.len()` of a `Published` tree.
+#[derive(Clone, Debug, Default)]
+pub struct NodeBatch {
+    pub start: usize,
+    pub states: Vec<f64>,
+    pub parents: Vec<u32>,
+    pub classes: Vec<u8>,
+    pub collision_labels: Vec<f32>,
+    pub distance_labels: Vec<f32>,
+}
+
+impl Published {
+    pub fn len(&self) -> usize {
+        self.parents.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.parents.is_empty()
+    }
+
+    pub fn since(&self, start: usize) -> NodeBatch {
+        let s = start.min(self.len());
+        let n = self.state_len;
+        NodeBatch {
+            start: s,
+            states: self.states[s * n..].to_vec(),
+            parents: self.parents[s..].to_vec(),
+            classes: self.classes[s..].to_vec(),
+            collision_labels: self.collision_labels[s..].to_vec(),
+            distance_labels: self.distance_labels[s..].to_vec(),
+        }
+    }
+
+    /// Appends the planner's nodes from `self.len()` on and refreshes the
+    /// labels of the `dirty` nodes (which are then forgotten).
+    pub fn sync(&mut self, planner: &IrrtPlanner, dirty: &mut Vec<u32>) {
+        let tree = planner.tree();
+        self.state_len = planner.problem().state_len();
+        for id in self.len()..tree.len() {
+            let i = id as u32;
+            self.states.extend_from_slice(tree.state(i));
+            self.parents.push(tree.parent(i));
+            self.classes.push(planner.classes()[id]);
+            self.collision_labels.push(planner.collision_label(i) as f32);
+            self.distance_labels.push(planner.distance_label(i) as f32);
+        }
+        for &i in dirty.iter() {
+            if let Some(l) = self.collision_labels.get_mut(i as usize) {
+                *l = planner.collision_label(i) as f32;
+            }
+        }
+        dirty.clear();
+    }
+}
+
+/// The latest state of the algorithm, for the interaction loop.
+#[derive(Clone, Debug, Default)]
+pub struct Feedback {
+    pub iteration: u64,
+    pub nodes: usize,
+    pub solved: bool,
+    /// Iteration and seconds since the start at which it was solved.
+    pub solved_at: Option<(u64, f64)>,
+    /// Metric tangent vectors at `q_user` (zero without a user).
+    pub fa: Vec<f64>,
+    pub fr: Vec<f64>,
+    pub com: Option<Vec<f64>>,
+    pub q_user: Option<Vec<f64>>,
+    /// Collision, Obstacle, Reached.
+    pub counts: [u64; 3],
+    pub checks: u64,
+    pub elapsed_s: f64,
+    pub paused: bool,
+    pub finished: bool,
+}
+
+impl Feedback {
+    pub fn fill(&mut self, planner: &IrrtPlanner, elapsed_s: f64) {
+        self.iteration = planner.iterations();
+        self.nodes = planner.tree().len();
+        if planner.solved() && self.solved_at.is_none() {
+            self.solved_at = Some((planner.iterations(), elapsed_s));
+        }
+        self.solved = planner.solved();
+        self.fa.clone_from(&planner.forces().fa);
+        self.fr.clone_from(&planner.forces().fr);
+        match (planner.forces().has_com, &mut self.com) {
+            (true, Some(c)) => c.clone_from(&planner.forces().com),
+            (true, None) => self.com = Some(planner.forces().com.clone()),
+            (false, _) => self.com = None,
+        }
+        match (planner.user(), &mut self.q_user) {
+            (Some(u), Some(q)) => q.clone_from(&u.q),
+            (Some(u), None) => self.q_user = Some(u.q.clone()),
+            (None, _) => self.q_user = None,
+        }
+        self.counts = planner.counts();
+        self.checks = planner.checks();
+        self.elapsed_s = elapsed_s;
+    }
+}

@@ -1,0 +1,250 @@
+//! The two loops at once (§III, Fig. 1; DESIGN.md §1): the I-RRT planner
+//! runs in its own native thread and never waits for the interaction loop;
+//! the user state is written from any thread into a slot the planner reads
+//! at every iteration; the planner publishes nodes, labels and feedback
+//! with `try_lock` only. A panic in the planner thread is caught and
+//! reported as an error, never an abort.
+
+use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::sync::atomic::{AtomicBool, AtomicU8, Ordering};
+use std::sync::{Arc, Condvar, Mutex, MutexGuard};
+use std::thread::JoinHandle;
+use std::time::{Duration, Instant};
+
+use super::config::IrrtConfig;
+use super::metric::{metric_log, metric_scale};
+use super::planner::{IrrtPlanner, UserSource};
+use super::publish::{Feedback, NodeBatch, Published};
+use super::simulated_user::SimulatedUser;
+use super::user::{UserInput, UserSlot};
+use crate::error::{IrrtError, Result};
+use crate::planner::{PlannerResult, Termination};
+use crate::problem::Problem;
+use crate::space::StateSpace;
+
+const RUN: u8 = 0;
+const PAUSE: u8 = 1;
+const STOP: u8 = 2;
+
+/// `Fu` from positions only: the displacement over this horizon at the
+/// user's current velocity (seconds).
+pub const FU_HORIZON_SECONDS: f64 = 0.5;
+
+/// What a finished session returns.
+#[derive(Clone, Debug)]
+pub struct SessionResult {
+    pub result: PlannerResult,
+    /// Extension counts: Collision, Obstacle, Reached.
+    pub counts: [u64; 3],
+}
+
+struct Shared {
+    user: Arc<UserSlot>,
+    control: AtomicU8,
+    wake: (Mutex<()>, Condvar),
+    published: Mutex<Published>,
+    feedback: Mutex<Feedback>,
+    outcome: Mutex<Option<std::result::Result<SessionResult, String>>>,
+    finished: AtomicBool,
+    stop_flag: Arc<AtomicBool>,
+    /// Last position given without a force, to derive `Fu` from velocity.
+    last_position: Mutex<Option<(Vec<f64>, Instant)>>,
+}
+
+fn lock<T>(m: &Mutex<T>) -> MutexGuard<'_, T> {
+    // Every value behind these locks is replaced or appended whole, so a
+    // poisoned lock (a panic elsewhere) leaves it consistent: keep going.
+    m.lock().unwrap_or_else(|e| e.into_inner())
+}
+
+pub struct Session {
+    shared: Arc<Shared>,
+    handle: Option<JoinHandle<()>>,
+    problem: Problem,
+    scale: Vec<f64>,
+}
+
+impl Session {
+    /// Builds the planner (errors surface here) and starts its thread.
+    pub fn start(problem: Problem, config: IrrtConfig, user: Option<SimulatedUser>, ptc: Termination) -> Result<Self> {
+        let planner = IrrtPlanner::new(problem.clone(), config)?;
+        let stop_flag = Arc::new(AtomicBool::new(false));
+        let shared = Arc::new(Shared {
+            user: Arc::new(UserSlot::new()),
+            control: AtomicU8::new(RUN),
+            wake: (Mutex::new(()), Condvar::new()),
+            published: Mutex::new(Published::default()),
+            feedback: Mutex::new(Feedback::default()),
+            outcome: Mutex::new(None),
+            finished: AtomicBool::new(false),
+            stop_flag: stop_flag.clone(),
+            last_position: Mutex::new(None),
+        });
+        let ptc = ptc.with_stop_flag(stop_flag);
+        let source = match user {
+            Some(sim) => UserSource::Simulated(Box::new(sim)),
+            None => UserSource::Slot(shared.user.clone()),
+        };
+        let thread_shared = shared.clone();
+        let handle = std::thread::Builder::new()
+            .name("irrt-planner".into())
+            .spawn(move || run_planner(thread_shared, planner, source, ptc))
+            .map_err(|e| IrrtError::PlannerFailure(format!("cannot start the planner thread: {e}")))?;
+        let scale = metric_scale(&problem.si.space);
+        Ok(Session { shared, handle: Some(handle), problem, scale })
+    }
+
+    /// The user's state from the interaction loop (any thread). Without
+    /// `fu`, `Fu` is the velocity since the previous position times
+    /// `FU_HORIZON_SECONDS`.
+    pub fn set_user(&self, q: &[f64], fu: Option<&[f64]>) -> Result<()> {
+        let space = &self.problem.si.space;
+        if q.len() != space.state_len() || q.iter().any(|v| !v.is_finite()) {
+            return Err(IrrtError::input("q", format!("expected {} finite values", space.state_len())));
+        }
+        let mut q = q.to_vec();
+        space.enforce_bounds(&mut q); // renormalise / wrap only; users may leave free space
+        let d = space.dimension();
+        let fu = match fu {
+            Some(f) if f.len() == d && f.iter().all(|v| v.is_finite()) => f.to_vec(),
+            Some(_) => return Err(IrrtError::input("fu", format!("expected {d} finite values"))),
+            None => {
+                let now = Instant::now();
+                let mut last = lock(&self.shared.last_position);
+                let mut v = vec![0.0; d];
+                if let Some((prev, t)) = last.as_ref() {
+                    let dt = now.duration_since(*t).as_secs_f64();
+                    if dt > 0.0 {
+                        metric_log(space, &self.scale, prev, &q, &mut v);
+                        v.iter_mut().for_each(|x| *x *= FU_HORIZON_SECONDS / dt);
+                    }
+                }
+                *last = Some((q.clone(), now));
+                v
+            }
+        };
+        self.shared.user.write(UserInput { q, fu });
+        Ok(())
+    }
+
+    pub fn clear_user(&self) {
+        self.shared.user.clear();
+        *lock(&self.shared.last_position) = None;
+    }
+
+    pub fn feedback(&self) -> Feedback {
+        let mut f = lock(&self.shared.feedback).clone();
+        f.paused = self.shared.control.load(Ordering::Relaxed) == PAUSE;
+        f.finished = self.is_finished();
+        f
+    }
+
+    pub fn nodes_since(&self, start: usize) -> NodeBatch {
+        lock(&self.shared.published).since(start)
+    }
+
+    /// Current labels of every published node (collision, distance).
+    pub fn labels(&self) -> (Vec<f32>, Vec<f32>) {
+        let p = lock(&self.shared.published);
+        (p.collision_labels.clone(), p.distance_labels.clone())
+    }
+
+    pub fn pause(&self) {
+        let _ = self.shared.control.compare_exchange(RUN, PAUSE, Ordering::AcqRel, Ordering::Relaxed);
+    }
+
+    pub fn resume(&self) {
+        if self.shared.control.compare_exchange(PAUSE, RUN, Ordering::AcqRel, Ordering::Relaxed).is_ok() {
+            self.shared.wake.1.notify_all();
+        }
+    }
+
+    pub fn stop(&self) {
+        self.shared.control.store(STOP, Ordering::Release);
+        self.shared.stop_flag.store(true, Ordering::Release);
+        self.shared.wake.1.notify_all();
+    }
+
+    pub fn is_finished(&self) -> bool {
+        self.shared.finished.load(Ordering::Acquire)
+    }
+
+    /// Waits up to `timeout` for the planner to finish; true when it has.
+    pub fn wait(&self, timeout: Duration) -> bool {
+        let deadline = Instant::now() + timeout;
+        while !self.is_finished() {
+            let now = Instant::now();
+            if now >= deadline {
+                return false;
+            }
+            std::thread::sleep((deadline - now).min(Duration::from_millis(2)));
+        }
+        true
+    }
+
+    /// `None` while running; the result, or the planner thread's failure.
+    pub fn result(&self) -> Option<Result<SessionResult>> {
+        lock(&self.shared.outcome).clone().map(|r| r.map_err(IrrtError::PlannerFailure))
+    }
+
+    pub fn problem(&self) -> &Problem {
+        &self.problem
+    }
+}
+
+impl Drop for Session {
+    fn drop(&mut self) {
+        self.stop();
+        if let Some(h) = self.handle.take() {
+            let _ = h.join();
+        }
+    }
+}
+
+fn run_planner(shared: Arc<Shared>, mut planner: IrrtPlanner, mut source: UserSource, ptc: Termination) {
+    let t0 = Instant::now();
+    let outcome = catch_unwind(AssertUnwindSafe(|| {
+        let mut dirty = Vec::new();
+        let result = planner.solve_with(&ptc, &mut source, |p, _| {
+            p.take_dirty(&mut dirty);
+            publish(&shared, p, &mut dirty, t0, false);
+            loop {
+                match shared.control.load(Ordering::Acquire) {
+                    RUN => return true,
+                    STOP => return false,
+                    _ => {
+                        publish(&shared, p, &mut dirty, t0, true);
+                        let g = lock(&shared.wake.0);
+                        let _ = shared.wake.1.wait_timeout(g, Duration::from_millis(50));
+                    }
+                }
+            }
+        });
+        planner.take_dirty(&mut dirty);
+        publish(&shared, &planner, &mut dirty, t0, true);
+        SessionResult { result, counts: planner.counts() }
+    }));
+    let outcome = outcome.map_err(|panic| {
+        let msg = panic
+            .downcast_ref::<&str>()
+            .map(|s| s.to_string())
+            .or_else(|| panic.downcast_ref::<String>().cloned())
+            .unwrap_or_else(|| "unknown panic".into());
+        format!("the planner thread panicked: {msg}")
+    });
+    *lock(&shared.outcome) = Some(outcome);
+    shared.finished.store(true, Ordering::Release);
+}
+
+/// Publishes nodes and feedback; with `block` false it skips what is locked.
+fn publish(shared: &Shared, planner: &IrrtPlanner, dirty: &mut Vec<u32>, t0: Instant, block: bool) {
+    let elapsed = t0.elapsed().as_secs_f64();
+    let published = if block { Some(lock(&shared.published)) } else { shared.published.try_lock().ok() };
+    if let Some(mut p) = published {
+        p.sync(planner, dirty);
+    }
+    let feedback = if block { Some(lock(&shared.feedback)) } else { shared.feedback.try_lock().ok() };
+    if let Some(mut f) = feedback {
+        f.fill(planner, elapsed);
+    }
+}

@@ -1,0 +1,226 @@
+//! A simulated user (the paper's §VII analysis): follows a polyline of
+//! configurations at a constant speed — C-space distance per planner
+//! iteration (deterministic: the user is stepped inside the planner loop,
+//! so the same seed gives the same tree) or per second (real time) — with
+//! optional Gaussian jitter (imprecision; the user may penetrate
+//! obstacles, as in the paper), and stops at the end of the path.
+//!
+//! `Fu` is the user's velocity along the path times a horizon
+//! (`fu_horizon`, in the same clock units), i.e. the displacement the user
+//! is about to make; jitter does not enter `Fu` (its derivative is noise).
+
+use super::metric::{metric_log, metric_retract, norm};
+use super::user::UserInput;
+use crate::error::{IrrtError, Result};
+use crate::rng::Rng;
+use crate::space::{Space, StateSpace};
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum UserClock {
+    /// `speed` is distance per planner iteration.
+    Iterations,
+    /// `speed` is distance per second of wall time.
+    Seconds,
+}
+
+impl UserClock {
+    pub fn from_name(name: &str) -> Result<Self> {
+        match name {
+            "iterations" => Ok(UserClock::Iterations),
+            "seconds" => Ok(UserClock::Seconds),
+            other => Err(IrrtError::input("user_clock", format!("unknown clock '{other}' (iterations, seconds)"))),
+        }
+    }
+
+    /// Default `Fu` horizon: 100 iterations, or half a second.
+    pub fn default_horizon(self) -> f64 {
+        match self {
+            UserClock::Iterations => 100.0,
+            UserClock::Seconds => 0.5,
+        }
+    }
+}
+
+#[derive(Clone, Debug)]
+pub struct SimulatedUser {
+    path: Vec<f64>,
+    /// Arc length at each vertex of the path.
+    cumulative: Vec<f64>,
+    speed: f64,
+    pub clock: UserClock,
+    jitter: f64,
+    fu_horizon: f64,
+    rng: Rng,
+    scale: Vec<f64>,
+    tangent: Vec<f64>,
+    tmp: Vec<f64>,
+    nominal: Vec<f64>,
+}
+
+impl SimulatedUser {
+    /// `path`: flat states (at least one); `speed` > 0; `jitter` ≥ 0 (metric units).
+    pub fn new(
+        space: &Space,
+        path: Vec<f64>,
+        speed: f64,
+        clock: UserClock,
+        jitter: f64,
+        fu_horizon: Option<f64>,
+        seed: u64,
+    ) -> Result<Self> {
+        let n = space.state_len();
+        if path.is_empty() || path.len() % n != 0 {
+            return Err(IrrtError::input("user_path", format!("needs rows of {n} values")));
+        }
+        if path.iter().any(|v| !v.is_finite()) {
+            return Err(IrrtError::input("user_path", "contains NaN or infinity"));
+        }
+        if !(speed.is_finite() && speed > 0.0) {
+            return Err(IrrtError::input("user_speed", "must be a positive number"));
+        }
+        if !(jitter.is_finite() && jitter >= 0.0) {
+            return Err(IrrtError::input("user_jitter", "must be a finite non-negative number"));
+        }
+        let fu_horizon = fu_horizon.unwrap_or(clock.default_horizon());
+        if !(fu_horizon.is_finite() && fu_horizon >= 0.0) {
+            return Err(IrrtError::input("fu_horizon", "must be a finite non-negative number"));
+        }
+        let mut cumulative = vec![0.0];
+        for (a, b) in path.chunks_exact(n).zip(path.chunks_exact(n).skip(1)) {
+            let last = cumulative.last().copied().unwrap_or(0.0);
+            cumulative.push(last + space.distance(a, b));
+        }
+        let d = space.dimension();
+        Ok(SimulatedUser {
+            path,
+            cumulative,
+            speed,
+            clock,
+            jitter,
+            fu_horizon,
+            // The user's imprecision has its own stream, so it does not
+            // depend on how many random numbers the planner drew.
+            rng: Rng::seed_from_u64(seed ^ 0x5EED_0F_05E4),
+            scale: super::metric::metric_scale(space),
+            tangent: vec![0.0; d],
+            tmp: vec![0.0; d],
+            nominal: vec![0.0; n],
+        })
+    }
+
+    pub fn total_length(&self) -> f64 {
+        self.cumulative.last().copied().unwrap_or(0.0)
+    }
+
+    /// Clock time at which the user reaches the end of the path.
+    pub fn duration(&self) -> f64 {
+        self.total_length() / self.speed
+    }
+
+    pub fn finished(&self, t: f64) -> bool {
+        t * self.speed >= self.total_length()
+    }
+
+    /// The state at arc length `s` along the path (clamped to its ends), and the segment index.
+    fn nominal_at(&mut self, space: &Space, s: f64) -> usize {
+        let n = space.state_len();
+        let last = self.cumulative.len() - 1;
+        let s = s.clamp(0.0, self.total_length());
+        // First vertex whose arc length exceeds s; the segment ends there.
+        let seg = self.cumulative.partition_point(|&c| c <= s).clamp(1, last.max(1)) - 1;
+        if last == 0 {
+            self.nominal.copy_from_slice(&self.path[..n]);
+            return 0;
+        }
+        let (c0, c1) = (self.cumulative[seg], self.cumulative[seg + 1]);
+        let t = if c1 > c0 { (s - c0) / (c1 - c0) } else { 1.0 };
+        let (a, b) = (&self.path[seg * n..(seg + 1) * n], &self.path[(seg + 1) * n..(seg + 2) * n]);
+        space.interpolate(a, b, t.clamp(0.0, 1.0), &mut self.nominal);
+        seg
+    }
+
+    /// The user's input at clock time `t` (iterations or seconds since the start).
+    pub fn update(&mut self, space: &Space, t: f64, out: &mut UserInput) {
+        let n = space.state_len();
+        let s = t.max(0.0) * self.speed;
+        let seg = self.nominal_at(space, s);
+        out.q.resize(n, 0.0);
+        out.fu.resize(space.dimension(), 0.0);
+        out.fu.iter_mut().for_each(|v| *v = 0.0);
+        if s < self.total_length() && self.cumulative.len() > 1 {
+            let (a, b) = (&self.path[seg * n..(seg + 1) * n], &self.path[(seg + 1) * n..(seg + 2) * n]);
+            metric_log(space, &self.scale, a, b, &mut self.tangent);
+            let len = norm(&self.tangent);
+            if len > 0.0 {
+                let k = self.speed * self.fu_horizon / len;
+                for (f, v) in out.fu.iter_mut().zip(&self.tangent) {
+                    *f = k * v;
+                }
+            }
+        }
+        if self.jitter > 0.0 {
+            for v in self.tangent.iter_mut() {
+                *v = self.jitter * self.rng.normal();
+            }
+            metric_retract(space, &self.scale, &self.nominal, &self.tangent, &mut self.tmp, &mut out.q);
+            space.enforce_bounds(&mut out.q);
+        } else {
+            out.q.copy_from_slice(&self.nominal);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn space() -> Space {
+        Space::se2([-10.0, -10.0], [10.0, 10.0]).unwrap()
+    }
+
+    #[test]
+    fn follows_the_path_at_its_speed_and_stops_at_the_end() {
+        let sp = space();
+        let path = vec![0.0, 0.0, 0.0, 4.0, 0.0, 0.0, 4.0, 3.0, 0.0];
+        let mut u = SimulatedUser::new(&sp, path, 0.5, UserClock::Iterations, 0.0, Some(10.0), 1).unwrap();
+        assert!((u.total_length() - 7.0).abs() < 1e-12);
+        let mut inp = UserInput { q: vec![], fu: vec![] };
+        u.update(&sp, 4.0, &mut inp); // s = 2
+        assert!((inp.q[0] - 2.0).abs() < 1e-12 && inp.q[1].abs() < 1e-12);
+        assert!((inp.fu[0] - 5.0).abs() < 1e-12, "Fu = speed × horizon along the path: {:?}", inp.fu);
+        u.update(&sp, 10.0, &mut inp); // s = 5: one unit up the second segment
+        assert!((inp.q[0] - 4.0).abs() < 1e-12 && (inp.q[1] - 1.0).abs() < 1e-12);
+        assert!((inp.fu[1] - 5.0).abs() < 1e-12);
+        u.update(&sp, 1e6, &mut inp);
+        assert!((inp.q[0] - 4.0).abs() < 1e-12 && (inp.q[1] - 3.0).abs() < 1e-12);
+        assert!(inp.fu.iter().all(|v| *v == 0.0), "a user at the end is still");
+        assert!(u.finished(14.0) && !u.finished(13.9));
+    }
+
+    #[test]
+    fn jitter_is_gaussian_around_the_path_and_reproducible() {
+        let sp = space();
+        let path = vec![0.0, 0.0, 0.0, 4.0, 0.0, 0.0];
+        let mut a = SimulatedUser::new(&sp, path.clone(), 0.1, UserClock::Iterations, 0.2, None, 3).unwrap();
+        let mut b = SimulatedUser::new(&sp, path, 0.1, UserClock::Iterations, 0.2, None, 3).unwrap();
+        let (mut ia, mut ib) = (UserInput { q: vec![], fu: vec![] }, UserInput { q: vec![], fu: vec![] });
+        let mut sum_y2 = 0.0;
+        let n = 4000;
+        for i in 0..n {
+            a.update(&sp, 10.0, &mut ia);
+            b.update(&sp, 10.0, &mut ib);
+            assert_eq!(ia.q, ib.q, "same seed, same user (iteration {i})");
+            sum_y2 += ia.q[1] * ia.q[1];
+        }
+        let sd = (sum_y2 / n as f64).sqrt();
+        assert!((sd - 0.2).abs() < 0.02, "jitter sd {sd}");
+    }
+
+    #[test]
+    fn rejects_bad_paths() {
+        let sp = space();
+        assert!(SimulatedUser::new(&sp, vec![0.0; 4], 1.0, UserClock::Seconds, 0.0, None, 0).is_err());
+        assert!(SimulatedUser::new(&sp, vec![0.0, f64::NAN, 0.0], 1.0, UserClock::Seconds, 0.0, None, 0).is_err());
+        assert!(SimulatedUser::new(&sp, vec![0.0; 3], 0.0, UserClock::Seconds, 0.0, None, 0).is_err());
+    }
+}

@@ -1,0 +1,205 @@
+//! Behaviour of the I-RRT iteration on constructed problems (seeded, iteration budgets).
+
+use std::sync::Arc;
+
+use super::config::{IrrtConfig, SamplerKind};
+use super::extend::{ExtensionClass, Extender};
+use super::metric::metric_scale;
+use super::planner::{IrrtPlanner, UserSource};
+use super::sampler::{offset, uniform_period, Sampler, Shot};
+use super::simulated_user::{SimulatedUser, UserClock};
+use super::user::UserInput;
+use crate::planner::Termination;
+use crate::problem::Problem;
+use crate::rng::Rng;
+use crate::space::{Space, StateSpace};
+use crate::validity::{SpaceInformation, StateValidityChecker};
+
+/// A wall `x ∈ [4, 5]` across the plane, with a gap `|y| < gap` (no gap when 0).
+struct Wall {
+    gap: f64,
+}
+
+impl StateValidityChecker for Wall {
+    fn is_collision_free(&self, s: &[f64]) -> bool {
+        !((4.0..=5.0).contains(&s[0]) && s[1].abs() >= self.gap)
+    }
+}
+
+fn problem(gap: f64) -> Problem {
+    let space = Space::se2([-10.0, -10.0], [10.0, 10.0]).unwrap();
+    let si = Arc::new(SpaceInformation::new(space, Arc::new(Wall { gap }), 0.01));
+    Problem::new(si, vec![-8.0, 0.0, 0.0], vec![8.0, 0.0, 0.0], 1e-6).unwrap()
+}
+
+#[test]
+fn extension_classes_on_a_wall() {
+    let p = problem(0.0);
+    let si = &p.si;
+    let mut ext = Extender::new(si);
+    let mut out = vec![0.0; 3];
+    let r = ext.extend(si, &[0.0, 0.0, 0.0], &[3.0, 1.0, 0.5], 100.0, &mut out);
+    assert_eq!(r.class, ExtensionClass::Reached);
+    assert_eq!(out, vec![3.0, 1.0, 0.5]);
+    let r = ext.extend(si, &[0.0, 0.0, 0.0], &[8.0, 0.0, 0.0], 100.0, &mut out);
+    assert_eq!(r.class, ExtensionClass::Obstacle);
+    assert!(out[0] < 4.0 && out[0] > 4.0 - 2.0 * si.longest_valid_segment(), "stops at the last free step: {out:?}");
+    assert!((r.covered - out[0] / 8.0).abs() < 1e-9);
+    let r = ext.extend(si, &[3.99, 0.0, 0.0], &[8.0, 0.0, 0.0], 100.0, &mut out);
+    assert_eq!(r.class, ExtensionClass::Collision);
+    assert_eq!(r.covered, 0.0);
+    // Range-limited and free: Reached at the range.
+    let r = ext.extend(si, &[0.0, 0.0, 0.0], &[-8.0, 0.0, 0.0], 2.0, &mut out);
+    assert_eq!(r.class, ExtensionClass::Reached);
+    assert!((p.si.space.distance(&[0.0, 0.0, 0.0], &out) - 2.0).abs() < 1e-12);
+}
+
+#[test]
+fn uniform_period_grows_with_the_user_force_and_is_clamped() {
+    assert_eq!(uniform_period(0.0, 1.0, 2, 20), 2);
+    assert_eq!(uniform_period(1.0, 1.0, 2, 20), 4);
+    assert_eq!(uniform_period(4.0, 1.0, 2, 20), 10);
+    assert_eq!(uniform_period(1e9, 1.0, 2, 20), 20);
+    assert!(uniform_period(2.0, 0.5, 2, 20) > uniform_period(2.0, 1.0, 2, 20));
+}
+
+fn sample_stats(kind: SamplerKind, fr: &[f64], fu: &[f64], n: usize) -> (Vec<f64>, Vec<Vec<f64>>, usize) {
+    let space = Space::se2([-100.0, -100.0], [100.0, 100.0]).unwrap();
+    let scale = metric_scale(&space);
+    let config = IrrtConfig { goal_bias: 0.0, ..IrrtConfig::default() };
+    let mut sampler = Sampler::new(kind, &space);
+    let mut rng = Rng::seed_from_u64(9);
+    let user = [1.0, 2.0, 0.3];
+    let mut out = vec![0.0; 3];
+    let mut offs = Vec::new();
+    let mut uniform = 0;
+    for _ in 0..n {
+        match sampler.sample(&mut rng, &space, &scale, &config, 0.5, Some((&user, fu)), fr, &[0.0; 3], &mut out) {
+            Shot::Uniform => uniform += 1,
+            _ => offs.push(offset(&space, &scale, &user, &out)),
+        }
+    }
+    let mean = (0..3).map(|k| offs.iter().map(|o| o[k]).sum::<f64>() / offs.len() as f64).collect();
+    (mean, offs, uniform)
+}
+
+#[test]
+fn elliptic_sampler_is_centred_on_the_user_and_stretched_along_fr() {
+    // Fr along (1, 1, 0) with |Fr| = 2σ: the axis along Fr has sd 3σ, across σ.
+    let sigma = 0.5;
+    let k = 2.0 * sigma / 2f64.sqrt();
+    let fr = [k, k, 0.0];
+    let (mean, offs, uniform) = sample_stats(SamplerKind::Irrt, &fr, &[0.0; 3], 40_000);
+    assert!(mean.iter().all(|m| m.abs() < 0.03), "mean {mean:?}");
+    let u = [1.0 / 2f64.sqrt(), 1.0 / 2f64.sqrt(), 0.0];
+    let w = [-u[1], u[0], 0.0];
+    let sd = |axis: &[f64; 3]| {
+        (offs.iter().map(|o| (o[0] * axis[0] + o[1] * axis[1] + o[2] * axis[2]).powi(2)).sum::<f64>()
+            / offs.len() as f64)
+            .sqrt()
+    };
+    assert!((sd(&u) - 3.0 * sigma).abs() < 0.05, "along {}", sd(&u));
+    assert!((sd(&w) - sigma).abs() < 0.02, "across {}", sd(&w));
+    assert!((sd(&[0.0, 0.0, 1.0]) - sigma).abs() < 0.02);
+    // Still user: a uniform shot every x_min = 2 shots.
+    assert!((uniform as f64 / 40_000.0 - 0.5).abs() < 0.01, "uniform share {uniform}");
+}
+
+#[test]
+fn fast_users_get_fewer_uniform_shots_and_mag_none() {
+    let (_, _, u_fast) = sample_stats(SamplerKind::Irrt, &[0.0; 3], &[4.5, 0.0, 0.0], 20_000);
+    assert!((u_fast as f64 / 20_000.0 - 0.05).abs() < 0.01, "x = 20: {u_fast}");
+    let (mean, offs, u_mag) = sample_stats(SamplerKind::Mag, &[3.0, 0.0, 0.0], &[0.0; 3], 20_000);
+    assert_eq!(u_mag, 0);
+    assert!(mean.iter().all(|m| m.abs() < 0.02));
+    let sd_x = (offs.iter().map(|o| o[0] * o[0]).sum::<f64>() / offs.len() as f64).sqrt();
+    assert!((sd_x - 0.5).abs() < 0.02, "MAG ignores Fr: {sd_x}");
+    let (_, _, u_cs) = sample_stats(SamplerKind::MagCs, &[0.0; 3], &[0.0; 3], 20_000);
+    assert!((u_cs as f64 / 20_000.0 - 0.5).abs() < 0.02);
+}
+
+#[test]
+fn without_a_user_every_sample_is_uniform_or_the_goal_as_in_rrt() {
+    // No gap: unsolvable, so all iterations run.
+    let mut planner = IrrtPlanner::new(problem(0.0), IrrtConfig { alpha: 0.0, seed: 4, ..IrrtConfig::default() }).unwrap();
+    let (mut goal, n) = (0, 20_000);
+    for _ in 0..n {
+        let o = planner.step();
+        assert!(matches!(o.shot, Shot::Uniform | Shot::Goal));
+        goal += usize::from(o.shot == Shot::Goal);
+        if planner.solved() {
+            break;
+        }
+    }
+    let iters = planner.iterations() as f64;
+    assert_eq!(iters, n as f64);
+    assert!((goal as f64 / iters - 0.05).abs() < 0.005, "goal share {}", goal as f64 / iters);
+    assert!(planner.forces().fa.iter().all(|v| *v == 0.0), "no user, no Fa");
+}
+
+#[test]
+fn labels_record_each_extension_of_q_near() {
+    let mut planner = IrrtPlanner::new(problem(0.0), IrrtConfig { seed: 1, ..IrrtConfig::default() }).unwrap();
+    for _ in 0..300 {
+        let before = planner.stats()[0];
+        let o = planner.step();
+        let after = planner.stats()[o.near as usize];
+        if o.near == 0 {
+            assert_eq!(after.extensions, before.extensions + 1);
+            assert_eq!(after.collisions, before.collisions + u32::from(o.class != ExtensionClass::Reached));
+        }
+        if let Some(id) = o.new_node {
+            let expect = if o.class == ExtensionClass::Obstacle { 0.5 } else { 0.0 };
+            assert_eq!(planner.collision_label(id), expect);
+        }
+    }
+    let c = planner.counts();
+    assert!(c[0] + c[1] > 0 && c[2] > 0, "the wall makes failures, free space makes successes: {c:?}");
+}
+
+#[test]
+fn fa_pulls_the_user_back_towards_the_tree() {
+    let mut planner = IrrtPlanner::new(problem(1.0), IrrtConfig { seed: 2, ..IrrtConfig::default() }).unwrap();
+    for _ in 0..200 {
+        planner.step();
+    }
+    // The tree sits around the start (-8, 0); put the user far above it.
+    planner.set_user(Some(UserInput { q: vec![-8.0, 8.0, 0.0], fu: vec![0.0; 3] }));
+    planner.step();
+    let fa = planner.forces().fa.clone();
+    let com = planner.forces().com.clone();
+    assert!(fa[1] < 0.0, "Fa points down towards the tree: {fa:?}");
+    assert!(com[1] < 8.0);
+    assert_eq!(planner.near_user().len(), 10);
+    // L_near is exactly the 10 nearest nodes.
+    let space = &planner.problem().si.space;
+    let mut all: Vec<f64> = (0..planner.tree().len() as u32)
+        .map(|i| space.distance(&[-8.0, 8.0, 0.0], planner.tree().state(i)))
+        .collect();
+    all.sort_by(f64::total_cmp);
+    let got: Vec<f64> = planner.near_user().iter().map(|x| x.1).collect();
+    assert_eq!(got, all[..10].to_vec());
+}
+
+#[test]
+fn a_simulated_user_through_the_gap_solves_and_same_seed_same_tree() {
+    let run = |seed: u64| {
+        let p = problem(0.6);
+        let path = vec![-8.0, 0.0, 0.0, 0.0, 0.0, 0.0, 8.0, 0.0, 0.0];
+        let sim = SimulatedUser::new(&p.si.space, path, 0.01, UserClock::Iterations, 0.05, None, seed).unwrap();
+        let cfg = IrrtConfig { sampler: SamplerKind::Mag, sigma: Some(0.5), seed, ..IrrtConfig::default() };
+        let mut planner = IrrtPlanner::new(p, cfg).unwrap();
+        let r = planner.solve(&Termination::new().with_max_iterations(20_000), &mut UserSource::Simulated(Box::new(sim)));
+        (r, planner.tree().states().to_vec())
+    };
+    let (a, ta) = run(5);
+    let (b, tb) = run(5);
+    assert!(a.solved(), "{:?}", a.status);
+    assert_eq!(ta, tb, "bit for bit");
+    assert_eq!(a.path, b.path);
+    let (_, tc) = run(6);
+    assert_ne!(ta, tc);
+    // The path is valid (the wall has a 1.2-wide gap).
+    let p = problem(0.6);
+    assert!(crate::path::validate_path(&p.si, &a.path).is_ok());
+}

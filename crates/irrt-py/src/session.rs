@@ -1,0 +1,143 @@
+//! `NativeSession`: I-RRT in its own native thread (irrt_core::interactive::Session).
+//! Every method returns at once: none waits for the planner, and none holds
+//! the GIL while it touches shared state.
+
+use std::time::Duration;
+
+use irrt_core::interactive::Session;
+use irrt_core::IrrtError;
+use numpy::ndarray::Array2;
+use numpy::{IntoPyArray, PyReadonlyArray1};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+use crate::errors::IntoPyResult;
+use crate::irrt_config::{NativeIrrtConfig, NativeUserPath};
+use crate::plan::{counts_dict, result_dict, termination};
+use crate::problem::NativeProblem;
+
+#[pyclass(module = "irrt._core", frozen)]
+pub struct NativeSession {
+    session: Session,
+}
+
+#[pymethods]
+impl NativeSession {
+    /// Builds the planner and starts its thread.
+    #[new]
+    #[pyo3(signature = (problem, config, *, user=None, time_limit=None, max_iterations=None, max_nodes=None))]
+    fn new(
+        py: Python<'_>,
+        problem: &NativeProblem,
+        config: &NativeIrrtConfig,
+        user: Option<&NativeUserPath>,
+        time_limit: Option<f64>,
+        max_iterations: Option<u64>,
+        max_nodes: Option<usize>,
+    ) -> PyResult<Self> {
+        let ptc = termination(time_limit, max_iterations, max_nodes)?;
+        let p = problem.problem.clone();
+        let sim = match user {
+            Some(u) => Some(u.build(&p, config.config.seed)?),
+            None => None,
+        };
+        let cfg = config.config.clone();
+        let session = py.detach(|| Session::start(p, cfg, sim, ptc)).py_err()?;
+        Ok(NativeSession { session })
+    }
+
+    /// The user's state: `q` a state; `fu` a metric tangent vector or None
+    /// (then `Fu` comes from the velocity between calls).
+    #[pyo3(signature = (q, fu=None))]
+    fn set_user(&self, py: Python<'_>, q: PyReadonlyArray1<'_, f64>, fu: Option<PyReadonlyArray1<'_, f64>>) -> PyResult<()> {
+        let q: Vec<f64> = q.as_array().to_vec();
+        let fu: Option<Vec<f64>> = fu.map(|f| f.as_array().to_vec());
+        py.detach(|| self.session.set_user(&q, fu.as_deref())).py_err()
+    }
+
+    fn clear_user(&self, py: Python<'_>) {
+        py.detach(|| self.session.clear_user());
+    }
+
+    /// Fa, Fr, COM, q_user, iteration, nodes, solved, counts, ... as a dict.
+    fn feedback<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        self.raise_if_failed()?;
+        let f = py.detach(|| self.session.feedback());
+        let d = PyDict::new(py);
+        d.set_item("iteration", f.iteration)?;
+        d.set_item("nodes", f.nodes)?;
+        d.set_item("solved", f.solved)?;
+        d.set_item("solved_at_iteration", f.solved_at.map(|s| s.0))?;
+        d.set_item("solved_at_s", f.solved_at.map(|s| s.1))?;
+        d.set_item("fa", f.fa.into_pyarray(py))?;
+        d.set_item("fr", f.fr.into_pyarray(py))?;
+        d.set_item("com", f.com.map(|c| c.into_pyarray(py)))?;
+        d.set_item("q_user", f.q_user.map(|q| q.into_pyarray(py)))?;
+        d.set_item("extensions", counts_dict(py, f.counts)?)?;
+        d.set_item("checks", f.checks)?;
+        d.set_item("elapsed_s", f.elapsed_s)?;
+        d.set_item("paused", f.paused)?;
+        d.set_item("finished", f.finished)?;
+        Ok(d)
+    }
+
+    /// Nodes `since..`: states, parents, classes, collision_labels, distance_labels.
+    #[pyo3(signature = (since=0))]
+    fn nodes<'py>(&self, py: Python<'py>, since: usize) -> PyResult<Bound<'py, PyDict>> {
+        let b = py.detach(|| self.session.nodes_since(since));
+        let n = self.session.problem().state_len();
+        let rows = b.parents.len();
+        let states = Array2::from_shape_vec((rows, n), b.states).map_err(|e| IrrtError::PlannerFailure(e.to_string())).py_err()?;
+        let d = PyDict::new(py);
+        d.set_item("start", b.start)?;
+        d.set_item("states", states.into_pyarray(py))?;
+        let parents: Vec<i64> = b.parents.iter().map(|&p| if p == u32::MAX { -1 } else { i64::from(p) }).collect();
+        d.set_item("parents", parents.into_pyarray(py))?;
+        d.set_item("classes", b.classes.into_pyarray(py))?;
+        d.set_item("collision_labels", b.collision_labels.into_pyarray(py))?;
+        d.set_item("distance_labels", b.distance_labels.into_pyarray(py))?;
+        Ok(d)
+    }
+
+    fn pause(&self) {
+        self.session.pause();
+    }
+    fn resume(&self) {
+        self.session.resume();
+    }
+    fn stop(&self) {
+        self.session.stop();
+    }
+    #[getter]
+    fn finished(&self) -> bool {
+        self.session.is_finished()
+    }
+
+    /// Waits (without the GIL) up to `timeout` seconds; True when finished.
+    fn wait(&self, py: Python<'_>, timeout: f64) -> bool {
+        let t = Duration::from_secs_f64(timeout.clamp(0.0, 1e6));
+        py.detach(|| self.session.wait(t))
+    }
+
+    /// None while running; the result dict when finished; raises
+    /// PlannerError if the planner thread failed.
+    fn result<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyDict>>> {
+        match self.session.result() {
+            None => Ok(None),
+            Some(Err(e)) => Err(e).py_err(),
+            Some(Ok(r)) => {
+                let d = result_dict(py, &self.session.problem().clone(), r.result, "irrt", Some(r.counts))?;
+                Ok(Some(d))
+            }
+        }
+    }
+}
+
+impl NativeSession {
+    fn raise_if_failed(&self) -> PyResult<()> {
+        match self.session.result() {
+            Some(Err(e)) => Err(e).py_err(),
+            _ => Ok(()),
+        }
+    }
+}

@@ -1,0 +1,210 @@
+"""The :class:`Scene`: robot and obstacle parts, space, bounds, start, goal, user paths.
+
+A scene is the editable description of a problem (what a ``.toml`` scene
+file holds, what the built-in scenes are made of); :meth:`Scene.problem`
+turns it into the native :class:`~irrt.problem.Problem` the planners run on,
+after checking what the native core does not: start and goal inside the
+bounds and collision-free, user paths of the right width.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from irrt.errors import InputError, InvalidStateError
+from irrt.geometry import merge
+from irrt.geometry.primitives import TriangleMesh
+from irrt.scene.parts import Part
+
+if TYPE_CHECKING:
+    from irrt.problem import Problem
+
+#: State width per space (irrt's layout: x y theta / x y z qx qy qz qw).
+STATE_LEN = {"se2": 3, "se3": 7}
+LAYOUT = {"se2": "x y theta", "se3": "x y z qx qy qz qw"}
+
+
+@dataclass
+class Scene:
+    """A planning scene. States use irrt's layout; ``bounds_*`` cover x, y (and z for SE(3)).
+
+    ``rotation_weight`` None means OMPL's default (SE(2) 0.5, SE(3) 1.0);
+    ``resolution`` is the motion-validation step as a fraction of the space's
+    maximum extent (OMPL's ``longest_valid_segment_fraction``, default 1 %).
+    ``source`` is the scene file (or ``builtin:NAME``) that errors name.
+    """
+
+    name: str
+    space: str
+    bounds_low: tuple[float, ...]
+    bounds_high: tuple[float, ...]
+    start: np.ndarray
+    goal: np.ndarray
+    robot: list[Part]
+    obstacles: list[Part]
+    user_paths: dict[str, np.ndarray] = field(default_factory=dict)
+    description: str = ""
+    rotation_weight: float | None = None
+    resolution: float = 0.01
+    goal_threshold: float = 1e-6
+    source: str = "<scene>"
+    _cache: dict[str, Any] = field(default_factory=dict, init=False, repr=False, compare=False)
+
+    # ------------------------------------------------------------------ loading
+    @classmethod
+    def load(cls, spec: str | os.PathLike[str]) -> Scene:
+        """A built-in scene by name (``irrt scene list``) or a ``.toml`` scene file."""
+        from irrt import scenes
+        from irrt.scene.tomlfile import read_scene
+
+        text = os.fspath(spec)
+        if text in scenes.names() and not os.path.exists(text):
+            return scenes.scene(text)
+        if text.endswith(".toml") or os.path.isfile(text):
+            return read_scene(text)
+        raise InputError(f"no such scene file or built-in scene (built-in: {', '.join(scenes.names())})", file=text)
+
+    def save(self, path: str | os.PathLike[str], *, user_path_files: bool = False) -> None:
+        """Write the scene as a ``.toml`` file that :meth:`load` reads back (see docs/scenes.md).
+
+        With ``user_path_files`` each user path goes to ``STEM_<path>.path``
+        beside it instead of inline. Mesh parts keep their file names,
+        rewritten relative to the new file's folder.
+        """
+        from irrt.scene.tomlfile import write_scene
+
+        write_scene(self, path, user_path_files=user_path_files)
+
+    # ------------------------------------------------------------------ geometry
+    @property
+    def state_len(self) -> int:
+        return STATE_LEN[self.space]
+
+    @property
+    def dof(self) -> int:
+        return 3 if self.space == "se2" else 6
+
+    def robot_mesh(self) -> TriangleMesh:
+        """All robot parts in the robot frame (cached)."""
+        if "robot" not in self._cache:
+            self._cache["robot"] = merge([p.mesh() for p in self.robot])
+        return self._cache["robot"]
+
+    def environment_mesh(self) -> TriangleMesh:
+        """All obstacles in the world frame (cached)."""
+        if "env" not in self._cache:
+            self._cache["env"] = merge([p.mesh() for p in self.obstacles])
+        return self._cache["env"]
+
+    # ------------------------------------------------------------------ problem
+    def problem(self) -> Problem:
+        """The native problem (cached), after checking start, goal and user paths.
+
+        Raises InputError naming :attr:`source` and the field: ``start`` or
+        ``goal`` out of bounds or in collision, ``user_paths.NAME`` of the
+        wrong width or non-finite.
+        """
+        if "problem" in self._cache:
+            return self._cache["problem"]
+        from irrt.problem import Problem
+
+        self.check_shape()
+        robot, env = self.robot_mesh(), self.environment_mesh()
+        if not len(robot[1]):
+            raise InputError("the robot has no parts", file=self.source, field="robot")
+        try:
+            problem = Problem.from_arrays(
+                space=self.space,
+                bounds_low=self.bounds_low,
+                bounds_high=self.bounds_high,
+                robot=robot,
+                environment=env,
+                start=self.start,
+                goal=self.goal,
+                name=self.name,
+                source=self.source,
+                rotation_weight=self.rotation_weight,
+                resolution=self.resolution,
+                goal_threshold=self.goal_threshold,
+                user_paths=self.user_paths,
+            )
+        except InputError as e:
+            raise InputError(e.message, file=self.source, field=e.field) from None
+        for key in ("start", "goal"):
+            state = getattr(self, key)
+            if not problem.native.is_valid(state.reshape(1, -1))[0]:
+                what = self._out_of_bounds(state)
+                raise InvalidStateError(what or "is in collision", file=self.source, field=key)
+        self._cache["problem"] = problem
+        return problem
+
+    def check_shape(self) -> None:
+        """Sizes and values of bounds, start, goal, weights and user paths (InputError naming the field)."""
+        src, n, k = self.source, self.state_len, 2 if self.space == "se2" else 3
+        if self.space not in STATE_LEN:
+            raise InputError(f"must be 'se2' or 'se3', got {self.space!r}", file=src, field="space")
+        for key in ("bounds_low", "bounds_high"):
+            v = getattr(self, key)
+            if len(v) != k or not all(math.isfinite(x) for x in v):
+                raise InputError(f"needs {k} finite numbers for {self.space}", file=src, field=key.replace("_", "."))
+        for a, (lo, hi) in zip("xyz", zip(self.bounds_low, self.bounds_high)):
+            if not lo < hi:
+                raise InputError(f"low {lo} is not below high {hi} on {a}", file=src, field="bounds")
+        for key in ("start", "goal"):
+            v = np.asarray(getattr(self, key), dtype=np.float64)
+            if v.shape != (n,) or not np.all(np.isfinite(v)):
+                raise InputError(f"needs {n} finite numbers ({LAYOUT[self.space]})", file=src, field=key)
+            if self.space == "se3" and not np.linalg.norm(v[3:]) > 1e-9:
+                raise InputError("quaternion must not be zero", file=src, field=key)
+        if self.rotation_weight is not None and not (math.isfinite(self.rotation_weight) and self.rotation_weight >= 0):
+            raise InputError(f"must be a finite number >= 0, got {self.rotation_weight}", file=src, field="rotation_weight")
+        if not (math.isfinite(self.resolution) and 0 < self.resolution <= 1):
+            raise InputError(f"must be in (0, 1], got {self.resolution}", file=src, field="resolution")
+        if not (math.isfinite(self.goal_threshold) and self.goal_threshold >= 0):
+            raise InputError(f"must be a finite number >= 0, got {self.goal_threshold}", file=src, field="goal_threshold")
+        for name, path in self.user_paths.items():
+            p = np.asarray(path)
+            if p.ndim != 2 or p.shape[1] != n or len(p) < 1:
+                raise InputError(f"expected rows of {n} values ({LAYOUT[self.space]}), got shape {p.shape}",
+                                 file=src, field=f"user_paths.{name}")  # fmt: skip
+            if not np.all(np.isfinite(p)):
+                raise InputError("contains NaN or infinity", file=src, field=f"user_paths.{name}")
+
+    def _out_of_bounds(self, state: np.ndarray) -> str | None:
+        k = len(self.bounds_low)
+        for i, a in enumerate("xyz"[:k]):
+            if not self.bounds_low[i] <= state[i] <= self.bounds_high[i]:
+                return f"{a} = {state[i]} is outside the bounds [{self.bounds_low[i]}, {self.bounds_high[i]}]"
+        if self.space == "se2" and not -math.pi <= state[2] <= math.pi:
+            return f"theta = {state[2]} is outside [-pi, pi]"
+        return None
+
+    # ------------------------------------------------------------------ outputs
+    def export_ompl(self, directory: str | os.PathLike[str]) -> Any:
+        """Write an OMPL.app problem (``NAME.cfg``, STL meshes, ``NAME_<path>.path``); see :mod:`irrt.scene.export`."""
+        from irrt.scene.export import export_ompl
+
+        return export_ompl(self, directory)
+
+    def render(self, out: str | os.PathLike[str], **options: Any) -> None:
+        """A PNG: top view for SE(2), 3D view for SE(3); see :func:`irrt.scene.render.render_scene`."""
+        from irrt.scene.render import render_scene
+
+        render_scene(self, out, **options)
+
+    def describe(self) -> dict[str, Any]:
+        return {
+            "name": self.name,
+            "space": self.space,
+            "dof": self.dof,
+            "description": self.description,
+            "robot_parts": len(self.robot),
+            "obstacles": len(self.obstacles),
+            "user_paths": {k: len(v) for k, v in self.user_paths.items()},
+            "source": self.source,
+        }
