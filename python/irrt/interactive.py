@@ -90,6 +90,7 @@ class Session:
         time_limit: float | None = None,
         max_iterations: int | None = None,
         max_nodes: int | None = None,
+        _panic_at_iteration: int | None = None,
     ) -> None:
         self.problem = problem
         self.planner = planner or IRRT()
@@ -99,6 +100,7 @@ class Session:
         if all(v is None for v in self._limits.values()):
             self._limits["time_limit"] = 3600.0 * 24  # an interactive session runs until stopped
         self._native: _core.NativeSession | None = None
+        self._fault = _panic_at_iteration  # fault injection for the tests
 
     @property
     def native(self) -> _core.NativeSession:
@@ -114,6 +116,7 @@ class Session:
             self.planner.native(self.seed),
             user=self.user.native(self.problem) if self.user else None,
             **self._limits,
+            _panic_at_iteration=self._fault,
         )
         return self
 

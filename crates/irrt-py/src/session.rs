@@ -25,7 +25,9 @@ pub struct NativeSession {
 impl NativeSession {
     /// Builds the planner and starts its thread.
     #[new]
-    #[pyo3(signature = (problem, config, *, user=None, time_limit=None, max_iterations=None, max_nodes=None))]
+    #[pyo3(signature = (problem, config, *, user=None, time_limit=None, max_iterations=None, max_nodes=None,
+                        _panic_at_iteration=None))]
+    #[allow(clippy::too_many_arguments)]
     fn new(
         py: Python<'_>,
         problem: &NativeProblem,
@@ -34,6 +36,7 @@ impl NativeSession {
         time_limit: Option<f64>,
         max_iterations: Option<u64>,
         max_nodes: Option<usize>,
+        _panic_at_iteration: Option<u64>,
     ) -> PyResult<Self> {
         let ptc = termination(time_limit, max_iterations, max_nodes)?;
         let p = problem.problem.clone();
@@ -42,7 +45,7 @@ impl NativeSession {
             None => None,
         };
         let cfg = config.config.clone();
-        let session = py.detach(|| Session::start(p, cfg, sim, ptc)).py_err()?;
+        let session = py.detach(|| Session::start_with_fault(p, cfg, sim, ptc, _panic_at_iteration)).py_err()?;
         Ok(NativeSession { session })
     }
 

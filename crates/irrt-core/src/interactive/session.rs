@@ -67,6 +67,18 @@ pub struct Session {
 impl Session {
     /// Builds the planner (errors surface here) and starts its thread.
     pub fn start(problem: Problem, config: IrrtConfig, user: Option<SimulatedUser>, ptc: Termination) -> Result<Self> {
+        Self::start_with_fault(problem, config, user, ptc, None)
+    }
+
+    /// As `start`; with `panic_at_iteration`, the planner thread panics at
+    /// that iteration (fault injection, for the tests of panic handling).
+    pub fn start_with_fault(
+        problem: Problem,
+        config: IrrtConfig,
+        user: Option<SimulatedUser>,
+        ptc: Termination,
+        panic_at_iteration: Option<u64>,
+    ) -> Result<Self> {
         let planner = IrrtPlanner::new(problem.clone(), config)?;
         let stop_flag = Arc::new(AtomicBool::new(false));
         let shared = Arc::new(Shared {
@@ -88,7 +100,7 @@ impl Session {
         let thread_shared = shared.clone();
         let handle = std::thread::Builder::new()
             .name("irrt-planner".into())
-            .spawn(move || run_planner(thread_shared, planner, source, ptc))
+            .spawn(move || run_planner(thread_shared, planner, source, ptc, panic_at_iteration))
             .map_err(|e| IrrtError::PlannerFailure(format!("cannot start the planner thread: {e}")))?;
         let scale = metric_scale(&problem.si.space);
         Ok(Session { shared, handle: Some(handle), problem, scale })
@@ -201,11 +213,20 @@ impl Drop for Session {
     }
 }
 
-fn run_planner(shared: Arc<Shared>, mut planner: IrrtPlanner, mut source: UserSource, ptc: Termination) {
+fn run_planner(
+    shared: Arc<Shared>,
+    mut planner: IrrtPlanner,
+    mut source: UserSource,
+    ptc: Termination,
+    panic_at_iteration: Option<u64>,
+) {
     let t0 = Instant::now();
     let outcome = catch_unwind(AssertUnwindSafe(|| {
         let mut dirty = Vec::new();
         let result = planner.solve_with(&ptc, &mut source, |p, _| {
+            if panic_at_iteration == Some(p.iterations()) {
+                panic!("injected fault at iteration {}", p.iterations());
+            }
             p.take_dirty(&mut dirty);
             publish(&shared, p, &mut dirty, t0, false);
             loop {

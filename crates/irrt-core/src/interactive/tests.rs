@@ -203,3 +203,38 @@ fn a_simulated_user_through_the_gap_solves_and_same_seed_same_tree() {
     let p = problem(0.6);
     assert!(crate::path::validate_path(&p.si, &a.path).is_ok());
 }
+
+#[test]
+fn session_follows_the_user_and_survives_a_panic() {
+    use super::session::Session;
+    use std::time::Duration;
+    let cfg = IrrtConfig { sampler: SamplerKind::Mag, sigma: Some(0.3), seed: 3, ..IrrtConfig::default() };
+    let s = Session::start(problem(0.0), cfg.clone(), None, Termination::new().with_max_iterations(50_000_000)).unwrap();
+    s.set_user(&[-2.0, 6.0, 0.0], None).unwrap();
+    // Wait (as a safety net, not an assertion) for the tree to grow.
+    let mut tries = 0;
+    while s.feedback().nodes < 400 && tries < 2000 {
+        std::thread::sleep(Duration::from_millis(5));
+        tries += 1;
+    }
+    s.pause();
+    std::thread::sleep(Duration::from_millis(100));
+    let f = s.feedback();
+    assert!(f.paused && f.nodes >= 400);
+    let nodes = s.nodes_since(0);
+    let near = nodes.states.chunks_exact(3).filter(|q| (q[0] + 2.0).hypot(q[1] - 6.0) < 1.5).count();
+    assert!(near * 2 > nodes.parents.len(), "most nodes near the user: {near} of {}", nodes.parents.len());
+    let frozen = s.feedback().iteration;
+    std::thread::sleep(Duration::from_millis(50));
+    assert_eq!(s.feedback().iteration, frozen, "paused means no growth");
+    s.stop();
+    assert!(s.wait(Duration::from_secs(10)));
+    assert!(s.result().is_some_and(|r| r.is_ok()));
+
+    let s = Session::start_with_fault(problem(0.0), cfg, None, Termination::new().with_max_iterations(1000), Some(5)).unwrap();
+    assert!(s.wait(Duration::from_secs(10)));
+    match s.result() {
+        Some(Err(e)) => assert!(e.to_string().contains("injected fault"), "{e}"),
+        other => panic!("expected a reported panic, got {other:?}"),
+    }
+}
