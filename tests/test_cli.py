@@ -38,7 +38,7 @@ def test_plan_json_and_path_file_round_trip(tmp_path, slot):
 
 def test_validate_reports_first_bad_index(tmp_path):
     path = tmp_path / "bad.path"
-    path.write_text("-6 -5 1.5707963\n0 0 0\n6 5 1.5707963\n")
+    path.write_text("-6 -5 1.5707963\n0 5 0\n6 5 1.5707963\n")  # state 1 lies in the wall
     v = run("validate", "slot", str(path))
     assert v.returncode == 1
     assert "state 1" in v.stdout
@@ -97,7 +97,7 @@ def test_bad_input_one_line_exit_2(tmp_path, overrides, extra_args, expect):
     lines = [ln for ln in p.stderr.splitlines() if ln.strip()]
     assert "Traceback" not in p.stderr
     assert expect in p.stderr, p.stderr
-    assert len(lines) <= 2, p.stderr  # argparse prints usage + one error line
+    assert len(lines) == 1, p.stderr
 
 
 def test_missing_problem_file_exit_2():
@@ -112,3 +112,31 @@ def test_scene_list_names_the_builtins():
 
     for name in scenes.names():
         assert name in p.stdout
+
+
+def test_plan_irrt_with_a_user_path_file(tmp_path, slot):
+    user = tmp_path / "user.path"
+    user.write_text("-6 -5 1.5707963\n-3 0 0\n3 0 0\n6 5 1.5707963\n")
+    out = tmp_path / "irrt.path"
+    p = run("plan", "slot", "--planner", "irrt", "--sampler", "mag", "--sigma", "0.5", "--user-path", str(user),
+            "--user-speed", "0.005", "--user-jitter", "0.05", "--seed", "1", "--max-iterations", "200000", "--json",
+            "--path-out", str(out))
+    assert p.returncode == 0, p.stderr
+    doc = json.loads(p.stdout)
+    assert doc["solved"] and doc["planner"] == "irrt"
+    assert sum(doc["extensions"].values()) == doc["iterations"]
+    assert FclChecker(slot).path_is_valid(slot, np.loadtxt(out))
+
+
+@pytest.mark.parametrize(
+    "args, expect",
+    [
+        (["--user-path", "nowhere.path", "--user-speed", "0.1"], "nowhere.path"),
+        (["--sampler", "magic"], "magic"),
+        (["--alpha", "2"], "alpha"),
+        (["--user-speed", "0.1"], "--user-path"),
+    ],
+)
+def test_plan_irrt_bad_input_exit_2(args, expect):
+    p = run("plan", "slot", "--planner", "irrt", "--max-iterations", "10", *args)
+    assert p.returncode == 2 and expect in p.stderr and "Traceback" not in p.stderr, p.stderr

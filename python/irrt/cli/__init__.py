@@ -21,8 +21,15 @@ EXIT_INTERRUPTED = 130
 COMMANDS = (plan, validate, scene)
 
 
+class _Parser(argparse.ArgumentParser):
+    """argparse, but a usage error is one line (and exit code 2), not the whole usage block."""
+
+    def error(self, message: str) -> None:  # type: ignore[override]
+        self.exit(EXIT_BAD_INPUT, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
+
+
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="irrt", description="Interactive motion planning (I-RRT) for CAD scenes.")
+    parser = _Parser(prog="irrt", description="Interactive motion planning (I-RRT) for CAD scenes.")
     sub = parser.add_subparsers(dest="command", required=True)
     for command in COMMANDS:
         command.add_parser(sub)

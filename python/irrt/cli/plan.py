@@ -22,7 +22,55 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--simplify", action="store_true", help="shortcut the path (re-validated)")
     p.add_argument("--path-out", metavar="FILE", help="write the path in OMPL's .path layout")
     p.add_argument("--json", action="store_true", help="print one JSON object")
+    add_irrt_arguments(p)
     p.set_defaults(run=run)
+
+
+def add_irrt_arguments(p: argparse.ArgumentParser) -> None:
+    """I-RRT's options (also used by other commands that run I-RRT)."""
+    from irrt.interactive import CLOCKS, SAMPLERS
+
+    g = p.add_argument_group("I-RRT (--planner irrt)")
+    g.add_argument("--sampler", choices=SAMPLERS, default="irrt")
+    g.add_argument("--sigma", type=number(float, positive=True), help="sampler std dev, scene units (default 2%% of the extent)")
+    g.add_argument("--alpha", type=number(float, unit=True), default=0.5, help="user share of Fr (default 0.5)")
+    g.add_argument("--p", type=number(int, positive=True), default=10, help="nodes in Fa's centre of mass (default 10)")
+    g.add_argument("--user-path", metavar="FILE|NAME", help="a .path file or a scene's named user path")
+    g.add_argument("--user-speed", type=number(float, positive=True), help="C-space distance per --user-clock unit")
+    g.add_argument("--user-clock", choices=CLOCKS, default="iterations")
+    g.add_argument("--user-jitter", type=number(float), default=0.0, help="Gaussian user imprecision (scene units)")
+
+
+def irrt_from_args(args: argparse.Namespace, problem):
+    """The IRRT config and the simulated user (or None) the arguments describe."""
+    from irrt.errors import InputError
+    from irrt.interactive import IRRT, SimulatedUser
+
+    config = IRRT(sampler=args.sampler, alpha=args.alpha, p=args.p, sigma=args.sigma)
+    if args.user_path is None:
+        if args.user_speed is not None:
+            raise InputError("--user-speed needs --user-path", field="--user-speed")
+        return config, None
+    if args.user_speed is None:
+        raise InputError("--user-path needs --user-speed", field="--user-speed")
+    return config, SimulatedUser(
+        load_user_path(problem, args.user_path), speed=args.user_speed, clock=args.user_clock, jitter=args.user_jitter
+    )
+
+
+def load_user_path(problem, spec: str):
+    """A scene's named user path, else a .path file."""
+    import os
+
+    from irrt.errors import InputError
+    from irrt.io.pathfile import read_path
+
+    if spec in problem.user_paths:
+        return problem.user_paths[spec]
+    if os.path.exists(spec):
+        return read_path(spec, problem.space)
+    known = ", ".join(problem.user_paths) or "none"
+    raise InputError(f"no such file or named user path (this problem's: {known})", file=spec, field="--user-path")
 
 
 def run(args: argparse.Namespace) -> int:
@@ -33,9 +81,17 @@ def run(args: argparse.Namespace) -> int:
     time_limit = args.time_limit
     if time_limit is None and args.max_iterations is None:
         time_limit = 30.0
+    planner, user = args.planner, None
+    if planner == "irrt":
+        planner, user = irrt_from_args(args, problem)
+    elif args.user_path is not None:
+        from irrt.errors import InputError
+
+        raise InputError("a simulated user needs --planner irrt", field="--user-path")
     result = plan(
         problem,
-        args.planner,
+        planner,
+        user=user,
         seed=args.seed,
         time_limit=time_limit,
         max_iterations=args.max_iterations,
@@ -66,6 +122,11 @@ def _print_result(name: str, result) -> None:
         ("iterations", str(result.iterations)),
         ("nodes", str(result.nodes)),
         ("validity checks", str(result.checks)),
+        *(
+            [("extensions", ", ".join(f"{k} {v}" for k, v in result.extensions.items()))]
+            if result.extensions
+            else []
+        ),
         ("path states", str(len(result.path))),
         ("path length", "-" if result.path_length is None else f"{result.path_length:.4f}"),
     ]
