@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 import trimesh
 
-from conftest import OMPLAPP
+from conftest import omplapp_cfg
 from irrt.errors import InputError, MeshError
 from irrt.io.cfg import load_cfg_geometry, read_cfg
 from irrt.io.mesh import assimp_vertex_mean, load_mesh
@@ -111,7 +111,8 @@ def test_readconfig_syntax(folder):
     text = (
         "# header comment\nignored = 1\n[benchmark]\nrun_count=3\n[ problem ]\n"
         "robot=robot.stl # trailing comment\n\t world =\tworld.stl  \nnot a key line\n"
-        "start.x=5\nstart.x=1\n" + "".join(f"{k}={v}\n" for k, v in SE2.items() if k not in ("start.x", "robot", "world"))
+        "start.x=5\nstart.x=1\n"
+        + "".join(f"{k}={v}\n" for k, v in SE2.items() if k not in ("start.x", "robot", "world"))
     )
     path = folder / "syntax.cfg"
     path.write_text(text)
@@ -199,9 +200,7 @@ TOOL_TRIANGLES = {  # robot and environment triangles the tool hands to FCL
 
 @pytest.mark.parametrize("rel", sorted(TOOL_EXTENTS))
 def test_every_shared_problem_parses_like_the_peer_tool(rel):
-    path = OMPLAPP / rel
-    if not path.exists():
-        pytest.skip(f"OMPL.app benchmark problems not found at {OMPLAPP}")
+    path = omplapp_cfg(rel)  # skips when the shared folder is absent
     p = read_cfg(path)
     assert p.space == ("se2" if rel.startswith("2D") else "se3")
     k = 2 if p.space == "se2" else 3
@@ -214,4 +213,5 @@ def test_every_shared_problem_parses_like_the_peer_tool(rel):
     assert round(extent, 3) == pytest.approx(TOOL_EXTENTS[rel], abs=1.5e-3)
     g = load_cfg_geometry(p)
     assert (len(g.robot_triangles), len(g.env_triangles)) == TOOL_TRIANGLES[rel]
-    assert rel != "3D/alpha-1.5.cfg" or (p.planner_options["rrt"] == {"range": "10"} and p.extra == {"sampler": "obstacle_based"})
+    if rel == "3D/alpha-1.5.cfg":
+        assert p.planner_options["rrt"] == {"range": "10"} and p.extra == {"sampler": "obstacle_based"}

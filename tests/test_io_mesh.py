@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 import trimesh
 
-from conftest import OMPLAPP
+from conftest import omplapp_cfg
 from irrt.errors import MeshError
 from irrt.io.collada import parse_floats
 from irrt.io.mesh import assimp_vertex_mean, load_mesh
@@ -269,9 +269,7 @@ TOOL_CENTRES = {
 def test_robot_centre_and_vertex_count_match_the_peer_tool(rel):
     from irrt.io.cfg import read_cfg
 
-    path = OMPLAPP / rel
-    if not path.exists():
-        pytest.skip(f"OMPL.app benchmark problems not found at {OMPLAPP}")
+    path = omplapp_cfg(rel)  # skips when the shared folder is absent
     *centre, n = TOOL_CENTRES[rel]
     robot = load_mesh(read_cfg(path).robot_mesh_path)
     assert len(robot.assimp_vertices) == n

@@ -81,6 +81,7 @@ impl NativeSession {
         d.set_item("elapsed_s", f.elapsed_s)?;
         d.set_item("paused", f.paused)?;
         d.set_item("finished", f.finished)?;
+        d.set_item("user_latency_iterations", f.user_latency_iterations)?;
         Ok(d)
     }
 

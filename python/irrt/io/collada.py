@@ -7,12 +7,13 @@ assimp's number parser (``fast_atof``, not correctly rounded), one vertex per
 face corner carrying the inputs of that corner, the ``<unit>``/``<up_axis>``
 root transform (``Z_UP``: (x, y, z) -> (x, z, -y)), and the scene-graph
 flattening of ``aiProcess_OptimizeGraph`` with float32 matrix products and
-inverses in assimp's operation order. This module reproduces the importer and
-that scene-graph step; the per-mesh steps (triangulation, normals, vertex
-joining) are in :mod:`irrt.io.mesh`. Written from reading assimp 5.2.5
-(``ColladaParser.cpp``, ``ColladaLoader.cpp``, ``OptimizeGraph.cpp``,
-``fast_atof.h``, ``matrix4x4.inl``). Skinned or morphed geometry
-(``<library_controllers>``) is refused rather than imported differently.
+inverses in assimp's operation order. This module reproduces the importer
+(and the float32 helpers it needs); the post-processing steps are in
+:mod:`irrt.io.mesh`. Written from reading assimp 5.2.5 (``ColladaParser.cpp``,
+``ColladaLoader.cpp``, ``fast_atof.h``, ``matrix4x4.inl``), not copied.
+Skinned or morphed geometry (``<library_controllers>``) is refused rather
+than imported differently; a scene without geometry is refused too (assimp
+would make a mesh of the node skeleton).
 """
 
 from __future__ import annotations
@@ -20,6 +21,7 @@ from __future__ import annotations
 import ctypes
 import ctypes.util
 import re
+from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -33,34 +35,18 @@ class ColladaFormatError(ValueError):
 
 
 # ----------------------------------------------------------- float32 libm
-def _libm(name: str, nargs: int):
-    """glibc's float function ``name`` (what assimp calls), else None."""
+def _libm(name: str, nargs: int) -> Callable[..., np.float32]:
+    """glibc's float function ``name``, which assimp calls (numpy's float32 ufunc if unavailable)."""
+    fallback = {"powf": np.power, "cosf": np.cos, "sinf": np.sin, "acosf": np.arccos}[name]
     try:
         fn = getattr(ctypes.CDLL(ctypes.util.find_library("m") or "libm.so.6"), name)
     except (OSError, AttributeError):
-        return None
+        return lambda *args: fallback(*(F32(a) for a in args))
     fn.restype, fn.argtypes = ctypes.c_float, [ctypes.c_float] * nargs
-    return fn
+    return lambda *args: F32(fn(*args))
 
 
-_POWF, _COSF, _SINF, _ACOSF = (_libm(n, k) for n, k in (("powf", 2), ("cosf", 1), ("sinf", 1), ("acosf", 1)))
-
-
-def powf(x, y) -> np.float32:
-    """``std::pow(float, float)`` as assimp gets it (glibc), numpy's otherwise."""
-    return F32(_POWF(x, y)) if _POWF else np.power(F32(x), F32(y))
-
-
-def cosf(x) -> np.float32:
-    return F32(_COSF(x)) if _COSF else np.cos(F32(x))
-
-
-def sinf(x) -> np.float32:
-    return F32(_SINF(x)) if _SINF else np.sin(F32(x))
-
-
-def acosf(x) -> np.float32:
-    return F32(_ACOSF(x)) if _ACOSF else np.arccos(F32(x))
+powf, cosf, sinf, acosf = (_libm(n, k) for n, k in (("powf", 2), ("cosf", 1), ("sinf", 1), ("acosf", 1)))
 
 
 # ------------------------------------------------------------ numbers
@@ -86,11 +72,11 @@ def _atof_at(s: str, pos: int) -> tuple[np.float32, int]:
         raise ColladaFormatError(f"cannot parse {s[pos:pos + 20]!r} as a number")
     if len(ip) > 19 or (ip and int(ip) >= 2**64) or (edigits and len(edigits) > 19):
         raise ColladaFormatError(f"number too long: {s[pos:pos + 30]!r}")
-    f = F32(int(ip)) if ip else F32(0)
+    f = F32(np.uint64(int(ip))) if ip else F32(0)  # uint64 -> float, rounded once
     if frac is not None:  # up to 15 digits, scaled in double, added in float
         f = F32(f + F32(float(int(frac[:15])) * _FRAC_SCALE[min(len(frac), 15)]))
     if edigits:
-        e = F32(int(edigits))
+        e = F32(np.uint64(int(edigits)))
         f = F32(f * powf(F32(10), -e if esign == "-" else e))
     return (-f if sign == "-" else f), m.end()
 
@@ -142,7 +128,8 @@ def _ints(text: str | None, what: str) -> np.ndarray:
         raise ColladaFormatError(f"bad integer in <{what}>") from None
 
 
-def _attr_int(el, name: str, default: int = 0) -> int:
+def _attr_int(el: etree._Element, name: str, default: int = 0) -> int:
+    """An integer attribute as pugixml's as_int reads it (leading digits; else ``default``)."""
     m = re.match(r"\s*([+-]?\d+)", el.get(name, ""))
     return int(m.group(1)) if m else default
 
@@ -225,11 +212,10 @@ class AiNode:
 
 @dataclass
 class AiScene:
-    """The imported scene after assimp's scene-graph step."""
+    """An imported scene: its meshes and the root of its node tree."""
 
     meshes: list[AiMesh]
     root: AiNode
-
 
 
 def read_collada(path: str) -> tuple[AiScene, set[str]]:
@@ -243,7 +229,7 @@ def read_collada(path: str) -> tuple[AiScene, set[str]]:
         return _Document(fh.read()).build_scene()
 
 
-def xml_root(data: bytes):
+def xml_root(data: bytes) -> etree._Element:
     """Parse without network access, entity expansion or comments."""
     parser = etree.XMLParser(resolve_entities=False, no_network=True, huge_tree=True,
                              remove_comments=True, remove_pis=True)  # fmt: skip
@@ -253,21 +239,24 @@ def xml_root(data: bytes):
         raise ColladaFormatError(f"malformed XML: {e}") from None
 
 
-def _local(el) -> str:
+def _local(el: etree._Element) -> str:
+    """The element name without namespace (assimp's pugixml ignores the default namespace)."""
     return el.tag.rpartition("}")[2] if isinstance(el.tag, str) else ""
 
 
-def _children(el) -> list:
+def _children(el: etree._Element) -> list[etree._Element]:
+    """Child elements (not comments or entities)."""
     return [c for c in el if isinstance(c.tag, str)]
 
 
-def _descendants(el) -> list:
+def _descendants(el: etree._Element) -> list[etree._Element]:
     """Descendant elements in document order (assimp's pre-order XmlNodeIterator)."""
     return [c for c in el.iterdescendants() if isinstance(c.tag, str)]
 
 
 _KINDS = {"POSITION": "position", "TEXCOORD": "tex", "NORMAL": "normal", "COLOR": "color", "VERTEX": "vertex",
-          "BINORMAL": "bitangent", "TEXBINORMAL": "bitangent", "TANGENT": "tangent", "TEXTANGENT": "tangent"}  # fmt: skip
+          "BINORMAL": "bitangent", "TEXBINORMAL": "bitangent", "TANGENT": "tangent",
+          "TEXTANGENT": "tangent"}  # fmt: skip
 _PADS = {"normal": (0, 1, 0), "tangent": (1, 0, 0), "bitangent": (0, 0, 1)}  # texture coordinates pad with 0
 _SUB = {"X": 0, "R": 0, "S": 0, "U": 0, "Y": 1, "G": 1, "T": 1, "V": 1, "Z": 2, "B": 2, "P": 2, "A": 3}
 _UP = {"X_UP": [[0, -1, 0, 0], [1, 0, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]],
@@ -275,7 +264,7 @@ _UP = {"X_UP": [[0, -1, 0, 0], [1, 0, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]],
 _TRANSFORMS = {"matrix": 16, "translate": 3, "scale": 3, "rotate": 4, "lookat": 9, "skew": 7}
 
 
-@dataclass
+@dataclass(eq=False)
 class _Accessor:
     count: int
     offset: int
@@ -285,7 +274,7 @@ class _Accessor:
     data: np.ndarray | None = None
 
 
-@dataclass
+@dataclass(eq=False)
 class _Input:
     kind: str
     accessor: str
@@ -384,7 +373,8 @@ class _Document:
                 self.locked |= {c.get("target", "").split("/")[0] for c in _descendants(el) if _local(c) == "channel"}
 
     # ------------------------------------------------------------ header
-    def _asset(self, el) -> None:
+    def _asset(self, el: etree._Element) -> None:
+        """<unit meter> (a bad value keeps 1, as assimp) and <up_axis> (compared verbatim)."""
         for c in _children(el):
             if _local(c) == "unit":
                 self.unit = F32(1)
@@ -396,7 +386,8 @@ class _Document:
             elif _local(c) == "up_axis":
                 self.up = c.text or ""
 
-    def _scene(self, el) -> None:
+    def _scene(self, el: etree._Element) -> None:
+        """<scene>: the visual scene (defined earlier in the file) is the root node."""
         for c in _children(el):
             if _local(c) == "instance_visual_scene":
                 url = c.get("url", "")
@@ -407,7 +398,8 @@ class _Document:
                 self.scene = self.nodes[url[1:]]
 
     # ------------------------------------------------------------ nodes
-    def _node(self, el, node: _Node | None) -> None:
+    def _node(self, el: etree._Element, node: _Node | None) -> None:
+        """ColladaParser::ReadSceneNode: children, transforms and instances (library nodes if ``node`` is None)."""
         for c in _children(el):
             tag = _local(c)
             if tag == "node":
@@ -424,6 +416,8 @@ class _Document:
             elif tag in ("instance_node", "instance_geometry", "instance_controller", "instance_camera",
                          "instance_light"):  # fmt: skip
                 url = c.get("url", "")
+                if tag in ("instance_node", "instance_camera", "instance_light") and "url" not in c.attrib:
+                    continue
                 if not url.startswith("#"):
                     if tag == "instance_node":
                         continue  # assimp logs and skips it
@@ -442,7 +436,8 @@ class _Document:
                     node.geometries.append((url[1:], mats))
 
     # ------------------------------------------------------------ geometry
-    def _mesh(self, m, geo: _Geometry) -> None:
+    def _mesh(self, m: etree._Element, geo: _Geometry) -> None:
+        """ColladaParser::ReadMesh: sources, vertices and primitives in document (pre-)order."""
         for el in _descendants(m):
             tag = _local(el)
             if tag == "source":
@@ -457,7 +452,8 @@ class _Document:
             elif tag in ("triangles", "lines", "linestrips", "polygons", "polylist", "trifans", "tristrips"):
                 self._primitives(el, geo, tag)
 
-    def _source(self, el) -> None:
+    def _source(self, el: etree._Element) -> None:
+        """A <source>: its float array (assimp's fast_atof) and accessor, by id."""
         for d in _descendants(el):
             tag = _local(d)
             if tag in ("float_array", "IDREF_array", "Name_array"):
@@ -481,16 +477,19 @@ class _Document:
                     raise ColladaFormatError("negative count, offset or stride in <accessor>")
                 self.accessors[el.get("id", "")] = _Accessor(count, offset, stride, src[1:], sub)
 
-    def _input(self, el) -> _Input | None:
+    def _input(self, el: etree._Element) -> _Input | None:
+        """An <input>; None for semantics assimp ignores (after checking its reference, as assimp does)."""
         kind, src = _KINDS.get(el.get("semantic", "")), el.get("source", "")
         if not src.startswith("#"):
             raise ColladaFormatError(f"unknown reference format {src!r} in <input>")
-        inp = _Input(kind or "", src[1:], _attr_int(el, "offset"), _attr_int(el, "set") if kind in ("tex", "color") else 0)
+        uv_set = _attr_int(el, "set") if kind in ("tex", "color") else 0
+        inp = _Input(kind or "", src[1:], _attr_int(el, "offset"), uv_set)
         if min(inp.offset, inp.set) < 0:
             raise ColladaFormatError("negative offset or set in <input>")
         return inp if kind else None
 
-    def _primitives(self, el, geo: _Geometry, tag: str) -> None:
+    def _primitives(self, el: etree._Element, geo: _Geometry, tag: str) -> None:
+        """ColladaParser::ReadIndexData: one submesh; unknown sub-elements are errors, as in assimp."""
         count, inputs, vcount, faces = _attr_int(el, "count"), [], np.zeros(0, np.int64), 0
         if count < 0:
             raise ColladaFormatError(f"negative count in <{tag}>")
@@ -510,7 +509,7 @@ class _Document:
                 raise ColladaFormatError(f"unexpected <{sub}> in <{tag}>")
         geo.submeshes.append((el.get("material", ""), faces))
 
-    def _p(self, el, geo: _Geometry, inputs: list[_Input], count: int, vcount: np.ndarray, tag: str) -> int:
+    def _p(self, el: etree._Element, geo: _Geometry, inputs: list[_Input], count: int, vcount: np.ndarray, tag: str) -> int:
         """One <p>: per-corner attributes appended to the geometry (ColladaParser::ReadPrimitives)."""
         stride = max([1] + [i.offset + 1 for i in inputs])
         vo = next((i.offset for i in reversed(inputs) if i.kind == "vertex"), None)
@@ -524,16 +523,17 @@ class _Document:
             raise ColladaFormatError(f"<{tag}> index count is not a multiple of its inputs")
         if vo is None:
             raise ColladaFormatError(f"<{tag}> has no VERTEX input")
-        for inp in geo.per_vertex + inputs:
-            if inp.kind == "vertex" and inp in inputs:
-                if inp.accessor != geo.vertex_id:
-                    raise ColladaFormatError("unsupported vertex referencing scheme")
-            elif inp.resolved is None:
+        for inp in geo.per_vertex + [i for i in inputs if i.kind != "vertex"]:
+            if inp.resolved is None:
                 acc = self.accessors.get(inp.accessor)
                 if acc is None or (acc.data is None and self.data.get(acc.source) is None):
                     raise ColladaFormatError(f"cannot resolve source {inp.accessor!r}")
                 acc.data = acc.data if acc.data is not None else self.data[acc.source]
                 inp.resolved = acc
+        if any(i.kind == "vertex" and i.accessor != geo.vertex_id for i in inputs):
+            raise ColladaFormatError("unsupported vertex referencing scheme")
+        if tag == "polylist" and len(vcount) < count:
+            raise ColladaFormatError("<polylist> without a <vcount> before its <p>")
         nv, s = len(idx) // stride, np.arange(max(len(idx) // stride - 2, 0))
         if tag in ("lines", "triangles"):
             k = 2 if tag == "lines" else 3

@@ -66,8 +66,10 @@ def load_mesh(path: str | os.PathLike[str]) -> Mesh:
     if ext == ".dae":
         try:
             corners, verts = _load_collada(name)
-        except (ColladaFormatError, OSError, ValueError) as e:  # lxml's XMLSyntaxError is a ValueError
+        except (OSError, ValueError) as e:  # ColladaFormatError is a ValueError
             raise MeshError(f"cannot read COLLADA mesh: {_one_line(e)}", file=name) from None
+        except RecursionError:
+            raise MeshError("cannot read COLLADA mesh: nodes nested too deeply", file=name) from None
         tris = np.arange(len(corners), dtype=np.int64).reshape(-1, 3)
         vertices = corners.astype(np.float64)
     elif ext == ".stl" and (stl := _binary_stl(name)) is not None:  # exact: assimp reads these floats as is
@@ -100,7 +102,10 @@ def assimp_vertex_mean(mesh: Mesh) -> np.ndarray:
 
 
 def _one_line(e: BaseException) -> str:
-    text = " ".join(str(e).split()) or type(e).__name__
+    """An exception as one short line (with its type when the message alone says little)."""
+    text = " ".join(str(e).split())
+    if isinstance(e, (KeyError, IndexError, TypeError, AttributeError)) or not text:
+        text = f"{type(e).__name__} {text}".strip()
     return text if len(text) <= 200 else text[:197] + "..."
 
 
@@ -120,9 +125,9 @@ def _binary_stl(name: str) -> tuple[np.ndarray, np.ndarray] | None:
 
 def _load_trimesh(name: str, kind: str) -> tuple[np.ndarray, np.ndarray]:
     """Vertices and triangles of a trimesh-readable file, scene transforms applied, unprocessed."""
-    try:
-        import trimesh  # noqa: PLC0415  (heavy import, only for these formats)
+    import trimesh  # noqa: PLC0415  (heavy import, only for these formats)
 
+    try:
         loaded = trimesh.load(name, file_type=kind, process=False)
         if isinstance(loaded, trimesh.Scene):
             loaded = loaded.to_geometry() if loaded.geometry else None
@@ -154,7 +159,7 @@ def _load_collada(name: str) -> tuple[np.ndarray, np.ndarray]:
     """The tool's triangle corners and vertex list, both float32 (see module docstring)."""
     scene, locked = read_collada(name)
     if not scene.meshes:  # assimp would substitute a skeleton mesh; there is nothing to collide
-        raise ColladaFormatError("the file has no geometry")
+        raise ColladaFormatError("the scene has no geometry")
     scene = optimize_graph(scene, locked)
     for mesh in scene.meshes:
         _triangulate(mesh)
@@ -277,46 +282,39 @@ def _det4(m: np.ndarray) -> np.float32:
 
 
 def _inv4(m: np.ndarray) -> np.ndarray:
-    """aiMatrix4x4::Inverse (cofactors times 1/det, float32; NaN if singular)."""
+    """aiMatrix4x4::Inverse: each cofactor with assimp's term order, times +-1/det (float32)."""
     det = _det4(m)
     if det == 0:
         return np.full((4, 4), np.nan, F32)
-    i = F32(1) / det
-    (a1, a2, a3, a4), (b1, b2, b3, b4), (c1, c2, c3, c4), (d1, d2, d3, d4) = m
-    return np.array([
-        [i * (b2 * (c3 * d4 - c4 * d3) + b3 * (c4 * d2 - c2 * d4) + b4 * (c2 * d3 - c3 * d2)),
-         -i * (a2 * (c3 * d4 - c4 * d3) + a3 * (c4 * d2 - c2 * d4) + a4 * (c2 * d3 - c3 * d2)),
-         i * (a2 * (b3 * d4 - b4 * d3) + a3 * (b4 * d2 - b2 * d4) + a4 * (b2 * d3 - b3 * d2)),
-         -i * (a2 * (b3 * c4 - b4 * c3) + a3 * (b4 * c2 - b2 * c4) + a4 * (b2 * c3 - b3 * c2))],
-        [-i * (b1 * (c3 * d4 - c4 * d3) + b3 * (c4 * d1 - c1 * d4) + b4 * (c1 * d3 - c3 * d1)),
-         i * (a1 * (c3 * d4 - c4 * d3) + a3 * (c4 * d1 - c1 * d4) + a4 * (c1 * d3 - c3 * d1)),
-         -i * (a1 * (b3 * d4 - b4 * d3) + a3 * (b4 * d1 - b1 * d4) + a4 * (b1 * d3 - b3 * d1)),
-         i * (a1 * (b3 * c4 - b4 * c3) + a3 * (b4 * c1 - b1 * c4) + a4 * (b1 * c3 - b3 * c1))],
-        [i * (b1 * (c2 * d4 - c4 * d2) + b2 * (c4 * d1 - c1 * d4) + b4 * (c1 * d2 - c2 * d1)),
-         -i * (a1 * (c2 * d4 - c4 * d2) + a2 * (c4 * d1 - c1 * d4) + a4 * (c1 * d2 - c2 * d1)),
-         i * (a1 * (b2 * d4 - b4 * d2) + a2 * (b4 * d1 - b1 * d4) + a4 * (b1 * d2 - b2 * d1)),
-         -i * (a1 * (b2 * c4 - b4 * c2) + a2 * (b4 * c1 - b1 * c4) + a4 * (b1 * c2 - b2 * c1))],
-        [-i * (b1 * (c2 * d3 - c3 * d2) + b2 * (c3 * d1 - c1 * d3) + b3 * (c1 * d2 - c2 * d1)),
-         i * (a1 * (c2 * d3 - c3 * d2) + a2 * (c3 * d1 - c1 * d3) + a3 * (c1 * d2 - c2 * d1)),
-         -i * (a1 * (b2 * d3 - b3 * d2) + a2 * (b3 * d1 - b1 * d3) + a3 * (b1 * d2 - b2 * d1)),
-         i * (a1 * (b2 * c3 - b3 * c2) + a2 * (b3 * c1 - b1 * c3) + a3 * (b1 * c2 - b2 * c1))]], F32)  # fmt: skip
+    inv, res = F32(1) / det, np.empty((4, 4), F32)
+    for i in range(4):
+        for j in range(4):
+            x, y, z = (m[r] for r in range(4) if r != j)
+            c1, c2, c3 = (c for c in range(4) if c != i)
+            cof = (x[c1] * (y[c2] * z[c3] - y[c3] * z[c2]) + x[c2] * (y[c3] * z[c1] - y[c1] * z[c3])
+                   + x[c3] * (y[c1] * z[c2] - y[c2] * z[c1]))  # fmt: skip
+            res[i, j] = (inv if (i + j) % 2 == 0 else -inv) * cof
+    return res
 
 
 def _normal_matrix(m: np.ndarray) -> np.ndarray:
-    """aiMatrix3x3(m).Inverse().Transpose(), float32."""
+    """aiMatrix3x3(m).Inverse().Transpose() (float32, assimp's term order)."""
     (a1, a2, a3), (b1, b2, b3), (c1, c2, c3) = m[:3, :3]
     det = a1*b2*c3 - a1*b3*c2 + a2*b3*c1 - a2*b1*c3 + a3*b1*c2 - a3*b2*c1  # fmt: skip
     if det == 0:
         return np.full((3, 3), np.nan, F32)
-    i = F32(1) / det
-    inv = np.array([[i * (b2 * c3 - b3 * c2), -i * (a2 * c3 - a3 * c2), i * (a2 * b3 - a3 * b2)],
-                    [-i * (b1 * c3 - b3 * c1), i * (a1 * c3 - a3 * c1), -i * (a1 * b3 - a3 * b1)],
-                    [i * (b1 * c2 - b2 * c1), -i * (a1 * c2 - a2 * c1), i * (a1 * b2 - a2 * b1)]], F32)  # fmt: skip
-    return inv.T.copy()
+    inv, res = F32(1) / det, np.empty((3, 3), F32)
+    for i in range(3):
+        for j in range(3):
+            x, y = (m[r, :3] for r in range(3) if r != j)
+            k, n = (c for c in range(3) if c != i)
+            res[j, i] = (inv if (i + j) % 2 == 0 else -inv) * (x[k] * y[n] - x[n] * y[k])
+    return res
 
 
 # ------------------------------------------------------------------ per-mesh steps
 def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Row-wise aiVector3D cross product (operator^), float32."""
     return np.stack([a[:, 1] * b[:, 2] - a[:, 2] * b[:, 1], a[:, 2] * b[:, 0] - a[:, 0] * b[:, 2],
                      a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]], axis=1).astype(F32)  # fmt: skip
 
@@ -363,6 +361,8 @@ def _join_vertices(mesh: AiMesh) -> tuple[np.ndarray, np.ndarray]:
     """
     n = len(mesh.positions)
     remap = np.arange(n)
+    if not len(mesh.face_sizes):  # assimp skips meshes without faces (e.g. a polygon it failed to cut)
+        return remap.copy(), remap
     used = np.zeros(n, bool)
     used[mesh.face_index] = True
     idx = np.flatnonzero(used)
@@ -395,12 +395,15 @@ def _join_vertices(mesh: AiMesh) -> tuple[np.ndarray, np.ndarray]:
     for i, j in p:
         if keep[i]:
             keep[j] = False
-    remap[idx] = rep[rank[cls.ravel()]]
-    for r in np.flatnonzero(~keep):  # a merged class maps to the latest kept equal vertex so far
-        cand = np.unique(np.concatenate([p[p[:, 1] == r, 0], p[p[:, 0] == r, 1]]))
-        cand = rep[cand[keep[cand]]]
-        members = idx[rank[cls.ravel()] == r]
-        remap[members] = cand[np.searchsorted(cand, members) - 1]
+    cls = rank[cls.ravel()]  # class of each used vertex, as an index into rep
+    remap[idx] = rep[cls]
+    merged = ~keep  # their vertices map to the latest kept equal vertex that precedes them
+    fwd, back = merged[p[:, 1]] & keep[p[:, 0]], merged[p[:, 0]] & keep[p[:, 1]]
+    key = np.concatenate([p[fwd, 1], p[back, 0]]) * (n + 1) + np.concatenate([rep[p[fwd, 0]], rep[p[back, 1]]])
+    key.sort()
+    member = merged[cls]
+    at = np.searchsorted(key, cls[member] * (n + 1) + idx[member]) - 1
+    remap[idx[member]] = key[at] % (n + 1)
     return rep[keep], remap
 
 
@@ -579,19 +582,19 @@ def _ear_clip(p: np.ndarray) -> list[tuple[int, int, int]]:
     return out + [tuple(rest)]
 
 
-def _area2d(v1, v2, v3) -> float:
+def _area2d(v1: tuple, v2: tuple, v3: tuple) -> float:
     """GetArea2D (double from float inputs); > 0 for (prev, ear, next) means 'not convex'."""
     return 0.5 * (float(v1[0]) * (float(v3[1]) - float(v2[1])) + float(v2[0]) * (float(v1[1]) - float(v3[1]))
                   + float(v3[0]) * (float(v2[1]) - float(v1[1])))  # fmt: skip
 
 
-def _in_triangle(p0, p1, p2, pp) -> bool:
+def _in_triangle(p0: tuple, p1: tuple, p2: tuple, pp: tuple) -> bool:
     """PointInTriangle2D: float32 differences and dot products, double barycentrics."""
     v0 = (F32(p1[0] - p0[0]), F32(p1[1] - p0[1]))
     v1 = (F32(p2[0] - p0[0]), F32(p2[1] - p0[1]))
     v2 = (F32(pp[0] - p0[0]), F32(pp[1] - p0[1]))
 
-    def dot(a, b) -> float:
+    def dot(a: tuple, b: tuple) -> float:
         return float(F32(a[0] * b[0] + a[1] * b[1]))
 
     d00, d11, d01, d02, d12 = dot(v0, v0), dot(v1, v1), dot(v0, v1), dot(v0, v2), dot(v1, v2)

@@ -84,10 +84,10 @@ def normalize_quaternions(q: np.ndarray) -> np.ndarray:
     2 / (1 + |q|^2); |q|^2 < 1e-6: identity; else divide by |q|.
     """
     q = np.array(q, dtype=np.float64).reshape(-1, 4)
-    nrmsq = q[:, 0] * q[:, 0] + q[:, 1] * q[:, 1] + q[:, 2] * q[:, 2] + q[:, 3] * q[:, 3]
-    near = np.abs(1.0 - nrmsq) < 2.107342e-08
-    with np.errstate(divide="ignore", invalid="ignore"):
+    with np.errstate(all="ignore"):  # zero and huge quaternions are handled below, as OMPL does
+        nrmsq = q[:, 0] * q[:, 0] + q[:, 1] * q[:, 1] + q[:, 2] * q[:, 2] + q[:, 3] * q[:, 3]
+        near = np.abs(1.0 - nrmsq) < 2.107342e-08
         scale = np.where(near, 2.0 / (1.0 + nrmsq), 1.0 / np.sqrt(nrmsq))
-    out = q * scale[:, None]
+        out = q * scale[:, None]
     out[~near & (nrmsq < 1e-6)] = (0.0, 0.0, 0.0, 1.0)
     return out

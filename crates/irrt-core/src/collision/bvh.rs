@@ -1,10 +1,9 @@
 //! A flat OBB tree over a triangle mesh, one triangle per leaf.
 //!
-//! Built top down as RAPID and FCL build theirs (`BVHModel<OBBRSS>` with the
-//! default `SPLIT_METHOD_MEAN`): fit an OBB to the node's triangles, split them
-//! at the mean of their centroids projected on the box's principal axis
-//! (FCL's `computeSplitValue_mean`; an empty side falls back to halving, as in
-//! FCL), recurse until a node holds one triangle.
+//! Built top down as RAPID and FCL build theirs (`BVHModel<OBBRSS>`, default
+//! mean split): bound the node's triangles by an OBB, split them in two,
+//! recurse until a node holds one triangle. How boxes are fitted and where
+//! nodes are split is in `fit.rs` (FCL's rules, with tighter choices).
 //!
 //! The nodes live in one `Vec`, the two children of a node side by side, so a
 //! node needs a single child index and a traversal touches contiguous memory;
@@ -12,7 +11,8 @@
 
 use nalgebra::{Matrix3, Vector3};
 
-use super::obb::{covariance_axes, principal_axes, Obb};
+use super::fit::{fit_node, split};
+use super::obb::Obb;
 use super::trimesh::TriMesh;
 use crate::error::Result;
 
@@ -87,159 +87,27 @@ impl Bvh {
         let mut ids: Vec<u32> = (0..n as u32).collect();
         bvh.nodes.push(Node::PLACEHOLDER);
         // Explicit work list: a mean split can make deep trees on odd meshes.
-        let mut work = vec![(0usize, 0usize, n, 1usize)]; // (node, first id, end id, depth)
-        while let Some((node, first, end, depth)) = work.pop() {
+        // Items: (node, first id, end id, depth, the fit of those triangles).
+        let mut work = vec![(0usize, 0usize, n, 1usize, fit_node(&ids, corners))];
+        while let Some((node, first, end, depth, fitted)) = work.pop() {
             bvh.depth = bvh.depth.max(depth);
             let part = &mut ids[first..end];
-            let (obb, split_axis) = fit_node(part, corners);
-            if part.len() == 1 {
-                let t = part[0];
-                bvh.nodes[node] = Node { obb, child: 0, tri: bvh.tris.len() as u32 };
+            if let [t] = *part {
+                bvh.nodes[node] = Node { obb: fitted.obb, child: 0, tri: bvh.tris.len() as u32 };
                 bvh.tris.push(corners[t as usize]);
                 bvh.source_ids.push(t);
                 continue;
             }
-            let left = if SPLIT_CHOICE {
-                best_split(part, &centroids, corners, &obb, &split_axis)
-            } else {
-                split_at_mean(part, &centroids, &split_axis)
-            };
+            let (left, left_fit, right_fit) = split(part, &centroids, corners, &fitted.covariance);
             let child = bvh.nodes.len();
             bvh.nodes.push(Node::PLACEHOLDER);
             bvh.nodes.push(Node::PLACEHOLDER);
-            bvh.nodes[node] = Node { obb, child: child as u32, tri: 0 };
+            bvh.nodes[node] = Node { obb: fitted.obb, child: child as u32, tri: 0 };
             // Right pushed first so the left subtree is laid out first.
-            work.push((child + 1, first + left, end, depth + 1));
-            work.push((child, first, first + left, depth + 1));
+            work.push((child + 1, first + left, end, depth + 1, right_fit));
+            work.push((child, first, first + left, depth + 1, left_fit));
         }
         bvh
-    }
-}
-
-const TRY_AREA: bool = true;
-const SPLIT_CHOICE: bool = true;
-const SPLIT_COST: u32 = 1;
-const SPLIT_POSITIONS: usize = 1;
-const SAH: bool = false;
-
-fn split_at_quantile(ids: &mut [u32], centroids: &[Vector3<f64>], axis: &Vector3<f64>, q: f64) -> usize {
-    let k = ((ids.len() as f64 * q) as usize).clamp(1, ids.len() - 1);
-    ids.select_nth_unstable_by(k, |&a, &b| axis.dot(&centroids[a as usize]).total_cmp(&axis.dot(&centroids[b as usize])));
-    k
-}
-
-/// Mean split along each of the three covariance axes; keeps the one whose
-/// children's boxes cost least.
-fn best_split(ids: &mut [u32], centroids: &[Vector3<f64>], corners: &[[Vector3<f64>; 3]], _obb: &Obb, principal: &Vector3<f64>) -> usize {
-    let points = || ids.iter().flat_map(|&t| corners[t as usize].iter().copied());
-    let cov = covariance_axes(&points);
-    let _ = principal;
-    let mut best: Option<(f64, Vec<u32>, usize)> = None;
-    for k in 0..3 * SPLIT_POSITIONS {
-        let mut trial = ids.to_vec();
-        let axis = cov.column(k % 3).into_owned();
-        let left = if k < 3 { split_at_mean(&mut trial, centroids, &axis) } else { split_at_quantile(&mut trial, centroids, &axis, (k / 3) as f64 / SPLIT_POSITIONS as f64) };
-        let (l, r) = trial.split_at(left);
-        let c = |b: Obb| -> f64 { let h = b.half; match SPLIT_COST { 0 => b.cost(), 1 => h[0]*h[1]+h[1]*h[2]+h[2]*h[0], _ => h[0]+h[1]+h[2] } };
-        let cost = if SAH { c(fit_node(l, corners).0) * l.len() as f64 + c(fit_node(r, corners).0) * r.len() as f64 } else { c(fit_node(l, corners).0) + c(fit_node(r, corners).0) };
-        if best.as_ref().is_none_or(|b| cost < b.0) {
-            best = Some((cost, trial, left));
-        }
-    }
-    match best {
-        Some((_, trial, left)) => {
-            ids.copy_from_slice(&trial);
-            left
-        }
-        None => split_at_mean(ids, centroids, principal),
-    }
-}
-const TRY_AABB: bool = false;
-const TRY_EDGES: bool = true;
-
-/// The box of a node and the axis to split it along. The split axis is
-/// FCL's (principal axis of the vertex covariance); the box is the smallest
-/// (`Obb::cost`) of a few orientations: that covariance frame (FCL's box),
-/// the area-weighted covariance frame of the triangles (Gottschalk's
-/// continuous fit, insensitive to uneven tessellation), the world axes
-/// (architecture is mostly axis-aligned) and, for a single triangle, the
-/// three frames along its edges (the smallest rectangle around a triangle
-/// has a side on one of them).
-fn fit_node(ids: &[u32], corners: &[[Vector3<f64>; 3]]) -> (Obb, Vector3<f64>) {
-    let points = || ids.iter().flat_map(|&t| corners[t as usize].iter().copied());
-    let cov = covariance_axes(&points);
-    let split_axis = if SPLIT_CHOICE { cov.column(0).into_owned() } else { cov.column(0).into_owned() };
-    let mut best = Obb::with_axes(cov, points);
-    let mut consider = |axes: Matrix3<f64>| {
-        let b = Obb::with_axes(axes, points);
-        if b.cost() < best.cost() {
-            best = b;
-        }
-    };
-    if TRY_AREA {
-        if let Some(axes) = area_covariance_axes(ids, corners) {
-            consider(axes);
-        }
-    }
-    if TRY_AABB {
-        consider(Matrix3::identity());
-    }
-    if TRY_EDGES && ids.len() == 1 {
-        let t = &corners[ids[0] as usize];
-        if let Some(n) = (t[1] - t[0]).cross(&(t[2] - t[0])).try_normalize(0.0) {
-            for k in 0..3 {
-                if let Some(e) = (t[(k + 1) % 3] - t[k]).try_normalize(0.0) {
-                    consider(Matrix3::from_columns(&[e, n.cross(&e), n]));
-                }
-            }
-        }
-    }
-    (best, split_axis)
-}
-
-/// Principal axes of the triangles as surfaces (area-weighted second
-/// moments, Gottschalk 2000); `None` when they have no area.
-fn area_covariance_axes(ids: &[u32], corners: &[[Vector3<f64>; 3]]) -> Option<Matrix3<f64>> {
-    let mut area = 0.0;
-    let mut first = Vector3::zeros();
-    for &i in ids {
-        let t = &corners[i as usize];
-        let a = 0.5 * (t[1] - t[0]).cross(&(t[2] - t[0])).norm();
-        area += a;
-        first += (t[0] + t[1] + t[2]) * (a / 3.0);
-    }
-    if !(area > 0.0) {
-        return None;
-    }
-    let mean = first / area;
-    let mut second = Matrix3::zeros();
-    for &i in ids {
-        let t = &corners[i as usize];
-        let a = 0.5 * (t[1] - t[0]).cross(&(t[2] - t[0])).norm();
-        let (p, q, r) = (t[0] - mean, t[1] - mean, t[2] - mean);
-        let m = p + q + r;
-        // Second moment of a triangle about `mean`: A/12 (m m' + p p' + q q' + r r').
-        second += (m * m.transpose() + p * p.transpose() + q * q.transpose() + r * r.transpose()) * (a / 12.0);
-    }
-    Some(principal_axes(&(second / area)))
-}
-
-/// Reorders `ids` so that the triangles whose centroid projects on `axis` at
-/// or below the mean projection come first; returns how many they are
-/// (never 0 nor all: then half, as FCL does).
-fn split_at_mean(ids: &mut [u32], centroids: &[Vector3<f64>], axis: &Vector3<f64>) -> usize {
-    let mean = ids.iter().map(|&t| axis.dot(&centroids[t as usize])).sum::<f64>() / ids.len() as f64;
-    let mut left = 0;
-    for i in 0..ids.len() {
-        if axis.dot(&centroids[ids[i] as usize]) <= mean {
-            ids.swap(i, left);
-            left += 1;
-        }
-    }
-    if left == 0 || left == ids.len() {
-        ids.len() / 2
-    } else {
-        left
     }
 }
 

@@ -6,9 +6,20 @@
 //! proximity queries", ICRA 2012): collision iff some robot triangle, moved
 //! to its pose, and some environment triangle intersect, touching included;
 //! no continuous checking. The method is RAPID's (Gottschalk, Lin, Manocha,
-//! "OBBTree", SIGGRAPH 1996): an OBB tree per mesh (`bvh`, `obb`), a
-//! simultaneous descent of both (`traversal`) and a separating-axis triangle
-//! test (`triangle`), which is exact for zero-area triangles too.
+//! "OBBTree", SIGGRAPH 1996):
+//! - `obb`: oriented boxes, their fit and the 15-axis overlap test;
+//! - `fit`, `bvh`: one flat OBB tree per mesh, one triangle per leaf;
+//! - `traversal` (with `scratch`, `pose`): the simultaneous descent of both
+//!   trees, stopping at the first touching triangle pair;
+//! - `triangle`: the separating-axis triangle test of RAPID / FCL, with the
+//!   same arithmetic, completed for zero-area triangles.
+//!
+//! The only verdicts that can differ from FCL's are pairs involving a
+//! zero-area triangle that FCL's 17 axes cannot separate although they do
+//! not touch (e.g. a segment beside a triangle in its plane): FCL reports
+//! them as touching when their boxes overlap, here they are free. Given the
+//! same vertices and pose, proper triangle pairs get FCL's verdict to the
+//! last bit.
 //!
 //! ```text
 //! let robot = Bvh::build(&robot_mesh, "robot")?;   // once per mesh
@@ -17,8 +28,10 @@
 //! ```
 
 mod bvh;
+mod fit;
 mod obb;
 mod pose;
+mod scratch;
 mod traversal;
 mod triangle;
 mod trimesh;
@@ -37,7 +50,8 @@ use nalgebra::{Matrix3, Vector3};
 
 /// Reference for the tests: every robot triangle against every environment
 /// triangle, no tree, same triangle test and pose arithmetic as [`collide`].
-/// The meshes must be valid ([`TriMesh::validate`]).
+/// The meshes must be valid ([`TriMesh::validate`]; an index out of range
+/// panics). Unlike [`collide`], a non-finite pose is not special-cased.
 pub fn collide_brute_force(robot: &TriMesh, rotation: &Matrix3<f64>, translation: &Vector3<f64>, env: &TriMesh) -> bool {
     let pose = pose::Pose::new(rotation, translation);
     let env_tris: Vec<[Vector3<f64>; 3]> =

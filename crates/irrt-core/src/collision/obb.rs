@@ -1,9 +1,10 @@
 //! Oriented bounding boxes: fitting and the overlap test.
 //!
-//! Fitting follows RAPID / FCL: the box axes are the eigenvectors of the
-//! covariance of the vertices it bounds (largest variance first), the extents
-//! the vertices' projections on them (Gottschalk, Lin, Manocha, "OBBTree: a
-//! hierarchical structure for rapid interference detection", SIGGRAPH 1996).
+//! Fitting follows RAPID / FCL: box axes from the eigenvectors of a
+//! covariance (largest variance first), extents from the vertices'
+//! projections on them (Gottschalk, Lin, Manocha, "OBBTree: a hierarchical
+//! structure for rapid interference detection", SIGGRAPH 1996); which
+//! covariance is the tree builder's choice (`fit.rs`).
 //!
 //! The overlap test is RAPID's 15-axis separating-axis test (the three face
 //! normals of each box and the nine cross products of their edges), made
@@ -11,12 +12,12 @@
 //! FCL (`obbDisjoint`) do, so that nearly parallel edges never produce a false
 //! separation through rounding.
 
-use nalgebra::{Matrix3, SymmetricEigen, Vector3};
+use nalgebra::{Matrix3, Vector3};
 
 /// An oriented box: `center + axes * s` with `|s_i| <= half[i]`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct Obb {
-    /// Columns are the unit axes, right-handed; column 0 has the largest spread.
+    /// Columns are the unit axes, right-handed.
     pub axes: Matrix3<f64>,
     pub center: Vector3<f64>,
     pub half: Vector3<f64>,
@@ -24,25 +25,8 @@ pub(crate) struct Obb {
 
 /// RAPID's / FCL's slack on the absolute rotation entries.
 const ROTATION_EPS: f64 = 1e-6;
-const COST_SURFACE: bool = false;
 
 impl Obb {
-    /// The box size FCL compares to decide which box to split (`OBB::size`).
-    #[inline]
-    pub fn size(&self) -> f64 {
-        self.half.norm_squared()
-    }
-
-    /// Fits a box to `points` in FCL's way: axes from the covariance of the
-    /// points (see [`covariance_axes`]). `points` must yield the same points
-    /// on every call; an empty set gives a zero box at the origin.
-    pub fn fit<I>(points: impl Fn() -> I) -> Obb
-    where
-        I: Iterator<Item = Vector3<f64>>,
-    {
-        Obb::with_axes(covariance_axes(&points), points)
-    }
-
     /// The smallest box with the given axes (orthonormal, right-handed
     /// columns) around `points`.
     pub fn with_axes<I>(axes: Matrix3<f64>, points: impl Fn() -> I) -> Obb
@@ -68,15 +52,14 @@ impl Obb {
     }
 
     /// Volume, with flat boxes ranked by area: what the tree builder
-    /// minimises when it has several candidate orientations.
+    /// minimises among candidate orientations, and what the query compares
+    /// to choose the node to split (FCL compares `|half|^2`; the volume
+    /// measured fewer box tests).
+    #[inline]
     pub fn cost(&self) -> f64 {
         let h = &self.half;
-        if COST_SURFACE {
-            h[0] * h[1] + h[1] * h[2] + h[2] * h[0]
-        } else {
-            let pad = 1e-3 * h.max();
-            (h[0] + pad) * (h[1] + pad) * (h[2] + pad)
-        }
+        let pad = 1e-3 * h.max();
+        (h[0] + pad) * (h[1] + pad) * (h[2] + pad)
     }
 
     /// Whether this box contains `p`, up to `tol`.
@@ -117,11 +100,11 @@ where
 /// eigenvalue first (FCL's `axisFromEigen` order, which makes column 0 the
 /// split axis).
 pub(crate) fn principal_axes(cov: &Matrix3<f64>) -> Matrix3<f64> {
-    let eig = SymmetricEigen::new(*cov);
+    let (values, vectors) = jacobi_eigen(cov);
     let mut order = [0usize, 1, 2];
-    order.sort_by(|&i, &j| eig.eigenvalues[j].total_cmp(&eig.eigenvalues[i]));
-    let a0 = eig.eigenvectors.column(order[0]).into_owned();
-    let a1 = eig.eigenvectors.column(order[1]).into_owned();
+    order.sort_by(|&i, &j| values[j].total_cmp(&values[i]));
+    let a0 = vectors.column(order[0]).into_owned();
+    let a1 = vectors.column(order[1]).into_owned();
     // Re-orthonormalise: the box test assumes an exact rotation.
     let a0 = a0.try_normalize(0.0);
     let a1 = a0.and_then(|a0| (a1 - a0 * a0.dot(&a1)).try_normalize(0.0));
@@ -135,50 +118,90 @@ pub(crate) fn principal_axes(cov: &Matrix3<f64>) -> Matrix3<f64> {
     }
 }
 
-/// RAPID's separating-axis test of boxes A and B, given in a common frame
-/// through A's axes `x` (as vectors), B's axes `y`, and a point `p` and
-/// offset `off` such that B's centre relative to A's, in A's frame, is
-/// `t_i = x_i . p + off_i`. Half extents `a`, `b`. `None` when separated,
-/// else `|t|^2`, the squared distance of the centres.
+/// Eigenvalues and eigenvectors (columns) of a symmetric 3x3 matrix by
+/// cyclic Jacobi rotations, as FCL's `eigen_old` (from RAPID). Many times
+/// faster than a general solver for this size, and the tree builder needs a
+/// dozen per node.
+pub(crate) fn jacobi_eigen(m: &Matrix3<f64>) -> (Vector3<f64>, Matrix3<f64>) {
+    let mut a = *m;
+    let mut v = Matrix3::identity();
+    for _sweep in 0..50 {
+        let off = a[(0, 1)].powi(2) + a[(0, 2)].powi(2) + a[(1, 2)].powi(2);
+        let diag = a[(0, 0)].powi(2) + a[(1, 1)].powi(2) + a[(2, 2)].powi(2);
+        // Off-diagonal below 1e-14 of the diagonal: axes far more accurate
+        // than a bounding box needs (a zero or non-finite matrix stops too).
+        if off.partial_cmp(&(1e-28 * diag)) != Some(std::cmp::Ordering::Greater) {
+            break;
+        }
+        for (p, q, r) in [(0, 1, 2), (0, 2, 1), (1, 2, 0)] {
+            let apq = a[(p, q)];
+            if apq == 0.0 {
+                continue;
+            }
+            // The rotation in the (p, q) plane that zeroes a[p][q], applied
+            // in place (Numerical Recipes' `jacobi`).
+            let theta = (a[(q, q)] - a[(p, p)]) / (2.0 * apq);
+            let t = theta.signum() / (theta.abs() + (theta * theta + 1.0).sqrt());
+            let c = 1.0 / (t * t + 1.0).sqrt();
+            let s = t * c;
+            a[(p, p)] -= t * apq;
+            a[(q, q)] += t * apq;
+            a[(p, q)] = 0.0;
+            a[(q, p)] = 0.0;
+            let (arp, arq) = (a[(r, p)], a[(r, q)]);
+            a[(r, p)] = c * arp - s * arq;
+            a[(p, r)] = a[(r, p)];
+            a[(r, q)] = s * arp + c * arq;
+            a[(q, r)] = a[(r, q)];
+            for k in 0..3 {
+                let (vp, vq) = (v[(k, p)], v[(k, q)]);
+                v[(k, p)] = c * vp - s * vq;
+                v[(k, q)] = s * vp + c * vq;
+            }
+        }
+    }
+    (a.diagonal(), v)
+}
+
+/// RAPID's separating-axis test: do boxes A and B overlap? They are given
+/// in a common frame by A's axes `x`, B's axes `y` and B's centre minus A's
+/// centre `d`; half extents `a`, `b`.
 ///
 /// Written out axis by axis, and lazily: the rotation entries
-/// `c_ij = x_i . y_j` are formed row by row as the face tests of A need
-/// them, since most rejections happen there.
+/// `c_ij = x_i . y_j` and offsets `t_i = x_i . d` are formed row by row as
+/// the face tests of A need them, since most rejections happen there.
 #[inline(always)]
-pub(crate) fn overlap(x: &[Vector3<f64>; 3], y: &[Vector3<f64>; 3], p: &Vector3<f64>, off: &Vector3<f64>, a: &Vector3<f64>, b: &Vector3<f64>) -> Option<f64> {
+pub(crate) fn overlap(x: &[Vector3<f64>; 3], y: &[Vector3<f64>; 3], d: &Vector3<f64>, a: &Vector3<f64>, b: &Vector3<f64>) -> bool {
     let (a0, a1, a2) = (a[0], a[1], a[2]);
     let (b0, b1, b2) = (b[0], b[1], b[2]);
     let row = |xi: &Vector3<f64>| (xi.dot(&y[0]), xi.dot(&y[1]), xi.dot(&y[2]));
     let eps = |c: f64| c.abs() + ROTATION_EPS;
 
     // A's face normals.
-    let t0 = x[0].dot(p) + off[0];
+    let t0 = x[0].dot(d);
     let (c00, c01, c02) = row(&x[0]);
     let (f00, f01, f02) = (eps(c00), eps(c01), eps(c02));
     if t0.abs() > a0 + b0 * f00 + b1 * f01 + b2 * f02 {
-        return None;
+        return false;
     }
-    let t1 = x[1].dot(p) + off[1];
+    let t1 = x[1].dot(d);
     let (c10, c11, c12) = row(&x[1]);
     let (f10, f11, f12) = (eps(c10), eps(c11), eps(c12));
     if t1.abs() > a1 + b0 * f10 + b1 * f11 + b2 * f12 {
-        return None;
+        return false;
     }
-    let t2 = x[2].dot(p) + off[2];
+    let t2 = x[2].dot(d);
     let (c20, c21, c22) = row(&x[2]);
     let (f20, f21, f22) = (eps(c20), eps(c21), eps(c22));
     if t2.abs() > a2 + b0 * f20 + b1 * f21 + b2 * f22 {
-        return None;
+        return false;
     }
     // B's face normals.
-    if (t0 * c00 + t1 * c10 + t2 * c20).abs() > b0 + a0 * f00 + a1 * f10 + a2 * f20
+    !((t0 * c00 + t1 * c10 + t2 * c20).abs() > b0 + a0 * f00 + a1 * f10 + a2 * f20
         || (t0 * c01 + t1 * c11 + t2 * c21).abs() > b1 + a0 * f01 + a1 * f11 + a2 * f21
         || (t0 * c02 + t1 * c12 + t2 * c22).abs() > b2 + a0 * f02 + a1 * f12 + a2 * f22
-    {
-        return None;
-    }
-    // A_i x B_j: the axis in A's frame is e_i x C_j.
-    if (t2 * c10 - t1 * c20).abs() > a1 * f20 + a2 * f10 + b1 * f02 + b2 * f01
+        // A_i x B_j: the axis in A's frame is e_i x C_j.
+        || (t2 * c10 - t1 * c20).abs() > a1 * f20 + a2 * f10 + b1 * f02 + b2 * f01
         || (t2 * c11 - t1 * c21).abs() > a1 * f21 + a2 * f11 + b0 * f02 + b2 * f00
         || (t2 * c12 - t1 * c22).abs() > a1 * f22 + a2 * f12 + b0 * f01 + b1 * f00
         || (t0 * c20 - t2 * c00).abs() > a0 * f20 + a2 * f00 + b1 * f12 + b2 * f11
@@ -186,11 +209,7 @@ pub(crate) fn overlap(x: &[Vector3<f64>; 3], y: &[Vector3<f64>; 3], p: &Vector3<
         || (t0 * c22 - t2 * c02).abs() > a0 * f22 + a2 * f02 + b0 * f11 + b1 * f10
         || (t1 * c00 - t0 * c10).abs() > a0 * f10 + a1 * f00 + b1 * f22 + b2 * f21
         || (t1 * c01 - t0 * c11).abs() > a0 * f11 + a1 * f01 + b0 * f22 + b2 * f20
-        || (t1 * c02 - t0 * c12).abs() > a0 * f12 + a1 * f02 + b0 * f21 + b1 * f20
-    {
-        return None;
-    }
-    Some(t0 * t0 + t1 * t1 + t2 * t2)
+        || (t1 * c02 - t0 * c12).abs() > a0 * f12 + a1 * f02 + b0 * f21 + b1 * f20)
 }
 
 /// The columns of `m` as vectors.
@@ -219,7 +238,7 @@ mod tests {
     }
 
     fn box_pair_separated(a: &Obb, b: &Obb) -> bool {
-        overlap(&columns(&a.axes), &columns(&b.axes), &(b.center - a.center), &Vector3::zeros(), &a.half, &b.half).is_none()
+        !overlap(&columns(&a.axes), &columns(&b.axes), &(b.center - a.center), &a.half, &b.half)
     }
 
     /// The 15 axes in loop form, derived independently of the written-out test.
@@ -310,7 +329,7 @@ mod tests {
             .map(|_| r * Vector3::new(rng.uniform(-5.0, 5.0), rng.uniform(-1.0, 1.0), rng.uniform(-0.1, 0.1)))
             .map(|p| p + Vector3::new(100.0, -50.0, 7.0))
             .collect();
-        let b = Obb::fit(|| pts.iter().copied());
+        let b = Obb::with_axes(covariance_axes(&|| pts.iter().copied()), || pts.iter().copied());
         assert!(pts.iter().all(|p| b.contains(p, 0.0)));
         // The longest axis first, the box right-handed and orthonormal.
         assert!(b.axes.column(0).dot(&r.column(0)).abs() > 0.99, "{:?}", b.axes);
@@ -320,13 +339,38 @@ mod tests {
     }
 
     #[test]
+    fn jacobi_diagonalises() {
+        let mut rng = Rng::seed_from_u64(15);
+        for _ in 0..1000 {
+            let r = random_rotation(&mut rng);
+            let d = Matrix3::from_diagonal(&Vector3::new(rng.uniform(-3.0, 3.0), rng.uniform(0.0, 1.0), 0.0));
+            let m = r * d * r.transpose();
+            let m = (m + m.transpose()) * 0.5;
+            let (values, vectors) = jacobi_eigen(&m);
+            let back = vectors * Matrix3::from_diagonal(&values) * vectors.transpose();
+            assert!((back - m).norm() < 1e-12, "{m:?}: {}", (back - m).norm());
+            assert!((vectors.transpose() * vectors - Matrix3::identity()).norm() < 1e-12);
+            let mut got = [values[0], values[1], values[2]];
+            got.sort_by(f64::total_cmp);
+            let mut want = [d[(0, 0)], d[(1, 1)], 0.0];
+            want.sort_by(f64::total_cmp);
+            for k in 0..3 {
+                assert!((got[k] - want[k]).abs() < 1e-12);
+            }
+        }
+        // Already diagonal, and zero.
+        assert_eq!(jacobi_eigen(&Matrix3::from_diagonal(&Vector3::new(1.0, 2.0, 3.0))).0, Vector3::new(1.0, 2.0, 3.0));
+        assert_eq!(jacobi_eigen(&Matrix3::zeros()).1, Matrix3::identity());
+    }
+
+    #[test]
     fn fit_of_degenerate_sets() {
         let p = Vector3::new(1.0, 2.0, 3.0);
-        let b = Obb::fit(|| std::iter::repeat_n(p, 3));
+        let b = Obb::with_axes(covariance_axes(&|| std::iter::repeat_n(p, 3)), || std::iter::repeat_n(p, 3));
         assert!(b.contains(&p, 0.0));
         assert!(b.half.max() < 1e-9);
         let seg = [p, p + Vector3::new(1.0, 1.0, 0.0), p + Vector3::new(0.5, 0.5, 0.0)];
-        let b = Obb::fit(|| seg.iter().copied());
+        let b = Obb::with_axes(covariance_axes(&|| seg.iter().copied()), || seg.iter().copied());
         assert!(seg.iter().all(|q| b.contains(q, 0.0)));
         assert!((b.half[0] - 0.5 * 2f64.sqrt()).abs() < 1e-9 && b.half[1] < 1e-9);
     }

@@ -115,7 +115,7 @@ pub fn soup(n: usize, seed: u64) -> TriMesh {
     for k in 0..n {
         let c = [rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0)];
         let s = 0.3 * rng.uniform01().powi(2);
-        let mut corner = |rng: &mut Rng| [c[0] + s * rng.normal(), c[1] + s * rng.normal(), c[2] + s * rng.normal()];
+        let corner = |rng: &mut Rng| [c[0] + s * rng.normal(), c[1] + s * rng.normal(), c[2] + s * rng.normal()];
         let a = corner(&mut rng);
         let b = corner(&mut rng);
         let third = match k % 10 {

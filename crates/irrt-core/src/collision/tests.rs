@@ -92,6 +92,17 @@ fn empty_meshes_never_collide() {
 }
 
 #[test]
+fn non_finite_pose_counts_as_colliding() {
+    let (robot, env) = (build(&testmesh::key(2.5, 0.2, 6, 0)), build(&testmesh::ring(1.0, 3.0, 0.4, 40, 10, 0, 3)));
+    let far = Vector3::new(100.0, 0.0, 0.0);
+    assert!(!collide(&robot, &Matrix3::identity(), &far, &env));
+    assert!(collide(&robot, &Matrix3::identity(), &Vector3::new(f64::NAN, 0.0, 0.0), &env));
+    let mut r = Matrix3::identity();
+    r[(1, 2)] = f64::INFINITY;
+    assert!(collide(&robot, &r, &far, &env));
+}
+
+#[test]
 fn shared_across_threads() {
     let env = std::sync::Arc::new(build(&testmesh::ring(1.0, 3.0, 0.4, 40, 10, 8, 3)));
     let robot = std::sync::Arc::new(build(&testmesh::key(2.5, 0.2, 6, 2)));

@@ -22,8 +22,9 @@ impl TriMesh {
             return Err(invalid(format!("vertex {i} is not finite: {v:?}")));
         }
         let n = self.vertices.len();
-        // Indices are u32 but a mesh must also fit the u32 node/triangle ids of the tree.
-        if self.triangles.len() >= (u32::MAX / 2) as usize {
+        // The tree numbers its 2n - 1 nodes below 2^31 (the top bit flags
+        // stacked pairs during a query).
+        if self.triangles.len() > 1 << 30 {
             return Err(invalid(format!("{} triangles is too many", self.triangles.len())));
         }
         for (i, t) in self.triangles.iter().enumerate() {

@@ -78,6 +78,7 @@ pub struct IrrtPlanner {
     q_new: Vec<f64>,
     zero_fu: Vec<f64>,
     checks: u64,
+    user_latency: Option<u64>,
 }
 
 impl IrrtPlanner {
@@ -110,6 +111,7 @@ impl IrrtPlanner {
             q_new: vec![0.0; n],
             zero_fu: vec![0.0; space.dimension()],
             checks: 0,
+            user_latency: None,
             config,
             problem,
         };
@@ -221,9 +223,12 @@ impl IrrtPlanner {
         match source {
             UserSource::None => {}
             UserSource::Slot(slot) => {
-                let v = slot.read_if_newer(*seen, self.user_mut_if(slot.version() != *seen));
+                let (v, stamp) = slot.read_if_newer(*seen, self.user_mut_if(slot.version() != *seen));
                 if v != *seen {
                     *seen = v;
+                    // Iterations that completed between the write and this
+                    // read: 0 unless the write raced the previous read.
+                    self.user_latency = Some(self.iterations.saturating_sub(stamp));
                     if let Some(u) = &self.user {
                         self.sampler.record_user(&self.problem.si.space, &u.q, self.res.sigma);
                     }
@@ -319,6 +324,11 @@ impl IrrtPlanner {
     }
     pub fn forces(&self) -> &Forces {
         &self.forces
+    }
+    /// For the last user input read from a slot: iterations completed
+    /// between its write and its first use.
+    pub fn user_latency(&self) -> Option<u64> {
+        self.user_latency
     }
     pub fn user(&self) -> Option<&UserInput> {
         self.user.as_ref()

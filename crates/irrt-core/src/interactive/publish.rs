@@ -92,6 +92,8 @@ pub struct Feedback {
     pub elapsed_s: f64,
     pub paused: bool,
     pub finished: bool,
+    /// Iterations between the last `set_user` and the first sample using it.
+    pub user_latency_iterations: Option<u64>,
 }
 
 impl Feedback {
@@ -115,6 +117,7 @@ impl Feedback {
             (None, _) => self.q_user = None,
         }
         self.counts = planner.counts();
+        self.user_latency_iterations = planner.user_latency();
         self.checks = planner.checks();
         self.elapsed_s = elapsed_s;
     }

@@ -6,7 +6,7 @@
 //! reported as an error, never an abort.
 
 use std::panic::{catch_unwind, AssertUnwindSafe};
-use std::sync::atomic::{AtomicBool, AtomicU8, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicU64, AtomicU8, Ordering};
 use std::sync::{Arc, Condvar, Mutex, MutexGuard};
 use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
@@ -47,6 +47,8 @@ struct Shared {
     outcome: Mutex<Option<std::result::Result<SessionResult, String>>>,
     finished: AtomicBool,
     stop_flag: Arc<AtomicBool>,
+    /// Completed planner iterations, stored after each one.
+    iterations: AtomicU64,
     /// Last position given without a force, to derive `Fu` from velocity.
     last_position: Mutex<Option<(Vec<f64>, Instant)>>,
 }
@@ -90,6 +92,7 @@ impl Session {
             outcome: Mutex::new(None),
             finished: AtomicBool::new(false),
             stop_flag: stop_flag.clone(),
+            iterations: AtomicU64::new(0),
             last_position: Mutex::new(None),
         });
         let ptc = ptc.with_stop_flag(stop_flag);
@@ -135,7 +138,7 @@ impl Session {
                 v
             }
         };
-        self.shared.user.write(UserInput { q, fu });
+        self.shared.user.write(UserInput { q, fu }, self.shared.iterations.load(Ordering::Acquire));
         Ok(())
     }
 
@@ -227,6 +230,7 @@ fn run_planner(
             if panic_at_iteration == Some(p.iterations()) {
                 panic!("injected fault at iteration {}", p.iterations());
             }
+            shared.iterations.store(p.iterations(), Ordering::Release);
             p.take_dirty(&mut dirty);
             publish(&shared, p, &mut dirty, t0, false);
             loop {

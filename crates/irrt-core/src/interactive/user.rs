@@ -19,7 +19,8 @@ pub struct UserInput {
 /// The latest user input, shared between the two loops.
 #[derive(Debug, Default)]
 pub struct UserSlot {
-    latest: Mutex<Option<UserInput>>,
+    /// The input and the planner's iteration count when it was written.
+    latest: Mutex<Option<(UserInput, u64)>>,
     version: AtomicU64,
 }
 
@@ -28,12 +29,13 @@ impl UserSlot {
         Self::default()
     }
 
-    /// Called by the interaction loop (any thread).
-    pub fn write(&self, input: UserInput) {
+    /// Called by the interaction loop (any thread); `stamp`: the planner's
+    /// completed iterations at the time of writing (to measure latency).
+    pub fn write(&self, input: UserInput, stamp: u64) {
         // A poisoned lock only means a writer panicked mid-copy; the value
         // is replaced whole, so keep going.
         let mut g = self.latest.lock().unwrap_or_else(|e| e.into_inner());
-        *g = Some(input);
+        *g = Some((input, stamp));
         self.version.fetch_add(1, Ordering::Release);
     }
 
@@ -50,14 +52,15 @@ impl UserSlot {
     }
 
     /// Copies the latest input into `out` if it is newer than `seen`;
-    /// returns the version read and whether a user is present.
-    pub fn read_if_newer(&self, seen: u64, out: &mut Option<UserInput>) -> u64 {
+    /// returns the version read and the input's stamp.
+    pub fn read_if_newer(&self, seen: u64, out: &mut Option<UserInput>) -> (u64, u64) {
         let v = self.version();
         if v == seen {
-            return seen;
+            return (seen, 0);
         }
         let g = self.latest.lock().unwrap_or_else(|e| e.into_inner());
-        match (&*g, out.as_mut()) {
+        let stamp = g.as_ref().map_or(0, |x| x.1);
+        match (g.as_ref().map(|x| &x.0), out.as_mut()) {
             (Some(src), Some(dst)) => {
                 dst.q.clone_from(&src.q);
                 dst.fu.clone_from(&src.fu);
@@ -65,7 +68,7 @@ impl UserSlot {
             (Some(src), None) => *out = Some(src.clone()),
             (None, _) => *out = None,
         }
-        v
+        (v, stamp)
     }
 }
 
@@ -78,15 +81,16 @@ mod tests {
         let slot = UserSlot::new();
         let mut seen = 0;
         let mut view = None;
-        seen = slot.read_if_newer(seen, &mut view);
+        seen = slot.read_if_newer(seen, &mut view).0;
         assert!(view.is_none());
-        slot.write(UserInput { q: vec![1.0, 2.0, 3.0], fu: vec![0.0; 3] });
-        let v1 = slot.read_if_newer(seen, &mut view);
+        slot.write(UserInput { q: vec![1.0, 2.0, 3.0], fu: vec![0.0; 3] }, 17);
+        let (v1, stamp) = slot.read_if_newer(seen, &mut view);
         assert!(v1 > seen);
+        assert_eq!(stamp, 17);
         assert_eq!(view.as_ref().map(|u| u.q.clone()), Some(vec![1.0, 2.0, 3.0]));
         // No new write: nothing copied, same version.
         view.as_mut().map(|u| u.q[0] = 9.0);
-        assert_eq!(slot.read_if_newer(v1, &mut view), v1);
+        assert_eq!(slot.read_if_newer(v1, &mut view).0, v1);
         assert_eq!(view.as_ref().map(|u| u.q[0]), Some(9.0));
         slot.clear();
         slot.read_if_newer(v1, &mut view);
