@@ -1,7 +1,8 @@
 """The two loops at once: latency and interference (issue: I-RRT benchmark 2).
 
-With a tree of `--nodes` nodes (SE(3) `keyhole` scene, grown by I-RRT around a
-still user), measures:
+With a tree of `--nodes` nodes (an SE(3) bar above a solid plate with the
+goal beneath it, so the session never ends by solving; the tree is grown by
+I-RRT around a still user), measures:
 1. `set_user` → first sample using it, in planner iterations (the planner
    stamps every user write with its iteration count and reports, for the
    last write, how many iterations completed before it was used);
@@ -23,6 +24,7 @@ import time
 import numpy as np
 
 import irrt
+from irrt.geometry import box
 
 
 def rate(session: irrt.Session, seconds: float) -> float:
@@ -39,10 +41,14 @@ def main() -> None:
     ap.add_argument("--window", type=float, default=1.0)
     ap.add_argument("--rounds", type=int, default=3)
     args = ap.parse_args()
-    problem = irrt.Problem.load("keyhole")
+    problem = irrt.Problem.from_arrays(
+        space="se3", bounds_low=(-8, -8, -8), bounds_high=(8, 8, 8),
+        robot=box((-0.4, -0.4, -2.0), (0.4, 0.4, 2.0)), environment=box((-8, -8, -0.4), (8, 8, 0.4)),
+        start=(0, 0, -5, 0, 0, 0, 1), goal=(0, 0, 5, 0, 0, 0, 1), name="sealed-plate",
+    )
     home = problem.start.copy()
     session = irrt.Session(problem, irrt.IRRT(sampler="irrt", sigma=2.0), seed=1, max_iterations=10**12).start()
-    session.set_user(home)
+    session.set_user(home, np.zeros(6))
     t0 = time.perf_counter()
     while session.feedback()["nodes"] < args.nodes:
         time.sleep(0.05)
@@ -60,8 +66,10 @@ def main() -> None:
             if fb["q_user"] is not None and np.allclose(fb["q_user"], q):
                 break
         latencies.append(fb["user_latency_iterations"])
-    print(f"set_user -> first sample using it: max {max(latencies)} iteration(s), "
-          f"mean {statistics.mean(latencies):.2f} over {len(latencies)} moves")
+    session.set_user(home, np.zeros(6))
+    # 1 = the write landed while an iteration ran, and the next one used it.
+    print(f"set_user -> first sample using it: at most {max(latencies)} iteration(s) later "
+          f"(mean {statistics.mean(latencies):.2f} over {len(latencies)} moves)")
 
     # 2. feedback() cost
     n = 20_000
@@ -74,14 +82,16 @@ def main() -> None:
     # 3. interference of a 1 kHz device thread
     stop = threading.Event()
 
+    still = np.zeros(6)
+
     def device() -> None:
-        k = 0
+        # The same user state as in the quiet windows, re-sent at 1 kHz: what
+        # is measured is the cost of the loop machinery (writes, version
+        # checks, copies, the L_near refresh each write triggers), not a
+        # change of what the planner samples.
         next_t = time.perf_counter()
         while not stop.is_set():
-            q = home.copy()
-            q[0] += 0.3 * np.sin(k / 100.0)
-            session.set_user(q)
-            k += 1
+            session.set_user(home, still)
             next_t += 0.001
             time.sleep(max(0.0, next_t - time.perf_counter()))
 

@@ -142,11 +142,6 @@ impl IrrtPlanner {
         }
     }
 
-    fn user_mut(&mut self) -> &mut Option<UserInput> {
-        self.user_moved = true;
-        &mut self.user
-    }
-
     /// One I-RRT iteration.
     pub fn step(&mut self) -> StepOutcome {
         let checks0 = self.problem.si.checks();
@@ -220,17 +215,25 @@ impl IrrtPlanner {
 
     /// Reads the user from `source` (step 1) for clock time `t`.
     fn read_user(&mut self, source: &mut UserSource, seen: &mut u64, t0: Instant) {
+        let space = &self.problem.si.space;
         match source {
             UserSource::None => {}
             UserSource::Slot(slot) => {
-                let (v, stamp) = slot.read_if_newer(*seen, self.user_mut_if(slot.version() != *seen));
-                if v != *seen {
-                    *seen = v;
-                    // Iterations that completed between the write and this
-                    // read: 0 unless the write raced the previous read.
-                    self.user_latency = Some(self.iterations.saturating_sub(stamp));
+                if slot.version() == *seen {
+                    return;
+                }
+                // A copy per write (at most the device's rate), so a device
+                // re-sending a still pose does not redo the L_near query.
+                let before = self.user.as_ref().map(|u| u.q.clone());
+                let (v, stamp) = slot.read_if_newer(*seen, &mut self.user);
+                *seen = v;
+                // Iterations completed between the write and this read: 1
+                // when the write landed while an iteration ran.
+                self.user_latency = Some(self.iterations.saturating_sub(stamp));
+                if before.as_deref() != self.user.as_ref().map(|u| &u.q[..]) {
+                    self.user_moved = true;
                     if let Some(u) = &self.user {
-                        self.sampler.record_user(&self.problem.si.space, &u.q, self.res.sigma);
+                        self.sampler.record_user(space, &u.q, self.res.sigma);
                     }
                 }
             }
@@ -239,20 +242,11 @@ impl IrrtPlanner {
                     UserClock::Iterations => self.iterations as f64,
                     UserClock::Seconds => t0.elapsed().as_secs_f64(),
                 };
-                let space = self.problem.si.space.clone();
-                let user = self.user_mut().get_or_insert_with(|| UserInput { q: vec![], fu: vec![] });
-                sim.update(&space, t, user);
-                let q = user.q.clone();
-                self.sampler.record_user(&space, &q, self.res.sigma);
+                let user = self.user.get_or_insert_with(|| UserInput { q: vec![], fu: vec![] });
+                sim.update(space, t, user);
+                self.user_moved = true;
+                self.sampler.record_user(space, &user.q, self.res.sigma);
             }
-        }
-    }
-
-    fn user_mut_if(&mut self, changed: bool) -> &mut Option<UserInput> {
-        if changed {
-            self.user_mut()
-        } else {
-            &mut self.user
         }
     }
 
