@@ -159,3 +159,15 @@ def test_bad_irrt_parameters_are_input_errors(slot):
         irrt.plan(slot, "irrt", user=irrt.SimulatedUser(np.zeros((3, 7)), speed=0.1), max_iterations=10)
     with pytest.raises(irrt.InputError, match="user_speed"):
         irrt.plan(slot, "irrt", user=irrt.SimulatedUser(USER_PATH, speed=-1), max_iterations=10)
+
+
+def test_a_replayed_trace_is_deterministic_and_solves(slot):
+    # A "recording": the user's positions at planner iterations 0, 2000, 4000, 6000.
+    trace = irrt.UserTrace(times=np.array([0.0, 2000.0, 4000.0, 6000.0]), states=USER_PATH, clock="iterations")
+    cfg = irrt.IRRT(sampler="mag", sigma=0.5)
+    a = irrt.plan(slot, cfg, user=trace, seed=2, max_iterations=200_000)
+    b = irrt.plan(slot, cfg, user=trace, seed=2, max_iterations=200_000)
+    assert a.solved and a.iterations == b.iterations and np.array_equal(a.path, b.path)
+    assert FclChecker(slot).path_is_valid(slot, a.path)
+    with pytest.raises(irrt.InputError, match="time stamps"):
+        irrt.plan(slot, cfg, user=irrt.UserTrace(np.array([1.0, 0.0, 2.0, 3.0]), USER_PATH), max_iterations=10)

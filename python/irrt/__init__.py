@@ -7,7 +7,7 @@ loads problems, runs planners and prints results.
 Quick start::
 
     import irrt
-    problem = irrt.Problem.load("slot")            # a built-in scene, or a .cfg path
+    problem = irrt.Problem.load("slot")            # a built-in scene, a .toml scene file or a .cfg path
     result = irrt.plan(problem, planner="rrtconnect", seed=1, time_limit=10)
     assert problem.validate_path(result.path).valid
 """
@@ -16,9 +16,10 @@ from __future__ import annotations
 
 from irrt._core import __version__
 from irrt.errors import InputError, InvalidStateError, IrrtError, MeshError, PlannerError
-from irrt.interactive import IRRT, Session, SimulatedUser
+from irrt.interactive import IRRT, Session, SimulatedUser, UserTrace
 from irrt.planning import PLANNERS, Result, plan
 from irrt.problem import PathCheck, Problem
+from irrt.scene import Scene
 
 __all__ = [
     "__version__",
@@ -32,7 +33,9 @@ __all__ = [
     "PathCheck",
     "Problem",
     "Result",
+    "Scene",
     "Session",
     "SimulatedUser",
+    "UserTrace",
     "plan",
 ]

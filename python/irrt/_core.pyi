@@ -75,3 +75,82 @@ def plan(
     goal_bias: float | None = None,
     simplify: bool = False,
 ) -> dict[str, Any]: ...
+
+class NativeIrrtConfig:
+    def __init__(
+        self,
+        *,
+        sampler: str = "irrt",
+        alpha: float = 0.5,
+        p: int = 10,
+        sigma: float | None = None,
+        range: float | None = None,
+        goal_bias: float = 0.05,
+        uniform_period_min: int = 2,
+        uniform_period_max: int = 20,
+        cs_fraction: float = 0.5,
+        fa_gain: float = 1.0,
+        fa_saturation: float | None = None,
+        seed: int = 0,
+    ) -> None: ...
+    @property
+    def sampler(self) -> str: ...
+    @property
+    def seed(self) -> int: ...
+    def resolved(self, problem: NativeProblem) -> tuple[float, float, float]: ...
+
+class NativeUserPath:
+    def __init__(
+        self,
+        path: npt.NDArray[np.float64],
+        *,
+        speed: float,
+        clock: str = "iterations",
+        jitter: float = 0.0,
+        fu_horizon: float | None = None,
+    ) -> None: ...
+
+class NativeUserTrace:
+    def __init__(
+        self,
+        times: npt.NDArray[np.float64],
+        states: npt.NDArray[np.float64],
+        fu: npt.NDArray[np.float64] | None = None,
+        *,
+        clock: str = "seconds",
+    ) -> None: ...
+
+def plan_irrt(
+    problem: NativeProblem,
+    config: NativeIrrtConfig,
+    *,
+    user: NativeUserPath | NativeUserTrace | None = None,
+    time_limit: float | None = None,
+    max_iterations: int | None = None,
+    max_nodes: int | None = None,
+    simplify: bool = False,
+) -> dict[str, Any]: ...
+
+class NativeSession:
+    def __init__(
+        self,
+        problem: NativeProblem,
+        config: NativeIrrtConfig,
+        *,
+        user: NativeUserPath | NativeUserTrace | None = None,
+        time_limit: float | None = None,
+        max_iterations: int | None = None,
+        max_nodes: int | None = None,
+        _panic_at_iteration: int | None = None,
+    ) -> None: ...
+    def set_user(self, q: npt.NDArray[np.float64], fu: npt.NDArray[np.float64] | None = None) -> None: ...
+    def clear_user(self) -> None: ...
+    def feedback(self) -> dict[str, Any]: ...
+    def nodes(self, since: int = 0) -> dict[str, Any]: ...
+    def pause(self) -> None: ...
+    def resume(self) -> None: ...
+    def stop(self) -> None: ...
+    @property
+    def finished(self) -> bool: ...
+    def wait(self, timeout: float) -> bool: ...
+    def result(self) -> dict[str, Any] | None: ...

@@ -71,6 +71,26 @@ class SimulatedUser:
         )
 
 
+@dataclass(frozen=True)
+class UserTrace:
+    """A recorded user replayed: ``times`` (seconds, or planner iterations
+    with ``clock="iterations"``), ``states`` (n, state_len) and optionally
+    ``fu`` (n, dimension); interpolated between samples, still after the last."""
+
+    times: np.ndarray
+    states: np.ndarray
+    fu: np.ndarray | None = None
+    clock: str = "seconds"
+
+    def native(self, problem: Problem) -> _core.NativeUserTrace:
+        if self.clock not in CLOCKS:
+            raise InputError(f"unknown clock {self.clock!r} (known: {', '.join(CLOCKS)})", field="user_clock")
+        states = problem.as_states(self.states, "user_trace")
+        times = np.ascontiguousarray(self.times, dtype=np.float64).reshape(-1)
+        fu = None if self.fu is None else np.ascontiguousarray(self.fu, dtype=np.float64)
+        return _core.NativeUserTrace(times, states, fu, clock=self.clock)
+
+
 class Session:
     """The two loops at once: ``start()`` runs I-RRT in a native thread.
 
@@ -85,7 +105,7 @@ class Session:
         problem: Problem,
         planner: IRRT | None = None,
         *,
-        user: SimulatedUser | None = None,
+        user: SimulatedUser | UserTrace | None = None,
         seed: int = 0,
         time_limit: float | None = None,
         max_iterations: int | None = None,

@@ -2,9 +2,9 @@
 //! simulated user, built once from Python keywords and shared by
 //! `plan_irrt` and `NativeSession`.
 
-use irrt_core::interactive::{IrrtConfig, SamplerKind, SimulatedUser, UserClock};
+use irrt_core::interactive::{IrrtConfig, SamplerKind, SimulatedUser, TraceUser, UserClock, UserModel};
 use irrt_core::Problem;
-use numpy::PyReadonlyArray2;
+use numpy::{PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::prelude::*;
 
 use crate::errors::IntoPyResult;
@@ -100,4 +100,54 @@ impl NativeUserPath {
         SimulatedUser::new(&problem.si.space, self.path.clone(), self.speed, self.clock, self.jitter, self.fu_horizon, seed)
             .py_err()
     }
+}
+
+/// A recorded user trace to replay: time stamps (seconds or planner
+/// iterations, per `clock`), states, and optionally Fu per sample.
+#[pyclass(module = "irrt._core", frozen)]
+pub struct NativeUserTrace {
+    times: Vec<f64>,
+    states: Vec<f64>,
+    fu: Vec<f64>,
+    clock: UserClock,
+}
+
+#[pymethods]
+impl NativeUserTrace {
+    #[new]
+    #[pyo3(signature = (times, states, fu=None, *, clock="seconds"))]
+    fn new(
+        times: PyReadonlyArray1<'_, f64>,
+        states: PyReadonlyArray2<'_, f64>,
+        fu: Option<PyReadonlyArray2<'_, f64>>,
+        clock: &str,
+    ) -> PyResult<Self> {
+        let width = states.as_array().ncols();
+        Ok(NativeUserTrace {
+            times: times.as_array().to_vec(),
+            states: flat_states(&states, width, "user_trace").py_err()?,
+            fu: match fu {
+                Some(f) => {
+                    let w = f.as_array().ncols();
+                    flat_states(&f, w, "user_trace").py_err()?
+                }
+                None => Vec::new(),
+            },
+            clock: UserClock::from_name(clock).py_err()?,
+        })
+    }
+}
+
+/// The user model a Python `user=` argument describes (a path or a trace).
+pub(crate) fn user_model(user: Option<&Bound<'_, PyAny>>, problem: &Problem, seed: u64) -> PyResult<Option<Box<dyn UserModel>>> {
+    let Some(obj) = user else { return Ok(None) };
+    if let Ok(path) = obj.cast::<NativeUserPath>() {
+        return Ok(Some(Box::new(path.get().build(problem, seed)?)));
+    }
+    if let Ok(trace) = obj.cast::<NativeUserTrace>() {
+        let t = trace.get();
+        let model = TraceUser::new(&problem.si.space, t.clock, t.times.clone(), t.states.clone(), t.fu.clone()).py_err()?;
+        return Ok(Some(Box::new(model)));
+    }
+    Err(irrt_core::IrrtError::input("user", "expected a NativeUserPath or a NativeUserTrace")).py_err()
 }

@@ -15,6 +15,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<problem::NativeProblem>()?;
     m.add_class::<irrt_config::NativeIrrtConfig>()?;
     m.add_class::<irrt_config::NativeUserPath>()?;
+    m.add_class::<irrt_config::NativeUserTrace>()?;
     m.add_class::<session::NativeSession>()?;
     m.add_function(wrap_pyfunction!(plan::plan, m)?)?;
     m.add_function(wrap_pyfunction!(plan::plan_irrt, m)?)?;

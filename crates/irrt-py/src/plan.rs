@@ -13,7 +13,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 use crate::errors::IntoPyResult;
-use crate::irrt_config::{NativeIrrtConfig, NativeUserPath};
+use crate::irrt_config::{user_model, NativeIrrtConfig};
 use crate::problem::NativeProblem;
 
 /// Returns a dict: solved, status, time_s, iterations, nodes, checks,
@@ -110,7 +110,7 @@ pub fn plan_irrt<'py>(
     py: Python<'py>,
     problem: &NativeProblem,
     config: &NativeIrrtConfig,
-    user: Option<&NativeUserPath>,
+    user: Option<&Bound<'py, PyAny>>,
     time_limit: Option<f64>,
     max_iterations: Option<u64>,
     max_nodes: Option<usize>,
@@ -119,8 +119,8 @@ pub fn plan_irrt<'py>(
     let ptc = termination(time_limit, max_iterations, max_nodes)?;
     let p = &problem.problem;
     let cfg = config.config.clone();
-    let mut source = match user {
-        Some(u) => UserSource::Simulated(Box::new(u.build(p, cfg.seed)?)),
+    let mut source = match user_model(user, p, cfg.seed)? {
+        Some(u) => UserSource::Simulated(u),
         None => UserSource::None,
     };
     let seed = cfg.seed;

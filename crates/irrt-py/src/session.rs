@@ -12,7 +12,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 use crate::errors::IntoPyResult;
-use crate::irrt_config::{NativeIrrtConfig, NativeUserPath};
+use crate::irrt_config::{user_model, NativeIrrtConfig};
 use crate::plan::{counts_dict, result_dict, termination};
 use crate::problem::NativeProblem;
 
@@ -32,7 +32,7 @@ impl NativeSession {
         py: Python<'_>,
         problem: &NativeProblem,
         config: &NativeIrrtConfig,
-        user: Option<&NativeUserPath>,
+        user: Option<&Bound<'_, PyAny>>,
         time_limit: Option<f64>,
         max_iterations: Option<u64>,
         max_nodes: Option<usize>,
@@ -40,10 +40,7 @@ impl NativeSession {
     ) -> PyResult<Self> {
         let ptc = termination(time_limit, max_iterations, max_nodes)?;
         let p = problem.problem.clone();
-        let sim = match user {
-            Some(u) => Some(u.build(&p, config.config.seed)?),
-            None => None,
-        };
+        let sim = user_model(user, &p, config.config.seed)?;
         let cfg = config.config.clone();
         let session = py.detach(|| Session::start_with_fault(p, cfg, sim, ptc, _panic_at_iteration)).py_err()?;
         Ok(NativeSession { session })

@@ -4,7 +4,7 @@
 //!
 //! - `metric`: the weighted tangent coordinates all pseudo-forces live in;
 //! - `user`: the user state slot written from any thread (§V-A, `Fu`);
-//! - `simulated_user`: a user following a path (§VII);
+//! - `simulated_user`: a user following a path (§VII); `trace_user`: a recorded user replayed;
 //! - `sampler`: the paper's samplers (§V-B and §VII);
 //! - `extend`: extension by ε steps classified Collision/Obstacle/Reached (§V-D);
 //! - `labels`: node labels and the centre-of-mass weights (§V-C, §V-E);
@@ -22,6 +22,7 @@ pub mod publish;
 pub mod sampler;
 pub mod session;
 pub mod simulated_user;
+pub mod trace_user;
 pub mod user;
 
 #[cfg(test)]
@@ -32,4 +33,12 @@ pub use extend::ExtensionClass;
 pub use planner::IrrtPlanner;
 pub use session::Session;
 pub use simulated_user::{SimulatedUser, UserClock};
+pub use trace_user::TraceUser;
 pub use user::{UserInput, UserSlot};
+
+/// A user the planner steps itself at every iteration (a simulated user, a
+/// replayed trace): its input at clock time `t` (iterations or seconds).
+pub trait UserModel: Send {
+    fn clock(&self) -> UserClock;
+    fn update(&mut self, space: &crate::space::Space, t: f64, out: &mut UserInput);
+}

@@ -25,7 +25,8 @@ use super::force::Forces;
 use super::labels::{com_weight, distance_label, NodeStats};
 use super::metric::metric_scale;
 use super::sampler::{Sampler, Shot};
-use super::simulated_user::{SimulatedUser, UserClock};
+use super::simulated_user::UserClock;
+use super::UserModel;
 use super::user::{UserInput, UserSlot};
 use crate::error::Result;
 use crate::motion::MotionValidator;
@@ -40,7 +41,7 @@ pub enum UserSource {
     /// Written by another thread (a device, the viewer).
     Slot(std::sync::Arc<UserSlot>),
     /// Stepped inside the loop (deterministic with the iteration clock).
-    Simulated(Box<SimulatedUser>),
+    Simulated(Box<dyn UserModel>),
 }
 
 /// What one iteration did.
@@ -238,7 +239,7 @@ impl IrrtPlanner {
                 }
             }
             UserSource::Simulated(sim) => {
-                let t = match sim.clock {
+                let t = match sim.clock() {
                     UserClock::Iterations => self.iterations as f64,
                     UserClock::Seconds => t0.elapsed().as_secs_f64(),
                 };

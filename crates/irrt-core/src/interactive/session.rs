@@ -15,8 +15,8 @@ use super::config::IrrtConfig;
 use super::metric::{metric_log, metric_scale};
 use super::planner::{IrrtPlanner, UserSource};
 use super::publish::{Feedback, NodeBatch, Published};
-use super::simulated_user::SimulatedUser;
 use super::user::{UserInput, UserSlot};
+use super::UserModel;
 use crate::error::{IrrtError, Result};
 use crate::planner::{PlannerResult, Termination};
 use crate::problem::Problem;
@@ -68,7 +68,7 @@ pub struct Session {
 
 impl Session {
     /// Builds the planner (errors surface here) and starts its thread.
-    pub fn start(problem: Problem, config: IrrtConfig, user: Option<SimulatedUser>, ptc: Termination) -> Result<Self> {
+    pub fn start(problem: Problem, config: IrrtConfig, user: Option<Box<dyn UserModel>>, ptc: Termination) -> Result<Self> {
         Self::start_with_fault(problem, config, user, ptc, None)
     }
 
@@ -77,7 +77,7 @@ impl Session {
     pub fn start_with_fault(
         problem: Problem,
         config: IrrtConfig,
-        user: Option<SimulatedUser>,
+        user: Option<Box<dyn UserModel>>,
         ptc: Termination,
         panic_at_iteration: Option<u64>,
     ) -> Result<Self> {
@@ -97,7 +97,7 @@ impl Session {
         });
         let ptc = ptc.with_stop_flag(stop_flag);
         let source = match user {
-            Some(sim) => UserSource::Simulated(Box::new(sim)),
+            Some(sim) => UserSource::Simulated(sim),
             None => UserSource::Slot(shared.user.clone()),
         };
         let thread_shared = shared.clone();

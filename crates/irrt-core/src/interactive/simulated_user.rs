@@ -138,9 +138,15 @@ impl SimulatedUser {
         space.interpolate(a, b, t.clamp(0.0, 1.0), &mut self.nominal);
         seg
     }
+}
+
+impl super::UserModel for SimulatedUser {
+    fn clock(&self) -> UserClock {
+        self.clock
+    }
 
     /// The user's input at clock time `t` (iterations or seconds since the start).
-    pub fn update(&mut self, space: &Space, t: f64, out: &mut UserInput) {
+    fn update(&mut self, space: &Space, t: f64, out: &mut UserInput) {
         let n = space.state_len();
         let s = t.max(0.0) * self.speed;
         let seg = self.nominal_at(space, s);
@@ -173,6 +179,7 @@ impl SimulatedUser {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::interactive::UserModel;
 
     fn space() -> Space {
         Space::se2([-10.0, -10.0], [10.0, 10.0]).unwrap()
