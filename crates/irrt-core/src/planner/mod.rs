@@ -10,6 +10,9 @@ pub mod simplify;
 pub mod termination;
 pub mod tree;
 
+#[cfg(test)]
+mod tests;
+
 pub use request::{solve, PlannerChoice};
 pub use rrt::{Rrt, RrtConfig};
 pub use rrt_connect::{RrtConnect, RrtConnectConfig};

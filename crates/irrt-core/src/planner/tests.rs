@@ -1,0 +1,93 @@
+//! RRT and RRT-Connect on a constructed problem: valid paths, determinism,
+//! termination conditions, node storage cost.
+
+use std::sync::atomic::AtomicBool;
+use std::sync::Arc;
+
+use super::{solve, PlannerChoice, Rrt, RrtConfig, RrtConnect, RrtConnectConfig, Status, Termination, Tree};
+use crate::path::validate_path;
+use crate::problem::Problem;
+use crate::space::{Space, StateSpace};
+use crate::validity::{SpaceInformation, StateValidityChecker};
+
+/// A wall `x ∈ [-1, 1]` with a gap `|y| < 1`.
+struct Wall;
+
+impl StateValidityChecker for Wall {
+    fn is_collision_free(&self, s: &[f64]) -> bool {
+        !(s[0].abs() <= 1.0 && s[1].abs() >= 1.0)
+    }
+}
+
+fn problem() -> Problem {
+    let space = Space::se2([-10.0, -10.0], [10.0, 10.0]).unwrap();
+    let si = Arc::new(SpaceInformation::new(space, Arc::new(Wall), 0.01));
+    Problem::new(si, vec![-8.0, 5.0, 0.0], vec![8.0, -5.0, 1.0], 1e-6).unwrap()
+}
+
+fn budget() -> Termination {
+    Termination::new().with_max_iterations(200_000)
+}
+
+#[test]
+fn both_planners_find_valid_paths_from_start_to_goal() {
+    for choice in [
+        PlannerChoice::Rrt(RrtConfig { seed: 1, ..RrtConfig::default() }),
+        PlannerChoice::RrtConnect(RrtConnectConfig { seed: 1, ..RrtConnectConfig::default() }),
+    ] {
+        let p = problem();
+        let r = solve(&p, &choice, &budget(), false).unwrap();
+        assert_eq!(r.status, Status::ExactSolution, "{}", choice.name());
+        assert_eq!(&r.path[..3], &p.start[..]);
+        assert!(p.si.space.distance(&r.path[r.path.len() - 3..], &p.goal) <= 1e-6);
+        assert!(validate_path(&p.si, &r.path).is_ok(), "{}", choice.name());
+        let simplified = solve(&p, &choice, &budget(), true).unwrap();
+        assert!(validate_path(&p.si, &simplified.path).is_ok());
+        assert!(crate::path::path_length(&p.si, &simplified.path) <= crate::path::path_length(&p.si, &r.path) + 1e-9);
+    }
+}
+
+#[test]
+fn same_seed_same_result() {
+    let run = |seed| Rrt::new(problem(), RrtConfig { seed, ..RrtConfig::default() }).solve(&budget()).unwrap();
+    let (a, b, c) = (run(3), run(3), run(4));
+    assert_eq!((a.iterations, &a.path), (b.iterations, &b.path));
+    assert_ne!((a.iterations, &a.path), (c.iterations, &c.path));
+    let runc = |seed| RrtConnect::new(problem(), RrtConnectConfig { seed, range: None }).solve(&budget()).unwrap();
+    assert_eq!(runc(3).path, runc(3).path);
+}
+
+#[test]
+fn termination_conditions_stop_the_planners() {
+    let r = Rrt::new(problem(), RrtConfig::default()).solve(&Termination::new().with_max_iterations(7)).unwrap();
+    assert_eq!((r.status, r.iterations), (Status::IterationLimit, 7));
+    let r = Rrt::new(problem(), RrtConfig::default()).solve(&Termination::new().with_max_nodes(5)).unwrap();
+    assert_eq!(r.status, Status::NodeLimit);
+    assert!(r.nodes <= 5);
+    let flag = Arc::new(AtomicBool::new(true));
+    let r = RrtConnect::new(problem(), RrtConnectConfig::default())
+        .solve(&Termination::new().with_stop_flag(flag))
+        .unwrap();
+    assert_eq!((r.status, r.iterations), (Status::Stopped, 0));
+}
+
+#[test]
+fn rrt_edges_respect_the_range() {
+    let mut rrt = Rrt::new(problem(), RrtConfig { range: Some(0.5), seed: 2, ..RrtConfig::default() });
+    rrt.solve(&Termination::new().with_max_iterations(2000)).unwrap();
+    let (t, space) = (rrt.tree(), &problem().si.space);
+    for i in 1..t.len() as u32 {
+        assert!(space.distance(t.state(i), t.state(t.parent(i))) <= 0.5 + 1e-9);
+    }
+}
+
+#[test]
+fn an_se3_node_costs_at_most_64_bytes() {
+    let space = Space::se3([-1.0; 3], [1.0; 3]).unwrap();
+    let mut tree = Tree::new(&space, 1 << 16);
+    let s = [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0];
+    for _ in 0..(1 << 16) {
+        tree.add(&s, 0, &space);
+    }
+    assert!(tree.node_bytes() / tree.len() <= 64, "{} bytes a node", tree.node_bytes() / tree.len());
+}
