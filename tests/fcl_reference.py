@@ -57,12 +57,12 @@ class FclChecker:
         return self.in_bounds(state) and not self.collides(state)
 
     def path_is_valid(self, problem, path: np.ndarray) -> bool:
-        """Every state, and every motion sampled at the problem's resolution, is free (FCL)."""
+        """Every state, and every motion sampled at the problem's resolution (OMPL's
+        segment count, per component), is free — collisions decided by FCL."""
         if not all(self.is_valid(s) for s in path):
             return False
-        step = problem.native.longest_valid_segment
         for a, b in zip(path[:-1], path[1:]):
-            n = max(1, int(np.ceil(problem.native.distance(a, b) / step)))
+            n = problem.native.segment_count(a, b)
             for i in range(1, n):
                 if not self.is_valid(problem.native.interpolate(a, b, i / n)):
                     return False

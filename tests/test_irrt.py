@@ -27,7 +27,7 @@ def test_simulated_user_guides_irrt_to_a_valid_path(slot):
 def test_every_sampler_solves_with_the_user_and_is_deterministic(slot, sampler):
     # Slow enough for the tree to keep up: a fast user can leave MAG stuck
     # behind the slot (the paper's speed effect), which is not what this tests.
-    user = irrt.SimulatedUser(USER_PATH, speed=0.005, jitter=0.05)
+    user = irrt.SimulatedUser(USER_PATH, speed=0.002, jitter=0.05)
     a = irrt.plan(slot, irrt.IRRT(sampler=sampler, sigma=0.5), user=user, seed=9, max_iterations=300_000)
     b = irrt.plan(slot, irrt.IRRT(sampler=sampler, sigma=0.5), user=user, seed=9, max_iterations=300_000)
     assert a.solved, (sampler, a.status)
@@ -36,7 +36,7 @@ def test_every_sampler_solves_with_the_user_and_is_deterministic(slot, sampler):
 
 
 def test_user_makes_irrt_faster_than_no_user(slot):
-    user = irrt.SimulatedUser(USER_PATH, speed=0.02, jitter=0.05)
+    user = irrt.SimulatedUser(USER_PATH, speed=0.005, jitter=0.05)
     guided = [irrt.plan(slot, irrt.IRRT(sampler="mag", sigma=0.5), user=user, seed=s, max_iterations=400_000) for s in range(3)]
     alone = [irrt.plan(slot, irrt.IRRT(), seed=s, max_iterations=400_000) for s in range(3)]
     assert all(g.solved for g in guided)
@@ -126,7 +126,7 @@ def test_pause_stops_growth_and_resume_continues(slot):
 
 
 def test_session_with_deterministic_user_matches_plan(slot):
-    user = irrt.SimulatedUser(USER_PATH, speed=0.02, jitter=0.05)
+    user = irrt.SimulatedUser(USER_PATH, speed=0.005, jitter=0.05)
     cfg = irrt.IRRT(sampler="mag", sigma=0.5)
     direct = irrt.plan(slot, cfg, user=user, seed=3, max_iterations=200_000)
     s = irrt.Session(slot, cfg, user=user, seed=3, max_iterations=200_000).start()

@@ -109,6 +109,15 @@ class Problem:
 
         cfg = read_cfg(path)
         rv, rt, ev, et, _centre = load_cfg_geometry(cfg)
+        # OMPL.app passes unknown [problem] keys to SpaceInformation's
+        # parameters; this one sets the motion-validation resolution.
+        raw = cfg.extra.get("longest_valid_segment_fraction")
+        try:
+            resolution = 0.01 if raw is None else float(raw)
+        except ValueError:
+            raise InputError(f"not a number: {raw!r}", file=str(path), field="problem.longest_valid_segment_fraction") from None
+        if not 0.0 < resolution <= 1.0:
+            raise InputError("must be in (0, 1]", file=str(path), field="problem.longest_valid_segment_fraction")
         return cls.from_arrays(
             space=cfg.space,
             bounds_low=cfg.bounds_low,
@@ -120,21 +129,26 @@ class Problem:
             name=cfg.name,
             source=str(path),
             goal_threshold=cfg.threshold,
+            resolution=resolution,
             planner_options=cfg.planner_options,
         )
 
     @classmethod
     def load(cls, spec: str | os.PathLike[str]) -> Problem:
-        """A ``.cfg`` file path or the name of a built-in scene."""
+        """An OMPL.app ``.cfg`` file, a ``.toml`` scene file (docs/scenes.md) or a built-in scene name."""
         from irrt import scenes
 
         text = os.fspath(spec)
         if text.endswith(".cfg"):
             return cls.from_cfg(text)
+        if text.endswith(".toml"):
+            from irrt.scene.tomlfile import read_scene
+
+            return read_scene(text).problem()
         if text in scenes.names():
             return scenes.build(text)
         if os.path.exists(text):
-            raise InputError("unsupported problem file (expected a .cfg file)", file=text)
+            raise InputError("unsupported problem file (expected a .cfg or .toml file)", file=text)
         raise InputError(
             f"no such problem file or built-in scene (built-in: {', '.join(scenes.names())})", file=text
         )

@@ -77,8 +77,9 @@ impl StateValidityChecker for RigidBodyChecker {
 pub struct SpaceInformation {
     pub space: Space,
     checker: Arc<dyn StateValidityChecker>,
-    /// Longest segment of a motion that is not checked in between
-    /// (OMPL: `longest_valid_segment_fraction` × maximum extent).
+    /// OMPL's `longest_valid_segment_fraction` (of each component's extent).
+    resolution: f64,
+    /// `resolution` × maximum extent, as OMPL reports it.
     longest_valid_segment: f64,
     checks: AtomicU64,
 }
@@ -87,7 +88,7 @@ impl SpaceInformation {
     /// `resolution`: fraction of the maximum extent (OMPL's default 0.01).
     pub fn new(space: Space, checker: Arc<dyn StateValidityChecker>, resolution: f64) -> Self {
         let longest_valid_segment = resolution * space.maximum_extent();
-        SpaceInformation { space, checker, longest_valid_segment, checks: AtomicU64::new(0) }
+        SpaceInformation { space, checker, resolution, longest_valid_segment, checks: AtomicU64::new(0) }
     }
 
     pub fn longest_valid_segment(&self) -> f64 {
@@ -115,10 +116,14 @@ impl SpaceInformation {
         self.checks.store(0, Ordering::Relaxed);
     }
 
-    /// OMPL's `validSegmentCount`: intervals a motion of this length is checked in.
+    pub fn resolution(&self) -> f64 {
+        self.resolution
+    }
+
+    /// OMPL's `validSegmentCount` (per component, the largest; at least 1):
+    /// the number of intervals the motion a→b is checked in.
     #[inline]
     pub fn segment_count(&self, a: &[f64], b: &[f64]) -> usize {
-        let d = self.space.distance(a, b);
-        ((d / self.longest_valid_segment).ceil() as usize).max(1)
+        self.space.valid_segment_count(a, b, self.resolution).max(1)
     }
 }

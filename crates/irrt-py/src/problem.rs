@@ -149,6 +149,17 @@ impl NativeProblem {
     fn longest_valid_segment(&self) -> f64 {
         self.problem.si.longest_valid_segment()
     }
+    /// Motion-validation resolution: fraction of each component's extent.
+    #[getter]
+    fn resolution(&self) -> f64 {
+        self.problem.si.resolution()
+    }
+    /// OMPL's `validSegmentCount` for the motion a→b (at least 1).
+    fn segment_count(&self, a: PyReadonlyArray1<'_, f64>, b: PyReadonlyArray1<'_, f64>) -> PyResult<usize> {
+        let n = self.problem.state_len();
+        let (a, b) = (one_state(&a, n, "a").py_err()?, one_state(&b, n, "b").py_err()?);
+        Ok(self.problem.si.segment_count(&a, &b))
+    }
     #[getter]
     fn bounds_low(&self) -> Vec<f64> {
         self.problem.si.space.bounds().low.clone()

@@ -11,14 +11,14 @@ import argparse
 import sys
 from collections.abc import Sequence
 
-from irrt.cli import plan, scene, validate
+from irrt.cli import analysis, bench, interact, plan, scene, validate
 from irrt.errors import InputError, IrrtError
 
 EXIT_FAILURE = 1
 EXIT_BAD_INPUT = 2
 EXIT_INTERRUPTED = 130
 
-COMMANDS = (plan, validate, scene)
+COMMANDS = (plan, validate, scene, bench, analysis, interact)
 
 
 class _Parser(argparse.ArgumentParser):

@@ -40,7 +40,7 @@ def as_polygon(points: object) -> np.ndarray:
     scale = float(np.ptp(p, axis=0).max()) ** 2
     if abs(signed_area(p)) <= _REL_EPS * scale:
         raise ValueError("polygon has zero area")
-    crossing = _first_crossing(p)
+    crossing = None if _is_convex(p) else _first_crossing(p)
     if crossing is not None:
         i, j = crossing
         raise ValueError(f"polygon is not simple: edges {i} and {j} intersect")
@@ -51,6 +51,17 @@ def signed_area(p: np.ndarray) -> float:
     """Shoelace area: positive for counter-clockwise vertex order."""
     x, y = p[:, 0], p[:, 1]
     return 0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(np.roll(x, -1), y))
+
+
+def _is_convex(p: np.ndarray) -> bool:
+    """Strictly convex and winding once: then it is simple (the O(n^2) edge test is skipped)."""
+    d = np.roll(p, -1, axis=0) - p
+    turns = d[:, 0] * np.roll(d[:, 1], -1) - d[:, 1] * np.roll(d[:, 0], -1)
+    if not (np.all(turns > 0) or np.all(turns < 0)):
+        return False
+    heading = np.arctan2(d[:, 1], d[:, 0])
+    total = np.sum((np.roll(heading, -1) - heading + np.pi) % (2 * np.pi) - np.pi)
+    return bool(abs(abs(total) - 2 * np.pi) < 1e-6)
 
 
 def _cross(o: np.ndarray, a: np.ndarray, b: np.ndarray) -> float:
@@ -94,6 +105,8 @@ def triangulate(points: object) -> np.ndarray:
     p = as_polygon(points)
     n = len(p)
     order = list(range(n)) if signed_area(p) > 0 else list(range(n - 1, -1, -1))
+    if _is_convex(p):  # every corner is an ear: a fan (cylinders' polygons take this path)
+        return np.array([(order[0], order[i], order[i + 1]) for i in range(1, n - 1)], dtype=np.int64)
     eps = _REL_EPS * float(np.ptp(p, axis=0).max()) ** 2
     triangles: list[tuple[int, int, int]] = []
     guard = 0

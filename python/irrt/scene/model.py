@@ -29,7 +29,17 @@ STATE_LEN = {"se2": 3, "se3": 7}
 LAYOUT = {"se2": "x y theta", "se3": "x y z qx qy qz qw"}
 
 
-@dataclass
+def state_pose(state: np.ndarray, space: str) -> tuple[np.ndarray, np.ndarray]:
+    """(R, t) of a state: the robot's vertex v is at R @ v + t."""
+    from irrt.geometry import matrix_from_quaternion
+
+    if space == "se2":
+        c, s = math.cos(state[2]), math.sin(state[2])
+        return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]]), np.array([state[0], state[1], 0.0])
+    return matrix_from_quaternion(state[3:7]), np.asarray(state[:3], dtype=np.float64)
+
+
+@dataclass(eq=False)
 class Scene:
     """A planning scene. States use irrt's layout; ``bounds_*`` cover x, y (and z for SE(3)).
 
@@ -58,16 +68,44 @@ class Scene:
     # ------------------------------------------------------------------ loading
     @classmethod
     def load(cls, spec: str | os.PathLike[str]) -> Scene:
-        """A built-in scene by name (``irrt scene list``) or a ``.toml`` scene file."""
+        """A built-in scene by name (``irrt scene list``), a ``.toml`` scene file or an OMPL.app ``.cfg``."""
         from irrt import scenes
         from irrt.scene.tomlfile import read_scene
 
         text = os.fspath(spec)
         if text in scenes.names() and not os.path.exists(text):
             return scenes.scene(text)
+        if text.endswith(".cfg"):
+            return cls.from_cfg(text)
         if text.endswith(".toml") or os.path.isfile(text):
             return read_scene(text)
         raise InputError(f"no such scene file or built-in scene (built-in: {', '.join(scenes.names())})", file=text)
+
+    @classmethod
+    def from_cfg(cls, path: str | os.PathLike[str]) -> Scene:
+        """An OMPL.app ``.cfg`` problem as a scene (to render, save or re-export it).
+
+        The meshes become inline ``triangles`` parts exactly as OMPL.app sets
+        them up (the robot already re-centred on its assimp vertex mean), so
+        the scene's verdicts are the cfg's.
+        """
+        from irrt.io.cfg import load_cfg_geometry, read_cfg
+        from irrt.scene.parts import triangles_part
+
+        cfg = read_cfg(path)
+        rv, rt, ev, et, _centre = load_cfg_geometry(cfg)
+        return cls(
+            name=cfg.name,
+            space=cfg.space,
+            bounds_low=tuple(float(v) for v in cfg.bounds_low),
+            bounds_high=tuple(float(v) for v in cfg.bounds_high),
+            start=np.array(cfg.start),
+            goal=np.array(cfg.goal),
+            robot=[triangles_part(rv, rt, name=os.path.basename(cfg.robot_mesh_path))],
+            obstacles=[triangles_part(ev, et, name=os.path.basename(cfg.world_mesh_path))],
+            goal_threshold=cfg.threshold,
+            source=os.fspath(path),
+        )
 
     def save(self, path: str | os.PathLike[str], *, user_path_files: bool = False) -> None:
         """Write the scene as a ``.toml`` file that :meth:`load` reads back (see docs/scenes.md).
@@ -180,8 +218,8 @@ class Scene:
         for i, a in enumerate("xyz"[:k]):
             if not self.bounds_low[i] <= state[i] <= self.bounds_high[i]:
                 return f"{a} = {state[i]} is outside the bounds [{self.bounds_low[i]}, {self.bounds_high[i]}]"
-        if self.space == "se2" and not -math.pi <= state[2] <= math.pi:
-            return f"theta = {state[2]} is outside [-pi, pi]"
+        if self.space == "se2" and not -math.pi <= state[2] < math.pi:
+            return f"theta = {state[2]} is outside [-pi, pi)"
         return None
 
     # ------------------------------------------------------------------ outputs

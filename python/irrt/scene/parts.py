@@ -29,6 +29,7 @@ SCHEMA: dict[str, tuple[str, ...]] = {
     "cylinder": ("radius", "radii", "length", "segments"),
     "extrusion": ("polygon", "z"),
     "mesh": ("file", "scale"),
+    "triangles": ("vertices", "triangles"),
 }
 
 
@@ -82,7 +83,8 @@ class Part:
         """A part from a scene-file table (``type`` plus keys); PartError names a bad key."""
         kind = table.get("type")
         if kind not in SCHEMA:
-            raise PartError("type", f"must be one of {', '.join(SCHEMA)}, got {kind!r}")
+            got = "missing" if "type" not in table else f"got {kind!r}"
+            raise PartError("type", f"{got}: must be one of {', '.join(SCHEMA)}")
         allowed = set(SCHEMA[kind]) | set(POSE_KEYS) | {"type", "name"}
         for key in table:
             if key not in allowed:
@@ -123,6 +125,8 @@ class Part:
                 local = extrude(p["polygon"], *p["z"])
             except ValueError as e:
                 raise PartError("polygon", str(e)) from None
+        elif self.kind == "triangles":
+            local = (np.array(p["vertices"], dtype=np.float64), np.array(p["triangles"], dtype=np.int64))
         else:
             from irrt.io.mesh import load_mesh
 
@@ -143,7 +147,8 @@ class Part:
         for key in SCHEMA[self.kind]:
             if key in self.params:
                 v = self.params[key]
-                out[key] = [list(q) for q in v] if key == "polygon" else (list(v) if isinstance(v, tuple) else v)
+                nested = key in ("polygon", "vertices", "triangles")
+                out[key] = [list(q) for q in v] if nested else (list(v) if isinstance(v, tuple) else v)
         if any(self.position):
             out["position"] = list(self.position)
         if self.angle_deg:
@@ -214,7 +219,24 @@ def _check_mesh(p: dict[str, Any]) -> dict[str, Any]:
     return out
 
 
-_CHECKS = {"box": _check_box, "cylinder": _check_cylinder, "extrusion": _check_extrusion, "mesh": _check_mesh}
+def _check_triangles(p: dict[str, Any]) -> dict[str, Any]:
+    """An inline triangle list: zero-area triangles are allowed (CAD exports have them), bad indices are not."""
+    for key in ("vertices", "triangles"):
+        if not isinstance(p.get(key), list) or not p[key]:
+            raise PartError(key, "missing or empty (vertices: [[x, y, z], ...], triangles: [[i, j, k], ...])")
+    verts = tuple(_vector("vertices", v, 3) for v in p["vertices"])
+    tris = []
+    for t in p["triangles"]:
+        if not isinstance(t, list) or len(t) != 3 or not all(isinstance(i, int) and not isinstance(i, bool) for i in t):
+            raise PartError("triangles", f"each triangle must be 3 integer vertex indices, got {t!r}")
+        if not all(0 <= i < len(verts) for i in t):
+            raise PartError("triangles", f"index out of range 0..{len(verts) - 1}: {t!r}")
+        tris.append(tuple(t))
+    return {"vertices": verts, "triangles": tuple(tris)}
+
+
+_CHECKS = {"box": _check_box, "cylinder": _check_cylinder, "extrusion": _check_extrusion, "mesh": _check_mesh,
+           "triangles": _check_triangles}  # fmt: skip
 
 
 # ------------------------------------------------------------------ helpers for scene code
@@ -235,10 +257,16 @@ def cylinder_part(radius: float | tuple[float, float], length: float, name: str 
     return Part.make({"type": "cylinder", **key, "length": length, "segments": segments, "name": name, **pose})
 
 
+def triangles_part(vertices: np.ndarray, triangles: np.ndarray, name: str = "", **pose: Any) -> Part:
+    """An inline triangle mesh (for generated shapes no primitive describes)."""
+    return Part.make({"type": "triangles", "vertices": np.asarray(vertices, dtype=np.float64).tolist(),
+                      "triangles": np.asarray(triangles, dtype=np.int64).tolist(), "name": name, **pose})  # fmt: skip
+
+
 def extrusion_part(polygon: list[tuple[float, float]], z: tuple[float, float], name: str = "", **pose: Any) -> Part:
     """A 2D outline swept along z."""
     return Part.make({"type": "extrusion", "polygon": [list(q) for q in polygon], "z": list(z), "name": name, **pose})
 
 
 __all__ = ["POSE_KEYS", "SCHEMA", "Part", "PartError", "box_part", "cylinder_part", "extrusion_part",
-           "sized_box"]  # fmt: skip
+           "sized_box", "triangles_part"]  # fmt: skip

@@ -13,6 +13,8 @@ import numpy as np
 
 from irrt.geometry import box, merge
 from irrt.problem import Problem
+from irrt.scene.model import Scene
+from irrt.scene.parts import triangles_part
 
 DESCRIPTION = "an L-shaped key through a square hole in a plate; needs a turn"
 
@@ -41,15 +43,20 @@ def key() -> tuple[np.ndarray, np.ndarray]:
     return merge([stem, foot])
 
 
-def build() -> Problem:
-    return Problem.from_arrays(
+def scene() -> Scene:
+    return Scene(
+        name="keyhole",
         space="se3",
         bounds_low=(-8.0, -8.0, -8.0),
         bounds_high=(8.0, 8.0, 8.0),
-        robot=key(),
-        environment=plate(),
-        start=(0.0, 0.0, -5.0, 0.0, 0.0, 0.0, 1.0),
-        goal=(0.0, 0.0, 5.0, 0.0, 0.0, 0.0, 1.0),
-        name="keyhole",
+        start=np.array([0.0, 0.0, -5.0, 0.0, 0.0, 0.0, 1.0]),
+        goal=np.array([0.0, 0.0, 5.0, 0.0, 0.0, 0.0, 1.0]),
+        robot=[triangles_part(*key(), name="key")],
+        obstacles=[triangles_part(*plate(), name="plate")],
+        description=DESCRIPTION,
         source="builtin:keyhole",
     )
+
+
+def build() -> Problem:
+    return scene().problem()

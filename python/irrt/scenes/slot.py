@@ -9,36 +9,42 @@ from __future__ import annotations
 
 import numpy as np
 
-from irrt.geometry import box, merge
 from irrt.problem import Problem
+from irrt.scene.model import Scene
+from irrt.scene.parts import Part, box_part
 
 DESCRIPTION = "a 4x1 bar passes a 1.3-wide slot in a wall; must turn to fit"
 
 _Z = (-0.5, 0.5)  # walls are slabs; the robot moves in the plane z = 0
 
 
-def _walls() -> list:
+def _walls() -> list[Part]:
     h = 10.0
-    return [
-        box((-h - 1, -h - 1, _Z[0]), (h + 1, -h, _Z[1])),  # bottom
-        box((-h - 1, h, _Z[0]), (h + 1, h + 1, _Z[1])),  # top
-        box((-h - 1, -h, _Z[0]), (-h, h, _Z[1])),  # left
-        box((h, -h, _Z[0]), (h + 1, h, _Z[1])),  # right
-        box((-0.5, -h, _Z[0]), (0.5, -0.65, _Z[1])),  # the wall below the slot
-        box((-0.5, 0.65, _Z[0]), (0.5, h, _Z[1])),  # and above it
+    boxes = [
+        ((-h - 1, -h - 1), (h + 1, -h)),  # bottom
+        ((-h - 1, h), (h + 1, h + 1)),  # top
+        ((-h - 1, -h), (-h, h)),  # left
+        ((h, -h), (h + 1, h)),  # right
+        ((-0.5, -h), (0.5, -0.65)),  # the wall below the slot
+        ((-0.5, 0.65), (0.5, h)),  # and above it
     ]
+    return [box_part((x0, y0, _Z[0]), (x1, y1, _Z[1])) for (x0, y0), (x1, y1) in boxes]
 
 
-def build() -> Problem:
-    robot = box((-2.0, -0.5, -0.25), (2.0, 0.5, 0.25))
-    return Problem.from_arrays(
+def scene() -> Scene:
+    return Scene(
+        name="slot",
         space="se2",
         bounds_low=(-10.0, -10.0),
         bounds_high=(10.0, 10.0),
-        robot=robot,
-        environment=merge(_walls()),
-        start=(-6.0, -5.0, np.pi / 2),
-        goal=(6.0, 5.0, np.pi / 2),
-        name="slot",
+        start=np.array([-6.0, -5.0, np.pi / 2]),
+        goal=np.array([6.0, 5.0, np.pi / 2]),
+        robot=[box_part((-2.0, -0.5, -0.25), (2.0, 0.5, 0.25), name="bar")],
+        obstacles=_walls(),
+        description=DESCRIPTION,
         source="builtin:slot",
     )
+
+
+def build() -> Problem:
+    return scene().problem()

@@ -210,20 +210,25 @@ fn session_follows_the_user_and_survives_a_panic() {
     use std::time::Duration;
     let cfg = IrrtConfig { sampler: SamplerKind::Mag, sigma: Some(0.3), seed: 3, ..IrrtConfig::default() };
     let s = Session::start(problem(0.0), cfg.clone(), None, Termination::new().with_max_iterations(50_000_000)).unwrap();
+    // Paused, nothing grows: what grows after the user is set is due to the user.
+    s.pause();
+    std::thread::sleep(Duration::from_millis(50));
+    let k = s.nodes_since(0).parents.len();
     s.set_user(&[-2.0, 6.0, 0.0], None).unwrap();
+    s.resume();
     // Wait (as a safety net, not an assertion) for the tree to grow.
     let mut tries = 0;
-    while s.feedback().nodes < 400 && tries < 2000 {
+    while s.feedback().nodes < k + 400 && tries < 2000 {
         std::thread::sleep(Duration::from_millis(5));
         tries += 1;
     }
     s.pause();
     std::thread::sleep(Duration::from_millis(100));
     let f = s.feedback();
-    assert!(f.paused && f.nodes >= 400);
-    let nodes = s.nodes_since(0);
+    assert!(f.paused && f.nodes >= k + 400);
+    let nodes = s.nodes_since(k);
     let near = nodes.states.chunks_exact(3).filter(|q| (q[0] + 2.0).hypot(q[1] - 6.0) < 1.5).count();
-    assert!(near * 2 > nodes.parents.len(), "most nodes near the user: {near} of {}", nodes.parents.len());
+    assert!(near * 2 > nodes.parents.len(), "most new nodes near the user: {near} of {}", nodes.parents.len());
     let frozen = s.feedback().iteration;
     std::thread::sleep(Duration::from_millis(50));
     assert_eq!(s.feedback().iteration, frozen, "paused means no growth");

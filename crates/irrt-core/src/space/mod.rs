@@ -150,6 +150,13 @@ pub trait StateSpace: Send + Sync {
     /// The state reached from `a` along tangent vector `v`.
     fn retract(&self, a: &[f64], v: &[f64], out: &mut [f64]);
     /// Translation inside the (inclusive) bounds, θ in [-π, π], `|‖q‖ - 1| < 1e-9`.
+    /// OMPL's `validSegmentCount` with every component's longest valid
+    /// segment at `fraction` of that component's own extent: for a compound
+    /// space (SE(2), SE(3)) the largest of the translation count
+    /// `ceil(|Δt| / (fraction · diagonal))` and the rotation count
+    /// `ceil(angle / (fraction · π))` (SO(2), `|Δθ|`) or
+    /// `ceil(arc / (fraction · π/2))` (SO(3)); weights do not enter.
+    fn valid_segment_count(&self, a: &[f64], b: &[f64], fraction: f64) -> usize;
     fn satisfies_bounds(&self, s: &[f64]) -> bool;
     /// Clamp translation to the bounds, wrap angles, renormalise quaternions.
     fn enforce_bounds(&self, s: &mut [f64]);
@@ -236,6 +243,10 @@ impl StateSpace for Space {
         dispatch!(self, s => s.retract(a, v, out))
     }
     #[inline]
+    fn valid_segment_count(&self, a: &[f64], b: &[f64], fraction: f64) -> usize {
+        dispatch!(self, s => s.valid_segment_count(a, b, fraction))
+    }
+    #[inline]
     fn satisfies_bounds(&self, st: &[f64]) -> bool {
         dispatch!(self, s => s.satisfies_bounds(st))
     }
@@ -296,3 +307,14 @@ impl Space {
 
 #[cfg(test)]
 mod tests;
+
+/// OMPL's `(unsigned int) ceil(distance / longestValidSegment)`.
+#[inline]
+pub(crate) fn segments(distance: f64, extent: f64, fraction: f64) -> usize {
+    let lvs = extent * fraction;
+    if lvs > 0.0 {
+        (distance / lvs).ceil() as usize
+    } else {
+        0
+    }
+}

@@ -52,6 +52,10 @@ impl StateSpace for RealVectorSpace {
     fn sample_uniform(&self, rng: &mut Rng, out: &mut [f64]) {
         self.bounds.sample_uniform(rng, out);
     }
+    #[inline]
+    fn valid_segment_count(&self, a: &[f64], b: &[f64], fraction: f64) -> usize {
+        super::segments(self.distance(a, b), self.extent, fraction)
+    }
     fn sample_gaussian(&self, rng: &mut Rng, mean: &[f64], sigma: &[f64], out: &mut [f64]) {
         for ((o, m), s) in out.iter_mut().zip(mean).zip(sigma) {
             *o = m + s * rng.normal();

@@ -107,6 +107,12 @@ impl StateSpace for Se2Space {
         out[1] = a[1] + t * (b[1] - a[1]);
         out[2] = wrap_angle(a[2] + t * angle_diff(a[2], b[2]));
     }
+    #[inline]
+    fn valid_segment_count(&self, a: &[f64], b: &[f64], fraction: f64) -> usize {
+        let (dx, dy) = (a[0] - b[0], a[1] - b[1]);
+        let t = super::segments((dx * dx + dy * dy).sqrt(), self.bounds.diagonal(), fraction);
+        t.max(super::segments(angle_diff(a[2], b[2]).abs(), PI, fraction))
+    }
     fn sample_uniform(&self, rng: &mut Rng, out: &mut [f64]) {
         self.bounds.sample_uniform(rng, &mut out[..2]);
         out[2] = rng.uniform(-PI, PI);

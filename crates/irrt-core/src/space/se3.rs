@@ -162,6 +162,12 @@ impl StateSpace for Se3Space {
         let (dx, dy, dz) = (a[0] - b[0], a[1] - b[1], a[2] - b[2]);
         (dx * dx + dy * dy + dz * dz).sqrt() + self.w * arc_length(&a[3..7], &b[3..7])
     }
+    #[inline]
+    fn valid_segment_count(&self, a: &[f64], b: &[f64], fraction: f64) -> usize {
+        let (dx, dy, dz) = (a[0] - b[0], a[1] - b[1], a[2] - b[2]);
+        let t = super::segments((dx * dx + dy * dy + dz * dz).sqrt(), self.bounds.diagonal(), fraction);
+        t.max(super::segments(arc_length(&a[3..7], &b[3..7]), FRAC_PI_2, fraction))
+    }
     fn interpolate(&self, a: &[f64], b: &[f64], t: f64, out: &mut [f64]) {
         for i in 0..3 {
             out[i] = a[i] + t * (b[i] - a[i]);

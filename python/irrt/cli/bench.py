@@ -1,0 +1,120 @@
+"""`irrt bench`: planners × problems × runs into OMPL's benchmark log format, plus a terminal table."""
+
+from __future__ import annotations
+
+import argparse
+import time
+from pathlib import Path
+
+from irrt.cli.args import number
+
+
+def add_parser(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser(
+        "bench",
+        help="benchmark planners; writes OMPL's benchmark log (Planner Arena)",
+        description=(
+            "Runs every planner on every problem RUNS times and writes OMPL's benchmark log format, which "
+            "OMPL's ompl_benchmark_statistics.py turns into a Planner Arena database. Planners: rrt, rrtconnect, "
+            "irrt, with options after a colon, e.g. irrt:sampler=mag,sigma=0.5,speed=0.001 (an I-RRT with a user "
+            "path needs a speed, C-space distance per iteration). Run r uses seed --seed + r."
+        ),
+    )
+    p.add_argument("problems", nargs="+", metavar="PROBLEM", help="built-in scene names, .toml or .cfg files")
+    p.add_argument("--planners", action="append", required=True, metavar="SPEC[,SPEC...]",
+                   help="rrt, rrtconnect, irrt[:key=value,...] (repeatable)")  # fmt: skip
+    p.add_argument("--runs", type=number(int, positive=True), default=10, help="runs per planner (default 10)")
+    p.add_argument("--time-limit", type=number(float, positive=True), default=None, help="seconds per run (default 10)")
+    p.add_argument("--max-iterations", type=number(int, positive=True), default=None, help="iteration budget per run")
+    p.add_argument("--user-path", metavar="NAME|FILE", help="simulated user path for irrt specs without path=")
+    p.add_argument("--user-speed", type=number(float, positive=True), help="user speed for irrt specs without speed=")
+    p.add_argument("--seed", type=number(int), default=0, help="seed of run 0 (default 0)")
+    p.add_argument("--workers", type=number(int, positive=True), default=1,
+                   help="concurrent runs (default 1: OMPL runs one at a time, for comparable timings)")  # fmt: skip
+    p.add_argument("--log", type=Path, metavar="FILE",
+                   help="OMPL benchmark log to write (several problems: FILE.<problem>.log each)")  # fmt: skip
+    p.set_defaults(run=run)
+
+
+def log_paths(log: Path, names: list[str]) -> dict[str, Path]:
+    """One log per problem (OMPL's statistics script reads one experiment per file)."""
+    if len(names) == 1:
+        return {names[0]: log}
+    stem, suffix = (log.stem, log.suffix) if log.suffix else (log.name, ".log")
+    return {n: log.with_name(f"{stem}.{Path(n).stem}{suffix}") for n in names}
+
+
+def run(args: argparse.Namespace) -> int:
+    from irrt.errors import InputError
+    from irrt.experiments import bench as b
+    from irrt.experiments import omplog
+    from irrt.experiments.pool import LocalPool
+    from irrt.experiments.runner import load_problem
+
+    planners = b.parse_planners(args.planners)
+    time_limit = args.time_limit if args.time_limit is not None or args.max_iterations else 10.0
+    names = list(dict.fromkeys(args.problems))
+    problems = {n: load_problem(n) for n in names}
+    users = {spec: b.user_of(spec, args.user_path, args.user_speed) for spec in planners}
+    if args.user_speed is not None and not any(path for path, _ in users.values()):
+        raise InputError("--user-speed needs an irrt planner with a user path (--user-path or path=)", field="--user-speed")
+    blocks: dict[tuple[str, b.PlannerSpec], b.Block] = {}
+    tasks = []
+    for n, problem in problems.items():
+        for spec in planners:
+            path, speed = users[spec]
+            if path is not None:
+                from irrt.cli.plan import load_user_path
+
+                load_user_path(problem, path)  # fail before any run, not in a worker
+            blocks[(n, spec)] = b.Block(spec, b.common_properties(problem, spec, path, speed))
+            for r in range(args.runs):
+                tasks.append(b.BenchTask(n, spec, r, args.seed + r, time_limit, args.max_iterations, path, speed))
+    if args.log is not None and args.log.parent and not args.log.parent.exists():
+        raise InputError("no such directory", file=str(args.log.parent), field="--log")
+    started = time.monotonic()
+    spent: dict[str, float] = dict.fromkeys(names, 0.0)
+    for task, props in LocalPool(args.workers).run(b.execute, tasks):
+        blocks[(task.problem, task.planner)].runs[task.run] = props
+        spent[task.problem] += props["time REAL"]
+    wall = time.monotonic() - started
+    if args.log is not None:
+        for n, path in log_paths(args.log, names).items():
+            problem = problems[n]
+            setup = "\n".join(f"{k}: {v}" for k, v in problem.describe().items())
+            setup += "\n\nProperties of benchmarked planners:\n" + "\n".join(
+                f"{blocks[(n, s)].planner.ompl_name}: " + ", ".join(f"{k}={v}" for k, v in blocks[(n, s)].common.items())
+                for s in planners
+            )
+            exp = omplog.experiment_for(
+                "_".join(problem.name.split()),  # the statistics script keeps the name's last word only
+                [omplog.PlannerRuns(s.ompl_name, blocks[(n, s)].common, blocks[(n, s)].ordered()) for s in planners],
+                time_limit=time_limit or 0.0, runs=args.runs, seed=args.seed,
+                total_time=spent[n] if len(names) > 1 else wall, setup=setup,
+                parameters={"max_iterations INTEGER": args.max_iterations or 0},
+            )  # fmt: skip
+            omplog.write_log(path, exp)
+            print(f"wrote {path}")
+    _print_table(names, planners, blocks, b.summarize)
+    return 0
+
+
+def _print_table(names, planners, blocks, summarize) -> None:
+    from rich.console import Console
+    from rich.table import Table
+
+    def f(x: float | None, fmt: str) -> str:
+        return "-" if x is None else format(x, fmt)
+
+    table = Table(title="irrt bench")
+    for col in ("problem", "planner", "solved", "mean time (s)", "median time (s)", "median iterations",
+                "median states", "median length"):  # fmt: skip
+        table.add_column(col, justify="left" if col in ("problem", "planner") else "right")
+    for n in names:
+        for spec in planners:
+            s = summarize(blocks[(n, spec)].ordered())
+            table.add_row(
+                n, spec.label, f"{s['solved']}/{s['runs']}", f(s["mean_time"], ".4f"), f(s["median_time"], ".4f"),
+                f(s["median_iterations"], ".0f"), f(s["median_states"], ".0f"), f(s["median_length"], ".3f"),
+            )  # fmt: skip
+    Console().print(table)

@@ -1,0 +1,90 @@
+"""`irrt interact`: the interactive session in a browser (the paper's Fig. 1 loop, live)."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+from irrt.cli.args import number
+
+
+def add_parser(sub: argparse._SubParsersAction) -> None:
+    from irrt.devices import DEVICES
+
+    p = sub.add_parser(
+        "interact",
+        help="plan with a user in the loop, in a browser",
+        description="Run I-RRT live with a user device and show it in a browser (viser). "
+        "Every planner run records the user's trace (docs/trace.md) for `irrt plan --user-trace`.",
+    )
+    p.add_argument("problem", help="an OMPL.app .cfg file, a .toml scene file or a built-in scene name")
+    p.add_argument("--host", default="127.0.0.1", help="address to listen on (default 127.0.0.1: this machine only)")
+    p.add_argument("--port", type=number(int), default=8080, help="HTTP port of the viewer (default 8080; 0: any free port)")
+    p.add_argument("--device", default="viewer", help=f"user input: {', '.join(DEVICES)} (default viewer)")
+    p.add_argument("--seed", type=number(int), default=0)
+    p.add_argument("--time-limit", type=number(float, positive=True), default=None, help="seconds per planner run (default: until stopped)")
+    p.add_argument("--max-nodes", type=number(int, positive=True), default=None, help="stop a run at this many nodes")
+    p.add_argument("--record-dir", default="traces", metavar="DIR", help="folder for the trace files (default ./traces)")
+    p.add_argument("--no-record", action="store_true", help="do not record the user's trace")
+    p.add_argument("--duration", type=number(float, positive=True), default=None, help="close the session after this many seconds")
+    d = p.add_argument_group("devices")
+    d.add_argument("--autopilot-path", metavar="NAME", help="autopilot: the scene's user path to follow (default: its first)")
+    d.add_argument("--autopilot-speed", type=number(float, positive=True), help="autopilot: C-space distance per second (default 2%% of the extent)")
+    d.add_argument("--udp-host", default="127.0.0.1", help="udp: address to listen on (default 127.0.0.1)")
+    d.add_argument("--udp-port", type=number(int), default=5005, help="udp: port to listen on (default 5005)")
+    d.add_argument("--force-gain", type=number(float), default=1.0, help="udp: force sent = gain · Fa (default 1.0)")
+    d.add_argument("--spacemouse-speed", type=number(float, positive=True), help="spacemouse: full-deflection speed, units/s")
+    d.add_argument("--spacemouse-turn", type=number(float, positive=True), default=1.0, help="spacemouse: full-deflection turn rate, rad/s")
+    from irrt.cli.plan import add_irrt_arguments
+
+    add_irrt_arguments(p)
+    p.set_defaults(run=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    from irrt.cli.plan import irrt_from_args
+    from irrt.devices import DEVICES, DeviceOptions
+    from irrt.errors import InputError
+    from irrt.problem import Problem
+    from irrt.viewer import AppConfig, InteractiveApp
+
+    if args.device not in DEVICES:  # before loading anything: one line, exit 2
+        raise InputError(f"unknown device {args.device!r} (known: {', '.join(DEVICES)})", field="--device")
+    if args.user_path is not None or getattr(args, "user_trace", None) is not None:
+        raise InputError("interact takes its user from --device (use --device autopilot --autopilot-path NAME)", field="--user-path")
+    problem = Problem.load(args.problem)
+    planner, _ = irrt_from_args(args, problem)
+    config = AppConfig(
+        problem=problem,
+        planner=planner,
+        seed=args.seed,
+        device=args.device,
+        device_options=DeviceOptions(
+            autopilot_path=args.autopilot_path,
+            autopilot_speed=args.autopilot_speed,
+            udp_host=args.udp_host,
+            udp_port=args.udp_port,
+            force_gain=args.force_gain,
+            spacemouse_speed=args.spacemouse_speed,
+            spacemouse_turn=args.spacemouse_turn,
+        ),
+        host=args.host,
+        port=args.port,
+        record_dir=None if args.no_record else args.record_dir,
+        time_limit=args.time_limit,
+        max_nodes=args.max_nodes,
+    )
+    app = InteractiveApp(config)
+    try:
+        print(f"irrt interact: {problem.name} ({problem.space}) with the {args.device} device", flush=True)
+        print(f"open {app.url}  (Ctrl-C to stop)", flush=True)
+        if config.record_dir is not None:
+            print(f"recording user traces in {config.record_dir}/", flush=True)
+        app.wait(args.duration)
+    except KeyboardInterrupt:
+        pass
+    finally:
+        app.close()
+        if app.trace_paths:
+            print(f"traces: {', '.join(app.trace_paths)}", file=sys.stderr)
+    return 0

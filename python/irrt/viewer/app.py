@@ -1,0 +1,300 @@
+"""The interactive session in a browser: the paper's Fig. 1 loop, live (``irrt interact``).
+
+Three loops, each in its own thread, none waiting for another:
+
+- the **planner** (native, :class:`irrt.Session`);
+- the **interaction loop** — the device's thread, which submits the user's
+  pose through the :class:`UserLink` (and records the trace);
+- the **viewer loop** (here) — at most ``update_hz`` frames a second, it
+  reads the planner's published feedback and the nodes added since the last
+  frame, and updates the viser scene. Its work per frame is bounded (new
+  nodes only, in chunks; labels refreshed every few seconds), and viser
+  sends to each browser at that browser's pace, so a slow or absent browser
+  never slows planning. viser keeps the scene's state on the server, so a
+  browser that reconnects gets the current state.
+"""
+
+from __future__ import annotations
+
+import datetime as _dt
+import errno
+import os
+import socket
+import threading
+import time
+from dataclasses import asdict, dataclass, field
+from typing import Any
+
+import viser
+
+from irrt.devices import DeviceOptions, Metric, UserLink, make_device
+from irrt.devices.autopilot import AutopilotDevice
+from irrt.devices.viewer import ViewerDevice
+from irrt.errors import InputError, IrrtError
+from irrt.interactive import IRRT, Session
+from irrt.problem import Problem
+from irrt.trace import TraceHeader, TraceWriter
+from irrt.viewer.forces import ForcesLayer
+from irrt.viewer.panel import Panel
+from irrt.viewer.playback import PathLayer, native_simplify, path_text
+from irrt.viewer.readout import Readout
+from irrt.viewer.scene import SceneLayer
+from irrt.viewer.tree import TreeLayer
+
+
+@dataclass
+class AppConfig:
+    """Everything ``irrt interact`` decides before the session starts."""
+
+    problem: Problem
+    planner: IRRT = field(default_factory=IRRT)
+    seed: int = 0
+    device: str = "viewer"
+    device_options: DeviceOptions = field(default_factory=DeviceOptions)
+    host: str = "127.0.0.1"
+    port: int = 8080
+    #: Folder for the trace files (one per planner run); None: do not record.
+    record_dir: str | None = "traces"
+    time_limit: float | None = None
+    max_nodes: int | None = None
+    update_hz: float = 15.0
+    label_refresh_s: float = 2.0
+
+
+def check_port(host: str, port: int) -> None:
+    """One clear InputError when ``host:port`` cannot be listened on (viser would silently take the next port)."""
+    if port == 0:
+        return
+    s = socket.socket(socket.AF_INET6 if ":" in host else socket.AF_INET, socket.SOCK_STREAM)
+    try:
+        s.bind((host, port))
+    except OSError as e:
+        why = "the port is in use" if e.errno == errno.EADDRINUSE else e.strerror or str(e)
+        raise InputError(f"cannot listen on {host}:{port}: {why} (choose another with --port, or --port 0 for any free one)", field="--port") from None
+    finally:
+        s.close()
+
+
+class InteractiveApp:
+    """Starts the viewer, the device and the first planner run; ``close()`` ends all three."""
+
+    def __init__(self, config: AppConfig) -> None:
+        self.config = c = config
+        self.problem = p = c.problem
+        self.metric = Metric(p)
+        self.planner = c.planner
+        sigma, _, _ = c.planner.native(c.seed).resolved(p.native)
+        check_port(c.host, c.port)
+        self.device = make_device(c.device, p, self.metric, c.device_options)  # bad device: InputError before any server
+        try:
+            self.server = viser.ViserServer(host=c.host, port=c.port, verbose=False)
+        except OSError as e:
+            self.device.stop()
+            raise InputError(f"cannot start the viewer on {c.host}:{c.port}: {e}", field="--port") from None
+        if c.port and self.server.get_port() != c.port:  # lost a race for the port
+            self.server.stop()
+            self.device.stop()
+            raise InputError(f"cannot listen on {c.host}:{c.port}: the port is in use", field="--port")
+        self._lock = threading.RLock()
+        self.scene = SceneLayer(self.server, p, self.metric, draggable=c.device == "viewer")
+        size, z = self.scene.size, self.scene.overlay_z
+        self.tree = TreeLayer(self.server, size=size, overlay_z=z, space=p.space)
+        self.forces = ForcesLayer(self.server, self.metric, size=size, overlay_z=z)
+        self.path = PathLayer(self.server, p, self.metric, size=size, overlay_z=z)
+        autopilot = self.device.speed if isinstance(self.device, AutopilotDevice) else None
+        self.panel = Panel(self.server, self, c.planner, sigma, space=p.space, device=c.device, autopilot_speed=autopilot, extent=p.maximum_extent)
+        self.readout = Readout()
+        if isinstance(self.device, ViewerDevice):
+            self.scene.on_pose(self.device.set_pose)
+        self.link = UserLink(p, self.metric)
+        self.session: Session | None = None
+        self.recorder: TraceWriter | None = None
+        self.trace_paths: list[str] = []
+        self.runs = 0
+        self.frames = 0
+        self._closed = threading.Event()
+        self._start_run(c.planner)
+        self.device.start(self.link)
+        self._thread = threading.Thread(target=self._loop, name="irrt-viewer", daemon=True)
+        self._thread.start()
+
+    @property
+    def url(self) -> str:
+        host = self.server.get_host()
+        host = f"[{host}]" if ":" in host else host
+        return f"http://{host}:{self.server.get_port()}"
+
+    # ------------------------------------------------------------ planner runs
+    def _start_run(self, planner: IRRT) -> None:
+        c = self.config
+        session = Session(self.problem, planner, seed=c.seed, time_limit=c.time_limit, max_nodes=c.max_nodes).start()
+        self.runs += 1
+        recorder = None
+        if c.record_dir is not None:
+            stamp = _dt.datetime.now().strftime("%Y%m%d-%H%M%S")
+            path = os.path.join(c.record_dir, f"{self.problem.name}-{stamp}-run{self.runs}.trace")
+            header = TraceHeader(
+                problem=self.problem.name,
+                source=self.problem.source,
+                space=self.problem.space,
+                seed=c.seed,
+                planner=asdict(planner),
+                device=c.device,
+                rate_hz=self.device.rate_hz,
+                fu_source="device" if self.device.gives_force else "velocity",
+                extra={"time_limit": c.time_limit, "max_nodes": c.max_nodes, "run": self.runs},
+            )
+            recorder = TraceWriter(path, header.as_dict())
+            self.trace_paths.append(path)
+        self.session, self.recorder, self.planner = session, recorder, planner
+        self.link.attach(session, recorder)
+        self.panel.applied(planner)
+        self.readout.restart()
+        self._sigma = planner.native(c.seed).resolved(self.problem.native)[0]
+        self._path_shown = False
+        self._last_labels = time.monotonic()
+
+    def _end_run(self) -> None:
+        session, recorder = self.session, self.link.detach()
+        if session is None:
+            return
+        session.stop()
+        session.wait(5.0)
+        if recorder is not None:
+            fb = self._safe_feedback(session) or {}
+            recorder.close({k: fb.get(k) for k in ("iteration", "nodes", "solved", "solved_at_iteration", "solved_at_s")})
+
+    def reset(self) -> None:
+        """Reset tree: a new planner run with the panel's parameters (and a new trace file)."""
+        with self._lock:
+            self._end_run()
+            self.tree.reset()
+            self.path.clear()
+            self.forces.clear_trace()
+            self._start_run(self.panel.planner())
+
+    @staticmethod
+    def _safe_feedback(session: Session) -> dict[str, Any] | None:
+        try:
+            return session.feedback()
+        except IrrtError:
+            return None
+
+    # ------------------------------------------------------------ the viewer loop
+    def _loop(self) -> None:
+        period = 1.0 / self.config.update_hz
+        while not self._closed.is_set():
+            t0 = time.monotonic()
+            try:
+                with self._lock:
+                    self.frame()
+            except IrrtError as e:  # the planner failed: show it, keep the viewer up
+                self.readout.failure = str(e)
+            except Exception as e:  # never let a drawing bug end the session
+                self.readout.failure = f"viewer: {type(e).__name__}: {e}"
+            self._closed.wait(max(0.0, period - (time.monotonic() - t0)))
+
+    def frame(self) -> None:
+        """One bounded update of everything the browser shows."""
+        session = self.session
+        if session is None:
+            return
+        fb = session.feedback()
+        batch = session.nodes(since=self.tree.count)
+        if int(batch["start"]) == self.tree.count:
+            self.tree.add(batch)
+        now = time.monotonic()
+        if now - self._last_labels >= self.config.label_refresh_s and self.tree.count:
+            self._last_labels = now
+            self.tree.recolor(session.nodes(since=0))
+        sample = self.link.latest
+        q = sample.q if sample is not None else None
+        penetrating = self.scene.show_user(q) if q is not None else False
+        self.forces.update(q, fb, self._sigma, self.planner.sampler)
+        if fb["solved"] and fb["finished"] and not self._path_shown:
+            result = session.result()
+            if result is not None and result.solved:
+                self.path.show(result.path)
+                self._path_shown = True
+                self.panel.set_solved(True, native_simplify() is not None)
+        self.path.step()
+        self.frames += 1
+        text = self.readout.update(fb, link=self.link, tree=self.tree, penetrating=penetrating, frames=self.frames)
+        if text is not None:
+            self.panel.readout.content = text
+            self.panel.device.content = self.device.status()
+
+    # ------------------------------------------------------------ panel actions
+    def toggle_pause(self) -> bool:
+        with self._lock:
+            fb = self.session.feedback()
+            if fb["paused"]:
+                self.session.resume()
+                return False
+            self.session.pause()
+            return True
+
+    def set_color_mode(self, mode: str) -> None:
+        with self._lock:
+            self.tree.set_mode(mode)
+
+    def set_edges_visible(self, visible: bool) -> None:
+        with self._lock:
+            self.tree.set_edges_visible(visible)
+
+    def set_ellipse_visible(self, visible: bool) -> None:
+        self.forces.show_ellipse = visible
+
+    def play_path(self) -> bool:
+        with self._lock:
+            return self.path.toggle()
+
+    def simplify_path(self) -> str:
+        with self._lock:
+            return self.path.simplify(self.config.seed)
+
+    def export_path(self, client: Any) -> str:
+        with self._lock:
+            if self.path.path is None:
+                return "no path yet"
+            name = f"{self.problem.name}-run{self.runs}{'-simplified' if self.path.simplified else ''}.path"
+            text = path_text(self.path.path)
+        if client is not None:
+            client.send_file_download(name, text.encode("utf-8"))
+        return f"exported {name} ({len(self.path.path)} states)"
+
+    def set_autopilot_speed(self, speed: float) -> None:
+        if isinstance(self.device, AutopilotDevice):
+            self.device.speed = speed
+
+    def restart_autopilot(self) -> None:
+        if isinstance(self.device, AutopilotDevice):
+            self.device.restart()
+
+    def nudge(self, axis: str, sign: float) -> None:
+        if isinstance(self.device, ViewerDevice):
+            q = self.device.nudge(axis, sign)
+            self.scene.place(q)
+
+    # ------------------------------------------------------------ lifetime
+    def wait(self, timeout: float | None = None) -> bool:
+        """Blocks until closed (or ``timeout``); True when closed."""
+        return self._closed.wait(timeout)
+
+    def close(self) -> None:
+        """Stops the viewer loop, the device, the planner and the server; closes the trace."""
+        if self._closed.is_set():
+            return
+        self._closed.set()
+        self._thread.join(timeout=5.0)
+        self.device.stop()
+        with self._lock:
+            self._end_run()
+        self.server.stop()
+
+    def __enter__(self) -> InteractiveApp:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+

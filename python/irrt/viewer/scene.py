@@ -1,0 +1,123 @@
+"""The scene layer: obstacles, the user's object and its gizmo, start and goal.
+
+The user's object is drawn at the device's latest pose and turns red while
+it penetrates an obstacle — penetration is allowed, as in the paper, and
+shown instead of blocked. The gizmo is the ``viewer`` device's input (for
+SE(2) scenes only x, y and yaw: ``active_axes=(x, y)`` leaves exactly the
+two translations and the rotation about z); with another device it follows
+the device's pose and cannot be dragged.
+"""
+
+from __future__ import annotations
+
+import threading
+from collections.abc import Callable
+
+import numpy as np
+import viser
+
+from irrt.devices.metric import Metric
+from irrt.problem import Problem
+
+OBSTACLE = (170, 176, 186)
+FREE = (255, 153, 0)
+PENETRATING = (230, 30, 30)
+GOAL = (40, 190, 90)
+START = (70, 130, 230)
+#: Mesh look: a toon material without shadows renders an order of magnitude
+#: faster than the standard (PBR) one in software WebGL, at no loss of meaning.
+MESH = dict(material="toon3", cast_shadow=False, receive_shadow=False, side="front")
+
+
+def scene_extent(problem: Problem) -> tuple[np.ndarray, float]:
+    """Centre and size (largest side) of the bounds, the viewer's length scale."""
+    low, high = (np.array(b, dtype=np.float64) for b in problem.bounds)
+    if len(low) == 2:
+        low, high = np.append(low, 0.0), np.append(high, 0.0)
+    return 0.5 * (low + high), float(np.max(high - low))
+
+
+class SceneLayer:
+    """Meshes and the user's object; call :meth:`show_user` from the update thread."""
+
+    def __init__(self, server: viser.ViserServer, problem: Problem, metric: Metric, *, draggable: bool) -> None:
+        self.server = server
+        self.problem = problem
+        self.metric = metric
+        self.centre, self.size = scene_extent(problem)
+        rv, rt = problem.robot_mesh
+        ev, et = problem.env_mesh
+        #: The height at which SE(2) overlays (tree, forces) are drawn: just above the obstacles.
+        self.overlay_z = float(ev[:, 2].max()) + 0.02 * self.size if problem.space == "se2" and len(ev) else 0.0
+        scene = server.scene
+        scene.set_up_direction("+z")
+        scene.add_mesh_simple("/obstacles", ev, et, color=OBSTACLE, **MESH)
+        self._ghost("/goal", problem.goal, GOAL)
+        self._ghost("/start", problem.start, START)
+        self.gizmo = scene.add_transform_controls(
+            "/user",
+            scale=0.12 * self.size,
+            active_axes=(True, True, problem.space != "se2"),
+            disable_sliders=problem.space != "se2",
+            depth_test=False,
+            opacity=1.0 if draggable else 0.35,
+        )
+        self.user_mesh = scene.add_mesh_simple("/user/object", rv, rt, color=FREE, **MESH)
+        self.penetrating = False
+        self.dragging = False
+        self._lock = threading.Lock()
+        self._on_pose: Callable[[np.ndarray], None] | None = None
+        self._draggable = draggable
+        self.place(problem.start)
+        self.gizmo.on_update(self._gizmo_event)
+        self._set_camera()
+
+    def _ghost(self, name: str, q: np.ndarray, color: tuple[int, int, int]) -> None:
+        rv, rt = self.problem.robot_mesh
+        pos, wxyz = self.metric.pose(q)
+        self.server.scene.add_mesh_simple(name, rv, rt, color=color, opacity=0.45, position=pos, wxyz=wxyz, **MESH)
+        self.server.scene.add_label(f"{name}/label", name[1:], position=(0.0, 0.0, 0.06 * self.size))
+
+    def _set_camera(self) -> None:
+        c, s = self.centre, self.size
+        cam = self.server.initial_camera
+        if self.problem.space == "se2":  # from above, slightly tilted so the extrusions read as 3D
+            cam.position = (c[0], c[1] - 0.35 * s, c[2] + 1.05 * s)
+        else:
+            cam.position = (c[0] + 1.1 * s, c[1] - 1.3 * s, c[2] + 0.9 * s)
+        cam.look_at = tuple(c)
+        cam.up = (0.0, 0.0, 1.0)
+
+    # ------------------------------------------------------------- input
+    def on_pose(self, callback: Callable[[np.ndarray], None]) -> None:
+        """``callback(q)`` on every gizmo move (the viewer device's input)."""
+        self._on_pose = callback
+
+    def _gizmo_event(self, event: viser.TransformControlsEvent) -> None:
+        phase = getattr(event, "phase", "update")
+        self.dragging = phase != "end"
+        if not self._draggable or self._on_pose is None:
+            return
+        q = self.metric.state(self.gizmo.position, self.gizmo.wxyz)
+        if self.problem.space == "se2" and abs(float(self.gizmo.position[2])) > 1e-9:
+            self.gizmo.position = (float(q[0]), float(q[1]), 0.0)  # keep the plane (an SE(2) object has no z)
+        self._on_pose(q)
+
+    # ------------------------------------------------------------ output
+    def place(self, q: np.ndarray) -> None:
+        """Moves the gizmo (and the object in it) to ``q`` unless the user is dragging it."""
+        if self.dragging and self._draggable:
+            return
+        pos, wxyz = self.metric.pose(q)
+        with self.server.atomic():
+            self.gizmo.position = pos
+            self.gizmo.wxyz = wxyz
+
+    def show_user(self, q: np.ndarray) -> bool:
+        """Places the object and colours it by penetration; returns whether it penetrates."""
+        self.place(q)
+        inside = not bool(self.problem.native.is_collision_free(q.reshape(1, -1), threads=1)[0])
+        if inside != self.penetrating:
+            self.penetrating = inside
+            self.user_mesh.color = PENETRATING if inside else FREE
+        return inside
