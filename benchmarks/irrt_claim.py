@@ -5,7 +5,10 @@ a simulated user following a path (with jitter) against RRT-Connect — irrt's
 and the OMPL + FCL peer's — over the same seeds and time limit: success and
 median time.
 
-The user path is the problem's stored OMPL.app `.path` when there is one;
+Problems are OMPL.app `.cfg` files (relative to the shared folder) or
+built-in scene names (their `success` user path; the peer runs on the
+scene's `irrt scene export`). For a `.cfg`, the user path is the problem's
+stored OMPL.app `.path` when there is one;
 otherwise a path computed once by irrt's own planners with a long budget
 (`--make-paths`, cached in `benchmarks/.cache/`, never committed) stands in
 for the person's demonstration. The simulated user walks it in `--traverse`
@@ -18,14 +21,16 @@ planner iterations (deterministic clock) with Gaussian jitter of
 from __future__ import annotations
 
 import argparse
-import statistics
+import tempfile
 from pathlib import Path
 
 import irrt
 from irrt.io.pathfile import read_path, write_path
 from peer import OMPLAPP, peer_benchmark, peer_binary, peer_missing_message, require_omplapp
+from stats import fmt, median_solved as med, solved_count
 
-DEFAULT = ["3D/Twistycool.cfg", "3D/alpha-1.5.cfg", "3D/Home.cfg", "3D/Abstract.cfg", "3D/bugtrap.cfg"]
+DEFAULT = ["3D/Twistycool.cfg", "3D/alpha-1.5.cfg", "3D/Home.cfg", "3D/Abstract.cfg", "3D/bugtrap.cfg",
+           "labyrinth", "silencer", "analysis"]
 CACHE = Path(__file__).resolve().parent / ".cache"
 
 
@@ -48,15 +53,6 @@ def user_path(cfg: Path, problem: irrt.Problem, make: bool, budget: float):
     return None, "no path found"
 
 
-def med(times: list[float | None]) -> float | None:
-    t = [x for x in times if x is not None]
-    return statistics.median(t) if t else None
-
-
-def fmt(x: float | None) -> str:
-    return "-" if x is None else f"{x:.3f}"
-
-
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--runs", type=int, default=10)
@@ -77,10 +73,18 @@ def main() -> None:
     print(f"user: {args.sampler} sampler, sigma {args.sigma} x extent, jitter {args.jitter} x extent, "
           f"path walked in {args.traverse:.0f} iterations; {args.runs} seeds, {args.time_limit} s limit")
     print(f"{'problem':<12} {'I-RRT ok':>9} {'med s':>7} {'RRTC ok':>8} {'med s':>7} {'peer ok':>8} {'med s':>7} {'speed-up':>9}  user path")
+    tmp = tempfile.TemporaryDirectory()
     for rel in args.problems:
-        cfg = OMPLAPP / rel
-        problem = irrt.Problem.from_cfg(cfg)
-        path, origin = user_path(cfg, problem, args.make_paths, args.path_budget)
+        if rel.endswith(".cfg"):
+            cfg = OMPLAPP / rel
+            problem = irrt.Problem.from_cfg(cfg)
+            path, origin = user_path(cfg, problem, args.make_paths, args.path_budget)
+        else:  # a built-in scene
+            scene = irrt.Scene.load(rel)
+            problem = scene.problem()
+            name = "success" if "success" in problem.user_paths else "user"
+            path, origin = problem.user_paths[name], f"scene's '{name}' path"
+            cfg = Path(scene.export_ompl(Path(tmp.name) / rel).cfg)
         ext = problem.maximum_extent
         guided: list[float | None] = []
         if path is not None:
@@ -95,8 +99,8 @@ def main() -> None:
         for s in range(args.runs):
             r = irrt.plan(problem, "rrtconnect", seed=s + 1, time_limit=args.time_limit)
             auto.append(r.time_s if r.solved else None)
-        line = (f"{cfg.stem:<12} {f'{sum(g is not None for g in guided)}/{len(guided)}':>9} {fmt(med(guided)):>7} "
-                f"{f'{sum(a is not None for a in auto)}/{args.runs}':>8} {fmt(med(auto)):>7}")
+        line = (f"{cfg.stem:<12} {f'{solved_count(guided)}/{len(guided)}':>9} {fmt(med(guided)):>7} "
+                f"{f'{solved_count(auto)}/{args.runs}':>8} {fmt(med(auto)):>7}")
         best = med(auto)
         if have_peer:
             peer = peer_benchmark(cfg, "rrtconnect", args.runs, args.time_limit, 1)

@@ -11,19 +11,10 @@ alpha-1.5) apply to both, as OMPL.app applies them.
 from __future__ import annotations
 
 import argparse
-import statistics
 
 import irrt
 from peer import OMPLAPP, PROBLEMS, peer_benchmark, peer_binary, peer_missing_message, require_omplapp
-
-
-def summary(solved: list[bool], times: list[float]) -> tuple[int, float | None]:
-    t = [x for x, s in zip(times, solved) if s]
-    return sum(solved), (statistics.median(t) if t else None)
-
-
-def fmt(x: float | None) -> str:
-    return "-" if x is None else f"{x:.3f}"
+from stats import fmt, median_solved, solved_count
 
 
 def main() -> None:
@@ -49,11 +40,13 @@ def main() -> None:
                 if r.solved:
                     check = problem.validate_path(r.path)
                     assert check.valid, f"{rel} {planner} seed {r.seed}: reported path invalid: {check.describe()}"
-            ok, med = summary([r.solved for r in runs], [r.time_s for r in runs])
+            times = [r.time_s if r.solved else None for r in runs]
+            ok, med = solved_count(times), median_solved(times)
             line = f"{cfg.stem:<22} {planner:<10} {f'{ok}/{args.runs}':>8} {fmt(med):>10}"
             if have_peer:
                 peer = peer_benchmark(cfg, planner, args.runs, args.time_limit, args.seed)
-                pok, pmed = summary([p.solved for p in peer], [p.time_s for p in peer])
+                ptimes = [p.time_s if p.solved else None for p in peer]
+                pok, pmed = solved_count(ptimes), median_solved(ptimes)
                 ratio = f"{med / pmed:.2f}" if med is not None and pmed else "-"
                 line += f" {f'{pok}/{len(peer)}':>8} {fmt(pmed):>10} {ratio:>6}"
             print(line, flush=True)
