@@ -95,17 +95,19 @@ def main() -> None:
                 if r.solved:
                     assert problem.validate_path(r.path).valid
                 guided.append(r.time_s if r.solved else None)
-        auto = []
-        for s in range(args.runs):
+        auto, peer_times = [], []
+        for s in range(args.runs):  # irrt and the peer alternate, so load falls on both alike
             r = irrt.plan(problem, "rrtconnect", seed=s + 1, time_limit=args.time_limit)
             auto.append(r.time_s if r.solved else None)
+            if have_peer:
+                (p,) = peer_benchmark(cfg, "rrtconnect", 1, args.time_limit, s + 1)
+                peer_times.append(p.time_s if p.solved else None)
         line = (f"{cfg.stem:<12} {f'{solved_count(guided)}/{len(guided)}':>9} {fmt(med(guided)):>7} "
                 f"{f'{solved_count(auto)}/{args.runs}':>8} {fmt(med(auto)):>7}")
         best = med(auto)
         if have_peer:
-            peer = peer_benchmark(cfg, "rrtconnect", args.runs, args.time_limit, 1)
-            pt = med([p.time_s if p.solved else None for p in peer])
-            line += f" {f'{sum(p.solved for p in peer)}/{len(peer)}':>8} {fmt(pt):>7}"
+            pt = med(peer_times)
+            line += f" {f'{solved_count(peer_times)}/{len(peer_times)}':>8} {fmt(pt):>7}"
             best = min([x for x in (best, pt) if x is not None], default=None)
         g = med(guided)
         line += f" {(f'{best / g:.0f}x' if best and g else '-'):>9}  {origin}"

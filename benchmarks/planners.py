@@ -1,8 +1,9 @@
 """RRT-Connect and RRT: success rate and median time, irrt vs OMPL + FCL, same problems, same run.
 
-For each problem and planner: `--runs` seeds, `--time-limit` seconds each,
-for irrt (in-process, one thread) then the peer (`ompl_fcl_bench`); medians
-are over solved runs. Planner options from the cfg (e.g. `rrt.range=10` on
+For each problem and planner: `--runs` seeds, `--time-limit` seconds each;
+each seed runs irrt (in-process, one thread) and then the peer
+(`ompl_fcl_bench`, one run with that seed), so background load falls on both
+alike; medians are over solved runs. Planner options from the cfg (e.g. `rrt.range=10` on
 alpha-1.5) apply to both, as OMPL.app applies them.
 
     .venv/bin/python benchmarks/planners.py [--runs 10] [--time-limit 30] [--planners rrtconnect rrt] [--problems ...]
@@ -35,20 +36,22 @@ def main() -> None:
         cfg = OMPLAPP / rel
         problem = irrt.Problem.from_cfg(cfg)
         for planner in args.planners:
-            runs = [irrt.plan(problem, planner, seed=args.seed + r, time_limit=args.time_limit) for r in range(args.runs)]
-            for r in runs:
-                if r.solved:
-                    check = problem.validate_path(r.path)
-                    assert check.valid, f"{rel} {planner} seed {r.seed}: reported path invalid: {check.describe()}"
-            times = [r.time_s if r.solved else None for r in runs]
-            ok, med = solved_count(times), median_solved(times)
+            ours, theirs = [], []
+            for r in range(args.runs):
+                res = irrt.plan(problem, planner, seed=args.seed + r, time_limit=args.time_limit)
+                if res.solved:
+                    check = problem.validate_path(res.path)
+                    assert check.valid, f"{rel} {planner} seed {res.seed}: reported path invalid: {check.describe()}"
+                ours.append(res.time_s if res.solved else None)
+                if have_peer:
+                    (p,) = peer_benchmark(cfg, planner, 1, args.time_limit, args.seed + r)
+                    theirs.append(p.time_s if p.solved else None)
+            ok, med = solved_count(ours), median_solved(ours)
             line = f"{cfg.stem:<22} {planner:<10} {f'{ok}/{args.runs}':>8} {fmt(med):>10}"
             if have_peer:
-                peer = peer_benchmark(cfg, planner, args.runs, args.time_limit, args.seed)
-                ptimes = [p.time_s if p.solved else None for p in peer]
-                pok, pmed = solved_count(ptimes), median_solved(ptimes)
+                pok, pmed = solved_count(theirs), median_solved(theirs)
                 ratio = f"{med / pmed:.2f}" if med is not None and pmed else "-"
-                line += f" {f'{pok}/{len(peer)}':>8} {fmt(pmed):>10} {ratio:>6}"
+                line += f" {f'{pok}/{len(theirs)}':>8} {fmt(pmed):>10} {ratio:>6}"
             print(line, flush=True)
 
 
