@@ -43,7 +43,7 @@ def user_path(cfg: Path, problem: irrt.Problem, make: bool, budget: float):
         return read_path(cached, problem.space), "computed (cached)"
     if not make:
         return None, "no stored path (run with --make-paths)"
-    for seed in range(100):
+    for seed in range(3):
         for planner in ("rrtconnect", "rrt"):
             r = irrt.plan(problem, planner, seed=seed, time_limit=budget, simplify=True)
             if r.solved:
