@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import pytest
-
 from irrt.cli import main
 from irrt.errors import InputError
 from irrt.experiments.bench import PlannerSpec, parse_planners, user_of

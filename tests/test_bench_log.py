@@ -8,7 +8,6 @@ import subprocess
 import sys
 
 import pytest
-
 from irrt.cli import main
 from irrt.experiments.omplog import STATUS_NAMES, Experiment, PlannerRuns, render
 
@@ -57,9 +56,9 @@ def test_ompl_statistics_script_reads_back_every_run(log, tmp_path):
     problem = irrt.Problem.load("analysis")
     user = irrt.SimulatedUser(problem.user_paths["user"], speed=0.02)
     planners = {
-        NAMES[0]: dict(planner="rrt"),
-        NAMES[1]: dict(planner="rrtconnect", range=4.0),
-        NAMES[2]: dict(planner=irrt.IRRT(sampler="mag", sigma=0.5), user=user),
+        NAMES[0]: {"planner": "rrt"},
+        NAMES[1]: {"planner": "rrtconnect", "range": 4.0},
+        NAMES[2]: {"planner": irrt.IRRT(sampler="mag", sigma=0.5), "user": user},
     }
     for i, run in enumerate(runs):
         kwargs = planners[run["name"]]

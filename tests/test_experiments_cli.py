@@ -6,7 +6,6 @@ import hashlib
 import socket
 
 import pytest
-
 from irrt.cli import main
 from irrt.experiments.store import DB_NAME
 

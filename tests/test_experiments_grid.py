@@ -3,13 +3,12 @@
 from __future__ import annotations
 
 import pytest
-
 from irrt.errors import InputError
 from irrt.experiments.grid import Grid, derive_seed, differences, parse_list
 
 
 def small(**kw) -> Grid:
-    base = dict(samplers=("mag", "path", "irrt"), sigmas=(0.1, 1.0), speeds=(0.001, 0.01), runs=3)
+    base = {"samplers": ("mag", "path", "irrt"), "sigmas": (0.1, 1.0), "speeds": (0.001, 0.01), "runs": 3}
     return Grid(**(base | kw))
 
 
@@ -56,14 +55,14 @@ def test_identity_ignores_axis_order_but_not_values():
 @pytest.mark.parametrize(
     "kw, field",
     [
-        (dict(samplers=("mag", "nope")), "--samplers"),
-        (dict(samplers=()), "--samplers"),
-        (dict(sigmas=()), "--sigmas"),
-        (dict(speeds=()), "--speeds"),
-        (dict(runs=0), "--runs"),
-        (dict(sigmas=(0.1, 0.1)), "--sigmas"),
-        (dict(speeds=(-1.0,)), "--speeds"),
-        (dict(time_limit=float("nan")), "--time-limit"),
+        ({"samplers": ("mag", "nope")}, "--samplers"),
+        ({"samplers": ()}, "--samplers"),
+        ({"sigmas": ()}, "--sigmas"),
+        ({"speeds": ()}, "--speeds"),
+        ({"runs": 0}, "--runs"),
+        ({"sigmas": (0.1, 0.1)}, "--sigmas"),
+        ({"speeds": (-1.0,)}, "--speeds"),
+        ({"time_limit": float("nan")}, "--time-limit"),
     ],
 )
 def test_bad_grids_are_input_errors(kw, field):

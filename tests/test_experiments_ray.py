@@ -8,10 +8,10 @@ import pytest
 
 ray = pytest.importorskip("ray")
 
-from irrt.errors import InputError  # noqa: E402
-from irrt.experiments import Grid, LocalPool, prepare, run_sweep  # noqa: E402
-from irrt.experiments.ray_cluster import RayExecutor, _host_port  # noqa: E402
-from irrt.experiments.store import DB_NAME  # noqa: E402
+from irrt.errors import InputError
+from irrt.experiments import Grid, LocalPool, prepare, run_sweep
+from irrt.experiments.ray_cluster import RayExecutor, _host_port
+from irrt.experiments.store import DB_NAME
 
 COLUMNS = "key, seed, solved, status, iterations, nodes, checks, path_length, ext_collision, ext_obstacle, ext_reached"
 

@@ -7,14 +7,13 @@ import hashlib
 import sqlite3
 
 import pytest
-
 from irrt.errors import InputError
 from irrt.experiments.grid import Grid
 from irrt.experiments.store import DB_NAME, NAMES, Store
 
 
 def grid(**kw) -> Grid:
-    return Grid(**(dict(samplers=("mag",), sigmas=(0.1, 1.0), speeds=(0.01,), runs=2, scene_hash="h") | kw))
+    return Grid(**({"samplers": ("mag",), "sigmas": (0.1, 1.0), "speeds": (0.01,), "runs": 2, "scene_hash": "h"} | kw))
 
 
 def fake_result(spec, iterations=10) -> dict:
@@ -50,12 +49,14 @@ def test_csv_follows_the_database(tmp_path):
         store.export_csv()
         for s in g.runs_list():
             store.add(s, fake_result(s))
-        rows = list(csv.DictReader(open(store.csv_path)))
+        with open(store.csv_path) as f:
+            rows = list(csv.DictReader(f))
         assert [r["key"] for r in rows] == [s.key for s in g.runs_list()]
         assert list(rows[0]) == list(NAMES)
         store.csv_path.unlink()  # a lost CSV is rebuilt from the database
         store.export_csv()
-        assert len(list(csv.DictReader(open(store.csv_path)))) == g.size
+        with open(store.csv_path) as f:
+            assert len(list(csv.DictReader(f))) == g.size
 
 
 def test_another_grid_is_refused_and_left_untouched(tmp_path):

@@ -5,7 +5,6 @@ from __future__ import annotations
 import sqlite3
 
 import pytest
-
 from irrt.experiments import Grid, LocalPool, prepare, run_sweep
 from irrt.experiments.runner import execute
 from irrt.experiments.store import DB_NAME
@@ -16,8 +15,8 @@ DETERMINISTIC = ("key", "seed", "solved", "status", "iterations", "nodes", "chec
 
 
 def tiny(**kw) -> Grid:
-    base = dict(samplers=("mag", "path+cs"), sigmas=(0.1, 5.0), speeds=(0.01, 0.05), runs=2,
-                time_limit=60.0, max_iterations=1500)  # fmt: skip
+    base = {"samplers": ("mag", "path+cs"), "sigmas": (0.1, 5.0), "speeds": (0.01, 0.05), "runs": 2,
+                "time_limit": 60.0, "max_iterations": 1500}  # fmt: skip
     return prepare(Grid(**(base | kw)))
 
 
@@ -34,8 +33,9 @@ def test_sweep_writes_rows_figure_and_summary_and_resumes_to_nothing(tmp_path):
     report = run_sweep(grid, tmp_path, LocalPool(1), progress=False)
     assert report.ran == report.total == grid.size == 16 and report.skipped == 0
     assert len(rows(tmp_path)) == 16
-    png = (tmp_path / "fig9.png").read_bytes()
-    assert png[:8] == b"\x89PNG\r\n\x1a\n" and len(png) > 20_000
+    for name in ("fig9.png", "fig9_iterations.png"):
+        png = (tmp_path / name).read_bytes()
+        assert png[:8] == b"\x89PNG\r\n\x1a\n" and len(png) > 20_000
     summary = (tmp_path / "summary.md").read_text()
     assert "**σ = 0.1**" in summary and "**σ = 5**" in summary and "| MAG |" in summary and "PATH+CS" in summary
     assert "rows: 16 of 16" in summary

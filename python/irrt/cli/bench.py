@@ -106,10 +106,10 @@ def _print_table(names, planners, blocks, summarize) -> None:
     def f(x: float | None, fmt: str) -> str:
         return "-" if x is None else format(x, fmt)
 
-    table = Table(title="irrt bench")
-    for col in ("problem", "planner", "solved", "mean time (s)", "median time (s)", "median iterations",
-                "median states", "median length"):  # fmt: skip
-        table.add_column(col, justify="left" if col in ("problem", "planner") else "right")
+    table = Table(title="irrt bench (times in s; medians of iterations, tree states, solution length)")
+    for col in ("problem", "planner", "solved", "mean time", "median time", "iterations", "states", "length"):
+        left = col in ("problem", "planner")
+        table.add_column(col, justify="left" if left else "right", overflow="fold" if left else "ellipsis")
     for n in names:
         for spec in planners:
             s = summarize(blocks[(n, spec)].ordered())
@@ -117,4 +117,7 @@ def _print_table(names, planners, blocks, summarize) -> None:
                 n, spec.label, f"{s['solved']}/{s['runs']}", f(s["mean_time"], ".4f"), f(s["median_time"], ".4f"),
                 f(s["median_iterations"], ".0f"), f(s["median_states"], ".0f"), f(s["median_length"], ".3f"),
             )  # fmt: skip
-    Console().print(table)
+    console = Console()
+    if not console.is_terminal:  # a log or a pipe: no reason to fold the planner labels at 80 columns
+        console = Console(width=max(console.width, 140))
+    console.print(table)

@@ -27,17 +27,33 @@ COLOURS = {
 LABELS = {"mag": "MAG", "path": "PATH", "mag+cs": "MAG+CS", "path+cs": "PATH+CS", "irrt": "I-RRT", "uniform": "uniform"}
 
 
+#: What a figure can plot: (Cell attribute prefix, y label).
+METRICS = {"time": ("computing time (s)", "time"), "iterations": ("planner iterations", "iterations")}
+
+
 def plot_fig9(
     cells: Sequence[Cell],
     *,
     samplers: Sequence[str],
     sigmas: Sequence[float],
     speeds: Sequence[float],
-    time_limit: float,
+    limit: float | None,
     out: str | Path,
     title: str | None = None,
+    metric: str = "time",
 ) -> Path:
-    """Writes the figure to ``out`` (PNG) and returns its path; missing points are simply not drawn."""
+    """Writes the figure to ``out`` (PNG) and returns its path; missing points are simply not drawn.
+
+    ``metric`` is ``"time"`` (the paper's figure; ``limit`` is the time
+    limit) or ``"iterations"`` (the same runs measured in planner
+    iterations, which do not depend on the machine's load; ``limit`` is
+    the iteration budget, if any).
+    """
+    ylabel, key = METRICS[metric]
+
+    def stat(c: Cell, which: str) -> float:
+        return float(getattr(c, f"{which}_{key}"))
+
     import matplotlib
 
     matplotlib.use("Agg")
@@ -57,17 +73,21 @@ def plot_fig9(
                 continue
             x = [v for v, _ in pts]
             colour = COLOURS.get(sampler, None)
-            ax.fill_between(x, [c.q1_time for _, c in pts], [c.q3_time for _, c in pts], color=colour, alpha=0.15, lw=0)
-            ax.plot(x, [c.median_time for _, c in pts], "o-", color=colour, lw=1.8, ms=4, label=LABELS.get(sampler, sampler))
-            ax.plot(x, [c.mean_time for _, c in pts], "x--", color=colour, lw=1.0, ms=5, alpha=0.8)
-        ax.axhline(time_limit, color="0.3", ls=":", lw=1.2)
-        ax.text(speeds[0], time_limit, " time limit", va="bottom", ha="left", fontsize=8, color="0.3")
+            q1, q3 = [stat(c, "q1") for _, c in pts], [stat(c, "q3") for _, c in pts]
+            ax.fill_between(x, q1, q3, color=colour, alpha=0.15, lw=0)
+            median = [stat(c, "median") for _, c in pts]
+            ax.plot(x, median, "o-", color=colour, lw=1.8, ms=4, label=LABELS.get(sampler, sampler))
+            ax.plot(x, [stat(c, "mean") for _, c in pts], "x--", color=colour, lw=1.0, ms=5, alpha=0.8)
+        if limit:
+            ax.axhline(limit, color="0.3", ls=":", lw=1.2)
+            what = " time limit" if metric == "time" else " iteration budget"
+            ax.text(speeds[0], limit, what, va="bottom", ha="left", fontsize=8, color="0.3")
         ax.set_xscale("log")
         ax.set_yscale("log")
         ax.set_title(f"{chr(ord('a') + index)} - Standard deviation {sigma:g}", fontsize=10)
         ax.grid(True, which="major", alpha=0.3)
         if index % ncols == 0:
-            ax.set_ylabel("computing time (s)")
+            ax.set_ylabel(ylabel)
         if index // ncols == nrows - 1:
             ax.set_xlabel("user speed (C-space distance per iteration)")
     for index in range(len(sigmas), nrows * ncols):

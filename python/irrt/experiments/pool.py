@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import multiprocessing
 import os
-from collections.abc import Callable, Iterator, Sequence
+from collections.abc import Callable, Generator, Sequence
 from typing import Any, TypeVar
 
 from irrt.errors import InputError
@@ -48,7 +48,7 @@ class LocalPool:
     def describe(self) -> str:
         return f"{self.workers} local worker{'s' if self.workers != 1 else ''}"
 
-    def run(self, fn: Callable[[T], Any], items: Sequence[T]) -> Iterator[tuple[T, Any]]:
+    def run(self, fn: Callable[[T], Any], items: Sequence[T]) -> Generator[tuple[T, Any], None, None]:
         if not items:
             return
         if self.workers == 1 or len(items) == 1:

@@ -15,7 +15,7 @@ a plain TCP connection (5 s).
 from __future__ import annotations
 
 import socket
-from collections.abc import Callable, Iterator, Sequence
+from collections.abc import Callable, Generator, Sequence
 from typing import Any, TypeVar
 from urllib.parse import urlparse
 
@@ -75,7 +75,7 @@ class RayExecutor:
         _probe(address)
         try:
             ray.init(address=address, log_to_driver=False, configure_logging=False)
-        except Exception as e:  # ConnectionError, RuntimeError, ...: one line, whatever Ray raised
+        except Exception as e:  # noqa: BLE001 - ConnectionError, RuntimeError, ...: one line, whatever Ray raised
             first = str(e).strip().splitlines()[0] if str(e).strip() else type(e).__name__
             raise InputError(f"cannot connect to Ray at {address!r}: {first}", field="--ray") from None
         self._owned = True
@@ -84,7 +84,7 @@ class RayExecutor:
         cpus = self._ray.cluster_resources().get("CPU", 0)
         return f"Ray cluster ({int(cpus)} CPUs)"
 
-    def run(self, fn: Callable[[T], Any], items: Sequence[T]) -> Iterator[tuple[T, Any]]:
+    def run(self, fn: Callable[[T], Any], items: Sequence[T]) -> Generator[tuple[T, Any], None, None]:
         ray = self._ray
         remote = ray.remote(num_cpus=1, max_retries=3)(_indexed)
         pending = [remote.remote((fn, i, item)) for i, item in enumerate(items)]

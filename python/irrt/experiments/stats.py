@@ -4,7 +4,9 @@ As in the paper, a run that hit the time limit counts with the time it
 used (≈ the limit) in the mean: leaving it out would make the slowest
 users look fast. The median and quartiles are reported beside the mean
 because planning times are heavy-tailed and a mean over 20-50 runs is
-dominated by its worst few.
+dominated by its worst few. Iterations get the same statistics: with the
+iteration clock they do not depend on the machine or its load, where wall
+times on a shared machine do.
 """
 
 from __future__ import annotations
@@ -34,6 +36,8 @@ class Cell:
     q3_time: float
     mean_iterations: float
     median_iterations: float
+    q1_iterations: float
+    q3_iterations: float
     mean_nodes: float
     #: Share of extensions that collided at once (the sampler's waste).
     collision_share: float
@@ -50,6 +54,7 @@ def aggregate(rows: Iterable[dict[str, Any]]) -> list[Cell]:
         it = np.array([r["iterations"] for r in rs], dtype=float)
         ext = np.array([[r["ext_collision"], r["ext_obstacle"], r["ext_reached"]] for r in rs], dtype=float).sum(axis=0)
         q1, med, q3 = np.percentile(t, [25, 50, 75])
+        iq1, imed, iq3 = np.percentile(it, [25, 50, 75])
         cells.append(
             Cell(
                 sampler=sampler,
@@ -63,7 +68,9 @@ def aggregate(rows: Iterable[dict[str, Any]]) -> list[Cell]:
                 q1_time=float(q1),
                 q3_time=float(q3),
                 mean_iterations=float(it.mean()),
-                median_iterations=float(np.median(it)),
+                median_iterations=float(imed),
+                q1_iterations=float(iq1),
+                q3_iterations=float(iq3),
                 mean_nodes=float(np.mean([r["nodes"] for r in rs])),
                 collision_share=float(ext[0] / ext.sum()) if ext.sum() > 0 else 0.0,
             )

@@ -20,7 +20,7 @@ import sqlite3
 import time
 from collections.abc import Iterable
 from pathlib import Path
-from typing import Any
+from typing import Any, Self
 
 from irrt.errors import InputError
 from irrt.experiments.grid import Grid, RunSpec, differences
@@ -130,7 +130,7 @@ class Store:
             self._csv = None
         self.con.close()
 
-    def __enter__(self) -> Store:
+    def __enter__(self) -> Self:
         return self
 
     def __exit__(self, *exc: object) -> None:
@@ -207,7 +207,7 @@ class Store:
             if not self.csv_path.exists():
                 self.export_csv()  # already holds the row just committed
                 return
-            self._csv = open(self.csv_path, "a", newline="")
+            self._csv = open(self.csv_path, "a", newline="")  # noqa: SIM115 - kept open across rows, closed in close()
             self._writer = csv.writer(self._csv)
         assert self._writer is not None
         self._writer.writerow(values)

@@ -67,9 +67,11 @@ def write_summary(
     lines = [
         f"# I-RRT §VII analysis on `{grid.scene}`",
         "",
-        f"- grid: samplers {', '.join(grid.samplers)}; σ {', '.join(f'{s:g}' for s in grid.sigmas)}; "
-        f"user speeds {', '.join(_speed(v) for v in grid.speeds)} (C-space distance per iteration, "
-        f"user path `{grid.user_path}`); {grid.runs} runs per point",
+        (
+            f"- grid: samplers {', '.join(grid.samplers)}; σ {', '.join(f'{s:g}' for s in grid.sigmas)}; "
+            f"user speeds {', '.join(_speed(v) for v in grid.speeds)} (C-space distance per iteration, "
+            f"user path `{grid.user_path}`); {grid.runs} runs per point"
+        ),
         f"- time limit {grid.time_limit:g} s"
         + (f", iteration budget {grid.max_iterations}" if grid.max_iterations else "")
         + f"; α = {grid.alpha:g}, p = {grid.p}; base seed {grid.seed}; scene fingerprint `{grid.scene_hash}`",

@@ -13,7 +13,8 @@ from __future__ import annotations
 import json
 import socket
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Generator
+from contextlib import closing
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Protocol
@@ -26,13 +27,15 @@ from irrt.experiments.store import Store, check_compatible
 from irrt.experiments.summary import write_summary
 
 FIGURE_NAME = "fig9.png"
+#: The same runs in iterations: independent of the machine's load, unlike wall time.
+ITERATIONS_FIGURE_NAME = "fig9_iterations.png"
 SUMMARY_NAME = "summary.md"
 
 
 class Executor(Protocol):
     name: str
 
-    def run(self, fn: Callable[[Any], Any], items: list[Any]) -> Any: ...
+    def run(self, fn: Callable[[Any], Any], items: list[Any]) -> Generator[tuple[Any, Any], None, None]: ...
 
     def describe(self) -> str: ...
 
@@ -71,7 +74,14 @@ def check_out_dir(out_dir: Path, grid: Grid) -> None:
 
 def _progress(enabled: bool) -> Any:
     from rich.console import Console
-    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn, TimeRemainingColumn
+    from rich.progress import (
+        BarColumn,
+        MofNCompleteColumn,
+        Progress,
+        TextColumn,
+        TimeElapsedColumn,
+        TimeRemainingColumn,
+    )
 
     return Progress(
         TextColumn("[bold]analysis[/bold]"),
@@ -116,9 +126,10 @@ def run_sweep(
         if todo:
             sessions.append(session)  # a resume with nothing left to run is not a session
         start = last_save = time.monotonic()
-        with _progress(progress) as bar:
+        # closing(): an error or Ctrl-C here stops the executor's workers now, not when the generator is collected.
+        with _progress(progress) as bar, closing(executor.run(execute, todo)) as results:
             task = bar.add_task("runs", total=grid.size, completed=skipped)
-            for spec, row in executor.run(execute, todo):
+            for spec, row in results:
                 if store.add(spec, row):
                     session["runs"] += 1
                 if on_row is not None:
@@ -134,14 +145,21 @@ def run_sweep(
         csv_path = store.export_csv()
         rows = store.rows()
     cells = aggregate(rows)
+    axes = {"samplers": grid.samplers, "sigmas": grid.sigmas, "speeds": grid.speeds}
     figure = plot_fig9(
         cells,
-        samplers=grid.samplers,
-        sigmas=grid.sigmas,
-        speeds=grid.speeds,
-        time_limit=grid.time_limit,
+        **axes,
+        limit=grid.time_limit,
         out=out / FIGURE_NAME,
         title=f"I-RRT on '{grid.scene}': computing time vs user speed ({grid.runs} runs per point)",
+    )
+    plot_fig9(
+        cells,
+        **axes,
+        limit=grid.max_iterations,
+        out=out / ITERATIONS_FIGURE_NAME,
+        metric="iterations",
+        title=f"I-RRT on '{grid.scene}': planner iterations vs user speed ({grid.runs} runs per point)",
     )
     summary = write_summary(out / SUMMARY_NAME, grid, cells, done=len(rows), sessions=sessions)
     return SweepReport(
