@@ -20,7 +20,7 @@ import numpy as np
 
 import irrt
 from irrt.io.pathfile import write_path
-from peer import OMPLAPP, peer_binary, peer_missing_message, peer_states, require_omplapp
+from peer import OMPLAPP, peer_states, require_omplapp, use_peer
 
 DEFAULT = ["2D/Maze_planar.cfg", "3D/alpha-1.5.cfg", "3D/cubicles.cfg", "3D/Apartment.cfg"]
 
@@ -43,9 +43,7 @@ def main() -> None:
     ap.add_argument("--repeats", type=int, default=3, help="irrt timing: best of N passes")
     args = ap.parse_args()
     require_omplapp()
-    have_peer = peer_binary() is not None
-    if not have_peer:
-        print(peer_missing_message())
+    have_peer = use_peer()
     print(f"{'problem':<16} {'states':>7} {'colliding':>9} {'peer checks/s':>14} {'irrt checks/s':>14} {'ratio':>6} {'agreement':>10}")
     with tempfile.TemporaryDirectory() as tmp:
         for rel in args.problems:

@@ -26,7 +26,7 @@ from pathlib import Path
 
 import irrt
 from irrt.io.pathfile import read_path, write_path
-from peer import OMPLAPP, peer_benchmark, peer_binary, peer_missing_message, require_omplapp
+from peer import OMPLAPP, peer_benchmark, require_omplapp, use_peer
 from stats import fmt, median_solved as med, solved_count
 
 DEFAULT = ["3D/Twistycool.cfg", "3D/alpha-1.5.cfg", "3D/Home.cfg", "3D/Abstract.cfg", "3D/bugtrap.cfg",
@@ -67,9 +67,7 @@ def main() -> None:
     ap.add_argument("--no-peer", action="store_true")
     args = ap.parse_args()
     require_omplapp()
-    have_peer = peer_binary() is not None and not args.no_peer
-    if not have_peer:
-        print(peer_missing_message())
+    have_peer = use_peer(args.no_peer)
     print(f"user: {args.sampler} sampler, sigma {args.sigma} x extent, jitter {args.jitter} x extent, "
           f"path walked in {args.traverse:.0f} iterations; {args.runs} seeds, {args.time_limit} s limit")
     print(f"{'problem':<12} {'I-RRT ok':>9} {'med s':>7} {'RRTC ok':>8} {'med s':>7} {'peer ok':>8} {'med s':>7} {'speed-up':>9}  user path")

@@ -42,6 +42,16 @@ def peer_missing_message() -> str:
     return "OMPL + FCL peer not built: skipping its columns (see benchmarks/peer.py for the build lines)"
 
 
+def use_peer(disabled: bool = False) -> bool:
+    """Whether to run the peer: built and not disabled (says so when it is not built)."""
+    if disabled:
+        return False
+    if peer_binary() is None:
+        print(peer_missing_message())
+        return False
+    return True
+
+
 @dataclass
 class PeerStates:
     checks_per_s: float

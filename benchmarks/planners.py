@@ -14,7 +14,7 @@ from __future__ import annotations
 import argparse
 
 import irrt
-from peer import OMPLAPP, PROBLEMS, peer_benchmark, peer_binary, peer_missing_message, require_omplapp
+from peer import OMPLAPP, PROBLEMS, peer_benchmark, require_omplapp, use_peer
 from stats import fmt, median_solved, solved_count
 
 
@@ -28,9 +28,7 @@ def main() -> None:
     ap.add_argument("--no-peer", action="store_true")
     args = ap.parse_args()
     require_omplapp()
-    have_peer = peer_binary() is not None and not args.no_peer
-    if not have_peer:
-        print(peer_missing_message())
+    have_peer = use_peer(args.no_peer)
     print(f"{'problem':<22} {'planner':<10} {'irrt ok':>8} {'irrt med s':>10} {'peer ok':>8} {'peer med s':>10} {'ratio':>6}")
     for rel in args.problems:
         cfg = OMPLAPP / rel
