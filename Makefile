@@ -1,5 +1,5 @@
 # irrt — every target sets itself up on a fresh machine (Debian, Rust, Python 3.11).
-#   make demo    set up, then run the main job
+#   make demo    set up, then the interactive session on the labyrinth (prints the viewer's URL)
 #   make test    set up, then cargo test + pytest
 #   make bench   set up, then the benchmarks against OMPL + FCL (when built)
 
@@ -27,8 +27,10 @@ $(EXT_STAMP): $(STAMP) $(RUST_SOURCES)
 	$(VENV)/bin/maturin develop --release -q
 	touch $@
 
+# The paper's Fig. 1 loop, live: I-RRT on the labyrinth guided by a simulated user; open the printed URL.
+DEMO_PORT ?= 8080
 demo: setup
-	$(VENV)/bin/irrt plan slot --planner rrtconnect --seed 1 --simplify
+	$(VENV)/bin/irrt interact labyrinth --device autopilot --port $(DEMO_PORT)
 
 test: setup test-rust test-python
 

@@ -109,7 +109,10 @@ def test_session_nodes_follow_the_user_moved_from_a_thread(slot):
 
 
 def test_pause_stops_growth_and_resume_continues(slot):
-    with irrt.Session(slot, irrt.IRRT(), seed=1, max_iterations=50_000_000) as s:
+    # MAG around a still user, no goal bias: the tree stays near the start and
+    # the session cannot end by solving while the test watches it.
+    cfg = irrt.IRRT(sampler="mag", sigma=0.3, goal_bias=0.0)
+    with irrt.Session(slot, cfg, seed=1, max_iterations=50_000_000) as s:
         s.set_user(slot.start)
         s.wait(0.05)
         s.pause()

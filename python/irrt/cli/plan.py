@@ -36,6 +36,7 @@ def add_irrt_arguments(p: argparse.ArgumentParser) -> None:
     g.add_argument("--alpha", type=number(float, unit=True), default=0.5, help="user share of Fr (default 0.5)")
     g.add_argument("--p", type=number(int, positive=True), default=10, help="nodes in Fa's centre of mass (default 10)")
     g.add_argument("--user-path", metavar="FILE|NAME", help="a .path file or a scene's named user path")
+    g.add_argument("--user-trace", metavar="FILE", help="replay a user trace recorded by `irrt interact` (docs/trace.md), by --user-clock")
     g.add_argument("--user-speed", type=number(float, positive=True), help="C-space distance per --user-clock unit")
     g.add_argument("--user-clock", choices=CLOCKS, default="iterations")
     g.add_argument("--user-jitter", type=number(float), default=0.0, help="Gaussian user imprecision (scene units)")
@@ -47,6 +48,12 @@ def irrt_from_args(args: argparse.Namespace, problem):
     from irrt.interactive import IRRT, SimulatedUser
 
     config = IRRT(sampler=args.sampler, alpha=args.alpha, p=args.p, sigma=args.sigma)
+    if getattr(args, "user_trace", None) is not None:
+        from irrt.trace import load_user
+
+        if args.user_path is not None or args.user_speed is not None:
+            raise InputError("--user-trace replays a recorded user: drop --user-path/--user-speed", field="--user-trace")
+        return config, load_user(problem, args.user_trace, args.user_clock)
     if args.user_path is None:
         if args.user_speed is not None:
             raise InputError("--user-speed needs --user-path", field="--user-speed")
@@ -84,10 +91,11 @@ def run(args: argparse.Namespace) -> int:
     planner, user = args.planner, None
     if planner == "irrt":
         planner, user = irrt_from_args(args, problem)
-    elif args.user_path is not None:
+    elif args.user_path is not None or args.user_trace is not None:
         from irrt.errors import InputError
 
-        raise InputError("a simulated user needs --planner irrt", field="--user-path")
+        field = "--user-path" if args.user_path is not None else "--user-trace"
+        raise InputError("a simulated user needs --planner irrt", field=field)
     result = plan(
         problem,
         planner,

@@ -57,7 +57,9 @@ class AppConfig:
     record_dir: str | None = "traces"
     time_limit: float | None = None
     max_nodes: int | None = None
-    update_hz: float = 15.0
+    update_hz: float = 10.0
+    #: At most this many new nodes go to the browser per frame.
+    max_frame_nodes: int = 1024
     label_refresh_s: float = 2.0
 
 
@@ -112,6 +114,8 @@ class InteractiveApp:
         self.trace_paths: list[str] = []
         self.runs = 0
         self.frames = 0
+        #: Wall time spent in frames (the viewer's own share of a core is this over the session's time).
+        self.frame_seconds = 0.0
         self._closed = threading.Event()
         self._start_run(c.planner)
         self.device.start(self.link)
@@ -153,6 +157,8 @@ class InteractiveApp:
         self._sigma = planner.native(c.seed).resolved(self.problem.native)[0]
         self._path_shown = False
         self._last_labels = time.monotonic()
+        self._shown_paused, self._shown_text, self._shown_status = False, "", ""
+        self._pending: dict[str, Any] | None = None
 
     def _end_run(self) -> None:
         session, recorder = self.session, self.link.detach()
@@ -188,6 +194,7 @@ class InteractiveApp:
             try:
                 with self._lock:
                     self.frame()
+                self.frame_seconds += time.monotonic() - t0
             except IrrtError as e:  # the planner failed: show it, keep the viewer up
                 self.readout.failure = str(e)
             except Exception as e:  # never let a drawing bug end the session
@@ -200,9 +207,7 @@ class InteractiveApp:
         if session is None:
             return
         fb = session.feedback()
-        batch = session.nodes(since=self.tree.count)
-        if int(batch["start"]) == self.tree.count:
-            self.tree.add(batch)
+        self.tree.add(self._next_nodes(session))
         now = time.monotonic()
         if now - self._last_labels >= self.config.label_refresh_s and self.tree.count:
             self._last_labels = now
@@ -219,10 +224,32 @@ class InteractiveApp:
                 self.panel.set_solved(True, native_simplify() is not None)
         self.path.step()
         self.frames += 1
+        if fb["paused"] != self._shown_paused:  # however it was paused (button, key, API), the button says so
+            self._shown_paused = fb["paused"]
+            self.panel.set_paused(fb["paused"])
         text = self.readout.update(fb, link=self.link, tree=self.tree, penetrating=penetrating, frames=self.frames)
-        if text is not None:
+        if text is not None and text != self._shown_text:
+            self._shown_text = text
             self.panel.readout.content = text
-            self.panel.device.content = self.device.status()
+        status = self.device.status()
+        if status != self._shown_status:
+            self._shown_status = status
+            self.panel.device.content = status
+
+    def _next_nodes(self, session: Session) -> dict[str, Any]:
+        """At most ``max_frame_nodes`` nodes after the tree layer's, each copied out of the planner once.
+
+        When the planner outgrows the browser the viewer falls behind and
+        catches up later; the batch read once is fed over the next frames.
+        """
+        count, cap = self.tree.count, self.config.max_frame_nodes
+        p = self._pending
+        if p is None or p["start"] != count or len(p["parents"]) == 0:
+            p = session.nodes(since=count)
+        take = {k: (v if k == "start" else v[:cap]) for k, v in p.items()}
+        rest = {k: (v + len(take["parents"]) if k == "start" else v[cap:]) for k, v in p.items()}
+        self._pending = rest if len(rest["parents"]) else None
+        return take
 
     # ------------------------------------------------------------ panel actions
     def toggle_pause(self) -> bool:

@@ -114,3 +114,13 @@ def image_spread(png: bytes) -> tuple[int, float]:
     flat = img.reshape(-1, 3)
     distinct = len(np.unique(flat[:: max(1, len(flat) // 20000)], axis=0))
     return distinct, float(img.std())
+
+
+def dismiss_notices(page: Any) -> None:
+    """Closes viser's notifications (e.g. "software WebGL rendering detected") so they are out of pictures."""
+    buttons = page.locator(".mantine-Notification-closeButton")
+    for i in range(buttons.count()):
+        try:
+            buttons.nth(i).click(timeout=5000, no_wait_after=True)
+        except Exception:  # a busy page: the notice stays, the picture is still right
+            pass

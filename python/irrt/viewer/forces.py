@@ -81,6 +81,7 @@ class ForcesLayer:
         self._trace_dirty = False
         self._trace_sent = 0.0
         self.show_ellipse = True
+        self._last_key: tuple | None = None
 
     def _at(self, q: np.ndarray) -> np.ndarray:
         p = self.metric.pose(q)[0]
@@ -95,6 +96,10 @@ class ForcesLayer:
                 h.visible = False
             return
         p = self._at(q_user)
+        key = (p.tobytes(), np.asarray(fb["fa"]).tobytes(), np.asarray(fb["fr"]).tobytes(), str(fb.get("com")), sigma, sampler, self.show_ellipse)
+        if key == self._last_key:  # nothing moved: send nothing (a paused planner costs the browser nothing)
+            return
+        self._last_key = key
         fa_t = self.metric.translation(np.asarray(fb["fa"], dtype=np.float64))
         with self.server.atomic():
             if float(np.linalg.norm(fa_t)) > 1e-4 * self.size:

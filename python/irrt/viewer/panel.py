@@ -79,9 +79,7 @@ class Panel:
         for h in (self.sampler, self.alpha, self.sigma, self.p):
             h.on_update(lambda e: self._mark_pending())
 
-        @self.pause.on_click
-        def _(e: viser.GuiEvent) -> None:
-            self.set_paused(a.toggle_pause())
+        self.pause.on_click(lambda e: self.set_paused(a.toggle_pause()))
 
         self.reset.on_click(lambda e: a.reset())
         self.color.on_update(lambda e: a.set_color_mode(self.color.value.split()[0]))

@@ -10,7 +10,6 @@ the device's pose and cannot be dragged.
 
 from __future__ import annotations
 
-import threading
 from collections.abc import Callable
 
 import numpy as np
@@ -65,9 +64,9 @@ class SceneLayer:
         self.user_mesh = scene.add_mesh_simple("/user/object", rv, rt, color=FREE, **MESH)
         self.penetrating = False
         self.dragging = False
-        self._lock = threading.Lock()
         self._on_pose: Callable[[np.ndarray], None] | None = None
         self._draggable = draggable
+        self._placed: tuple | None = None
         self.place(problem.start)
         self.gizmo.on_update(self._gizmo_event)
         self._set_camera()
@@ -109,6 +108,10 @@ class SceneLayer:
         if self.dragging and self._draggable:
             return
         pos, wxyz = self.metric.pose(q)
+        key = (pos.tobytes(), wxyz.tobytes())
+        if key == self._placed:
+            return
+        self._placed = key
         with self.server.atomic():
             self.gizmo.position = pos
             self.gizmo.wxyz = wxyz

@@ -9,6 +9,12 @@ frame sends at most ``FRESH`` nodes. Labels change in place as nodes are
 extended, so :meth:`TreeLayer.recolor` refreshes the colours of the chunks
 whose colours changed, every few seconds.
 
+Edges are drawn as GL lines — a wireframe mesh of degenerate triangles
+``(parent, node, node)`` — rather than viser's screen-space "fat" line
+segments: those are instanced quads with a heavy shader, and 100k of them
+render at under 1 frame/s in software WebGL (the headless tests, a laptop
+without a GPU) against ~35 frames/s for the wireframe.
+
 Colours: the collision label (green 0 → yellow → red 1, the paper's visual
 hint of where extensions fail) or the distance label (bright near the goal,
 dark far from it).
@@ -75,7 +81,7 @@ class _Chunk:
     start: int
     stop: int
     points: viser.PointCloudHandle
-    edges: viser.LineSegmentsHandle | None
+    edges: viser.MeshHandle | None
     colors: np.ndarray  # what the browser shows, to send only changes
 
 
@@ -141,8 +147,12 @@ class TreeLayer:
         self._flush_fresh()
         return m
 
-    def _segments(self, a: int, b: int) -> np.ndarray:
-        return np.stack([self._parent_pos.view(a, b), self._pos.view(a, b)], axis=1)
+    def _edge_mesh(self, a: int, b: int) -> tuple[np.ndarray, np.ndarray]:
+        """Vertices and faces whose wireframe is the edges of nodes ``a..b``."""
+        m = b - a
+        vertices = np.concatenate([self._parent_pos.view(a, b), self._pos.view(a, b)])
+        i = np.arange(m, dtype=np.uint32)
+        return vertices, np.stack([i, i + m, i + m], axis=1)
 
     def _make(self, a: int, b: int, tag: str) -> _Chunk:
         colors = colors_of(self._labels[self.mode].view(a, b), self.mode)
@@ -150,8 +160,9 @@ class TreeLayer:
         points = self.server.scene.add_point_cloud(
             f"{name}/nodes", self._pos.view(a, b), colors, point_size=self.point_size, point_shape="circle", precision="float32"
         )
-        edges = self.server.scene.add_line_segments(
-            f"{name}/edges", self._segments(a, b), EDGE, thickness=1.0, thickness_units="screen", visible=self.show_edges
+        vertices, faces = self._edge_mesh(a, b)
+        edges = self.server.scene.add_mesh_simple(
+            f"{name}/edges", vertices, faces, color=EDGE, wireframe=True, cast_shadow=False, receive_shadow=False, visible=self.show_edges
         )
         return _Chunk(a, b, points, edges, colors)
 
@@ -176,7 +187,7 @@ class TreeLayer:
                     f.points.points = self._pos.view(a, b)
                     f.points.colors = f.colors
                     if f.edges is not None:
-                        f.edges.points = self._segments(a, b)
+                        f.edges.vertices, f.edges.faces = self._edge_mesh(a, b)
                 f.stop = b
             self.sent_nodes = b
             if b - a < FRESH:

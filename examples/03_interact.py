@@ -1,0 +1,16 @@
+"""The interactive viewer from Python (what `irrt interact labyrinth --device autopilot` runs).
+
+Opens the viser viewer on http://127.0.0.1:8080, lets the autopilot guide
+I-RRT for a minute, then closes the session and prints the trace files
+(run: python examples/03_interact.py, and open the URL in a browser).
+"""
+
+import irrt
+from irrt.viewer import AppConfig, InteractiveApp
+
+problem = irrt.Problem.load("labyrinth")
+config = AppConfig(problem=problem, planner=irrt.IRRT(sampler="irrt"), device="autopilot", port=8080, record_dir="traces")
+with InteractiveApp(config) as app:
+    print("open", app.url)
+    app.wait(60.0)
+print("traces:", app.trace_paths)

@@ -1,0 +1,122 @@
+"""The viewer in a real browser: headless Debian Chromium driven by Playwright.
+
+The page loads and shows the scene; a drag of the gizmo moves the user's
+object in the session and new nodes grow near it; the panel's Pause stops
+the growth; a browser that reconnects gets the current state. The tree is
+kept small (the planner is paused while the browser loads) because WebGL
+runs in software here. Skipped, with the reason, without /usr/bin/chromium
+or the playwright package.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from irrt.viewer import browser as B
+
+pytestmark = pytest.mark.skipif(B.unavailable() is not None, reason=B.unavailable() or "")
+
+import irrt  # noqa: E402
+
+SLOW = 30.0  # seconds: safety nets for a loaded 2-core machine rendering WebGL in software
+
+
+@pytest.fixture(scope="module")
+def app(tmp_path_factory):
+    from irrt.viewer import AppConfig, InteractiveApp
+
+    problem = irrt.Problem.load("labyrinth")
+    a = InteractiveApp(AppConfig(problem=problem, planner=irrt.IRRT(sampler="mag"), seed=4, port=0,
+                                 record_dir=str(tmp_path_factory.mktemp("traces")), max_frame_nodes=256))  # fmt: skip
+    B.wait_for(lambda: a.tree.count > 300, SLOW, "a first tree")
+    a.toggle_pause()  # the browser loads a small tree
+    yield a
+    a.close()
+
+
+@pytest.fixture(scope="module")
+def browser():
+    with B.chromium() as b:
+        yield b
+
+
+@pytest.fixture(scope="module")
+def page(app, browser):
+    page, client = B.open_viewer(browser, app, width=900, height=650, timeout=SLOW)
+    page.set_default_timeout(SLOW * 1000)
+    B.dismiss_notices(page)
+    yield page, client
+    if not page.is_closed():
+        page.close()
+
+
+def test_the_page_loads_and_shows_the_scene(app, page, tmp_path):
+    p, client = page
+    assert p.title() is not None and app.server.get_clients()
+    B.wait_for(lambda: B.image_spread(p.screenshot())[0] > 50, SLOW, "a picture that is not blank")
+    png = p.screenshot(path=str(tmp_path / "scene.png"))
+    distinct, spread = B.image_spread(png)
+    assert distinct > 50 and spread > 10, (distinct, spread)
+    assert p.get_by_text("irrt interact").count() >= 1 and p.get_by_text("Readout").count() >= 1
+
+
+def test_a_gizmo_drag_moves_the_user_and_grows_nodes_there(app, page):
+    p, client = page
+    box = B.canvas_box(p)
+    before = app.link.latest.q.copy()
+    arrow = 0.6 * 0.12 * app.scene.size  # on the gizmo's x arrow (its length is 0.12 of the scene)
+    a = B.screen_point(client, np.asarray(app.scene.gizmo.position) + [arrow, 0, 0], box)
+    b = B.screen_point(client, np.asarray(app.scene.gizmo.position) + [arrow + 5.0, 0, 0], box)
+    B.drag(p, a, b, steps=10)
+    B.wait_for(lambda: app.link.latest.q[0] > before[0] + 2.0, SLOW, "the object to follow the drag")
+    target = app.link.latest.q.copy()
+    assert abs(target[1] - before[1]) < 0.5  # along x only
+    k = app.session.feedback()["nodes"]
+    app.toggle_pause()  # resume: the planner reads the new q_user
+    try:
+        def user_moved() -> dict | None:
+            f = app.session.feedback()
+            return f if f["q_user"] is not None and f["q_user"][0] > before[0] + 2.0 else None
+
+        fb = B.wait_for(user_moved, SLOW, "q_user in the session")
+        np.testing.assert_allclose(fb["q_user"][:2], target[:2], atol=1e-6)
+
+        def near() -> int:
+            new = app.session.nodes(since=k)["states"]
+            return int(np.sum(np.hypot(new[:, 0] - target[0], new[:, 1] - target[1]) < 3.0))
+
+        assert B.wait_for(lambda: near() >= 20, SLOW, "new nodes near the new position")
+    finally:
+        app.session.pause()
+
+
+def test_the_panel_pause_stops_growth_and_resume_restarts_it(app, page):
+    p, _ = page
+    app.session.resume()
+    B.wait_for(lambda: not app.session.feedback()["paused"], SLOW, "the planner to run")
+    B.wait_for(lambda: app.panel.pause.label == "Pause", SLOW, "the button to say Pause")
+    p.get_by_role("button", name="Pause").wait_for()
+    p.get_by_role("button", name="Pause").click()
+    B.wait_for(lambda: app.session.feedback()["paused"], SLOW, "the pause")
+    app.session.wait(0.3)
+    n = app.session.feedback()["nodes"]
+    app.session.wait(0.5)
+    assert app.session.feedback()["nodes"] == n
+    B.wait_for(lambda: app.panel.pause.label == "Resume", SLOW, "the button to say Resume")
+    p.get_by_role("button", name="Resume").click()
+    B.wait_for(lambda: app.session.feedback()["nodes"] > n, SLOW, "growth after resume")
+    app.session.pause()
+
+
+def test_a_reconnecting_browser_gets_the_current_state(app, browser, page):
+    p, _ = page
+    p.close()  # the browser goes away ...
+    B.wait_for(lambda: not app.server.get_clients(), SLOW, "the disconnect")
+    assert not app.session.finished and app.readout.failure is None  # ... and the session did not notice
+    again, _ = B.open_viewer(browser, app, width=700, height=500, timeout=SLOW)  # ... and comes back
+    try:
+        B.wait_for(lambda: B.image_spread(again.screenshot())[0] > 50, SLOW, "the scene in the new page")
+        again.get_by_text("nodes").first.wait_for()
+    finally:
+        again.close()
