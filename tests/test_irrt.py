@@ -72,6 +72,9 @@ def test_session_nodes_follow_the_user_moved_from_a_thread(slot):
     fb = session.feedback()
     assert fb["paused"]
     nodes = session.nodes()
+    labels = session.labels()  # the same labels, without copying the states
+    for key in ("collision_labels", "distance_labels"):
+        np.testing.assert_array_equal(labels[key], nodes[key])
     new = nodes["states"][k:]
     assert len(new) >= 400
     near_b = np.hypot(new[:, 0] - b[0], new[:, 1] - b[1]) < 2.0

@@ -10,6 +10,7 @@ Quick start::
     problem = irrt.Problem.load("slot")            # a built-in scene, a .toml scene file or a .cfg path
     result = irrt.plan(problem, planner="rrtconnect", seed=1, time_limit=10)
     assert problem.validate_path(result.path).valid
+    shorter = irrt.simplify(problem, result.path, seed=1)   # shortcut any valid path
 """
 
 from __future__ import annotations
@@ -17,7 +18,7 @@ from __future__ import annotations
 from irrt._core import __version__
 from irrt.errors import InputError, InvalidStateError, IrrtError, MeshError, PlannerError
 from irrt.interactive import IRRT, Session, SimulatedUser, UserTrace
-from irrt.planning import PLANNERS, Result, plan
+from irrt.planning import PLANNERS, Result, plan, simplify
 from irrt.problem import PathCheck, Problem
 from irrt.scene import Scene
 
@@ -38,4 +39,5 @@ __all__ = [
     "SimulatedUser",
     "UserTrace",
     "plan",
+    "simplify",
 ]

@@ -94,8 +94,8 @@ class UserTrace:
 class Session:
     """The two loops at once: ``start()`` runs I-RRT in a native thread.
 
-    ``set_user(q, fu=None)`` from any thread; ``feedback()`` and
-    ``nodes(since=k)`` read what the planner published; ``pause()``,
+    ``set_user(q, fu=None)`` from any thread; ``feedback()``,
+    ``nodes(since=k)`` and ``labels()`` read what the planner published; ``pause()``,
     ``resume()``, ``stop()``; ``result()`` once finished. A failure of the
     planner thread raises :class:`irrt.PlannerError` from these calls.
     """
@@ -153,6 +153,10 @@ class Session:
 
     def nodes(self, since: int = 0) -> dict[str, Any]:
         return self.native.nodes(since)
+
+    def labels(self) -> dict[str, Any]:
+        """``collision_labels`` and ``distance_labels`` of every node now (no states: cheaper than ``nodes()``)."""
+        return self.native.labels()
 
     def pause(self) -> None:
         self.native.pause()

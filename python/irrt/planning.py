@@ -1,4 +1,4 @@
-"""Running planners: :func:`plan` and its :class:`Result`."""
+"""Running planners: :func:`plan` and its :class:`Result`; :func:`simplify` for any valid path."""
 
 from __future__ import annotations
 
@@ -155,3 +155,17 @@ def plan(
         simplify=simplify,
     )
     return Result.from_raw(raw, problem, seed)
+
+
+def simplify(problem: Problem, path: Any, seed: int = 0) -> np.ndarray:
+    """A shorter valid path with the same end points: ``path`` shortcut natively (GIL released).
+
+    The simplifier of ``plan(..., simplify=True)``: a change is kept only when
+    its motions are valid, and the result is validated as a whole again; it
+    is never longer than ``path`` and is ``path`` itself when nothing shorter
+    is valid. ``path`` must be valid (else :class:`irrt.InputError` naming
+    its first defect); deterministic for a ``seed``.
+    """
+    if int(seed) < 0:
+        raise InputError("must be non-negative", field="seed")
+    return _core.simplify(problem.native, problem.as_states(path, "path"), seed=int(seed))

@@ -6,6 +6,7 @@ mod irrt_config;
 mod plan;
 mod problem;
 mod session;
+mod simplify;
 
 use pyo3::prelude::*;
 
@@ -19,5 +20,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<session::NativeSession>()?;
     m.add_function(wrap_pyfunction!(plan::plan, m)?)?;
     m.add_function(wrap_pyfunction!(plan::plan_irrt, m)?)?;
+    m.add_function(wrap_pyfunction!(simplify::simplify, m)?)?;
     Ok(())
 }

@@ -55,6 +55,16 @@ pub(crate) fn flat_states(states: &PyReadonlyArray2<'_, f64>, state_len: usize, 
     Ok(states.as_array().iter().copied().collect())
 }
 
+/// A path defect as `(index, kind)`: kind is "out_of_bounds", "collision"
+/// (state `index`) or "motion" (from `index` to `index + 1`).
+pub(crate) fn defect(d: &PathDefect) -> (usize, &'static str) {
+    match *d {
+        PathDefect::State { index, out_of_bounds: true } => (index, "out_of_bounds"),
+        PathDefect::State { index, .. } => (index, "collision"),
+        PathDefect::Motion { index } => (index, "motion"),
+    }
+}
+
 fn one_state(s: &PyReadonlyArray1<'_, f64>, state_len: usize, field: &str) -> Result<Vec<f64>, IrrtError> {
     let v: Vec<f64> = s.as_array().iter().copied().collect();
     if v.len() != state_len {
@@ -231,9 +241,10 @@ impl NativeProblem {
         let si = &self.problem.si;
         Ok(match py.detach(|| validate_path(si, &flat)) {
             Ok(()) => (None, None),
-            Err(PathDefect::State { index, out_of_bounds: true }) => (Some(index), Some("out_of_bounds")),
-            Err(PathDefect::State { index, .. }) => (Some(index), Some("collision")),
-            Err(PathDefect::Motion { index }) => (Some(index), Some("motion")),
+            Err(d) => {
+                let (index, kind) = defect(&d);
+                (Some(index), Some(kind))
+            }
         })
     }
 

@@ -100,6 +100,16 @@ impl NativeSession {
         Ok(d)
     }
 
+    /// The current labels of every published node, without the states:
+    /// collision_labels, distance_labels (float32, one per node).
+    fn labels<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let (collision, distance) = py.detach(|| self.session.labels());
+        let d = PyDict::new(py);
+        d.set_item("collision_labels", collision.into_pyarray(py))?;
+        d.set_item("distance_labels", distance.into_pyarray(py))?;
+        Ok(d)
+    }
+
     fn pause(&self) {
         self.session.pause();
     }
