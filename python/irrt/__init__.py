@@ -15,7 +15,7 @@ Quick start::
 
 from __future__ import annotations
 
-from irrt._core import __version__
+from irrt._core import StopFlag, __version__
 from irrt.errors import InputError, InvalidStateError, IrrtError, MeshError, PlannerError
 from irrt.interactive import IRRT, Session, SimulatedUser, UserTrace
 from irrt.planning import PLANNERS, Result, plan, simplify
@@ -37,6 +37,7 @@ __all__ = [
     "Scene",
     "Session",
     "SimulatedUser",
+    "StopFlag",
     "UserTrace",
     "plan",
     "simplify",

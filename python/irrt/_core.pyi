@@ -77,7 +77,18 @@ def plan(
     range: float | None = None,
     goal_bias: float | None = None,
     simplify: bool = False,
+    stop: StopFlag | None = None,
+    max_memory_mb: float | None = None,
 ) -> dict[str, Any]: ...
+
+def memory_node_budget(problem: NativeProblem, planner: str, max_memory_mb: float) -> tuple[int, int]: ...
+
+class StopFlag:
+    def __init__(self) -> None: ...
+    def set(self) -> None: ...
+    def clear(self) -> None: ...
+    @property
+    def is_set(self) -> bool: ...
 
 def simplify(problem: NativeProblem, path: npt.NDArray[np.float64], seed: int = 0) -> npt.NDArray[np.float64]: ...
 
@@ -134,6 +145,8 @@ def plan_irrt(
     max_iterations: int | None = None,
     max_nodes: int | None = None,
     simplify: bool = False,
+    stop: StopFlag | None = None,
+    max_memory_mb: float | None = None,
 ) -> dict[str, Any]: ...
 
 class NativeSession:

@@ -101,6 +101,8 @@ def plan(
     goal_bias: float | None = None,
     simplify: bool = False,
     user: Any | None = None,
+    stop: _core.StopFlag | None = None,
+    max_memory_mb: float | None = None,
 ) -> Result:
     """Plans from the problem's start to its goal; the GIL is released meanwhile.
 
@@ -108,7 +110,13 @@ def plan(
     :class:`irrt.IRRT` (with ``user``, an optional :class:`irrt.SimulatedUser`).
     ``range`` defaults to the problem file's option for this planner, else
     OMPL's 20 % of the space's maximum extent. At least one of ``time_limit``,
-    ``max_iterations``, ``max_nodes`` must be given.
+    ``max_iterations``, ``max_nodes``, ``max_memory_mb`` must be given.
+
+    ``stop``: an :class:`irrt.StopFlag`; setting it (from another thread or a
+    signal handler) ends the run with status ``"stopped"``. ``max_memory_mb``:
+    a budget in MiB for the planner's own storage, turned into a node budget
+    (:func:`memory_node_budget`); reaching it ends the run with status
+    ``"memory_limit"`` instead of exhausting the machine.
     """
     from irrt.interactive import IRRT
 
@@ -121,6 +129,7 @@ def plan(
         raise InputError("must be positive", field="max_iterations")
     if seed < 0:
         raise InputError("must be non-negative", field="seed")
+    max_memory_mb = _positive("max_memory_mb", max_memory_mb)
     if isinstance(planner, IRRT):
         if range is not None or goal_bias is not None:
             planner = dataclasses.replace(
@@ -136,6 +145,8 @@ def plan(
             max_iterations=max_iterations,
             max_nodes=max_nodes,
             simplify=simplify,
+            stop=stop,
+            max_memory_mb=max_memory_mb,
         )
         return Result.from_raw(raw, problem, seed)
     if user is not None:
@@ -153,8 +164,23 @@ def plan(
         range=range,
         goal_bias=goal_bias,
         simplify=simplify,
+        stop=stop,
+        max_memory_mb=max_memory_mb,
     )
     return Result.from_raw(raw, problem, seed)
+
+
+def memory_node_budget(problem: Problem, planner: str, max_memory_mb: float) -> tuple[int, int]:
+    """(node budget, peak bytes per node) that ``max_memory_mb`` MiB gives ``planner`` on ``problem``.
+
+    ``planner``: ``"rrt"``, ``"rrtconnect"``, ``"irrt"`` or ``"session"`` (an
+    interactive :class:`irrt.Session`, which also keeps a copy of the tree for
+    the viewer). A node costs its state, its parent and its nearest-neighbour
+    index entry (I-RRT: and its labels), counted twice for the vectors'
+    doubling and the index's rebuilds — the planner's peak, not the whole
+    process (``crates/irrt-core/src/planner/memory.rs``).
+    """
+    return _core.memory_node_budget(problem.native, planner, float(max_memory_mb))
 
 
 def simplify(problem: Problem, path: Any, seed: int = 0) -> np.ndarray:

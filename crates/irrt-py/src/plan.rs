@@ -5,7 +5,8 @@ use std::time::Duration;
 use irrt_core::interactive::planner::UserSource;
 use irrt_core::interactive::IrrtPlanner;
 use irrt_core::path::path_length;
-use irrt_core::planner::{solve, PlannerChoice, PlannerResult, Termination};
+use irrt_core::planner::memory::PEAK_FACTOR;
+use irrt_core::planner::{node_bytes, nodes_within, solve, PlannerChoice, PlannerResult, Storage, Termination};
 use irrt_core::space::StateSpace;
 use irrt_core::IrrtError;
 use numpy::IntoPyArray;
@@ -15,12 +16,16 @@ use pyo3::types::PyDict;
 use crate::errors::IntoPyResult;
 use crate::irrt_config::{user_model, NativeIrrtConfig};
 use crate::problem::NativeProblem;
+use crate::stop::StopFlag;
 
 /// Returns a dict: solved, status, time_s, iterations, nodes, checks,
-/// path_length, path ((n, state_len) array).
+/// path_length, path ((n, state_len) array). `stop`: a `StopFlag` that ends
+/// the run (status "stopped") when set from another thread or a signal
+/// handler; `max_memory_mb`: a budget for the planner's own storage
+/// (status "memory_limit", see `irrt_core::planner::memory`).
 #[pyfunction]
 #[pyo3(signature = (problem, planner="rrtconnect", *, seed=0, time_limit=None, max_iterations=None, max_nodes=None,
-                    range=None, goal_bias=None, simplify=false))]
+                    range=None, goal_bias=None, simplify=false, stop=None, max_memory_mb=None))]
 #[allow(clippy::too_many_arguments)]
 pub fn plan<'py>(
     py: Python<'py>,
@@ -33,12 +38,61 @@ pub fn plan<'py>(
     range: Option<f64>,
     goal_bias: Option<f64>,
     simplify: bool,
+    stop: Option<&StopFlag>,
+    max_memory_mb: Option<f64>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let choice = PlannerChoice::from_name(planner, range, goal_bias, seed).py_err()?;
-    let ptc = termination(time_limit, max_iterations, max_nodes)?;
     let p = &problem.problem;
+    let ptc = bounded(p, Storage::Rrt, (time_limit, max_iterations, max_nodes), stop, max_memory_mb)?;
     let result = py.detach(|| solve(p, &choice, &ptc, simplify)).py_err()?;
     result_dict(py, p, result, choice.name(), None)
+}
+
+/// `termination(limits)` with the stop flag and the memory limit (a node
+/// budget for `storage`) added; a memory limit alone is enough of a limit.
+pub(crate) fn bounded(
+    p: &irrt_core::Problem,
+    storage: Storage,
+    (time_limit, max_iterations, max_nodes): (Option<f64>, Option<u64>, Option<usize>),
+    stop: Option<&StopFlag>,
+    max_memory_mb: Option<f64>,
+) -> PyResult<Termination> {
+    let mut ptc = if max_memory_mb.is_some() && time_limit.is_none() && max_iterations.is_none() && max_nodes.is_none() {
+        Termination::new()
+    } else {
+        termination(time_limit, max_iterations, max_nodes)?
+    };
+    if let Some(flag) = stop {
+        ptc = ptc.with_stop_flag(flag.flag.clone());
+    }
+    if let Some(mb) = max_memory_mb {
+        ptc = ptc.with_memory_nodes(memory_budget(p, storage, mb)?);
+    }
+    Ok(ptc)
+}
+
+/// The node budget of `mb` MiB for `storage` on `p`'s space.
+pub(crate) fn memory_budget(p: &irrt_core::Problem, storage: Storage, mb: f64) -> PyResult<usize> {
+    if !(mb.is_finite() && mb > 0.0) {
+        return Err(IrrtError::input("max_memory_mb", "must be a positive number of MiB")).py_err();
+    }
+    Ok(nodes_within((mb * 1_048_576.0) as u64, &p.si.space, storage))
+}
+
+/// The node budget `max_memory_mb` gives `planner` ("rrt", "rrtconnect",
+/// "irrt" or "session") on `problem`, and the peak bytes per node it assumes.
+#[pyfunction]
+pub fn memory_node_budget(problem: &NativeProblem, planner: &str, max_memory_mb: f64) -> PyResult<(usize, usize)> {
+    let storage = match planner {
+        "rrt" | "rrtconnect" => Storage::Rrt,
+        "irrt" => Storage::Irrt,
+        "session" => Storage::IrrtSession,
+        other => {
+            return Err(IrrtError::input("planner", format!("unknown planner '{other}' (known: rrt, rrtconnect, irrt, session)"))).py_err()
+        }
+    };
+    let p = &problem.problem;
+    Ok((memory_budget(p, storage, max_memory_mb)?, PEAK_FACTOR * node_bytes(&p.si.space, storage)))
 }
 
 /// Termination from the Python keywords; at least one limit is required.
@@ -105,7 +159,9 @@ pub(crate) fn counts_dict<'py>(py: Python<'py>, c: [u64; 3]) -> PyResult<Bound<'
 /// I-RRT in the calling thread (GIL released), with an optional simulated
 /// user stepped inside the loop; same dict as `plan` plus `extensions`.
 #[pyfunction]
-#[pyo3(signature = (problem, config, *, user=None, time_limit=None, max_iterations=None, max_nodes=None, simplify=false))]
+#[pyo3(signature = (problem, config, *, user=None, time_limit=None, max_iterations=None, max_nodes=None, simplify=false,
+                    stop=None, max_memory_mb=None))]
+#[allow(clippy::too_many_arguments)]
 pub fn plan_irrt<'py>(
     py: Python<'py>,
     problem: &NativeProblem,
@@ -115,9 +171,11 @@ pub fn plan_irrt<'py>(
     max_iterations: Option<u64>,
     max_nodes: Option<usize>,
     simplify: bool,
+    stop: Option<&StopFlag>,
+    max_memory_mb: Option<f64>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let ptc = termination(time_limit, max_iterations, max_nodes)?;
     let p = &problem.problem;
+    let ptc = bounded(p, Storage::Irrt, (time_limit, max_iterations, max_nodes), stop, max_memory_mb)?;
     let cfg = config.config.clone();
     let mut source = match user_model(user, p, cfg.seed)? {
         Some(u) => UserSource::Simulated(u),

@@ -3,6 +3,7 @@
 //! machinery (trees in flat arrays, motion checks, termination) lives in
 //! the sibling modules.
 
+pub mod memory;
 pub mod request;
 pub mod rrt;
 pub mod rrt_connect;
@@ -13,6 +14,7 @@ pub mod tree;
 #[cfg(test)]
 mod tests;
 
+pub use memory::{node_bytes, nodes_within, Storage};
 pub use request::{solve, PlannerChoice};
 pub use rrt::{Rrt, RrtConfig};
 pub use rrt_connect::{RrtConnect, RrtConnectConfig};
@@ -29,6 +31,8 @@ pub enum Status {
     Timeout,
     IterationLimit,
     NodeLimit,
+    /// The node budget derived from a memory limit was reached (`memory`).
+    MemoryLimit,
     /// The external stop flag was raised.
     Stopped,
 }
@@ -40,6 +44,7 @@ impl Status {
             Status::Timeout => "timeout",
             Status::IterationLimit => "iteration_limit",
             Status::NodeLimit => "node_limit",
+            Status::MemoryLimit => "memory_limit",
             Status::Stopped => "stopped",
         }
     }

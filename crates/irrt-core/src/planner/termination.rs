@@ -1,6 +1,7 @@
 //! Planner termination conditions (OMPL's `PlannerTerminationCondition`):
-//! a time limit, an iteration budget, a node budget and an external stop
-//! flag, any combination. Tests stop planners on iterations, never on time.
+//! a time limit, an iteration budget, a node budget, a memory limit (as a
+//! node budget, `memory.rs`) and an external stop flag, any combination.
+//! Tests stop planners on iterations, never on time.
 
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
@@ -13,6 +14,7 @@ pub struct Termination {
     deadline: Option<Instant>,
     max_iterations: Option<u64>,
     max_nodes: Option<usize>,
+    memory_nodes: Option<usize>,
     stop: Option<Arc<AtomicBool>>,
 }
 
@@ -33,6 +35,12 @@ impl Termination {
 
     pub fn with_max_nodes(mut self, n: usize) -> Self {
         self.max_nodes = Some(n);
+        self
+    }
+
+    /// The node budget a memory limit allows (`memory::nodes_within`); reaching it is `MemoryLimit`.
+    pub fn with_memory_nodes(mut self, n: usize) -> Self {
+        self.memory_nodes = Some(n);
         self
     }
 
@@ -58,6 +66,9 @@ impl Termination {
         }
         if self.max_nodes.is_some_and(|m| nodes >= m) {
             return Some(Status::NodeLimit);
+        }
+        if self.memory_nodes.is_some_and(|m| nodes >= m) {
+            return Some(Status::MemoryLimit);
         }
         if self.deadline.is_some_and(|d| Instant::now() >= d) {
             return Some(Status::Timeout);

@@ -92,4 +92,9 @@ impl Tree {
     pub fn node_bytes(&self) -> usize {
         self.states.capacity() * 8 + self.parents.capacity() * 4
     }
+
+    /// Bytes held by the nearest-neighbour index.
+    pub fn index_bytes(&self) -> usize {
+        self.nn.heap_bytes()
+    }
 }

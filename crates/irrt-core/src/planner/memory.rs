@@ -1,0 +1,88 @@
+//! Memory limits as node budgets: what one node costs in a planner's own
+//! storage, so a limit in bytes becomes a `Termination` node budget and a
+//! planner that reaches it returns `Status::MemoryLimit` instead of being
+//! killed by the kernel.
+//!
+//! Every per-node array is counted at its peak, not its steady size: the
+//! tree's vectors grow by doubling (up to twice their length allocated) and
+//! the k-d forest's merges build a new tree before the old ones are freed
+//! (up to twice the index for a moment). Hence `PEAK_FACTOR`; what the
+//! process holds besides (the problem's meshes, Python, a viewer's copies)
+//! is not counted. `benchmarks/soak.py` measures the resident memory per
+//! node against these figures.
+
+use crate::interactive::labels::NodeStats;
+use crate::space::{Space, StateSpace};
+
+/// Peak over steady bytes of a doubling vector or a rebuilt index.
+pub const PEAK_FACTOR: usize = 2;
+
+/// Which planner's storage a node budget is for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Storage {
+    /// RRT and RRT-Connect (two trees, the same cost per node).
+    Rrt,
+    /// I-RRT run in the calling thread (`plan_irrt`): the tree plus node labels.
+    Irrt,
+    /// I-RRT in a `Session`: as `Irrt`, plus the copy published for readers.
+    IrrtSession,
+}
+
+/// Steady bytes one node holds in `storage` for states of `space`.
+pub fn node_bytes(space: &Space, storage: Storage) -> usize {
+    let (n, m) = (space.state_len(), space.embedding_len());
+    let tree = 8 * n + 4; // state, parent
+    let index = 8 * m + 4; // the k-d forest's embedded copy and id
+    let labels = std::mem::size_of::<NodeStats>() + 1 + 4; // stats, extension class, distance to the goal (f32)
+    let published = 8 * n + 4 + 1 + 4 + 4; // state, parent, class, two f32 labels
+    match storage {
+        Storage::Rrt => tree + index,
+        Storage::Irrt => tree + index + labels,
+        Storage::IrrtSession => tree + index + labels + published,
+    }
+}
+
+/// The node budget that keeps `storage` under `bytes` at its peak (at least 1: the root).
+pub fn nodes_within(bytes: u64, space: &Space, storage: Storage) -> usize {
+    let per_node = (PEAK_FACTOR * node_bytes(space, storage)) as u64;
+    usize::try_from(bytes / per_node).unwrap_or(usize::MAX).max(1)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::planner::{Rrt, RrtConfig, Status, Termination};
+    use crate::problem::Problem;
+    use crate::validity::{SpaceInformation, StateValidityChecker};
+    use std::sync::Arc;
+
+    struct Free;
+    impl StateValidityChecker for Free {
+        fn is_collision_free(&self, _: &[f64]) -> bool {
+            true
+        }
+    }
+
+    #[test]
+    fn an_se3_node_is_counted_with_its_index() {
+        let space = Space::se3([-1.0; 3], [1.0; 3]).unwrap();
+        assert_eq!(node_bytes(&space, Storage::Rrt), 60 + 60);
+        assert!(node_bytes(&space, Storage::IrrtSession) > node_bytes(&space, Storage::Irrt));
+        assert_eq!(nodes_within(1 << 20, &space, Storage::Rrt), (1 << 20) / 240);
+        assert_eq!(nodes_within(0, &space, Storage::Rrt), 1);
+    }
+
+    #[test]
+    fn a_memory_limit_stops_the_planner_with_its_own_status_and_keeps_the_bytes_under_it() {
+        let space = Space::se3([-1.0; 3], [1.0; 3]).unwrap();
+        let si = Arc::new(SpaceInformation::new(space.clone(), Arc::new(Free), 0.01));
+        // The goal is out of reach of one range step and the bias is 0: the tree only grows.
+        let p = Problem::new(si, vec![-1.0, -1.0, -1.0, 0.0, 0.0, 0.0, 1.0], vec![1.0, 1.0, 1.0, 0.0, 0.0, 0.0, 1.0], 1e-9).unwrap();
+        let limit = 1u64 << 20;
+        let budget = nodes_within(limit, &space, Storage::Rrt);
+        let mut rrt = Rrt::new(p, RrtConfig { goal_bias: 0.0, seed: 1, ..RrtConfig::default() });
+        let r = rrt.solve(&Termination::new().with_memory_nodes(budget).with_max_iterations(10_000_000)).unwrap();
+        assert_eq!((r.status, r.nodes), (Status::MemoryLimit, budget));
+        assert!((rrt.tree().node_bytes() + rrt.tree().index_bytes()) as u64 <= limit);
+    }
+}
