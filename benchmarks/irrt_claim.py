@@ -12,22 +12,34 @@ stored OMPL.app `.path` when there is one;
 otherwise a path computed once by irrt's own planners with a long budget
 (`--make-paths`, cached in `benchmarks/.cache/`, never committed) stands in
 for the person's demonstration. The simulated user walks it in `--traverse`
-planner iterations (deterministic clock) with Gaussian jitter of
-`--jitter` × the space's extent; σ = `--sigma` × the extent.
+planner iterations (deterministic clock; several values give one row each:
+how fast the user may move before the tree cannot follow), and/or in
+`--walk-seconds` wall seconds (a person's pace: a hand guides a CAD part
+through a passage in seconds, not in the milliseconds 5000 iterations
+take), with Gaussian
+jitter of `--jitter` × the space's extent; σ = `--sigma` × the extent.
 
-    .venv/bin/python benchmarks/irrt_claim.py [--runs 10] [--time-limit 30] [--problems 3D/alpha-1.5.cfg ...]
+Medians are censored (an unsolved run counts as the time limit, see
+stats.py); when an automatic planner solves half the runs or fewer its
+median is "> limit" and the speed-up is a lower bound (printed with ">").
+`--auto-from F.json` reuses the RRT-Connect runs of `planners.py --out F.json`
+(same seeds 1..runs, same limit) instead of re-running them.
+
+    .venv/bin/python benchmarks/irrt_claim.py [--runs 10] [--time-limit 30] [--traverse 5000 2000] [--walk-seconds 10]
+        [--problems 3D/alpha-1.5.cfg labyrinth ...] [--auto-from runs.json]
 """
 
 from __future__ import annotations
 
 import argparse
+import json
 import tempfile
 from pathlib import Path
 
 import irrt
 from irrt.io.pathfile import read_path, write_path
 from peer import OMPLAPP, peer_benchmark, require_omplapp, use_peer
-from stats import fmt, median_solved as med, solved_count
+from stats import fmt, median_censored, solved_count
 
 DEFAULT = ["3D/Twistycool.cfg", "3D/alpha-1.5.cfg", "3D/Home.cfg", "3D/Abstract.cfg", "3D/bugtrap.cfg",
            "labyrinth", "silencer", "analysis"]
@@ -53,6 +65,28 @@ def user_path(cfg: Path, problem: irrt.Problem, make: bool, budget: float):
     return None, "no path found"
 
 
+def automatic(rel: str, problem: irrt.Problem, cfg: Path, args, have_peer: bool, reuse: dict):
+    """RRT-Connect times (None = unsolved) of irrt and the peer, seeds 1..runs."""
+    key = f"{rel} rrtconnect"
+    if key in reuse:
+        runs = [r for r in reuse[key] if r["seed"] <= args.runs]
+        pick = lambda tool: [r["time_s"] if r["solved"] else None for r in runs if r["tool"] == tool]  # noqa: E731
+        return pick("irrt"), pick("peer") if have_peer else []
+    auto, peer_times = [], []
+    for s in range(args.runs):  # irrt and the peer alternate, so load falls on both alike
+        r = irrt.plan(problem, "rrtconnect", seed=s + 1, time_limit=args.time_limit)
+        auto.append(r.time_s if r.solved else None)
+        if have_peer:
+            (p,) = peer_benchmark(cfg, "rrtconnect", 1, args.time_limit, s + 1)
+            peer_times.append(p.time_s if p.solved else None)
+    return auto, peer_times
+
+
+def cell(times: list, limit: float) -> str:
+    m = median_censored(times, limit)
+    return f"{solved_count(times)}/{len(times)}".rjust(7) + " " + (fmt(m) if m is not None else f">{limit:.0f}").rjust(7)
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--runs", type=int, default=10)
@@ -61,16 +95,25 @@ def main() -> None:
     ap.add_argument("--sampler", default="irrt")
     ap.add_argument("--sigma", type=float, default=0.005, help="σ as a fraction of the maximum extent")
     ap.add_argument("--jitter", type=float, default=0.002, help="user jitter as a fraction of the maximum extent")
-    ap.add_argument("--traverse", type=float, default=5000, help="iterations the user takes to walk the path")
+    ap.add_argument("--traverse", type=float, nargs="+", default=[5000], help="iterations the user takes to walk the path")
+    ap.add_argument("--walk-seconds", type=float, nargs="*", default=[],
+                    help="also walk the path in this many wall seconds (a person's pace; clock=seconds)")
     ap.add_argument("--make-paths", action="store_true", help="compute missing user paths (long)")
     ap.add_argument("--path-budget", type=float, default=300.0, help="seconds per attempt for --make-paths")
+    ap.add_argument("--auto-from", help="RRT-Connect runs from `planners.py --out`")
     ap.add_argument("--no-peer", action="store_true")
     args = ap.parse_args()
     require_omplapp()
     have_peer = use_peer(args.no_peer)
-    print(f"user: {args.sampler} sampler, sigma {args.sigma} x extent, jitter {args.jitter} x extent, "
-          f"path walked in {args.traverse:.0f} iterations; {args.runs} seeds, {args.time_limit} s limit")
-    print(f"{'problem':<12} {'I-RRT ok':>9} {'med s':>7} {'RRTC ok':>8} {'med s':>7} {'peer ok':>8} {'med s':>7} {'speed-up':>9}  user path")
+    reuse = {}
+    if args.auto_from:
+        saved = json.loads(Path(args.auto_from).read_text())
+        assert saved["time_limit"] == args.time_limit, "--auto-from was run with another time limit"
+        reuse = saved["runs"]
+    L = args.time_limit
+    print(f"user: {args.sampler} sampler, sigma {args.sigma} x extent, jitter {args.jitter} x extent; "
+          f"{args.runs} seeds, {L} s limit; medians censored at the limit")
+    print(f"{'problem':<12} {'walk':>8} {'I-RRT':>15} {'RRTC irrt':>15} {'RRTC peer':>15} {'speed-up':>9}  user path")
     tmp = tempfile.TemporaryDirectory()
     for rel in args.problems:
         if rel.endswith(".cfg"):
@@ -84,32 +127,28 @@ def main() -> None:
             path, origin = problem.user_paths[name], f"scene's '{name}' path"
             cfg = Path(scene.export_ompl(Path(tmp.name) / rel).cfg)
         ext = problem.maximum_extent
-        guided: list[float | None] = []
-        if path is not None:
-            user = irrt.SimulatedUser(path, speed=problem.path_length(path) / args.traverse, jitter=args.jitter * ext)
-            cfg_irrt = irrt.IRRT(sampler=args.sampler, sigma=args.sigma * ext)
-            for s in range(args.runs):
-                r = irrt.plan(problem, cfg_irrt, user=user, seed=s + 1, time_limit=args.time_limit)
-                if r.solved:
-                    assert problem.validate_path(r.path).valid
-                guided.append(r.time_s if r.solved else None)
-        auto, peer_times = [], []
-        for s in range(args.runs):  # irrt and the peer alternate, so load falls on both alike
-            r = irrt.plan(problem, "rrtconnect", seed=s + 1, time_limit=args.time_limit)
-            auto.append(r.time_s if r.solved else None)
-            if have_peer:
-                (p,) = peer_benchmark(cfg, "rrtconnect", 1, args.time_limit, s + 1)
-                peer_times.append(p.time_s if p.solved else None)
-        line = (f"{cfg.stem:<12} {f'{solved_count(guided)}/{len(guided)}':>9} {fmt(med(guided)):>7} "
-                f"{f'{solved_count(auto)}/{args.runs}':>8} {fmt(med(auto)):>7}")
-        best = med(auto)
-        if have_peer:
-            pt = med(peer_times)
-            line += f" {f'{solved_count(peer_times)}/{len(peer_times)}':>8} {fmt(pt):>7}"
-            best = min([x for x in (best, pt) if x is not None], default=None)
-        g = med(guided)
-        line += f" {(f'{best / g:.0f}x' if best and g else '-'):>9}  {origin}"
-        print(line, flush=True)
+        auto, peer_times = automatic(rel, problem, cfg, args, have_peer, reuse)
+        bests = [m for m in (median_censored(auto, L), median_censored(peer_times, L) if have_peer else None)
+                 if m is not None]
+        best, bound = (min(bests), "") if bests else (L, ">")
+        walks = [(f"{t:.0f} it", t, "iterations") for t in args.traverse]
+        walks += [(f"{t:g} s", t, "seconds") for t in args.walk_seconds]
+        for label, duration, clock in walks:
+            guided: list[float | None] = []
+            if path is not None:
+                user = irrt.SimulatedUser(path, speed=problem.path_length(path) / duration, clock=clock,
+                                          jitter=args.jitter * ext)
+                cfg_irrt = irrt.IRRT(sampler=args.sampler, sigma=args.sigma * ext)
+                for s in range(args.runs):
+                    r = irrt.plan(problem, cfg_irrt, user=user, seed=s + 1, time_limit=L)
+                    if r.solved:
+                        assert problem.validate_path(r.path).valid
+                    guided.append(r.time_s if r.solved else None)
+            g = median_censored(guided, L)
+            speed = f"{bound}{best / g:.0f}x" if g else "-"
+            line = f"{cfg.stem:<12} {label:>8} {cell(guided, L)} {cell(auto, L)} "
+            line += f"{cell(peer_times, L) if have_peer else '-':>15} {speed:>9}  {origin}"
+            print(line, flush=True)
 
 
 if __name__ == "__main__":
