@@ -17,7 +17,8 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         description=(
             "Runs I-RRT with a simulated user on the scene's user path for every sampler, sigma and user speed, "
             "stores each run as it finishes in DIR/results.sqlite and DIR/results.csv, and writes DIR/fig9.png "
-            "and DIR/summary.md. Restarted with the same --out and parameters it runs only what is missing. "
+            "and DIR/summary.md. Restarted with the same --out and parameters it runs only what is missing "
+            "(after a Ctrl-C, too: the stored runs are kept, the figures drawn from them, the exit code is 130). "
             "User speeds are C-space distance per planner iteration (deterministic for a seed)."
         ),
     )
@@ -76,6 +77,10 @@ def executor_from_args(args: argparse.Namespace):
 
 
 def run(args: argparse.Namespace) -> int:
+    import sys
+
+    from irrt import interrupt
+    from irrt.cli import EXIT_INTERRUPTED
     from irrt.experiments.sweep import check_out_dir, prepare, run_sweep
 
     grid = prepare(grid_from_args(args))
@@ -83,12 +88,17 @@ def run(args: argparse.Namespace) -> int:
     check_out_dir(out, grid)  # before connecting anywhere: a refused sweep leaves the results untouched
     executor = executor_from_args(args)
     where = executor.describe()
-    try:
-        report = run_sweep(grid, out, executor, progress=not args.no_progress)
+    try:  # Ctrl-C ends the sweep after the rows already stored, then the figures are drawn from them
+        report = interrupt.run(lambda: run_sweep(grid, out, executor, progress=not args.no_progress))
     finally:
         executor.close()
     rate = "" if report.ran == 0 else f" ({report.runs_per_minute:.1f} runs/min on {where})"
     print(f"{report.ran} runs in {report.wall_s:.1f} s{rate}; {report.skipped} were already stored; "
           f"{report.total}/{grid.size} in {out / 'results.sqlite'}")  # fmt: skip
     print(f"wrote {report.figure}, {report.summary}, {report.csv}")
+    if interrupt.requested():
+        print(f"irrt: interrupted: {report.total}/{grid.size} runs are stored in {out / 'results.sqlite'}; "
+              f"run the same command again to resume (it runs only the {grid.size - report.total} missing)",
+              file=sys.stderr)  # fmt: skip
+        return EXIT_INTERRUPTED
     return 0

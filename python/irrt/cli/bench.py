@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import sys
 import time
 from pathlib import Path
 
@@ -45,6 +46,8 @@ def log_paths(log: Path, names: list[str]) -> dict[str, Path]:
 
 
 def run(args: argparse.Namespace) -> int:
+    from irrt import interrupt
+    from irrt.cli import EXIT_INTERRUPTED
     from irrt.errors import InputError
     from irrt.experiments import bench as b
     from irrt.experiments import omplog
@@ -74,9 +77,14 @@ def run(args: argparse.Namespace) -> int:
         raise InputError("no such directory", file=str(args.log.parent), field="--log")
     started = time.monotonic()
     spent: dict[str, float] = dict.fromkeys(names, 0.0)
-    for task, props in LocalPool(args.workers).run(b.execute, tasks):
-        blocks[(task.problem, task.planner)].runs[task.run] = props
-        spent[task.problem] += props["time REAL"]
+
+    def collect() -> None:  # in a helper thread: Ctrl-C stops it after the finished runs (irrt.interrupt)
+        for done, (task, props) in enumerate(LocalPool(args.workers).run(b.execute, tasks), 1):
+            blocks[(task.problem, task.planner)].runs[task.run] = props
+            spent[task.problem] += props["time REAL"]
+            print(b.progress_line(done, len(tasks), task, props), file=sys.stderr, flush=True)
+
+    interrupt.run(collect)
     wall = time.monotonic() - started
     if args.log is not None:
         for n, path in log_paths(args.log, names).items():
@@ -96,6 +104,11 @@ def run(args: argparse.Namespace) -> int:
             omplog.write_log(path, exp)
             print(f"wrote {path}")
     _print_table(names, planners, blocks, b.summarize)
+    if interrupt.requested():
+        done = sum(len(block.runs) for block in blocks.values())
+        print(f"irrt: interrupted: {done} of {len(tasks)} runs finished" + (" and are in the log" if args.log else ""),
+              file=sys.stderr)  # fmt: skip
+        return EXIT_INTERRUPTED
     return 0
 
 

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import sys
 
 from irrt.cli.args import number
 
@@ -11,12 +12,21 @@ from irrt.cli.args import number
 def add_parser(sub: argparse._SubParsersAction) -> None:
     from irrt.planning import PLANNERS
 
-    p = sub.add_parser("plan", help="plan a path for a problem", description="Plan from start to goal.")
+    p = sub.add_parser(
+        "plan",
+        help="plan a path for a problem",
+        description=(
+            "Plan from start to goal. Ctrl-C stops the planner: the result so far is printed (status stopped) "
+            "and the exit code is 130."
+        ),
+    )
     p.add_argument("problem", help="an OMPL.app .cfg file or a built-in scene name (irrt scene list)")
     p.add_argument("--planner", choices=PLANNERS, default="rrtconnect")
     p.add_argument("--seed", type=number(int), default=0)
     p.add_argument("--time-limit", type=number(float, positive=True), default=None, help="seconds (default 30)")
     p.add_argument("--max-iterations", type=number(int, positive=True), default=None)
+    p.add_argument("--max-memory", type=number(float, positive=True), default=None, metavar="MB",
+                   help="MiB for the planner's own storage, as a node budget (status memory_limit when reached)")  # fmt: skip
     p.add_argument("--range", type=number(float, positive=True), default=None, help="longest motion added at once")
     p.add_argument("--goal-bias", type=number(float, unit=True), default=None, help="RRT only (default 0.05)")
     p.add_argument("--simplify", action="store_true", help="shortcut the path (re-validated)")
@@ -81,6 +91,8 @@ def load_user_path(problem, spec: str):
 
 
 def run(args: argparse.Namespace) -> int:
+    from irrt import interrupt
+    from irrt.cli import EXIT_INTERRUPTED
     from irrt.planning import plan
     from irrt.problem import Problem
 
@@ -96,17 +108,27 @@ def run(args: argparse.Namespace) -> int:
 
         field = "--user-path" if args.user_path is not None else "--user-trace"
         raise InputError("a simulated user needs --planner irrt", field=field)
-    result = plan(
-        problem,
-        planner,
-        user=user,
-        seed=args.seed,
-        time_limit=time_limit,
-        max_iterations=args.max_iterations,
-        range=args.range,
-        goal_bias=args.goal_bias,
-        simplify=args.simplify,
-    )
+
+    def work():  # in a helper thread, the Ctrl-C handler installed (irrt.interrupt)
+        if sys.stderr.isatty():
+            limit = f"{time_limit:g} s" if time_limit is not None else f"{args.max_iterations} iterations"
+            print(f"irrt: planning with {args.planner} for up to {limit} (Ctrl-C stops it, the result so far is printed)",
+                  file=sys.stderr, flush=True)  # fmt: skip
+        return plan(
+            problem,
+            planner,
+            user=user,
+            seed=args.seed,
+            time_limit=time_limit,
+            max_iterations=args.max_iterations,
+            range=args.range,
+            goal_bias=args.goal_bias,
+            simplify=args.simplify,
+            stop=interrupt.STOP,
+            max_memory_mb=args.max_memory,
+        )
+
+    result = interrupt.run(work)
     if args.path_out and result.solved:
         from irrt.io.pathfile import write_path
 
@@ -115,6 +137,10 @@ def run(args: argparse.Namespace) -> int:
         print(json.dumps(result.to_json()))
     else:
         _print_result(problem.name, result)
+    if result.status == "stopped":
+        unwritten = f" (no path for {args.path_out})" if args.path_out else ""
+        print(f"irrt: interrupted: the planner stopped unsolved after {result.iterations} iterations{unwritten}", file=sys.stderr)
+        return EXIT_INTERRUPTED
     return 0
 
 

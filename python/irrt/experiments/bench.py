@@ -134,8 +134,11 @@ def build(problem: Any, task: BenchTask) -> tuple[Any, Any, dict[str, Any]]:
     from irrt.cli.plan import load_user_path
     from irrt.interactive import IRRT, SimulatedUser
 
+    from irrt import interrupt
+
     o = task.planner.opts
-    kwargs = {k: o[k] for k in ("range", "goal_bias") if k in o}
+    kwargs: dict[str, Any] = {k: o[k] for k in ("range", "goal_bias") if k in o}
+    kwargs["stop"] = interrupt.STOP  # Ctrl-C stops an in-process run at once (its row is then dropped)
     if task.planner.kind != "irrt":
         return task.planner.kind, None, kwargs
     config = IRRT(
@@ -159,6 +162,12 @@ def execute(task: BenchTask) -> dict[str, Any]:
                   user=user, **kwargs)  # fmt: skip
     correct = problem.validate_path(result.path).valid if result.solved else None
     return run_properties(result, correct=correct, user_speed=task.user_speed)
+
+
+def progress_line(done: int, total: int, task: BenchTask, props: dict[str, Any]) -> str:
+    """One finished run, for the terminal or a log: ``[3/20] slot rrt run 2: solved in 0.0123 s``."""
+    verdict = "solved" if props["solved BOOLEAN"] else "unsolved"
+    return f"[{done}/{total}] {task.problem} {task.planner.label} run {task.run}: {verdict} in {props['time REAL']:.4g} s"
 
 
 def common_properties(problem: Any, planner: PlannerSpec, user_path: str | None, user_speed: float | None) -> dict[str, str]:

@@ -41,7 +41,7 @@ TIMEOUT, EXACT_SOLUTION, ABORT = 4, 6, 8
 #: irrt's status → OMPL's. OMPL ends every run through a termination
 #: condition, time or iteration count alike, and reports it as TIMEOUT.
 STATUS_CODES = {"exact_solution": EXACT_SOLUTION, "timeout": TIMEOUT, "iteration_limit": TIMEOUT,
-                "node_limit": TIMEOUT, "stopped": ABORT}  # fmt: skip
+                "node_limit": TIMEOUT, "memory_limit": TIMEOUT, "stopped": ABORT}  # fmt: skip
 
 PROPERTY_TYPES = ("REAL", "INTEGER", "BOOLEAN", "ENUM", "VARCHAR(128)")
 

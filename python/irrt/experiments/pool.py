@@ -7,7 +7,10 @@ is what the tests and a debugger want. Processes are *spawned*, not forked:
 the parent may hold threads (the progress bar, Ray's client) that a fork
 would copy in an undefined state. Leaving the iteration early (an error, a
 Ctrl-C) terminates the pool's own workers instead of waiting for their runs
-to reach the time limit.
+to reach the time limit. After a Ctrl-C (:mod:`irrt.interrupt`) the
+iteration ends by itself: workers ignore SIGINT, the runs in flight are
+abandoned, and an in-process run cut short by the stop flag is not yielded
+(it did not finish).
 """
 
 from __future__ import annotations
@@ -17,6 +20,7 @@ import os
 from collections.abc import Callable, Generator, Sequence
 from typing import Any, TypeVar
 
+from irrt import interrupt
 from irrt.errors import InputError
 
 T = TypeVar("T")
@@ -33,6 +37,16 @@ def default_workers() -> int:
 def _indexed(job: tuple[Callable[[Any], Any], int, Any]) -> tuple[int, Any]:
     fn, index, item = job
     return index, fn(item)
+
+
+def _next(results: Any) -> tuple[Any, Any]:
+    """The next finished ``(index, result)``, or ``(None, None)`` once Ctrl-C was pressed."""
+    while not interrupt.requested():
+        try:
+            return results.next(timeout=0.1)
+        except multiprocessing.TimeoutError:
+            continue
+    return None, None
 
 
 class LocalPool:
@@ -53,13 +67,22 @@ class LocalPool:
             return
         if self.workers == 1 or len(items) == 1:
             for item in items:
-                yield item, fn(item)
+                if interrupt.requested():
+                    return
+                result = fn(item)
+                if interrupt.requested():
+                    return
+                yield item, result
             return
         ctx = multiprocessing.get_context("spawn")
-        pool = ctx.Pool(min(self.workers, len(items)))
+        pool = ctx.Pool(min(self.workers, len(items)), initializer=interrupt.ignore_in_worker)
         try:
             jobs = [(fn, i, item) for i, item in enumerate(items)]
-            for index, result in pool.imap_unordered(_indexed, jobs, chunksize=1):
+            results = pool.imap_unordered(_indexed, jobs, chunksize=1)
+            for _ in items:
+                index, result = _next(results)
+                if index is None:
+                    return
                 yield items[index], result
             pool.close()
             pool.join()

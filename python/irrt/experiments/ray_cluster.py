@@ -19,6 +19,7 @@ from collections.abc import Callable, Generator, Sequence
 from typing import Any, TypeVar
 from urllib.parse import urlparse
 
+from irrt import interrupt
 from irrt.errors import InputError
 from irrt.experiments.pool import _indexed
 
@@ -89,8 +90,8 @@ class RayExecutor:
         remote = ray.remote(num_cpus=1, max_retries=3)(_indexed)
         pending = [remote.remote((fn, i, item)) for i, item in enumerate(items)]
         try:
-            while pending:
-                ready, pending = ray.wait(pending, num_returns=1)
+            while pending and not interrupt.requested():  # Ctrl-C: the tasks in flight are cancelled below
+                ready, pending = ray.wait(pending, num_returns=1, timeout=0.2)
                 for ref in ready:
                     index, result = ray.get(ref)
                     yield items[index], result

@@ -53,6 +53,7 @@ def load_scene(scene: str, user_path: str) -> tuple[Any, Any]:
 
 def execute(spec: RunSpec) -> dict[str, Any]:
     """Runs I-RRT with a simulated user on the iteration clock and returns the row for ``spec``."""
+    from irrt import interrupt
     from irrt.interactive import IRRT, SimulatedUser
     from irrt.planning import plan
 
@@ -64,6 +65,7 @@ def execute(spec: RunSpec) -> dict[str, Any]:
         time_limit=spec.time_limit,
         max_iterations=spec.max_iterations,
         user=SimulatedUser(path, speed=spec.speed, clock="iterations"),
+        stop=interrupt.STOP,  # Ctrl-C stops an in-process run at once (the pool then drops its row)
     )
     ext = result.extensions or {}
     return {
