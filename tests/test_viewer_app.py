@@ -1,4 +1,4 @@
-"""The interactive app without a browser: streaming, panel actions, runs and traces, bad input."""
+"""The interactive app without a browser: streaming, panel actions (simplify, parameters on Reset tree), runs and traces, bad input."""
 
 from __future__ import annotations
 
@@ -15,6 +15,8 @@ from irrt.io.pathfile import read_path  # noqa: E402
 from irrt.trace import read_trace  # noqa: E402
 from irrt.viewer import AppConfig, InteractiveApp  # noqa: E402
 from irrt.viewer.browser import wait_for  # noqa: E402
+
+from fcl_reference import FclChecker  # noqa: E402
 
 
 def test_the_viewer_streams_the_tree_and_records_each_run(tmp_path):
@@ -58,8 +60,77 @@ def test_a_solved_run_shows_plays_and_exports_the_path(tmp_path):
         np.testing.assert_array_equal(read_path(tmp_path / "p.path", "se2"), app.path.path)
         assert problem.validate_path(app.path.path).valid
         assert app.panel.export.disabled is False
+
+        # Simplify, pressed in the panel: a shorter path, still valid under an independent (FCL) check.
+        original = app.path.path.copy()
+        assert app.panel.simplify.disabled is False
+        app.panel.simplify.value = True  # what a click does: the button's callbacks run
+        note = app.panel.path_note.content
+        assert note.startswith("simplified: "), note
+        short = app.path.path
+        assert app.path.simplified and len(short) <= len(original)
+        assert problem.path_length(short) <= problem.path_length(original)
+        np.testing.assert_array_equal(short[[0, -1]], original[[0, -1]])
+        assert FclChecker(problem).path_is_valid(problem, short)
+        assert app.export_path(None).startswith("exported labyrinth-run1-simplified.path")
     finally:
         app.close()
+
+
+def _fa_of_nearest(problem, q_user, nodes, p):
+    """``Fa`` recomputed from the nodes: the label-weighted centre of the ``p`` nodes nearest to ``q_user`` (SE(2))."""
+    d = np.array([problem.native.distance(q_user, q) for q in nodes["states"]])
+    nearest = np.argsort(d, kind="stable")[:p]
+    w = (1.0 - nodes["collision_labels"][nearest]) * (1.0 - nodes["distance_labels"][nearest]) + 1e-3
+    offsets = nodes["states"][nearest] - q_user
+    offsets[:, 2] = ((offsets[:, 2] + np.pi) % (2 * np.pi) - np.pi) * 0.5  # SE(2) rotation weight
+    return (w[:, None] * offsets).sum(0) / w.sum()
+
+
+def test_changed_parameters_apply_on_reset_tree(tmp_path):
+    problem = irrt.Problem.load("slot")
+    app = InteractiveApp(AppConfig(problem=problem, planner=irrt.IRRT(sampler="mag", sigma=0.5), port=0, record_dir=str(tmp_path)))
+    try:
+        panel = app.panel
+        assert "apply on **Reset tree**" in panel.pending.content
+        wait_for(lambda: "sampler mag · α 0.5 · σ 0.5 · p 10" in panel.readout.content, 20, "the readout")
+        wait_for(lambda: app.tree.count > 300, 20, "nodes of the first run")
+        start = problem.start
+        near = lambda states: np.hypot(states[:, 0] - start[0], states[:, 1] - start[1]) < 2.0  # noqa: E731
+        assert near(app.session.nodes()["states"]).mean() > 0.7  # MAG around the still user at the start
+
+        panel.sampler.value = "uniform"
+        panel.alpha.value = 0.2
+        panel.p.value = 3
+        assert panel.pending.content.startswith("**pending:**")
+        assert "sampler mag → uniform" in panel.pending.content and "α 0.5 → 0.2" in panel.pending.content
+        assert app.session.planner.sampler == "mag" and app.runs == 1  # nothing applies before Reset tree
+
+        panel.reset.value = True  # press Reset tree
+        assert app.runs == 2
+        assert (app.session.planner.sampler, app.session.planner.alpha, app.session.planner.p) == ("uniform", 0.2, 3)
+        assert "apply on **Reset tree**" in panel.pending.content
+        wait_for(lambda: "sampler uniform · α 0.2 · σ 0.5 · p 3" in panel.readout.content, 20, "the readout of run 2")
+        wait_for(lambda: app.tree.count > 400, 20, "nodes of the second run")
+        app.session.pause()
+        wait_for(lambda: app.session.feedback()["paused"], 10, "the pause")
+        app.session.wait(0.2)
+        fb, nodes = app.session.feedback(), app.session.nodes()
+        # The native planner runs the new config: uniform samples leave the start's neighbourhood,
+        # Fa is the centre of the p = 3 nearest nodes, and Fr = α Fu + (1 − α) Fa with a still user (Fu = 0).
+        assert near(nodes["states"]).mean() < 0.5
+        np.testing.assert_allclose(fb["q_user"], start)
+        np.testing.assert_allclose(fb["fa"], _fa_of_nearest(problem, start, nodes, 3), atol=1e-5)
+        np.testing.assert_allclose(fb["fr"], 0.8 * np.asarray(fb["fa"]), atol=1e-9)
+        app.session.resume()
+
+        panel.sigma.value = -1.0  # below the widget's minimum: the planner refuses it, run 2 goes on
+        panel.reset.value = True
+        assert app.runs == 2 and panel.pending.content.startswith("**not applied:**")
+    finally:
+        app.close()
+    second = read_trace(app.trace_paths[1], problem)
+    assert {k: second.header["planner"][k] for k in ("sampler", "alpha", "p", "sigma")} == {"sampler": "uniform", "alpha": 0.2, "p": 3, "sigma": 0.5}
 
 
 def test_bad_input_is_one_line_and_exit_2(capsys):

@@ -35,8 +35,8 @@ from irrt.interactive import IRRT, Session
 from irrt.problem import Problem
 from irrt.trace import TraceHeader, TraceWriter
 from irrt.viewer.forces import ForcesLayer
-from irrt.viewer.panel import Panel
-from irrt.viewer.playback import PathLayer, native_simplify, path_text
+from irrt.viewer.panel import Panel, describe
+from irrt.viewer.playback import PathLayer, path_text
 from irrt.viewer.readout import Readout
 from irrt.viewer.scene import SceneLayer
 from irrt.viewer.tree import TreeLayer
@@ -131,6 +131,7 @@ class InteractiveApp:
     # ------------------------------------------------------------ planner runs
     def _start_run(self, planner: IRRT) -> None:
         c = self.config
+        sigma = planner.native(c.seed).resolved(self.problem.native)[0]
         session = Session(self.problem, planner, seed=c.seed, time_limit=c.time_limit, max_nodes=c.max_nodes).start()
         self.runs += 1
         recorder = None
@@ -152,9 +153,9 @@ class InteractiveApp:
             self.trace_paths.append(path)
         self.session, self.recorder, self.planner = session, recorder, planner
         self.link.attach(session, recorder)
-        self.panel.applied(planner)
-        self.readout.restart()
-        self._sigma = planner.native(c.seed).resolved(self.problem.native)[0]
+        self.panel.applied(planner, sigma)
+        self.readout.restart(describe(planner, sigma))
+        self._sigma = sigma
         self._path_shown = False
         self._last_labels = time.monotonic()
         self._shown_paused, self._shown_text, self._shown_status = False, "", ""
@@ -171,13 +172,23 @@ class InteractiveApp:
             recorder.close({k: fb.get(k) for k in ("iteration", "nodes", "solved", "solved_at_iteration", "solved_at_s")})
 
     def reset(self) -> None:
-        """Reset tree: a new planner run with the panel's parameters (and a new trace file)."""
+        """Reset tree: a new planner run with the panel's parameters (and a new trace file).
+
+        Parameters the native planner rejects leave the current run going
+        and say why in the panel.
+        """
+        planner = self.panel.planner()
+        try:
+            planner.native(self.config.seed).resolved(self.problem.native)
+        except IrrtError as e:
+            self.panel.pending.content = f"**not applied:** {e}"
+            return
         with self._lock:
             self._end_run()
             self.tree.reset()
             self.path.clear()
             self.forces.clear_trace()
-            self._start_run(self.panel.planner())
+            self._start_run(planner)
 
     @staticmethod
     def _safe_feedback(session: Session) -> dict[str, Any] | None:
@@ -211,7 +222,7 @@ class InteractiveApp:
         now = time.monotonic()
         if now - self._last_labels >= self.config.label_refresh_s and self.tree.count:
             self._last_labels = now
-            self.tree.recolor(session.nodes(since=0))
+            self.tree.recolor(session.labels())
         sample = self.link.latest
         q = sample.q if sample is not None else None
         penetrating = self.scene.show_user(q) if q is not None else False
@@ -221,7 +232,7 @@ class InteractiveApp:
             if result is not None and result.solved:
                 self.path.show(result.path)
                 self._path_shown = True
-                self.panel.set_solved(True, native_simplify() is not None)
+                self.panel.set_solved(True)
         self.path.step()
         self.frames += 1
         if fb["paused"] != self._shown_paused:  # however it was paused (button, key, API), the button says so

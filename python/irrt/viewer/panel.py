@@ -1,19 +1,41 @@
 """The control panel: planner parameters, pause/resume, reset, colours, device, readout, path.
 
 The I-RRT parameters (sampler, α, σ, p) are fixed for a planner run, as in
-the paper ("α is fixed and constant"); changing one in the panel marks it
-pending and "Reset tree" starts a new run with the panel's values (and a
-new trace file). The readout is refreshed a few times a second.
+the paper ("α is fixed and constant"); the panel says so ("applies on Reset
+tree"), a change is listed as pending, and "Reset tree" starts a new run
+with the panel's values (and a new trace file). The readout, refreshed a
+few times a second, shows the values the running planner uses.
 """
 
 from __future__ import annotations
 
+import math
+from dataclasses import replace
 from typing import Any, Protocol
 
 import viser
 
 from irrt.interactive import SAMPLERS, IRRT
 from irrt.viewer.tree import MODES
+
+APPLIES = "_Changes apply on **Reset tree**._"
+
+
+def describe(planner: IRRT, sigma: float) -> str:
+    """The parameters a run uses, one line (``sigma`` resolved to scene units)."""
+    return f"sampler {planner.sampler} · α {planner.alpha:g} · σ {sigma:.4g} · p {planner.p}"
+
+
+def _changes(old: IRRT, old_sigma: float, new: IRRT) -> list[str]:
+    """``name old → new`` for each I-RRT parameter the panel changed (floats up to rounding)."""
+    out = []
+    for name, a, b in (("sampler", old.sampler, new.sampler), ("p", old.p, new.p)):
+        if a != b:
+            out.append(f"{name} {a} → {b}")
+    for name, x, y in (("α", old.alpha, new.alpha), ("σ", old_sigma, new.sigma)):
+        if not math.isclose(float(x), float(y), rel_tol=1e-9):
+            out.append(f"{name} {x:.4g} → {y:.4g}")
+    return out
 
 
 class Actions(Protocol):
@@ -39,7 +61,7 @@ class Panel:
         gui = server.gui
         self.server = server
         self.actions = actions
-        self._planner = planner
+        self._planner, self._sigma = planner, float(sigma)
         gui.configure_theme(control_width="medium", dark_mode=False, show_logo=False)
         gui.set_panel_label("irrt interact")
         with gui.add_folder("Planner (I-RRT)"):
@@ -47,7 +69,7 @@ class Panel:
             self.alpha = gui.add_slider("α (user share)", 0.0, 1.0, 0.05, float(planner.alpha))
             self.sigma = gui.add_number("σ", float(sigma), min=1e-6, step=round(sigma / 10, 6) or 1e-6)
             self.p = gui.add_slider("p (COM nodes)", 1, 50, 1, int(planner.p))
-            self.pending = gui.add_markdown("")
+            self.pending = gui.add_markdown(APPLIES)
             self.pause = gui.add_button("Pause", icon=viser.Icon.PLAYER_PAUSE, hint="pause or resume the planner (space)")
             self.reset = gui.add_button("Reset tree", icon=viser.Icon.REFRESH, color="red", hint="start a new run with these parameters")
         with gui.add_folder("Readout"):
@@ -106,21 +128,19 @@ class Panel:
             cmd.on_trigger(lambda e, axis=axis, sign=sign: a.nudge(axis, sign))
 
     def _mark_pending(self) -> None:
-        changed = self.planner() != self._planner
-        self.pending.content = "_changed: press **Reset tree** to apply_" if changed else ""
+        changes = _changes(self._planner, self._sigma, self.planner())
+        self.pending.content = f"**pending:** {', '.join(changes)} — press **Reset tree** to apply" if changes else APPLIES
 
     def planner(self) -> IRRT:
-        """The I-RRT parameters the panel shows."""
-        from dataclasses import replace
-
+        """The I-RRT parameters the panel shows (what the next run uses)."""
         return replace(
             self._planner, sampler=str(self.sampler.value), alpha=float(self.alpha.value), sigma=float(self.sigma.value), p=int(self.p.value)
         )
 
-    def applied(self, planner: IRRT) -> None:
-        """A new run started with ``planner``."""
-        self._planner = planner
-        self.pending.content = ""
+    def applied(self, planner: IRRT, sigma: float) -> None:
+        """A new run started with ``planner`` (``sigma`` resolved): nothing is pending any more."""
+        self._planner, self._sigma = planner, float(sigma)
+        self._mark_pending()
         self.set_paused(False)
         self.set_solved(False)
 
@@ -128,12 +148,10 @@ class Panel:
         self.pause.label = "Resume" if paused else "Pause"
         self.pause.icon = viser.Icon.PLAYER_PLAY if paused else viser.Icon.PLAYER_PAUSE
 
-    def set_solved(self, solved: bool, simplify_available: bool = True) -> None:
+    def set_solved(self, solved: bool) -> None:
         self.play.disabled = not solved
         self.export.disabled = not solved
-        self.simplify.disabled = not (solved and simplify_available)
+        self.simplify.disabled = not solved
         if not solved:
             self.play.label = "Play path"
             self.path_note.content = ""
-        elif not simplify_available:
-            self.path_note.content = "_Simplify needs a build with the native simplifier._"

@@ -2,9 +2,9 @@
 
 The animation moves a ghost of the object along the path at a constant
 C-space speed (the path takes ``duration_s`` to play), stepped by the
-viewer's update thread. "Simplify" shortcuts the path with the native
-simplifier (the one ``irrt plan --simplify`` uses) and keeps the result only
-if it re-validates; "export" writes the path in OMPL's ``.path`` layout.
+viewer's update thread. "Simplify" shortcuts the path with
+:func:`irrt.simplify` (the simplifier ``irrt plan --simplify`` uses) and
+keeps the result only if it re-validates; "export" writes the path in OMPL's ``.path`` layout.
 """
 
 from __future__ import annotations
@@ -15,17 +15,12 @@ import time
 import numpy as np
 import viser
 
-from irrt import _core
 from irrt.devices.metric import Metric, PathCursor
+from irrt.planning import simplify
 from irrt.problem import Problem
 from irrt.viewer.scene import MESH
 
 PATH_COLOR = (150, 60, 220)
-
-
-def native_simplify():
-    """The native path simplifier when this build exposes it (``irrt._core.simplify``), else None."""
-    return getattr(_core, "simplify", None)
 
 
 def path_text(path: np.ndarray) -> str:
@@ -110,11 +105,8 @@ class PathLayer:
         """Shortcuts the shown path natively; returns a message for the user."""
         if self.path is None:
             return "no path yet"
-        fn = native_simplify()
-        if fn is None:
-            return "this build of irrt has no native simplify (irrt._core.simplify); plan with `irrt plan --simplify`"
         before = self.problem.path_length(self.path)
-        shorter = np.asarray(fn(self.problem.native, self.path, seed=seed), dtype=np.float64)
+        shorter = simplify(self.problem, self.path, seed=seed)
         check = self.problem.validate_path(shorter)
         if not check.valid:
             return f"the simplified path failed validation ({check.describe()}); kept the original"

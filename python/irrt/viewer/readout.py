@@ -1,4 +1,4 @@
-"""The panel's live readout: nodes, iterations/s, extension classes, time, solved at.
+"""The panel's live readout: the run's I-RRT parameters, nodes, iterations/s, extension classes, time, solved at.
 
 Rates are measured over the last second of the planner's own counters (not
 the viewer's frame rate), so they say how fast the planner runs; the text is
@@ -20,7 +20,9 @@ class Readout:
         self.failure: str | None = None
         self.restart()
 
-    def restart(self) -> None:
+    def restart(self, active: str = "") -> None:
+        """A new run; ``active``: the parameters it runs with (one line, shown first)."""
+        self.active = active
         self._history: deque[tuple[float, int, int]] = deque()
         self._last_text = -1e9
         self.iterations_per_s = 0.0
@@ -52,6 +54,7 @@ class Readout:
         fa = fb["fa"]
         fa_norm = float(sum(v * v for v in fa) ** 0.5) if len(fa) else 0.0
         lines = [
+            *([f"I-RRT: {self.active}"] if self.active else []),
             f"**{fb['nodes']:,}** nodes · **{self.iterations_per_s:,.0f}** it/s · {state}",
             f"Collision {ext['collision']:,} · Obstacle {ext['obstacle']:,} · Reached {ext['reached']:,}",
             f"time {fb['elapsed_s']:.1f} s · iteration {fb['iteration']:,}",

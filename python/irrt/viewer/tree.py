@@ -229,7 +229,7 @@ class TreeLayer:
                 c.edges.visible = visible
 
     def recolor(self, batch: dict) -> int:
-        """Takes the current labels of every node (``Session.nodes(since=0)``); returns chunks re-sent."""
+        """Takes the current labels of every node (``Session.labels()``); returns chunks re-sent."""
         n = min(len(batch["collision_labels"]), self._pos.n)
         self._labels["collision"].view()[:n] = batch["collision_labels"][:n]
         self._labels["distance"].view()[:n] = batch["distance_labels"][:n]
