@@ -7,6 +7,7 @@ mod plan;
 mod problem;
 mod session;
 mod simplify;
+mod stop;
 
 use pyo3::prelude::*;
 
@@ -18,8 +19,10 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<irrt_config::NativeUserPath>()?;
     m.add_class::<irrt_config::NativeUserTrace>()?;
     m.add_class::<session::NativeSession>()?;
+    m.add_class::<stop::StopFlag>()?;
     m.add_function(wrap_pyfunction!(plan::plan, m)?)?;
     m.add_function(wrap_pyfunction!(plan::plan_irrt, m)?)?;
+    m.add_function(wrap_pyfunction!(plan::memory_node_budget, m)?)?;
     m.add_function(wrap_pyfunction!(simplify::simplify, m)?)?;
     Ok(())
 }
