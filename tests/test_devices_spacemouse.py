@@ -84,13 +84,16 @@ def test_unplugged_mid_session_holds_the_pose_and_reconnects(slot):
 
     dev = SpaceMouseDevice(Metric(slot), np.zeros(3), slot.bounds, reader=reader, opener=opener, deadzone=0.0, reconnect_s=1.0)
     dev.tick(0.0)
+    q, _ = dev.tick(0.05)
     reader.fail = True
-    assert dev.tick(0.1) is None and not dev.connected and reader.closed
-    assert "disconnected" in dev.status()
+    held, fu = dev.tick(0.1)  # the last pose, no more push
+    np.testing.assert_array_equal(held, q)
+    assert not np.any(fu) and not dev.connected and reader.closed
+    assert "disconnected" in dev.status() and "holding the last user state" in dev.status()
     assert dev.tick(0.5) is None  # before the retry time
     assert dev.tick(1.2) is None  # the retry finds nothing yet
     assert dev.tick(2.3) is not None and dev.connected  # plugged back in
-    assert dev.reader is spare
+    assert dev.reader is spare and "reconnected" in dev.status()
 
 
 def test_not_plugged_in_is_one_clear_input_error(monkeypatch):

@@ -2,13 +2,16 @@
 
 The page loads and shows the scene; a drag of the gizmo moves the user's
 object in the session and new nodes grow near it; the panel's Pause stops
-the growth; a browser that reconnects gets the current state. The tree is
+the growth; a browser that leaves while the planner runs does not stop it,
+and one that comes back gets the current state. The tree is
 kept small (the planner is paused while the browser loads) because WebGL
 runs in software here. Skipped, with the reason, without /usr/bin/chromium
 or the playwright package.
 """
 
 from __future__ import annotations
+
+import re
 
 import numpy as np
 import pytest
@@ -109,14 +112,35 @@ def test_the_panel_pause_stops_growth_and_resume_restarts_it(app, page):
     app.session.pause()
 
 
-def test_a_reconnecting_browser_gets_the_current_state(app, browser, page):
+def displayed_nodes(page) -> int | None:
+    """The node count the page's readout shows ("**12,345** nodes · ..."), or None before it is drawn."""
+    readout = page.get_by_text(re.compile(r"nodes · .* it/s"))
+    if readout.count() == 0:
+        return None
+    m = re.search(r"([\d,]+)\s+nodes · ", readout.first.inner_text())
+    return int(m.group(1).replace(",", "")) if m else None
+
+
+def test_a_browser_that_leaves_mid_run_comes_back_to_the_current_state(app, browser, page):
     p, _ = page
+    app.session.resume()  # the planner runs while the browser goes away
+    B.wait_for(lambda: not app.session.feedback()["paused"], SLOW, "the planner to run")
+    shown = B.wait_for(lambda: displayed_nodes(p), SLOW, "the node count in the readout")
     p.close()  # the browser goes away ...
     B.wait_for(lambda: not app.server.get_clients(), SLOW, "the disconnect")
-    assert not app.session.finished and app.readout.failure is None  # ... and the session did not notice
+    B.wait_for(lambda: app.device.presence.is_lost, SLOW, "the viewer device to report its browser lost")
+    it = app.session.feedback()["iteration"]
+    B.wait_for(lambda: app.session.feedback()["iteration"] > it + 1000, SLOW, "the planner to go on without a browser")
+    assert not app.session.finished and app.readout.failure is None  # ... the session went on
+    app.session.pause()  # a small tree for the software-rendered page
+    B.wait_for(lambda: app.session.feedback()["paused"], SLOW, "the pause")
+    nodes = app.session.feedback()["nodes"]
     again, _ = B.open_viewer(browser, app, width=700, height=500, timeout=SLOW)  # ... and comes back
     try:
         B.wait_for(lambda: B.image_spread(again.screenshot())[0] > 50, SLOW, "the scene in the new page")
-        again.get_by_text("nodes").first.wait_for()
+        count = B.wait_for(lambda: (n := displayed_nodes(again)) is not None and n >= nodes and n, SLOW, "the current count")
+        assert count >= shown > 0
+        again.get_by_text("reconnected").first.wait_for()  # the device status in the panel
+        assert not app.device.presence.is_lost and app.device.presence.losses == 1
     finally:
         again.close()

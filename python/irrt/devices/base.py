@@ -10,6 +10,7 @@ the planner's user slot and reads its latest published feedback.
 
 from __future__ import annotations
 
+import sys
 import threading
 import time
 from abc import ABC, abstractmethod
@@ -19,6 +20,50 @@ import numpy as np
 
 if TYPE_CHECKING:
     from irrt.devices.link import UserLink
+
+
+_PRESENCE_LOCK = threading.Lock()
+
+
+class Presence:
+    """Whether a device is still delivering; each change is one line on stderr and a note in the status.
+
+    A device that stops delivering (a silent UDP driver, an unplugged
+    SpaceMouse, the last browser tab closed) calls :meth:`lost`: the session
+    goes on with the last user state the planner has, and says so;
+    :meth:`back` when samples arrive again ("reconnected").
+    """
+
+    def __init__(self, name: str) -> None:
+        self.name = name
+        self.why: str | None = None
+        self.losses = 0
+        self.reconnections = 0
+
+    @property
+    def is_lost(self) -> bool:
+        return self.why is not None
+
+    def _log(self, message: str) -> None:
+        print(f"irrt: {self.name}: {message}", file=sys.stderr, flush=True)
+
+    def lost(self, why: str) -> None:
+        if self.why is None:
+            self.why = why
+            self.losses += 1
+            self._log(f"{why}; the session goes on with the last user state")
+
+    def back(self, how: str = "reconnected") -> None:
+        if self.why is not None:
+            self.why = None
+            self.reconnections += 1
+            self._log(how)
+
+    def describe(self) -> str:
+        """For the status line: the loss while lost, ``reconnected`` after one, else nothing."""
+        if self.why is not None:
+            return f" · **lost**: {self.why}; holding the last user state"
+        return f" · reconnected (lost {self.losses}×)" if self.reconnections else ""
 
 
 class Device(ABC):
@@ -41,9 +86,18 @@ class Device(ABC):
     def stop(self) -> None:
         """Stops the thread and releases the hardware or socket; idempotent."""
 
+    @property
+    def presence(self) -> Presence:
+        """Lost / reconnected bookkeeping (created on first use)."""
+        with _PRESENCE_LOCK:  # the device thread and the viewer's must see the same one
+            p = self.__dict__.get("_presence")
+            if p is None:
+                p = self.__dict__["_presence"] = Presence(self.name)
+            return p
+
     def status(self) -> str:
         """One line for the viewer's panel."""
-        return self.name
+        return self.name + self.presence.describe()
 
 
 class TickerDevice(Device):

@@ -128,6 +128,7 @@ class SpaceMouseDevice(TickerDevice):
             self.last_error = e.message
             return False
         self.connected, self._last = True, None
+        self.presence.back("reconnected (SpaceMouse found again)")
         return True
 
     def tick(self, now: float) -> tuple[np.ndarray, np.ndarray] | None:
@@ -135,15 +136,16 @@ class SpaceMouseDevice(TickerDevice):
             return None
         try:
             state = self.reader.read()
-        except Exception as e:  # unplugged mid-session: hold the pose, retry later
+        except Exception as e:  # unplugged mid-session: hold the pose, no push, retry later
             self.connected = False
             self.last_error = f"SpaceMouse read failed ({type(e).__name__}: {e}); retrying every {self.reconnect_s:g} s"
+            self.presence.lost(self.last_error)
             self._retry_at = now + self.reconnect_s
             try:
                 self.reader.close()
             except Exception:
                 pass
-            return None
+            return self.q.copy(), np.zeros(self.metric.dimension)  # the last pose, and the user no longer pushes
         dt = 0.0 if self._last is None else min(now - self._last, 0.1)  # a stalled thread must not jump the pose
         self._last = now
         v, w = self.command(state)
@@ -164,6 +166,6 @@ class SpaceMouseDevice(TickerDevice):
 
     def status(self) -> str:
         if not self.connected:
-            return f"spacemouse · disconnected ({self.last_error})"
-        return f"spacemouse · {self.max_speed:.3g} units/s, {self.max_turn:.3g} rad/s"
+            return f"spacemouse · disconnected ({self.last_error}); holding the last user state"
+        return f"spacemouse · {self.max_speed:.3g} units/s, {self.max_turn:.3g} rad/s" + self.presence.describe()
 

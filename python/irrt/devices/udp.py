@@ -15,7 +15,9 @@ reference; in short, all little-endian::
 A malformed packet (short, wrong magic/version/kind/width/length, NaN, a
 zero quaternion) is dropped and counted by reason; the first of each reason
 is reported once on stderr. If the driver goes quiet for ``quiet_s``, the
-user is held where it last was with ``Fu = 0``.
+user is held where it last was with ``Fu = 0``; quiet for ``lost_s``, the
+driver is reported lost (stderr and the panel's status) and the session goes
+on with that user state, until a valid pose arrives ("reconnected").
 """
 
 from __future__ import annotations
@@ -109,10 +111,11 @@ class UdpDevice(Device):
     name = "udp"
     gives_force = True
 
-    def __init__(self, state_len: int, dimension: int, *, host: str = "127.0.0.1", port: int = 5005, gain: float = 1.0, quiet_s: float = 0.25) -> None:
+    def __init__(self, state_len: int, dimension: int, *, host: str = "127.0.0.1", port: int = 5005, gain: float = 1.0, quiet_s: float = 0.25, lost_s: float = 1.0) -> None:
         self.state_len, self.dimension = state_len, dimension
         self.gain = float(gain)
         self.quiet_s = quiet_s
+        self.lost_s = max(lost_s, quiet_s)
         self.rate_hz = 1000.0
         self.dropped: Counter[str] = Counter()
         self.received = 0
@@ -153,6 +156,8 @@ class UdpDevice(Device):
                 if not held and link.latest is not None and now - last_valid > self.quiet_s:
                     held = True  # the driver went quiet: the user stays, and stops pushing
                     link.submit(link.latest.q, np.zeros(self.dimension), now=now)
+                if held and self.peer is not None and now - last_valid > self.lost_s:
+                    self.presence.lost(f"no pose from the driver at {self.peer[0]}:{self.peer[1]} for {self.lost_s:g} s")
                 continue
             except OSError:
                 if self._stop.is_set():
@@ -170,6 +175,7 @@ class UdpDevice(Device):
                 continue
             self.received += 1
             last_valid, held, self.peer = now, False, peer
+            self.presence.back(f"reconnected (poses from {peer[0]}:{peer[1]} again)")
             s = link.latest
             flags = (FLAG_FAILED if link.failure else 0) | (FLAG_SOLVED if s and s.solved else 0) | (FLAG_PAUSED if s and s.paused else 0)
             try:
@@ -191,4 +197,5 @@ class UdpDevice(Device):
         drops = sum(self.dropped.values())
         detail = ", ".join(f"{k} {v}" for k, v in sorted(self.dropped.items()))
         peer = f" from {self.peer[0]}:{self.peer[1]}" if self.peer else " (waiting for a driver)"
-        return f"udp {self.address[0]}:{self.address[1]}{peer} · {self.received} poses · {drops} dropped" + (f" ({detail})" if drops else "")
+        line = f"udp {self.address[0]}:{self.address[1]}{peer} · {self.received} poses · {drops} dropped" + (f" ({detail})" if drops else "")
+        return line + self.presence.describe()

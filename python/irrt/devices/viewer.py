@@ -3,7 +3,10 @@
 The viewer calls :meth:`ViewerDevice.set_pose` from the gizmo's drag
 callback and :meth:`ViewerDevice.nudge` from its hotkeys; the device thread
 samples the latest pose at ``rate_hz`` (60 Hz, a mouse's rate), and ``Fu``
-is the velocity (DESIGN.md §3: a position-only device).
+is the velocity (DESIGN.md §3: a position-only device). The browser is the
+device: when its last tab closes (:meth:`browser_left`) the pose stays
+where it was (so ``Fu`` falls to zero), the loss is logged and shown, and a
+browser that connects again (:meth:`browser_joined`) is "reconnected".
 """
 
 from __future__ import annotations
@@ -32,6 +35,7 @@ class ViewerDevice(TickerDevice):
         self.step = float(step)
         self.rotation_step = math.radians(5.0)
         self.moves = 0
+        self._browsers: set[int] = set()
 
     @property
     def pose(self) -> np.ndarray:
@@ -63,9 +67,23 @@ class ViewerDevice(TickerDevice):
             self.moves += 1
             return q.copy()
 
+    def browser_joined(self, client_id: int) -> None:
+        """A browser connected (viser's on_client_connect)."""
+        with self._lock:
+            self._browsers.add(client_id)
+        self.presence.back("reconnected (a browser is connected again)")
+
+    def browser_left(self, client_id: int) -> None:
+        """A browser disconnected; with none left, the user's input is lost."""
+        with self._lock:
+            self._browsers.discard(client_id)
+            none_left = not self._browsers
+        if none_left:
+            self.presence.lost("the last browser disconnected")
+
     def tick(self, now: float) -> tuple[np.ndarray, None]:
         with self._lock:
             return self._q.copy(), None
 
     def status(self) -> str:
-        return f"viewer gizmo · {self.moves} moves"
+        return f"viewer gizmo · {self.moves} moves" + self.presence.describe()

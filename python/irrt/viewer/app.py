@@ -108,6 +108,9 @@ class InteractiveApp:
         self.readout = Readout()
         if isinstance(self.device, ViewerDevice):
             self.scene.on_pose(self.device.set_pose)
+            # the browser is this device: a closed last tab is a lost device, a new tab reconnects it
+            self.server.on_client_connect(lambda client: self.device.browser_joined(client.client_id))
+            self.server.on_client_disconnect(lambda client: self.device.browser_left(client.client_id))
         self.link = UserLink(p, self.metric)
         self.session: Session | None = None
         self.recorder: TraceWriter | None = None
