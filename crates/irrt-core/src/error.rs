@@ -17,6 +17,36 @@ pub enum IrrtError {
     /// The planner thread failed.
     #[error("planner failed: {0}")]
     PlannerFailure(String),
+    /// A saved session that cannot be written, read or resumed; `path` names the file.
+    #[error("{path}: {message}")]
+    SessionFile { path: String, issue: SessionFileIssue, message: String },
+}
+
+/// Why a saved session file was refused.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SessionFileIssue {
+    /// It cannot be opened, read or written.
+    Io,
+    /// It is not an irrt session file.
+    NotASession,
+    /// It was written in a format version this irrt does not read.
+    Version,
+    /// It is truncated or damaged.
+    Corrupt,
+    /// It was saved for another problem.
+    OtherProblem,
+}
+
+impl SessionFileIssue {
+    pub fn name(self) -> &'static str {
+        match self {
+            SessionFileIssue::Io => "io",
+            SessionFileIssue::NotASession => "format",
+            SessionFileIssue::Version => "version",
+            SessionFileIssue::Corrupt => "corrupt",
+            SessionFileIssue::OtherProblem => "problem",
+        }
+    }
 }
 
 impl IrrtError {

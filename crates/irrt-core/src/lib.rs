@@ -1,13 +1,15 @@
 //! irrt-core: the native engine of irrt (no Python here).
 //!
-//! Layers, bottom up (see ARCHITECTURE.md): random numbers and errors
-//! (`rng`, `error`); configuration spaces (`space`); mesh collision checking
-//! (`collision`); nearest neighbours (`nn`); validity and motion checking
-//! (`validity`, `motion`, `path`); the query (`problem`); planners
-//! (`planner`).
+//! Layers, bottom up (see ARCHITECTURE.md): random numbers, errors, content
+//! hashes and binary files (`rng`, `error`, `hash`, `binio`); configuration
+//! spaces (`space`); mesh collision checking (`collision`); nearest
+//! neighbours (`nn`); validity and motion checking (`validity`, `motion`,
+//! `path`); the query (`problem`); planners (`planner`, `interactive`).
 
+pub mod binio;
 pub mod collision;
 pub mod error;
+pub mod hash;
 pub mod interactive;
 pub mod motion;
 pub mod nn;

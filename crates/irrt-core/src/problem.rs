@@ -55,6 +55,20 @@ impl Problem {
     pub fn state_len(&self) -> usize {
         self.si.space.state_len()
     }
+
+    /// What identifies the problem, hashed (XXH64): the space, its bounds
+    /// and weights, the validation resolution, the meshes (each triangle's
+    /// corners, bit for bit), start, goal and goal threshold. Two problems
+    /// plan alike exactly when their fingerprints agree (up to hash
+    /// collisions); a saved session is only resumed on its own problem.
+    pub fn fingerprint(&self) -> u64 {
+        let mut f = crate::hash::Fingerprint::new("irrt problem 1");
+        self.si.describe(&mut f);
+        f.f64s(&self.start);
+        f.f64s(&self.goal);
+        f.f64(self.goal_threshold);
+        f.finish()
+    }
 }
 
 /// Unit quaternions (SE(3)) and angles wrapped into [-π, π) (SE(2)); the

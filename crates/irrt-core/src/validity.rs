@@ -11,12 +11,31 @@ use std::sync::Arc;
 use nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector3};
 
 use crate::collision::{collide, Bvh};
+use crate::hash::Fingerprint;
 use crate::space::{Space, StateSpace};
 
 /// Decides whether one state is collision-free (bounds are checked by
 /// [`SpaceInformation`]).
 pub trait StateValidityChecker: Send + Sync {
     fn is_collision_free(&self, state: &[f64]) -> bool;
+
+    /// Feeds what decides this checker's verdicts (its geometry) into a
+    /// problem fingerprint (saved sessions are only resumed on the same
+    /// problem). A checker that does not describe itself adds nothing.
+    fn describe(&self, _f: &mut Fingerprint) {}
+}
+
+/// The triangles of a mesh, in the order they were given (not the tree's
+/// leaf order, so the fingerprint does not depend on how trees are built).
+fn describe_mesh(f: &mut Fingerprint, bvh: &Bvh) {
+    let mut order: Vec<usize> = (0..bvh.tris.len()).collect();
+    order.sort_by_key(|&k| bvh.source_ids[k]);
+    f.u64(order.len() as u64);
+    for k in order {
+        for corner in &bvh.tris[k] {
+            corner.iter().for_each(|c| f.f64(*c));
+        }
+    }
 }
 
 /// A rigid robot mesh moving among a static environment mesh.
@@ -70,6 +89,12 @@ impl StateValidityChecker for RigidBodyChecker {
         let (r, t) = self.pose(s);
         !collide(&self.robot, &r, &t, &self.env)
     }
+
+    fn describe(&self, f: &mut Fingerprint) {
+        f.str(if self.planar { "rigid body se2" } else { "rigid body se3" });
+        describe_mesh(f, &self.robot);
+        describe_mesh(f, &self.env);
+    }
 }
 
 /// The space, its validity checker and the motion-check resolution, plus
@@ -118,6 +143,22 @@ impl SpaceInformation {
 
     pub fn resolution(&self) -> f64 {
         self.resolution
+    }
+
+    /// The space (kind, bounds, rotation weight), the validation resolution
+    /// and the checker's geometry, into `f`.
+    pub fn describe(&self, f: &mut Fingerprint) {
+        let (kind, weight) = match &self.space {
+            Space::RealVector(_) => ("real vector", 0.0),
+            Space::Se2(s) => ("se2", s.rotation_weight()),
+            Space::Se3(s) => ("se3", s.rotation_weight()),
+        };
+        f.str(kind);
+        f.f64s(&self.space.bounds().low);
+        f.f64s(&self.space.bounds().high);
+        f.f64(weight);
+        f.f64(self.resolution);
+        self.checker.describe(f);
     }
 
     /// OMPL's `validSegmentCount` (per component, the largest; at least 1):

@@ -57,7 +57,7 @@ impl SamplerKind {
 /// When a problem gives no σ, σ is this fraction of the space's maximum extent.
 pub const DEFAULT_SIGMA_FRACTION: f64 = 0.02;
 
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct IrrtConfig {
     pub sampler: SamplerKind,
     /// Share of the user in `Fr = α Fu + (1 − α) Fa` (paper: 0.5).

@@ -10,21 +10,28 @@
 //! - `labels`: node labels and the centre-of-mass weights (§V-C, §V-E);
 //! - `force`: `Fa`, `Fr` (§V-A);
 //! - `planner`: one I-RRT iteration and the loop (Algorithm 2);
-//! - `session`: the planner in its own thread, the two loops at once (§III, Fig. 1).
+//! - `session`: the planner in its own thread, the two loops at once (§III, Fig. 1);
+//! - `snapshot`, `mailbox`, `session_file`: save and resume a session exactly
+//!   (docs/session-format.md).
 
 pub mod config;
 pub mod extend;
 pub mod force;
 pub mod labels;
+mod mailbox;
 pub mod metric;
 pub mod planner;
 pub mod publish;
 pub mod sampler;
 pub mod session;
+pub mod session_file;
 pub mod simulated_user;
+pub mod snapshot;
 pub mod trace_user;
 pub mod user;
 
+#[cfg(test)]
+mod resume_tests;
 #[cfg(test)]
 mod tests;
 
@@ -32,6 +39,8 @@ pub use config::{IrrtConfig, SamplerKind};
 pub use extend::ExtensionClass;
 pub use planner::IrrtPlanner;
 pub use session::Session;
+pub use session_file::SavedSession;
+pub use snapshot::{PlannerState, SessionSnapshot, UserModelState};
 pub use simulated_user::{SimulatedUser, UserClock};
 pub use trace_user::TraceUser;
 pub use user::{UserInput, UserSlot};
@@ -41,4 +50,6 @@ pub use user::{UserInput, UserSlot};
 pub trait UserModel: Send {
     fn clock(&self) -> UserClock;
     fn update(&mut self, space: &crate::space::Space, t: f64, out: &mut UserInput);
+    /// Everything needed to continue exactly from here (a saved session).
+    fn save(&self) -> UserModelState;
 }

@@ -53,33 +53,34 @@ pub struct StepOutcome {
     pub new_node: Option<u32>,
 }
 
+/// The fields `snapshot.rs` saves and restores are `pub(super)`.
 pub struct IrrtPlanner {
     problem: Problem,
     config: IrrtConfig,
     res: Resolved,
     scale: Vec<f64>,
-    tree: Tree,
-    stats: Vec<NodeStats>,
-    classes: Vec<u8>,
-    dist_goal: Vec<f32>,
-    rng: Rng,
-    sampler: Sampler,
+    pub(super) tree: Tree,
+    pub(super) stats: Vec<NodeStats>,
+    pub(super) classes: Vec<u8>,
+    pub(super) dist_goal: Vec<f32>,
+    pub(super) rng: Rng,
+    pub(super) sampler: Sampler,
     extender: Extender,
     motion: MotionValidator,
-    forces: Forces,
-    user: Option<UserInput>,
-    user_moved: bool,
-    l_near: Vec<(u32, f64)>,
-    counts: [u64; 3],
-    iterations: u64,
-    goal_node: Option<u32>,
+    pub(super) forces: Forces,
+    pub(super) user: Option<UserInput>,
+    pub(super) user_moved: bool,
+    pub(super) l_near: Vec<(u32, f64)>,
+    pub(super) counts: [u64; 3],
+    pub(super) iterations: u64,
+    pub(super) goal_node: Option<u32>,
     /// Nodes whose labels changed since `take_dirty` was last called.
     dirty: Vec<u32>,
     q_rand: Vec<f64>,
     q_new: Vec<f64>,
     zero_fu: Vec<f64>,
-    checks: u64,
-    user_latency: Option<u64>,
+    pub(super) checks: u64,
+    pub(super) user_latency: Option<u64>,
 }
 
 impl IrrtPlanner {
@@ -251,12 +252,13 @@ impl IrrtPlanner {
         }
     }
 
-    /// Runs iterations until solved or `ptc` says stop; `on_step` sees each outcome.
+    /// Runs iterations until solved or `ptc` says stop; `on_step` sees each
+    /// outcome (and the user source, e.g. to snapshot the whole state).
     pub fn solve_with(
         &mut self,
         ptc: &Termination,
         source: &mut UserSource,
-        mut on_step: impl FnMut(&mut IrrtPlanner, &StepOutcome) -> bool,
+        mut on_step: impl FnMut(&mut IrrtPlanner, &UserSource, &StepOutcome) -> bool,
     ) -> PlannerResult {
         let t0 = Instant::now();
         let (iter0, checks0) = (self.iterations, self.checks);
@@ -270,7 +272,7 @@ impl IrrtPlanner {
             }
             self.read_user(source, &mut seen, t0);
             let outcome = self.step();
-            if !on_step(self, &outcome) {
+            if !on_step(self, source, &outcome) {
                 break Status::Stopped;
             }
         };
@@ -285,7 +287,7 @@ impl IrrtPlanner {
     }
 
     pub fn solve(&mut self, ptc: &Termination, source: &mut UserSource) -> PlannerResult {
-        self.solve_with(ptc, source, |_, _| true)
+        self.solve_with(ptc, source, |_, _, _| true)
     }
 
     pub fn solution_path(&self) -> Vec<f64> {

@@ -48,8 +48,18 @@ impl Sampler {
         Sampler { kind, shots: 0, trace: Vec::new(), z: vec![0.0; d], tmp: vec![0.0; d] }
     }
 
+    /// A sampler that has drawn `shots` samples and recorded `trace` (a saved session).
+    pub(super) fn restored(kind: SamplerKind, space: &Space, shots: u64, trace: Vec<f64>) -> Self {
+        Sampler { shots, trace, ..Sampler::new(kind, space) }
+    }
+
     pub fn kind(&self) -> SamplerKind {
         self.kind
+    }
+
+    /// Samples drawn so far (the `irrt` sampler's uniform shots follow this count).
+    pub fn shots(&self) -> u64 {
+        self.shots
     }
 
     pub fn trace(&self) -> &[f64] {

@@ -4,17 +4,26 @@
 //! at every iteration; the planner publishes nodes, labels and feedback
 //! with `try_lock` only. A panic in the planner thread is caught and
 //! reported as an error, never an abort.
+//!
+//! `save` writes the session to a file while it runs: the planner copies
+//! its state between two iterations (`mailbox`) and goes on, and the file
+//! is encoded and written in the caller's thread; `start_from` starts a
+//! session from such a file's state, which then continues exactly.
 
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::sync::atomic::{AtomicBool, AtomicU64, AtomicU8, Ordering};
-use std::sync::{Arc, Condvar, Mutex, MutexGuard};
+use std::path::Path;
+use std::sync::{Arc, Condvar, Mutex, MutexGuard, OnceLock};
 use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 
 use super::config::IrrtConfig;
+use super::mailbox::Mailbox;
 use super::metric::{metric_log, metric_scale};
 use super::planner::{IrrtPlanner, UserSource};
 use super::publish::{Feedback, NodeBatch, Published};
+use super::session_file;
+use super::snapshot::SessionSnapshot;
 use super::user::{UserInput, UserSlot};
 use super::UserModel;
 use crate::error::{IrrtError, Result};
@@ -51,6 +60,7 @@ struct Shared {
     iterations: AtomicU64,
     /// Last position given without a force, to derive `Fu` from velocity.
     last_position: Mutex<Option<(Vec<f64>, Instant)>>,
+    mailbox: Mailbox,
 }
 
 fn lock<T>(m: &Mutex<T>) -> MutexGuard<'_, T> {
@@ -64,6 +74,15 @@ pub struct Session {
     handle: Option<JoinHandle<()>>,
     problem: Problem,
     scale: Vec<f64>,
+    fingerprint: OnceLock<u64>,
+}
+
+/// What `Session::save` wrote.
+#[derive(Clone, Copy, Debug)]
+pub struct SaveInfo {
+    pub bytes: u64,
+    pub nodes: usize,
+    pub iterations: u64,
 }
 
 impl Session {
@@ -82,6 +101,25 @@ impl Session {
         panic_at_iteration: Option<u64>,
     ) -> Result<Self> {
         let planner = IrrtPlanner::new(problem.clone(), config)?;
+        Self::launch(problem, planner, user, ptc, panic_at_iteration)
+    }
+
+    /// A session continuing from `snapshot` (see `session_file::load`,
+    /// which checks that it was saved for `problem`); `ptc` limits this run
+    /// (its iteration budget counts from the resumed iteration).
+    pub fn start_from(problem: Problem, snapshot: SessionSnapshot, ptc: Termination) -> Result<Self> {
+        let planner = IrrtPlanner::restore(problem.clone(), snapshot.planner)?;
+        let user = snapshot.user.map(|u| u.restore(&problem.si.space)).transpose()?;
+        Self::launch(problem, planner, user, ptc, None)
+    }
+
+    fn launch(
+        problem: Problem,
+        planner: IrrtPlanner,
+        user: Option<Box<dyn UserModel>>,
+        ptc: Termination,
+        panic_at_iteration: Option<u64>,
+    ) -> Result<Self> {
         let stop_flag = Arc::new(AtomicBool::new(false));
         let shared = Arc::new(Shared {
             user: Arc::new(UserSlot::new()),
@@ -92,9 +130,13 @@ impl Session {
             outcome: Mutex::new(None),
             finished: AtomicBool::new(false),
             stop_flag: stop_flag.clone(),
-            iterations: AtomicU64::new(0),
+            iterations: AtomicU64::new(planner.iterations()),
             last_position: Mutex::new(None),
+            mailbox: Mailbox::default(),
         });
+        // Readers see the whole (possibly resumed) tree at once.
+        lock(&shared.published).sync(&planner, &mut Vec::new());
+        lock(&shared.feedback).fill(&planner, 0.0);
         let ptc = ptc.with_stop_flag(stop_flag);
         let source = match user {
             Some(sim) => UserSource::Simulated(sim),
@@ -106,7 +148,7 @@ impl Session {
             .spawn(move || run_planner(thread_shared, planner, source, ptc, panic_at_iteration))
             .map_err(|e| IrrtError::PlannerFailure(format!("cannot start the planner thread: {e}")))?;
         let scale = metric_scale(&problem.si.space);
-        Ok(Session { shared, handle: Some(handle), problem, scale })
+        Ok(Session { shared, handle: Some(handle), problem, scale, fingerprint: OnceLock::new() })
     }
 
     /// The user's state from the interaction loop (any thread). Without
@@ -205,6 +247,29 @@ impl Session {
     pub fn problem(&self) -> &Problem {
         &self.problem
     }
+
+    /// `Problem::fingerprint`, computed once.
+    pub fn fingerprint(&self) -> u64 {
+        *self.fingerprint.get_or_init(|| self.problem.fingerprint())
+    }
+
+    /// The whole state now, running, paused or finished: the planner copies
+    /// it between two iterations and goes on.
+    pub fn snapshot(&self) -> Result<SessionSnapshot> {
+        let wake = || self.shared.wake.1.notify_all();
+        self.shared
+            .mailbox
+            .request(wake, || self.is_finished())
+            .ok_or_else(|| IrrtError::PlannerFailure("cannot save the session: the planner thread failed".into()))
+    }
+
+    /// Saves the session to `path` (docs/session-format.md) without
+    /// stopping it; `label` names the problem in messages, `meta` is free text.
+    pub fn save(&self, path: &Path, label: &str, meta: &str) -> Result<SaveInfo> {
+        let snapshot = self.snapshot()?;
+        let bytes = session_file::write(path, &snapshot, self.fingerprint(), label, meta)?;
+        Ok(SaveInfo { bytes, nodes: snapshot.nodes(), iterations: snapshot.planner.iterations })
+    }
 }
 
 impl Drop for Session {
@@ -224,21 +289,25 @@ fn run_planner(
     panic_at_iteration: Option<u64>,
 ) {
     let t0 = Instant::now();
-    let outcome = catch_unwind(AssertUnwindSafe(|| {
+    let inner = shared.clone();
+    let outcome = catch_unwind(AssertUnwindSafe(move || {
+        let shared = inner;
         let mut dirty = Vec::new();
-        let result = planner.solve_with(&ptc, &mut source, |p, _| {
+        let result = planner.solve_with(&ptc, &mut source, |p, src, _| {
             if panic_at_iteration == Some(p.iterations()) {
                 panic!("injected fault at iteration {}", p.iterations());
             }
             shared.iterations.store(p.iterations(), Ordering::Release);
             p.take_dirty(&mut dirty);
             publish(&shared, p, &mut dirty, t0, false);
+            shared.mailbox.serve(p, src);
             loop {
                 match shared.control.load(Ordering::Acquire) {
                     RUN => return true,
                     STOP => return false,
                     _ => {
                         publish(&shared, p, &mut dirty, t0, true);
+                        shared.mailbox.serve(p, src);
                         let g = lock(&shared.wake.0);
                         let _ = shared.wake.1.wait_timeout(g, Duration::from_millis(50));
                     }
@@ -247,7 +316,9 @@ fn run_planner(
         });
         planner.take_dirty(&mut dirty);
         publish(&shared, &planner, &mut dirty, t0, true);
-        SessionResult { result, counts: planner.counts() }
+        let counts = planner.counts();
+        shared.mailbox.park(planner, source);
+        SessionResult { result, counts }
     }));
     let outcome = outcome.map_err(|panic| {
         let msg = panic

@@ -108,6 +108,12 @@ impl SimulatedUser {
         })
     }
 
+    /// Continues with a saved jitter stream (`Rng::state`).
+    pub fn with_rng_state(mut self, s: [u64; 4], spare: Option<f64>) -> Self {
+        self.rng = Rng::from_state(s, spare);
+        self
+    }
+
     pub fn total_length(&self) -> f64 {
         self.cumulative.last().copied().unwrap_or(0.0)
     }
@@ -143,6 +149,17 @@ impl SimulatedUser {
 impl super::UserModel for SimulatedUser {
     fn clock(&self) -> UserClock {
         self.clock
+    }
+
+    fn save(&self) -> super::UserModelState {
+        super::UserModelState::Path {
+            path: self.path.clone(),
+            speed: self.speed,
+            clock: self.clock,
+            jitter: self.jitter,
+            fu_horizon: self.fu_horizon,
+            rng: self.rng.state(),
+        }
     }
 
     /// The user's input at clock time `t` (iterations or seconds since the start).

@@ -45,6 +45,15 @@ impl TraceUser {
         Ok(TraceUser { clock, times, states, fu, cursor: 0 })
     }
 
+    /// Resumes playback at segment `cursor` (a saved session).
+    pub fn with_cursor(mut self, cursor: usize) -> Result<Self> {
+        if cursor > 0 && cursor + 1 >= self.times.len() {
+            return Err(IrrtError::input("user_trace", format!("cursor {cursor} is past the last segment")));
+        }
+        self.cursor = cursor;
+        Ok(self)
+    }
+
     pub fn len(&self) -> usize {
         self.times.len()
     }
@@ -62,6 +71,16 @@ impl TraceUser {
 impl UserModel for TraceUser {
     fn clock(&self) -> UserClock {
         self.clock
+    }
+
+    fn save(&self) -> super::UserModelState {
+        super::UserModelState::Trace {
+            clock: self.clock,
+            times: self.times.clone(),
+            states: self.states.clone(),
+            fu: self.fu.clone(),
+            cursor: self.cursor,
+        }
     }
 
     fn update(&mut self, space: &Space, t: f64, out: &mut UserInput) {

@@ -1,0 +1,310 @@
+//! Save and resume: a resumed session continues bit for bit; bad files are
+//! refused with errors naming them (seeded, iteration budgets only).
+
+use std::path::PathBuf;
+use std::sync::Arc;
+use std::time::Duration;
+
+use super::config::{IrrtConfig, SamplerKind};
+use super::planner::{IrrtPlanner, UserSource};
+use super::session::Session;
+use super::session_file::{self, decode, encode, FORMAT_VERSION, HEADER_LEN};
+use super::simulated_user::{SimulatedUser, UserClock};
+use super::snapshot::SessionSnapshot;
+use super::trace_user::TraceUser;
+use super::UserModel;
+use crate::error::{IrrtError, SessionFileIssue};
+use crate::hash::Fingerprint;
+use crate::planner::Termination;
+use crate::problem::Problem;
+use crate::space::Space;
+use crate::validity::{SpaceInformation, StateValidityChecker};
+
+/// A wall `x ∈ [4, 5]` with a gap `|y| < gap`; it describes itself, so
+/// walls with different gaps are different problems.
+struct Wall {
+    gap: f64,
+}
+
+impl StateValidityChecker for Wall {
+    fn is_collision_free(&self, s: &[f64]) -> bool {
+        !((4.0..=5.0).contains(&s[0]) && s[1].abs() >= self.gap)
+    }
+    fn describe(&self, f: &mut Fingerprint) {
+        f.str("wall");
+        f.f64(self.gap);
+    }
+}
+
+fn problem_with(gap: f64, goal: [f64; 3]) -> Problem {
+    let space = Space::se2([-10.0, -10.0], [10.0, 10.0]).unwrap();
+    let si = Arc::new(SpaceInformation::new(space, Arc::new(Wall { gap }), 0.01));
+    Problem::new(si, vec![-8.0, 0.0, 0.0], goal.to_vec(), 1e-6).unwrap()
+}
+
+fn problem() -> Problem {
+    problem_with(0.0, [8.0, 0.0, 0.0])
+}
+
+fn config(sampler: SamplerKind) -> IrrtConfig {
+    IrrtConfig { sampler, sigma: Some(0.5), seed: 11, ..IrrtConfig::default() }
+}
+
+/// A jittery user walking at the sealed wall (iteration clock: deterministic).
+fn walker(p: &Problem) -> Box<dyn UserModel> {
+    let path = vec![-8.0, 0.0, 0.0, 3.0, 2.0, 1.0, 3.5, -4.0, -1.0];
+    Box::new(SimulatedUser::new(&p.si.space, path, 0.004, UserClock::Iterations, 0.05, None, 11).unwrap())
+}
+
+fn temp_file(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("irrt-resume-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir.join(name)
+}
+
+/// Every value of the state, bit for bit: the encoded payload.
+fn bits(s: &SessionSnapshot) -> Vec<u8> {
+    encode(s, 0, "", "")
+}
+
+fn run(planner: &mut IrrtPlanner, source: &mut UserSource, iterations: u64) {
+    planner.solve(&Termination::new().with_max_iterations(iterations), source);
+}
+
+#[test]
+fn a_resumed_planner_continues_bit_for_bit_for_every_sampler() {
+    let (n, m) = (700, 900);
+    for sampler in [SamplerKind::Irrt, SamplerKind::Mag, SamplerKind::Path, SamplerKind::PathCs, SamplerKind::Uniform] {
+        let p = problem();
+        let mut whole = IrrtPlanner::new(p.clone(), config(sampler)).unwrap();
+        let mut whole_user = UserSource::Simulated(walker(&p));
+        run(&mut whole, &mut whole_user, n + m);
+
+        let p = problem();
+        let mut first = IrrtPlanner::new(p.clone(), config(sampler)).unwrap();
+        let mut first_user = UserSource::Simulated(walker(&p));
+        run(&mut first, &mut first_user, n);
+        let saved = decode("mem", &encode(&SessionSnapshot::of(&first, &first_user), 1, "wall", "")).unwrap();
+        let mut resumed = IrrtPlanner::restore(p.clone(), saved.snapshot.planner).unwrap();
+        let model = saved.snapshot.user.map(|u| u.restore(&p.si.space).unwrap());
+        let mut resumed_user = UserSource::Simulated(model.unwrap());
+        run(&mut resumed, &mut resumed_user, m);
+
+        assert_eq!(resumed.iterations(), n + m);
+        assert!(whole.tree().len() > 300, "{sampler:?}: a real tree ({} nodes)", whole.tree().len());
+        let (a, b) = (SessionSnapshot::of(&whole, &whole_user), SessionSnapshot::of(&resumed, &resumed_user));
+        assert!(bits(&a) == bits(&b), "{sampler:?}: the resumed state differs from the uninterrupted one");
+        let states = |t: &IrrtPlanner| t.tree().states().iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+        assert_eq!(states(&whole), states(&resumed));
+        assert_eq!(whole.tree().parents(), resumed.tree().parents());
+    }
+}
+
+#[test]
+fn a_live_user_still_since_the_save_resumes_exactly() {
+    // The user was written once (a device that stopped): the planner keeps
+    // L_near up to date incrementally, so L_near itself must be restored.
+    use super::user::{UserInput, UserSlot};
+    let live = || {
+        let slot = Arc::new(UserSlot::new());
+        slot.write(UserInput { q: vec![2.0, 3.0, 0.4], fu: vec![0.3, -0.2, 0.0] }, 0);
+        UserSource::Slot(slot)
+    };
+    let p = problem();
+    let mut whole = IrrtPlanner::new(p.clone(), config(SamplerKind::Irrt)).unwrap();
+    let mut wu = live();
+    run(&mut whole, &mut wu, 1500);
+    let mut first = IrrtPlanner::new(p.clone(), config(SamplerKind::Irrt)).unwrap();
+    run(&mut first, &mut live(), 600);
+    let snap = decode("mem", &encode(&SessionSnapshot::of(&first, &UserSource::None), 0, "", "")).unwrap().snapshot;
+    assert!(snap.user.is_none());
+    let mut resumed = IrrtPlanner::restore(p, snap.planner).unwrap();
+    // A resumed session's slot is new and empty: the planner keeps the saved user.
+    let mut ru = UserSource::Slot(Arc::new(UserSlot::new()));
+    run(&mut resumed, &mut ru, 900);
+    assert!(bits(&SessionSnapshot::of(&whole, &wu)) == bits(&SessionSnapshot::of(&resumed, &ru)));
+}
+
+#[test]
+fn a_replayed_trace_resumes_exactly() {
+    let p = problem();
+    let times = vec![0.0, 300.0, 900.0, 1500.0];
+    let states = vec![-8.0, 0.0, 0.0, -2.0, 3.0, 0.5, 3.0, -1.0, 0.0, 3.5, 4.0, 1.0];
+    let trace = || Box::new(TraceUser::new(&p.si.space, UserClock::Iterations, times.clone(), states.clone(), vec![]).unwrap());
+    let cfg = config(SamplerKind::Path);
+    let mut whole = IrrtPlanner::new(p.clone(), cfg.clone()).unwrap();
+    let mut wu = UserSource::Simulated(trace());
+    run(&mut whole, &mut wu, 1200);
+    let mut first = IrrtPlanner::new(p.clone(), cfg).unwrap();
+    let mut fu = UserSource::Simulated(trace());
+    run(&mut first, &mut fu, 500);
+    let snap = decode("mem", &encode(&SessionSnapshot::of(&first, &fu), 0, "", "")).unwrap().snapshot;
+    let mut resumed = IrrtPlanner::restore(p.clone(), snap.planner).unwrap();
+    let mut ru = UserSource::Simulated(snap.user.unwrap().restore(&p.si.space).unwrap());
+    run(&mut resumed, &mut ru, 700);
+    assert!(bits(&SessionSnapshot::of(&whole, &wu)) == bits(&SessionSnapshot::of(&resumed, &ru)));
+}
+
+#[test]
+fn a_session_saved_to_a_file_and_resumed_equals_the_uninterrupted_session() {
+    let (n, m) = (1500, 1300);
+    let finish = |s: &Session| {
+        assert!(s.wait(Duration::from_secs(60)));
+        s.result().unwrap().unwrap();
+        s.snapshot().unwrap()
+    };
+    let p = problem();
+    let whole = Session::start(p.clone(), config(SamplerKind::Irrt), Some(walker(&p)), Termination::new().with_max_iterations(n + m)).unwrap();
+    let whole = finish(&whole);
+
+    let p = problem();
+    let file = temp_file("session.irrts");
+    let first = Session::start(p.clone(), config(SamplerKind::Irrt), Some(walker(&p)), Termination::new().with_max_iterations(n)).unwrap();
+    finish(&first);
+    let info = first.save(&file, "wall", "{}").unwrap();
+    assert_eq!((info.iterations, info.nodes), (n, first.feedback().nodes));
+    assert_eq!(std::fs::metadata(&file).unwrap().len(), info.bytes);
+    drop(first);
+
+    let saved = session_file::load(&file, &p).unwrap();
+    assert_eq!((saved.label.as_str(), saved.meta.as_str(), saved.version), ("wall", "{}", FORMAT_VERSION));
+    let resumed = Session::start_from(p, saved.snapshot, Termination::new().with_max_iterations(m)).unwrap();
+    assert_eq!(resumed.nodes_since(0).parents.len(), info.nodes, "the resumed tree is published at once");
+    let resumed = finish(&resumed);
+    assert_eq!(resumed.planner.iterations, n + m);
+    assert!(bits(&whole) == bits(&resumed), "resumed ≠ uninterrupted");
+}
+
+#[test]
+fn saving_while_running_and_paused_does_not_stop_the_planner() {
+    let p = problem();
+    let s = Session::start(p.clone(), config(SamplerKind::Mag), None, Termination::new().with_max_iterations(50_000_000)).unwrap();
+    s.set_user(&[-3.0, 4.0, 0.0], None).unwrap();
+    let file = temp_file("running.irrts");
+    let mut last = 0;
+    for _ in 0..3 {
+        let info = s.save(&file, "wall", "").unwrap();
+        assert!(info.iterations >= last);
+        last = info.iterations;
+        let saved = session_file::load(&file, &p).unwrap();
+        assert_eq!(saved.snapshot.nodes(), info.nodes);
+        assert!(saved.snapshot.planner.user.is_some(), "the live user's last state is saved");
+        assert!(saved.snapshot.user.is_none(), "a live user has no model to save");
+    }
+    // The planner goes on after a save (a safety-net wait, not an assertion on time).
+    let mut tries = 0;
+    while s.feedback().iteration <= last + 100 && tries < 2000 {
+        std::thread::sleep(Duration::from_millis(5));
+        tries += 1;
+    }
+    assert!(s.feedback().iteration > last + 100);
+    s.pause();
+    let paused = s.snapshot().unwrap();
+    let later = s.snapshot().unwrap();
+    s.stop();
+    assert!(s.wait(Duration::from_secs(10)));
+    let end = s.snapshot().unwrap();
+    // Nodes are only appended: every snapshot's tree is a prefix of the final one.
+    let k = paused.planner.states.len();
+    assert!(paused.nodes() <= later.nodes() && later.nodes() <= end.nodes());
+    assert_eq!(paused.planner.states[..], end.planner.states[..k]);
+}
+
+#[test]
+fn a_failed_planner_cannot_be_saved() {
+    let s = Session::start_with_fault(problem(), config(SamplerKind::Irrt), None, Termination::new().with_max_iterations(1000), Some(5)).unwrap();
+    assert!(s.wait(Duration::from_secs(10)));
+    let e = s.save(&temp_file("failed.irrts"), "", "").unwrap_err();
+    assert!(matches!(e, IrrtError::PlannerFailure(_)), "{e}");
+}
+
+fn saved_bytes() -> (Problem, Vec<u8>) {
+    let p = problem();
+    let mut planner = IrrtPlanner::new(p.clone(), config(SamplerKind::Irrt)).unwrap();
+    let mut user = UserSource::Simulated(walker(&p));
+    run(&mut planner, &mut user, 300);
+    let bytes = encode(&SessionSnapshot::of(&planner, &user), p.fingerprint(), "wall", "");
+    (p, bytes)
+}
+
+fn refused(bytes: &[u8], p: &Problem) -> (SessionFileIssue, String) {
+    let file = temp_file("bad.irrts");
+    std::fs::write(&file, bytes).unwrap();
+    match session_file::load(&file, p) {
+        Err(IrrtError::SessionFile { path, issue, message }) => {
+            assert_eq!(path, file.display().to_string());
+            let full = IrrtError::SessionFile { path, issue, message }.to_string();
+            assert!(full.starts_with(&file.display().to_string()), "the error names the file: {full}");
+            (issue, full)
+        }
+        other => panic!("expected a session-file error, got {other:?}"),
+    }
+}
+
+#[test]
+fn a_file_saved_for_another_problem_is_refused() {
+    let (p, bytes) = saved_bytes();
+    let file = temp_file("mine.irrts");
+    std::fs::write(&file, &bytes).unwrap();
+    assert!(session_file::load(&file, &p).is_ok());
+    for other in [problem_with(0.0, [8.0, 1.0, 0.0]), problem_with(0.5, [8.0, 0.0, 0.0])] {
+        let (issue, msg) = refused(&bytes, &other);
+        assert_eq!(issue, SessionFileIssue::OtherProblem);
+        assert!(msg.contains("another problem 'wall'") && msg.contains("differs"), "{msg}");
+    }
+}
+
+#[test]
+fn a_newer_format_version_is_refused_naming_it() {
+    let (p, mut bytes) = saved_bytes();
+    bytes[8..12].copy_from_slice(&(FORMAT_VERSION + 1).to_le_bytes());
+    let (issue, msg) = refused(&bytes, &p);
+    assert_eq!(issue, SessionFileIssue::Version);
+    assert!(msg.contains(&format!("version {}", FORMAT_VERSION + 1)) && msg.contains("upgrade irrt"), "{msg}");
+}
+
+#[test]
+fn truncated_damaged_and_foreign_files_are_clear_errors() {
+    let (p, bytes) = saved_bytes();
+    for cut in [bytes.len() - 1, bytes.len() / 2, HEADER_LEN + 3, HEADER_LEN - 5, 3] {
+        let (issue, msg) = refused(&bytes[..cut], &p);
+        assert_eq!(issue, SessionFileIssue::Corrupt, "cut at {cut}: {msg}");
+        assert!(msg.contains("truncated"), "cut at {cut}: {msg}");
+    }
+    let mut flipped = bytes.clone();
+    let mid = HEADER_LEN + (bytes.len() - HEADER_LEN) / 2;
+    flipped[mid] ^= 0x10;
+    let (issue, msg) = refused(&flipped, &p);
+    assert_eq!(issue, SessionFileIssue::Corrupt);
+    assert!(msg.contains("checksum"), "{msg}");
+    let mut longer = bytes.clone();
+    longer.extend_from_slice(b"junk");
+    assert_eq!(refused(&longer, &p).0, SessionFileIssue::Corrupt);
+    let (issue, msg) = refused(b"x y theta\n1 2 3\n", &p);
+    assert_eq!(issue, SessionFileIssue::NotASession);
+    assert!(msg.contains("not an irrt session file"), "{msg}");
+    assert_eq!(refused(b"", &p).0, SessionFileIssue::NotASession);
+    let missing = temp_file("missing.irrts");
+    let _ = std::fs::remove_file(&missing);
+    match session_file::load(&missing, &p) {
+        Err(IrrtError::SessionFile { issue: SessionFileIssue::Io, .. }) => {}
+        other => panic!("expected an io error, got {other:?}"),
+    }
+}
+
+#[test]
+fn a_consistent_checksum_over_inconsistent_state_is_still_refused() {
+    // A file written by a buggy or hostile tool: valid checksum, broken tree.
+    let (p, _) = saved_bytes();
+    let mut planner = IrrtPlanner::new(p.clone(), config(SamplerKind::Irrt)).unwrap();
+    run(&mut planner, &mut UserSource::None, 200);
+    let mut snap = SessionSnapshot::of(&planner, &UserSource::None);
+    let last = snap.planner.parents.len() - 1;
+    snap.planner.parents[last] = last as u32 + 5;
+    let (issue, msg) = refused(&encode(&snap, p.fingerprint(), "", ""), &p);
+    assert_eq!(issue, SessionFileIssue::Corrupt);
+    assert!(msg.contains("not an earlier node"), "{msg}");
+    let mut snap = SessionSnapshot::of(&planner, &UserSource::None);
+    snap.planner.states.pop();
+    assert!(refused(&encode(&snap, p.fingerprint(), "", ""), &p).1.contains("state values"));
+}

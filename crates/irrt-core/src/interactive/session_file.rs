@@ -1,0 +1,365 @@
+//! The saved-session file (docs/session-format.md is the reference):
+//!
+//! ```text
+//! header (40 bytes): magic "IRRTSESS" · format version u32 · flags u32 (0)
+//!                    · problem fingerprint u64 · payload length u64 · payload XXH64 u64
+//! payload:           label, meta, widths, config, counters, rng, forces, user,
+//!                    sampler, L_near, tree (columns), user model
+//! ```
+//!
+//! All numbers little-endian, sequences length-prefixed (`binio`). A file is
+//! refused — with an error naming it — when it is not a session file, has a
+//! newer format version, is truncated or damaged (length or checksum), or
+//! was saved for another problem (fingerprint, `Problem::fingerprint`).
+
+use std::path::Path;
+
+use super::config::{IrrtConfig, SamplerKind};
+use super::labels::NodeStats;
+use super::simulated_user::UserClock;
+use super::snapshot::{PlannerState, RngState, SessionSnapshot, UserModelState};
+use super::user::UserInput;
+use crate::binio::{ByteReader, ByteWriter, ReadResult};
+use crate::error::{IrrtError, Result, SessionFileIssue};
+use crate::hash::xxh64;
+use crate::problem::Problem;
+use crate::space::StateSpace;
+
+pub const MAGIC: [u8; 8] = *b"IRRTSESS";
+/// The format this irrt writes and the newest it reads.
+pub const FORMAT_VERSION: u32 = 1;
+pub const HEADER_LEN: usize = 40;
+
+/// A session file read back (not yet checked against a problem).
+#[derive(Clone, Debug)]
+pub struct SavedSession {
+    pub path: String,
+    pub version: u32,
+    /// `Problem::fingerprint` of the problem it was saved for.
+    pub fingerprint: u64,
+    /// Free text naming the problem (e.g. "labyrinth"), for messages.
+    pub label: String,
+    /// Free text from the caller (irrt's Python layer writes JSON).
+    pub meta: String,
+    pub snapshot: SessionSnapshot,
+}
+
+fn error(path: &str, issue: SessionFileIssue, message: impl Into<String>) -> IrrtError {
+    IrrtError::SessionFile { path: path.to_string(), issue, message: message.into() }
+}
+
+impl SavedSession {
+    /// Refuses a file saved for another problem, or whose state does not fit this one.
+    pub fn check_problem(&self, problem: &Problem) -> Result<()> {
+        let current = problem.fingerprint();
+        if self.fingerprint != current {
+            let saved = if self.label.is_empty() { String::new() } else { format!(" '{}'", self.label) };
+            return Err(error(
+                &self.path,
+                SessionFileIssue::OtherProblem,
+                format!(
+                    "this session was saved for another problem{saved}: the problem given differs \
+                     (its fingerprint is {current:016x}, the file's {:016x}); resume it on the problem it was saved for",
+                    self.fingerprint
+                ),
+            ));
+        }
+        let space = &problem.si.space;
+        let corrupt = |e: IrrtError| error(&self.path, SessionFileIssue::Corrupt, format!("damaged session: {e}"));
+        self.snapshot.planner.check(space.state_len(), space.dimension()).map_err(corrupt)?;
+        if let Some(u) = &self.snapshot.user {
+            u.clone().restore(space).map_err(corrupt)?;
+        }
+        Ok(())
+    }
+}
+
+/// Reads `path` and checks it against `problem`.
+pub fn load(path: &Path, problem: &Problem) -> Result<SavedSession> {
+    let saved = read(path)?;
+    saved.check_problem(problem)?;
+    Ok(saved)
+}
+
+/// Reads and decodes `path` (magic, version, length, checksum, structure).
+pub fn read(path: &Path) -> Result<SavedSession> {
+    let name = path.display().to_string();
+    let bytes = std::fs::read(path).map_err(|e| error(&name, SessionFileIssue::Io, format!("cannot read the session file: {e}")))?;
+    decode(&name, &bytes)
+}
+
+/// Writes the session file atomically (a temporary file renamed over
+/// `path`, so a failed save never leaves half a file); returns its size.
+pub fn write(path: &Path, snapshot: &SessionSnapshot, fingerprint: u64, label: &str, meta: &str) -> Result<u64> {
+    let name = path.display().to_string();
+    let bytes = encode(snapshot, fingerprint, label, meta);
+    let mut tmp = path.as_os_str().to_owned();
+    tmp.push(format!(".tmp{}", std::process::id()));
+    let io = |e: std::io::Error| error(&name, SessionFileIssue::Io, format!("cannot write the session file: {e}"));
+    std::fs::write(&tmp, &bytes).map_err(io)?;
+    std::fs::rename(&tmp, path).map_err(|e| {
+        let _ = std::fs::remove_file(&tmp);
+        io(e)
+    })?;
+    Ok(bytes.len() as u64)
+}
+
+/// The file's bytes: header, then payload.
+pub fn encode(s: &SessionSnapshot, fingerprint: u64, label: &str, meta: &str) -> Vec<u8> {
+    let p = &s.planner;
+    let approx = HEADER_LEN + label.len() + meta.len() + 1024 + p.states.len() * 8 + p.parents.len() * 13 + p.user_trace.len() * 8;
+    let mut w = ByteWriter::with_capacity(approx);
+    w.bytes.resize(HEADER_LEN, 0);
+    w.str(label);
+    w.str(meta);
+    let d = p.fa.len();
+    let n = p.com.len();
+    w.u32(n as u32);
+    w.u32(d as u32);
+    put_config(&mut w, &p.config);
+    w.u64(p.iterations);
+    w.u64(p.checks);
+    p.counts.iter().for_each(|c| w.u64(*c));
+    w.opt_u64(p.goal_node.map(u64::from));
+    w.opt_u64(p.user_latency);
+    w.bool(p.user_moved);
+    put_rng(&mut w, &p.rng);
+    w.f64s(&p.fa);
+    w.f64s(&p.fr);
+    w.f64s(&p.com);
+    w.bool(p.has_com);
+    w.bool(p.user.is_some());
+    w.f64s(p.user.as_ref().map_or(&[][..], |u| &u.q));
+    w.f64s(p.user.as_ref().map_or(&[][..], |u| &u.fu));
+    w.u64(p.sampler_shots);
+    w.f64s(&p.user_trace);
+    w.u32s(&p.l_near.iter().map(|x| x.0).collect::<Vec<_>>());
+    w.f64s(&p.l_near.iter().map(|x| x.1).collect::<Vec<_>>());
+    w.f64s(&p.states);
+    w.u32s(&p.parents);
+    w.u8s(&p.classes);
+    w.u32s(&p.stats.iter().map(|s| s.extensions).collect::<Vec<_>>());
+    w.u32s(&p.stats.iter().map(|s| s.collisions).collect::<Vec<_>>());
+    w.f32s(&p.stats.iter().map(|s| s.blockage).collect::<Vec<_>>());
+    put_user_model(&mut w, s.user.as_ref());
+    let payload_len = (w.bytes.len() - HEADER_LEN) as u64;
+    let checksum = xxh64(&w.bytes[HEADER_LEN..], 0);
+    let mut header = ByteWriter::with_capacity(HEADER_LEN);
+    header.bytes.extend_from_slice(&MAGIC);
+    header.u32(FORMAT_VERSION);
+    header.u32(0);
+    header.u64(fingerprint);
+    header.u64(payload_len);
+    header.u64(checksum);
+    w.bytes[..HEADER_LEN].copy_from_slice(&header.bytes);
+    w.bytes
+}
+
+/// Decodes a whole file's bytes; `name` goes into the errors.
+pub fn decode(name: &str, bytes: &[u8]) -> Result<SavedSession> {
+    let corrupt = |m: String| error(name, SessionFileIssue::Corrupt, m);
+    if bytes.len() < MAGIC.len() || bytes[..MAGIC.len()] != MAGIC {
+        if bytes.len() < MAGIC.len() && MAGIC.starts_with(bytes) && !bytes.is_empty() {
+            return Err(corrupt(format!("truncated: {} bytes, shorter than a session header", bytes.len())));
+        }
+        return Err(error(name, SessionFileIssue::NotASession, "not an irrt session file (no IRRTSESS header)"));
+    }
+    let mut r = ByteReader::new(&bytes[MAGIC.len()..]);
+    let header = |e: String| corrupt(format!("truncated header: {e}"));
+    let version = r.u32("format version").map_err(header)?;
+    if version > FORMAT_VERSION {
+        return Err(error(
+            name,
+            SessionFileIssue::Version,
+            format!("written in session format version {version}, newer than this irrt reads (version {FORMAT_VERSION}): upgrade irrt to resume it"),
+        ));
+    }
+    if version == 0 {
+        return Err(error(name, SessionFileIssue::Version, "session format version 0 does not exist (damaged header?)"));
+    }
+    let _flags = r.u32("flags").map_err(header)?;
+    let fingerprint = r.u64("problem fingerprint").map_err(header)?;
+    let payload_len = r.u64("payload length").map_err(header)?;
+    let checksum = r.u64("payload checksum").map_err(header)?;
+    let payload = &bytes[HEADER_LEN..];
+    if (payload.len() as u64) < payload_len {
+        return Err(corrupt(format!("truncated: {} of the {payload_len} bytes of session data", payload.len())));
+    }
+    if (payload.len() as u64) > payload_len {
+        return Err(corrupt(format!("{} unexpected bytes after the session data", payload.len() as u64 - payload_len)));
+    }
+    if xxh64(payload, 0) != checksum {
+        return Err(corrupt("damaged: the checksum of the session data does not match".into()));
+    }
+    let (label, meta, snapshot) = decode_payload(payload).map_err(|e| corrupt(format!("damaged session data: {e}")))?;
+    Ok(SavedSession { path: name.to_string(), version, fingerprint, label, meta, snapshot })
+}
+
+fn decode_payload(payload: &[u8]) -> ReadResult<(String, String, SessionSnapshot)> {
+    let mut r = ByteReader::new(payload);
+    let label = r.str("label")?;
+    let meta = r.str("meta")?;
+    let n = r.u32("state length")? as usize;
+    let d = r.u32("dimension")? as usize;
+    let config = get_config(&mut r)?;
+    let iterations = r.u64("iterations")?;
+    let checks = r.u64("checks")?;
+    let counts = [r.u64("counts")?, r.u64("counts")?, r.u64("counts")?];
+    let goal_node = r.opt_u64("goal node")?.map(|g| u32::try_from(g).map_err(|_| "goal node out of range".to_string())).transpose()?;
+    let user_latency = r.opt_u64("user latency")?;
+    let user_moved = r.bool("user moved")?;
+    let rng = get_rng(&mut r)?;
+    let (fa, fr, com) = (r.f64s("Fa")?, r.f64s("Fr")?, r.f64s("COM")?);
+    let has_com = r.bool("has COM")?;
+    let has_user = r.bool("user present")?;
+    let (q, fu) = (r.f64s("q_user")?, r.f64s("Fu")?);
+    let user = has_user.then_some(UserInput { q, fu });
+    let sampler_shots = r.u64("sampler shots")?;
+    let user_trace = r.f64s("user path so far")?;
+    let (near_ids, near_d) = (r.u32s("L_near ids")?, r.f64s("L_near distances")?);
+    if near_ids.len() != near_d.len() {
+        return Err("L_near ids and distances differ in length".into());
+    }
+    let states = r.f64s("node states")?;
+    let parents = r.u32s("node parents")?;
+    let classes = r.u8s("node classes")?;
+    let (ext, col, blk) = (r.u32s("node extensions")?, r.u32s("node collisions")?, r.f32s("node blockage")?);
+    if ext.len() != parents.len() || col.len() != parents.len() || blk.len() != parents.len() {
+        return Err("label counters do not match the node count".into());
+    }
+    let stats = (0..ext.len()).map(|i| NodeStats { extensions: ext[i], collisions: col[i], blockage: blk[i] }).collect();
+    let user_model = get_user_model(&mut r)?;
+    if r.remaining() != 0 {
+        return Err(format!("{} bytes left over at offset {}", r.remaining(), r.position()));
+    }
+    let planner = PlannerState {
+        config,
+        iterations,
+        checks,
+        counts,
+        goal_node,
+        user_latency,
+        user_moved,
+        rng,
+        fa,
+        fr,
+        com,
+        has_com,
+        user,
+        sampler_shots,
+        user_trace,
+        l_near: near_ids.into_iter().zip(near_d).collect(),
+        states,
+        parents,
+        classes,
+        stats,
+    };
+    planner.check(n, d).map_err(|e| e.to_string())?;
+    Ok((label, meta, SessionSnapshot { planner, user: user_model }))
+}
+
+fn put_config(w: &mut ByteWriter, c: &IrrtConfig) {
+    w.str(c.sampler.name());
+    w.f64(c.alpha);
+    w.u64(c.p as u64);
+    w.opt_f64(c.sigma);
+    w.opt_f64(c.range);
+    w.f64(c.goal_bias);
+    w.u32(c.uniform_period_min);
+    w.u32(c.uniform_period_max);
+    w.f64(c.cs_fraction);
+    w.f64(c.fa_gain);
+    w.opt_f64(c.fa_saturation);
+    w.u64(c.seed);
+}
+
+fn get_config(r: &mut ByteReader<'_>) -> ReadResult<IrrtConfig> {
+    let sampler = SamplerKind::from_name(&r.str("sampler")?).map_err(|e| e.to_string())?;
+    let config = IrrtConfig {
+        sampler,
+        alpha: r.f64("alpha")?,
+        p: usize::try_from(r.u64("p")?).map_err(|_| "p out of range".to_string())?,
+        sigma: r.opt_f64("sigma")?,
+        range: r.opt_f64("range")?,
+        goal_bias: r.f64("goal bias")?,
+        uniform_period_min: r.u32("uniform period min")?,
+        uniform_period_max: r.u32("uniform period max")?,
+        cs_fraction: r.f64("cs fraction")?,
+        fa_gain: r.f64("Fa gain")?,
+        fa_saturation: r.opt_f64("Fa saturation")?,
+        seed: r.u64("seed")?,
+    };
+    config.validate().map_err(|e| e.to_string())?;
+    Ok(config)
+}
+
+fn put_rng(w: &mut ByteWriter, (s, spare): &RngState) {
+    s.iter().for_each(|x| w.u64(*x));
+    w.opt_f64(*spare);
+}
+
+fn get_rng(r: &mut ByteReader<'_>) -> ReadResult<RngState> {
+    let s = [r.u64("rng")?, r.u64("rng")?, r.u64("rng")?, r.u64("rng")?];
+    Ok((s, r.opt_f64("rng spare normal")?))
+}
+
+fn put_clock(w: &mut ByteWriter, c: UserClock) {
+    w.u8(match c {
+        UserClock::Iterations => 0,
+        UserClock::Seconds => 1,
+    });
+}
+
+fn get_clock(r: &mut ByteReader<'_>) -> ReadResult<UserClock> {
+    match r.u8("user clock")? {
+        0 => Ok(UserClock::Iterations),
+        1 => Ok(UserClock::Seconds),
+        v => Err(format!("unknown user clock {v}")),
+    }
+}
+
+/// Kind 0: a live user (no model); 1: a simulated user on a path; 2: a replayed trace.
+fn put_user_model(w: &mut ByteWriter, u: Option<&UserModelState>) {
+    match u {
+        None => w.u8(0),
+        Some(UserModelState::Path { path, speed, clock, jitter, fu_horizon, rng }) => {
+            w.u8(1);
+            w.f64s(path);
+            w.f64(*speed);
+            put_clock(w, *clock);
+            w.f64(*jitter);
+            w.f64(*fu_horizon);
+            put_rng(w, rng);
+        }
+        Some(UserModelState::Trace { clock, times, states, fu, cursor }) => {
+            w.u8(2);
+            put_clock(w, *clock);
+            w.f64s(times);
+            w.f64s(states);
+            w.f64s(fu);
+            w.u64(*cursor as u64);
+        }
+    }
+}
+
+fn get_user_model(r: &mut ByteReader<'_>) -> ReadResult<Option<UserModelState>> {
+    Ok(match r.u8("user model kind")? {
+        0 => None,
+        1 => Some(UserModelState::Path {
+            path: r.f64s("user path")?,
+            speed: r.f64("user speed")?,
+            clock: get_clock(r)?,
+            jitter: r.f64("user jitter")?,
+            fu_horizon: r.f64("user Fu horizon")?,
+            rng: get_rng(r)?,
+        }),
+        2 => Some(UserModelState::Trace {
+            clock: get_clock(r)?,
+            times: r.f64s("trace times")?,
+            states: r.f64s("trace states")?,
+            fu: r.f64s("trace Fu")?,
+            cursor: usize::try_from(r.u64("trace cursor")?).map_err(|_| "trace cursor out of range".to_string())?,
+        }),
+        v => return Err(format!("unknown user model kind {v}")),
+    })
+}
