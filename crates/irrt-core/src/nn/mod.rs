@@ -174,12 +174,17 @@ pub(crate) struct Query<'a> {
 impl Query<'_> {
     /// The embed contract's lower bound on `distance(q, p)` for a point
     /// embedded as `e`: `|Δ_T| + min_sign |Δ_R(sign)|`.
+    /// Returns early (with the translation part alone, already a lower
+    /// bound) once that part exceeds `limit`: the common rejection.
     #[inline]
-    pub fn point_lb(&self, e: &[f64]) -> f64 {
+    pub fn point_lb(&self, e: &[f64], limit: f64) -> f64 {
         let (m, split) = (self.m, self.split);
         let mut st = 0.0;
         for (a, b) in self.qe[..split].iter().zip(&e[..split]) {
             st += (a - b) * (a - b);
+        }
+        if st > limit * limit {
+            return st.sqrt();
         }
         let mut sr = f64::INFINITY;
         for s in 0..self.nsign {
@@ -199,7 +204,8 @@ impl Query<'_> {
     pub fn scan<C: Collector>(&self, ids: &[u32], emb: &[f64], col: &mut C) {
         for (i, &id) in ids.iter().enumerate() {
             let e = &emb[i * self.m..(i + 1) * self.m];
-            if self.point_lb(e) <= col.bound() + self.slack {
+            let limit = col.bound() + self.slack;
+            if self.point_lb(e, limit) <= limit {
                 let d = self.space.distance(self.q, state_of(self.states, id, self.state_len));
                 col.offer(id, d);
             }
