@@ -12,10 +12,9 @@ from __future__ import annotations
 import socket
 from types import SimpleNamespace
 
+import irrt
 import numpy as np
 import pytest
-
-import irrt
 from irrt.devices import Metric, UserLink
 from irrt.devices.udp import UdpDevice, pack_pose
 from irrt.devices.viewer import ViewerDevice
@@ -94,9 +93,8 @@ class FakeHid:
 
 def test_an_unplugged_spacemouse_is_lost_then_reconnected(session, capfd, monkeypatch):
     pytest.importorskip("pyspacemouse")
-    import pyspacemouse.api as api
-
     from irrt.devices.spacemouse import SpaceMouseDevice, open_spacemouse
+    from pyspacemouse import api
 
     s, link = session
     slow_x = bytes([1]) + (35).to_bytes(2, "little", signed=True) + bytes(4)  # a tenth of full +x

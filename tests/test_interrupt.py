@@ -20,9 +20,8 @@ import sys
 import threading
 import time
 
-import pytest
-
 import irrt
+import pytest
 from irrt.experiments.store import DB_NAME
 
 SAFETY = 120.0  # seconds
@@ -209,7 +208,7 @@ def test_analysis_keeps_the_stored_rows_says_how_to_resume_and_resumes(tmp_path)
         while stored(out) < 2 and proc.poll() is None and time.monotonic() < deadline:
             time.sleep(0.02)
         ctrl_c(proc)
-        stdout, stderr = proc.communicate(timeout=SAFETY)
+        _, stderr = proc.communicate(timeout=SAFETY)
     finally:
         if proc.poll() is None:
             proc.kill()

@@ -34,6 +34,8 @@ class Result:
     seed: int
     #: I-RRT only: extension counts by class (collision, obstacle, reached).
     extensions: dict[str, int] | None = None
+    #: Bytes the trees and their nearest-neighbour indexes held at the end (plan() only, not a Session).
+    tree_bytes: int | None = None
 
     @classmethod
     def from_raw(cls, raw: dict[str, Any], problem: Problem, seed: int) -> Result:
@@ -50,6 +52,7 @@ class Result:
             space=problem.space,
             seed=int(seed),
             extensions=raw.get("extensions"),
+            tree_bytes=raw.get("tree_bytes"),
         )
 
     def to_json(self) -> dict[str, Any]:
@@ -65,6 +68,7 @@ class Result:
             "space": self.space,
             "seed": self.seed,
             **({"extensions": self.extensions} if self.extensions is not None else {}),
+            **({"tree_bytes": self.tree_bytes} if self.tree_bytes is not None else {}),
             "path": self.path.tolist(),
         }
 
@@ -177,8 +181,9 @@ def memory_node_budget(problem: Problem, planner: str, max_memory_mb: float) -> 
     interactive :class:`irrt.Session`, which also keeps a copy of the tree for
     the viewer). A node costs its state, its parent and its nearest-neighbour
     index entry (I-RRT: and its labels), counted twice for the vectors'
-    doubling and the index's rebuilds — the planner's peak, not the whole
-    process (``crates/irrt-core/src/planner/memory.rs``).
+    doubling and the index's rebuilds, after each tree's fixed room for its
+    first 4096 nodes — the planner's peak, not the whole process
+    (``crates/irrt-core/src/planner/memory.rs``).
     """
     return _core.memory_node_budget(problem.native, planner, float(max_memory_mb))
 

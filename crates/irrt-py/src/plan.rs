@@ -6,7 +6,7 @@ use irrt_core::interactive::planner::UserSource;
 use irrt_core::interactive::IrrtPlanner;
 use irrt_core::path::path_length;
 use irrt_core::planner::memory::PEAK_FACTOR;
-use irrt_core::planner::{node_bytes, nodes_within, solve, PlannerChoice, PlannerResult, Storage, Termination};
+use irrt_core::planner::{node_bytes, nodes_within, solve_measured, PlannerChoice, PlannerResult, Storage, Termination};
 use irrt_core::space::StateSpace;
 use irrt_core::IrrtError;
 use numpy::IntoPyArray;
@@ -19,7 +19,8 @@ use crate::problem::NativeProblem;
 use crate::stop::StopFlag;
 
 /// Returns a dict: solved, status, time_s, iterations, nodes, checks,
-/// path_length, path ((n, state_len) array). `stop`: a `StopFlag` that ends
+/// path_length, path ((n, state_len) array), tree_bytes (held by the trees
+/// and their nearest-neighbour indexes at the end). `stop`: a `StopFlag` that ends
 /// the run (status "stopped") when set from another thread or a signal
 /// handler; `max_memory_mb`: a budget for the planner's own storage
 /// (status "memory_limit", see `irrt_core::planner::memory`).
@@ -43,9 +44,12 @@ pub fn plan<'py>(
 ) -> PyResult<Bound<'py, PyDict>> {
     let choice = PlannerChoice::from_name(planner, range, goal_bias, seed).py_err()?;
     let p = &problem.problem;
-    let ptc = bounded(p, Storage::Rrt, (time_limit, max_iterations, max_nodes), stop, max_memory_mb)?;
-    let result = py.detach(|| solve(p, &choice, &ptc, simplify)).py_err()?;
-    result_dict(py, p, result, choice.name(), None)
+    let storage = if matches!(choice, PlannerChoice::RrtConnect(_)) { Storage::RrtConnect } else { Storage::Rrt };
+    let ptc = bounded(p, storage, (time_limit, max_iterations, max_nodes), stop, max_memory_mb)?;
+    let (result, tree_bytes) = py.detach(|| solve_measured(p, &choice, &ptc, simplify)).py_err()?;
+    let d = result_dict(py, p, result, choice.name(), None)?;
+    d.set_item("tree_bytes", tree_bytes)?;
+    Ok(d)
 }
 
 /// `termination(limits)` with the stop flag and the memory limit (a node
@@ -80,11 +84,13 @@ pub(crate) fn memory_budget(p: &irrt_core::Problem, storage: Storage, mb: f64) -
 }
 
 /// The node budget `max_memory_mb` gives `planner` ("rrt", "rrtconnect",
-/// "irrt" or "session") on `problem`, and the peak bytes per node it assumes.
+/// "irrt" or "session") on `problem`, and the peak bytes per node it assumes
+/// (after the trees' fixed initial capacity, `planner::memory::fixed_bytes`).
 #[pyfunction]
 pub fn memory_node_budget(problem: &NativeProblem, planner: &str, max_memory_mb: f64) -> PyResult<(usize, usize)> {
     let storage = match planner {
-        "rrt" | "rrtconnect" => Storage::Rrt,
+        "rrt" => Storage::Rrt,
+        "rrtconnect" => Storage::RrtConnect,
         "irrt" => Storage::Irrt,
         "session" => Storage::IrrtSession,
         other => {
@@ -182,15 +188,18 @@ pub fn plan_irrt<'py>(
         None => UserSource::None,
     };
     let seed = cfg.seed;
-    let (mut result, counts) = py
+    let (mut result, counts, tree_bytes) = py
         .detach(|| -> irrt_core::Result<_> {
             let mut planner = IrrtPlanner::new(p.clone(), cfg)?;
             let r = planner.solve(&ptc, &mut source);
-            Ok((r, planner.counts()))
+            let tree = planner.tree();
+            Ok((r, planner.counts(), tree.node_bytes() + tree.index_bytes()))
         })
         .py_err()?;
     if simplify && result.solved() {
         result.path = py.detach(|| irrt_core::planner::simplify::simplify(&p.si, &result.path, seed));
     }
-    result_dict(py, p, result, "irrt", Some(counts))
+    let d = result_dict(py, p, result, "irrt", Some(counts))?;
+    d.set_item("tree_bytes", tree_bytes)?;
+    Ok(d)
 }

@@ -131,10 +131,9 @@ def user_of(planner: PlannerSpec, default_path: str | None, default_speed: float
 
 def build(problem: Any, task: BenchTask) -> tuple[Any, Any, dict[str, Any]]:
     """The planner object, the simulated user (or None) and plan()'s keyword options for ``task``."""
+    from irrt import interrupt
     from irrt.cli.plan import load_user_path
     from irrt.interactive import IRRT, SimulatedUser
-
-    from irrt import interrupt
 
     o = task.planner.opts
     kwargs: dict[str, Any] = {k: o[k] for k in ("range", "goal_bias") if k in o}

@@ -6,11 +6,14 @@
 //! Every per-node array is counted at its peak, not its steady size: the
 //! tree's vectors grow by doubling (up to twice their length allocated) and
 //! the k-d forest's merges build a new tree before the old ones are freed
-//! (up to twice the index for a moment). Hence `PEAK_FACTOR`; what the
-//! process holds besides (the problem's meshes, Python, a viewer's copies)
-//! is not counted. `benchmarks/soak.py` measures the resident memory per
-//! node against these figures.
+//! (up to twice the index for a moment). Hence `PEAK_FACTOR`. Each tree
+//! also starts with room for `INITIAL_CAPACITY` nodes, a fixed cost taken
+//! off the limit first (`fixed_bytes`). What the process holds besides (the
+//! problem's meshes, Python, a viewer's copies) is not counted.
+//! `benchmarks/soak.py` measures the resident memory per node against these
+//! figures.
 
+use super::INITIAL_CAPACITY;
 use crate::interactive::labels::NodeStats;
 use crate::space::{Space, StateSpace};
 
@@ -20,8 +23,10 @@ pub const PEAK_FACTOR: usize = 2;
 /// Which planner's storage a node budget is for.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Storage {
-    /// RRT and RRT-Connect (two trees, the same cost per node).
+    /// RRT: one tree.
     Rrt,
+    /// RRT-Connect: two trees, the same cost per node.
+    RrtConnect,
     /// I-RRT run in the calling thread (`plan_irrt`): the tree plus node labels.
     Irrt,
     /// I-RRT in a `Session`: as `Irrt`, plus the copy published for readers.
@@ -36,16 +41,25 @@ pub fn node_bytes(space: &Space, storage: Storage) -> usize {
     let labels = std::mem::size_of::<NodeStats>() + 1 + 4; // stats, extension class, distance to the goal (f32)
     let published = 8 * n + 4 + 1 + 4 + 4; // state, parent, class, two f32 labels
     match storage {
-        Storage::Rrt => tree + index,
+        Storage::Rrt | Storage::RrtConnect => tree + index,
         Storage::Irrt => tree + index + labels,
         Storage::IrrtSession => tree + index + labels + published,
     }
 }
 
-/// The node budget that keeps `storage` under `bytes` at its peak (at least 1: the root).
+/// Bytes allocated before the first node: each tree's room for `INITIAL_CAPACITY` states and parents.
+pub fn fixed_bytes(space: &Space, storage: Storage) -> usize {
+    let trees = if storage == Storage::RrtConnect { 2 } else { 1 };
+    trees * INITIAL_CAPACITY * (8 * space.state_len() + 4)
+}
+
+/// The node budget that keeps `storage` under `bytes` at its peak: what is
+/// left after `fixed_bytes`, over the peak bytes of a node (at least 1, the
+/// root: a limit below the fixed cost is reached at once).
 pub fn nodes_within(bytes: u64, space: &Space, storage: Storage) -> usize {
     let per_node = (PEAK_FACTOR * node_bytes(space, storage)) as u64;
-    usize::try_from(bytes / per_node).unwrap_or(usize::MAX).max(1)
+    let left = bytes.saturating_sub(fixed_bytes(space, storage) as u64);
+    usize::try_from(left / per_node).unwrap_or(usize::MAX).max(1)
 }
 
 #[cfg(test)]
@@ -68,7 +82,8 @@ mod tests {
         let space = Space::se3([-1.0; 3], [1.0; 3]).unwrap();
         assert_eq!(node_bytes(&space, Storage::Rrt), 60 + 60);
         assert!(node_bytes(&space, Storage::IrrtSession) > node_bytes(&space, Storage::Irrt));
-        assert_eq!(nodes_within(1 << 20, &space, Storage::Rrt), (1 << 20) / 240);
+        assert_eq!(fixed_bytes(&space, Storage::RrtConnect), 2 * fixed_bytes(&space, Storage::Rrt));
+        assert_eq!(nodes_within(1 << 20, &space, Storage::Rrt), ((1 << 20) - 4096 * 60) / 240);
         assert_eq!(nodes_within(0, &space, Storage::Rrt), 1);
     }
 

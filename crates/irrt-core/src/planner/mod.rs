@@ -14,8 +14,8 @@ pub mod tree;
 #[cfg(test)]
 mod tests;
 
-pub use memory::{node_bytes, nodes_within, Storage};
-pub use request::{solve, PlannerChoice};
+pub use memory::{fixed_bytes, node_bytes, nodes_within, Storage};
+pub use request::{solve, solve_measured, PlannerChoice};
 pub use rrt::{Rrt, RrtConfig};
 pub use rrt_connect::{RrtConnect, RrtConnectConfig};
 pub use termination::Termination;

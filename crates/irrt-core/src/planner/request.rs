@@ -1,7 +1,7 @@
 //! One entry point for the bindings and the CLI: run a named planner on a
 //! problem, optionally simplify the path.
 
-use super::{simplify::simplify, PlannerResult, Rrt, RrtConfig, RrtConnect, RrtConnectConfig, Termination};
+use super::{simplify::simplify, PlannerResult, Rrt, RrtConfig, RrtConnect, RrtConnectConfig, Termination, Tree};
 use crate::error::{IrrtError, Result};
 use crate::problem::Problem;
 
@@ -42,12 +42,27 @@ impl PlannerChoice {
 
 /// Solves, then shortcuts the path when asked (the shortcut result is re-validated).
 pub fn solve(problem: &Problem, choice: &PlannerChoice, ptc: &Termination, simplify_path: bool) -> Result<PlannerResult> {
-    let (mut result, seed) = match choice {
-        PlannerChoice::Rrt(c) => (Rrt::new(problem.clone(), c.clone()).solve(ptc)?, c.seed),
-        PlannerChoice::RrtConnect(c) => (RrtConnect::new(problem.clone(), c.clone()).solve(ptc)?, c.seed),
+    solve_measured(problem, choice, ptc, simplify_path).map(|(result, _)| result)
+}
+
+/// `solve`, and the bytes the planner's trees and their nearest-neighbour
+/// indexes held when it returned (`Tree::node_bytes` + `Tree::index_bytes`).
+pub fn solve_measured(problem: &Problem, choice: &PlannerChoice, ptc: &Termination, simplify_path: bool) -> Result<(PlannerResult, usize)> {
+    let bytes = |t: &Tree| t.node_bytes() + t.index_bytes();
+    let (mut result, seed, held) = match choice {
+        PlannerChoice::Rrt(c) => {
+            let mut rrt = Rrt::new(problem.clone(), c.clone());
+            (rrt.solve(ptc)?, c.seed, bytes(rrt.tree()))
+        }
+        PlannerChoice::RrtConnect(c) => {
+            let mut rc = RrtConnect::new(problem.clone(), c.clone());
+            let r = rc.solve(ptc)?;
+            let (a, b) = rc.trees();
+            (r, c.seed, bytes(a) + bytes(b))
+        }
     };
     if simplify_path && result.solved() {
         result.path = simplify(&problem.si, &result.path, seed);
     }
-    Ok(result)
+    Ok((result, held))
 }
