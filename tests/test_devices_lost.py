@@ -10,11 +10,11 @@ timeouts; what is asserted is the state reached.
 from __future__ import annotations
 
 import socket
-from types import SimpleNamespace
 
 import irrt
 import numpy as np
 import pytest
+from fake_hid import FakeHid, plug, x_report
 from irrt.devices import Metric, UserLink
 from irrt.devices.udp import UdpDevice, pack_pose
 from irrt.devices.viewer import ViewerDevice
@@ -67,39 +67,14 @@ def test_a_silent_udp_driver_is_lost_then_reconnected(session, capfd):
     assert "irrt: udp: reconnected" in err
 
 
-class FakeHid:
-    """An easyhid device playing 3Dconnexion HID reports; ``unplugged`` makes reads fail as hidapi's do."""
-
-    vendor_id, product_id = 0x46D, 0xC626
-    product_string, manufacturer_string, release_number, serial_number, path = "SpaceNavigator", "3Dconnexion", 1, "", "/dev/hidraw-fake"
-
-    def __init__(self, report: bytes) -> None:
-        self.report, self.unplugged = report, False
-
-    def open(self):
-        pass
-
-    def close(self):
-        pass
-
-    def set_nonblocking(self, flag):
-        pass
-
-    def read(self, size):
-        if self.unplugged:
-            raise OSError("read error (device disconnected)")
-        return self.report
-
-
 def test_an_unplugged_spacemouse_is_lost_then_reconnected(session, capfd, monkeypatch):
     pytest.importorskip("pyspacemouse")
     from irrt.devices.spacemouse import SpaceMouseDevice, open_spacemouse
-    from pyspacemouse import api
 
     s, link = session
-    slow_x = bytes([1]) + (35).to_bytes(2, "little", signed=True) + bytes(4)  # a tenth of full +x
-    plugged: list[FakeHid] = [FakeHid(slow_x)]
-    monkeypatch.setattr(api, "Enumeration", lambda: SimpleNamespace(find=lambda: plugged, device_list=plugged))
+    slow_x = x_report(35)  # a tenth of full +x
+    plugged = [FakeHid(idle=slow_x)]
+    plug(monkeypatch, plugged)
     slot = s.problem
     dev = SpaceMouseDevice(Metric(slot), slot.start, slot.bounds, opener=open_spacemouse, max_speed=0.2, deadzone=0.0,
                            reconnect_s=0.05)  # fmt: skip
@@ -114,7 +89,7 @@ def test_an_unplugged_spacemouse_is_lost_then_reconnected(session, capfd, monkey
         assert "disconnected" in dev.status() and "holding the last user state" in dev.status()
         assert keeps_planning(s)
         np.testing.assert_allclose(link.latest.q, held)  # nothing moves the user while it is gone
-        plugged.append(FakeHid(slow_x))  # plugged back in
+        plugged.append(FakeHid(idle=slow_x))  # plugged back in
         wait_for(lambda: not dev.presence.is_lost and dev.connected, SAFETY, "the reconnection")
         wait_for(lambda: link.latest.q[0] > held[0], SAFETY, "the SpaceMouse to move the user again")
         assert "reconnected" in dev.status()

@@ -4,10 +4,10 @@ from __future__ import annotations
 
 from types import SimpleNamespace
 
+import irrt
 import numpy as np
 import pytest
-
-import irrt
+from fake_hid import FakeHid, plug, x_report
 from irrt.devices import Metric, UserLink
 from irrt.devices.metric import FU_HORIZON_SECONDS
 from irrt.devices.spacemouse import SpaceMouseDevice, dead_zone, open_spacemouse
@@ -116,36 +116,9 @@ def test_without_pyspacemouse_the_error_says_how_to_install(monkeypatch):
         open_spacemouse()
 
 
-class FakeHid:
-    """An easyhid device that plays raw 3Dconnexion HID reports (SpaceNavigator layout)."""
-
-    vendor_id, product_id = 0x46D, 0xC626
-    product_string, manufacturer_string, release_number, serial_number, path = "SpaceNavigator", "3Dconnexion", 1, "", "/dev/hidraw-fake"
-
-    def __init__(self, reports):
-        self.reports = list(reports)
-
-    def open(self):
-        pass
-
-    def close(self):
-        pass
-
-    def set_nonblocking(self, flag):
-        pass
-
-    def read(self, size):
-        return self.reports.pop(0) if self.reports else b""
-
-
 def test_through_the_real_pyspacemouse_with_a_fake_hid_reader(monkeypatch, slot):
-    pyspacemouse = pytest.importorskip("pyspacemouse")
-    import pyspacemouse.api as api
-
-    # channel 1: translation x, y, z as int16 little-endian; 350 is full scale for this model
-    report = bytes([1]) + (350).to_bytes(2, "little", signed=True) + (0).to_bytes(2, "little") + (0).to_bytes(2, "little")
-    hid = FakeHid([report] * 10)
-    monkeypatch.setattr(api, "Enumeration", lambda: SimpleNamespace(find=lambda: [hid], device_list=[hid]))
+    pytest.importorskip("pyspacemouse")
+    plug(monkeypatch, [FakeHid([x_report(350)] * 10)])  # full +x deflection
     reader = open_spacemouse()
     dev = SpaceMouseDevice(Metric(slot), np.zeros(3), slot.bounds, reader=reader, max_speed=1.0, deadzone=0.0)
     link = UserLink(slot)
