@@ -308,3 +308,51 @@ fn a_consistent_checksum_over_inconsistent_state_is_still_refused() {
     snap.planner.states.pop();
     assert!(refused(&encode(&snap, p.fingerprint(), "", ""), &p).1.contains("state values"));
 }
+
+#[test]
+fn a_tree_indexed_in_one_pass_answers_as_one_grown_node_by_node() {
+    use crate::planner::Tree;
+    use crate::rng::Rng;
+    use crate::space::StateSpace;
+    for space in [Space::se2([-5.0, -5.0], [5.0, 5.0]).unwrap(), Space::se3([-5.0; 3], [5.0; 3]).unwrap()] {
+        let n = space.state_len();
+        let mut rng = Rng::seed_from_u64(4);
+        // 32 · 45 + 13 nodes: several trees and a partly full buffer; every
+        // tenth node repeats an earlier state, so ties must go by id.
+        let count = 32 * 45 + 13;
+        let mut states = vec![0.0; count * n];
+        for i in 0..count {
+            if i % 10 == 9 {
+                let j = rng.below(i);
+                states.copy_within(j * n..(j + 1) * n, i * n);
+            } else {
+                space.sample_uniform(&mut rng, &mut states[i * n..(i + 1) * n]);
+            }
+        }
+        let parents: Vec<u32> = (0..count).map(|i| if i == 0 { u32::MAX } else { rng.below(i) as u32 }).collect();
+        let mut grown = Tree::new(&space, 16);
+        for (q, &parent) in states.chunks_exact(n).zip(&parents) {
+            grown.add(q, parent, &space);
+        }
+        let mut bulk = Tree::from_parts(&space, states.clone(), parents.clone());
+        let (mut a, mut b) = (Vec::new(), Vec::new());
+        let mut q = vec![0.0; n];
+        for k in 0..3000 {
+            if k % 3 == 0 {
+                let i = rng.below(count); // exactly on a (possibly duplicated) node
+                q.copy_from_slice(&states[i * n..(i + 1) * n]);
+            } else {
+                space.sample_uniform(&mut rng, &mut q);
+            }
+            assert_eq!(grown.nearest(&q, &space), bulk.nearest(&q, &space));
+            grown.k_nearest(&q, 10, &space, &mut a);
+            bulk.k_nearest(&q, 10, &space, &mut b);
+            assert_eq!(a, b);
+            if k % 7 == 0 {
+                // Both keep growing alike after the restore.
+                grown.add(&q, 0, &space);
+                bulk.add(&q, 0, &space);
+            }
+        }
+    }
+}

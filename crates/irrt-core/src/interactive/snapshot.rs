@@ -2,9 +2,10 @@
 //! values: what a saved session holds (the file layout is
 //! `session_file.rs`, documented in docs/session-format.md).
 //!
-//! Restoring rebuilds everything derived — the nearest-neighbour index (by
-//! adding the nodes again in their order, so it is the same index), the
-//! distances to the goal, the resolved parameters — so a restored planner
+//! Restoring rebuilds everything derived — the nearest-neighbour index (in
+//! one pass, with the layout adding the nodes in order gives; its queries
+//! are exact, ties broken by id, so they answer as the saved index would),
+//! the distances to the goal, the resolved parameters — so a restored planner
 //! continues exactly as the saved one would have: same samples, same tree,
 //! bit for bit. Scratch buffers and the publication bookkeeping are not
 //! state and are not saved.
@@ -183,14 +184,9 @@ impl IrrtPlanner {
         state.check(space.state_len(), space.dimension())?;
         let n = space.state_len();
         let mut p = IrrtPlanner::new(problem, state.config.clone())?;
-        let mut tree = Tree::new(&space, state.parents.len());
-        let goal = p.problem().goal.clone();
-        p.dist_goal = Vec::with_capacity(state.parents.len());
-        for (q, &parent) in state.states.chunks_exact(n).zip(&state.parents) {
-            tree.add(q, parent, &space);
-            p.dist_goal.push(space.distance(q, &goal) as f32);
-        }
-        p.tree = tree;
+        let goal = &p.problem().goal;
+        p.dist_goal = state.states.chunks_exact(n).map(|q| space.distance(q, goal) as f32).collect();
+        p.tree = Tree::from_parts(&space, state.states, state.parents);
         p.stats = state.stats;
         p.classes = state.classes;
         p.rng = Rng::from_state(state.rng.0, state.rng.1);

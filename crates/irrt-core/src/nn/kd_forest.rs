@@ -54,6 +54,35 @@ impl KdForest {
         }
     }
 
+    /// The forest of points `0..count` of `states`, laid out as adding them
+    /// one by one would (the oldest points in the largest tree, the newest
+    /// in the buffer), each tree built once: O(n log n) rather than the
+    /// incremental O(n log² n) — for restoring a saved tree. Queries are
+    /// exact with ties broken by id, so they answer the same either way.
+    pub fn with_points(space: &Space, states: &[f64], count: usize) -> Self {
+        let mut f = KdForest::new(space);
+        let embed = |f: &KdForest, from: usize, to: usize| {
+            let mut emb = vec![0.0; (to - from) * f.m];
+            for (i, e) in (from..to).zip(emb.chunks_exact_mut(f.m)) {
+                space.embed(state_of(states, i as u32, f.state_len), 1.0, e);
+            }
+            ((from as u32..to as u32).collect::<Vec<u32>>(), emb)
+        };
+        let full = count / BUFFER;
+        f.trees = vec![KdTree::default(); (usize::BITS - full.leading_zeros()) as usize];
+        let mut start = 0;
+        for j in (0..f.trees.len()).rev().filter(|j| full >> j & 1 == 1) {
+            let (ids, emb) = embed(&f, start, start + (BUFFER << j));
+            f.trees[j] = KdTree::build(&ids, &emb, f.m);
+            start += BUFFER << j;
+        }
+        (f.buf_ids, f.buf_emb) = embed(&f, start, count);
+        f.buf_ids.reserve(BUFFER);
+        f.buf_emb.reserve(BUFFER * f.m);
+        f.len = count;
+        f
+    }
+
     /// Bytes of heap memory held, for reporting (per point: `8 m + 4` plus
     /// a fraction of a byte for inner nodes, plus capacity slack).
     pub fn heap_bytes(&self) -> usize {

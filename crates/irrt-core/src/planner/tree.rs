@@ -26,6 +26,14 @@ impl Tree {
         }
     }
 
+    /// A tree of the given nodes (flat states, parents), indexed in one
+    /// pass (`KdForest::with_points`); the caller checks the parents.
+    pub fn from_parts(space: &Space, states: Vec<f64>, parents: Vec<u32>) -> Self {
+        let state_len = space.state_len();
+        let nn = KdForest::with_points(space, &states, parents.len());
+        Tree { state_len, states, parents, nn }
+    }
+
     #[inline]
     pub fn len(&self) -> usize {
         self.parents.len()
