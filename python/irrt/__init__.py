@@ -16,7 +16,7 @@ Quick start::
 from __future__ import annotations
 
 from irrt._core import StopFlag, __version__
-from irrt.errors import InputError, InvalidStateError, IrrtError, MeshError, PlannerError
+from irrt.errors import InputError, InvalidStateError, IrrtError, MeshError, PlannerError, SessionFileError
 from irrt.interactive import IRRT, Session, SimulatedUser, UserTrace
 from irrt.planning import PLANNERS, Result, plan, simplify
 from irrt.problem import PathCheck, Problem
@@ -36,6 +36,7 @@ __all__ = [
     "Result",
     "Scene",
     "Session",
+    "SessionFileError",
     "SimulatedUser",
     "StopFlag",
     "UserTrace",

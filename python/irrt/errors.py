@@ -32,5 +32,18 @@ class InvalidStateError(InputError):
     """A start or goal state outside the bounds or in collision."""
 
 
+class SessionFileError(InputError):
+    """A saved session (docs/session-format.md) that cannot be used; ``file`` names it.
+
+    ``kind`` says why: ``"io"`` (cannot be read or written), ``"format"``
+    (not a session file), ``"version"`` (a newer format), ``"corrupt"``
+    (truncated or damaged), ``"problem"`` (saved for another problem).
+    """
+
+    def __init__(self, message: str, *, file: str | None = None, field: str | None = None, kind: str = "corrupt"):
+        super().__init__(message, file=file, field=field)
+        self.kind = kind
+
+
 class PlannerError(IrrtError, RuntimeError):
     """The planner failed (e.g. its native thread panicked)."""

@@ -11,6 +11,7 @@ rotation scaled so lengths are C-space distances (SE(2): ``w·dθ``; SE(3):
 
 from __future__ import annotations
 
+import os
 from dataclasses import asdict, dataclass
 from typing import Any
 
@@ -98,6 +99,10 @@ class Session:
     ``nodes(since=k)`` and ``labels()`` read what the planner published; ``pause()``,
     ``resume()``, ``stop()``; ``result()`` once finished. A failure of the
     planner thread raises :class:`irrt.PlannerError` from these calls.
+
+    ``save(path)`` writes the whole session to a file (docs/session-format.md)
+    while it runs; ``Session.load(path)`` gives a session whose ``start()``
+    continues exactly from there.
     """
 
     def __init__(
@@ -121,6 +126,58 @@ class Session:
             self._limits["time_limit"] = 3600.0 * 24  # an interactive session runs until stopped
         self._native: _core.NativeSession | None = None
         self._fault = _panic_at_iteration  # fault injection for the tests
+        #: The file this session resumes (``Session.load``); ``start()`` continues from it.
+        self.saved: _core.NativeSavedSession | None = None
+        self._live_user = False
+
+    @classmethod
+    def load(
+        cls,
+        path: str | os.PathLike[str],
+        problem: Problem | None = None,
+        *,
+        time_limit: float | None = None,
+        max_iterations: int | None = None,
+        max_nodes: int | None = None,
+        live_user: bool = False,
+    ) -> Session:
+        """The session saved in ``path``, ready to ``start()`` where it was saved (the same tree, user, random
+        stream and counters: it continues exactly as if never interrupted).
+
+        ``problem`` defaults to the one the file names (a built-in scene or the file it was loaded from). A file
+        saved for another problem, of a newer format, truncated or damaged raises
+        :class:`irrt.SessionFileError` naming the file. The limits count from the saved iteration.
+        ``live_user``: drop a saved simulated user; the user then comes from ``set_user`` (a device).
+        """
+        from irrt import session_file
+
+        saved = session_file.read(path)
+        if problem is None:
+            problem = session_file.problem_of(saved)
+        saved.check_problem(problem.native)
+        config = saved.config()
+        seed = config.pop("seed")
+        session = cls(
+            problem,
+            IRRT(**config),
+            user=None if live_user else session_file.user_of(saved),
+            seed=seed,
+            time_limit=time_limit,
+            max_iterations=max_iterations,
+            max_nodes=max_nodes,
+        )
+        session.saved = saved
+        session._live_user = live_user
+        return session
+
+    def save(self, path: str | os.PathLike[str]) -> dict[str, int]:
+        """Writes the session to ``path`` (docs/session-format.md), running, paused or finished: the planner
+        stops only to copy its state (milliseconds, even for a large tree) and the file is written in this
+        thread without the GIL. Returns ``bytes``, ``nodes`` and ``iterations`` saved."""
+        from irrt import session_file
+
+        meta = session_file.meta_text(self.problem, {"seed": self.seed, "planner": asdict(self.planner)})
+        return self.native.save(os.fspath(path), label=self.problem.name, meta=meta)
 
     @property
     def native(self) -> _core.NativeSession:
@@ -131,6 +188,9 @@ class Session:
     def start(self) -> Session:
         if self._native is not None and not self._native.finished:
             raise InputError("the session is already running", field="session")
+        if self.saved is not None:
+            self._native = self.saved.start(self.problem.native, **self._limits, live_user=self._live_user)
+            return self
         self._native = _core.NativeSession(
             self.problem.native,
             self.planner.native(self.seed),

@@ -6,15 +6,16 @@ use irrt_core::IrrtError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-fn raise(py: Python<'_>, class: &str, message: String, field: Option<String>) -> PyErr {
+/// `irrt.errors.<class>(message, **kwargs)` as a Python exception.
+fn raise(py: Python<'_>, class: &str, message: String, kwargs: &[(&str, &str)]) -> PyErr {
     let built = (|| -> PyResult<PyErr> {
         let module = py.import("irrt.errors")?;
         let cls = module.getattr(class)?;
-        let kwargs = PyDict::new(py);
-        if let Some(f) = field {
-            kwargs.set_item("field", f)?;
+        let kw = PyDict::new(py);
+        for (k, v) in kwargs {
+            kw.set_item(k, v)?;
         }
-        let exc = cls.call((message.clone(),), Some(&kwargs))?;
+        let exc = cls.call((message.clone(),), Some(&kw))?;
         Ok(PyErr::from_value(exc))
     })();
     built.unwrap_or_else(|e| e)
@@ -22,10 +23,13 @@ fn raise(py: Python<'_>, class: &str, message: String, field: Option<String>) ->
 
 pub fn to_py(err: IrrtError) -> PyErr {
     Python::attach(|py| match &err {
-        IrrtError::InvalidInput { field, message } => raise(py, "InputError", message.clone(), Some(field.clone())),
-        IrrtError::InvalidMesh { .. } => raise(py, "MeshError", err.to_string(), None),
-        IrrtError::InvalidState { which, .. } => raise(py, "InvalidStateError", err.to_string(), Some(which.clone())),
-        IrrtError::PlannerFailure(_) => raise(py, "PlannerError", err.to_string(), None),
+        IrrtError::InvalidInput { field, message } => raise(py, "InputError", message.clone(), &[("field", field)]),
+        IrrtError::InvalidMesh { .. } => raise(py, "MeshError", err.to_string(), &[]),
+        IrrtError::InvalidState { which, .. } => raise(py, "InvalidStateError", err.to_string(), &[("field", which)]),
+        IrrtError::PlannerFailure(_) => raise(py, "PlannerError", err.to_string(), &[]),
+        IrrtError::SessionFile { path, issue, message } => {
+            raise(py, "SessionFileError", message.clone(), &[("file", path), ("kind", issue.name())])
+        }
     })
 }
 

@@ -6,6 +6,7 @@ mod irrt_config;
 mod plan;
 mod problem;
 mod session;
+mod session_file;
 mod simplify;
 mod stop;
 
@@ -19,6 +20,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<irrt_config::NativeUserPath>()?;
     m.add_class::<irrt_config::NativeUserTrace>()?;
     m.add_class::<session::NativeSession>()?;
+    m.add_class::<session_file::NativeSavedSession>()?;
     m.add_class::<stop::StopFlag>()?;
     m.add_function(wrap_pyfunction!(plan::plan, m)?)?;
     m.add_function(wrap_pyfunction!(plan::plan_irrt, m)?)?;

@@ -2,6 +2,7 @@
 //! Every method returns at once: none waits for the planner, and none holds
 //! the GIL while it touches shared state.
 
+use std::path::PathBuf;
 use std::time::Duration;
 
 use irrt_core::interactive::Session;
@@ -124,6 +125,19 @@ impl NativeSession {
         self.session.is_finished()
     }
 
+    /// Saves the session to `path` (docs/session-format.md) running, paused
+    /// or finished: the planner stops only to copy its state, the file is
+    /// written in this thread (without the GIL). Returns bytes, nodes, iterations.
+    #[pyo3(signature = (path, *, label="", meta=""))]
+    fn save<'py>(&self, py: Python<'py>, path: PathBuf, label: &str, meta: &str) -> PyResult<Bound<'py, PyDict>> {
+        let info = py.detach(|| self.session.save(&path, label, meta)).py_err()?;
+        let d = PyDict::new(py);
+        d.set_item("bytes", info.bytes)?;
+        d.set_item("nodes", info.nodes)?;
+        d.set_item("iterations", info.iterations)?;
+        Ok(d)
+    }
+
     /// Waits (without the GIL) up to `timeout` seconds; True when finished.
     fn wait(&self, py: Python<'_>, timeout: f64) -> bool {
         let t = Duration::from_secs_f64(timeout.clamp(0.0, 1e6));
@@ -141,6 +155,12 @@ impl NativeSession {
                 Ok(Some(d))
             }
         }
+    }
+}
+
+impl From<Session> for NativeSession {
+    fn from(session: Session) -> Self {
+        NativeSession { session }
     }
 }
 

@@ -24,7 +24,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--seed", type=number(int), default=0)
     p.add_argument("--time-limit", type=number(float, positive=True), default=None, help="seconds per planner run (default: until stopped)")
     p.add_argument("--max-nodes", type=number(int, positive=True), default=None, help="stop a run at this many nodes")
-    p.add_argument("--record-dir", default="traces", metavar="DIR", help="folder for the trace files (default ./traces)")
+    p.add_argument("--record-dir", default="traces", metavar="DIR", help="folder for the trace files and saved sessions (default ./traces)")
     p.add_argument("--no-record", action="store_true", help="do not record the user's trace")
     p.add_argument("--duration", type=number(float, positive=True), default=None, help="close the session after this many seconds")
     d = p.add_argument_group("devices")
@@ -38,10 +38,14 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     from irrt.cli.plan import add_irrt_arguments
 
     add_irrt_arguments(p)
+    from irrt.cli import session_run
+
+    session_run.add_arguments(p, save=False)
     p.set_defaults(run=run)
 
 
 def run(args: argparse.Namespace) -> int:
+    from irrt.cli import session_run
     from irrt.cli.plan import irrt_from_args
     from irrt.devices import DEVICES, DeviceOptions
     from irrt.errors import InputError
@@ -52,6 +56,7 @@ def run(args: argparse.Namespace) -> int:
         raise InputError(f"unknown device {args.device!r} (known: {', '.join(DEVICES)})", field="--device")
     if args.user_path is not None or getattr(args, "user_trace", None) is not None:
         raise InputError("interact takes its user from --device (use --device autopilot --autopilot-path NAME)", field="--user-path")
+    session_run.check_resume(args)
     problem = Problem.load(args.problem)
     planner, _ = irrt_from_args(args, problem)
     config = AppConfig(
@@ -73,10 +78,14 @@ def run(args: argparse.Namespace) -> int:
         record_dir=None if args.no_record else args.record_dir,
         time_limit=args.time_limit,
         max_nodes=args.max_nodes,
+        resume=args.resume,
     )
     app = InteractiveApp(config)
     try:
         print(f"irrt interact: {problem.name} ({problem.space}) with the {args.device} device", flush=True)
+        if args.resume is not None:
+            saved = app.session.saved
+            print(f"continuing {args.resume} (saved at iteration {saved.iterations}, {saved.nodes} nodes)", flush=True)
         print(f"open {app.url}  (Ctrl-C to stop)", flush=True)
         if config.record_dir is not None:
             print(f"recording user traces in {config.record_dir}/", flush=True)
@@ -87,4 +96,6 @@ def run(args: argparse.Namespace) -> int:
         app.close()
         if app.trace_paths:
             print(f"traces: {', '.join(app.trace_paths)}", file=sys.stderr)
+        if app.session_paths:
+            print(f"saved sessions: {', '.join(app.session_paths)}", file=sys.stderr)
     return 0

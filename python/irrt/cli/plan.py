@@ -21,7 +21,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         ),
     )
     p.add_argument("problem", help="an OMPL.app .cfg file or a built-in scene name (irrt scene list)")
-    p.add_argument("--planner", choices=PLANNERS, default="rrtconnect")
+    p.add_argument("--planner", choices=PLANNERS, default=None, help="default rrtconnect (irrt with --resume)")
     p.add_argument("--seed", type=number(int), default=0)
     p.add_argument("--time-limit", type=number(float, positive=True), default=None, help="seconds (default 30)")
     p.add_argument("--max-iterations", type=number(int, positive=True), default=None)
@@ -33,6 +33,9 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--path-out", metavar="FILE", help="write the path in OMPL's .path layout")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     add_irrt_arguments(p)
+    from irrt.cli import session_run
+
+    session_run.add_arguments(p, save=True)
     p.set_defaults(run=run)
 
 
@@ -92,16 +95,18 @@ def load_user_path(problem, spec: str):
 
 def run(args: argparse.Namespace) -> int:
     from irrt import interrupt
-    from irrt.cli import EXIT_INTERRUPTED
+    from irrt.cli import EXIT_INTERRUPTED, session_run
     from irrt.planning import plan
     from irrt.problem import Problem
 
+    session_run.check_resume(args)
+    args.planner = args.planner or ("irrt" if args.resume is not None else "rrtconnect")
     problem = Problem.load(args.problem)
     time_limit = args.time_limit
     if time_limit is None and args.max_iterations is None:
         time_limit = 30.0
     planner, user = args.planner, None
-    if planner == "irrt":
+    if planner == "irrt" and args.resume is None:
         planner, user = irrt_from_args(args, problem)
     elif args.user_path is not None or args.user_trace is not None:
         from irrt.errors import InputError
@@ -114,6 +119,8 @@ def run(args: argparse.Namespace) -> int:
             limit = f"{time_limit:g} s" if time_limit is not None else f"{args.max_iterations} iterations"
             print(f"irrt: planning with {args.planner} for up to {limit} (Ctrl-C stops it, the result so far is printed)",
                   file=sys.stderr, flush=True)  # fmt: skip
+        if args.resume is not None or args.save_session is not None:
+            return session_run.plan_session(args, problem, planner, user, time_limit)
         return plan(
             problem,
             planner,

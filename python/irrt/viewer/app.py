@@ -22,7 +22,7 @@ import os
 import socket
 import threading
 import time
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass, field, replace
 from typing import Any
 
 import viser
@@ -33,6 +33,7 @@ from irrt.devices.viewer import ViewerDevice
 from irrt.errors import InputError, IrrtError
 from irrt.interactive import IRRT, Session
 from irrt.problem import Problem
+from irrt.session_file import SUFFIX as SESSION_SUFFIX
 from irrt.trace import TraceHeader, TraceWriter
 from irrt.viewer.forces import ForcesLayer
 from irrt.viewer.panel import Panel, describe
@@ -54,7 +55,11 @@ class AppConfig:
     host: str = "127.0.0.1"
     port: int = 8080
     #: Folder for the trace files (one per planner run); None: do not record.
+    #: "Save session" writes there too (else in the current folder).
     record_dir: str | None = "traces"
+    #: A saved session (docs/session-format.md) the first run continues; its
+    #: parameters and seed replace ``planner`` and ``seed``, the device is its user.
+    resume: str | None = None
     time_limit: float | None = None
     max_nodes: int | None = None
     update_hz: float = 10.0
@@ -83,6 +88,10 @@ class InteractiveApp:
     def __init__(self, config: AppConfig) -> None:
         self.config = c = config
         self.problem = p = c.problem
+        self._resumed: Session | None = None
+        if c.resume is not None:  # a bad file: SessionFileError before any server
+            self._resumed = Session.load(c.resume, p, time_limit=c.time_limit, max_nodes=c.max_nodes, live_user=True)
+            self.config = c = replace(c, planner=self._resumed.planner, seed=self._resumed.seed)
         self.metric = Metric(p)
         self.planner = c.planner
         sigma, _, _ = c.planner.native(c.seed).resolved(p.native)
@@ -115,6 +124,7 @@ class InteractiveApp:
         self.session: Session | None = None
         self.recorder: TraceWriter | None = None
         self.trace_paths: list[str] = []
+        self.session_paths: list[str] = []
         self.runs = 0
         self.frames = 0
         #: Wall time spent in frames (the viewer's own share of a core is this over the session's time).
@@ -135,12 +145,12 @@ class InteractiveApp:
     def _start_run(self, planner: IRRT) -> None:
         c = self.config
         sigma = planner.native(c.seed).resolved(self.problem.native)[0]
-        session = Session(self.problem, planner, seed=c.seed, time_limit=c.time_limit, max_nodes=c.max_nodes).start()
+        resumed, self._resumed = self._resumed, None
+        session = (resumed or Session(self.problem, planner, seed=c.seed, time_limit=c.time_limit, max_nodes=c.max_nodes)).start()
         self.runs += 1
         recorder = None
         if c.record_dir is not None:
-            stamp = _dt.datetime.now().strftime("%Y%m%d-%H%M%S")
-            path = os.path.join(c.record_dir, f"{self.problem.name}-{stamp}-run{self.runs}.trace")
+            path = self._run_file(c.record_dir, ".trace")
             header = TraceHeader(
                 problem=self.problem.name,
                 source=self.problem.source,
@@ -150,7 +160,8 @@ class InteractiveApp:
                 device=c.device,
                 rate_hz=self.device.rate_hz,
                 fu_source="device" if self.device.gives_force else "velocity",
-                extra={"time_limit": c.time_limit, "max_nodes": c.max_nodes, "run": self.runs},
+                extra={"time_limit": c.time_limit, "max_nodes": c.max_nodes, "run": self.runs,
+                       **({"resumed_from": c.resume, "from_iteration": resumed.saved.iterations} if resumed else {})},  # fmt: skip
             )
             recorder = TraceWriter(path, header.as_dict())
             self.trace_paths.append(path)
@@ -163,6 +174,11 @@ class InteractiveApp:
         self._last_labels = time.monotonic()
         self._shown_paused, self._shown_text, self._shown_status = False, "", ""
         self._pending: dict[str, Any] | None = None
+
+    def _run_file(self, folder: str, suffix: str) -> str:
+        """A file of this run in ``folder``: ``PROBLEM-YYYYmmdd-HHMMSS-runN<suffix>``."""
+        stamp = _dt.datetime.now().strftime("%Y%m%d-%H%M%S")
+        return os.path.join(folder, f"{self.problem.name}-{stamp}-run{self.runs}{suffix}")
 
     def _end_run(self) -> None:
         session, recorder = self.session, self.link.detach()
@@ -303,6 +319,23 @@ class InteractiveApp:
         if client is not None:
             client.send_file_download(name, text.encode("utf-8"))
         return f"exported {name} ({len(self.path.path)} states)"
+
+    def save_session(self) -> str:
+        """Save session: the run as it is now (tree, user, parameters; docs/session-format.md) into the trace
+        folder, without stopping it; ``irrt interact PROBLEM --resume FILE`` continues it."""
+        with self._lock:
+            session = self.session
+            if session is None:
+                return "no session"
+            folder = self.config.record_dir or "."
+            path = self._run_file(folder, SESSION_SUFFIX)
+        try:  # not under the lock: the viewer goes on drawing meanwhile
+            os.makedirs(folder, exist_ok=True)
+            info = session.save(path)
+        except (OSError, IrrtError) as e:
+            return f"**not saved:** {e}"
+        self.session_paths.append(path)
+        return f"saved `{path}` ({info['nodes']} nodes, iteration {info['iterations']})"
 
     def set_autopilot_speed(self, speed: float) -> None:
         if isinstance(self.device, AutopilotDevice):

@@ -1,4 +1,4 @@
-"""The control panel: planner parameters, pause/resume, reset, colours, device, readout, path.
+"""The control panel: planner parameters, pause/resume, reset, save, colours, device, readout, path.
 
 The I-RRT parameters (sampler, α, σ, p) are fixed for a planner run, as in
 the paper ("α is fixed and constant"); the panel says so ("applies on Reset
@@ -49,6 +49,7 @@ class Actions(Protocol):
     def play_path(self) -> bool: ...
     def simplify_path(self) -> str: ...
     def export_path(self, client: Any) -> str: ...
+    def save_session(self) -> str: ...
     def set_autopilot_speed(self, speed: float) -> None: ...
     def restart_autopilot(self) -> None: ...
     def nudge(self, axis: str, sign: float) -> None: ...
@@ -72,6 +73,8 @@ class Panel:
             self.pending = gui.add_markdown(APPLIES)
             self.pause = gui.add_button("Pause", icon=viser.Icon.PLAYER_PAUSE, hint="pause or resume the planner (space)")
             self.reset = gui.add_button("Reset tree", icon=viser.Icon.REFRESH, color="red", hint="start a new run with these parameters")
+            self.save = gui.add_button("Save session", icon=viser.Icon.DEVICE_FLOPPY, hint="save this run to continue it later (irrt interact --resume FILE)")
+            self.save_note = gui.add_markdown("")
         with gui.add_folder("Readout"):
             self.readout = gui.add_markdown("starting…")
         with gui.add_folder("View"):
@@ -104,6 +107,7 @@ class Panel:
         self.pause.on_click(lambda e: self.set_paused(a.toggle_pause()))
 
         self.reset.on_click(lambda e: a.reset())
+        self.save.on_click(lambda e: setattr(self.save_note, "content", a.save_session()))
         self.color.on_update(lambda e: a.set_color_mode(self.color.value.split()[0]))
         self.edges.on_update(lambda e: a.set_edges_visible(bool(self.edges.value)))
         self.ellipse.on_update(lambda e: a.set_ellipse_visible(bool(self.ellipse.value)))

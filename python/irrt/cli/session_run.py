@@ -1,0 +1,79 @@
+"""Saved sessions on the command line: ``irrt plan --planner irrt --resume FILE / --save-session FILE`` and
+``irrt interact --resume FILE`` (docs/session-format.md).
+
+A resumed session takes its I-RRT parameters, seed, tree, random stream and simulated user from the file, so
+options that would set them again are refused rather than silently ignored.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+from irrt.errors import InputError
+
+#: Options whose values a resumed session takes from the file (dest names).
+FROM_FILE = ("seed", "sampler", "sigma", "alpha", "p", "user_path", "user_trace", "user_speed", "user_clock",
+             "user_jitter", "range", "goal_bias")  # fmt: skip
+
+
+def add_arguments(p: argparse.ArgumentParser, *, save: bool) -> None:
+    g = p.add_argument_group("saved sessions (docs/session-format.md)")
+    g.add_argument("--resume", metavar="FILE", help="continue a saved session exactly where it was saved "
+                   "(its parameters, seed and simulated user come from the file; the limits count from there)")  # fmt: skip
+    if save:
+        g.add_argument("--save-session", metavar="FILE", help="save the session when the run ends (also on Ctrl-C), "
+                       "to continue it with --resume or `irrt interact --resume`")  # fmt: skip
+
+
+def _defaults() -> dict[str, object]:
+    from irrt.cli.plan import add_irrt_arguments
+
+    p = argparse.ArgumentParser()
+    add_irrt_arguments(p)
+    return {**{d: p.get_default(d) for d in FROM_FILE}, "seed": 0}  # None for options it lacks
+
+
+def check_resume(args: argparse.Namespace) -> None:
+    """Refuses options a resumed session would ignore (one InputError naming them)."""
+    if getattr(args, "resume", None) is None:
+        return
+    defaults = _defaults()
+    given = [d for d in FROM_FILE if hasattr(args, d) and getattr(args, d) != defaults.get(d)]
+    if given:
+        names = ", ".join("--" + d.replace("_", "-") for d in given)
+        raise InputError(f"the saved session sets its own parameters, seed and user: drop {names}", field="--resume")
+
+
+def plan_session(args: argparse.Namespace, problem, planner, user, time_limit: float | None):
+    """``irrt plan`` through a session (to resume or save one); Ctrl-C stops it and still saves. Returns a Result."""
+    import dataclasses
+
+    from irrt import interrupt
+    from irrt.interactive import Session
+
+    if args.planner != "irrt":
+        raise InputError("saved sessions are I-RRT sessions: add --planner irrt", field="--resume" if args.resume else "--save-session")
+    if args.max_memory is not None:
+        raise InputError("not available with --resume / --save-session", field="--max-memory")
+    limits = {"time_limit": time_limit, "max_iterations": args.max_iterations}
+    if args.resume is not None:
+        session = Session.load(args.resume, problem, **limits)
+    else:
+        overrides = {k: v for k, v in (("range", args.range), ("goal_bias", args.goal_bias)) if v is not None}
+        session = Session(problem, dataclasses.replace(planner, **overrides), user=user, seed=args.seed, **limits)
+    session.start()
+    while not session.wait(0.1):
+        if interrupt.requested():
+            session.stop()
+    result = session.result()
+    if args.save_session is not None:
+        info = session.save(args.save_session)
+        print(f"irrt: saved session {args.save_session} ({info['nodes']} nodes at iteration {info['iterations']}, "
+              f"{info['bytes'] / 1e6:.3g} MB)", file=sys.stderr)  # fmt: skip
+    if args.simplify and result.solved:
+        from irrt.planning import simplify
+
+        path = simplify(problem, result.path, seed=session.seed)
+        result = dataclasses.replace(result, path=path, path_length=problem.path_length(path))
+    return result
