@@ -54,7 +54,8 @@ def test_se3_log_rotation_length_is_the_native_distance(se3, qa, qb):
     a = np.concatenate([[0.0, 0.0, 0.0], _quat(qa)])
     b = np.concatenate([[0.0, 0.0, 0.0], _quat(qb)])
     v = m.log(a, b)
-    assert np.linalg.norm(v[3:]) == pytest.approx(se3.native.distance(a, b), abs=1e-5)  # OMPL reports 0 below a cutoff
+    # OMPL reports 0 when |qa . qb| > 1 - 1e-9, i.e. below an angle of acos(1 - 1e-9) = 4.47e-5
+    assert np.linalg.norm(v[3:]) == pytest.approx(se3.native.distance(a, b), abs=4.5e-5)
     assert se3.native.distance(m.retract(a, v), b) < 1e-7
 
 
