@@ -23,7 +23,7 @@ import numpy as np
 
 import irrt
 from irrt.io.pathfile import read_path, write_path
-from peer import OMPLAPP, peer_states, require_omplapp, use_peer
+from peer import HERE, OMPLAPP, peer_states, require_omplapp, use_peer
 
 DEFAULT = ["2D/Maze_planar.cfg", "3D/alpha-1.5.cfg", "3D/cubicles.cfg", "3D/Apartment.cfg"]
 
@@ -77,9 +77,11 @@ def main() -> None:
             cfg = OMPLAPP / rel
             problem = irrt.Problem.from_cfg(cfg)
             if args.near_path is not None:
-                stored = cfg.with_suffix(".path")
-                if not stored.exists():
-                    print(f"{cfg.stem:<16} no stored .path: skipped")
+                # the stored OMPL.app solution, else one cached by irrt_claim.py --make-paths
+                stored = next((p for p in (cfg.with_suffix(".path"), HERE / ".cache" / f"{cfg.stem}.path")
+                               if p.exists()), None)
+                if stored is None:
+                    print(f"{cfg.stem:<16} no stored or cached .path: skipped")
                     continue
                 path = read_path(stored, problem.space)
                 states = near_path_states(problem, path, args.states, args.near_path, args.seed)

@@ -5,7 +5,8 @@ each seed runs irrt (in-process, one thread) and then the peer
 (`ompl_fcl_bench`, one run with that seed), so background load falls on both
 alike. A cheap row keeps adding seeds (up to `--max-runs`, within
 `--budget` wall seconds), as its heavy-tailed median needs them. Printed per row: successes, median time over solved runs, the
-censored median (unsolved = time limit; see stats.py), median validity
+censored median (unsolved = time limit; `>x` when half or more are unsolved,
+then only a lower bound, and the ratio an upper bound `<r`), median validity
 checks, and the ratios irrt/peer of both medians and of the time per check.
 Planner options from the cfg (e.g. `rrt.range=10` on alpha-1.5) apply to
 both, as OMPL.app applies them. `--jobs 2` runs two (problem, planner) rows
@@ -13,6 +14,7 @@ at once, each still interleaving the two tools; `--out F.json` keeps every run.
 
     .venv/bin/python benchmarks/planners.py [--runs 10] [--time-limit 30] [--planners rrtconnect rrt]
         [--problems 3D/Easy.cfg ...] [--jobs 1] [--max-runs 100] [--budget 20] [--out runs.json]
+    .venv/bin/python benchmarks/planners.py --table-from runs.json
 """
 
 from __future__ import annotations
@@ -26,7 +28,7 @@ from dataclasses import asdict, dataclass
 
 import irrt
 from peer import OMPLAPP, PROBLEMS, peer_benchmark, require_omplapp, use_peer
-from stats import fmt, median_censored, median_solved, ratio, solved_count
+from stats import bound_ratio, censored_bound, fmt, fmt_bound, median_solved, ratio, solved_count
 
 
 @dataclass
@@ -61,24 +63,31 @@ def run_row(rel: str, planner: str, runs: int, time_limit: float, seed: int, hav
 
 
 def summary(rel: str, planner: str, runs: list[Run], limit: float, have_peer: bool) -> str:
-    def cols(tool: str) -> tuple[str, float | None, float | None, float | None]:
+    def cols(tool: str):
         rs = [r for r in runs if r.tool == tool]
         times = [r.time_s if r.solved else None for r in rs]
         checks = [r.checks for r in rs if r.solved]
         per_check = sum(r.time_s for r in rs) / max(1, sum(r.checks for r in rs))
         ok = f"{solved_count(times)}/{len(rs)}"
         med_checks = statistics.median(checks) if checks else None
-        s = f"{ok:>7} {fmt(median_solved(times)):>8} {fmt(median_censored(times, limit)):>8} "
+        cens = censored_bound(times, limit)
+        s = f"{ok:>7} {fmt(median_solved(times)):>8} {fmt_bound(cens):>8} "
         s += f"{'-' if med_checks is None else f'{med_checks:.0f}':>9}"
-        return s, median_solved(times), median_censored(times, limit), per_check
+        return s, median_solved(times), cens, per_check
 
     name = rel.rsplit("/", 1)[-1].removesuffix(".cfg")
     ours, om, oc, opc = cols("irrt")
     line = f"{name:<22} {planner:<10} {ours}"
     if have_peer:
         theirs, pm, pc, ppc = cols("peer")
-        line += f" | {theirs} | {ratio(om, pm):>6} {ratio(oc, pc):>6} {ratio(opc, ppc):>6}"
+        line += f" | {theirs} | {ratio(om, pm):>6} {bound_ratio(oc, pc):>6} {ratio(opc, ppc):>6}"
     return line
+
+
+def print_head(have_peer: bool) -> None:
+    head = f"{'ok':>7} {'med s':>8} {'cens s':>8} {'checks':>9}"
+    print(f"{'':<22} {'':<10} {'irrt':^33}" + (f" | {'OMPL + FCL':^33} | {'irrt / peer':^20}" if have_peer else ""))
+    print(f"{'problem':<22} {'planner':<10} {head}" + (f" | {head} | {'med':>6} {'cens':>6} {'/check':>6}" if have_peer else ""))
 
 
 def main() -> None:
@@ -93,12 +102,19 @@ def main() -> None:
     ap.add_argument("--jobs", type=int, default=1, help="(problem, planner) rows run at once")
     ap.add_argument("--out", help="write every run to this JSON file")
     ap.add_argument("--no-peer", action="store_true")
+    ap.add_argument("--table-from", help="print the table of a saved --out file and exit")
     args = ap.parse_args()
+    if args.table_from:
+        saved = json.loads(open(args.table_from).read())
+        have_peer = any(r["tool"] == "peer" for rs in saved["runs"].values() for r in rs)
+        print_head(have_peer)
+        for key, rs in saved["runs"].items():
+            rel, planner = key.rsplit(" ", 1)
+            print(summary(rel, planner, [Run(**r) for r in rs], saved["time_limit"], have_peer))
+        return
     require_omplapp()
     have_peer = use_peer(args.no_peer)
-    head = f"{'ok':>7} {'med s':>8} {'cens s':>8} {'checks':>9}"
-    print(f"{'':<22} {'':<10} {'irrt':^33}" + (f" | {'OMPL + FCL':^33} | {'irrt / peer':^20}" if have_peer else ""))
-    print(f"{'problem':<22} {'planner':<10} {head}" + (f" | {head} | {'med':>6} {'cens':>6} {'/check':>6}" if have_peer else ""))
+    print_head(have_peer)
     rows = [(rel, planner) for rel in args.problems for planner in args.planners]
     everything = {}
     with ProcessPoolExecutor(max_workers=max(1, args.jobs)) as pool:
