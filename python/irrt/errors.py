@@ -21,7 +21,19 @@ class InputError(IrrtError, ValueError):
         self.field = field
         self.message = message
         where = ": ".join(p for p in (file, field) if p)
-        super().__init__(f"{where}: {message}" if where else message)
+        super().__init__(printable(f"{where}: {message}" if where else message))
+
+
+def printable(text: str) -> str:
+    """``text`` with control characters escaped (``\\n``, ``\\x00``, ``\\x1b``): an error stays one line,
+    and a crafted file name cannot send terminal escapes."""
+    return "".join(c if c.isprintable() else repr(c)[1:-1] for c in text)
+
+
+def in_file(e: InputError, file: str) -> InputError:
+    """``e`` (same class, field and message) as raised by reading ``file``: for errors of the native
+    core, which knows values but not the file they came from."""
+    return type(e)(e.message, file=file, field=e.field)
 
 
 class MeshError(InputError):

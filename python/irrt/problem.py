@@ -15,7 +15,8 @@ from typing import Any
 import numpy as np
 
 from irrt import _core
-from irrt.errors import InputError
+from irrt.errors import InputError, in_file
+from irrt.limits import MIN_RESOLUTION
 
 
 @dataclass(frozen=True)
@@ -116,22 +117,26 @@ class Problem:
             resolution = 0.01 if raw is None else float(raw)
         except ValueError:
             raise InputError(f"not a number: {raw!r}", file=str(path), field="problem.longest_valid_segment_fraction") from None
-        if not 0.0 < resolution <= 1.0:
-            raise InputError("must be in (0, 1]", file=str(path), field="problem.longest_valid_segment_fraction")
-        return cls.from_arrays(
-            space=cfg.space,
-            bounds_low=cfg.bounds_low,
-            bounds_high=cfg.bounds_high,
-            robot=(rv, rt),
-            environment=(ev, et),
-            start=cfg.start,
-            goal=cfg.goal,
-            name=cfg.name,
-            source=str(path),
-            goal_threshold=cfg.threshold,
-            resolution=resolution,
-            planner_options=cfg.planner_options,
-        )
+        if not MIN_RESOLUTION <= resolution <= 1.0:
+            raise InputError(f"must be in [{MIN_RESOLUTION:g}, 1], got {raw}", file=str(path),
+                             field="problem.longest_valid_segment_fraction")  # fmt: skip
+        try:
+            return cls.from_arrays(
+                space=cfg.space,
+                bounds_low=cfg.bounds_low,
+                bounds_high=cfg.bounds_high,
+                robot=(rv, rt),
+                environment=(ev, et),
+                start=cfg.start,
+                goal=cfg.goal,
+                name=cfg.name,
+                source=str(path),
+                goal_threshold=cfg.threshold,
+                resolution=resolution,
+                planner_options=cfg.planner_options,
+            )
+        except InputError as e:  # the native core's errors name the value, not the file
+            raise in_file(e, str(path)) from None
 
     @classmethod
     def load(cls, spec: str | os.PathLike[str]) -> Problem:

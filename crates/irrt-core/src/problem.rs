@@ -76,7 +76,16 @@ impl Problem {
 fn normalise_rotation(si: &SpaceInformation, s: &mut [f64]) {
     match si.space {
         crate::space::Space::Se3(_) => {
-            let n = (s[3] * s[3] + s[4] * s[4] + s[5] * s[5] + s[6] * s[6]).sqrt();
+            let mut n = (s[3] * s[3] + s[4] * s[4] + s[5] * s[5] + s[6] * s[6]).sqrt();
+            if !(n.is_finite() && n > 0.0) {
+                // The squares of a huge quaternion overflow (and would divide
+                // it down to zero), a tiny one's underflow: scale it first.
+                let m = s[3..7].iter().fold(0.0f64, |m, v| m.max(v.abs()));
+                if m > 0.0 {
+                    s[3..7].iter_mut().for_each(|v| *v /= m);
+                }
+                n = (s[3] * s[3] + s[4] * s[4] + s[5] * s[5] + s[6] * s[6]).sqrt();
+            }
             if n > 0.0 {
                 for v in &mut s[3..7] {
                     *v /= n;
@@ -85,5 +94,34 @@ fn normalise_rotation(si: &SpaceInformation, s: &mut [f64]) {
         }
         crate::space::Space::Se2(_) => s[2] = crate::space::se2::wrap_angle(s[2]),
         crate::space::Space::RealVector(_) => {}
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::space::Space;
+    use crate::validity::StateValidityChecker;
+
+    struct Free;
+    impl StateValidityChecker for Free {
+        fn is_collision_free(&self, _: &[f64]) -> bool {
+            true
+        }
+    }
+
+    /// A huge or tiny (finite) quaternion normalises to the rotation it
+    /// stands for, not to zero (its squares would overflow or underflow).
+    #[test]
+    fn huge_and_tiny_quaternions_normalise_to_their_rotation() {
+        let si = Arc::new(SpaceInformation::new(Space::se3([-1.0; 3], [1.0; 3]).unwrap_or_else(|e| panic!("{e}")), Arc::new(Free), 0.01));
+        for (q, unit) in [([1e200, 0.0, 0.0, 0.0], [1.0, 0.0, 0.0, 0.0]), ([0.0, 0.0, -3e-200, 4e-200], [0.0, 0.0, -0.6, 0.8]), ([0.0, 0.0, 0.0, 2.0], [0.0, 0.0, 0.0, 1.0])] {
+            let start = [0.0, 0.0, 0.0, q[0], q[1], q[2], q[3]].to_vec();
+            let p = Problem::new(si.clone(), start.clone(), start, 0.0).unwrap_or_else(|e| panic!("{e}"));
+            for (got, want) in p.start[3..].iter().zip(unit) {
+                assert!((got - want).abs() < 1e-15, "{q:?} -> {:?}", &p.start[3..]);
+            }
+            assert!(p.check_start_goal().is_ok());
+        }
     }
 }

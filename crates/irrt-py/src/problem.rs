@@ -6,7 +6,7 @@ use std::sync::Arc;
 use irrt_core::collision::{Bvh, TriMesh};
 use irrt_core::path::{path_length, validate_path, PathDefect};
 use irrt_core::rng::Rng;
-use irrt_core::space::{Bounds, Se2Space, Se3Space, Space, StateSpace};
+use irrt_core::space::{Bounds, Se2Space, Se3Space, Space, StateSpace, MIN_RESOLUTION};
 use irrt_core::validity::{RigidBodyChecker, SpaceInformation};
 use irrt_core::{IrrtError, Problem};
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
@@ -120,8 +120,8 @@ impl NativeProblem {
     ) -> PyResult<Self> {
         let robot = mesh_from(&robot_vertices, &robot_triangles, "robot").py_err()?;
         let env = mesh_from(&env_vertices, &env_triangles, "environment").py_err()?;
-        if !(resolution.is_finite() && resolution > 0.0 && resolution <= 1.0) {
-            return Err(IrrtError::input("resolution", "must be in (0, 1]")).py_err();
+        if !(resolution.is_finite() && (MIN_RESOLUTION..=1.0).contains(&resolution)) {
+            return Err(IrrtError::input("resolution", format!("must be in [{MIN_RESOLUTION:e}, 1], got {resolution}"))).py_err();
         }
         let bounds = Bounds { low: bounds_low, high: bounds_high };
         let (space, space_name, planar) = match space {

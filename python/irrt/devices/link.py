@@ -13,6 +13,7 @@ session (and a new trace file) without restarting the device.
 
 from __future__ import annotations
 
+import math
 import threading
 import time
 from dataclasses import dataclass
@@ -88,7 +89,11 @@ class UserLink:
         if self.metric.space == "se2":
             q[2] = wrap_angle(q[2])
         else:
-            n = float(np.linalg.norm(q[3:]))
+            with np.errstate(over="ignore"):
+                n = float(np.linalg.norm(q[3:]))
+            if not math.isfinite(n):  # a huge quaternion's squares overflow: normalise it scaled
+                q[3:] /= np.max(np.abs(q[3:]))
+                n = float(np.linalg.norm(q[3:]))
             if n < 1e-9:
                 raise InputError("zero quaternion", field="q_user")
             q[3:] /= n
@@ -109,15 +114,21 @@ class UserLink:
                 raise InputError(f"expected {d} finite values", field="fu")
         with self._lock:
             session, recorder = self._session, self._recorder
-            fu_used = fu if fu is not None else self._velocity.update(now, q)
-            if fu is not None:
-                self._velocity.update(now, q)  # keep the history for a later position-only sample
+            with np.errstate(over="ignore", invalid="ignore"):  # a non-finite velocity is refused just below
+                fu_used = fu if fu is not None else self._velocity.update(now, q)
+                if fu is not None:
+                    self._velocity.update(now, q)  # keep the history for a later position-only sample
+            if not np.all(np.isfinite(fu_used)):  # a jump too far for the velocity (finite poses can overflow it)
+                self._velocity.reset()
+                raise InputError("the velocity to this state is not finite", field="q_user")
             iteration, fa, fb = 0, np.zeros(d), None
             if session is not None and self.failure is None:
                 try:
                     session.set_user(q, fu_used)
                     fb = session.feedback()
                     iteration, fa = int(fb["iteration"]), np.asarray(fb["fa"], dtype=np.float64)
+                except InputError:  # the sample, not the planner, is at fault: the caller drops it
+                    raise
                 except IrrtError as e:  # the planner thread failed: keep the device alive, show why
                     self.failure = str(e)
             t = now - self._t0

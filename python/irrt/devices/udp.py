@@ -23,6 +23,7 @@ on with that user state, until a valid pose arrives ("reconnected").
 from __future__ import annotations
 
 import errno
+import math
 import socket
 import struct
 import sys
@@ -34,7 +35,7 @@ import numpy as np
 
 from irrt.devices.base import Device
 from irrt.devices.link import UserLink
-from irrt.errors import InputError
+from irrt.errors import InputError, IrrtError
 
 MAGIC = b"IRRT"
 VERSION = 1
@@ -70,7 +71,7 @@ def unpack_force(data: bytes) -> dict:
     return {"seq": seq, "t": t, "flags": flags, "iteration": iteration, "nodes": nodes, "force": force.copy()}
 
 
-class MalformedPacket(ValueError):
+class MalformedPacket(InputError):
     """A packet irrt drops; ``reason`` is the counter it goes to."""
 
     def __init__(self, reason: str, detail: str) -> None:
@@ -99,7 +100,7 @@ def unpack_pose(data: bytes, state_len: int, dimension: int) -> tuple[int, float
     if not np.all(np.isfinite(values)) or not np.isfinite(t):
         raise MalformedPacket("nan", "NaN or infinity in the packet")
     q = values[:state_len].astype(np.float64)
-    if state_len == 7 and float(np.linalg.norm(q[3:])) < 1e-9:
+    if state_len == 7 and math.hypot(*q[3:]) < 1e-9:  # hypot: a huge quaternion's squares would overflow
         raise MalformedPacket("quaternion", "a zero quaternion")
     fu = values[state_len:].astype(np.float64) if has_fu else None
     return seq, float(t), q, fu
@@ -164,27 +165,37 @@ class UdpDevice(Device):
                     return
                 continue
             now = time.monotonic()
-            try:
-                seq, t, q, fu = unpack_pose(data, self.state_len, self.dimension)
-                fa = link.submit(q, fu, now=now)
-            except MalformedPacket as e:
-                self._drop(e, peer)
+            reply = self.handle(data, peer, link, now=now)
+            if reply is None:
                 continue
-            except InputError as e:
-                self._drop(MalformedPacket("value", str(e)), peer)
-                continue
-            self.received += 1
-            last_valid, held, self.peer = now, False, peer
+            last_valid, held = now, False
             self.presence.back(f"reconnected (poses from {peer[0]}:{peer[1]} again)")
-            s = link.latest
-            flags = (FLAG_FAILED if link.failure else 0) | (FLAG_SOLVED if s and s.solved else 0) | (FLAG_PAUSED if s and s.paused else 0)
             try:
-                self.sock.sendto(
-                    pack_force(self.gain * fa, seq=seq, t=t, iteration=s.iteration if s else 0, nodes=s.nodes if s else 0, flags=flags), peer
-                )
+                self.sock.sendto(reply, peer)
                 self.replies += 1
             except OSError:
                 pass  # the driver's socket is gone; it will send again or not
+
+    def handle(self, data: bytes, peer: tuple[str, int], link: UserLink, *, now: float | None = None) -> bytes | None:
+        """One datagram: the FORCE reply to a valid POSE, or None when it is dropped (and counted).
+
+        Never raises for what a packet holds: a malformed one, or one the
+        link refuses (e.g. a state that is finite but unusable), is dropped.
+        """
+        try:
+            seq, t, q, fu = unpack_pose(data, self.state_len, self.dimension)
+            fa = link.submit(q, fu, now=now)
+        except MalformedPacket as e:
+            self._drop(e, peer)
+            return None
+        except IrrtError as e:
+            self._drop(MalformedPacket("value", str(e)), peer)
+            return None
+        self.received += 1
+        self.peer = peer
+        s = link.latest
+        flags = (FLAG_FAILED if link.failure else 0) | (FLAG_SOLVED if s and s.solved else 0) | (FLAG_PAUSED if s and s.paused else 0)
+        return pack_force(self.gain * fa, seq=seq, t=t, iteration=s.iteration if s else 0, nodes=s.nodes if s else 0, flags=flags)
 
     def stop(self) -> None:
         self._stop.set()

@@ -23,7 +23,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from irrt.errors import InputError
+from irrt.errors import InputError, MeshError
 from irrt.io.mesh import Mesh, assimp_vertex_mean, load_mesh
 
 _DECLARED = {
@@ -121,7 +121,7 @@ def read_cfg(path: str | os.PathLike[str]) -> CfgProblem:
                 raise InputError(f"volume.min.{a} = {lo!r} is not below volume.max.{a} = {hi!r}",
                                  file=name, field=f"problem.volume.min.{a}")  # fmt: skip
     else:  # OMPL.app's fallback: the box around the environment's vertices
-        env = _cached_mesh(meshes["world"]).assimp_vertices[:, :dim].astype(np.float64)
+        env = _cached_mesh(meshes["world"], name, "world").assimp_vertices[:, :dim].astype(np.float64)
         low, high = env.min(axis=0), env.max(axis=0)
     low = np.minimum(low, np.minimum(start[:dim], goal[:dim]))  # grown, never shrunk
     high = np.maximum(high, np.maximum(start[:dim], goal[:dim]))
@@ -149,7 +149,7 @@ def load_cfg_geometry(cfg: CfgProblem) -> CfgGeometry:
     The robot is shifted by its assimp vertex mean in float32 (``p -= centre``;
     in SE(2) only x and y of the centre); both meshes then go to float64.
     """
-    robot, env = _cached_mesh(cfg.robot_mesh_path), _cached_mesh(cfg.world_mesh_path)
+    robot, env = _cached_mesh(cfg.robot_mesh_path, cfg.path, "robot"), _cached_mesh(cfg.world_mesh_path, cfg.path, "world")
     centre = assimp_vertex_mean(robot)
     if cfg.space == "se2":
         centre[2] = np.float32(0)
@@ -165,7 +165,7 @@ def _parse(name: str) -> tuple[dict[str, str], list[tuple[str, str]], bool]:
             text = fh.read()
     except FileNotFoundError:
         raise InputError("no such problem file", file=name) from None
-    except (OSError, UnicodeDecodeError) as e:
+    except (OSError, ValueError) as e:  # ValueError: undecodable text, or a NUL in the name
         raise InputError(f"cannot read problem file: {e}", file=name) from None
     problem: dict[str, str] = {}
     planner: list[tuple[str, str]] = []
@@ -206,8 +206,16 @@ def _planner_options(keys: list[tuple[str, str]]) -> dict[str, dict[str, str]]:
 
 
 def _axis_angle_quaternion(ax: float, ay: float, az: float, angle: float) -> list[float]:
-    """OMPL's SO3 ``setAxisAngle``: the axis is normalised; a (near) zero axis gives identity."""
+    """OMPL's SO3 ``setAxisAngle``: the axis is normalised; a (near) zero axis gives identity.
+
+    An axis so long that its squares overflow is scaled down first (OMPL
+    would divide the rotation part to zero).
+    """
     norm = math.sqrt(ax * ax + ay * ay + az * az)
+    if math.isinf(norm):
+        m = max(abs(ax), abs(ay), abs(az))
+        ax, ay, az = ax / m, ay / m, az / m
+        norm = math.sqrt(ax * ax + ay * ay + az * az)
     if norm < 1e-9:
         return [0.0, 0.0, 0.0, 1.0]
     half = angle / 2.0
@@ -215,13 +223,19 @@ def _axis_angle_quaternion(ax: float, ay: float, az: float, angle: float) -> lis
     return [s * ax, s * ay, s * az, math.cos(half)]
 
 
-def _cached_mesh(path: str) -> Mesh:
-    """load_mesh, reused while the file is unchanged (fallback bounds and geometry read it twice)."""
+def _cached_mesh(path: str, cfg_path: str, key: str) -> Mesh:
+    """load_mesh, reused while the file is unchanged (fallback bounds and geometry read it twice).
+
+    A MeshError names the mesh file, and says which key of which problem file named it.
+    """
     try:
-        st = os.stat(path)
-    except OSError:
-        return load_mesh(path)  # raises the MeshError naming the file
-    return _load_cached(os.path.realpath(path), st.st_mtime_ns, st.st_size, path)
+        try:
+            st = os.stat(path)
+        except (OSError, ValueError):  # ValueError: a NUL in the name
+            return load_mesh(path)  # raises the MeshError naming the file
+        return _load_cached(os.path.realpath(path), st.st_mtime_ns, st.st_size, path)
+    except MeshError as e:
+        raise MeshError(f"{e.message} (problem.{key} of {cfg_path})", file=e.file, field=e.field) from None
 
 
 @functools.lru_cache(maxsize=8)

@@ -30,7 +30,9 @@ Zero-area triangles are kept: the collision checker handles them.
 
 from __future__ import annotations
 
+import logging
 import os
+import warnings
 from dataclasses import dataclass
 
 import numpy as np
@@ -43,6 +45,7 @@ from irrt.io.assimp_triangulate import triangulate
 from irrt.io.assimp_vertices import gen_face_normals, join_vertices
 from irrt.io.collada import read_collada
 from irrt.io.collada_xml import ColladaFormatError
+from irrt.limits import MAX_COORDINATE, MIN_COORDINATE, coordinates_in_range
 
 __all__ = ["F32", "AiMesh", "AiNode", "AiScene", "ColladaFormatError", "Mesh", "MeshError", "acosf",
            "assimp_vertex_mean", "load_mesh", "mat_mul", "optimize_graph", "read_collada",
@@ -72,13 +75,36 @@ def load_mesh(path: str | os.PathLike[str]) -> Mesh:
     """Load a STL, OBJ, PLY, glTF/GLB or COLLADA file.
 
     Raises :class:`~irrt.errors.MeshError` naming the file, in one line, for a
-    missing, unreadable, corrupt or empty (no triangle) file or non-finite
-    coordinates; library exceptions never escape.
+    missing, unreadable, corrupt or empty (no triangle) file, non-finite
+    coordinates or coordinates outside the collision checker's range
+    (:mod:`irrt.limits`); library exceptions never
+    escape, and nothing is printed (numpy's and the libraries' warnings are
+    silenced: the checks below report what they would have warned about).
     """
     name = os.fspath(path)
     ext = os.path.splitext(name)[1].lower()
     if not os.path.isfile(name):
         raise MeshError("no such mesh file", file=name)
+    with np.errstate(all="ignore"), warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        vertices, tris, verts = _read(name, ext)
+    if not len(tris):
+        raise MeshError("mesh has no triangles", file=name)
+    if not np.isfinite(vertices).all():
+        raise MeshError("mesh has NaN or infinite vertex coordinates", file=name)
+    if not coordinates_in_range(vertices):
+        raise MeshError(f"mesh has a vertex coordinate beyond ±{MAX_COORDINATE:g} or a nonzero one below {MIN_COORDINATE:g} "
+                        "in magnitude (the collision checker's range): rescale it", file=name)  # fmt: skip
+    if not np.isfinite(verts).all():
+        raise MeshError("mesh has vertex coordinates beyond float32's range (±3.4e38), in which OMPL.app's loader "
+                        "(assimp) stores them: rescale it", file=name)  # fmt: skip
+    for a in (vertices, tris, verts):
+        a.setflags(write=False)
+    return Mesh(vertices, tris, verts, name)
+
+
+def _read(name: str, ext: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(vertices, triangles, assimp vertex list) of a file, or MeshError."""
     if ext == ".dae":
         try:
             corners, verts = _load_collada(name)
@@ -99,13 +125,7 @@ def load_mesh(path: str | os.PathLike[str]) -> Mesh:
     else:
         raise MeshError(f"unsupported mesh format {ext or '(no extension)'!r} (use .stl .obj .ply .gltf .glb .dae)",
                         file=name)  # fmt: skip
-    if not len(tris):
-        raise MeshError("mesh has no triangles", file=name)
-    if not (np.isfinite(vertices).all() and np.isfinite(verts).all()):
-        raise MeshError("mesh has NaN or infinite vertex coordinates", file=name)
-    for a in (vertices, tris, verts):
-        a.setflags(write=False)
-    return Mesh(vertices, tris, verts, name)
+    return vertices, tris, verts
 
 
 def assimp_vertex_mean(mesh: Mesh) -> np.ndarray:
@@ -143,6 +163,7 @@ def _load_trimesh(name: str, kind: str) -> tuple[np.ndarray, np.ndarray]:
     """Vertices and triangles of a trimesh-readable file, scene transforms applied, unprocessed."""
     import trimesh  # noqa: PLC0415  (heavy import, only for these formats)
 
+    logging.getLogger("trimesh").addHandler(logging.NullHandler())  # its parsers log tracebacks; the MeshError says it
     try:
         loaded = trimesh.load(name, file_type=kind, process=False)
         if isinstance(loaded, trimesh.Scene):

@@ -38,7 +38,7 @@ def read_path(path: str | os.PathLike[str], space: str, *, renormalize: bool = T
             text = fh.read()
     except FileNotFoundError:
         raise InputError("no such path file", file=name) from None
-    except (OSError, UnicodeDecodeError) as e:
+    except (OSError, ValueError) as e:  # ValueError: undecodable text, or a NUL in the name
         raise InputError(f"cannot read path file: {e}", file=name) from None
     rows = []
     for number, line in enumerate(text.split("\n"), start=1):
@@ -81,11 +81,17 @@ def normalize_quaternions(q: np.ndarray) -> np.ndarray:
     """OMPL's SO3 enforceBounds on each (qx, qy, qz, qw) row.
 
     Nearly unit (|1 - |q|^2| < 2.107342e-08): the first-order scale
-    2 / (1 + |q|^2); |q|^2 < 1e-6: identity; else divide by |q|.
+    2 / (1 + |q|^2); |q|^2 < 1e-6: identity; else divide by |q|. A
+    quaternion so large that |q|^2 overflows is first divided by its largest
+    component (OMPL would divide it down to zero, which is no rotation).
     """
     q = np.array(q, dtype=np.float64).reshape(-1, 4)
     with np.errstate(all="ignore"):  # zero and huge quaternions are handled below, as OMPL does
         nrmsq = q[:, 0] * q[:, 0] + q[:, 1] * q[:, 1] + q[:, 2] * q[:, 2] + q[:, 3] * q[:, 3]
+        over = np.isinf(nrmsq) & np.isfinite(q).all(axis=1)
+        if over.any():
+            q[over] /= np.abs(q[over]).max(axis=1, keepdims=True)
+            nrmsq[over] = (q[over] * q[over]).sum(axis=1)
         near = np.abs(1.0 - nrmsq) < 2.107342e-08
         scale = np.where(near, 2.0 / (1.0 + nrmsq), 1.0 / np.sqrt(nrmsq))
         out = q * scale[:, None]

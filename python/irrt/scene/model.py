@@ -16,9 +16,10 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from irrt.errors import InputError, InvalidStateError
+from irrt.errors import InputError, InvalidStateError, in_file
 from irrt.geometry import merge
 from irrt.geometry.primitives import TriangleMesh
+from irrt.limits import MIN_RESOLUTION
 from irrt.scene.parts import Part
 
 if TYPE_CHECKING:
@@ -171,10 +172,10 @@ class Scene:
                 goal_threshold=self.goal_threshold,
                 user_paths=self.user_paths,
             )
-        except InputError as e:
-            raise InputError(e.message, file=self.source, field=e.field) from None
+        except InputError as e:  # the native core's errors name the value, not the file
+            raise in_file(e, self.source) from None
         for key in ("start", "goal"):
-            state = getattr(self, key)
+            state = getattr(problem, key)  # as the native problem normalised it (a unit quaternion)
             if not problem.native.is_valid(state.reshape(1, -1))[0]:
                 what = self._out_of_bounds(state)
                 raise InvalidStateError(what or "is in collision", file=self.source, field=key)
@@ -197,12 +198,12 @@ class Scene:
             v = np.asarray(getattr(self, key), dtype=np.float64)
             if v.shape != (n,) or not np.all(np.isfinite(v)):
                 raise InputError(f"needs {n} finite numbers ({LAYOUT[self.space]})", file=src, field=key)
-            if self.space == "se3" and not np.linalg.norm(v[3:]) > 1e-9:
+            if self.space == "se3" and not math.hypot(*v[3:]) > 1e-9:  # hypot: no overflow for a huge one
                 raise InputError("quaternion must not be zero", file=src, field=key)
         if self.rotation_weight is not None and not (math.isfinite(self.rotation_weight) and self.rotation_weight >= 0):
             raise InputError(f"must be a finite number >= 0, got {self.rotation_weight}", file=src, field="rotation_weight")
-        if not (math.isfinite(self.resolution) and 0 < self.resolution <= 1):
-            raise InputError(f"must be in (0, 1], got {self.resolution}", file=src, field="resolution")
+        if not (math.isfinite(self.resolution) and MIN_RESOLUTION <= self.resolution <= 1):
+            raise InputError(f"must be in [{MIN_RESOLUTION:g}, 1], got {self.resolution}", file=src, field="resolution")
         if not (math.isfinite(self.goal_threshold) and self.goal_threshold >= 0):
             raise InputError(f"must be a finite number >= 0, got {self.goal_threshold}", file=src, field="goal_threshold")
         for name, path in self.user_paths.items():

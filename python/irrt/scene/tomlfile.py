@@ -22,6 +22,7 @@ import numpy as np
 
 from irrt.errors import InputError, MeshError
 from irrt.geometry import merge
+from irrt.limits import MAX_COORDINATE, MIN_COORDINATE, coordinates_in_range
 from irrt.scene.model import LAYOUT, STATE_LEN, Scene
 from irrt.scene.parts import Part, PartError
 
@@ -42,8 +43,10 @@ def read_scene(path: str | os.PathLike[str]) -> Scene:
         raise InputError("no such scene file", file=name) from None
     except tomllib.TOMLDecodeError as e:
         raise InputError(f"not valid TOML: {e}", file=name) from None
-    except OSError as e:
-        raise InputError(f"cannot read scene file: {e.strerror or e}", file=name) from None
+    except UnicodeDecodeError as e:
+        raise InputError(f"not UTF-8 text: {e}", file=name) from None
+    except (OSError, ValueError) as e:  # ValueError: a NUL in the name
+        raise InputError(f"cannot read scene file: {getattr(e, 'strerror', None) or e}", file=name) from None
     base = os.path.dirname(os.path.abspath(name))
 
     def fail(field: str, message: str) -> InputError:
@@ -145,6 +148,9 @@ def _meshes(parts: list[Part], key: str, fail: Any) -> tuple[np.ndarray, np.ndar
             raise fail(f"{key}[{i}].file", f"{e.message}: {e.file}") from None
         except PartError as e:
             raise fail(f"{key}[{i}].{e.key}", e.message) from None
+        if not coordinates_in_range(meshes[-1][0]):  # sized, scaled or placed out of the collision checker's range
+            raise fail(f"{key}[{i}]", f"its vertices reach {np.abs(meshes[-1][0]).max():g}, or a nonzero coordinate below "
+                                      f"{MIN_COORDINATE:g}: coordinates must be within ±{MAX_COORDINATE:g}")  # fmt: skip
     return merge(meshes)
 
 

@@ -37,6 +37,10 @@ mod triangle;
 mod trimesh;
 
 #[cfg(test)]
+mod degenerate_tests;
+#[cfg(test)]
+mod exact;
+#[cfg(test)]
 mod testmesh;
 #[cfg(test)]
 mod tests;
@@ -44,7 +48,7 @@ mod tests;
 pub use bvh::Bvh;
 pub use traversal::collide;
 pub use triangle::triangles_intersect;
-pub use trimesh::TriMesh;
+pub use trimesh::{TriMesh, MAX_COORDINATE, MIN_COORDINATE};
 
 use nalgebra::{Matrix3, Vector3};
 

@@ -2,6 +2,16 @@
 
 use crate::error::{IrrtError, Result};
 
+/// Largest coordinate magnitude a mesh may have, and smallest nonzero one:
+/// within them the products the triangle test forms (up to fourth degree in
+/// coordinate differences) neither overflow nor underflow, and on exactly
+/// representable input its verdicts are exact (`degenerate_tests.rs`).
+/// (Meshes scaled to 4e102 or to 1e-108 had touching triangles reported free.)
+/// float32 mesh files (STL, COLLADA) always fit: their smallest nonzero
+/// magnitude is 1.4e-45, their largest 3.4e38.
+pub const MAX_COORDINATE: f64 = 1e50;
+pub const MIN_COORDINATE: f64 = 1e-50;
+
 /// An indexed triangle soup. Zero-area and duplicate triangles are allowed:
 /// the collision test treats them conservatively (see `triangle.rs`).
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -15,11 +25,18 @@ impl TriMesh {
         TriMesh { vertices, triangles }
     }
 
-    /// Every vertex finite and every index in range; `name` goes into the error.
+    /// Every vertex finite and within [`MAX_COORDINATE`] (nonzero ones above
+    /// [`MIN_COORDINATE`]), every index in range; `name` goes into the error.
     pub fn validate(&self, name: &str) -> Result<()> {
         let invalid = |message: String| IrrtError::InvalidMesh { name: name.to_string(), message };
         if let Some((i, v)) = self.vertices.iter().enumerate().find(|(_, v)| v.iter().any(|c| !c.is_finite())) {
             return Err(invalid(format!("vertex {i} is not finite: {v:?}")));
+        }
+        let out_of_range = |c: &f64| *c != 0.0 && !(MIN_COORDINATE..=MAX_COORDINATE).contains(&c.abs());
+        if let Some((i, v)) = self.vertices.iter().enumerate().find(|(_, v)| v.iter().any(out_of_range)) {
+            return Err(invalid(format!(
+                "vertex {i} has a coordinate out of range: {v:?} (nonzero coordinates must be between 1e-50 and 1e50 in magnitude; rescale the mesh)"
+            )));
         }
         let n = self.vertices.len();
         // The tree numbers its 2n - 1 nodes below 2^31 (the top bit flags

@@ -39,7 +39,10 @@ impl Bounds {
 
     /// OMPL's `RealVectorBounds::check`, stricter: same length (`expected`
     /// if given), every value finite and `low < high` (a zero-width axis
-    /// would make uniform sampling degenerate). Errors name the field.
+    /// would make uniform sampling degenerate), and a diagonal (the maximum
+    /// extent) that is finite and above zero: motion validation steps by a
+    /// fraction of it, so an overflowing or underflowing one would check a
+    /// motion at its end points only. Errors name the field.
     pub fn validate(&self, expected: Option<usize>) -> Result<()> {
         if self.low.len() != self.high.len() {
             return Err(IrrtError::input(
@@ -68,6 +71,13 @@ impl Bounds {
                     format!("must be greater than bounds.low[{i}] = {lo}, got {hi}"),
                 ));
             }
+        }
+        let d = self.diagonal();
+        if !(d.is_finite() && d > 0.0) {
+            return Err(IrrtError::input(
+                "bounds",
+                format!("the box's diagonal ({d}) must be a finite number above 0: the bounds span too much or too little"),
+            ));
         }
         Ok(())
     }
@@ -307,6 +317,12 @@ impl Space {
 
 #[cfg(test)]
 mod tests;
+
+/// The smallest motion-validation resolution accepted (fraction of the
+/// extent): a motion is then checked in at most about a million steps per
+/// component. Below it, counts grow without bound and, past `usize`,
+/// saturate into a count that checks nothing.
+pub const MIN_RESOLUTION: f64 = 1e-6;
 
 /// OMPL's `(unsigned int) ceil(distance / longestValidSegment)`.
 #[inline]

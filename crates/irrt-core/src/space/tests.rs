@@ -304,3 +304,29 @@ fn valid_segment_count_is_the_largest_component_count_as_in_ompl() {
     let rn = Space::real_vector(vec![0.0; 2], vec![3.0, 4.0]).unwrap();
     assert_eq!(rn.valid_segment_count(&[0.0, 0.0], &[0.5, 0.0], 0.01), 10);
 }
+
+/// Bounds whose diagonal overflows (or underflows) would make the motion
+/// validator step by an infinite (or zero) length, i.e. check a motion at its
+/// ends only: they are refused, naming the bounds.
+#[test]
+fn bounds_with_a_non_finite_or_zero_diagonal_are_refused() {
+    for (low, high) in [([-1e308, 0.0], [1e308, 1.0]), ([-1e200, 0.0], [1e200, 1.0]), ([0.0, 0.0], [1e-200, 1e-200])] {
+        match Space::se2(low, high) {
+            Err(IrrtError::InvalidInput { field, message }) => {
+                assert_eq!(field, "bounds");
+                assert!(message.contains("diagonal"), "{message}");
+            }
+            other => panic!("expected an error for {low:?} {high:?}, got {other:?}"),
+        }
+    }
+    assert!(Space::se2([-1e150, 0.0], [1e150, 1.0]).is_ok(), "large but finite");
+    assert!(Space::se3([0.0; 3], [1e-100; 3]).is_ok(), "small but above zero");
+}
+
+/// The floor on the resolution keeps segment counts finite and small enough to check.
+#[test]
+fn segment_counts_at_the_minimum_resolution_stay_bounded() {
+    let s = Space::se2([-10.0, -10.0], [10.0, 10.0]).unwrap();
+    let n = s.valid_segment_count(&[-10.0, -10.0, -3.0], &[10.0, 10.0, 3.0], MIN_RESOLUTION);
+    assert!((1_000_000..=1_000_001).contains(&n), "{n}");
+}
