@@ -119,6 +119,8 @@ def _refused(tmp_path, data: bytes, problem, kind: str, *words: str) -> None:
 
 def test_a_file_from_another_problem_is_refused(problem, tmp_path):
     data = _saved(problem, tmp_path)
+    assert irrt._core.NativeSavedSession.read(str(tmp_path / "good.irrts")).fingerprint == problem.fingerprint
+    assert irrt.Problem.load("slot").fingerprint == problem.fingerprint != irrt.Problem.load("keyhole").fingerprint
     _refused(tmp_path, data, irrt.Problem.load("keyhole"), "problem", "another problem 'slot'", "differs")
     moved = irrt.Problem.from_arrays(
         space="se2", bounds_low=problem.bounds[0], bounds_high=problem.bounds[1], robot=problem.robot_mesh,

@@ -183,6 +183,12 @@ class Problem:
     def maximum_extent(self) -> float:
         return self.native.maximum_extent
 
+    @property
+    def fingerprint(self) -> str:
+        """What identifies the problem (space, bounds, meshes, start, goal; docs/session-format.md): a saved
+        session resumes only on the problem of the same fingerprint."""
+        return self.native.fingerprint
+
     # ------------------------------------------------------------ queries
     def as_states(self, states: Any, what: str = "states") -> np.ndarray:
         """A (n, state_len) float64 array, or an InputError naming ``what``."""

@@ -190,6 +190,11 @@ impl NativeProblem {
     fn goal_threshold(&self) -> f64 {
         self.problem.goal_threshold
     }
+    /// What identifies the problem for saved sessions (docs/session-format.md), as 16 hex digits.
+    #[getter]
+    fn fingerprint(&self, py: Python<'_>) -> String {
+        format!("{:016x}", py.detach(|| self.problem.fingerprint()))
+    }
     #[getter]
     fn robot_triangles(&self) -> usize {
         self.robot_triangles
