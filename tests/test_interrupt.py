@@ -123,6 +123,33 @@ def test_a_stop_flag_ends_plan_and_plan_irrt_from_another_thread():
         assert r.status == "stopped" and r.iterations > 0 and not r.solved
 
 
+def test_run_turns_the_first_ctrl_c_into_the_stop_flag_and_the_second_into_keyboard_interrupt():
+    from irrt import interrupt
+
+    previous = signal.getsignal(signal.SIGINT)
+    released = threading.Event()
+
+    def ctrl_c_then_wait(times: int):
+        def work():
+            for _ in range(times):
+                signal.raise_signal(signal.SIGINT)  # handled by the main thread, waiting in run()
+                deadline = time.monotonic() + SAFETY
+                while not interrupt.requested() and time.monotonic() < deadline:
+                    time.sleep(0.01)
+            if times > 1:
+                released.wait(SAFETY)
+            return interrupt.requested()
+
+        return work
+
+    assert interrupt.run(ctrl_c_then_wait(1)) is True and interrupt.requested()
+    assert interrupt.run(lambda: interrupt.requested()) is False  # each run starts un-interrupted
+    with pytest.raises(KeyboardInterrupt):
+        interrupt.run(ctrl_c_then_wait(2))
+    released.set()
+    assert signal.getsignal(signal.SIGINT) is previous  # the handler is only installed while work runs
+
+
 def parse_ompl_log(text: str) -> dict[str, list[list[str]]]:
     """Planner name -> run rows, read with the layout OMPL's statistics script expects (asserting it)."""
     lines = text.splitlines()

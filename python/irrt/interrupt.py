@@ -51,11 +51,14 @@ def _handle(signum: int, frame: Any) -> None:
 def run(fn: Callable[..., T], *args: Any) -> T:
     """``fn(*args)`` in a helper thread, with the first Ctrl-C setting :data:`STOP`.
 
-    Returns what ``fn`` returns and re-raises what it raises. Outside the
-    main thread (no signal can be handled there) it simply calls ``fn``.
+    Returns what ``fn`` returns and re-raises what it raises; :data:`STOP`
+    stays set afterwards, for the caller to see (:func:`requested`), and is
+    cleared when the next :func:`run` starts. Outside the main thread (no
+    signal can be handled there) it simply calls ``fn``.
     """
     if threading.current_thread() is not threading.main_thread():
         return fn(*args)
+    STOP.clear()  # an earlier Ctrl-C in this process (an in-process caller of the CLI) is not this work's
     box: dict[str, Any] = {}
 
     def work() -> None:
@@ -68,7 +71,8 @@ def run(fn: Callable[..., T], *args: Any) -> T:
     previous = signal.signal(signal.SIGINT, _handle)
     try:
         thread.start()
-        thread.join()  # interrupted by each signal to run the handler, then waits on
+        while thread.is_alive():  # a signal the kernel gave another thread is handled at the next wake-up
+            thread.join(0.1)
     finally:
         signal.signal(signal.SIGINT, previous)
     if "error" in box:

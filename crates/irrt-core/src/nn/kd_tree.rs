@@ -33,10 +33,6 @@ impl KdTree {
         self.ids.len()
     }
 
-    pub fn is_empty(&self) -> bool {
-        self.ids.is_empty()
-    }
-
     /// Builds from rows `emb` (`ids.len() * m` values) belonging to `ids`.
     pub fn build(ids: &[u32], emb: &[f64], m: usize) -> KdTree {
         let n = ids.len();
