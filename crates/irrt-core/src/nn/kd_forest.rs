@@ -75,19 +75,34 @@ impl KdForest {
             }
             ((from as u32..to as u32).collect::<Vec<u32>>(), emb)
         };
+        // Slot j holds digit j of `count / BUFFER` in base RADIX times
+        // `BUFFER · RADIX^j` points, the oldest in the highest slot.
         let full = count / BUFFER;
-        f.trees = vec![KdTree::default(); (usize::BITS - full.leading_zeros()) as usize];
+        let mut unit = vec![BUFFER];
+        while unit.last().is_some_and(|&u| u * RADIX <= full * BUFFER) {
+            unit.push(unit[unit.len() - 1] * RADIX);
+        }
+        f.trees = vec![KdTree::default(); unit.len()];
         let mut start = 0;
-        for j in (0..f.trees.len()).rev().filter(|j| full >> j & 1 == 1) {
-            let (ids, emb) = embed(&f, start, start + (BUFFER << j));
-            f.trees[j] = KdTree::build(&ids, &emb, f.m);
-            start += BUFFER << j;
+        for j in (0..unit.len()).rev() {
+            let size = (full * BUFFER / unit[j]) % RADIX * unit[j];
+            if size > 0 {
+                let (ids, emb) = embed(&f, start, start + size);
+                f.trees[j] = KdTree::build(&ids, &emb, f.m);
+                start += size;
+            }
         }
         (f.buf_ids, f.buf_emb) = embed(&f, start, count);
         f.buf_ids.reserve(BUFFER);
         f.buf_emb.reserve(BUFFER * f.m);
         f.len = count;
         f
+    }
+
+    /// Points per slot, smallest slot first (for tests of the layout).
+    #[cfg(test)]
+    pub(crate) fn slot_sizes(&self) -> Vec<usize> {
+        self.trees.iter().map(KdTree::len).collect()
     }
 
     /// Bytes of heap memory held, for reporting (per point: `8 m + 4` plus

@@ -270,3 +270,27 @@ fn nn_throughput_se3_100k() {
     println!("k=10:    kd {kd10:.0} q/s, linear {lin10:.0} q/s ({:.0}x)", kd10 / lin10);
     println!("memory: {:.1} bytes/point (sink {sink})", kd.heap_bytes() as f64 / n as f64);
 }
+
+#[test]
+fn restoring_all_points_at_once_gives_the_incremental_layout() {
+    let s = Space::se3([-1.0; 3], [1.0; 3]).unwrap();
+    let len = s.state_len();
+    let mut rng = Rng::seed_from_u64(7);
+    let n = 9_000;
+    let mut states = vec![0.0; n * len];
+    for i in 0..n {
+        s.sample_uniform(&mut rng, &mut states[i * len..(i + 1) * len]);
+    }
+    let mut kd = KdForest::new(&s);
+    for i in 0..n {
+        kd.add(i as u32, &states, &s);
+        let count = i + 1;
+        if [1, 31, 32, 33, 127, 128, 129, 500, 512, 2047, 2048, 4000, 8191, 8192, 9000].contains(&count) {
+            let restored = KdForest::with_points(&s, &states, count);
+            let (a, b) = (kd.slot_sizes(), restored.slot_sizes());
+            let trim = |v: &[usize]| v.iter().rposition(|&x| x > 0).map_or(vec![], |k| v[..=k].to_vec());
+            assert_eq!(trim(&a), trim(&b), "{count} points");
+            assert_eq!(restored.len(), count);
+        }
+    }
+}
