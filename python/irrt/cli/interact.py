@@ -18,19 +18,24 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         "Every planner run records the user's trace (docs/trace.md) for `irrt plan --user-trace`.",
     )
     p.add_argument("problem", help="an OMPL.app .cfg file, a .toml scene file or a built-in scene name")
-    p.add_argument("--host", default="127.0.0.1", help="address to listen on (default 127.0.0.1: this machine only)")
+    p.add_argument("--host", default="127.0.0.1", help="address to listen on (default 127.0.0.1: this machine only; "
+                   "another needs --allow-remote)")  # fmt: skip
+    p.add_argument("--allow-remote", action="store_true", help="let --host and --udp-host be addresses other machines "
+                   "reach (there is no authentication: anyone who reaches them can drive the session)")  # fmt: skip
     p.add_argument("--port", type=number(int), default=8080, help="HTTP port of the viewer (default 8080; 0: any free port)")
     p.add_argument("--device", default="viewer", help=f"user input: {', '.join(DEVICES)} (default viewer)")
     p.add_argument("--seed", type=number(int), default=0)
     p.add_argument("--time-limit", type=number(float, positive=True), default=None, help="seconds per planner run (default: until stopped)")
     p.add_argument("--max-nodes", type=number(int, positive=True), default=None, help="stop a run at this many nodes")
-    p.add_argument("--record-dir", default="traces", metavar="DIR", help="folder for the trace files and saved sessions (default ./traces)")
-    p.add_argument("--no-record", action="store_true", help="do not record the user's trace")
+    p.add_argument("--out", "--record-dir", dest="out", metavar="DIR", help="the session's output folder: each run's "
+                   "trace, saved sessions, exported paths; the viewer writes nowhere else (default "
+                   "sessions/PROBLEM-YYYYmmdd-HHMMSS, new for each session)")  # fmt: skip
+    p.add_argument("--no-record", action="store_true", help="do not record the user's trace (saves and exports still go to --out)")
     p.add_argument("--duration", type=number(float, positive=True), default=None, help="close the session after this many seconds")
     d = p.add_argument_group("devices")
     d.add_argument("--autopilot-path", metavar="NAME", help="autopilot: the scene's user path to follow (default: its first)")
     d.add_argument("--autopilot-speed", type=number(float, positive=True), help="autopilot: C-space distance per second (default 2%% of the extent)")
-    d.add_argument("--udp-host", default="127.0.0.1", help="udp: address to listen on (default 127.0.0.1)")
+    d.add_argument("--udp-host", default="127.0.0.1", help="udp: address to listen on (default 127.0.0.1; another needs --allow-remote)")
     d.add_argument("--udp-port", type=number(int), default=5005, help="udp: port to listen on (default 5005)")
     d.add_argument("--force-gain", type=number(float), default=1.0, help="udp: force sent = gain · Fa (default 1.0)")
     d.add_argument("--spacemouse-speed", type=number(float, positive=True), help="spacemouse: full-deflection speed, units/s")
@@ -49,15 +54,22 @@ def run(args: argparse.Namespace) -> int:
     from irrt.cli.plan import irrt_from_args
     from irrt.devices import DEVICES, DeviceOptions
     from irrt.errors import InputError
+    from irrt.listen import check_host
     from irrt.problem import Problem
     from irrt.viewer import AppConfig, InteractiveApp
+    from irrt.viewer.outdir import default_folder
 
     if args.device not in DEVICES:  # before loading anything: one line, exit 2
         raise InputError(f"unknown device {args.device!r} (known: {', '.join(DEVICES)})", field="--device")
     if args.user_path is not None or getattr(args, "user_trace", None) is not None:
         raise InputError("interact takes its user from --device (use --device autopilot --autopilot-path NAME)", field="--user-path")
     session_run.check_resume(args)
+    hosts = [("--host", args.host)] + ([("--udp-host", args.udp_host)] if args.device == "udp" else [])
+    for warning in [check_host(host, args.allow_remote, option) for option, host in hosts]:  # before loading anything
+        if warning:
+            print(f"irrt: warning: {warning}", file=sys.stderr, flush=True)
     problem = Problem.load(args.problem)
+    out = args.out or default_folder(problem.name)
     planner, _ = irrt_from_args(args, problem)
     config = AppConfig(
         problem=problem,
@@ -68,6 +80,7 @@ def run(args: argparse.Namespace) -> int:
             autopilot_path=args.autopilot_path,
             autopilot_speed=args.autopilot_speed,
             udp_host=args.udp_host,
+            allow_remote=args.allow_remote,
             udp_port=args.udp_port,
             force_gain=args.force_gain,
             spacemouse_speed=args.spacemouse_speed,
@@ -75,7 +88,9 @@ def run(args: argparse.Namespace) -> int:
         ),
         host=args.host,
         port=args.port,
-        record_dir=None if args.no_record else args.record_dir,
+        record_dir=out,
+        record=not args.no_record,
+        allow_remote=args.allow_remote,
         time_limit=args.time_limit,
         max_nodes=args.max_nodes,
         resume=args.resume,
@@ -87,8 +102,7 @@ def run(args: argparse.Namespace) -> int:
             saved = app.session.saved
             print(f"continuing {args.resume} (saved at iteration {saved.iterations}, {saved.nodes} nodes)", flush=True)
         print(f"open {app.url}  (Ctrl-C to stop)", flush=True)
-        if config.record_dir is not None:
-            print(f"recording user traces in {config.record_dir}/", flush=True)
+        print(f"files go to {app.out}/" + ("" if config.record else " (user traces not recorded)"), flush=True)
         app.wait(args.duration)
     except KeyboardInterrupt:
         pass

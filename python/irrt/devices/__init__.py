@@ -29,6 +29,8 @@ class DeviceOptions:
     autopilot_path: str | None = None
     autopilot_speed: float | None = None
     udp_host: str = "127.0.0.1"
+    #: Let ``udp_host`` be an address other machines reach (``--allow-remote``; see :mod:`irrt.listen`).
+    allow_remote: bool = False
     udp_port: int = 5005
     force_gain: float = 1.0
     spacemouse_speed: float | None = None
@@ -64,7 +66,8 @@ def make_device(name: str, problem: Problem, metric: Metric, options: DeviceOpti
     if name == "udp":
         from irrt.devices.udp import UdpDevice
 
-        return UdpDevice(metric.state_len, metric.dimension, host=options.udp_host, port=options.udp_port, gain=options.force_gain)
+        return UdpDevice(metric.state_len, metric.dimension, host=options.udp_host, port=options.udp_port, gain=options.force_gain,
+                         allow_remote=options.allow_remote)  # fmt: skip
     raise InputError(f"unknown device {name!r} (known: {', '.join(DEVICES)})", field="--device")
 
 

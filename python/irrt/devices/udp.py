@@ -36,6 +36,7 @@ import numpy as np
 from irrt.devices.base import Device
 from irrt.devices.link import UserLink
 from irrt.errors import InputError, IrrtError
+from irrt.listen import check_host
 
 MAGIC = b"IRRT"
 VERSION = 1
@@ -112,7 +113,9 @@ class UdpDevice(Device):
     name = "udp"
     gives_force = True
 
-    def __init__(self, state_len: int, dimension: int, *, host: str = "127.0.0.1", port: int = 5005, gain: float = 1.0, quiet_s: float = 0.25, lost_s: float = 1.0) -> None:
+    def __init__(self, state_len: int, dimension: int, *, host: str = "127.0.0.1", port: int = 5005, gain: float = 1.0, quiet_s: float = 0.25, lost_s: float = 1.0,
+                 allow_remote: bool = False) -> None:  # fmt: skip
+        check_host(host, allow_remote, "--udp-host")  # another machine's driver only when asked for (irrt.listen)
         self.state_len, self.dimension = state_len, dimension
         self.gain = float(gain)
         self.quiet_s = quiet_s

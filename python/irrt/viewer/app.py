@@ -16,9 +16,7 @@ Three loops, each in its own thread, none waiting for another:
 
 from __future__ import annotations
 
-import datetime as _dt
 import errno
-import os
 import socket
 import threading
 import time
@@ -32,10 +30,12 @@ from irrt.devices.autopilot import AutopilotDevice
 from irrt.devices.viewer import ViewerDevice
 from irrt.errors import InputError, IrrtError
 from irrt.interactive import IRRT, Session
+from irrt.listen import check_host
 from irrt.problem import Problem
 from irrt.session_file import SUFFIX as SESSION_SUFFIX
 from irrt.trace import TraceHeader, TraceWriter
 from irrt.viewer.forces import ForcesLayer
+from irrt.viewer.outdir import OutputFolder, safe_name, stamp
 from irrt.viewer.panel import Panel, describe
 from irrt.viewer.playback import PathLayer, path_text
 from irrt.viewer.readout import Readout
@@ -54,9 +54,13 @@ class AppConfig:
     device_options: DeviceOptions = field(default_factory=DeviceOptions)
     host: str = "127.0.0.1"
     port: int = 8080
-    #: Folder for the trace files (one per planner run); None: do not record.
-    #: "Save session" writes there too (else in the current folder).
+    #: The session's output folder (:mod:`irrt.viewer.outdir`): the trace of each planner run (when
+    #: ``record``), saved sessions and exported ``.path`` files; the viewer writes nowhere else.
+    #: None: it writes no file (Export .path then only downloads).
     record_dir: str | None = "traces"
+    record: bool = True
+    #: Let ``host`` be an address other machines reach (``--allow-remote``; see :mod:`irrt.listen`).
+    allow_remote: bool = False
     #: A saved session (docs/session-format.md) the first run continues; its
     #: parameters and seed replace ``planner`` and ``seed``, the device is its user.
     resume: str | None = None
@@ -95,7 +99,9 @@ class InteractiveApp:
         self.metric = Metric(p)
         self.planner = c.planner
         sigma, _, _ = c.planner.native(c.seed).resolved(p.native)
+        check_host(c.host, c.allow_remote, "--host")
         check_port(c.host, c.port)
+        self.out = OutputFolder(c.record_dir) if c.record_dir is not None else None
         self.device = make_device(c.device, p, self.metric, c.device_options)  # bad device: InputError before any server
         try:
             self.server = viser.ViserServer(host=c.host, port=c.port, verbose=False)
@@ -113,7 +119,8 @@ class InteractiveApp:
         self.forces = ForcesLayer(self.server, self.metric, size=size, overlay_z=z)
         self.path = PathLayer(self.server, p, self.metric, size=size, overlay_z=z)
         autopilot = self.device.speed if isinstance(self.device, AutopilotDevice) else None
-        self.panel = Panel(self.server, self, c.planner, sigma, space=p.space, device=c.device, autopilot_speed=autopilot, extent=p.maximum_extent)
+        self.panel = Panel(self.server, self, c.planner, sigma, space=p.space, device=c.device, autopilot_speed=autopilot, extent=p.maximum_extent,
+                           out_dir=None if self.out is None else str(self.out))  # fmt: skip
         self.readout = Readout()
         if isinstance(self.device, ViewerDevice):
             self.scene.on_pose(self.device.set_pose)
@@ -149,8 +156,8 @@ class InteractiveApp:
         session = (resumed or Session(self.problem, planner, seed=c.seed, time_limit=c.time_limit, max_nodes=c.max_nodes)).start()
         self.runs += 1
         recorder = None
-        if c.record_dir is not None:
-            path = self._run_file(c.record_dir, ".trace")
+        if self.out is not None and c.record:
+            path = self.out.file(self._run_name(), ".trace")
             header = TraceHeader(
                 problem=self.problem.name,
                 source=self.problem.source,
@@ -175,10 +182,9 @@ class InteractiveApp:
         self._shown_paused, self._shown_text, self._shown_status = False, "", ""
         self._pending: dict[str, Any] | None = None
 
-    def _run_file(self, folder: str, suffix: str) -> str:
-        """A file of this run in ``folder``: ``PROBLEM-YYYYmmdd-HHMMSS-runN<suffix>``."""
-        stamp = _dt.datetime.now().strftime("%Y%m%d-%H%M%S")
-        return os.path.join(folder, f"{self.problem.name}-{stamp}-run{self.runs}{suffix}")
+    def _run_name(self) -> str:
+        """The panel's file name, else ``PROBLEM-YYYYmmdd-HHMMSS-runN`` (sanitised by the output folder)."""
+        return self.panel.file_name.value.strip() or f"{self.problem.name}-{stamp()}-run{self.runs}"
 
     def _end_run(self) -> None:
         session, recorder = self.session, self.link.detach()
@@ -314,11 +320,21 @@ class InteractiveApp:
         with self._lock:
             if self.path.path is None:
                 return "no path yet"
-            name = f"{self.problem.name}-run{self.runs}{'-simplified' if self.path.simplified else ''}.path"
-            text = path_text(self.path.path)
+            auto = f"{self.problem.name}-run{self.runs}{'-simplified' if self.path.simplified else ''}"
+            name = safe_name(self.panel.file_name.value.strip() or auto) + ".path"
+            text, n = path_text(self.path.path), len(self.path.path)
+        saved = ""
+        if self.out is not None:  # a copy in the output folder, under the same (sanitised) name
+            try:
+                path = self.out.file(name[: -len(".path")], ".path")
+                with open(path, "w", encoding="utf-8") as fh:
+                    fh.write(text)
+                saved = f", saved `{path}`"
+            except (OSError, IrrtError) as e:
+                saved = f", **not saved:** {e}"
         if client is not None:
             client.send_file_download(name, text.encode("utf-8"))
-        return f"exported {name} ({len(self.path.path)} states)"
+        return f"exported {name} ({n} states){saved}"
 
     def save_session(self) -> str:
         """Save session: the run as it is now (tree, user, parameters; docs/session-format.md) into the trace
@@ -327,10 +343,10 @@ class InteractiveApp:
             session = self.session
             if session is None:
                 return "no session"
-            folder = self.config.record_dir or "."
-            path = self._run_file(folder, SESSION_SUFFIX)
+            if self.out is None:
+                return "**not saved:** no output folder (irrt interact --out DIR)"
         try:  # not under the lock: the viewer goes on drawing meanwhile
-            os.makedirs(folder, exist_ok=True)
+            path = self.out.file(self._run_name(), SESSION_SUFFIX)
             info = session.save(path)
         except (OSError, IrrtError) as e:
             return f"**not saved:** {e}"

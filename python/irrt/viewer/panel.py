@@ -58,7 +58,8 @@ class Actions(Protocol):
 class Panel:
     """Builds the GUI once; :meth:`planner` reads the parameters for the next run."""
 
-    def __init__(self, server: viser.ViserServer, actions: Actions, planner: IRRT, sigma: float, *, space: str, device: str, autopilot_speed: float | None, extent: float) -> None:
+    def __init__(self, server: viser.ViserServer, actions: Actions, planner: IRRT, sigma: float, *, space: str, device: str, autopilot_speed: float | None, extent: float,
+                 out_dir: str | None = None) -> None:  # fmt: skip
         gui = server.gui
         self.server = server
         self.actions = actions
@@ -73,6 +74,9 @@ class Panel:
             self.pending = gui.add_markdown(APPLIES)
             self.pause = gui.add_button("Pause", icon=viser.Icon.PLAYER_PAUSE, hint="pause or resume the planner (space)")
             self.reset = gui.add_button("Reset tree", icon=viser.Icon.REFRESH, color="red", hint="start a new run with these parameters")
+            where = f"files go to `{out_dir}`" if out_dir else "_no output folder: nothing is saved_"
+            self.file_name = gui.add_text("file name", "", hint=f"for Save session and Export .path ({where.strip('_')}); empty: automatic")
+            self.files = gui.add_markdown(where)
             self.save = gui.add_button("Save session", icon=viser.Icon.DEVICE_FLOPPY, hint="save this run to continue it later (irrt interact --resume FILE)")
             self.save_note = gui.add_markdown("")
         with gui.add_folder("Readout"):
