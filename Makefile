@@ -2,6 +2,7 @@
 #   make demo    set up, then the interactive session on the labyrinth (prints the viewer's URL)
 #   make test    set up, then cargo test + pytest
 #   make bench   set up, then the benchmarks against OMPL + FCL (when built)
+#   make fuzz    set up, then coverage-guided fuzzing of every parser (fuzz/README.md; not part of make test)
 
 PYTHON ?= python3
 VENV := .venv
@@ -11,7 +12,7 @@ STAMP := $(VENV)/.deps-stamp
 EXT_STAMP := $(VENV)/.ext-stamp
 RUST_SOURCES := $(shell find crates -name '*.rs' -o -name Cargo.toml) Cargo.toml Cargo.lock
 
-.PHONY: setup demo test test-rust test-python bench clean
+.PHONY: setup demo test test-rust test-python bench fuzz clean
 
 setup: $(EXT_STAMP)
 
@@ -43,6 +44,13 @@ test-python: setup
 bench: setup
 	$(PY) benchmarks/collision_throughput.py
 	$(PY) benchmarks/planners.py
+
+FUZZ_SECONDS ?= 180
+FUZZ_TARGETS ?= cfg scene pathfile mesh_stl mesh_obj mesh_ply mesh_glb mesh_dae udp
+fuzz: setup
+	$(PY) scripts/deps.py fuzz > $(VENV)/requirements-fuzz.txt
+	$(PIP) install -q -r $(VENV)/requirements-fuzz.txt
+	for t in $(FUZZ_TARGETS); do $(PY) fuzz/run.py $$t --seconds $(FUZZ_SECONDS) || exit 1; done
 
 clean:
 	rm -rf $(VENV) target

@@ -23,11 +23,11 @@ TYPES = ['"box"', '"cylinder"', '"extrusion"', '"mesh"', '"triangles"', '"sphere
 def generated_scene(draw: st.DrawFn) -> bytes:
     """The SE(3) seed with extra parts of random keys and values, and random top-level values."""
     text = seeds.SCENE_TOML
-    for key in draw(st.lists(st.sampled_from(["start", "goal", "resolution", "rotation_weight", "goal_threshold"]), max_size=2)):
+    for key in draw(st.lists(st.sampled_from(["space", "start", "goal", "resolution", "rotation_weight", "goal_threshold"]), max_size=2)):
         text = "\n".join(f"{key} = {draw(VALUES)}" if line.startswith(f"{key} =") else line for line in text.split("\n"))
     for _ in range(draw(st.integers(0, 3))):
         table = draw(st.sampled_from(["robot", "obstacles"]))
-        body = [f"type = {draw(st.sampled_from(TYPES))}"]
+        body = [f"type = {draw(st.one_of(st.sampled_from(TYPES), VALUES, st.just('{dae = 1}')))}"]
         body += [f"{k} = {draw(VALUES)}" for k in draw(st.lists(st.sampled_from(PART_KEYS[1:]), max_size=4, unique=True))]
         text = text.replace("[user_paths]", f"[[{table}]]\n" + "\n".join(body) + "\n\n[user_paths]")
     return text.encode()
@@ -56,6 +56,17 @@ def test_a_scene_file_that_is_not_utf8_is_an_input_error(ws):
     with pytest.raises(InputError, match="not UTF-8") as e:
         read_scene(path)
     assert e.value.file == path
+
+
+@pytest.mark.parametrize(("old", "new", "field"), [('type = "box"\nsize', 'type.dae = "x"\nsize', "robot[0].type"),
+                                                   ('type = "box"\nsize', "type = [1]\nsize", "robot[0].type"),
+                                                   ('space = "se3"', "space = {a = 1}", "space")])  # fmt: skip
+def test_a_table_or_array_where_a_name_belongs_is_an_input_error(ws, old, new, field):
+    """Found by atheris: `type.dae = ...` makes `type` a table, and `kind not in SCHEMA` raised TypeError (unhashable)."""
+    path = scene_with(ws, old, new)
+    with pytest.raises(InputError, match="must be") as e:
+        read_scene(path)
+    assert (e.value.file, e.value.field) == (path, field)
 
 
 def test_a_resolution_below_the_minimum_is_refused(ws):

@@ -100,21 +100,17 @@ fn normalise_rotation(si: &SpaceInformation, s: &mut [f64]) {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::collision::{Bvh, TriMesh};
     use crate::space::Space;
-    use crate::validity::StateValidityChecker;
-
-    struct Free;
-    impl StateValidityChecker for Free {
-        fn is_collision_free(&self, _: &[f64]) -> bool {
-            true
-        }
-    }
+    use crate::validity::RigidBodyChecker;
 
     /// A huge or tiny (finite) quaternion normalises to the rotation it
     /// stands for, not to zero (its squares would overflow or underflow).
     #[test]
     fn huge_and_tiny_quaternions_normalise_to_their_rotation() {
-        let si = Arc::new(SpaceInformation::new(Space::se3([-1.0; 3], [1.0; 3]).unwrap_or_else(|e| panic!("{e}")), Arc::new(Free), 0.01));
+        let ok = |r: Result<Bvh>| r.unwrap_or_else(|e| panic!("{e}"));
+        let nothing = RigidBodyChecker::new(ok(Bvh::build(&TriMesh::default(), "robot")), ok(Bvh::build(&TriMesh::default(), "env")), false);
+        let si = Arc::new(SpaceInformation::new(Space::se3([-1.0; 3], [1.0; 3]).unwrap_or_else(|e| panic!("{e}")), Arc::new(nothing), 0.01));
         for (q, unit) in [([1e200, 0.0, 0.0, 0.0], [1.0, 0.0, 0.0, 0.0]), ([0.0, 0.0, -3e-200, 4e-200], [0.0, 0.0, -0.6, 0.8]), ([0.0, 0.0, 0.0, 2.0], [0.0, 0.0, 0.0, 1.0])] {
             let start = [0.0, 0.0, 0.0, q[0], q[1], q[2], q[3]].to_vec();
             let p = Problem::new(si.clone(), start.clone(), start, 0.0).unwrap_or_else(|e| panic!("{e}"));

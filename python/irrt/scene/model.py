@@ -185,7 +185,7 @@ class Scene:
     def check_shape(self) -> None:
         """Sizes and values of bounds, start, goal, weights and user paths (InputError naming the field)."""
         src, n, k = self.source, self.state_len, 2 if self.space == "se2" else 3
-        if self.space not in STATE_LEN:
+        if not isinstance(self.space, str) or self.space not in STATE_LEN:
             raise InputError(f"must be 'se2' or 'se3', got {self.space!r}", file=src, field="space")
         for key in ("bounds_low", "bounds_high"):
             v = getattr(self, key)

@@ -82,7 +82,7 @@ class Part:
     def make(cls, table: dict[str, Any], base_dir: str = ".") -> Part:
         """A part from a scene-file table (``type`` plus keys); PartError names a bad key."""
         kind = table.get("type")
-        if kind not in SCHEMA:
+        if not isinstance(kind, str) or kind not in SCHEMA:  # a table or an array is no type (nor hashable)
             got = "missing" if "type" not in table else f"got {kind!r}"
             raise PartError("type", f"{got}: must be one of {', '.join(SCHEMA)}")
         allowed = set(SCHEMA[kind]) | set(POSE_KEYS) | {"type", "name"}

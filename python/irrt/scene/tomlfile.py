@@ -56,7 +56,7 @@ def read_scene(path: str | os.PathLike[str]) -> Scene:
         if key not in TOP_KEYS:
             raise fail(key, f"unknown key (allowed: {', '.join(TOP_KEYS)})")
     space = doc.get("space")
-    if space not in STATE_LEN:
+    if not isinstance(space, str) or space not in STATE_LEN:  # a table or an array is no space (nor hashable)
         raise fail("space", f"must be \"se2\" or \"se3\", got {space!r}" if "space" in doc else "missing (\"se2\" or \"se3\")")
     dims = 2 if space == "se2" else 3
     bounds = doc.get("bounds")

@@ -142,34 +142,35 @@ proptest! {
     }
 }
 
+/// `Bvh::build` refuses `m` with InvalidMesh naming "env" and saying each of `says`.
+fn refused(m: &TriMesh, says: &[&str]) {
+    match Bvh::build(m, "env") {
+        Err(IrrtError::InvalidMesh { name, message }) => {
+            assert_eq!(name, "env");
+            assert!(says.iter().all(|s| message.contains(s)), "{message}");
+        }
+        other => panic!("expected InvalidMesh for {m:?}, got {other:?}"),
+    }
+}
+
+fn with_coordinate(c: f64) -> TriMesh {
+    TriMesh::new(vec![[0.0; 3], [1.0, 0.0, 0.0], [0.0, c, 1.0]], vec![[0, 1, 2]])
+}
+
 #[test]
 fn non_finite_coordinates_are_refused_when_the_tree_is_built() {
     for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
-        let m = TriMesh::new(vec![[0.0; 3], [1.0, 0.0, bad], [0.0, 1.0, 0.0]], vec![[0, 1, 2]]);
-        match Bvh::build(&m, "robot") {
-            Err(IrrtError::InvalidMesh { name, message }) => {
-                assert_eq!(name, "robot");
-                assert!(message.contains("vertex 1") && message.contains("not finite"), "{message}");
-            }
-            other => panic!("expected InvalidMesh for {bad}, got {other:?}"),
-        }
+        refused(&with_coordinate(bad), &["vertex 2", "not finite"]);
     }
 }
 
 #[test]
 fn coordinates_outside_the_exact_range_are_refused_when_the_tree_is_built() {
-    let tri = |c: f64| TriMesh::new(vec![[0.0; 3], [1.0, 0.0, 0.0], [0.0, c, 1.0]], vec![[0, 1, 2]]);
     for ok in [MAX_COORDINATE, -MAX_COORDINATE, MIN_COORDINATE, -MIN_COORDINATE, 0.0, -0.0] {
-        assert!(Bvh::build(&tri(ok), "env").is_ok(), "{ok} is in range");
+        assert!(Bvh::build(&with_coordinate(ok), "env").is_ok(), "{ok} is in range");
     }
     for bad in [1.0000001 * MAX_COORDINATE, -1e300, 0.9999999 * MIN_COORDINATE, 1e-300, -5e-324] {
-        match Bvh::build(&tri(bad), "env") {
-            Err(IrrtError::InvalidMesh { name, message }) => {
-                assert_eq!(name, "env");
-                assert!(message.contains("vertex 2") && message.contains("1e50"), "{message}");
-            }
-            other => panic!("expected InvalidMesh for {bad}, got {other:?}"),
-        }
+        refused(&with_coordinate(bad), &["vertex 2", "1e50"]);
     }
 }
 
