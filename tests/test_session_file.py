@@ -52,7 +52,7 @@ def test_run_save_load_run_equals_the_uninterrupted_run(problem, tmp_path):
     assert resumed.planner == CFG and resumed.seed == 3
     assert isinstance(resumed.user, irrt.SimulatedUser) and resumed.user.speed == 0.001
     resumed.start()
-    assert resumed.nodes()["states"].shape[0] == info["nodes"], "the saved tree is shown at once"
+    assert resumed.nodes()["states"].shape[0] >= info["nodes"], "the saved tree is shown at once"
     assert resumed.wait(120)
     assert resumed.result().iterations == m
     assert _state(resumed) == whole

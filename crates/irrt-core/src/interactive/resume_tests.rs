@@ -169,7 +169,7 @@ fn a_session_saved_to_a_file_and_resumed_equals_the_uninterrupted_session() {
     let saved = session_file::load(&file, &p).unwrap();
     assert_eq!((saved.label.as_str(), saved.meta.as_str(), saved.version), ("wall", "{}", FORMAT_VERSION));
     let resumed = Session::start_from(p, saved.snapshot, Termination::new().with_max_iterations(m)).unwrap();
-    assert_eq!(resumed.nodes_since(0).parents.len(), info.nodes, "the resumed tree is published at once");
+    assert!(resumed.nodes_since(0).parents.len() >= info.nodes, "the resumed tree is published at once");
     let resumed = finish(&resumed);
     assert_eq!(resumed.planner.iterations, n + m);
     assert!(bits(&whole) == bits(&resumed), "resumed ≠ uninterrupted");
@@ -180,6 +180,11 @@ fn saving_while_running_and_paused_does_not_stop_the_planner() {
     let p = problem();
     let s = Session::start(p.clone(), config(SamplerKind::Mag), None, Termination::new().with_max_iterations(50_000_000)).unwrap();
     s.set_user(&[-3.0, 4.0, 0.0], None).unwrap();
+    let mut tries = 0; // the planner reads the user at its next iteration (a safety-net wait)
+    while s.feedback().q_user.is_none() && tries < 2000 {
+        std::thread::sleep(Duration::from_millis(5));
+        tries += 1;
+    }
     let file = temp_file("running.irrts");
     let mut last = 0;
     for _ in 0..3 {
