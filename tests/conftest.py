@@ -1,4 +1,9 @@
-"""Shared fixtures: the OMPL.app benchmark folder (tests skip cleanly without it)."""
+"""Shared fixtures: the OMPL.app benchmark folder (tests skip cleanly without it).
+
+Hypothesis runs derandomized by default, so the suite that gates a merge
+gives the same verdict on every run; `HYPOTHESIS_PROFILE=explore` draws new
+examples (and `make fuzz` runs the coverage-guided targets) to look for bugs.
+"""
 
 from __future__ import annotations
 
@@ -6,6 +11,11 @@ import os
 from pathlib import Path
 
 import pytest
+from hypothesis import settings
+
+settings.register_profile("deterministic", derandomize=True, print_blob=True)
+settings.register_profile("explore", derandomize=False, print_blob=True)
+settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "deterministic"))
 
 OMPLAPP = Path(os.environ.get("IRRT_OMPLAPP", Path(__file__).resolve().parents[2] / "shared" / "benchmarks" / "omplapp"))
 
