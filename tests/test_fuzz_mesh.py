@@ -74,6 +74,18 @@ def test_generated_triangles_load_or_raise_mesh_errors(ws, fmt, mesh):
     run(f"mesh_{'stl' if 'stl' in fmt else fmt}", ws, open(path, "rb").read())
 
 
+@pytest.mark.parametrize("attribute", ['<float_array id="pa" count="99999999999999999999"', '<accessor source="#pa" count="8" stride="99999999999999999999"',
+                                       '<float_array id="pa" count="2147483647"'])  # fmt: skip
+def test_collada_counts_too_large_for_an_int_are_mesh_errors(ws, attribute):
+    """Found by hypothesis: a 20-digit count or stride raised OverflowError (numpy's C long); a 2^31 - 1 one
+    would have allocated 8 GB before finding too few values."""
+    original = attribute.split(" count=")[0] + (' count="24"' if "float_array" in attribute else ' count="8" stride="3"')
+    text = seeds.collada_seeds()[0].decode()
+    assert original in text
+    with pytest.raises(MeshError, match="cannot read COLLADA mesh"):
+        load_mesh(ws.write("count.dae", text.replace(original, attribute).encode()))
+
+
 def test_float32_overflow_is_named_as_such(ws):
     """Found by fuzzing: an OBJ at 1e45 (inside the checker's range, past float32's) said 'NaN or infinite'."""
     v = seeds.CUBE_V.copy()

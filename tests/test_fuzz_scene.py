@@ -69,6 +69,14 @@ def test_a_table_or_array_where_a_name_belongs_is_an_input_error(ws, old, new, f
     assert (e.value.file, e.value.field) == (path, field)
 
 
+def test_a_box_too_small_to_halve_is_an_input_error(ws):
+    """Found by hypothesis: size 5e-324 passed as positive, its half rounded to 0 and geometry.box's ValueError escaped."""
+    path = scene_with(ws, "size = [0.2, 0.2, 0.2]", "size = [5e-324, 0.2, 0.2]")
+    with pytest.raises(InputError, match="low < high") as e:
+        read_scene(path)
+    assert (e.value.file, e.value.field) == (path, "robot[0].size")
+
+
 def test_a_resolution_below_the_minimum_is_refused(ws):
     path = scene_with(ws, "resolution = 0.01", "resolution = 1e-300")
     with pytest.raises(InputError, match=r"must be in \[1e-06, 1\]") as e:

@@ -112,6 +112,8 @@ def parse_floats(text: str, count: int) -> np.ndarray:
     Extra values are ignored and too few raise, as in assimp's ``float_array``.
     """
     s = text.strip(" \t\n\v\f\r")
+    if count > len(s):  # every value takes a character: fail before allocating for a bogus count
+        raise ColladaFormatError(f"expected {count} values in {len(s)} characters")
     tokens = _SEP.split(s, maxsplit=count) if s else []
     if len(tokens) >= count and all(_SIMPLE.fullmatch(t) for t in tokens[:count]):
         return _floats_vectorised(tokens[:count]) if count else np.zeros(0, F32)
@@ -134,6 +136,6 @@ def parse_ints(text: str | None, what: str) -> np.ndarray:
 
 
 def attr_int(el: etree._Element, name: str, default: int = 0) -> int:
-    """An integer attribute as pugixml's as_int reads it (leading digits; else ``default``)."""
+    """An integer attribute as pugixml's as_int reads it (leading digits, clamped to 32 bits; else ``default``)."""
     m = re.match(r"\s*([+-]?\d+)", el.get(name, ""))
-    return int(m.group(1)) if m else default
+    return min(max(int(m.group(1)), -(2**31)), 2**31 - 1) if m else default

@@ -17,6 +17,7 @@ from typing import Any
 
 import numpy as np
 
+from irrt.errors import InputError
 from irrt.geometry import as_polygon, box, cylinder, elliptic_cylinder, extrude, rotation_about, transformed
 from irrt.geometry.primitives import TriangleMesh
 
@@ -109,7 +110,20 @@ class Part:
         return rotation_about(self.axis, math.radians(self.angle_deg))
 
     def mesh(self) -> TriangleMesh:
-        """The part's triangles, posed (a mesh file is read here: MeshError if it cannot be)."""
+        """The part's triangles, posed (a mesh file is read here: MeshError if it cannot be).
+
+        A primitive the geometry refuses (e.g. a size so small that half of it
+        is 0) is a PartError naming its key.
+        """
+        try:
+            return self._mesh()
+        except (PartError, InputError):
+            raise
+        except ValueError as e:
+            key = next((k for k in SCHEMA[self.kind] if k in self.params), "type")
+            raise PartError(key, str(e)) from None
+
+    def _mesh(self) -> TriangleMesh:
         p = self.params
         if self.kind == "box":
             if "size" in p:
