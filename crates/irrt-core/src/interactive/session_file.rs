@@ -93,8 +93,11 @@ pub fn read(path: &Path) -> Result<SavedSession> {
 pub fn write(path: &Path, snapshot: &SessionSnapshot, fingerprint: u64, label: &str, meta: &str) -> Result<u64> {
     let name = path.display().to_string();
     let bytes = encode(snapshot, fingerprint, label, meta);
+    // A name of its own per save, so two saves to one path never share a temporary file.
+    static SAVES: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
+    let k = SAVES.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
     let mut tmp = path.as_os_str().to_owned();
-    tmp.push(format!(".tmp{}", std::process::id()));
+    tmp.push(format!(".tmp{}-{k}", std::process::id()));
     let io = |e: std::io::Error| error(&name, SessionFileIssue::Io, format!("cannot write the session file: {e}"));
     std::fs::write(&tmp, &bytes).map_err(io)?;
     std::fs::rename(&tmp, path).map_err(|e| {
