@@ -11,6 +11,7 @@ another.
 from __future__ import annotations
 
 import faulthandler
+import os
 import sys
 from pathlib import Path
 
@@ -23,10 +24,12 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))  # the repository r
 from fuzz import seeds, targets  # noqa: E402
 
 #: Settings of every fuzz property test: a moderate number of examples (the
-#: long runs are atheris's, fuzz/README.md), no per-example deadline (the
-#: machine may be busy), and no complaint about slow or large inputs.
-FUZZ = settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large,
-                                                                         HealthCheck.function_scoped_fixture])  # fmt: skip
+#: long runs are atheris's, fuzz/README.md; ``IRRT_FUZZ_EXAMPLES=5000
+#: HYPOTHESIS_PROFILE=explore`` makes a long hypothesis run of new examples),
+#: no per-example deadline (the machine may be busy), and no complaint about
+#: slow or large inputs.
+FUZZ = settings(max_examples=int(os.environ.get("IRRT_FUZZ_EXAMPLES", "150")), deadline=None,
+                suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large, HealthCheck.function_scoped_fixture])
 
 NASTY_NUMBERS = ["nan", "NaN", "inf", "-inf", "1e308", "-1e308", "1e400", "1e-300", "5e-324", "1e30", "-1e30", "1e60",
                  "0", "-0", "-1", "1e-7", "99999999999999999999", "0x10", "1_0", "", "abc"]  # fmt: skip

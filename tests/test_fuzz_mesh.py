@@ -71,7 +71,8 @@ def test_generated_triangles_load_or_raise_mesh_errors(ws, fmt, mesh):
         return
     assert in_range, f"{kind}: loaded {v.tolist()}"
     assert len(m.triangles) == len(t) + 2 * (fmt == "obj")  # every triangle kept, zero-area ones too (the OBJ writer adds a quad)
-    run(f"mesh_{'stl' if 'stl' in fmt else fmt}", ws, open(path, "rb").read())
+    with open(path, "rb") as fh:
+        run(f"mesh_{'stl' if 'stl' in fmt else fmt}", ws, fh.read())
 
 
 @pytest.mark.parametrize("attribute", ['<float_array id="pa" count="99999999999999999999"', '<accessor source="#pa" count="8" stride="99999999999999999999"',

@@ -77,6 +77,16 @@ def test_a_box_too_small_to_halve_is_an_input_error(ws):
     assert (e.value.file, e.value.field) == (path, "robot[0].size")
 
 
+@pytest.mark.parametrize(("old", "new", "field"), [("radius = 0.05", "radius = 1e305", "robot[1].radius"),
+                                                   ("[2.0, 2.0], [3.0, 2.0]", "[2.0, 2.0], [3e200, 2.0]", "obstacles[1].polygon")])  # fmt: skip
+def test_huge_outlines_are_input_errors(ws, old, new, field):
+    """Found by atheris: a cylinder of radius 1e305 squared its outline's size in Python floats: OverflowError."""
+    path = scene_with(ws, old, new)
+    with pytest.raises(InputError, match="beyond ±1e\\+50") as e:
+        read_scene(path)
+    assert (e.value.file, e.value.field) == (path, field)
+
+
 def test_a_resolution_below_the_minimum_is_refused(ws):
     path = scene_with(ws, "resolution = 0.01", "resolution = 1e-300")
     with pytest.raises(InputError, match=r"must be in \[1e-06, 1\]") as e:

@@ -11,6 +11,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from irrt.limits import MAX_COORDINATE
+
 #: Relative tolerance (times the squared size of the polygon) under which a
 #: cross product counts as zero: collinear vertices, zero-area polygons.
 _REL_EPS = 1e-12
@@ -35,6 +37,8 @@ def as_polygon(points: object) -> np.ndarray:
         raise ValueError(f"polygon needs at least 3 vertices, got {len(p)}")
     if not np.all(np.isfinite(p)):
         raise ValueError("polygon has NaN or infinite coordinates")
+    if np.abs(p).max() > MAX_COORDINATE:  # also keeps the area test below from overflowing
+        raise ValueError(f"polygon has coordinates beyond ±{MAX_COORDINATE:g} (the collision checker's range)")
     if len(np.unique(p, axis=0)) != len(p):
         raise ValueError("polygon repeats a vertex")
     scale = float(np.ptp(p, axis=0).max()) ** 2

@@ -119,7 +119,7 @@ class Part:
             return self._mesh()
         except (PartError, InputError):
             raise
-        except ValueError as e:
+        except (ValueError, ArithmeticError) as e:  # ArithmeticError: e.g. a square of a huge size
             key = next((k for k in SCHEMA[self.kind] if k in self.params), "type")
             raise PartError(key, str(e)) from None
 
