@@ -20,14 +20,14 @@
 use std::time::Instant;
 
 use super::config::{IrrtConfig, Resolved};
-use super::extend::{ExtensionClass, Extender};
+use super::extend::{Extender, ExtensionClass};
 use super::force::Forces;
 use super::labels::{com_weight, distance_label, NodeStats};
 use super::metric::metric_scale;
 use super::sampler::{Sampler, Shot};
 use super::simulated_user::UserClock;
-use super::UserModel;
 use super::user::{UserInput, UserSlot};
+use super::UserModel;
 use crate::error::Result;
 use crate::motion::MotionValidator;
 use crate::planner::{PlannerResult, Status, Termination, Tree, NO_PARENT};
@@ -209,7 +209,8 @@ impl IrrtPlanner {
         let extent = space.maximum_extent();
         let (tree, stats, dist) = (&self.tree, &self.stats, &self.dist_goal);
         let neighbours = self.l_near.iter().map(|&(id, _)| {
-            let w = com_weight(stats[id as usize].collision_label(), distance_label(f64::from(dist[id as usize]), extent));
+            let w =
+                com_weight(stats[id as usize].collision_label(), distance_label(f64::from(dist[id as usize]), extent));
             (tree.state(id), w)
         });
         self.forces.update_fa(space, &self.scale, &u.q, neighbours, self.config.fa_gain, self.res.fa_saturation);
@@ -221,7 +222,7 @@ impl IrrtPlanner {
         match source {
             UserSource::None => {}
             UserSource::Slot(slot) => {
-                if slot.version() == *seen {
+                if slot.check(self.iterations) == *seen {
                     return;
                 }
                 // A copy per write (at most the device's rate), so a device

@@ -107,7 +107,7 @@ fn a_live_user_still_since_the_save_resumes_exactly() {
     use super::user::{UserInput, UserSlot};
     let live = || {
         let slot = Arc::new(UserSlot::new());
-        slot.write(UserInput { q: vec![2.0, 3.0, 0.4], fu: vec![0.3, -0.2, 0.0] }, 0);
+        slot.write(UserInput { q: vec![2.0, 3.0, 0.4], fu: vec![0.3, -0.2, 0.0] });
         UserSource::Slot(slot)
     };
     let p = problem();

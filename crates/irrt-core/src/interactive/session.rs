@@ -11,8 +11,8 @@
 //! session from such a file's state, which then continues exactly.
 
 use std::panic::{catch_unwind, AssertUnwindSafe};
-use std::sync::atomic::{AtomicBool, AtomicU64, AtomicU8, Ordering};
 use std::path::Path;
+use std::sync::atomic::{AtomicBool, AtomicU64, AtomicU8, Ordering};
 use std::sync::{Arc, Condvar, Mutex, MutexGuard, OnceLock};
 use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
@@ -87,7 +87,12 @@ pub struct SaveInfo {
 
 impl Session {
     /// Builds the planner (errors surface here) and starts its thread.
-    pub fn start(problem: Problem, config: IrrtConfig, user: Option<Box<dyn UserModel>>, ptc: Termination) -> Result<Self> {
+    pub fn start(
+        problem: Problem,
+        config: IrrtConfig,
+        user: Option<Box<dyn UserModel>>,
+        ptc: Termination,
+    ) -> Result<Self> {
         Self::start_with_fault(problem, config, user, ptc, None)
     }
 
@@ -180,7 +185,7 @@ impl Session {
                 v
             }
         };
-        self.shared.user.write(UserInput { q, fu }, self.shared.iterations.load(Ordering::Acquire));
+        self.shared.user.write(UserInput { q, fu });
         Ok(())
     }
 

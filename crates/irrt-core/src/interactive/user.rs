@@ -4,6 +4,14 @@
 //! planner reads it at every iteration. The slot is a tiny critical section
 //! (a mutex held only to copy two short vectors) plus a version counter, so
 //! the planner takes the lock only when something new was written.
+//!
+//! Latency is measured exactly: at every iteration the planner publishes the
+//! iteration count at which it checks the slot (`check`), and a write stamps
+//! itself with the latest such count *after* bumping the version, both
+//! sequentially consistent. If a check misses a write, that check precedes
+//! the write's stamp in the single order of SeqCst operations, so the stamp
+//! is at least that check's count and the next check (one iteration later)
+//! reports a latency of at most 1; a check that sees the write reports 0 or 1.
 
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::Mutex;
@@ -19,9 +27,11 @@ pub struct UserInput {
 /// The latest user input, shared between the two loops.
 #[derive(Debug, Default)]
 pub struct UserSlot {
-    /// The input and the planner's iteration count when it was written.
+    /// The input and the planner's latest check count when it was written.
     latest: Mutex<Option<(UserInput, u64)>>,
     version: AtomicU64,
+    /// Completed iterations at the planner's latest `check`.
+    checked: AtomicU64,
 }
 
 impl UserSlot {
@@ -29,14 +39,24 @@ impl UserSlot {
         Self::default()
     }
 
-    /// Called by the interaction loop (any thread); `stamp`: the planner's
-    /// completed iterations at the time of writing (to measure latency).
-    pub fn write(&self, input: UserInput, stamp: u64) {
+    /// Called by the interaction loop (any thread).
+    pub fn write(&self, input: UserInput) {
         // A poisoned lock only means a writer panicked mid-copy; the value
         // is replaced whole, so keep going.
         let mut g = self.latest.lock().unwrap_or_else(|e| e.into_inner());
+        self.version.fetch_add(1, Ordering::SeqCst);
+        // Stamped after the version bump (see the module doc); the planner
+        // reads input and stamp under this lock, so it sees both.
+        let stamp = self.checked.load(Ordering::SeqCst);
         *g = Some((input, stamp));
-        self.version.fetch_add(1, Ordering::Release);
+    }
+
+    /// The planner's check at the start of an iteration, `iterations`
+    /// completed: records the count for writers' stamps, returns the version.
+    #[inline]
+    pub fn check(&self, iterations: u64) -> u64 {
+        self.checked.store(iterations, Ordering::SeqCst);
+        self.version.load(Ordering::SeqCst)
     }
 
     /// Removes the user (the planner falls back to uniform sampling).
@@ -83,7 +103,8 @@ mod tests {
         let mut view = None;
         seen = slot.read_if_newer(seen, &mut view).0;
         assert!(view.is_none());
-        slot.write(UserInput { q: vec![1.0, 2.0, 3.0], fu: vec![0.0; 3] }, 17);
+        assert_eq!(slot.check(17), seen);
+        slot.write(UserInput { q: vec![1.0, 2.0, 3.0], fu: vec![0.0; 3] });
         let (v1, stamp) = slot.read_if_newer(seen, &mut view);
         assert!(v1 > seen);
         assert_eq!(stamp, 17);
