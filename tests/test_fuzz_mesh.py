@@ -87,6 +87,18 @@ def test_collada_counts_too_large_for_an_int_are_mesh_errors(ws, attribute):
         load_mesh(ws.write("count.dae", text.replace(original, attribute).encode()))
 
 
+def test_nested_instances_that_expand_exponentially_are_refused(ws):
+    """Found while reviewing the COLLADA reader after the fuzz findings: each library node instancing the next
+    twice doubles the scene at each level; 12 levels took 7 s, 30 would never end. Capped at MAX_NODES."""
+    depth = 20
+    lib = "".join(f'<node id="n{i}"><instance_node url="#n{i + 1}"/><instance_node url="#n{i + 1}"/></node>' for i in range(depth))
+    lib += f'<node id="n{depth}"><instance_geometry url="#g"/></node>'
+    text = seeds.collada_seeds()[0].decode().replace("<library_visual_scenes>", f"<library_nodes>{lib}</library_nodes><library_visual_scenes>")
+    text = text.replace('<instance_geometry url="#g"/></node></visual_scene>', '<instance_node url="#n0"/></node></visual_scene>')
+    with pytest.raises(MeshError, match="more than 10000 nodes"):
+        load_mesh(ws.write("laughs.dae", text.encode()))
+
+
 def test_float32_overflow_is_named_as_such(ws):
     """Found by fuzzing: an OBJ at 1e45 (inside the checker's range, past float32's) said 'NaN or infinite'."""
     v = seeds.CUBE_V.copy()

@@ -87,6 +87,15 @@ def test_huge_outlines_are_input_errors(ws, old, new, field):
     assert (e.value.file, e.value.field) == (path, field)
 
 
+@pytest.mark.parametrize("segments", ["8888888888888888", "1025", "2"])
+def test_a_cylinder_needs_3_to_1024_segments(ws, segments):
+    """Found by atheris: segments = 8888888888888888 asked numpy for 63 PiB (MemoryError)."""
+    path = scene_with(ws, "segments = 8", f"segments = {segments}")
+    with pytest.raises(InputError, match="from 3 to 1024") as e:
+        read_scene(path)
+    assert (e.value.file, e.value.field) == (path, "robot[1].segments")
+
+
 def test_a_resolution_below_the_minimum_is_refused(ws):
     path = scene_with(ws, "resolution = 0.01", "resolution = 1e-300")
     with pytest.raises(InputError, match=r"must be in \[1e-06, 1\]") as e:

@@ -46,6 +46,9 @@ F32 = np.float32
 _UP = {"X_UP": [[0, -1, 0, 0], [1, 0, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]],
        "Z_UP": [[1, 0, 0, 0], [0, 0, 1, 0], [0, -1, 0, 0], [0, 0, 0, 1]]}  # fmt: skip
 _TRANSFORMS = {"matrix": 16, "translate": 3, "scale": 3, "rotate": 4, "lookat": 9, "skew": 7}
+#: Most nodes a scene may expand to: instances of instances double at each
+#: level, so a 2 KB file nesting 30 of them would expand forever.
+MAX_NODES = 10_000
 
 
 def read_collada(path: str) -> tuple[AiScene, set[str]]:
@@ -212,7 +215,7 @@ class _Document:
             raise ColladaFormatError("skinned or morphed geometry (<library_controllers>) is not supported")
         meshes: list[AiMesh] = []
         index: dict[tuple[str, int, str], int] = {}
-        locked, counter, active = set(self.locked), [0], set()
+        locked, counter, active, built = set(self.locked), [0], set(), [0]
 
         def find(n: _Node, key: str) -> _Node | None:
             if key in (n.name, n.id):
@@ -222,6 +225,9 @@ class _Document:
         def build(n: _Node) -> AiNode:
             if id(n) in active:
                 raise ColladaFormatError(f"node {n.id or n.name!r} instances itself")
+            built[0] += 1
+            if built[0] > MAX_NODES:
+                raise ColladaFormatError(f"the scene expands to more than {MAX_NODES} nodes (instances of instances)")
             active.add(id(n))
             name = n.id or n.sid
             if not name:

@@ -34,6 +34,10 @@ SCHEMA: dict[str, tuple[str, ...]] = {
 }
 
 
+#: Most sides a cylinder may have (a huge count is a huge allocation and ear clipping).
+MAX_SEGMENTS = 1024
+
+
 class PartError(ValueError):
     """A bad part value: ``key`` names the offending key, ``message`` says why."""
 
@@ -197,8 +201,8 @@ def _check_cylinder(p: dict[str, Any]) -> dict[str, Any]:
     out["length"] = _positive("length", p["length"])
     if "segments" in p:
         s = p["segments"]
-        if isinstance(s, bool) or not isinstance(s, int) or s < 3:
-            raise PartError("segments", f"must be an integer >= 3, got {s!r}")
+        if isinstance(s, bool) or not isinstance(s, int) or not 3 <= s <= MAX_SEGMENTS:
+            raise PartError("segments", f"must be an integer from 3 to {MAX_SEGMENTS}, got {s!r}")
         out["segments"] = s
     return out
 
