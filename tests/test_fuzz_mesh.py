@@ -99,6 +99,15 @@ def test_nested_instances_that_expand_exponentially_are_refused(ws):
         load_mesh(ws.write("laughs.dae", text.encode()))
 
 
+def test_a_nan_collada_vertex_is_refused_not_merged_away(ws):
+    """Found by hypothesis (explore run): assimp's vertex joining compares with `> 1e-5`, false for NaN, so a
+    NaN corner was merged into a neighbour and the file loaded with moved geometry."""
+    v = seeds.CUBE_V.copy()
+    v[1, 1] = np.nan
+    with pytest.raises(MeshError, match="NaN or infinite"):
+        load_mesh(ws.write("nan.dae", WRITERS["dae"](v, seeds.CUBE_T)))
+
+
 def test_float32_overflow_is_named_as_such(ws):
     """Found by fuzzing: an OBJ at 1e45 (inside the checker's range, past float32's) said 'NaN or infinite'."""
     v = seeds.CUBE_V.copy()

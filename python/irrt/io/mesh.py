@@ -197,6 +197,8 @@ def _load_collada(name: str) -> tuple[np.ndarray, np.ndarray]:
     scene, locked = read_collada(name)
     if not scene.meshes:  # assimp would substitute a skeleton mesh; there is nothing to collide
         raise ColladaFormatError("the scene has no geometry")
+    if not all(np.isfinite(m.positions).all() for m in scene.meshes):  # before vertex joining, which merges NaN away
+        raise ColladaFormatError("mesh has NaN or infinite vertex coordinates")
     scene = optimize_graph(scene, locked)
     for mesh in scene.meshes:
         triangulate(mesh)
