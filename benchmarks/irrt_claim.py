@@ -127,6 +127,9 @@ def main() -> None:
             path, origin = problem.user_paths[name], f"scene's '{name}' path"
             cfg = Path(scene.export_ompl(Path(tmp.name) / rel).cfg)
         ext = problem.maximum_extent
+        if path is None:  # nothing to guide with: the automatic runs would compare with nothing
+            print(f"{cfg.stem:<12} {'-':>8} {'-':>15} {'-':>15} {'-':>15} {'-':>9}  {origin}", flush=True)
+            continue
         auto, peer_times = automatic(rel, problem, cfg, args, have_peer, reuse)
         bests = [m for m in (median_censored(auto, L), median_censored(peer_times, L) if have_peer else None)
                  if m is not None]
