@@ -148,7 +148,7 @@ def main() -> None:
                         assert problem.validate_path(r.path).valid
                     guided.append(r.time_s if r.solved else None)
             g = median_censored(guided, L)
-            speed = f"{bound}{best / g:.0f}x" if g else "-"
+            speed = f"{bound}{best / g:.{0 if best >= 10 * g else 1}f}x" if g else "-"
             line = f"{cfg.stem:<12} {label:>8} {cell(guided, L)} {cell(auto, L)} "
             line += f"{cell(peer_times, L) if have_peer else '-':>15} {speed:>9}  {origin}"
             print(line, flush=True)
