@@ -8,8 +8,10 @@ I-RRT around a still user), measures:
    last write, how many iterations completed before it was used);
 2. the cost of one `feedback()` call from Python (µs);
 3. planner iterations/s with a Python thread calling `set_user` at 1 kHz,
-   against the rate without it (alternating windows, so tree growth affects
-   both alike).
+   against the rate without it, and (control) with a thread that wakes at
+   1 kHz and sends nothing: on a 2-vCPU VM the wake-ups alone cost the
+   planner's core; the difference to the control is irrt's own cost
+   (alternating windows, so tree growth affects all three alike).
 
     .venv/bin/python benchmarks/loop_latency.py [--nodes 100000] [--window 1.0] [--rounds 3]
 """
@@ -84,29 +86,33 @@ def main() -> None:
 
     still = np.zeros(6)
 
-    def device() -> None:
+    def device(send: bool) -> None:
         # The same user state as in the quiet windows, re-sent at 1 kHz: what
         # is measured is the cost of the loop machinery (writes, version
-        # checks, copies, the L_near refresh each write triggers), not a
-        # change of what the planner samples.
+        # checks, copies), not a change of what the planner samples. With
+        # send=False the thread wakes at 1 kHz and does nothing: the control
+        # that shows what a waking thread alone costs on this machine.
         next_t = time.perf_counter()
         while not stop.is_set():
-            session.set_user(home, still)
+            if send:
+                session.set_user(home, still)
             next_t += 0.001
             time.sleep(max(0.0, next_t - time.perf_counter()))
 
-    quiet, busy, calls = [], [], []
+    quiet, idle, busy = [], [], []
     for _ in range(args.rounds):
         quiet.append(rate(session, args.window))
-        stop.clear()
-        th = threading.Thread(target=device)
-        th.start()
-        busy.append(rate(session, args.window))
-        stop.set()
-        th.join()
-    print(f"planner iterations/s: {statistics.median(quiet):,.0f} without the device thread, "
-          f"{statistics.median(busy):,.0f} with set_user at 1 kHz "
-          f"({100 * statistics.median(busy) / statistics.median(quiet):.0f} %), nodes now {session.feedback()['nodes']:,}")
+        for send, out in ((False, idle), (True, busy)):
+            stop.clear()
+            th = threading.Thread(target=device, args=(send,))
+            th.start()
+            out.append(rate(session, args.window))
+            stop.set()
+            th.join()
+    q, i, b = (statistics.median(x) for x in (quiet, idle, busy))
+    print(f"planner iterations/s: {q:,.0f} without the device thread, {b:,.0f} with set_user at 1 kHz "
+          f"({100 * b / q:.0f} %); control, a thread waking at 1 kHz that sends nothing: {i:,.0f} "
+          f"({100 * i / q:.0f} %); nodes now {session.feedback()['nodes']:,}")
     session.stop()
     session.wait(10)
 
