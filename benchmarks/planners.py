@@ -70,10 +70,10 @@ def summary(rel: str, planner: str, runs: list[Run], limit: float, have_peer: bo
         per_check = sum(r.time_s for r in rs) / max(1, sum(r.checks for r in rs))
         ok = f"{solved_count(times)}/{len(rs)}"
         med_checks = statistics.median(checks) if checks else None
-        cens = censored_bound(times, limit)
-        s = f"{ok:>7} {fmt(median_solved(times)):>8} {fmt_bound(cens):>8} "
+        med, cens = median_solved(times), censored_bound(times, limit)
+        s = f"{ok:>7} {fmt(med):>8} {fmt_bound(cens):>8} "
         s += f"{'-' if med_checks is None else f'{med_checks:.0f}':>9}"
-        return s, median_solved(times), cens, per_check
+        return s, med, cens, per_check
 
     name = rel.rsplit("/", 1)[-1].removesuffix(".cfg")
     ours, om, oc, opc = cols("irrt")

@@ -3,8 +3,9 @@
 Two medians: over solved runs (what the peer prints in its `# SUMMARY`), and
 the *censored* median, where an unsolved run counts as the time limit — the
 one that stays fair when the two planners solve different numbers of runs
-(a planner that solves the hard seeds is not penalised for their times). It
-is undefined (None) when half or more of the runs are unsolved.
+(a planner that solves the hard seeds is not penalised for their times).
+When half or more of the runs are unsolved it is only a lower bound:
+`median_censored` then gives None, `censored_bound` the bound, marked inexact.
 """
 
 from __future__ import annotations
