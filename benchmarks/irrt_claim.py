@@ -17,7 +17,17 @@ how fast the user may move before the tree cannot follow), and/or in
 `--walk-seconds` wall seconds (a person's pace: a hand guides a CAD part
 through a passage in seconds, not in the milliseconds 5000 iterations
 take), with Gaussian
-jitter of `--jitter` × the space's extent; σ = `--sigma` × the extent.
+jitter of `--jitter` × the space's extent; σ = `--sigma` × the extent
+(except where PRECISION below says otherwise, printed in the row).
+
+Two users walk each path (`--leash`): one who ignores the planner (the
+paper's §VII user, `none`), and one on a leash of F × the extent who feels
+`Fa` and is pulled back along the path while `|Fa|` exceeds it (the
+paper's haptic feedback, §V-A; `irrt.SimulatedUser(leash=...)`).
+
+bugtrap has no stored path and no planner finds one; its user path is the
+demonstration `bugtrap_demonstration.py` builds from the geometry (rod
+turned along the funnel and pushed out), as a person would show it.
 
 Medians are censored (an unsolved run counts as the time limit, see
 stats.py); when an automatic planner solves half the runs or fewer its
@@ -26,7 +36,7 @@ median is "> limit" and the speed-up is a lower bound (printed with ">").
 (same seeds 1..runs, same limit) instead of re-running them.
 
     .venv/bin/python benchmarks/irrt_claim.py [--runs 10] [--time-limit 30] [--traverse 5000 2000] [--walk-seconds 10]
-        [--problems 3D/alpha-1.5.cfg labyrinth ...] [--auto-from runs.json]
+        [--problems 3D/alpha-1.5.cfg labyrinth ...] [--leash none 0.03] [--auto-from runs.json ...]
 """
 
 from __future__ import annotations
@@ -38,18 +48,26 @@ from pathlib import Path
 
 import irrt
 from irrt.io.pathfile import read_path, write_path
+from bugtrap_demonstration import demonstration
 from peer import OMPLAPP, peer_benchmark, require_omplapp, use_peer
 from stats import fmt, median_censored, solved_count
 
 DEFAULT = ["3D/Twistycool.cfg", "3D/alpha-1.5.cfg", "3D/Home.cfg", "3D/Abstract.cfg", "3D/bugtrap.cfg",
            "labyrinth", "silencer", "analysis"]
 CACHE = Path(__file__).resolve().parent / ".cache"
+# (σ, jitter) × extent where the common values do not fit the passage:
+# bugtrap's funnel neck leaves the rod 0.26 of clearance (0.3 % of the
+# extent, 2.5° of tilt), and the common jitter (0.002 × extent = 0.18, and
+# 0.36 rad of rotation in the metric) shakes the user out of it: 0/5 solved.
+PRECISION = {"bugtrap": (0.0005, 0.001)}
 
 
 def user_path(cfg: Path, problem: irrt.Problem, make: bool, budget: float):
     stored = cfg.with_suffix(".path")
     if stored.exists():
         return read_path(stored, problem.space), "stored .path"
+    if cfg.stem == "bugtrap":
+        return demonstration(cfg)[0], "demonstration (bugtrap_demonstration.py)"
     cached = CACHE / f"{cfg.stem}.path"
     if cached.exists():
         return read_path(cached, problem.space), "computed (cached)"
@@ -67,9 +85,10 @@ def user_path(cfg: Path, problem: irrt.Problem, make: bool, budget: float):
 
 def automatic(rel: str, problem: irrt.Problem, cfg: Path, args, have_peer: bool, reuse: dict):
     """RRT-Connect times (None = unsolved) of irrt and the peer, seeds 1..runs."""
-    key = f"{rel} rrtconnect"
-    if key in reuse:
-        runs = [r for r in reuse[key] if r["seed"] <= args.runs]
+    # A scene's runs were made on its exported .cfg: match those by name.
+    keys = [k for k in reuse if k == f"{rel} rrtconnect" or k == f"{cfg.name} rrtconnect" or k.endswith(f"/{cfg.name} rrtconnect")]
+    if keys:
+        runs = [r for r in reuse[keys[0]] if r["seed"] <= args.runs]
         pick = lambda tool: [r["time_s"] if r["solved"] else None for r in runs if r["tool"] == tool]  # noqa: E731
         return pick("irrt"), pick("peer") if have_peer else []
     auto, peer_times = [], []
@@ -100,20 +119,22 @@ def main() -> None:
                     help="also walk the path in this many wall seconds (a person's pace; clock=seconds)")
     ap.add_argument("--make-paths", action="store_true", help="compute missing user paths (long)")
     ap.add_argument("--path-budget", type=float, default=300.0, help="seconds per attempt for --make-paths")
-    ap.add_argument("--auto-from", help="RRT-Connect runs from `planners.py --out`")
+    ap.add_argument("--leash", nargs="+", default=["none", "0.03"],
+                    help="users: 'none' ignores Fa; F walks back while |Fa| > F x extent")
+    ap.add_argument("--auto-from", nargs="*", default=[], help="RRT-Connect runs from `planners.py --out` (files are merged)")
     ap.add_argument("--no-peer", action="store_true")
     args = ap.parse_args()
     require_omplapp()
     have_peer = use_peer(args.no_peer)
     reuse = {}
-    if args.auto_from:
-        saved = json.loads(Path(args.auto_from).read_text())
-        assert saved["time_limit"] == args.time_limit, "--auto-from was run with another time limit"
-        reuse = saved["runs"]
+    for f in args.auto_from:
+        saved = json.loads(Path(f).read_text())
+        assert saved["time_limit"] == args.time_limit, f"{f} was run with another time limit"
+        reuse.update(saved["runs"])
     L = args.time_limit
-    print(f"user: {args.sampler} sampler, sigma {args.sigma} x extent, jitter {args.jitter} x extent; "
-          f"{args.runs} seeds, {L} s limit; medians censored at the limit")
-    print(f"{'problem':<12} {'walk':>8} {'I-RRT':>15} {'RRTC irrt':>15} {'RRTC peer':>15} {'speed-up':>9}  user path")
+    print(f"user: {args.sampler} sampler, sigma {args.sigma} x extent, jitter {args.jitter} x extent unless the row "
+          f"says; {args.runs} seeds, {L} s limit; medians censored at the limit")
+    print(f"{'problem':<12} {'walk':>8} {'leash':>6} {'I-RRT':>15} {'RRTC irrt':>15} {'RRTC peer':>15} {'speed-up':>9}  user path")
     tmp = tempfile.TemporaryDirectory()
     for rel in args.problems:
         if rel.endswith(".cfg"):
@@ -128,28 +149,31 @@ def main() -> None:
             cfg = Path(scene.export_ompl(Path(tmp.name) / rel).cfg)
         ext = problem.maximum_extent
         if path is None:  # nothing to guide with: the automatic runs would compare with nothing
-            print(f"{cfg.stem:<12} {'-':>8} {'-':>15} {'-':>15} {'-':>15} {'-':>9}  {origin}", flush=True)
+            print(f"{cfg.stem:<12} {'-':>8} {'-':>6} {'-':>15} {'-':>15} {'-':>15} {'-':>9}  {origin}", flush=True)
             continue
+        sigma, jitter = PRECISION.get(cfg.stem, (args.sigma, args.jitter))
+        if cfg.stem in PRECISION:
+            origin += f"; sigma {sigma}, jitter {jitter} x extent"
+        users = [(name, None if name == "none" else float(name) * ext) for name in args.leash]
         auto, peer_times = automatic(rel, problem, cfg, args, have_peer, reuse)
         bests = [m for m in (median_censored(auto, L), median_censored(peer_times, L) if have_peer else None)
                  if m is not None]
         best, bound = (min(bests), "") if bests else (L, ">")
         walks = [(f"{t:.0f} it", t, "iterations") for t in args.traverse]
         walks += [(f"{t:g} s", t, "seconds") for t in args.walk_seconds]
-        for label, duration, clock in walks:
+        for (label, duration, clock), (leash_name, leash) in ((w, u) for u in users for w in walks):
+            user = irrt.SimulatedUser(path, speed=problem.path_length(path) / duration, clock=clock,
+                                      jitter=jitter * ext, leash=leash)
+            cfg_irrt = irrt.IRRT(sampler=args.sampler, sigma=sigma * ext)
             guided: list[float | None] = []
-            if path is not None:
-                user = irrt.SimulatedUser(path, speed=problem.path_length(path) / duration, clock=clock,
-                                          jitter=args.jitter * ext)
-                cfg_irrt = irrt.IRRT(sampler=args.sampler, sigma=args.sigma * ext)
-                for s in range(args.runs):
-                    r = irrt.plan(problem, cfg_irrt, user=user, seed=s + 1, time_limit=L)
-                    if r.solved:
-                        assert problem.validate_path(r.path).valid
-                    guided.append(r.time_s if r.solved else None)
+            for s in range(args.runs):
+                r = irrt.plan(problem, cfg_irrt, user=user, seed=s + 1, time_limit=L)
+                if r.solved:
+                    assert problem.validate_path(r.path).valid
+                guided.append(r.time_s if r.solved else None)
             g = median_censored(guided, L)
             speed = f"{bound}{best / g:.{0 if best >= 10 * g else 1}f}x" if g else "-"
-            line = f"{cfg.stem:<12} {label:>8} {cell(guided, L)} {cell(auto, L)} "
+            line = f"{cfg.stem:<12} {label:>8} {leash_name:>6} {cell(guided, L)} {cell(auto, L)} "
             line += f"{cell(peer_times, L) if have_peer else '-':>15} {speed:>9}  {origin}"
             print(line, flush=True)
 

@@ -128,6 +128,18 @@ def test_plan_irrt_with_a_user_path_file(tmp_path, slot):
     assert FclChecker(slot).path_is_valid(slot, np.loadtxt(out))
 
 
+def test_plan_irrt_with_a_leashed_user_is_led_through(tmp_path, slot):
+    user = tmp_path / "user.path"
+    user.write_text("-6 -5 1.5707963\n-3 0 0\n3 0 0\n6 5 1.5707963\n")
+    out = tmp_path / "irrt.path"
+    p = run("plan", "slot", "--planner", "irrt", "--sampler", "mag", "--sigma", "0.5", "--user-path", str(user),
+            "--user-speed", "0.05", "--user-jitter", "0.05", "--user-leash", "0.5", "--seed", "1",
+            "--max-iterations", "50000", "--json", "--path-out", str(out))
+    assert p.returncode == 0, p.stderr
+    assert json.loads(p.stdout)["solved"]
+    assert FclChecker(slot).path_is_valid(slot, np.loadtxt(out))
+
+
 @pytest.mark.parametrize(
     "args, expect",
     [
@@ -135,6 +147,8 @@ def test_plan_irrt_with_a_user_path_file(tmp_path, slot):
         (["--sampler", "magic"], "magic"),
         (["--alpha", "2"], "alpha"),
         (["--user-speed", "0.1"], "--user-path"),
+        (["--user-leash", "0.5"], "--user-leash needs --user-path"),
+        (["--user-path", "user", "--user-speed", "0.1", "--user-leash", "0"], "--user-leash"),
     ],
 )
 def test_plan_irrt_bad_input_exit_2(args, expect):

@@ -43,6 +43,23 @@ def test_user_makes_irrt_faster_than_no_user(slot):
     assert np.median([g.iterations for g in guided]) * 5 < np.median([a.iterations for a in alone])
 
 
+def test_a_leashed_user_leads_the_tree_where_a_fast_user_leaves_it_behind(slot):
+    # Walking at 0.05 per iteration, the user outruns MAG's tree at the slot;
+    # feeling Fa (pulled back while |Fa| > 0.5) they lead it through instead.
+    def solved(leash):
+        user = irrt.SimulatedUser(USER_PATH, speed=0.05, jitter=0.05, leash=leash)
+        runs = [irrt.plan(slot, irrt.IRRT(sampler="mag", sigma=0.5), user=user, seed=s, max_iterations=50_000) for s in range(5)]
+        return [r for r in runs if r.solved]
+
+    assert len(solved(None)) <= 3
+    led = solved(0.5)
+    assert len(led) == 5
+    assert all(FclChecker(slot).path_is_valid(slot, r.path) for r in led)
+    again = irrt.plan(slot, irrt.IRRT(sampler="mag", sigma=0.5), user=irrt.SimulatedUser(USER_PATH, speed=0.05, jitter=0.05, leash=0.5),
+                      seed=2, max_iterations=50_000)  # fmt: skip
+    assert again.iterations == led[2].iterations and np.array_equal(again.path, led[2].path)
+
+
 def _weights(collision: np.ndarray, distance: np.ndarray) -> np.ndarray:
     return (1.0 - collision) * (1.0 - distance) + 1e-3
 

@@ -126,6 +126,7 @@ class NativeUserPath:
         clock: str = "iterations",
         jitter: float = 0.0,
         fu_horizon: float | None = None,
+        leash: float | None = None,
     ) -> None: ...
 
 class NativeUserTrace:

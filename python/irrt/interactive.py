@@ -55,20 +55,27 @@ class IRRT:
 class SimulatedUser:
     """A user following ``path`` at ``speed`` C-space distance per iteration
     (``clock="iterations"``, deterministic) or per second (``"seconds"``),
-    with Gaussian ``jitter`` (metric units); the user stops at the end."""
+    with Gaussian ``jitter`` (metric units); the user stops at the end.
+
+    ``leash`` (metric units): the user feels the planner's ``Fa`` and walks
+    back along the path while ``|Fa|`` exceeds it, then leads on — a person
+    pulled back by the haptic pseudo-force (paper §V-A) neither runs ahead
+    of a stuck tree nor waits for it forever. ``None``: ignores ``Fa``."""
 
     path: np.ndarray
     speed: float
     clock: str = "iterations"
     jitter: float = 0.0
     fu_horizon: float | None = None
+    leash: float | None = None
 
     def native(self, problem: Problem) -> _core.NativeUserPath:
         if self.clock not in CLOCKS:
             raise InputError(f"unknown clock {self.clock!r} (known: {', '.join(CLOCKS)})", field="user_clock")
         path = problem.as_states(self.path, "user_path")
         return _core.NativeUserPath(
-            path, speed=float(self.speed), clock=self.clock, jitter=float(self.jitter), fu_horizon=self.fu_horizon
+            path, speed=float(self.speed), clock=self.clock, jitter=float(self.jitter), fu_horizon=self.fu_horizon,
+            leash=None if self.leash is None else float(self.leash),
         )
 
 

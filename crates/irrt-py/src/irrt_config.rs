@@ -78,16 +78,24 @@ pub struct NativeUserPath {
     pub(crate) clock: UserClock,
     pub(crate) jitter: f64,
     pub(crate) fu_horizon: Option<f64>,
+    pub(crate) leash: Option<f64>,
 }
 
 #[pymethods]
 impl NativeUserPath {
     #[new]
-    #[pyo3(signature = (path, *, speed, clock="iterations", jitter=0.0, fu_horizon=None))]
-    fn new(path: PyReadonlyArray2<'_, f64>, speed: f64, clock: &str, jitter: f64, fu_horizon: Option<f64>) -> PyResult<Self> {
+    #[pyo3(signature = (path, *, speed, clock="iterations", jitter=0.0, fu_horizon=None, leash=None))]
+    fn new(
+        path: PyReadonlyArray2<'_, f64>,
+        speed: f64,
+        clock: &str,
+        jitter: f64,
+        fu_horizon: Option<f64>,
+        leash: Option<f64>,
+    ) -> PyResult<Self> {
         let width = path.as_array().ncols();
         let flat = flat_states(&path, width, "user_path").py_err()?;
-        Ok(NativeUserPath { path: flat, speed, clock: UserClock::from_name(clock).py_err()?, jitter, fu_horizon })
+        Ok(NativeUserPath { path: flat, speed, clock: UserClock::from_name(clock).py_err()?, jitter, fu_horizon, leash })
     }
 }
 
@@ -98,6 +106,7 @@ impl NativeUserPath {
             return Err(irrt_core::IrrtError::input("user_path", format!("needs rows of {n} values"))).py_err();
         }
         SimulatedUser::new(&problem.si.space, self.path.clone(), self.speed, self.clock, self.jitter, self.fu_horizon, seed)
+            .and_then(|u| u.with_leash(self.leash))
             .py_err()
     }
 }

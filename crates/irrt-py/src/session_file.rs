@@ -107,13 +107,14 @@ impl NativeSavedSession {
         let dim = self.saved.snapshot.planner.fa.len();
         let d = PyDict::new(py);
         match u {
-            UserModelState::Path { path, speed, clock, jitter, fu_horizon, .. } => {
+            UserModelState::Path { path, speed, clock, jitter, fu_horizon, leash, .. } => {
                 d.set_item("kind", "path")?;
                 d.set_item("path", rows(py, path, n)?)?;
                 d.set_item("speed", speed)?;
                 d.set_item("clock", clock_name(*clock))?;
                 d.set_item("jitter", jitter)?;
                 d.set_item("fu_horizon", fu_horizon)?;
+                d.set_item("leash", leash)?;
             }
             UserModelState::Trace { clock, times, states, fu, .. } => {
                 d.set_item("kind", "trace")?;

@@ -53,6 +53,8 @@ def add_irrt_arguments(p: argparse.ArgumentParser) -> None:
     g.add_argument("--user-speed", type=number(float, positive=True), help="C-space distance per --user-clock unit")
     g.add_argument("--user-clock", choices=CLOCKS, default="iterations")
     g.add_argument("--user-jitter", type=number(float), default=0.0, help="Gaussian user imprecision (scene units)")
+    g.add_argument("--user-leash", type=number(float, positive=True), metavar="D",
+                   help="the user feels Fa and walks back along the path while |Fa| > D (scene units); default: ignores Fa")
 
 
 def irrt_from_args(args: argparse.Namespace, problem):
@@ -68,13 +70,15 @@ def irrt_from_args(args: argparse.Namespace, problem):
             raise InputError("--user-trace replays a recorded user: drop --user-path/--user-speed", field="--user-trace")
         return config, load_user(problem, args.user_trace, args.user_clock)
     if args.user_path is None:
-        if args.user_speed is not None:
-            raise InputError("--user-speed needs --user-path", field="--user-speed")
+        for given, flag in ((args.user_speed, "--user-speed"), (getattr(args, "user_leash", None), "--user-leash")):
+            if given is not None:
+                raise InputError(f"{flag} needs --user-path", field=flag)
         return config, None
     if args.user_speed is None:
         raise InputError("--user-path needs --user-speed", field="--user-speed")
     return config, SimulatedUser(
-        load_user_path(problem, args.user_path), speed=args.user_speed, clock=args.user_clock, jitter=args.user_jitter
+        load_user_path(problem, args.user_path), speed=args.user_speed, clock=args.user_clock, jitter=args.user_jitter,
+        leash=getattr(args, "user_leash", None),
     )
 
 

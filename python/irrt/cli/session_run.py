@@ -14,7 +14,7 @@ from irrt.errors import InputError
 
 #: Options whose values a resumed session takes from the file (dest names).
 FROM_FILE = ("seed", "sampler", "sigma", "alpha", "p", "user_path", "user_trace", "user_speed", "user_clock",
-             "user_jitter", "range", "goal_bias")  # fmt: skip
+             "user_jitter", "user_leash", "range", "goal_bias")  # fmt: skip
 
 
 def add_arguments(p: argparse.ArgumentParser, *, save: bool) -> None:

@@ -46,10 +46,11 @@ pub use trace_user::TraceUser;
 pub use user::{UserInput, UserSlot};
 
 /// A user the planner steps itself at every iteration (a simulated user, a
-/// replayed trace): its input at clock time `t` (iterations or seconds).
+/// replayed trace): its input at clock time `t` (iterations or seconds),
+/// given the planner's latest `Fa` (which a leashed simulated user feels).
 pub trait UserModel: Send {
     fn clock(&self) -> UserClock;
-    fn update(&mut self, space: &crate::space::Space, t: f64, out: &mut UserInput);
+    fn update(&mut self, space: &crate::space::Space, t: f64, fa: &[f64], out: &mut UserInput);
     /// Everything needed to continue exactly from here (a saved session).
     fn save(&self) -> UserModelState;
 }

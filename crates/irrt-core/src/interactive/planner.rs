@@ -246,7 +246,7 @@ impl IrrtPlanner {
                     UserClock::Seconds => t0.elapsed().as_secs_f64(),
                 };
                 let user = self.user.get_or_insert_with(|| UserInput { q: vec![], fu: vec![] });
-                sim.update(space, t, user);
+                sim.update(space, t, &self.forces.fa, user);
                 self.user_moved = true;
                 self.sampler.record_user(space, &user.q, self.res.sigma);
             }

@@ -10,7 +10,7 @@ use super::planner::{IrrtPlanner, UserSource};
 use super::session::Session;
 use super::session_file::{self, decode, encode, FORMAT_VERSION, HEADER_LEN};
 use super::simulated_user::{SimulatedUser, UserClock};
-use super::snapshot::SessionSnapshot;
+use super::snapshot::{SessionSnapshot, UserModelState};
 use super::trace_user::TraceUser;
 use super::UserModel;
 use crate::error::{IrrtError, SessionFileIssue};
@@ -98,6 +98,30 @@ fn a_resumed_planner_continues_bit_for_bit_for_every_sampler() {
         assert_eq!(states(&whole), states(&resumed));
         assert_eq!(whole.tree().parents(), resumed.tree().parents());
     }
+}
+
+#[test]
+fn a_leashed_user_resumes_exactly_with_its_own_clock() {
+    let leashed = |p: &Problem| {
+        let path = vec![-8.0, 0.0, 0.0, 8.0, 0.0, 0.0];
+        let u = SimulatedUser::new(&p.si.space, path, 0.004, UserClock::Iterations, 0.05, None, 11).unwrap();
+        UserSource::Simulated(Box::new(u.with_leash(Some(0.5)).unwrap()))
+    };
+    let p = problem();
+    let cfg = config(SamplerKind::Irrt);
+    let mut whole = IrrtPlanner::new(p.clone(), cfg.clone()).unwrap();
+    let mut wu = leashed(&p);
+    run(&mut whole, &mut wu, 2600);
+    let mut first = IrrtPlanner::new(p.clone(), cfg).unwrap();
+    let mut fu = leashed(&p);
+    run(&mut first, &mut fu, 1100);
+    let snap = decode("mem", &encode(&SessionSnapshot::of(&first, &fu), 0, "", "")).unwrap().snapshot;
+    let Some(UserModelState::Path { leash: Some(_), own, .. }) = &snap.user else { panic!("a leashed user is saved as one") };
+    assert!(*own < 1099.0, "the sealed wall pulled the user back before the save (own clock {own})");
+    let mut resumed = IrrtPlanner::restore(p.clone(), snap.planner).unwrap();
+    let mut ru = UserSource::Simulated(snap.user.unwrap().restore(&p.si.space).unwrap());
+    run(&mut resumed, &mut ru, 1500);
+    assert!(bits(&SessionSnapshot::of(&whole, &wu)) == bits(&SessionSnapshot::of(&resumed, &ru)));
 }
 
 #[test]

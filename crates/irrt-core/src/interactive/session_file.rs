@@ -321,18 +321,26 @@ fn get_clock(r: &mut ByteReader<'_>) -> ReadResult<UserClock> {
     }
 }
 
-/// Kind 0: a live user (no model); 1: a simulated user on a path; 2: a replayed trace.
+/// Kind 0: a live user (no model); 1: a simulated user on a path; 2: a
+/// replayed trace; 3: a simulated user on a path and a leash (kind 1's
+/// fields, then the leash, its own clock and the last planner clock, NaN
+/// for none).
 fn put_user_model(w: &mut ByteWriter, u: Option<&UserModelState>) {
     match u {
         None => w.u8(0),
-        Some(UserModelState::Path { path, speed, clock, jitter, fu_horizon, rng }) => {
-            w.u8(1);
+        Some(UserModelState::Path { path, speed, clock, jitter, fu_horizon, rng, leash, own, last_t }) => {
+            w.u8(if leash.is_some() { 3 } else { 1 });
             w.f64s(path);
             w.f64(*speed);
             put_clock(w, *clock);
             w.f64(*jitter);
             w.f64(*fu_horizon);
             put_rng(w, rng);
+            if let Some(l) = leash {
+                w.f64(*l);
+                w.f64(*own);
+                w.f64(last_t.unwrap_or(f64::NAN));
+            }
         }
         Some(UserModelState::Trace { clock, times, states, fu, cursor }) => {
             w.u8(2);
@@ -348,14 +356,17 @@ fn put_user_model(w: &mut ByteWriter, u: Option<&UserModelState>) {
 fn get_user_model(r: &mut ByteReader<'_>) -> ReadResult<Option<UserModelState>> {
     Ok(match r.u8("user model kind")? {
         0 => None,
-        1 => Some(UserModelState::Path {
-            path: r.f64s("user path")?,
-            speed: r.f64("user speed")?,
-            clock: get_clock(r)?,
-            jitter: r.f64("user jitter")?,
-            fu_horizon: r.f64("user Fu horizon")?,
-            rng: get_rng(r)?,
-        }),
+        kind @ (1 | 3) => {
+            let (path, speed, clock) = (r.f64s("user path")?, r.f64("user speed")?, get_clock(r)?);
+            let (jitter, fu_horizon, rng) = (r.f64("user jitter")?, r.f64("user Fu horizon")?, get_rng(r)?);
+            let (leash, own, last_t) = if kind == 3 {
+                let (l, own, last) = (r.f64("user leash")?, r.f64("user clock time")?, r.f64("user last planner clock")?);
+                (Some(l), own, (!last.is_nan()).then_some(last))
+            } else {
+                (None, 0.0, None)
+            };
+            Some(UserModelState::Path { path, speed, clock, jitter, fu_horizon, rng, leash, own, last_t })
+        }
         2 => Some(UserModelState::Trace {
             clock: get_clock(r)?,
             times: r.f64s("trace times")?,

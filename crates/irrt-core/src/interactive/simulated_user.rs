@@ -8,6 +8,18 @@
 //! `Fu` is the user's velocity along the path times a horizon
 //! (`fu_horizon`, in the same clock units), i.e. the displacement the user
 //! is about to make; jitter does not enter `Fu` (its derivative is noise).
+//!
+//! A user on a *leash* feels `Fa` (§V-A: "Fa is sent to the I-Device, thus
+//! providing a guiding pseudo-force that will slightly influence the user's
+//! movements"): while `|Fa|` — the distance from the user to the
+//! label-weighted centre of the tree nodes nearest to them — exceeds the
+//! leash, the user is pulled back: they walk back along their path at their
+//! speed (`Fu` points back) until the tree is within the leash again, then
+//! lead on. So they neither run ahead of a tree stuck at a passage nor wait
+//! for it forever where it cannot follow: they go back to where it is and
+//! lead it through again, as a person feeling the force does. Without a
+//! leash the user ignores `Fa` and is at arc length `t · speed`, as in the
+//! paper's §VII.
 
 use super::metric::{metric_log, metric_retract, norm};
 use super::user::UserInput;
@@ -55,6 +67,11 @@ pub struct SimulatedUser {
     tangent: Vec<f64>,
     tmp: Vec<f64>,
     nominal: Vec<f64>,
+    leash: Option<f64>,
+    /// The user's own clock (a leashed user's stops while they wait) and
+    /// the planner clock at the last update.
+    own: f64,
+    last_t: Option<f64>,
 }
 
 impl SimulatedUser {
@@ -105,7 +122,48 @@ impl SimulatedUser {
             tangent: vec![0.0; d],
             tmp: vec![0.0; d],
             nominal: vec![0.0; n],
+            leash: None,
+            own: 0.0,
+            last_t: None,
         })
+    }
+
+    /// Makes the user walk back while `|Fa|` exceeds `leash` (metric units; `None`: ignores `Fa`).
+    pub fn with_leash(mut self, leash: Option<f64>) -> Result<Self> {
+        if let Some(l) = leash {
+            if !(l.is_finite() && l > 0.0) {
+                return Err(IrrtError::input("user_leash", "must be a positive number"));
+            }
+        }
+        self.leash = leash;
+        Ok(self)
+    }
+
+    /// Continues a leashed user's clocks (`UserModelState::Path`).
+    pub fn with_clocks(mut self, own: f64, last_t: Option<f64>) -> Self {
+        self.own = own;
+        self.last_t = last_t;
+        self
+    }
+
+    /// The user's own clock for planner clock `t`, after feeling `fa`, and
+    /// the direction they walk in: 1 forwards, −1 pulled back, 0 at the start.
+    fn advance(&mut self, t: f64, fa: &[f64]) -> (f64, f64) {
+        let Some(leash) = self.leash else {
+            return (t.max(0.0), 1.0);
+        };
+        let back = norm(fa) > leash;
+        let dt = self.last_t.map_or(0.0, |last| (t - last).max(0.0));
+        if self.last_t.is_none() {
+            self.own = t.max(0.0);
+        } else if back {
+            self.own = (self.own - dt).max(0.0);
+        } else {
+            self.own += dt;
+        }
+        self.last_t = Some(t);
+        let direction = if !back { 1.0 } else if self.own > 0.0 { -1.0 } else { 0.0 };
+        (self.own, direction)
     }
 
     /// Continues with a saved jitter stream (`Rng::state`).
@@ -159,23 +217,27 @@ impl super::UserModel for SimulatedUser {
             jitter: self.jitter,
             fu_horizon: self.fu_horizon,
             rng: self.rng.state(),
+            leash: self.leash,
+            own: self.own,
+            last_t: self.last_t,
         }
     }
 
     /// The user's input at clock time `t` (iterations or seconds since the start).
-    fn update(&mut self, space: &Space, t: f64, out: &mut UserInput) {
+    fn update(&mut self, space: &Space, t: f64, fa: &[f64], out: &mut UserInput) {
         let n = space.state_len();
-        let s = t.max(0.0) * self.speed;
+        let (own, direction) = self.advance(t, fa);
+        let s = own * self.speed;
         let seg = self.nominal_at(space, s);
         out.q.resize(n, 0.0);
         out.fu.resize(space.dimension(), 0.0);
         out.fu.iter_mut().for_each(|v| *v = 0.0);
-        if s < self.total_length() && self.cumulative.len() > 1 {
+        if direction != 0.0 && s < self.total_length() && self.cumulative.len() > 1 {
             let (a, b) = (&self.path[seg * n..(seg + 1) * n], &self.path[(seg + 1) * n..(seg + 2) * n]);
             metric_log(space, &self.scale, a, b, &mut self.tangent);
             let len = norm(&self.tangent);
             if len > 0.0 {
-                let k = self.speed * self.fu_horizon / len;
+                let k = direction * self.speed * self.fu_horizon / len;
                 for (f, v) in out.fu.iter_mut().zip(&self.tangent) {
                     *f = k * v;
                 }
@@ -198,6 +260,9 @@ mod tests {
     use super::*;
     use crate::interactive::UserModel;
 
+    /// No planner force: a leashed user walks as an unleashed one.
+    const NO_FA: &[f64] = &[];
+
     fn space() -> Space {
         Space::se2([-10.0, -10.0], [10.0, 10.0]).unwrap()
     }
@@ -209,13 +274,13 @@ mod tests {
         let mut u = SimulatedUser::new(&sp, path, 0.5, UserClock::Iterations, 0.0, Some(10.0), 1).unwrap();
         assert!((u.total_length() - 7.0).abs() < 1e-12);
         let mut inp = UserInput { q: vec![], fu: vec![] };
-        u.update(&sp, 4.0, &mut inp); // s = 2
+        u.update(&sp, 4.0, NO_FA, &mut inp); // s = 2
         assert!((inp.q[0] - 2.0).abs() < 1e-12 && inp.q[1].abs() < 1e-12);
         assert!((inp.fu[0] - 5.0).abs() < 1e-12, "Fu = speed × horizon along the path: {:?}", inp.fu);
-        u.update(&sp, 10.0, &mut inp); // s = 5: one unit up the second segment
+        u.update(&sp, 10.0, NO_FA, &mut inp); // s = 5: one unit up the second segment
         assert!((inp.q[0] - 4.0).abs() < 1e-12 && (inp.q[1] - 1.0).abs() < 1e-12);
         assert!((inp.fu[1] - 5.0).abs() < 1e-12);
-        u.update(&sp, 1e6, &mut inp);
+        u.update(&sp, 1e6, NO_FA, &mut inp);
         assert!((inp.q[0] - 4.0).abs() < 1e-12 && (inp.q[1] - 3.0).abs() < 1e-12);
         assert!(inp.fu.iter().all(|v| *v == 0.0), "a user at the end is still");
         assert!(u.finished(14.0) && !u.finished(13.9));
@@ -231,8 +296,8 @@ mod tests {
         let mut sum_y2 = 0.0;
         let n = 4000;
         for i in 0..n {
-            a.update(&sp, 10.0, &mut ia);
-            b.update(&sp, 10.0, &mut ib);
+            a.update(&sp, 10.0, NO_FA, &mut ia);
+            b.update(&sp, 10.0, NO_FA, &mut ib);
             assert_eq!(ia.q, ib.q, "same seed, same user (iteration {i})");
             sum_y2 += ia.q[1] * ia.q[1];
         }
@@ -246,5 +311,38 @@ mod tests {
         assert!(SimulatedUser::new(&sp, vec![0.0; 4], 1.0, UserClock::Seconds, 0.0, None, 0).is_err());
         assert!(SimulatedUser::new(&sp, vec![0.0, f64::NAN, 0.0], 1.0, UserClock::Seconds, 0.0, None, 0).is_err());
         assert!(SimulatedUser::new(&sp, vec![0.0; 3], 0.0, UserClock::Seconds, 0.0, None, 0).is_err());
+    }
+
+    #[test]
+    fn a_leashed_user_is_pulled_back_while_fa_exceeds_the_leash_and_then_leads_on() {
+        let sp = space();
+        let path = vec![0.0, 0.0, 0.0, 10.0, 0.0, 0.0];
+        let new = || SimulatedUser::new(&sp, path.clone(), 0.5, UserClock::Iterations, 0.0, Some(10.0), 1).unwrap();
+        let mut u = new().with_leash(Some(1.0)).unwrap();
+        let mut inp = UserInput { q: vec![], fu: vec![] };
+        let (near, far) = ([0.5, 0.0, 0.0], [0.0, 1.5, 0.0]);
+        for t in 0..=4 {
+            u.update(&sp, f64::from(t), &near, &mut inp);
+        }
+        assert!((inp.q[0] - 2.0).abs() < 1e-12, "|Fa| within the leash: walks at its speed ({})", inp.q[0]);
+        assert!(inp.fu[0] > 0.0);
+        for t in 5..=7 {
+            u.update(&sp, f64::from(t), &far, &mut inp);
+            let back = 2.0 - 0.5 * f64::from(t - 4);
+            assert!((inp.q[0] - back).abs() < 1e-12, "pulled back at t = {t}: {} != {back}", inp.q[0]);
+            assert!(inp.fu[0] < 0.0, "Fu points back along the path");
+        }
+        for t in 8..=10 {
+            u.update(&sp, f64::from(t), &far, &mut inp);
+            assert!(inp.q[0].abs() < 1e-12, "back at the start it stays: {}", inp.q[0]);
+            assert!(inp.fu.iter().all(|v| *v == 0.0), "and is still");
+        }
+        u.update(&sp, 12.0, &near, &mut inp); // two iterations of walking on
+        assert!((inp.q[0] - 1.0).abs() < 1e-12, "leads on from where it was: {}", inp.q[0]);
+        // Without a leash the same forces change nothing.
+        let mut free = new();
+        free.update(&sp, 12.0, &far, &mut inp);
+        assert!((inp.q[0] - 6.0).abs() < 1e-12);
+        assert!(new().with_leash(Some(0.0)).is_err() && new().with_leash(Some(f64::NAN)).is_err());
     }
 }

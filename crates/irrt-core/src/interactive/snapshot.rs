@@ -60,8 +60,19 @@ pub struct PlannerState {
 /// A user model the planner steps itself (`UserModel::save`).
 #[derive(Clone, Debug, PartialEq)]
 pub enum UserModelState {
-    /// A `SimulatedUser`: its path and speed, and its jitter stream.
-    Path { path: Vec<f64>, speed: f64, clock: UserClock, jitter: f64, fu_horizon: f64, rng: RngState },
+    /// A `SimulatedUser`: its path and speed, its jitter stream, and (on a
+    /// leash) its own clock and the planner clock it last saw.
+    Path {
+        path: Vec<f64>,
+        speed: f64,
+        clock: UserClock,
+        jitter: f64,
+        fu_horizon: f64,
+        rng: RngState,
+        leash: Option<f64>,
+        own: f64,
+        last_t: Option<f64>,
+    },
     /// A replayed `TraceUser` and its playback cursor.
     Trace { clock: UserClock, times: Vec<f64>, states: Vec<f64>, fu: Vec<f64>, cursor: usize },
 }
@@ -92,9 +103,9 @@ impl SessionSnapshot {
 impl UserModelState {
     pub fn restore(self, space: &Space) -> Result<Box<dyn UserModel>> {
         Ok(match self {
-            UserModelState::Path { path, speed, clock, jitter, fu_horizon, rng } => {
+            UserModelState::Path { path, speed, clock, jitter, fu_horizon, rng, leash, own, last_t } => {
                 let user = SimulatedUser::new(space, path, speed, clock, jitter, Some(fu_horizon), 0)?;
-                Box::new(user.with_rng_state(rng.0, rng.1))
+                Box::new(user.with_rng_state(rng.0, rng.1).with_leash(leash)?.with_clocks(own, last_t))
             }
             UserModelState::Trace { clock, times, states, fu, cursor } => {
                 Box::new(TraceUser::new(space, clock, times, states, fu)?.with_cursor(cursor)?)
