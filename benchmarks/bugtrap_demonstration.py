@@ -23,7 +23,6 @@ from pathlib import Path
 
 import numpy as np
 import trimesh
-from scipy.spatial.transform import Rotation
 
 import irrt
 from irrt.io.cfg import load_cfg_geometry, read_cfg
@@ -42,6 +41,12 @@ OUTSIDE_Y = -32.0  # clear of the shell (it ends at y = -13.3) by more than the 
 def rod_axis(robot_vertices: np.ndarray) -> np.ndarray:
     centred = robot_vertices - robot_vertices.mean(axis=0)
     return np.linalg.svd(centred, full_matrices=False)[2][0]
+
+
+def turning(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """The shortest rotation taking unit vector `a` to `b`, as (x, y, z, w) — irrt's SE(3) layout."""
+    q = np.r_[np.cross(a, b), 1.0 + float(a @ b)]
+    return q / np.linalg.norm(q)  # a = -b has no shortest turn; the rod and the tube are not antiparallel here
 
 
 def tube_centre(env_vertices: np.ndarray, env_triangles: np.ndarray) -> tuple[np.ndarray, float]:
@@ -63,8 +68,7 @@ def demonstration(cfg_path: Path) -> tuple[np.ndarray, str]:
     robot, _, env, env_tri, _ = load_cfg_geometry(cfg)
     axis = rod_axis(robot)
     (x, z), radius = tube_centre(env, env_tri)
-    along, _ = Rotation.align_vectors([TUBE_DIRECTION], [axis])
-    q_along = along.as_quat()  # x, y, z, w: irrt's SE(3) layout
+    q_along = turning(axis / np.linalg.norm(axis), TUBE_DIRECTION)
     start, goal = np.asarray(cfg.start, float), np.asarray(cfg.goal, float)
     half = np.ptp((robot - robot.mean(axis=0)) @ axis) / 2
     mouth_y = NECK_DEPTHS[0] + 2.0  # the tube opens into the shell about here
