@@ -33,6 +33,23 @@ def test_autopilot_walks_its_path_at_its_speed_and_stops_at_the_end(labyrinth):
         dev.speed = -1.0
 
 
+def test_a_leashed_autopilot_walks_back_while_fa_pulls_harder_than_its_leash(labyrinth):
+    path = labyrinth.user_paths["success"]
+    dev = AutopilotDevice(labyrinth, path, speed=2.0, path_name="success", leash=1.0)
+    dev.tick(0.0)
+    dev.on_fa(np.array([0.5, 0.0, 0.0]))  # within the leash: walks on
+    dev.tick(2.0)
+    ahead = dev.progress * dev.length
+    assert ahead == pytest.approx(min(4.0, dev.length))
+    dev.on_fa(np.array([0.0, 3.0, 0.0]))  # the tree pulls back
+    dev.tick(3.0)
+    assert dev.progress * dev.length == pytest.approx(ahead - 2.0) and "pulled back" in dev.status()
+    dev.tick(10.0)
+    assert dev.progress == 0.0  # never behind the start
+    with pytest.raises(irrt.InputError, match="autopilot-leash"):
+        AutopilotDevice(labyrinth, path, speed=2.0, leash=0.0)
+
+
 def test_autopilot_drives_a_session_through_its_thread(labyrinth):
     dev = AutopilotDevice(labyrinth, labyrinth.user_paths["deadlock"], speed=5.0, rate_hz=200)
     link = UserLink(labyrinth)

@@ -35,6 +35,8 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     d = p.add_argument_group("devices")
     d.add_argument("--autopilot-path", metavar="NAME", help="autopilot: the scene's user path to follow (default: its first)")
     d.add_argument("--autopilot-speed", type=number(float, positive=True), help="autopilot: C-space distance per second (default 2%% of the extent)")
+    d.add_argument("--autopilot-leash", type=number(float, positive=True), metavar="D",
+                   help="autopilot: feel Fa and walk back along the path while |Fa| > D (default: ignore Fa)")
     d.add_argument("--udp-host", default="127.0.0.1", help="udp: address to listen on (default 127.0.0.1; another needs --allow-remote)")
     d.add_argument("--udp-port", type=number(int), default=5005, help="udp: port to listen on (default 5005)")
     d.add_argument("--force-gain", type=number(float), default=1.0, help="udp: force sent = gain · Fa (default 1.0)")
@@ -79,6 +81,7 @@ def run(args: argparse.Namespace) -> int:
         device_options=DeviceOptions(
             autopilot_path=args.autopilot_path,
             autopilot_speed=args.autopilot_speed,
+            autopilot_leash=args.autopilot_leash,
             udp_host=args.udp_host,
             allow_remote=args.allow_remote,
             udp_port=args.udp_port,

@@ -28,6 +28,7 @@ class DeviceOptions:
 
     autopilot_path: str | None = None
     autopilot_speed: float | None = None
+    autopilot_leash: float | None = None
     udp_host: str = "127.0.0.1"
     #: Let ``udp_host`` be an address other machines reach (``--allow-remote``; see :mod:`irrt.listen`).
     allow_remote: bool = False
@@ -57,7 +58,7 @@ def make_device(name: str, problem: Problem, metric: Metric, options: DeviceOpti
         if path_name not in problem.user_paths:
             raise InputError(f"no user path {path_name!r} (this problem's: {', '.join(problem.user_paths)})", field="--autopilot-path")
         speed = options.autopilot_speed if options.autopilot_speed is not None else default_speed(problem)
-        return AutopilotDevice(problem, problem.user_paths[path_name], speed, path_name=path_name)
+        return AutopilotDevice(problem, problem.user_paths[path_name], speed, path_name=path_name, leash=options.autopilot_leash)
     if name == "spacemouse":
         from irrt.devices.spacemouse import SpaceMouseDevice
 

@@ -6,6 +6,9 @@ along the path at ``speed`` C-space distance units per wall-clock second
 space's distance and interpolation, and stops at the end. It goes through
 the same :class:`UserLink` as a person would, so the session records it and
 the viewer shows it. ``Fu`` is its velocity, as for any position device.
+With a ``leash`` it feels the ``Fa`` the link returns, as a person holding
+a haptic arm would, and walks back along the path while ``|Fa|`` exceeds
+the leash (the rule of the native simulated user, ``SimulatedUser(leash=)``).
 """
 
 from __future__ import annotations
@@ -26,7 +29,8 @@ class AutopilotDevice(TickerDevice):
     name = "autopilot"
     gives_force = False
 
-    def __init__(self, problem: Problem, path: np.ndarray, speed: float, *, rate_hz: float = 60.0, path_name: str = "") -> None:
+    def __init__(self, problem: Problem, path: np.ndarray, speed: float, *, rate_hz: float = 60.0, path_name: str = "",
+                 leash: float | None = None) -> None:  # fmt: skip
         super().__init__(rate_hz)
         self.problem = problem
         self.path = problem.as_states(path, "autopilot path")
@@ -39,6 +43,9 @@ class AutopilotDevice(TickerDevice):
         self._s = 0.0
         self._last: float | None = None
         self.speed = speed
+        if leash is not None and not (np.isfinite(leash) and leash > 0):
+            raise InputError(f"must be a positive number, got {leash}", field="--autopilot-leash")
+        self.leash = leash
         self.running = True
 
     @property
@@ -67,12 +74,15 @@ class AutopilotDevice(TickerDevice):
     def tick(self, now: float) -> tuple[np.ndarray, None]:
         with self._lock:
             if self._last is not None and self.running:
-                self._s = min(self._s + self._speed * (now - self._last), self.length)
+                pulled = self.leash is not None and self.fa.size > 0 and float(np.linalg.norm(self.fa)) > self.leash
+                step = self._speed * (now - self._last) * (-1.0 if pulled else 1.0)
+                self._s = min(max(self._s + step, 0.0), self.length)
             self._last = now
             s = self._s
         return self.state_at(s), None
 
     def status(self) -> str:
         name = f" '{self.path_name}'" if self.path_name else ""
-        state = "done" if self.progress >= 1.0 else ("running" if self.running else "held")
+        pulled = self.leash is not None and self.fa.size > 0 and float(np.linalg.norm(self.fa)) > self.leash
+        state = "done" if self.progress >= 1.0 else ("pulled back" if pulled and self.running else ("running" if self.running else "held"))
         return f"autopilot{name} · {100 * self.progress:.0f} % · {self._speed:.3g}/s · {state}"
