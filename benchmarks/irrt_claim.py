@@ -112,9 +112,9 @@ def main() -> None:
     ap.add_argument("--time-limit", type=float, default=30.0)
     ap.add_argument("--problems", nargs="*", default=DEFAULT)
     ap.add_argument("--sampler", default="irrt")
-    ap.add_argument("--sigma", type=float, default=0.005, help="σ as a fraction of the maximum extent")
+    ap.add_argument("--sigma", type=float, default=0.01, help="σ as a fraction of the maximum extent")
     ap.add_argument("--jitter", type=float, default=0.002, help="user jitter as a fraction of the maximum extent")
-    ap.add_argument("--traverse", type=float, nargs="+", default=[5000], help="iterations the user takes to walk the path")
+    ap.add_argument("--traverse", type=float, nargs="*", default=[5000], help="iterations the user takes to walk the path")
     ap.add_argument("--walk-seconds", type=float, nargs="*", default=[],
                     help="also walk the path in this many wall seconds (a person's pace; clock=seconds)")
     ap.add_argument("--make-paths", action="store_true", help="compute missing user paths (long)")
