@@ -57,9 +57,17 @@ DEFAULT = ["3D/Twistycool.cfg", "3D/alpha-1.5.cfg", "3D/Home.cfg", "3D/Abstract.
 CACHE = Path(__file__).resolve().parent / ".cache"
 # (σ, jitter) × extent where the common values do not fit the passage:
 # bugtrap's funnel neck leaves the rod 0.26 of clearance (0.3 % of the
-# extent, 2.5° of tilt), and the common jitter (0.002 × extent = 0.18, and
-# 0.36 rad of rotation in the metric) shakes the user out of it: 0/5 solved.
-PRECISION = {"bugtrap": (0.0005, 0.001)}
+# extent, 2.5° of tilt), and the common values (σ 0.9, jitter 0.18, and
+# twice that in radians of rotation in the metric) never put a sample in
+# it. At jitter 0.001 × extent (10° of rotation) the tree still loses the
+# user in 4 runs of 10; at 0.0005 (5°) it follows. `--precision` overrides.
+PRECISION = {"bugtrap": (0.0005, 0.0005)}
+
+
+def precision_arg(text: str) -> tuple[str, tuple[float, float]]:
+    name, _, values = text.partition("=")
+    sigma, jitter = (float(v) for v in values.split(","))
+    return name, (sigma, jitter)
 
 
 def user_path(cfg: Path, problem: irrt.Problem, make: bool, budget: float):
@@ -119,11 +127,14 @@ def main() -> None:
                     help="also walk the path in this many wall seconds (a person's pace; clock=seconds)")
     ap.add_argument("--make-paths", action="store_true", help="compute missing user paths (long)")
     ap.add_argument("--path-budget", type=float, default=300.0, help="seconds per attempt for --make-paths")
+    ap.add_argument("--precision", type=precision_arg, nargs="*", default=[], metavar="NAME=SIGMA,JITTER",
+                    help="σ and jitter (× extent) for one problem, e.g. bugtrap=0.0005,0.001")
     ap.add_argument("--leash", nargs="+", default=["none", "0.03"],
                     help="users: 'none' ignores Fa; F walks back while |Fa| > F x extent")
     ap.add_argument("--auto-from", nargs="*", default=[], help="RRT-Connect runs from `planners.py --out` (files are merged)")
     ap.add_argument("--no-peer", action="store_true")
     args = ap.parse_args()
+    PRECISION.update(dict(args.precision))
     require_omplapp()
     have_peer = use_peer(args.no_peer)
     reuse = {}
