@@ -43,6 +43,17 @@ def test_user_of_needs_a_speed_with_a_path():
         user_of(PlannerSpec("irrt"), "user", None)
 
 
+def test_an_irrt_spec_builds_its_users_jitter_and_leash():
+    import irrt
+    from irrt.experiments.bench import BenchTask, build
+
+    (spec,) = parse_planners(["irrt:sampler=mag,speed=0.05,path=user,jitter=0.1,leash=0.5"])
+    task = BenchTask(problem="analysis", planner=spec, run=0, seed=1, time_limit=None, max_iterations=10,
+                     user_path="user", user_speed=0.05)  # fmt: skip
+    _, user, _ = build(irrt.Problem.load("analysis"), task)
+    assert (user.jitter, user.leash, user.speed) == (0.1, 0.5, 0.05)
+
+
 def test_status_and_values_in_ompl_spelling():
     assert STATUS_CODES["exact_solution"] == 6 and STATUS_CODES["timeout"] == STATUS_CODES["iteration_limit"] == 4
     assert [format_value(v) for v in (True, False, None, 0.1, float("nan"), 3)] == ["1", "0", "", "0.1", "nan", "3"]

@@ -19,7 +19,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         description=(
             "Runs every planner on every problem RUNS times and writes OMPL's benchmark log format, which "
             "OMPL's ompl_benchmark_statistics.py turns into a Planner Arena database. Planners: rrt, rrtconnect, "
-            "irrt, with options after a colon, e.g. irrt:sampler=mag,sigma=0.5,speed=0.001 (an I-RRT with a user "
+            "irrt, with options after a colon, e.g. irrt:sampler=mag,sigma=0.5,speed=0.001,jitter=0.05,leash=0.5 (an I-RRT with a user "
             "path needs a speed, C-space distance per iteration). --user-trace replays a user recorded by "
             "`irrt interact` (docs/trace.md) for the irrt specs without path=, as `irrt plan --user-trace` does. "
             "Run r uses seed --seed + r."

@@ -24,7 +24,7 @@ OPTIONS: dict[str, dict[str, type]] = {
     "rrt": {"range": float, "goal_bias": float},
     "rrtconnect": {"range": float},
     "irrt": {"sampler": str, "sigma": float, "alpha": float, "p": int, "range": float, "goal_bias": float,
-             "speed": float, "path": str},
+             "speed": float, "path": str, "jitter": float, "leash": float},
 }  # fmt: skip
 
 
@@ -145,7 +145,8 @@ def build(problem: Any, task: BenchTask) -> tuple[Any, Any, dict[str, Any]]:
     )
     user = None
     if task.user_path is not None:
-        user = SimulatedUser(load_user_path(problem, task.user_path), speed=float(task.user_speed or 0), clock="iterations")
+        user = SimulatedUser(load_user_path(problem, task.user_path), speed=float(task.user_speed or 0), clock="iterations",
+                             jitter=float(o.get("jitter", 0.0)), leash=o.get("leash"))  # fmt: skip
     return config, user, kwargs
 
 
