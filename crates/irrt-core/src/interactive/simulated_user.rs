@@ -68,8 +68,8 @@ pub struct SimulatedUser {
     tmp: Vec<f64>,
     nominal: Vec<f64>,
     leash: Option<f64>,
-    /// The user's own clock (a leashed user's stops while they wait) and
-    /// the planner clock at the last update.
+    /// The user's own clock (a leashed user's runs back while they are
+    /// pulled back) and the planner clock at the last update.
     own: f64,
     last_t: Option<f64>,
 }
@@ -159,7 +159,8 @@ impl SimulatedUser {
         } else if back {
             self.own = (self.own - dt).max(0.0);
         } else {
-            self.own += dt;
+            // Not past the end: a user who waited there walks back at once.
+            self.own = (self.own + dt).min(self.duration());
         }
         self.last_t = Some(t);
         let direction = if !back { 1.0 } else if self.own > 0.0 { -1.0 } else { 0.0 };
@@ -181,8 +182,10 @@ impl SimulatedUser {
         self.total_length() / self.speed
     }
 
+    /// At the end of the path at planner clock `t` (a leashed user: at its last update).
     pub fn finished(&self, t: f64) -> bool {
-        t * self.speed >= self.total_length()
+        let own = if self.leash.is_some() { self.own } else { t };
+        own * self.speed >= self.total_length()
     }
 
     /// The state at arc length `s` along the path (clamped to its ends), and the segment index.
@@ -339,6 +342,12 @@ mod tests {
         }
         u.update(&sp, 12.0, &near, &mut inp); // two iterations of walking on
         assert!((inp.q[0] - 1.0).abs() < 1e-12, "leads on from where it was: {}", inp.q[0]);
+        for t in 13..=100 {
+            u.update(&sp, f64::from(t), &near, &mut inp); // reaches the end (t = 30) and stays there
+        }
+        assert!((inp.q[0] - 10.0).abs() < 1e-12 && u.finished(100.0));
+        u.update(&sp, 101.0, &far, &mut inp);
+        assert!((inp.q[0] - 9.5).abs() < 1e-12, "waiting at the end does not bank time: {}", inp.q[0]);
         // Without a leash the same forces change nothing.
         let mut free = new();
         free.update(&sp, 12.0, &far, &mut inp);
