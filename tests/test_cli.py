@@ -154,3 +154,8 @@ def test_plan_irrt_with_a_leashed_user_is_led_through(tmp_path, slot):
 def test_plan_irrt_bad_input_exit_2(args, expect):
     p = run("plan", "slot", "--planner", "irrt", "--max-iterations", "10", *args)
     assert p.returncode == 2 and expect in p.stderr and "Traceback" not in p.stderr, p.stderr
+
+
+def test_interact_points_a_user_leash_at_the_autopilot():
+    p = run("interact", "labyrinth", "--user-leash", "1.0")
+    assert p.returncode == 2 and "--autopilot-leash" in p.stderr and "Traceback" not in p.stderr, p.stderr

@@ -65,6 +65,8 @@ def run(args: argparse.Namespace) -> int:
         raise InputError(f"unknown device {args.device!r} (known: {', '.join(DEVICES)})", field="--device")
     if args.user_path is not None or getattr(args, "user_trace", None) is not None:
         raise InputError("interact takes its user from --device (use --device autopilot --autopilot-path NAME)", field="--user-path")
+    if args.user_leash is not None:
+        raise InputError("interact's simulated user is the autopilot: use --device autopilot --autopilot-leash D", field="--user-leash")
     session_run.check_resume(args)
     hosts = [("--host", args.host)] + ([("--udp-host", args.udp_host)] if args.device == "udp" else [])
     for warning in [check_host(host, args.allow_remote, option) for option, host in hosts]:  # before loading anything

@@ -71,11 +71,14 @@ class AutopilotDevice(TickerDevice):
         """The path's state at arc length ``s`` (clamped to the path)."""
         return self.cursor.state_at(s)
 
+    def pulled_back(self) -> bool:
+        """On a leash and the last ``Fa`` pulls harder than it."""
+        return self.leash is not None and self.fa.size > 0 and float(np.linalg.norm(self.fa)) > self.leash
+
     def tick(self, now: float) -> tuple[np.ndarray, None]:
         with self._lock:
             if self._last is not None and self.running:
-                pulled = self.leash is not None and self.fa.size > 0 and float(np.linalg.norm(self.fa)) > self.leash
-                step = self._speed * (now - self._last) * (-1.0 if pulled else 1.0)
+                step = self._speed * (now - self._last) * (-1.0 if self.pulled_back() else 1.0)
                 self._s = min(max(self._s + step, 0.0), self.length)
             self._last = now
             s = self._s
@@ -83,6 +86,5 @@ class AutopilotDevice(TickerDevice):
 
     def status(self) -> str:
         name = f" '{self.path_name}'" if self.path_name else ""
-        pulled = self.leash is not None and self.fa.size > 0 and float(np.linalg.norm(self.fa)) > self.leash
-        state = "done" if self.progress >= 1.0 else ("pulled back" if pulled and self.running else ("running" if self.running else "held"))
+        state = "done" if self.progress >= 1.0 else ("pulled back" if self.pulled_back() and self.running else ("running" if self.running else "held"))
         return f"autopilot{name} · {100 * self.progress:.0f} % · {self._speed:.3g}/s · {state}"
