@@ -60,7 +60,7 @@ CACHE = Path(__file__).resolve().parent / ".cache"
 # extent, 2.5° of tilt), and the common values (σ 0.9, jitter 0.18, and
 # twice that in radians of rotation in the metric) never put a sample in
 # it. At jitter 0.001 × extent (10° of rotation) the tree still loses the
-# user in 4 runs of 10; at 0.0005 (5°) it follows. `--precision` overrides.
+# user in 1–6 runs of 10; at 0.0005 (5°) it follows. `--precision` overrides.
 PRECISION = {"bugtrap": (0.0005, 0.0005)}
 
 
