@@ -71,57 +71,64 @@ fn run(planner: &mut IrrtPlanner, source: &mut UserSource, iterations: u64) {
     planner.solve(&Termination::new().with_max_iterations(iterations), source);
 }
 
+/// An uninterrupted run of `n + m` iterations, and one saved after `n`,
+/// decoded and resumed for `m` more, each with a fresh user from `user`.
+struct Resumed {
+    saved: SessionSnapshot,
+    whole: (IrrtPlanner, UserSource),
+    resumed: (IrrtPlanner, UserSource),
+}
+
+impl Resumed {
+    fn run(cfg: IrrtConfig, user: impl Fn(&Problem) -> Box<dyn UserModel>, n: u64, m: u64) -> Self {
+        let p = problem();
+        let mut whole = (IrrtPlanner::new(p.clone(), cfg.clone()).unwrap(), UserSource::Simulated(user(&p)));
+        run(&mut whole.0, &mut whole.1, n + m);
+        let mut first = IrrtPlanner::new(p.clone(), cfg).unwrap();
+        let mut first_user = UserSource::Simulated(user(&p));
+        run(&mut first, &mut first_user, n);
+        let saved = decode("mem", &encode(&SessionSnapshot::of(&first, &first_user), 1, "wall", "")).unwrap().snapshot;
+        let planner = IrrtPlanner::restore(p.clone(), saved.planner.clone()).unwrap();
+        let model = saved.user.clone().map(|u| u.restore(&p.si.space).unwrap());
+        let mut resumed = (planner, UserSource::Simulated(model.unwrap()));
+        run(&mut resumed.0, &mut resumed.1, m);
+        Resumed { saved, whole, resumed }
+    }
+
+    /// Planner and user state, byte for byte, of the whole and the resumed run.
+    fn bits(&self) -> (Vec<u8>, Vec<u8>) {
+        (bits(&SessionSnapshot::of(&self.whole.0, &self.whole.1)), bits(&SessionSnapshot::of(&self.resumed.0, &self.resumed.1)))
+    }
+}
+
 #[test]
 fn a_resumed_planner_continues_bit_for_bit_for_every_sampler() {
     let (n, m) = (700, 900);
     for sampler in [SamplerKind::Irrt, SamplerKind::Mag, SamplerKind::Path, SamplerKind::PathCs, SamplerKind::Uniform] {
-        let p = problem();
-        let mut whole = IrrtPlanner::new(p.clone(), config(sampler)).unwrap();
-        let mut whole_user = UserSource::Simulated(walker(&p));
-        run(&mut whole, &mut whole_user, n + m);
-
-        let p = problem();
-        let mut first = IrrtPlanner::new(p.clone(), config(sampler)).unwrap();
-        let mut first_user = UserSource::Simulated(walker(&p));
-        run(&mut first, &mut first_user, n);
-        let saved = decode("mem", &encode(&SessionSnapshot::of(&first, &first_user), 1, "wall", "")).unwrap();
-        let mut resumed = IrrtPlanner::restore(p.clone(), saved.snapshot.planner).unwrap();
-        let model = saved.snapshot.user.map(|u| u.restore(&p.si.space).unwrap());
-        let mut resumed_user = UserSource::Simulated(model.unwrap());
-        run(&mut resumed, &mut resumed_user, m);
-
+        let r = Resumed::run(config(sampler), walker, n, m);
+        let (whole, resumed) = (&r.whole.0, &r.resumed.0);
         assert_eq!(resumed.iterations(), n + m);
         assert!(whole.tree().len() > 300, "{sampler:?}: a real tree ({} nodes)", whole.tree().len());
-        let (a, b) = (SessionSnapshot::of(&whole, &whole_user), SessionSnapshot::of(&resumed, &resumed_user));
-        assert!(bits(&a) == bits(&b), "{sampler:?}: the resumed state differs from the uninterrupted one");
+        let (a, b) = r.bits();
+        assert!(a == b, "{sampler:?}: the resumed state differs from the uninterrupted one");
         let states = |t: &IrrtPlanner| t.tree().states().iter().map(|v| v.to_bits()).collect::<Vec<_>>();
-        assert_eq!(states(&whole), states(&resumed));
+        assert_eq!(states(whole), states(resumed));
         assert_eq!(whole.tree().parents(), resumed.tree().parents());
     }
 }
 
 #[test]
 fn a_leashed_user_resumes_exactly_with_its_own_clock() {
-    let leashed = |p: &Problem| {
+    let leashed = |p: &Problem| -> Box<dyn UserModel> {
         let path = vec![-8.0, 0.0, 0.0, 8.0, 0.0, 0.0];
         let u = SimulatedUser::new(&p.si.space, path, 0.004, UserClock::Iterations, 0.05, None, 11).unwrap();
-        UserSource::Simulated(Box::new(u.with_leash(Some(0.5)).unwrap()))
+        Box::new(u.with_leash(Some(0.5)).unwrap())
     };
-    let p = problem();
-    let cfg = config(SamplerKind::Irrt);
-    let mut whole = IrrtPlanner::new(p.clone(), cfg.clone()).unwrap();
-    let mut wu = leashed(&p);
-    run(&mut whole, &mut wu, 2600);
-    let mut first = IrrtPlanner::new(p.clone(), cfg).unwrap();
-    let mut fu = leashed(&p);
-    run(&mut first, &mut fu, 1100);
-    let snap = decode("mem", &encode(&SessionSnapshot::of(&first, &fu), 0, "", "")).unwrap().snapshot;
-    let Some(UserModelState::Path { leash: Some(_), own, .. }) = &snap.user else { panic!("a leashed user is saved as one") };
+    let r = Resumed::run(config(SamplerKind::Irrt), leashed, 1100, 1500);
+    let Some(UserModelState::Path { leash: Some(_), own, .. }) = &r.saved.user else { panic!("a leashed user is saved as one") };
     assert!(*own < 1099.0, "the sealed wall pulled the user back before the save (own clock {own})");
-    let mut resumed = IrrtPlanner::restore(p.clone(), snap.planner).unwrap();
-    let mut ru = UserSource::Simulated(snap.user.unwrap().restore(&p.si.space).unwrap());
-    run(&mut resumed, &mut ru, 1500);
-    assert!(bits(&SessionSnapshot::of(&whole, &wu)) == bits(&SessionSnapshot::of(&resumed, &ru)));
+    let (a, b) = r.bits();
+    assert!(a == b);
 }
 
 #[test]
@@ -151,22 +158,13 @@ fn a_live_user_still_since_the_save_resumes_exactly() {
 
 #[test]
 fn a_replayed_trace_resumes_exactly() {
-    let p = problem();
     let times = vec![0.0, 300.0, 900.0, 1500.0];
     let states = vec![-8.0, 0.0, 0.0, -2.0, 3.0, 0.5, 3.0, -1.0, 0.0, 3.5, 4.0, 1.0];
-    let trace = || Box::new(TraceUser::new(&p.si.space, UserClock::Iterations, times.clone(), states.clone(), vec![]).unwrap());
-    let cfg = config(SamplerKind::Path);
-    let mut whole = IrrtPlanner::new(p.clone(), cfg.clone()).unwrap();
-    let mut wu = UserSource::Simulated(trace());
-    run(&mut whole, &mut wu, 1200);
-    let mut first = IrrtPlanner::new(p.clone(), cfg).unwrap();
-    let mut fu = UserSource::Simulated(trace());
-    run(&mut first, &mut fu, 500);
-    let snap = decode("mem", &encode(&SessionSnapshot::of(&first, &fu), 0, "", "")).unwrap().snapshot;
-    let mut resumed = IrrtPlanner::restore(p.clone(), snap.planner).unwrap();
-    let mut ru = UserSource::Simulated(snap.user.unwrap().restore(&p.si.space).unwrap());
-    run(&mut resumed, &mut ru, 700);
-    assert!(bits(&SessionSnapshot::of(&whole, &wu)) == bits(&SessionSnapshot::of(&resumed, &ru)));
+    let trace = |p: &Problem| -> Box<dyn UserModel> {
+        Box::new(TraceUser::new(&p.si.space, UserClock::Iterations, times.clone(), states.clone(), vec![]).unwrap())
+    };
+    let (a, b) = Resumed::run(config(SamplerKind::Path), trace, 500, 700).bits();
+    assert!(a == b);
 }
 
 #[test]
