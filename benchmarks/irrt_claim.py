@@ -93,10 +93,9 @@ def user_path(cfg: Path, problem: irrt.Problem, make: bool, budget: float):
 
 def automatic(rel: str, problem: irrt.Problem, cfg: Path, args, have_peer: bool, reuse: dict):
     """RRT-Connect times (None = unsolved) of irrt and the peer, seeds 1..runs."""
-    # A scene's runs were made on its exported .cfg: match those by name.
-    keys = [k for k in reuse if k == f"{rel} rrtconnect" or k == f"{cfg.name} rrtconnect" or k.endswith(f"/{cfg.name} rrtconnect")]
-    if keys:
-        runs = [r for r in reuse[keys[0]] if r["seed"] <= args.runs]
+    key = f"{rel} rrtconnect"  # a scene's runs (made on its exported .cfg) are stored under its name
+    if key in reuse:
+        runs = [r for r in reuse[key] if r["seed"] <= args.runs]
         pick = lambda tool: [r["time_s"] if r["solved"] else None for r in runs if r["tool"] == tool]  # noqa: E731
         return pick("irrt"), pick("peer") if have_peer else []
     auto, peer_times = [], []

@@ -70,7 +70,7 @@ def irrt_from_args(args: argparse.Namespace, problem):
             raise InputError("--user-trace replays a recorded user: drop --user-path/--user-speed", field="--user-trace")
         return config, load_user(problem, args.user_trace, args.user_clock)
     if args.user_path is None:
-        for given, flag in ((args.user_speed, "--user-speed"), (getattr(args, "user_leash", None), "--user-leash")):
+        for given, flag in ((args.user_speed, "--user-speed"), (args.user_leash, "--user-leash")):
             if given is not None:
                 raise InputError(f"{flag} needs --user-path", field=flag)
         return config, None
@@ -78,7 +78,7 @@ def irrt_from_args(args: argparse.Namespace, problem):
         raise InputError("--user-path needs --user-speed", field="--user-speed")
     return config, SimulatedUser(
         load_user_path(problem, args.user_path), speed=args.user_speed, clock=args.user_clock, jitter=args.user_jitter,
-        leash=getattr(args, "user_leash", None),
+        leash=args.user_leash,
     )
 
 
