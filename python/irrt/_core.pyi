@@ -33,6 +33,8 @@ class NativeProblem:
     @property
     def maximum_extent(self) -> float: ...
     @property
+    def robot_radius(self) -> float | None: ...
+    @property
     def longest_valid_segment(self) -> float: ...
     @property
     def resolution(self) -> float: ...
@@ -102,13 +104,17 @@ class NativeIrrtConfig:
         alpha: float = 0.5,
         p: int = 10,
         sigma: float | None = None,
+        sigma_rotation: float | None = None,
+        k: int = 1,
+        collision_cost: float = 1.0,
+        adaptive: bool = False,
         range: float | None = None,
         goal_bias: float = 0.05,
         uniform_period_min: int = 2,
         uniform_period_max: int = 20,
-        cs_fraction: float = 0.5,
         fa_gain: float = 1.0,
         fa_saturation: float | None = None,
+        fu_unit: float | None = None,
         seed: int = 0,
     ) -> None: ...
     @property

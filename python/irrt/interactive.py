@@ -21,7 +21,7 @@ from irrt import _core
 from irrt.errors import InputError
 from irrt.problem import Problem
 
-SAMPLERS = ("irrt", "mag", "path", "mag+cs", "path+cs", "uniform")
+SAMPLERS = ("irrt", "mag", "path", "path-live", "mag+cs", "path+cs", "uniform")
 CLOCKS = ("iterations", "seconds")
 
 
@@ -29,21 +29,36 @@ CLOCKS = ("iterations", "seconds")
 class IRRT:
     """I-RRT parameters, with the paper's defaults (α = 0.5, p = 10).
 
-    ``sigma`` (scene distance units) defaults to 2 % of the space's maximum
-    extent; ``range`` (longest extension) to 20 % of it, as RRT's.
+    ``sigma`` is a displacement of the robot (a rotation counts as angle ×
+    :attr:`Problem.robot_radius`); by default the least of 2 % of the space's
+    maximum extent and a quarter of the robot's radius, one rule for every
+    problem. ``sigma_rotation`` (radians) overrides it for the rotation
+    coordinates. ``alpha`` is the user's share of ``Fr`` with both forces
+    in one unit (``Fu / fu_unit``, default σ; ``Fa / fa_saturation``,
+    default the range). ``q_near`` is the least ``d · (1 + collision_cost ·
+    Lc)`` among the ``k`` nearest nodes (``k = 1``: plain nearest).
+    ``adaptive`` sets σ, the uniform-shot period and α online from the
+    measured user (``crates/irrt-core/src/interactive/adaptive.rs``).
+    ``sampler="path"`` samples around the simulated user's predefined
+    path; ``"path-live"`` around the path walked so far. ``range`` (longest
+    extension) defaults to 20 % of the extent, as RRT's.
     """
 
     sampler: str = "irrt"
     alpha: float = 0.5
     p: int = 10
     sigma: float | None = None
+    sigma_rotation: float | None = None
+    k: int = 1
+    collision_cost: float = 1.0
+    adaptive: bool = False
     range: float | None = None
     goal_bias: float = 0.05
     uniform_period_min: int = 2
     uniform_period_max: int = 20
-    cs_fraction: float = 0.5
     fa_gain: float = 1.0
     fa_saturation: float | None = None
+    fu_unit: float | None = None
 
     def native(self, seed: int) -> _core.NativeIrrtConfig:
         if self.sampler not in SAMPLERS:

@@ -184,6 +184,14 @@ class Problem:
         return self.native.maximum_extent
 
     @property
+    def robot_radius(self) -> float | None:
+        """The robot's radius about its frame's origin (SE(2): about its z axis); None without a robot.
+
+        I-RRT measures a rotation by how far it moves the robot's points
+        (angle × this radius), so σ, jitter and the leash are displacements."""
+        return self.native.robot_radius
+
+    @property
     def fingerprint(self) -> str:
         """What identifies the problem (space, bounds, meshes, start, goal; docs/session-format.md): a saved
         session resumes only on the problem of the same fingerprint."""

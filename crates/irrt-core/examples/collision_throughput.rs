@@ -40,7 +40,11 @@ fn parse_obj(path: &str) -> AnyResult<TriMesh> {
             Some("v") => {
                 let mut c = [0.0; 3];
                 for x in &mut c {
-                    *x = words.next().ok_or_else(|| format!("{}: short vertex", at()))?.parse().map_err(|e| format!("{}: {e}", at()))?;
+                    *x = words
+                        .next()
+                        .ok_or_else(|| format!("{}: short vertex", at()))?
+                        .parse()
+                        .map_err(|e| format!("{}: {e}", at()))?;
                 }
                 mesh.vertices.push(c);
             }
@@ -74,9 +78,15 @@ fn quaternion_matrix(x: f64, y: f64, z: f64, w: f64) -> Matrix3<f64> {
     let (txx, txy, txz) = (tx * x, ty * x, tz * x);
     let (tyy, tyz, tzz) = (ty * y, tz * y, tz * z);
     Matrix3::new(
-        1.0 - (tyy + tzz), txy - twz, txz + twy,
-        txy + twz, 1.0 - (txx + tzz), tyz - twx,
-        txz - twy, tyz + twx, 1.0 - (txx + tyy),
+        1.0 - (tyy + tzz),
+        txy - twz,
+        txz + twy,
+        txy + twz,
+        1.0 - (txx + tzz),
+        tyz - twx,
+        txz - twy,
+        tyz + twx,
+        1.0 - (txx + tyy),
     )
 }
 
@@ -108,7 +118,11 @@ fn parse_states(path: &str) -> AnyResult<Vec<State>> {
     let text = fs::read_to_string(path).map_err(|e| format!("{path}: {e}"))?;
     let mut states = Vec::new();
     for (lineno, line) in text.lines().enumerate() {
-        let v: Vec<f64> = line.split_whitespace().map(str::parse).collect::<Result<_, _>>().map_err(|e| format!("{path}:{}: {e}", lineno + 1))?;
+        let v: Vec<f64> = line
+            .split_whitespace()
+            .map(str::parse)
+            .collect::<Result<_, _>>()
+            .map_err(|e| format!("{path}:{}: {e}", lineno + 1))?;
         match v.len() {
             0 => {}
             3 => states.push(State::Se2([v[0], v[1], v[2]])),

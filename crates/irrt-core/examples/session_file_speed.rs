@@ -18,9 +18,9 @@ use std::path::PathBuf;
 use std::sync::Arc;
 use std::time::Instant;
 
+use irrt_core::interactive::labels::NodeStats;
 use irrt_core::interactive::planner::UserSource;
 use irrt_core::interactive::{session_file, IrrtConfig, IrrtPlanner, SessionSnapshot, SimulatedUser, UserClock};
-use irrt_core::interactive::labels::NodeStats;
 use irrt_core::planner::Termination;
 use irrt_core::rng::Rng;
 use irrt_core::space::{Space, StateSpace};
@@ -66,11 +66,20 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     state.parents = (0..nodes).map(|i| if i == 0 { u32::MAX } else { rng.below(i) as u32 }).collect();
     state.classes = (0..nodes).map(|_| rng.below(3) as u8).collect();
     state.stats = (0..nodes)
-        .map(|_| NodeStats { extensions: rng.below(9) as u32, collisions: rng.below(5) as u32, blockage: rng.uniform01() as f32 })
+        .map(|_| NodeStats {
+            extensions: rng.below(9) as u32,
+            collisions: rng.below(5) as u32,
+            blockage: rng.uniform01() as f32,
+        })
         .collect();
     let t = Instant::now();
     let planner = IrrtPlanner::restore(problem.clone(), state)?;
-    println!("a planner with {} nodes ({}), built in {:.1} s", planner.tree().len(), if se3 { "SE(3)" } else { "SE(2)" }, t.elapsed().as_secs_f64());
+    println!(
+        "a planner with {} nodes ({}), built in {:.1} s",
+        planner.tree().len(),
+        if se3 { "SE(3)" } else { "SE(2)" },
+        t.elapsed().as_secs_f64()
+    );
 
     let t = Instant::now();
     let snapshot = SessionSnapshot::of(&planner, &source);

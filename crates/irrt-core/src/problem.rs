@@ -109,9 +109,21 @@ mod tests {
     #[test]
     fn huge_and_tiny_quaternions_normalise_to_their_rotation() {
         let ok = |r: Result<Bvh>| r.unwrap_or_else(|e| panic!("{e}"));
-        let nothing = RigidBodyChecker::new(ok(Bvh::build(&TriMesh::default(), "robot")), ok(Bvh::build(&TriMesh::default(), "env")), false);
-        let si = Arc::new(SpaceInformation::new(Space::se3([-1.0; 3], [1.0; 3]).unwrap_or_else(|e| panic!("{e}")), Arc::new(nothing), 0.01));
-        for (q, unit) in [([1e200, 0.0, 0.0, 0.0], [1.0, 0.0, 0.0, 0.0]), ([0.0, 0.0, -3e-200, 4e-200], [0.0, 0.0, -0.6, 0.8]), ([0.0, 0.0, 0.0, 2.0], [0.0, 0.0, 0.0, 1.0])] {
+        let nothing = RigidBodyChecker::new(
+            ok(Bvh::build(&TriMesh::default(), "robot")),
+            ok(Bvh::build(&TriMesh::default(), "env")),
+            false,
+        );
+        let si = Arc::new(SpaceInformation::new(
+            Space::se3([-1.0; 3], [1.0; 3]).unwrap_or_else(|e| panic!("{e}")),
+            Arc::new(nothing),
+            0.01,
+        ));
+        for (q, unit) in [
+            ([1e200, 0.0, 0.0, 0.0], [1.0, 0.0, 0.0, 0.0]),
+            ([0.0, 0.0, -3e-200, 4e-200], [0.0, 0.0, -0.6, 0.8]),
+            ([0.0, 0.0, 0.0, 2.0], [0.0, 0.0, 0.0, 1.0]),
+        ] {
             let start = [0.0, 0.0, 0.0, q[0], q[1], q[2], q[3]].to_vec();
             let p = Problem::new(si.clone(), start.clone(), start, 0.0).unwrap_or_else(|e| panic!("{e}"));
             for (got, want) in p.start[3..].iter().zip(unit) {

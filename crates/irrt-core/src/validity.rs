@@ -23,6 +23,14 @@ pub trait StateValidityChecker: Send + Sync {
     /// problem fingerprint (saved sessions are only resumed on the same
     /// problem). A checker that does not describe itself adds nothing.
     fn describe(&self, _f: &mut Fingerprint) {}
+
+    /// How far a unit rotation moves the robot's farthest point: the
+    /// largest distance of a robot vertex from the robot frame's origin
+    /// (SE(2): from its z axis). `None` for a checker without a robot.
+    /// I-RRT measures rotations by it (`interactive::metric`).
+    fn robot_radius(&self) -> Option<f64> {
+        None
+    }
 }
 
 /// The triangles of a mesh, in the order they were given (not the tree's
@@ -90,6 +98,18 @@ impl StateValidityChecker for RigidBodyChecker {
         !collide(&self.robot, &r, &t, &self.env)
     }
 
+    fn robot_radius(&self) -> Option<f64> {
+        let planar = self.planar;
+        let r = self
+            .robot
+            .tris
+            .iter()
+            .flatten()
+            .map(|v| if planar { v.x.hypot(v.y) } else { v.norm() })
+            .fold(0.0, f64::max);
+        (r.is_finite() && r > 0.0).then_some(r)
+    }
+
     fn describe(&self, f: &mut Fingerprint) {
         f.str(if self.planar { "rigid body se2" } else { "rigid body se3" });
         describe_mesh(f, &self.robot);
@@ -131,6 +151,11 @@ impl SpaceInformation {
     /// object penetrating obstacles, and for diagnostics.
     pub fn is_collision_free(&self, s: &[f64]) -> bool {
         self.checker.is_collision_free(s)
+    }
+
+    /// The robot's radius about its frame's origin (`StateValidityChecker::robot_radius`).
+    pub fn robot_radius(&self) -> Option<f64> {
+        self.checker.robot_radius()
     }
 
     pub fn checks(&self) -> u64 {

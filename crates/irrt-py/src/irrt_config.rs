@@ -19,22 +19,26 @@ pub struct NativeIrrtConfig {
 #[pymethods]
 impl NativeIrrtConfig {
     #[new]
-    #[pyo3(signature = (*, sampler="irrt", alpha=0.5, p=10, sigma=None, range=None, goal_bias=0.05,
-                        uniform_period_min=2, uniform_period_max=20, cs_fraction=0.5, fa_gain=1.0,
-                        fa_saturation=None, seed=0))]
+    #[pyo3(signature = (*, sampler="irrt", alpha=0.5, p=10, sigma=None, sigma_rotation=None, k=1, collision_cost=1.0,
+                        adaptive=false, range=None, goal_bias=0.05, uniform_period_min=2, uniform_period_max=20,
+                        fa_gain=1.0, fa_saturation=None, fu_unit=None, seed=0))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         sampler: &str,
         alpha: f64,
         p: usize,
         sigma: Option<f64>,
+        sigma_rotation: Option<f64>,
+        k: usize,
+        collision_cost: f64,
+        adaptive: bool,
         range: Option<f64>,
         goal_bias: f64,
         uniform_period_min: u32,
         uniform_period_max: u32,
-        cs_fraction: f64,
         fa_gain: f64,
         fa_saturation: Option<f64>,
+        fu_unit: Option<f64>,
         seed: u64,
     ) -> PyResult<Self> {
         let config = IrrtConfig {
@@ -42,13 +46,17 @@ impl NativeIrrtConfig {
             alpha,
             p,
             sigma,
+            sigma_rotation,
+            k,
+            collision_cost,
+            adaptive,
             range,
             goal_bias,
             uniform_period_min,
             uniform_period_max,
-            cs_fraction,
             fa_gain,
             fa_saturation,
+            fu_unit,
             seed,
         };
         config.validate().py_err()?;
@@ -65,7 +73,8 @@ impl NativeIrrtConfig {
     }
     /// σ, range and Fa saturation with the defaults resolved for `problem`.
     fn resolved(&self, problem: &crate::problem::NativeProblem) -> (f64, f64, f64) {
-        let r = self.config.resolve(&problem.problem.si.space);
+        let si = &problem.problem.si;
+        let r = self.config.resolve(&si.space, si.robot_radius());
         (r.sigma, r.range, r.fa_saturation)
     }
 }
@@ -95,19 +104,34 @@ impl NativeUserPath {
     ) -> PyResult<Self> {
         let width = path.as_array().ncols();
         let flat = flat_states(&path, width, "user_path").py_err()?;
-        Ok(NativeUserPath { path: flat, speed, clock: UserClock::from_name(clock).py_err()?, jitter, fu_horizon, leash })
+        Ok(NativeUserPath {
+            path: flat,
+            speed,
+            clock: UserClock::from_name(clock).py_err()?,
+            jitter,
+            fu_horizon,
+            leash,
+        })
     }
 }
 
 impl NativeUserPath {
     pub(crate) fn build(&self, problem: &Problem, seed: u64) -> PyResult<SimulatedUser> {
         let n = problem.state_len();
-        if self.path.len() % n != 0 {
+        if !self.path.len().is_multiple_of(n) {
             return Err(irrt_core::IrrtError::input("user_path", format!("needs rows of {n} values"))).py_err();
         }
-        SimulatedUser::new(&problem.si.space, self.path.clone(), self.speed, self.clock, self.jitter, self.fu_horizon, seed)
-            .and_then(|u| u.with_leash(self.leash))
-            .py_err()
+        SimulatedUser::new(
+            &problem.si.space,
+            self.path.clone(),
+            self.speed,
+            self.clock,
+            self.jitter,
+            self.fu_horizon,
+            seed,
+        )
+        .and_then(|u| u.with_leash(self.leash))
+        .py_err()
     }
 }
 
@@ -148,14 +172,19 @@ impl NativeUserTrace {
 }
 
 /// The user model a Python `user=` argument describes (a path or a trace).
-pub(crate) fn user_model(user: Option<&Bound<'_, PyAny>>, problem: &Problem, seed: u64) -> PyResult<Option<Box<dyn UserModel>>> {
+pub(crate) fn user_model(
+    user: Option<&Bound<'_, PyAny>>,
+    problem: &Problem,
+    seed: u64,
+) -> PyResult<Option<Box<dyn UserModel>>> {
     let Some(obj) = user else { return Ok(None) };
     if let Ok(path) = obj.cast::<NativeUserPath>() {
         return Ok(Some(Box::new(path.get().build(problem, seed)?)));
     }
     if let Ok(trace) = obj.cast::<NativeUserTrace>() {
         let t = trace.get();
-        let model = TraceUser::new(&problem.si.space, t.clock, t.times.clone(), t.states.clone(), t.fu.clone()).py_err()?;
+        let model =
+            TraceUser::new(&problem.si.space, t.clock, t.times.clone(), t.states.clone(), t.fu.clone()).py_err()?;
         return Ok(Some(Box::new(model)));
     }
     Err(irrt_core::IrrtError::input("user", "expected a NativeUserPath or a NativeUserTrace")).py_err()

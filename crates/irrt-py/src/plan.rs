@@ -6,7 +6,9 @@ use irrt_core::interactive::planner::UserSource;
 use irrt_core::interactive::IrrtPlanner;
 use irrt_core::path::path_length;
 use irrt_core::planner::memory::PEAK_FACTOR;
-use irrt_core::planner::{node_bytes, nodes_within, solve_measured, PlannerChoice, PlannerResult, Storage, Termination};
+use irrt_core::planner::{
+    node_bytes, nodes_within, solve_measured, PlannerChoice, PlannerResult, Storage, Termination,
+};
 use irrt_core::space::StateSpace;
 use irrt_core::IrrtError;
 use numpy::IntoPyArray;
@@ -61,7 +63,8 @@ pub(crate) fn bounded(
     stop: Option<&StopFlag>,
     max_memory_mb: Option<f64>,
 ) -> PyResult<Termination> {
-    let mut ptc = if max_memory_mb.is_some() && time_limit.is_none() && max_iterations.is_none() && max_nodes.is_none() {
+    let mut ptc = if max_memory_mb.is_some() && time_limit.is_none() && max_iterations.is_none() && max_nodes.is_none()
+    {
         Termination::new()
     } else {
         termination(time_limit, max_iterations, max_nodes)?
@@ -94,7 +97,11 @@ pub fn memory_node_budget(problem: &NativeProblem, planner: &str, max_memory_mb:
         "irrt" => Storage::Irrt,
         "session" => Storage::IrrtSession,
         other => {
-            return Err(IrrtError::input("planner", format!("unknown planner '{other}' (known: rrt, rrtconnect, irrt, session)"))).py_err()
+            return Err(IrrtError::input(
+                "planner",
+                format!("unknown planner '{other}' (known: rrt, rrtconnect, irrt, session)"),
+            ))
+            .py_err()
         }
     };
     let p = &problem.problem;
@@ -102,7 +109,11 @@ pub fn memory_node_budget(problem: &NativeProblem, planner: &str, max_memory_mb:
 }
 
 /// Termination from the Python keywords; at least one limit is required.
-pub(crate) fn termination(time_limit: Option<f64>, max_iterations: Option<u64>, max_nodes: Option<usize>) -> PyResult<Termination> {
+pub(crate) fn termination(
+    time_limit: Option<f64>,
+    max_iterations: Option<u64>,
+    max_nodes: Option<usize>,
+) -> PyResult<Termination> {
     if time_limit.is_none() && max_iterations.is_none() && max_nodes.is_none() {
         return Err(IrrtError::input("time_limit", "give a time limit, an iteration budget or a node budget")).py_err();
     }
@@ -191,6 +202,7 @@ pub fn plan_irrt<'py>(
     let (mut result, counts, tree_bytes) = py
         .detach(|| -> irrt_core::Result<_> {
             let mut planner = IrrtPlanner::new(p.clone(), cfg)?;
+            planner.attach_user(&source)?;
             let r = planner.solve(&ptc, &mut source);
             let tree = planner.tree();
             Ok((r, planner.counts(), tree.node_bytes() + tree.index_bytes()))

@@ -33,14 +33,20 @@ fn mesh_from(
     let v = vertices.as_array();
     let t = triangles.as_array();
     if v.ncols() != 3 || t.ncols() != 3 {
-        return Err(IrrtError::InvalidMesh { name: name.into(), message: "vertices and triangles must have 3 columns".into() });
+        return Err(IrrtError::InvalidMesh {
+            name: name.into(),
+            message: "vertices and triangles must have 3 columns".into(),
+        });
     }
     let nv = v.nrows() as i64;
     let verts = v.rows().into_iter().map(|r| [r[0], r[1], r[2]]).collect();
     let mut tris = Vec::with_capacity(t.nrows());
     for (i, r) in t.rows().into_iter().enumerate() {
         if r.iter().any(|&k| k < 0 || k >= nv) {
-            return Err(IrrtError::InvalidMesh { name: name.into(), message: format!("triangle {i} has a vertex index out of range") });
+            return Err(IrrtError::InvalidMesh {
+                name: name.into(),
+                message: format!("triangle {i} has a vertex index out of range"),
+            });
         }
         tris.push([r[0] as u32, r[1] as u32, r[2] as u32]);
     }
@@ -48,7 +54,11 @@ fn mesh_from(
 }
 
 /// Rows of a (n, state_len) array as one flat Vec, checking the width.
-pub(crate) fn flat_states(states: &PyReadonlyArray2<'_, f64>, state_len: usize, field: &str) -> Result<Vec<f64>, IrrtError> {
+pub(crate) fn flat_states(
+    states: &PyReadonlyArray2<'_, f64>,
+    state_len: usize,
+    field: &str,
+) -> Result<Vec<f64>, IrrtError> {
     if states.shape()[1] != state_len {
         return Err(IrrtError::input(field, format!("expected {state_len} columns, got {}", states.shape()[1])));
     }
@@ -121,13 +131,19 @@ impl NativeProblem {
         let robot = mesh_from(&robot_vertices, &robot_triangles, "robot").py_err()?;
         let env = mesh_from(&env_vertices, &env_triangles, "environment").py_err()?;
         if !(resolution.is_finite() && (MIN_RESOLUTION..=1.0).contains(&resolution)) {
-            return Err(IrrtError::input("resolution", format!("must be in [{MIN_RESOLUTION:e}, 1], got {resolution}"))).py_err();
+            return Err(IrrtError::input(
+                "resolution",
+                format!("must be in [{MIN_RESOLUTION:e}, 1], got {resolution}"),
+            ))
+            .py_err();
         }
         let bounds = Bounds { low: bounds_low, high: bounds_high };
         let (space, space_name, planar) = match space {
             "se2" => (Space::Se2(Se2Space::new(bounds, rotation_weight.unwrap_or(0.5)).py_err()?), "se2", true),
             "se3" => (Space::Se3(Se3Space::new(bounds, rotation_weight.unwrap_or(1.0)).py_err()?), "se3", false),
-            other => return Err(IrrtError::input("space", format!("unknown space '{other}' (known: se2, se3)"))).py_err(),
+            other => {
+                return Err(IrrtError::input("space", format!("unknown space '{other}' (known: se2, se3)"))).py_err()
+            }
         };
         let (robot_triangles, env_triangles) = (robot.triangles.len(), env.triangles.len());
         // Building the trees of a large CAD mesh takes a while: without the GIL.
@@ -154,6 +170,12 @@ impl NativeProblem {
     #[getter]
     fn maximum_extent(&self) -> f64 {
         self.problem.si.space.maximum_extent()
+    }
+    /// The robot's radius about its frame's origin (SE(2): about its z
+    /// axis), or None without a robot: I-RRT counts a rotation as angle × it.
+    #[getter]
+    fn robot_radius(&self) -> Option<f64> {
+        self.problem.si.robot_radius()
     }
     #[getter]
     fn longest_valid_segment(&self) -> f64 {
@@ -211,7 +233,12 @@ impl NativeProblem {
 
     /// In bounds and collision-free, for each row.
     #[pyo3(signature = (states, threads=None))]
-    fn is_valid<'py>(&self, py: Python<'py>, states: PyReadonlyArray2<'py, f64>, threads: Option<usize>) -> PyResult<Bound<'py, PyArray1<bool>>> {
+    fn is_valid<'py>(
+        &self,
+        py: Python<'py>,
+        states: PyReadonlyArray2<'py, f64>,
+        threads: Option<usize>,
+    ) -> PyResult<Bound<'py, PyArray1<bool>>> {
         let n = self.problem.state_len();
         let flat = flat_states(&states, n, "states").py_err()?;
         let si = &self.problem.si;
@@ -221,7 +248,12 @@ impl NativeProblem {
 
     /// Collision-free (bounds ignored, not counted), for each row.
     #[pyo3(signature = (states, threads=None))]
-    fn is_collision_free<'py>(&self, py: Python<'py>, states: PyReadonlyArray2<'py, f64>, threads: Option<usize>) -> PyResult<Bound<'py, PyArray1<bool>>> {
+    fn is_collision_free<'py>(
+        &self,
+        py: Python<'py>,
+        states: PyReadonlyArray2<'py, f64>,
+        threads: Option<usize>,
+    ) -> PyResult<Bound<'py, PyArray1<bool>>> {
         let n = self.problem.state_len();
         let flat = flat_states(&states, n, "states").py_err()?;
         let si = &self.problem.si;
@@ -230,7 +262,12 @@ impl NativeProblem {
     }
 
     /// Whether the motion a→b is valid at the validation resolution.
-    fn check_motion(&self, py: Python<'_>, a: PyReadonlyArray1<'_, f64>, b: PyReadonlyArray1<'_, f64>) -> PyResult<bool> {
+    fn check_motion(
+        &self,
+        py: Python<'_>,
+        a: PyReadonlyArray1<'_, f64>,
+        b: PyReadonlyArray1<'_, f64>,
+    ) -> PyResult<bool> {
         let n = self.problem.state_len();
         let (a, b) = (one_state(&a, n, "a").py_err()?, one_state(&b, n, "b").py_err()?);
         let si = &self.problem.si;
@@ -240,7 +277,11 @@ impl NativeProblem {
     /// `(None, None)` when every state and motion is valid, else
     /// `(index, kind)` of the first defect: kind is "out_of_bounds",
     /// "collision" (state `index`) or "motion" (from `index` to `index + 1`).
-    fn validate_path(&self, py: Python<'_>, path: PyReadonlyArray2<'_, f64>) -> PyResult<(Option<usize>, Option<&'static str>)> {
+    fn validate_path(
+        &self,
+        py: Python<'_>,
+        path: PyReadonlyArray2<'_, f64>,
+    ) -> PyResult<(Option<usize>, Option<&'static str>)> {
         let n = self.problem.state_len();
         let flat = flat_states(&path, n, "path").py_err()?;
         let si = &self.problem.si;
@@ -264,7 +305,13 @@ impl NativeProblem {
         Ok(self.problem.si.space.distance(&a, &b))
     }
 
-    fn interpolate<'py>(&self, py: Python<'py>, a: PyReadonlyArray1<'py, f64>, b: PyReadonlyArray1<'py, f64>, t: f64) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    fn interpolate<'py>(
+        &self,
+        py: Python<'py>,
+        a: PyReadonlyArray1<'py, f64>,
+        b: PyReadonlyArray1<'py, f64>,
+        t: f64,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let n = self.problem.state_len();
         let (a, b) = (one_state(&a, n, "a").py_err()?, one_state(&b, n, "b").py_err()?);
         let mut out = vec![0.0; n];

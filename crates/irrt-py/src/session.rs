@@ -50,7 +50,12 @@ impl NativeSession {
     /// The user's state: `q` a state; `fu` a metric tangent vector or None
     /// (then `Fu` comes from the velocity between calls).
     #[pyo3(signature = (q, fu=None))]
-    fn set_user(&self, py: Python<'_>, q: PyReadonlyArray1<'_, f64>, fu: Option<PyReadonlyArray1<'_, f64>>) -> PyResult<()> {
+    fn set_user(
+        &self,
+        py: Python<'_>,
+        q: PyReadonlyArray1<'_, f64>,
+        fu: Option<PyReadonlyArray1<'_, f64>>,
+    ) -> PyResult<()> {
         let q: Vec<f64> = q.as_array().to_vec();
         let fu: Option<Vec<f64>> = fu.map(|f| f.as_array().to_vec());
         py.detach(|| self.session.set_user(&q, fu.as_deref())).py_err()
@@ -89,7 +94,9 @@ impl NativeSession {
         let b = py.detach(|| self.session.nodes_since(since));
         let n = self.session.problem().state_len();
         let rows = b.parents.len();
-        let states = Array2::from_shape_vec((rows, n), b.states).map_err(|e| IrrtError::PlannerFailure(e.to_string())).py_err()?;
+        let states = Array2::from_shape_vec((rows, n), b.states)
+            .map_err(|e| IrrtError::PlannerFailure(e.to_string()))
+            .py_err()?;
         let d = PyDict::new(py);
         d.set_item("start", b.start)?;
         d.set_item("states", states.into_pyarray(py))?;

@@ -92,9 +92,13 @@ impl NativeSavedSession {
         d.set_item("goal_bias", c.goal_bias)?;
         d.set_item("uniform_period_min", c.uniform_period_min)?;
         d.set_item("uniform_period_max", c.uniform_period_max)?;
-        d.set_item("cs_fraction", c.cs_fraction)?;
         d.set_item("fa_gain", c.fa_gain)?;
         d.set_item("fa_saturation", c.fa_saturation)?;
+        d.set_item("sigma_rotation", c.sigma_rotation)?;
+        d.set_item("k", c.k)?;
+        d.set_item("collision_cost", c.collision_cost)?;
+        d.set_item("adaptive", c.adaptive)?;
+        d.set_item("fu_unit", c.fu_unit)?;
         d.set_item("seed", c.seed)?;
         Ok(d)
     }

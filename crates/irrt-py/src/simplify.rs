@@ -28,7 +28,12 @@ fn path_states(path: &Bound<'_, PyAny>, state_len: usize) -> Result<Vec<f64>, Ir
 /// first defect.
 #[pyfunction]
 #[pyo3(signature = (problem, path, seed=0))]
-pub fn simplify<'py>(py: Python<'py>, problem: &NativeProblem, path: &Bound<'py, PyAny>, seed: u64) -> PyResult<Bound<'py, PyArray2<f64>>> {
+pub fn simplify<'py>(
+    py: Python<'py>,
+    problem: &NativeProblem,
+    path: &Bound<'py, PyAny>,
+    seed: u64,
+) -> PyResult<Bound<'py, PyArray2<f64>>> {
     let n = problem.problem.state_len();
     let flat = path_states(path, n).py_err()?;
     let si = &problem.problem.si;
@@ -40,7 +45,10 @@ pub fn simplify<'py>(py: Python<'py>, problem: &NativeProblem, path: &Bound<'py,
                     (i, "out_of_bounds") => format!("state {i} is out of bounds"),
                     (i, _) => format!("state {i} is in collision"),
                 };
-                return Err(IrrtError::input("path", format!("not a valid path ({why}); only a valid path can be simplified")));
+                return Err(IrrtError::input(
+                    "path",
+                    format!("not a valid path ({why}); only a valid path can be simplified"),
+                ));
             }
             Ok(shortcut(si, &flat, seed))
         })

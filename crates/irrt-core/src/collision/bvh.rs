@@ -35,7 +35,11 @@ impl Node {
     }
 
     const PLACEHOLDER: Node = Node {
-        obb: Obb { axes: Matrix3::new(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0), center: Vector3::new(0.0, 0.0, 0.0), half: Vector3::new(0.0, 0.0, 0.0) },
+        obb: Obb {
+            axes: Matrix3::new(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0),
+            center: Vector3::new(0.0, 0.0, 0.0),
+            half: Vector3::new(0.0, 0.0, 0.0),
+        },
         child: 0,
         tri: 0,
     };

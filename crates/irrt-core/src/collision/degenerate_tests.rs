@@ -83,7 +83,8 @@ fn grid_rotation() -> impl Strategy<Value = [[i64; 3]; 3]> {
             r
         })
         .prop_filter("proper rotation", |r| {
-            let det = r[0][0] * (r[1][1] * r[2][2] - r[1][2] * r[2][1]) - r[0][1] * (r[1][0] * r[2][2] - r[1][2] * r[2][0])
+            let det = r[0][0] * (r[1][1] * r[2][2] - r[1][2] * r[2][1])
+                - r[0][1] * (r[1][0] * r[2][2] - r[1][2] * r[2][0])
                 + r[0][2] * (r[1][0] * r[2][1] - r[1][1] * r[2][0]);
             det == 1
         })
@@ -185,7 +186,10 @@ fn the_generated_pairs_mix_contacts_and_misses() {
     for _ in 0..n {
         let (a, b) = pair().new_tree(&mut runner).map(|t| t.current()).unwrap_or_else(|e| panic!("{e}"));
         let zero_area = |t: &[P; 3]| {
-            let (u, v) = ([t[1][0] - t[0][0], t[1][1] - t[0][1], t[1][2] - t[0][2]], [t[2][0] - t[0][0], t[2][1] - t[0][1], t[2][2] - t[0][2]]);
+            let (u, v) = (
+                [t[1][0] - t[0][0], t[1][1] - t[0][1], t[1][2] - t[0][2]],
+                [t[2][0] - t[0][0], t[2][1] - t[0][1], t[2][2] - t[0][2]],
+            );
             [u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]] == [0, 0, 0]
         };
         if triangles_meet(&a, &b) {

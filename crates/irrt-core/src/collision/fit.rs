@@ -82,7 +82,12 @@ fn area_moment_axes(ids: &[u32], corners: &[[Vector3<f64>; 3]]) -> Option<Matrix
 
 /// Reorders `ids` (at least two) into a left and a right part; returns the
 /// size of the left one (between 1 and `ids.len() - 1`) and both parts' fits.
-pub(crate) fn split(ids: &mut [u32], centroids: &[Vector3<f64>], corners: &[[Vector3<f64>; 3]], covariance: &Matrix3<f64>) -> (usize, Fitted, Fitted) {
+pub(crate) fn split(
+    ids: &mut [u32],
+    centroids: &[Vector3<f64>],
+    corners: &[[Vector3<f64>; 3]],
+    covariance: &Matrix3<f64>,
+) -> (usize, Fitted, Fitted) {
     let surface = |f: &Fitted| {
         let h = f.obb.half;
         h[0] * h[1] + h[1] * h[2] + h[2] * h[0]

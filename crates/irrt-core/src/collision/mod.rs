@@ -56,7 +56,12 @@ use nalgebra::{Matrix3, Vector3};
 /// triangle, no tree, same triangle test and pose arithmetic as [`collide`].
 /// The meshes must be valid ([`TriMesh::validate`]; an index out of range
 /// panics). Unlike [`collide`], a non-finite pose is not special-cased.
-pub fn collide_brute_force(robot: &TriMesh, rotation: &Matrix3<f64>, translation: &Vector3<f64>, env: &TriMesh) -> bool {
+pub fn collide_brute_force(
+    robot: &TriMesh,
+    rotation: &Matrix3<f64>,
+    translation: &Vector3<f64>,
+    env: &TriMesh,
+) -> bool {
     let pose = pose::Pose::new(rotation, translation);
     let env_tris: Vec<[Vector3<f64>; 3]> =
         (0..env.triangles.len()).map(|i| pose.env_tri_to_robot(&env.corners(i).map(Vector3::from))).collect();

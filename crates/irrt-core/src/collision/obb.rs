@@ -171,7 +171,13 @@ pub(crate) fn jacobi_eigen(m: &Matrix3<f64>) -> (Vector3<f64>, Matrix3<f64>) {
 /// `c_ij = x_i . y_j` and offsets `t_i = x_i . d` are formed row by row as
 /// the face tests of A need them, since most rejections happen there.
 #[inline(always)]
-pub(crate) fn overlap(x: &[Vector3<f64>; 3], y: &[Vector3<f64>; 3], d: &Vector3<f64>, a: &Vector3<f64>, b: &Vector3<f64>) -> bool {
+pub(crate) fn overlap(
+    x: &[Vector3<f64>; 3],
+    y: &[Vector3<f64>; 3],
+    d: &Vector3<f64>,
+    a: &Vector3<f64>,
+    b: &Vector3<f64>,
+) -> bool {
     let (a0, a1, a2) = (a[0], a[1], a[2]);
     let (b0, b1, b2) = (b[0], b[1], b[2]);
     let row = |xi: &Vector3<f64>| (xi.dot(&y[0]), xi.dot(&y[1]), xi.dot(&y[2]));

@@ -17,7 +17,8 @@ pub(crate) struct MovedBox {
 }
 
 impl MovedBox {
-    const STALE: MovedBox = MovedBox { generation: 0, axes: [Vector3::new(0.0, 0.0, 0.0); 3], center: Vector3::new(0.0, 0.0, 0.0) };
+    const STALE: MovedBox =
+        MovedBox { generation: 0, axes: [Vector3::new(0.0, 0.0, 0.0); 3], center: Vector3::new(0.0, 0.0, 0.0) };
 }
 
 /// The moved robot boxes — a robot node meets many environment nodes, and

@@ -15,7 +15,15 @@ fn push(m: &mut TriMesh, p: [f64; 3]) -> u32 {
 /// `segments` x `sides` quads, vertices jittered by up to `wobble` x `minor`,
 /// plus `degenerate` zero-area triangles: needles sticking out of the tube
 /// (hittable on their own), point triangles and duplicates.
-pub fn ring(minor: f64, major: f64, wobble: f64, segments: usize, sides: usize, degenerate: usize, seed: u64) -> TriMesh {
+pub fn ring(
+    minor: f64,
+    major: f64,
+    wobble: f64,
+    segments: usize,
+    sides: usize,
+    degenerate: usize,
+    seed: u64,
+) -> TriMesh {
     let mut rng = Rng::seed_from_u64(seed);
     let mut m = TriMesh::default();
     for i in 0..segments {
@@ -48,7 +56,10 @@ pub fn ring(minor: f64, major: f64, wobble: f64, segments: usize, sides: usize, 
             0 => m.triangles.push([b, tip, tip]),
             // Collinear up to rounding: the midpoint as third corner.
             1 => {
-                let mid = push(&mut m, [base[0] + 0.5 * len * out[0], base[1] + 0.5 * len * out[1], base[2] + 0.5 * len * out[2]]);
+                let mid = push(
+                    &mut m,
+                    [base[0] + 0.5 * len * out[0], base[1] + 0.5 * len * out[1], base[2] + 0.5 * len * out[2]],
+                );
                 m.triangles.push([mid, b, tip]);
             }
             2 => m.triangles.push([b, b, b]),

@@ -109,7 +109,12 @@ fn shared_across_threads() {
     let poses: Vec<(Matrix3<f64>, Vector3<f64>)> = {
         let mut rng = Rng::seed_from_u64(5);
         (0..400)
-            .map(|_| (rotation(rng.unit_quaternion()), Vector3::new(rng.uniform(-4.5, 4.5), rng.uniform(-4.5, 4.5), rng.uniform(-1.0, 1.0))))
+            .map(|_| {
+                (
+                    rotation(rng.unit_quaternion()),
+                    Vector3::new(rng.uniform(-4.5, 4.5), rng.uniform(-4.5, 4.5), rng.uniform(-1.0, 1.0)),
+                )
+            })
             .collect()
     };
     let serial: Vec<bool> = poses.iter().map(|(r, t)| collide(&robot, r, t, &env)).collect();

@@ -45,7 +45,13 @@ pub fn collide(robot: &Bvh, rotation: &Matrix3<f64>, translation: &Vector3<f64>,
 /// [`collide`], with the call-stack array used only up to `inline` pairs
 /// (the tests pass 0 to exercise the per-thread buffer).
 #[inline(always)]
-pub(crate) fn collide_with_inline_stack(robot: &Bvh, rotation: &Matrix3<f64>, translation: &Vector3<f64>, env: &Bvh, inline: usize) -> bool {
+pub(crate) fn collide_with_inline_stack(
+    robot: &Bvh,
+    rotation: &Matrix3<f64>,
+    translation: &Vector3<f64>,
+    env: &Bvh,
+    inline: usize,
+) -> bool {
     if robot.is_empty() || env.is_empty() {
         return false;
     }
@@ -117,13 +123,21 @@ impl Query<'_> {
                     let q = self.pose.env_to_robot(&en.obb.center);
                     let da = (self.robot[c as usize].obb.center - q).norm_squared();
                     let db = (self.robot[c as usize + 1].obb.center - q).norm_squared();
-                    if db < da { ((c + 1, e), (c, e)) } else { ((c, e), (c + 1, e)) }
+                    if db < da {
+                        ((c + 1, e), (c, e))
+                    } else {
+                        ((c, e), (c + 1, e))
+                    }
                 } else {
                     let c = en.child;
                     let p = self.moved_box(r).center;
                     let da = (self.env[c as usize].obb.center - p).norm_squared();
                     let db = (self.env[c as usize + 1].obb.center - p).norm_squared();
-                    if db < da { ((r, c + 1), (r, c)) } else { ((r, c), (r, c + 1)) }
+                    if db < da {
+                        ((r, c + 1), (r, c))
+                    } else {
+                        ((r, c), (r, c + 1))
+                    }
                 };
                 stack[top] = (b.0 | UNTESTED, b.1);
                 top += 1;

@@ -312,9 +312,8 @@ mod tests {
     }
 
     fn arb_tri() -> impl Strategy<Value = [V; 3]> {
-        proptest::array::uniform9(-1.0f64..1.0).prop_map(|c| {
-            [v(c[0], c[1], c[2]), v(c[3], c[4], c[5]), v(c[6], c[7], c[8])]
-        })
+        proptest::array::uniform9(-1.0f64..1.0)
+            .prop_map(|c| [v(c[0], c[1], c[2]), v(c[3], c[4], c[5]), v(c[6], c[7], c[8])])
     }
 
     proptest! {

@@ -12,24 +12,29 @@ pub enum SamplerKind {
     Irrt,
     /// MAG: an isotropic Gaussian around the user's current position.
     Mag,
-    /// PATH: an isotropic Gaussian around a point of the user's path so far.
+    /// PATH: an isotropic Gaussian around a point of the user's *predefined*
+    /// path (§VII: the simulated user follows one), chosen uniformly by arc
+    /// length; needs a user that has one.
     Path,
-    /// MAG + CS: MAG with uniform C-space samples mixed in.
+    /// PATH (live): around a point of the path the user has walked so far.
+    PathLive,
+    /// MAG + CS: MAG with the force-dependent uniform shot of the `irrt` sampler.
     MagCs,
-    /// PATH + CS: PATH with uniform C-space samples mixed in.
+    /// PATH + CS: PATH with the force-dependent uniform shot of the `irrt` sampler.
     PathCs,
     /// Uniform over the bounds (RRT's sampling).
     Uniform,
 }
 
 impl SamplerKind {
-    pub const NAMES: [&'static str; 6] = ["irrt", "mag", "path", "mag+cs", "path+cs", "uniform"];
+    pub const NAMES: [&'static str; 7] = ["irrt", "mag", "path", "path-live", "mag+cs", "path+cs", "uniform"];
 
     pub fn from_name(name: &str) -> Result<Self> {
         Ok(match name {
             "irrt" => SamplerKind::Irrt,
             "mag" => SamplerKind::Mag,
             "path" => SamplerKind::Path,
+            "path-live" => SamplerKind::PathLive,
             "mag+cs" => SamplerKind::MagCs,
             "path+cs" => SamplerKind::PathCs,
             "uniform" => SamplerKind::Uniform,
@@ -42,11 +47,17 @@ impl SamplerKind {
         })
     }
 
+    /// Samples around the predefined path (needs a user with one).
+    pub fn needs_predefined_path(self) -> bool {
+        matches!(self, SamplerKind::Path | SamplerKind::PathCs)
+    }
+
     pub fn name(self) -> &'static str {
         match self {
             SamplerKind::Irrt => "irrt",
             SamplerKind::Mag => "mag",
             SamplerKind::Path => "path",
+            SamplerKind::PathLive => "path-live",
             SamplerKind::MagCs => "mag+cs",
             SamplerKind::PathCs => "path+cs",
             SamplerKind::Uniform => "uniform",
@@ -54,8 +65,19 @@ impl SamplerKind {
     }
 }
 
-/// When a problem gives no σ, σ is this fraction of the space's maximum extent.
+/// When no σ is given: this fraction of the space's maximum extent ...
 pub const DEFAULT_SIGMA_FRACTION: f64 = 0.02;
+/// ... but at most this fraction of the robot's radius (a displacement of
+/// the robot; see `metric`): one rule for every problem, so a long robot
+/// in a big scene (bugtrap's rod) is not given a σ that turns it by tens
+/// of degrees.
+pub const DEFAULT_SIGMA_ROBOT_FRACTION: f64 = 0.25;
+
+/// Default `k` and `collision_cost` of the choice of `q_near`.
+pub const DEFAULT_K: usize = 1;
+pub const DEFAULT_COLLISION_COST: f64 = 1.0;
+/// The largest `k` accepted (a k-nearest query per iteration).
+pub const MAX_K: usize = 64;
 
 #[derive(Clone, Debug, PartialEq)]
 pub struct IrrtConfig {
@@ -64,23 +86,41 @@ pub struct IrrtConfig {
     pub alpha: f64,
     /// Number of tree nodes near `q_user` whose centre of mass gives `Fa` (paper: 10).
     pub p: usize,
-    /// Standard deviation of the samplers, in scene distance units; `None`:
-    /// `DEFAULT_SIGMA_FRACTION` of the maximum extent.
+    /// Standard deviation of the samplers, a displacement of the robot
+    /// (`metric`); `None`: the least of `DEFAULT_SIGMA_FRACTION` × the
+    /// maximum extent and `DEFAULT_SIGMA_ROBOT_FRACTION` × the robot's radius.
     pub sigma: Option<f64>,
+    /// Standard deviation of the rotation coordinates in radians; `None`:
+    /// σ as a displacement (σ / robot radius radians).
+    pub sigma_rotation: Option<f64>,
+    /// `q_near` is the node of least cost `d (1 + collision_cost · Lc)`
+    /// among the `k` nearest to `q_rand` (§IV: "the most interesting nodes");
+    /// `k = 1` is plain nearest.
+    pub k: usize,
+    pub collision_cost: f64,
+    /// Set σ, the uniform-shot period and α online from the measured user
+    /// (`adaptive`); the fixed values above are then its starting point and
+    /// σ its reference.
+    pub adaptive: bool,
     /// Longest extension; `None`: 20 % of the maximum extent (as RRT's range).
     pub range: Option<f64>,
     /// Probability of sampling the goal (as OMPL's RRT: 0.05).
     pub goal_bias: f64,
-    /// The `irrt` sampler's uniform-shot period `x` ranges over
-    /// `[uniform_period_min, uniform_period_max]`, growing with |Fu| / σ.
+    /// The uniform-shot period `x` of `irrt`, `mag+cs` and `path+cs` ranges
+    /// over `[uniform_period_min, uniform_period_max]`, growing linearly
+    /// with the normalised |Fu| (`force`): a still user gets a uniform shot
+    /// every `uniform_period_min`, a user pushing at full strength every
+    /// `uniform_period_max`.
     pub uniform_period_min: u32,
     pub uniform_period_max: u32,
-    /// Probability of a uniform sample for `mag+cs` and `path+cs`.
-    pub cs_fraction: f64,
     /// `Fa = fa_gain · (COM − q_user)`, then saturated to `fa_saturation`
-    /// (`None`: the range) — in metric tangent coordinates.
+    /// (`None`: the range) — in metric tangent coordinates; its normalised
+    /// form is `Fa / fa_saturation`.
     pub fa_gain: f64,
     pub fa_saturation: Option<f64>,
+    /// The length of a full-strength `Fu` (`None`: σ): the normalised user
+    /// force is `Fu / fu_unit`, its length clamped to 1.
+    pub fu_unit: Option<f64>,
     pub seed: u64,
 }
 
@@ -91,13 +131,17 @@ impl Default for IrrtConfig {
             alpha: 0.5,
             p: 10,
             sigma: None,
+            sigma_rotation: None,
+            k: DEFAULT_K,
+            collision_cost: DEFAULT_COLLISION_COST,
+            adaptive: false,
             range: None,
             goal_bias: 0.05,
             uniform_period_min: 2,
             uniform_period_max: 20,
-            cs_fraction: 0.5,
             fa_gain: 1.0,
             fa_saturation: None,
+            fu_unit: None,
             seed: 0,
         }
     }
@@ -107,8 +151,11 @@ impl Default for IrrtConfig {
 #[derive(Clone, Debug)]
 pub struct Resolved {
     pub sigma: f64,
+    /// σ of the rotation coordinates, in metric units.
+    pub sigma_rotation: f64,
     pub range: f64,
     pub fa_saturation: f64,
+    pub fu_unit: f64,
 }
 
 impl IrrtConfig {
@@ -124,13 +171,18 @@ impl IrrtConfig {
             return Err(IrrtError::input("p", "must be at least 1"));
         }
         finite_pos(self.sigma, "sigma")?;
+        finite_pos(self.sigma_rotation, "sigma_rotation")?;
         finite_pos(self.range, "range")?;
         finite_pos(self.fa_saturation, "fa_saturation")?;
+        finite_pos(self.fu_unit, "fu_unit")?;
+        if !(1..=MAX_K).contains(&self.k) {
+            return Err(IrrtError::input("k", format!("must be in [1, {MAX_K}]")));
+        }
+        if !(self.collision_cost.is_finite() && self.collision_cost >= 0.0) {
+            return Err(IrrtError::input("collision_cost", "must be a finite non-negative number"));
+        }
         if !(0.0..=1.0).contains(&self.goal_bias) {
             return Err(IrrtError::input("goal_bias", "must be in [0, 1]"));
-        }
-        if !(0.0..=1.0).contains(&self.cs_fraction) {
-            return Err(IrrtError::input("cs_fraction", "must be in [0, 1]"));
         }
         if self.uniform_period_min == 0 || self.uniform_period_max < self.uniform_period_min {
             return Err(IrrtError::input("uniform_period", "need 1 <= min <= max"));
@@ -141,13 +193,27 @@ impl IrrtConfig {
         Ok(())
     }
 
-    pub fn resolve(&self, space: &crate::space::Space) -> Resolved {
+    /// Defaults resolved for a problem's space and robot (radius `None`: no robot).
+    pub fn resolve(&self, space: &crate::space::Space, robot_radius: Option<f64>) -> Resolved {
         let extent = space.maximum_extent();
         let range = self.range.unwrap_or(crate::planner::DEFAULT_RANGE_FRACTION * extent);
+        let by_extent = DEFAULT_SIGMA_FRACTION * extent;
+        let sigma = self.sigma.unwrap_or(match robot_radius {
+            Some(r) if r > 0.0 => by_extent.min(DEFAULT_SIGMA_ROBOT_FRACTION * r),
+            _ => by_extent,
+        });
+        let radius = robot_radius.filter(|r| *r > 0.0);
+        let sigma_rotation = match (self.sigma_rotation, radius) {
+            (Some(rad), Some(r)) => rad * r,
+            (Some(rad), None) => rad * super::metric::metric_scale(space, None).last().copied().unwrap_or(1.0),
+            (None, _) => sigma,
+        };
         Resolved {
-            sigma: self.sigma.unwrap_or(DEFAULT_SIGMA_FRACTION * extent),
+            sigma,
+            sigma_rotation,
             range,
             fa_saturation: self.fa_saturation.unwrap_or(range),
+            fu_unit: self.fu_unit.unwrap_or(sigma),
         }
     }
 }

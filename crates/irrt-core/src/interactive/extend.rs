@@ -50,7 +50,14 @@ impl Extender {
         Extender { target: vec![0.0; n], step: vec![0.0; n] }
     }
 
-    pub fn extend(&mut self, si: &SpaceInformation, from: &[f64], to: &[f64], range: f64, out: &mut [f64]) -> Extension {
+    pub fn extend(
+        &mut self,
+        si: &SpaceInformation,
+        from: &[f64],
+        to: &[f64],
+        range: f64,
+        out: &mut [f64],
+    ) -> Extension {
         let space = &si.space;
         let d = space.distance(from, to);
         if d == 0.0 {

@@ -11,10 +11,20 @@
 //!   the share of failed extensions averaged with the share of distance not
 //!   covered, with one free prior extension so a fresh node starts at 0 and
 //!   `Lc < 1` always; in [0, 1).
-//! - **distance label** `Ld = min(1, d(q, goal) / maximum extent)`, in [0, 1].
-//! - **weight** in the centre of mass: `(1 − Lc) (1 − Ld) + 1e-3` — nodes
-//!   nearer the goal and less colliding weigh more; the floor keeps the
-//!   weights summable when every neighbour is blocked or far.
+//! - **distance label** `Ld = min(1, d(q, goal) / d(start, goal))`, in
+//!   [0, 1]: the share of the way still to go (shown on the nodes).
+//! - **weight** in the centre of mass of the `p` nodes near the user:
+//!   `(1 − Lc) (1 − DISTANCE_WEIGHT · r) + 1e-3`, with `r` the node's
+//!   distance to the goal *relative among the p nodes* (0 for the nearest
+//!   to the goal, 1 for the farthest): the p nodes lie close together, so
+//!   a label over the whole scene would differ between them by a few per
+//!   cent and not weigh at all; relative, the free node nearest the goal
+//!   weighs ten times the farthest. The floor keeps the weights summable
+//!   when every neighbour is blocked.
+//! - **cost** of extending a node towards `q_rand` (the choice of `q_near`
+//!   among the k nearest, §IV "the most interesting nodes"):
+//!   `d(q, q_rand) (1 + collision_cost · Lc)`: a node whose extensions keep
+//!   failing is passed over for a free one a little farther away.
 //!
 //! A node created by an Obstacle extension starts with one collision and
 //! full blockage (it lies against the obstacle that stopped the extension).
@@ -23,6 +33,8 @@ use super::extend::ExtensionClass;
 
 /// Floor of the centre-of-mass weights.
 pub const WEIGHT_FLOOR: f64 = 1e-3;
+/// How much the relative distance to the goal lowers a node's weight.
+pub const DISTANCE_WEIGHT: f64 = 0.9;
 
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct NodeStats {
@@ -54,16 +66,33 @@ impl NodeStats {
     }
 }
 
-pub fn distance_label(distance_to_goal: f64, maximum_extent: f64) -> f64 {
-    if maximum_extent > 0.0 {
-        (distance_to_goal / maximum_extent).clamp(0.0, 1.0)
+/// The share of the way to the goal still to go.
+pub fn distance_label(distance_to_goal: f64, start_goal_distance: f64) -> f64 {
+    if start_goal_distance > 0.0 {
+        (distance_to_goal / start_goal_distance).clamp(0.0, 1.0)
     } else {
         0.0
     }
 }
 
-pub fn com_weight(collision_label: f64, distance_label: f64) -> f64 {
-    (1.0 - collision_label) * (1.0 - distance_label) + WEIGHT_FLOOR
+/// The centre-of-mass weight of a node with collision label `lc` whose
+/// distance to the goal is `relative` ∈ [0, 1] among its p neighbours.
+pub fn com_weight(lc: f64, relative: f64) -> f64 {
+    (1.0 - lc) * (1.0 - DISTANCE_WEIGHT * relative.clamp(0.0, 1.0)) + WEIGHT_FLOOR
+}
+
+/// `d` relative to the range `[lo, hi]` (0 when the range is empty).
+pub fn relative(d: f64, lo: f64, hi: f64) -> f64 {
+    if hi > lo {
+        ((d - lo) / (hi - lo)).clamp(0.0, 1.0)
+    } else {
+        0.0
+    }
+}
+
+/// The cost of extending a node at distance `d` from `q_rand`.
+pub fn extension_cost(d: f64, lc: f64, collision_cost: f64) -> f64 {
+    d * (1.0 + collision_cost * lc)
 }
 
 #[cfg(test)]
@@ -106,7 +135,13 @@ mod tests {
         assert!(com_weight(0.0, 0.1) > com_weight(0.0, 0.5));
         assert!(com_weight(0.1, 0.2) > com_weight(0.6, 0.2));
         assert!(com_weight(1.0, 1.0) > 0.0);
+        // Relative among the p nodes, the goal-side one weighs ~10× the far one.
+        let (near, far) = (com_weight(0.0, relative(4.0, 4.0, 4.1)), com_weight(0.0, relative(4.1, 4.0, 4.1)));
+        assert!(near / far > 9.0, "{near} {far}");
+        assert_eq!(relative(3.0, 3.0, 3.0), 0.0);
         assert_eq!(distance_label(5.0, 10.0), 0.5);
         assert_eq!(distance_label(50.0, 10.0), 1.0);
+        assert!(extension_cost(1.0, 0.9, 1.0) > extension_cost(1.5, 0.0, 1.0));
+        assert_eq!(extension_cost(2.0, 0.7, 0.0), 2.0);
     }
 }

@@ -1,30 +1,43 @@
-//! Weighted tangent coordinates: the tangent vector of `StateSpace::log`
-//! with each rotation coordinate multiplied by the factor that makes its
-//! length count as it does in the space's distance (SE(2): `w`, since the
-//! distance adds `w |Δθ|`; SE(3): `w / 2`, since OMPL's SO(3) distance is
-//! half the rotation angle). In these coordinates the Euclidean length of a
-//! small displacement is its C-space distance (to first order and up to the
-//! sum-vs-norm of the two parts), so σ, `Fu`, `Fa` and `Fr` are all in scene
-//! distance units, as the paper's isotropic Gaussian assumes.
+//! Metric tangent coordinates: the tangent vector of `StateSpace::log`
+//! with each rotation coordinate multiplied by the robot's radius about its
+//! centre, so a vector's length is how far it moves the robot's points —
+//! translation as it is, a small rotation as angle × radius. σ, the user's
+//! jitter and leash, and the pseudo-forces `Fu`, `Fa` all live in these
+//! coordinates, so one σ spreads translation and rotation alike (the
+//! physical size of an imprecision does not depend on which way the hand
+//! slips). Without a robot (R^n, or a checker that has none) a rotation
+//! counts as it does in the space's distance (SE(2): `w`; SE(3): `w / 2`,
+//! OMPL's SO(3) distance being half the rotation angle).
 
 use crate::space::{Space, StateSpace};
+use crate::validity::SpaceInformation;
 
-/// The per-coordinate factors from `log` coordinates to metric ones.
-pub fn metric_scale(space: &Space) -> Vec<f64> {
+/// The per-coordinate factors from `log` coordinates to metric ones for a
+/// robot of radius `robot_radius` (`None`: the space's distance weights).
+pub fn metric_scale(space: &Space, robot_radius: Option<f64>) -> Vec<f64> {
     let d = space.dimension();
     let mut s = vec![1.0; d];
-    let (first_rot, factor) = match space {
+    let (first_rot, weight) = match space {
         Space::RealVector(_) => (d, 1.0),
         Space::Se2(s2) => (2, s2.rotation_weight()),
         Space::Se3(s3) => (3, 0.5 * s3.rotation_weight()),
     };
-    // A zero rotation weight would make rotations free in distance; keep
-    // them at unit scale so sampling still spreads over them.
-    let factor = if factor > 0.0 { factor } else { 1.0 };
+    let factor = match robot_radius {
+        Some(r) if r.is_finite() && r > 0.0 => r,
+        // A zero rotation weight would make rotations free in distance; keep
+        // them at unit scale so sampling still spreads over them.
+        _ if weight > 0.0 => weight,
+        _ => 1.0,
+    };
     for v in &mut s[first_rot..] {
         *v = factor;
     }
     s
+}
+
+/// The metric of a problem's space and robot.
+pub fn problem_metric_scale(si: &SpaceInformation) -> Vec<f64> {
+    metric_scale(&si.space, si.robot_radius())
 }
 
 /// Euclidean norm of a metric tangent vector.
@@ -56,7 +69,7 @@ mod tests {
     #[test]
     fn metric_length_matches_distance_for_pure_parts() {
         let se2 = Space::se2([-10.0, -10.0], [10.0, 10.0]).unwrap();
-        let scale = metric_scale(&se2);
+        let scale = metric_scale(&se2, None);
         let a = [0.0, 0.0, 0.0];
         let b = [0.0, 0.0, 0.3];
         let mut v = vec![0.0; 3];
@@ -64,7 +77,7 @@ mod tests {
         assert!((norm(&v) - se2.distance(&a, &b)).abs() < 1e-12);
 
         let se3 = Space::se3([-1.0; 3], [1.0; 3]).unwrap();
-        let scale = metric_scale(&se3);
+        let scale = metric_scale(&se3, None);
         let (s, c) = (0.2f64).sin_cos();
         let a = [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0];
         let b = [0.0, 0.0, 0.0, s, 0.0, 0.0, c]; // rotation of 0.4 rad about x
@@ -77,9 +90,24 @@ mod tests {
     }
 
     #[test]
+    fn a_robot_radius_makes_rotations_displacements() {
+        let se3 = Space::se3([-1.0; 3], [1.0; 3]).unwrap();
+        let scale = metric_scale(&se3, Some(4.0));
+        let (s, c) = (0.05f64).sin_cos();
+        let a = [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0];
+        let b = [0.0, 0.0, 0.0, 0.0, s, 0.0, c]; // 0.1 rad about y
+        let mut v = vec![0.0; 6];
+        metric_log(&se3, &scale, &a, &b, &mut v);
+        assert!((norm(&v) - 0.4).abs() < 1e-12, "0.1 rad moves a point 4 away by 0.4");
+        let se2 = Space::se2([-10.0, -10.0], [10.0, 10.0]).unwrap();
+        assert_eq!(metric_scale(&se2, Some(2.5)), vec![1.0, 1.0, 2.5]);
+        assert_eq!(metric_scale(&se2, Some(f64::NAN)), metric_scale(&se2, None));
+    }
+
+    #[test]
     fn metric_retract_inverts_metric_log() {
         let se3 = Space::se3([-1.0; 3], [1.0; 3]).unwrap();
-        let scale = metric_scale(&se3);
+        let scale = metric_scale(&se3, None);
         let a = [0.1, 0.2, 0.3, 0.0, 0.0, 0.0, 1.0];
         let b = [0.4, -0.2, 0.0, 0.1, 0.2, 0.0, (1.0f64 - 0.05).sqrt()];
         let (mut v, mut tmp, mut out) = (vec![0.0; 6], vec![0.0; 6], vec![0.0; 7]);

@@ -8,12 +8,14 @@
 //! - `sampler`: the paper's samplers (§V-B and §VII);
 //! - `extend`: extension by ε steps classified Collision/Obstacle/Reached (§V-D);
 //! - `labels`: node labels and the centre-of-mass weights (§V-C, §V-E);
-//! - `force`: `Fa`, `Fr` (§V-A);
+//! - `force`: `Fa`, `Fr` in one unit (§V-A, §VIII's normalisation);
+//! - `adaptive`: σ, the uniform share and α set from the measured user (§VII's conclusion);
 //! - `planner`: one I-RRT iteration and the loop (Algorithm 2);
 //! - `session`: the planner in its own thread, the two loops at once (§III, Fig. 1);
 //! - `snapshot`, `mailbox`, `session_file`: save and resume a session exactly
 //!   (docs/session-format.md).
 
+pub mod adaptive;
 pub mod config;
 pub mod extend;
 pub mod force;
@@ -40,8 +42,8 @@ pub use extend::ExtensionClass;
 pub use planner::IrrtPlanner;
 pub use session::Session;
 pub use session_file::SavedSession;
-pub use snapshot::{PlannerState, SessionSnapshot, UserModelState};
 pub use simulated_user::{SimulatedUser, UserClock};
+pub use snapshot::{PlannerState, SessionSnapshot, UserModelState};
 pub use trace_user::TraceUser;
 pub use user::{UserInput, UserSlot};
 
@@ -50,7 +52,14 @@ pub use user::{UserInput, UserSlot};
 /// given the planner's latest `Fa` (which a leashed simulated user feels).
 pub trait UserModel: Send {
     fn clock(&self) -> UserClock;
-    fn update(&mut self, space: &crate::space::Space, t: f64, fa: &[f64], out: &mut UserInput);
+    /// `scale`: the planner's metric (`metric::problem_metric_scale`), in
+    /// which jitter and `Fu` are displacements of the robot.
+    fn update(&mut self, space: &crate::space::Space, scale: &[f64], t: f64, fa: &[f64], out: &mut UserInput);
+    /// The path this user follows, when it is known in advance (the
+    /// `path` sampler samples around it).
+    fn predefined_path(&self) -> Option<&[f64]> {
+        None
+    }
     /// Everything needed to continue exactly from here (a saved session).
     fn save(&self) -> UserModelState;
 }

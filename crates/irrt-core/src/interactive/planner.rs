@@ -3,9 +3,9 @@
 //! ```text
 //! for each iteration:
 //!     q_user, Fu  ← latest user state                    (1)
-//!     Fr          ← α Fu + (1 − α) Fa                      (2)
+//!     Fr          ← α Fu' + (1 − α) Fa'  (one unit)        (2)
 //!     q_rand      ← SAMPLED_CONFIG(q_user, Fr)             (3)
-//!     q_near      ← NEAREST_NODE(q_rand)                   (4)
+//!     q_near      ← least cost among the k nearest         (4)
 //!     class, q_new ← EXTEND(q_near → q_rand, ε steps)      (6)
 //!     update labels of q_near, q_new                       (7)
 //!     L_near      ← the p nodes nearest to q_user          (5)
@@ -15,20 +15,23 @@
 //! ```
 //!
 //! `L_near` is kept exact incrementally: recomputed by a k-nearest query
-//! when the user moves, and updated with each new node otherwise.
+//! when the user moves, and updated with each new node otherwise. With
+//! `adaptive`, σ, the uniform-shot period and α come from the measured
+//! user (`adaptive`) at every user update.
 
 use std::time::Instant;
 
+use super::adaptive::{Adapted, UserMeter};
 use super::config::{IrrtConfig, Resolved};
 use super::extend::{Extender, ExtensionClass};
 use super::force::Forces;
-use super::labels::{com_weight, distance_label, NodeStats};
-use super::metric::metric_scale;
-use super::sampler::{Sampler, Shot};
+use super::labels::{com_weight, distance_label, extension_cost, relative, NodeStats};
+use super::metric::problem_metric_scale;
+use super::sampler::{SampleInput, Sampler, Shot};
 use super::simulated_user::UserClock;
 use super::user::{UserInput, UserSlot};
 use super::UserModel;
-use crate::error::Result;
+use crate::error::{IrrtError, Result};
 use crate::motion::MotionValidator;
 use crate::planner::{PlannerResult, Status, Termination, Tree, NO_PARENT};
 use crate::problem::Problem;
@@ -81,6 +84,13 @@ pub struct IrrtPlanner {
     zero_fu: Vec<f64>,
     pub(super) checks: u64,
     pub(super) user_latency: Option<u64>,
+    /// Standard deviation per metric coordinate (σ, rotational σ).
+    stds: Vec<f64>,
+    /// The parameters in force this iteration (the adaptive mode moves them).
+    pub(super) live: Adapted,
+    pub(super) meter: UserMeter,
+    start_goal: f64,
+    k_near: Vec<(u32, f64)>,
 }
 
 impl IrrtPlanner {
@@ -89,10 +99,18 @@ impl IrrtPlanner {
         problem.check_start_goal()?;
         let space = &problem.si.space;
         let n = space.state_len();
-        let res = config.resolve(space);
+        let res = config.resolve(space, problem.si.robot_radius());
+        let scale = problem_metric_scale(&problem.si);
+        let live =
+            Adapted { sigma: res.sigma, period_max: config.uniform_period_max, alpha: config.alpha, precision: 1.0 };
         let mut planner = IrrtPlanner {
+            stds: Vec::new(),
+            live,
+            meter: UserMeter::default(),
+            start_goal: space.distance(&problem.start, &problem.goal),
+            k_near: Vec::with_capacity(config.k),
             res,
-            scale: metric_scale(space),
+            scale,
             tree: Tree::new(space, crate::planner::INITIAL_CAPACITY),
             stats: Vec::new(),
             classes: Vec::new(),
@@ -117,9 +135,44 @@ impl IrrtPlanner {
             config,
             problem,
         };
+        planner.set_stds();
         let start = planner.problem.start.clone();
         planner.add_node(&start, NO_PARENT, ExtensionClass::Reached);
         Ok(planner)
+    }
+
+    /// Standard deviations for σ = `live.sigma`, the rotational σ in proportion.
+    fn set_stds(&mut self) {
+        let d = self.problem.si.space.dimension();
+        let first_rot = match &self.problem.si.space {
+            crate::space::Space::RealVector(_) => d,
+            crate::space::Space::Se2(_) => 2,
+            crate::space::Space::Se3(_) => 3,
+        };
+        let k = self.live.sigma / self.res.sigma;
+        self.stds = (0..d).map(|i| if i < first_rot { self.live.sigma } else { k * self.res.sigma_rotation }).collect();
+    }
+
+    /// Takes what the sampler needs from the user model the planner will
+    /// be stepped with (`path` samples around its predefined path); an
+    /// input error when the sampler needs a path and the user has none.
+    pub fn attach_user(&mut self, source: &UserSource) -> Result<()> {
+        let path = match source {
+            UserSource::Simulated(sim) => sim.predefined_path(),
+            _ => None,
+        };
+        match path {
+            Some(p) if !p.is_empty() => self.sampler.set_predefined_path(&self.problem.si.space, p),
+            _ if self.config.sampler.needs_predefined_path() => return Err(IrrtError::input(
+                "sampler",
+                format!(
+                    "'{}' samples around a predefined user path: give a simulated user with a path, or use 'path-live'",
+                    self.config.sampler.name()
+                ),
+            )),
+            _ => {}
+        }
+        Ok(())
     }
 
     fn add_node(&mut self, q: &[f64], parent: u32, class: ExtensionClass) -> u32 {
@@ -151,20 +204,24 @@ impl IrrtPlanner {
         let si = self.problem.si.clone();
         let space = &si.space;
         let fu: &[f64] = self.user.as_ref().map_or(&self.zero_fu, |u| &u.fu);
-        self.forces.update_fr(self.config.alpha, fu);
-        let user = self.user.as_ref().map(|u| (&u.q[..], &u.fu[..]));
-        let shot = self.sampler.sample(
-            &mut self.rng,
-            space,
-            &self.scale,
-            &self.config,
-            self.res.sigma,
-            user,
-            &self.forces.fr,
-            &self.problem.goal,
-            &mut self.q_rand,
-        );
-        let (near, _) = self.tree.nearest(&self.q_rand, space).unwrap_or((0, 0.0));
+        self.forces.update_fr(self.live.alpha, fu, self.res.fu_unit, self.res.fa_saturation);
+        let input = SampleInput {
+            user: self.user.as_ref().map(|u| (&u.q[..], &self.forces.fu_n[..])),
+            fr: &self.forces.fr,
+            goal: &self.problem.goal,
+            sigma: self.live.sigma,
+            stds: &self.stds,
+            period: (self.config.uniform_period_min, self.live.period_max),
+        };
+        let shot = self.sampler.sample(&mut self.rng, space, &self.scale, &self.config, &input, &mut self.q_rand);
+        let (near, d_near) = self.choose_near();
+        if d_near == 0.0 {
+            // A sample on a node (the goal drawn again, say) teaches nothing:
+            // no extension, no label, not a collision.
+            self.update_fa();
+            self.checks += si.checks() - checks0;
+            return StepOutcome { shot, class: ExtensionClass::Reached, near, new_node: None };
+        }
         let ext = self.extender.extend(&si, self.tree.state(near), &self.q_rand, self.res.range, &mut self.q_new);
         self.counts[ext.class as usize] += 1;
         self.stats[near as usize].record(ext.class, ext.covered);
@@ -180,6 +237,19 @@ impl IrrtPlanner {
         self.update_fa();
         self.checks += si.checks() - checks0;
         StepOutcome { shot, class: ext.class, near, new_node }
+    }
+
+    /// Step 4: the node of least `extension_cost` among the k nearest to `q_rand`.
+    fn choose_near(&mut self) -> (u32, f64) {
+        let space = &self.problem.si.space;
+        if self.config.k <= 1 {
+            return self.tree.nearest(&self.q_rand, space).unwrap_or((0, 0.0));
+        }
+        self.tree.k_nearest(&self.q_rand, self.config.k, space, &mut self.k_near);
+        let cost = |&(id, d): &(u32, f64)| {
+            extension_cost(d, self.stats[id as usize].collision_label(), self.config.collision_cost)
+        };
+        self.k_near.iter().copied().min_by(|a, b| cost(a).total_cmp(&cost(b))).unwrap_or((0, 0.0))
     }
 
     /// Step 10: the new node connects to the goal with a free motion.
@@ -206,11 +276,12 @@ impl IrrtPlanner {
             self.tree.k_nearest(&u.q, self.config.p, space, &mut self.l_near);
             self.user_moved = false;
         }
-        let extent = space.maximum_extent();
         let (tree, stats, dist) = (&self.tree, &self.stats, &self.dist_goal);
+        let goal_d = |id: u32| f64::from(dist[id as usize]);
+        let lo = self.l_near.iter().map(|&(id, _)| goal_d(id)).fold(f64::INFINITY, f64::min);
+        let hi = self.l_near.iter().map(|&(id, _)| goal_d(id)).fold(f64::NEG_INFINITY, f64::max);
         let neighbours = self.l_near.iter().map(|&(id, _)| {
-            let w =
-                com_weight(stats[id as usize].collision_label(), distance_label(f64::from(dist[id as usize]), extent));
+            let w = com_weight(stats[id as usize].collision_label(), relative(goal_d(id), lo, hi));
             (tree.state(id), w)
         });
         self.forces.update_fa(space, &self.scale, &u.q, neighbours, self.config.fa_gain, self.res.fa_saturation);
@@ -238,6 +309,7 @@ impl IrrtPlanner {
                     if let Some(u) = &self.user {
                         self.sampler.record_user(space, &u.q, self.res.sigma);
                     }
+                    self.measure_user();
                 }
             }
             UserSource::Simulated(sim) => {
@@ -246,11 +318,37 @@ impl IrrtPlanner {
                     UserClock::Seconds => t0.elapsed().as_secs_f64(),
                 };
                 let user = self.user.get_or_insert_with(|| UserInput { q: vec![], fu: vec![] });
-                sim.update(space, t, &self.forces.fa, user);
+                sim.update(space, &self.scale, t, &self.forces.fa, user);
                 self.user_moved = true;
                 self.sampler.record_user(space, &user.q, self.res.sigma);
+                self.measure_user();
             }
         }
+    }
+
+    /// A resumed session's meter, and the parameters it gives.
+    pub(super) fn restore_meter(&mut self, meter: UserMeter) {
+        self.meter = meter;
+        if self.config.adaptive && self.meter.updates > 0 {
+            let period = (self.config.uniform_period_min, self.config.uniform_period_max);
+            self.live = self.meter.adapt(self.res.sigma, self.config.alpha, period, self.res.range);
+            self.set_stds();
+        }
+    }
+
+    /// The adaptive mode: measure the new `q_user`, set σ, the period and α.
+    fn measure_user(&mut self) {
+        if !self.config.adaptive {
+            return;
+        }
+        let Some(u) = &self.user else { return };
+        let si = &self.problem.si;
+        let penetrating = !si.is_collision_free(&u.q);
+        let lead = self.tree.nearest(&u.q, &si.space).map_or(0.0, |(_, d)| d);
+        self.meter.update(&si.space, &self.scale, &u.q, self.iterations, penetrating, lead);
+        let period = (self.config.uniform_period_min, self.config.uniform_period_max);
+        self.live = self.meter.adapt(self.res.sigma, self.config.alpha, period, self.res.range);
+        self.set_stds();
     }
 
     /// Runs iterations until solved or `ptc` says stop; `on_step` sees each
@@ -354,7 +452,14 @@ impl IrrtPlanner {
         self.stats[id as usize].collision_label()
     }
     pub fn distance_label(&self, id: u32) -> f64 {
-        distance_label(f64::from(self.dist_goal[id as usize]), self.problem.si.space.maximum_extent())
+        distance_label(f64::from(self.dist_goal[id as usize]), self.start_goal)
+    }
+    /// σ, uniform-shot period bound and α in force (the adaptive mode's, or the configured ones).
+    pub fn live(&self) -> &Adapted {
+        &self.live
+    }
+    pub fn meter(&self) -> &UserMeter {
+        &self.meter
     }
 }
 

@@ -97,7 +97,10 @@ impl Resumed {
 
     /// Planner and user state, byte for byte, of the whole and the resumed run.
     fn bits(&self) -> (Vec<u8>, Vec<u8>) {
-        (bits(&SessionSnapshot::of(&self.whole.0, &self.whole.1)), bits(&SessionSnapshot::of(&self.resumed.0, &self.resumed.1)))
+        (
+            bits(&SessionSnapshot::of(&self.whole.0, &self.whole.1)),
+            bits(&SessionSnapshot::of(&self.resumed.0, &self.resumed.1)),
+        )
     }
 }
 
@@ -125,7 +128,9 @@ fn a_leashed_user_resumes_exactly_with_its_own_clock() {
         Box::new(u.with_leash(Some(0.5)).unwrap())
     };
     let r = Resumed::run(config(SamplerKind::Irrt), leashed, 1100, 1500);
-    let Some(UserModelState::Path { leash: Some(_), own, .. }) = &r.saved.user else { panic!("a leashed user is saved as one") };
+    let Some(UserModelState::Path { leash: Some(_), own, .. }) = &r.saved.user else {
+        panic!("a leashed user is saved as one")
+    };
     assert!(*own < 1099.0, "the sealed wall pulled the user back before the save (own clock {own})");
     let (a, b) = r.bits();
     assert!(a == b);
@@ -176,12 +181,24 @@ fn a_session_saved_to_a_file_and_resumed_equals_the_uninterrupted_session() {
         s.snapshot().unwrap()
     };
     let p = problem();
-    let whole = Session::start(p.clone(), config(SamplerKind::Irrt), Some(walker(&p)), Termination::new().with_max_iterations(n + m)).unwrap();
+    let whole = Session::start(
+        p.clone(),
+        config(SamplerKind::Irrt),
+        Some(walker(&p)),
+        Termination::new().with_max_iterations(n + m),
+    )
+    .unwrap();
     let whole = finish(&whole);
 
     let p = problem();
     let file = temp_file("session.irrts");
-    let first = Session::start(p.clone(), config(SamplerKind::Irrt), Some(walker(&p)), Termination::new().with_max_iterations(n)).unwrap();
+    let first = Session::start(
+        p.clone(),
+        config(SamplerKind::Irrt),
+        Some(walker(&p)),
+        Termination::new().with_max_iterations(n),
+    )
+    .unwrap();
     finish(&first);
     let info = first.save(&file, "wall", "{}").unwrap();
     assert_eq!((info.iterations, info.nodes), (n, first.feedback().nodes));
@@ -200,7 +217,9 @@ fn a_session_saved_to_a_file_and_resumed_equals_the_uninterrupted_session() {
 #[test]
 fn saving_while_running_and_paused_does_not_stop_the_planner() {
     let p = problem();
-    let s = Session::start(p.clone(), config(SamplerKind::Mag), None, Termination::new().with_max_iterations(50_000_000)).unwrap();
+    let s =
+        Session::start(p.clone(), config(SamplerKind::Mag), None, Termination::new().with_max_iterations(50_000_000))
+            .unwrap();
     s.set_user(&[-3.0, 4.0, 0.0], None).unwrap();
     let mut tries = 0; // the planner reads the user at its next iteration (a safety-net wait)
     while s.feedback().q_user.is_none() && tries < 2000 {
@@ -239,7 +258,14 @@ fn saving_while_running_and_paused_does_not_stop_the_planner() {
 
 #[test]
 fn a_failed_planner_cannot_be_saved() {
-    let s = Session::start_with_fault(problem(), config(SamplerKind::Irrt), None, Termination::new().with_max_iterations(1000), Some(5)).unwrap();
+    let s = Session::start_with_fault(
+        problem(),
+        config(SamplerKind::Irrt),
+        None,
+        Termination::new().with_max_iterations(1000),
+        Some(5),
+    )
+    .unwrap();
     assert!(s.wait(Duration::from_secs(10)));
     let e = s.save(&temp_file("failed.irrts"), "", "").unwrap_err();
     assert!(matches!(e, IrrtError::PlannerFailure(_)), "{e}");

@@ -19,7 +19,7 @@ use std::time::{Duration, Instant};
 
 use super::config::IrrtConfig;
 use super::mailbox::Mailbox;
-use super::metric::{metric_log, metric_scale};
+use super::metric::{metric_log, problem_metric_scale};
 use super::planner::{IrrtPlanner, UserSource};
 use super::publish::{Feedback, NodeBatch, Published};
 use super::session_file;
@@ -147,12 +147,14 @@ impl Session {
             Some(sim) => UserSource::Simulated(sim),
             None => UserSource::Slot(shared.user.clone()),
         };
+        let mut planner = planner;
+        planner.attach_user(&source)?;
         let thread_shared = shared.clone();
         let handle = std::thread::Builder::new()
             .name("irrt-planner".into())
             .spawn(move || run_planner(thread_shared, planner, source, ptc, panic_at_iteration))
             .map_err(|e| IrrtError::PlannerFailure(format!("cannot start the planner thread: {e}")))?;
-        let scale = metric_scale(&problem.si.space);
+        let scale = problem_metric_scale(&problem.si);
         Ok(Session { shared, handle: Some(handle), problem, scale, fingerprint: OnceLock::new() })
     }
 

@@ -27,7 +27,12 @@ use crate::space::StateSpace;
 
 pub const MAGIC: [u8; 8] = *b"IRRTSESS";
 /// The format this irrt writes and the newest it reads.
-pub const FORMAT_VERSION: u32 = 1;
+/// 2: the config gained the rotational σ, k, the collision cost, the
+/// adaptive flag and the `Fu` unit (and lost the CS fraction), and the
+/// payload ends with the adaptive mode's user meter. Version-1 files are
+/// read with those at their defaults; they continue with this irrt's
+/// algorithm (normalised forces, directional sampling), not bit for bit.
+pub const FORMAT_VERSION: u32 = 2;
 pub const HEADER_LEN: usize = 40;
 
 /// A session file read back (not yet checked against a problem).
@@ -84,7 +89,8 @@ pub fn load(path: &Path, problem: &Problem) -> Result<SavedSession> {
 /// Reads and decodes `path` (magic, version, length, checksum, structure).
 pub fn read(path: &Path) -> Result<SavedSession> {
     let name = path.display().to_string();
-    let bytes = std::fs::read(path).map_err(|e| error(&name, SessionFileIssue::Io, format!("cannot read the session file: {e}")))?;
+    let bytes = std::fs::read(path)
+        .map_err(|e| error(&name, SessionFileIssue::Io, format!("cannot read the session file: {e}")))?;
     decode(&name, &bytes)
 }
 
@@ -110,7 +116,13 @@ pub fn write(path: &Path, snapshot: &SessionSnapshot, fingerprint: u64, label: &
 /// The file's bytes: header, then payload.
 pub fn encode(s: &SessionSnapshot, fingerprint: u64, label: &str, meta: &str) -> Vec<u8> {
     let p = &s.planner;
-    let approx = HEADER_LEN + label.len() + meta.len() + 1024 + p.states.len() * 8 + p.parents.len() * 13 + p.user_trace.len() * 8;
+    let approx = HEADER_LEN
+        + label.len()
+        + meta.len()
+        + 1024
+        + p.states.len() * 8
+        + p.parents.len() * 13
+        + p.user_trace.len() * 8;
     let mut w = ByteWriter::with_capacity(approx);
     w.bytes.resize(HEADER_LEN, 0);
     w.str(label);
@@ -145,6 +157,7 @@ pub fn encode(s: &SessionSnapshot, fingerprint: u64, label: &str, meta: &str) ->
     w.u32s(&p.stats.iter().map(|s| s.collisions).collect::<Vec<_>>());
     w.f32s(&p.stats.iter().map(|s| s.blockage).collect::<Vec<_>>());
     put_user_model(&mut w, s.user.as_ref());
+    w.f64s(&p.meter);
     let payload_len = (w.bytes.len() - HEADER_LEN) as u64;
     let checksum = xxh64(&w.bytes[HEADER_LEN..], 0);
     let mut header = ByteWriter::with_capacity(HEADER_LEN);
@@ -178,7 +191,11 @@ pub fn decode(name: &str, bytes: &[u8]) -> Result<SavedSession> {
         ));
     }
     if version == 0 {
-        return Err(error(name, SessionFileIssue::Version, "session format version 0 does not exist (damaged header?)"));
+        return Err(error(
+            name,
+            SessionFileIssue::Version,
+            "session format version 0 does not exist (damaged header?)",
+        ));
     }
     let _flags = r.u32("flags").map_err(header)?;
     let fingerprint = r.u64("problem fingerprint").map_err(header)?;
@@ -194,21 +211,25 @@ pub fn decode(name: &str, bytes: &[u8]) -> Result<SavedSession> {
     if xxh64(payload, 0) != checksum {
         return Err(corrupt("damaged: the checksum of the session data does not match".into()));
     }
-    let (label, meta, snapshot) = decode_payload(payload).map_err(|e| corrupt(format!("damaged session data: {e}")))?;
+    let (label, meta, snapshot) =
+        decode_payload(payload, version).map_err(|e| corrupt(format!("damaged session data: {e}")))?;
     Ok(SavedSession { path: name.to_string(), version, fingerprint, label, meta, snapshot })
 }
 
-fn decode_payload(payload: &[u8]) -> ReadResult<(String, String, SessionSnapshot)> {
+fn decode_payload(payload: &[u8], version: u32) -> ReadResult<(String, String, SessionSnapshot)> {
     let mut r = ByteReader::new(payload);
     let label = r.str("label")?;
     let meta = r.str("meta")?;
     let n = r.u32("state length")? as usize;
     let d = r.u32("dimension")? as usize;
-    let config = get_config(&mut r)?;
+    let config = get_config(&mut r, version)?;
     let iterations = r.u64("iterations")?;
     let checks = r.u64("checks")?;
     let counts = [r.u64("counts")?, r.u64("counts")?, r.u64("counts")?];
-    let goal_node = r.opt_u64("goal node")?.map(|g| u32::try_from(g).map_err(|_| "goal node out of range".to_string())).transpose()?;
+    let goal_node = r
+        .opt_u64("goal node")?
+        .map(|g| u32::try_from(g).map_err(|_| "goal node out of range".to_string()))
+        .transpose()?;
     let user_latency = r.opt_u64("user latency")?;
     let user_moved = r.bool("user moved")?;
     let rng = get_rng(&mut r)?;
@@ -230,8 +251,10 @@ fn decode_payload(payload: &[u8]) -> ReadResult<(String, String, SessionSnapshot
     if ext.len() != parents.len() || col.len() != parents.len() || blk.len() != parents.len() {
         return Err("label counters do not match the node count".into());
     }
-    let stats = (0..ext.len()).map(|i| NodeStats { extensions: ext[i], collisions: col[i], blockage: blk[i] }).collect();
+    let stats =
+        (0..ext.len()).map(|i| NodeStats { extensions: ext[i], collisions: col[i], blockage: blk[i] }).collect();
     let user_model = get_user_model(&mut r)?;
+    let meter = if version >= 2 { r.f64s("user meter")? } else { Vec::new() };
     if r.remaining() != 0 {
         return Err(format!("{} bytes left over at offset {}", r.remaining(), r.position()));
     }
@@ -256,6 +279,7 @@ fn decode_payload(payload: &[u8]) -> ReadResult<(String, String, SessionSnapshot
         parents,
         classes,
         stats,
+        meter,
     };
     planner.check(n, d).map_err(|e| e.to_string())?;
     Ok((label, meta, SessionSnapshot { planner, user: user_model }))
@@ -270,15 +294,19 @@ fn put_config(w: &mut ByteWriter, c: &IrrtConfig) {
     w.f64(c.goal_bias);
     w.u32(c.uniform_period_min);
     w.u32(c.uniform_period_max);
-    w.f64(c.cs_fraction);
     w.f64(c.fa_gain);
     w.opt_f64(c.fa_saturation);
     w.u64(c.seed);
+    w.opt_f64(c.sigma_rotation);
+    w.u64(c.k as u64);
+    w.f64(c.collision_cost);
+    w.bool(c.adaptive);
+    w.opt_f64(c.fu_unit);
 }
 
-fn get_config(r: &mut ByteReader<'_>) -> ReadResult<IrrtConfig> {
+fn get_config(r: &mut ByteReader<'_>, version: u32) -> ReadResult<IrrtConfig> {
     let sampler = SamplerKind::from_name(&r.str("sampler")?).map_err(|e| e.to_string())?;
-    let config = IrrtConfig {
+    let mut config = IrrtConfig {
         sampler,
         alpha: r.f64("alpha")?,
         p: usize::try_from(r.u64("p")?).map_err(|_| "p out of range".to_string())?,
@@ -287,11 +315,21 @@ fn get_config(r: &mut ByteReader<'_>) -> ReadResult<IrrtConfig> {
         goal_bias: r.f64("goal bias")?,
         uniform_period_min: r.u32("uniform period min")?,
         uniform_period_max: r.u32("uniform period max")?,
-        cs_fraction: r.f64("cs fraction")?,
-        fa_gain: r.f64("Fa gain")?,
-        fa_saturation: r.opt_f64("Fa saturation")?,
-        seed: r.u64("seed")?,
+        ..IrrtConfig::default()
     };
+    if version < 2 {
+        r.f64("cs fraction")?; // version 1's fixed uniform share of mag+cs / path+cs
+    }
+    config.fa_gain = r.f64("Fa gain")?;
+    config.fa_saturation = r.opt_f64("Fa saturation")?;
+    config.seed = r.u64("seed")?;
+    if version >= 2 {
+        config.sigma_rotation = r.opt_f64("sigma rotation")?;
+        config.k = usize::try_from(r.u64("k")?).map_err(|_| "k out of range".to_string())?;
+        config.collision_cost = r.f64("collision cost")?;
+        config.adaptive = r.bool("adaptive")?;
+        config.fu_unit = r.opt_f64("Fu unit")?;
+    }
     config.validate().map_err(|e| e.to_string())?;
     Ok(config)
 }
@@ -360,7 +398,8 @@ fn get_user_model(r: &mut ByteReader<'_>) -> ReadResult<Option<UserModelState>> 
             let (path, speed, clock) = (r.f64s("user path")?, r.f64("user speed")?, get_clock(r)?);
             let (jitter, fu_horizon, rng) = (r.f64("user jitter")?, r.f64("user Fu horizon")?, get_rng(r)?);
             let (leash, own, last_t) = if kind == 3 {
-                let (l, own, last) = (r.f64("user leash")?, r.f64("user clock time")?, r.f64("user last planner clock")?);
+                let (l, own, last) =
+                    (r.f64("user leash")?, r.f64("user clock time")?, r.f64("user last planner clock")?);
                 (Some(l), own, (!last.is_nan()).then_some(last))
             } else {
                 (None, 0.0, None)

@@ -63,7 +63,6 @@ pub struct SimulatedUser {
     jitter: f64,
     fu_horizon: f64,
     rng: Rng,
-    scale: Vec<f64>,
     tangent: Vec<f64>,
     tmp: Vec<f64>,
     nominal: Vec<f64>,
@@ -86,7 +85,7 @@ impl SimulatedUser {
         seed: u64,
     ) -> Result<Self> {
         let n = space.state_len();
-        if path.is_empty() || path.len() % n != 0 {
+        if path.is_empty() || !path.len().is_multiple_of(n) {
             return Err(IrrtError::input("user_path", format!("needs rows of {n} values")));
         }
         if path.iter().any(|v| !v.is_finite()) {
@@ -117,8 +116,7 @@ impl SimulatedUser {
             fu_horizon,
             // The user's imprecision has its own stream, so it does not
             // depend on how many random numbers the planner drew.
-            rng: Rng::seed_from_u64(seed ^ 0x5EED_0F_05E4),
-            scale: super::metric::metric_scale(space),
+            rng: Rng::seed_from_u64(seed ^ 0x005E_ED0F_05E4),
             tangent: vec![0.0; d],
             tmp: vec![0.0; d],
             nominal: vec![0.0; n],
@@ -163,7 +161,13 @@ impl SimulatedUser {
             self.own = (self.own + dt).min(self.duration());
         }
         self.last_t = Some(t);
-        let direction = if !back { 1.0 } else if self.own > 0.0 { -1.0 } else { 0.0 };
+        let direction = if !back {
+            1.0
+        } else if self.own > 0.0 {
+            -1.0
+        } else {
+            0.0
+        };
         (self.own, direction)
     }
 
@@ -212,6 +216,10 @@ impl super::UserModel for SimulatedUser {
         self.clock
     }
 
+    fn predefined_path(&self) -> Option<&[f64]> {
+        Some(&self.path)
+    }
+
     fn save(&self) -> super::UserModelState {
         super::UserModelState::Path {
             path: self.path.clone(),
@@ -227,7 +235,7 @@ impl super::UserModel for SimulatedUser {
     }
 
     /// The user's input at clock time `t` (iterations or seconds since the start).
-    fn update(&mut self, space: &Space, t: f64, fa: &[f64], out: &mut UserInput) {
+    fn update(&mut self, space: &Space, scale: &[f64], t: f64, fa: &[f64], out: &mut UserInput) {
         let n = space.state_len();
         let (own, direction) = self.advance(t, fa);
         let s = own * self.speed;
@@ -237,7 +245,7 @@ impl super::UserModel for SimulatedUser {
         out.fu.iter_mut().for_each(|v| *v = 0.0);
         if direction != 0.0 && s < self.total_length() && self.cumulative.len() > 1 {
             let (a, b) = (&self.path[seg * n..(seg + 1) * n], &self.path[(seg + 1) * n..(seg + 2) * n]);
-            metric_log(space, &self.scale, a, b, &mut self.tangent);
+            metric_log(space, scale, a, b, &mut self.tangent);
             let len = norm(&self.tangent);
             if len > 0.0 {
                 let k = direction * self.speed * self.fu_horizon / len;
@@ -250,7 +258,7 @@ impl super::UserModel for SimulatedUser {
             for v in self.tangent.iter_mut() {
                 *v = self.jitter * self.rng.normal();
             }
-            metric_retract(space, &self.scale, &self.nominal, &self.tangent, &mut self.tmp, &mut out.q);
+            metric_retract(space, scale, &self.nominal, &self.tangent, &mut self.tmp, &mut out.q);
             space.enforce_bounds(&mut out.q);
         } else {
             out.q.copy_from_slice(&self.nominal);
@@ -277,13 +285,13 @@ mod tests {
         let mut u = SimulatedUser::new(&sp, path, 0.5, UserClock::Iterations, 0.0, Some(10.0), 1).unwrap();
         assert!((u.total_length() - 7.0).abs() < 1e-12);
         let mut inp = UserInput { q: vec![], fu: vec![] };
-        u.update(&sp, 4.0, NO_FA, &mut inp); // s = 2
+        u.update(&sp, &[1.0, 1.0, 1.0], 4.0, NO_FA, &mut inp); // s = 2
         assert!((inp.q[0] - 2.0).abs() < 1e-12 && inp.q[1].abs() < 1e-12);
         assert!((inp.fu[0] - 5.0).abs() < 1e-12, "Fu = speed × horizon along the path: {:?}", inp.fu);
-        u.update(&sp, 10.0, NO_FA, &mut inp); // s = 5: one unit up the second segment
+        u.update(&sp, &[1.0, 1.0, 1.0], 10.0, NO_FA, &mut inp); // s = 5: one unit up the second segment
         assert!((inp.q[0] - 4.0).abs() < 1e-12 && (inp.q[1] - 1.0).abs() < 1e-12);
         assert!((inp.fu[1] - 5.0).abs() < 1e-12);
-        u.update(&sp, 1e6, NO_FA, &mut inp);
+        u.update(&sp, &[1.0, 1.0, 1.0], 1e6, NO_FA, &mut inp);
         assert!((inp.q[0] - 4.0).abs() < 1e-12 && (inp.q[1] - 3.0).abs() < 1e-12);
         assert!(inp.fu.iter().all(|v| *v == 0.0), "a user at the end is still");
         assert!(u.finished(14.0) && !u.finished(13.9));
@@ -299,8 +307,8 @@ mod tests {
         let mut sum_y2 = 0.0;
         let n = 4000;
         for i in 0..n {
-            a.update(&sp, 10.0, NO_FA, &mut ia);
-            b.update(&sp, 10.0, NO_FA, &mut ib);
+            a.update(&sp, &[1.0, 1.0, 1.0], 10.0, NO_FA, &mut ia);
+            b.update(&sp, &[1.0, 1.0, 1.0], 10.0, NO_FA, &mut ib);
             assert_eq!(ia.q, ib.q, "same seed, same user (iteration {i})");
             sum_y2 += ia.q[1] * ia.q[1];
         }
@@ -325,32 +333,32 @@ mod tests {
         let mut inp = UserInput { q: vec![], fu: vec![] };
         let (near, far) = ([0.5, 0.0, 0.0], [0.0, 1.5, 0.0]);
         for t in 0..=4 {
-            u.update(&sp, f64::from(t), &near, &mut inp);
+            u.update(&sp, &[1.0, 1.0, 1.0], f64::from(t), &near, &mut inp);
         }
         assert!((inp.q[0] - 2.0).abs() < 1e-12, "|Fa| within the leash: walks at its speed ({})", inp.q[0]);
         assert!(inp.fu[0] > 0.0);
         for t in 5..=7 {
-            u.update(&sp, f64::from(t), &far, &mut inp);
+            u.update(&sp, &[1.0, 1.0, 1.0], f64::from(t), &far, &mut inp);
             let back = 2.0 - 0.5 * f64::from(t - 4);
             assert!((inp.q[0] - back).abs() < 1e-12, "pulled back at t = {t}: {} != {back}", inp.q[0]);
             assert!(inp.fu[0] < 0.0, "Fu points back along the path");
         }
         for t in 8..=10 {
-            u.update(&sp, f64::from(t), &far, &mut inp);
+            u.update(&sp, &[1.0, 1.0, 1.0], f64::from(t), &far, &mut inp);
             assert!(inp.q[0].abs() < 1e-12, "back at the start it stays: {}", inp.q[0]);
             assert!(inp.fu.iter().all(|v| *v == 0.0), "and is still");
         }
-        u.update(&sp, 12.0, &near, &mut inp); // two iterations of walking on
+        u.update(&sp, &[1.0, 1.0, 1.0], 12.0, &near, &mut inp); // two iterations of walking on
         assert!((inp.q[0] - 1.0).abs() < 1e-12, "leads on from where it was: {}", inp.q[0]);
         for t in 13..=100 {
-            u.update(&sp, f64::from(t), &near, &mut inp); // reaches the end (t = 30) and stays there
+            u.update(&sp, &[1.0, 1.0, 1.0], f64::from(t), &near, &mut inp); // reaches the end (t = 30) and stays there
         }
         assert!((inp.q[0] - 10.0).abs() < 1e-12 && u.finished(100.0));
-        u.update(&sp, 101.0, &far, &mut inp);
+        u.update(&sp, &[1.0, 1.0, 1.0], 101.0, &far, &mut inp);
         assert!((inp.q[0] - 9.5).abs() < 1e-12, "waiting at the end does not bank time: {}", inp.q[0]);
         // Without a leash the same forces change nothing.
         let mut free = new();
-        free.update(&sp, 12.0, &far, &mut inp);
+        free.update(&sp, &[1.0, 1.0, 1.0], 12.0, &far, &mut inp);
         assert!((inp.q[0] - 6.0).abs() < 1e-12);
         assert!(new().with_leash(Some(0.0)).is_err() && new().with_leash(Some(f64::NAN)).is_err());
     }

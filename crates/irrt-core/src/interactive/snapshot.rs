@@ -55,6 +55,8 @@ pub struct PlannerState {
     pub parents: Vec<u32>,
     pub classes: Vec<u8>,
     pub stats: Vec<NodeStats>,
+    /// The adaptive mode's user meter (`UserMeter::save`; empty before version 2).
+    pub meter: Vec<f64>,
 }
 
 /// A user model the planner steps itself (`UserModel::save`).
@@ -154,7 +156,12 @@ impl PlannerState {
             return Err(bad("the nodes near the user are not in the tree".into()));
         }
         let user_ok = self.user.as_ref().is_none_or(|u| u.q.len() == n && u.fu.len() == d);
-        if self.fa.len() != d || self.fr.len() != d || self.com.len() != n || !user_ok || !self.user_trace.len().is_multiple_of(n) {
+        if self.fa.len() != d
+            || self.fr.len() != d
+            || self.com.len() != n
+            || !user_ok
+            || !self.user_trace.len().is_multiple_of(n)
+        {
             return Err(bad(format!("forces, user or user path do not fit a space of {n} values and {d} dimensions")));
         }
         Ok(())
@@ -185,6 +192,7 @@ impl IrrtPlanner {
             parents: self.tree.parents().to_vec(),
             classes: self.classes.clone(),
             stats: self.stats.clone(),
+            meter: self.meter.save(),
         }
     }
 
@@ -214,6 +222,9 @@ impl IrrtPlanner {
         p.goal_node = state.goal_node;
         p.checks = state.checks;
         p.user_latency = state.user_latency;
+        if let Some(m) = super::adaptive::UserMeter::restore(&state.meter) {
+            p.restore_meter(m);
+        }
         Ok(p)
     }
 }

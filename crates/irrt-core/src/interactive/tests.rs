@@ -3,10 +3,10 @@
 use std::sync::Arc;
 
 use super::config::{IrrtConfig, SamplerKind};
-use super::extend::{ExtensionClass, Extender};
+use super::extend::{Extender, ExtensionClass};
 use super::metric::metric_scale;
 use super::planner::{IrrtPlanner, UserSource};
-use super::sampler::{offset, uniform_period, Sampler, Shot};
+use super::sampler::{offset, uniform_period, SampleInput, Sampler, Shot, SHIFT, STRETCH};
 use super::simulated_user::{SimulatedUser, UserClock};
 use super::user::UserInput;
 use crate::planner::Termination;
@@ -55,26 +55,31 @@ fn extension_classes_on_a_wall() {
 }
 
 #[test]
-fn uniform_period_grows_with_the_user_force_and_is_clamped() {
-    assert_eq!(uniform_period(0.0, 1.0, 2, 20), 2);
-    assert_eq!(uniform_period(1.0, 1.0, 2, 20), 4);
-    assert_eq!(uniform_period(4.0, 1.0, 2, 20), 10);
-    assert_eq!(uniform_period(1e9, 1.0, 2, 20), 20);
-    assert!(uniform_period(2.0, 0.5, 2, 20) > uniform_period(2.0, 1.0, 2, 20));
+fn uniform_period_grows_with_the_normalised_user_force_and_is_clamped() {
+    assert_eq!(uniform_period(0.0, 2, 20), 2);
+    assert_eq!(uniform_period(0.5, 2, 20), 11);
+    assert_eq!(uniform_period(1.0, 2, 20), 20);
+    assert_eq!(uniform_period(7.0, 2, 20), 20);
+    assert!(uniform_period(0.6, 2, 20) > uniform_period(0.3, 2, 20));
 }
 
+/// Samples of `kind` around the user at (1, 2, 0.3) with σ = 0.5, dimensionless `fr` and `fu_n`.
 fn sample_stats(kind: SamplerKind, fr: &[f64], fu: &[f64], n: usize) -> (Vec<f64>, Vec<Vec<f64>>, usize) {
     let space = Space::se2([-100.0, -100.0], [100.0, 100.0]).unwrap();
-    let scale = metric_scale(&space);
+    let scale = metric_scale(&space, None);
     let config = IrrtConfig { goal_bias: 0.0, ..IrrtConfig::default() };
     let mut sampler = Sampler::new(kind, &space);
+    sampler.set_predefined_path(&space, &[1.0, 2.0, 0.3, 11.0, 2.0, 0.3]);
     let mut rng = Rng::seed_from_u64(9);
     let user = [1.0, 2.0, 0.3];
     let mut out = vec![0.0; 3];
     let mut offs = Vec::new();
     let mut uniform = 0;
+    let stds = [0.5; 3];
     for _ in 0..n {
-        match sampler.sample(&mut rng, &space, &scale, &config, 0.5, Some((&user, fu)), fr, &[0.0; 3], &mut out) {
+        let input =
+            SampleInput { user: Some((&user, fu)), fr, goal: &[0.0; 3], sigma: 0.5, stds: &stds, period: (2, 20) };
+        match sampler.sample(&mut rng, &space, &scale, &config, &input, &mut out) {
             Shot::Uniform => uniform += 1,
             _ => offs.push(offset(&space, &scale, &user, &out)),
         }
@@ -84,44 +89,73 @@ fn sample_stats(kind: SamplerKind, fr: &[f64], fu: &[f64], n: usize) -> (Vec<f64
 }
 
 #[test]
-fn elliptic_sampler_is_centred_on_the_user_and_stretched_along_fr() {
-    // Fr along (1, 1, 0) with |Fr| = 2σ: the axis along Fr has sd 3σ, across σ.
+fn elliptic_sampler_is_centred_ahead_along_fr_and_stretched_along_it() {
+    // Fr along (1, 1, 0) at full strength: centre SHIFT σ ahead, sd (1 + STRETCH) σ along, σ across.
     let sigma = 0.5;
-    let k = 2.0 * sigma / 2f64.sqrt();
-    let fr = [k, k, 0.0];
-    let (mean, offs, uniform) = sample_stats(SamplerKind::Irrt, &fr, &[0.0; 3], 40_000);
-    assert!(mean.iter().all(|m| m.abs() < 0.03), "mean {mean:?}");
-    let u = [1.0 / 2f64.sqrt(), 1.0 / 2f64.sqrt(), 0.0];
-    let w = [-u[1], u[0], 0.0];
-    let sd = |axis: &[f64; 3]| {
-        (offs.iter().map(|o| (o[0] * axis[0] + o[1] * axis[1] + o[2] * axis[2]).powi(2)).sum::<f64>()
-            / offs.len() as f64)
-            .sqrt()
-    };
-    assert!((sd(&u) - 3.0 * sigma).abs() < 0.05, "along {}", sd(&u));
-    assert!((sd(&w) - sigma).abs() < 0.02, "across {}", sd(&w));
-    assert!((sd(&[0.0, 0.0, 1.0]) - sigma).abs() < 0.02);
+    let k = 1.0 / 2f64.sqrt();
+    let (mean, offs, uniform) = sample_stats(SamplerKind::Irrt, &[k, k, 0.0], &[0.0; 3], 40_000);
+    let u = [k, k, 0.0];
+    let w = [-k, k, 0.0];
+    let proj = |o: &Vec<f64>, a: &[f64; 3]| o[0] * a[0] + o[1] * a[1] + o[2] * a[2];
+    let ahead = proj(&mean, &u);
+    assert!((ahead - SHIFT * sigma).abs() < 0.03, "mean {mean:?}");
+    assert!(proj(&mean, &w).abs() < 0.02 && mean[2].abs() < 0.02);
+    let sd =
+        |a: &[f64; 3], m: f64| (offs.iter().map(|o| (proj(o, a) - m).powi(2)).sum::<f64>() / offs.len() as f64).sqrt();
+    assert!((sd(&u, ahead) - (1.0 + STRETCH) * sigma).abs() < 0.05, "along {}", sd(&u, ahead));
+    assert!((sd(&w, 0.0) - sigma).abs() < 0.02, "across {}", sd(&w, 0.0));
+    // −Fr mirrors the distribution.
+    let (back, _, _) = sample_stats(SamplerKind::Irrt, &[-k, -k, 0.0], &[0.0; 3], 40_000);
+    assert!((proj(&back, &u) + ahead).abs() < 0.04, "mirrored: {back:?} vs {mean:?}");
+    // Half strength: half the shift.
+    let (half, _, _) = sample_stats(SamplerKind::Irrt, &[0.5 * k, 0.5 * k, 0.0], &[0.0; 3], 40_000);
+    assert!((proj(&half, &u) - 0.5 * SHIFT * sigma).abs() < 0.03);
     // Still user: a uniform shot every x_min = 2 shots.
     assert!((uniform as f64 / 40_000.0 - 0.5).abs() < 0.01, "uniform share {uniform}");
 }
 
 #[test]
-fn fast_users_get_fewer_uniform_shots_and_mag_none() {
-    let (_, _, u_fast) = sample_stats(SamplerKind::Irrt, &[0.0; 3], &[4.5, 0.0, 0.0], 20_000);
+fn fast_users_get_fewer_uniform_shots_mag_none_and_cs_the_force_rule() {
+    let (_, _, u_fast) = sample_stats(SamplerKind::Irrt, &[0.0; 3], &[1.0, 0.0, 0.0], 20_000);
     assert!((u_fast as f64 / 20_000.0 - 0.05).abs() < 0.01, "x = 20: {u_fast}");
-    let (mean, offs, u_mag) = sample_stats(SamplerKind::Mag, &[3.0, 0.0, 0.0], &[0.0; 3], 20_000);
+    let (mean, offs, u_mag) = sample_stats(SamplerKind::Mag, &[1.0, 0.0, 0.0], &[0.0; 3], 20_000);
     assert_eq!(u_mag, 0);
     assert!(mean.iter().all(|m| m.abs() < 0.02));
     let sd_x = (offs.iter().map(|o| o[0] * o[0]).sum::<f64>() / offs.len() as f64).sqrt();
     assert!((sd_x - 0.5).abs() < 0.02, "MAG ignores Fr: {sd_x}");
     let (_, _, u_cs) = sample_stats(SamplerKind::MagCs, &[0.0; 3], &[0.0; 3], 20_000);
-    assert!((u_cs as f64 / 20_000.0 - 0.5).abs() < 0.02);
+    assert!((u_cs as f64 / 20_000.0 - 0.5).abs() < 0.02, "still: every 2nd");
+    let (_, _, u_cs_fast) = sample_stats(SamplerKind::PathCs, &[0.0; 3], &[1.0, 0.0, 0.0], 20_000);
+    assert!((u_cs_fast as f64 / 20_000.0 - 0.05).abs() < 0.01, "full force: every 20th");
+}
+
+#[test]
+fn path_samples_along_the_whole_predefined_path_and_path_live_around_the_walked_one() {
+    // The predefined path runs 10 along x from the user; its samples spread over all of it.
+    let (mean, offs, _) = sample_stats(SamplerKind::Path, &[0.0; 3], &[0.0; 3], 20_000);
+    assert!((mean[0] - 5.0).abs() < 0.1, "mean {mean:?}");
+    assert!(offs.iter().any(|o| o[0] > 9.0) && offs.iter().any(|o| o[0] < 1.0));
+    // No walked path yet: path-live falls back to the user's position.
+    let (live, _, _) = sample_stats(SamplerKind::PathLive, &[0.0; 3], &[0.0; 3], 20_000);
+    assert!(live.iter().all(|m| m.abs() < 0.02), "{live:?}");
+}
+
+#[test]
+fn path_sampling_without_a_predefined_path_is_an_input_error() {
+    let cfg = IrrtConfig { sampler: SamplerKind::Path, ..IrrtConfig::default() };
+    let mut planner = IrrtPlanner::new(problem(1.0), cfg).unwrap();
+    let err = planner.attach_user(&UserSource::None).unwrap_err();
+    assert!(err.to_string().contains("sampler"), "{err}");
+    let mut live =
+        IrrtPlanner::new(problem(1.0), IrrtConfig { sampler: SamplerKind::PathLive, ..IrrtConfig::default() }).unwrap();
+    assert!(live.attach_user(&UserSource::None).is_ok());
 }
 
 #[test]
 fn without_a_user_every_sample_is_uniform_or_the_goal_as_in_rrt() {
     // No gap: unsolvable, so all iterations run.
-    let mut planner = IrrtPlanner::new(problem(0.0), IrrtConfig { alpha: 0.0, seed: 4, ..IrrtConfig::default() }).unwrap();
+    let mut planner =
+        IrrtPlanner::new(problem(0.0), IrrtConfig { alpha: 0.0, seed: 4, ..IrrtConfig::default() }).unwrap();
     let (mut goal, n) = (0, 20_000);
     for _ in 0..n {
         let o = planner.step();
@@ -173,9 +207,8 @@ fn fa_pulls_the_user_back_towards_the_tree() {
     assert_eq!(planner.near_user().len(), 10);
     // L_near is exactly the 10 nearest nodes.
     let space = &planner.problem().si.space;
-    let mut all: Vec<f64> = (0..planner.tree().len() as u32)
-        .map(|i| space.distance(&[-8.0, 8.0, 0.0], planner.tree().state(i)))
-        .collect();
+    let mut all: Vec<f64> =
+        (0..planner.tree().len() as u32).map(|i| space.distance(&[-8.0, 8.0, 0.0], planner.tree().state(i))).collect();
     all.sort_by(f64::total_cmp);
     let got: Vec<f64> = planner.near_user().iter().map(|x| x.1).collect();
     assert_eq!(got, all[..10].to_vec());
@@ -189,7 +222,8 @@ fn a_simulated_user_through_the_gap_solves_and_same_seed_same_tree() {
         let sim = SimulatedUser::new(&p.si.space, path, 0.01, UserClock::Iterations, 0.05, None, seed).unwrap();
         let cfg = IrrtConfig { sampler: SamplerKind::Mag, sigma: Some(0.5), seed, ..IrrtConfig::default() };
         let mut planner = IrrtPlanner::new(p, cfg).unwrap();
-        let r = planner.solve(&Termination::new().with_max_iterations(20_000), &mut UserSource::Simulated(Box::new(sim)));
+        let r =
+            planner.solve(&Termination::new().with_max_iterations(20_000), &mut UserSource::Simulated(Box::new(sim)));
         (r, planner.tree().states().to_vec())
     };
     let (a, ta) = run(5);
@@ -209,7 +243,8 @@ fn session_follows_the_user_and_survives_a_panic() {
     use super::session::Session;
     use std::time::Duration;
     let cfg = IrrtConfig { sampler: SamplerKind::Mag, sigma: Some(0.3), seed: 3, ..IrrtConfig::default() };
-    let s = Session::start(problem(0.0), cfg.clone(), None, Termination::new().with_max_iterations(50_000_000)).unwrap();
+    let s =
+        Session::start(problem(0.0), cfg.clone(), None, Termination::new().with_max_iterations(50_000_000)).unwrap();
     // Paused, nothing grows: what grows after the user is set is due to the user.
     s.pause();
     std::thread::sleep(Duration::from_millis(50));
@@ -236,7 +271,8 @@ fn session_follows_the_user_and_survives_a_panic() {
     assert!(s.wait(Duration::from_secs(10)));
     assert!(s.result().is_some_and(|r| r.is_ok()));
 
-    let s = Session::start_with_fault(problem(0.0), cfg, None, Termination::new().with_max_iterations(1000), Some(5)).unwrap();
+    let s = Session::start_with_fault(problem(0.0), cfg, None, Termination::new().with_max_iterations(1000), Some(5))
+        .unwrap();
     assert!(s.wait(Duration::from_secs(10)));
     match s.result() {
         Some(Err(e)) => assert!(e.to_string().contains("injected fault"), "{e}"),

@@ -84,7 +84,7 @@ impl UserModel for TraceUser {
     }
 
     /// A recording does not feel `Fa`: it replays what the person did.
-    fn update(&mut self, space: &Space, t: f64, _fa: &[f64], out: &mut UserInput) {
+    fn update(&mut self, space: &Space, _scale: &[f64], t: f64, _fa: &[f64], out: &mut UserInput) {
         let (n, d) = (space.state_len(), space.dimension());
         out.q.resize(n, 0.0);
         out.fu.resize(d, 0.0);
@@ -125,14 +125,14 @@ mod tests {
         let fu = vec![1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 1.0, 0.0];
         let mut u = TraceUser::new(&sp, UserClock::Iterations, times, states, fu).unwrap();
         let mut inp = UserInput { q: vec![], fu: vec![] };
-        u.update(&sp, 5.0, &[], &mut inp);
+        u.update(&sp, &[1.0, 1.0, 1.0], 5.0, &[], &mut inp);
         assert_eq!(inp.q, vec![0.5, 0.0, 0.0]);
         assert_eq!(inp.fu, vec![0.5, 0.5, 0.0]);
-        u.update(&sp, 15.0, &[], &mut inp);
+        u.update(&sp, &[1.0, 1.0, 1.0], 15.0, &[], &mut inp);
         assert_eq!(inp.q, vec![1.0, 1.0, 0.0]);
-        u.update(&sp, 2.0, &[], &mut inp); // going back in time also works
+        u.update(&sp, &[1.0, 1.0, 1.0], 2.0, &[], &mut inp); // going back in time also works
         assert!((inp.q[0] - 0.2).abs() < 1e-12);
-        u.update(&sp, 99.0, &[], &mut inp);
+        u.update(&sp, &[1.0, 1.0, 1.0], 99.0, &[], &mut inp);
         assert_eq!(inp.q, vec![1.0, 2.0, 0.0]);
         assert_eq!(inp.fu, vec![0.0; 3]);
     }

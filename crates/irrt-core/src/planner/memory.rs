@@ -92,7 +92,9 @@ mod tests {
         let space = Space::se3([-1.0; 3], [1.0; 3]).unwrap();
         let si = Arc::new(SpaceInformation::new(space.clone(), Arc::new(Free), 0.01));
         // The goal is out of reach of one range step and the bias is 0: the tree only grows.
-        let p = Problem::new(si, vec![-1.0, -1.0, -1.0, 0.0, 0.0, 0.0, 1.0], vec![1.0, 1.0, 1.0, 0.0, 0.0, 0.0, 1.0], 1e-9).unwrap();
+        let p =
+            Problem::new(si, vec![-1.0, -1.0, -1.0, 0.0, 0.0, 0.0, 1.0], vec![1.0, 1.0, 1.0, 0.0, 0.0, 0.0, 1.0], 1e-9)
+                .unwrap();
         let limit = 1u64 << 20;
         let budget = nodes_within(limit, &space, Storage::Rrt);
         let mut rrt = Rrt::new(p, RrtConfig { goal_bias: 0.0, seed: 1, ..RrtConfig::default() });

@@ -41,13 +41,23 @@ impl PlannerChoice {
 }
 
 /// Solves, then shortcuts the path when asked (the shortcut result is re-validated).
-pub fn solve(problem: &Problem, choice: &PlannerChoice, ptc: &Termination, simplify_path: bool) -> Result<PlannerResult> {
+pub fn solve(
+    problem: &Problem,
+    choice: &PlannerChoice,
+    ptc: &Termination,
+    simplify_path: bool,
+) -> Result<PlannerResult> {
     solve_measured(problem, choice, ptc, simplify_path).map(|(result, _)| result)
 }
 
 /// `solve`, and the bytes the planner's trees and their nearest-neighbour
 /// indexes held when it returned (`Tree::node_bytes` + `Tree::index_bytes`).
-pub fn solve_measured(problem: &Problem, choice: &PlannerChoice, ptc: &Termination, simplify_path: bool) -> Result<(PlannerResult, usize)> {
+pub fn solve_measured(
+    problem: &Problem,
+    choice: &PlannerChoice,
+    ptc: &Termination,
+    simplify_path: bool,
+) -> Result<(PlannerResult, usize)> {
     let bytes = |t: &Tree| t.node_bytes() + t.index_bytes();
     let (mut result, seed, held) = match choice {
         PlannerChoice::Rrt(c) => {

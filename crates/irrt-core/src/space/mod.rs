@@ -76,7 +76,9 @@ impl Bounds {
         if !(d.is_finite() && d > 0.0) {
             return Err(IrrtError::input(
                 "bounds",
-                format!("the box's diagonal ({d}) must be a finite number above 0: the bounds span too much or too little"),
+                format!(
+                    "the box's diagonal ({d}) must be a finite number above 0: the bounds span too much or too little"
+                ),
             ));
         }
         Ok(())

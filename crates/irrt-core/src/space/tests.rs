@@ -300,7 +300,10 @@ fn valid_segment_count_is_the_largest_component_count_as_in_ompl() {
     assert_eq!(se2.valid_segment_count(&[0.0, 0.0, 3.1], &[0.0, 0.0, -3.1], 0.01), 3, "across the seam");
     let se3 = Space::se3([0.0; 3], [2.0, 3.0, 6.0]).unwrap(); // diagonal 7
     let (s, c) = (0.1f64).sin_cos(); // a rotation of 0.2 rad: OMPL arc 0.1
-    assert_eq!(se3.valid_segment_count(&[0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0], &[0.05, 0.0, 0.0, s, 0.0, 0.0, c], 0.01), 7);
+    assert_eq!(
+        se3.valid_segment_count(&[0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0], &[0.05, 0.0, 0.0, s, 0.0, 0.0, c], 0.01),
+        7
+    );
     let rn = Space::real_vector(vec![0.0; 2], vec![3.0, 4.0]).unwrap();
     assert_eq!(rn.valid_segment_count(&[0.0, 0.0], &[0.5, 0.0], 0.01), 10);
 }

@@ -1,0 +1,176 @@
+//! Parameters adapted to the user (the paper's §VII conclusion: the
+//! sampler, σ and the user's speed "should be adapted for each case";
+//! tracking suits fast, precise users, a uniform component inexperienced
+//! ones).
+//!
+//! `UserMeter` measures the user online, from each new `q_user`, with
+//! exponential averages over about `WINDOW` user updates:
+//! - **speed**: metric displacement per planner iteration;
+//! - **wobble**: the jitter around the user's own trend, `|Δq − mean Δq| / √2`
+//!   (an independent jitter of standard deviation J per axis gives about
+//!   J √d);
+//! - **penetration**: the share of updates with the user's object inside
+//!   an obstacle;
+//! - **lead**: how far the user is ahead of the tree (distance to the
+//!   nearest node).
+//!
+//! From them, with `σ₀`, `α₀` and `[x_min, x_max]` the configured values:
+//! - precision `P = (1 − penetration) · σ₀ / (σ₀ + wobble)` ∈ (0, 1];
+//! - `σ = clamp(2 · wobble, σ₀, 4 σ₀)`: the Gaussian is at least as wide as
+//!   the user's own scatter, so the samples cover where they mean to be;
+//! - uniform-shot period range `[x_min, x_min + round((x_max − x_min) P)]`:
+//!   an imprecise user gets more exploration;
+//! - `α = clamp(α₀ (0.5 + 0.5 P) (1.5 − g), 0.1, 0.9)` with
+//!   `g = min(1, lead / range)`: the user leads while the tree keeps up
+//!   and they are precise; a user far ahead of a stuck tree lets `Fa`
+//!   bring the samples back to bridge the gap.
+
+use super::metric::{metric_log, norm};
+use crate::space::{Space, StateSpace};
+
+/// User updates the averages span (their time constant).
+pub const WINDOW: f64 = 200.0;
+
+/// The values the adaptive mode sets.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Adapted {
+    pub sigma: f64,
+    pub period_max: u32,
+    pub alpha: f64,
+    pub precision: f64,
+}
+
+/// The user measured online (all averages start at zero).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct UserMeter {
+    pub speed: f64,
+    pub wobble: f64,
+    pub penetration: f64,
+    pub lead: f64,
+    pub updates: u64,
+    mean_step: Vec<f64>,
+    last: Vec<f64>,
+    last_iteration: u64,
+    step: Vec<f64>,
+}
+
+impl UserMeter {
+    /// The meter's averages as numbers (a saved session), and back.
+    pub fn save(&self) -> Vec<f64> {
+        let mut v =
+            vec![self.speed, self.wobble, self.penetration, self.lead, self.updates as f64, self.last_iteration as f64];
+        v.push(self.mean_step.len() as f64);
+        v.extend_from_slice(&self.mean_step);
+        v.extend_from_slice(&self.last);
+        v
+    }
+
+    pub fn restore(v: &[f64]) -> Option<Self> {
+        let d = *v.get(6)? as usize;
+        if v.len() < 7 + d {
+            return None;
+        }
+        Some(UserMeter {
+            speed: v[0],
+            wobble: v[1],
+            penetration: v[2],
+            lead: v[3],
+            updates: v[4] as u64,
+            last_iteration: v[5] as u64,
+            mean_step: v[7..7 + d].to_vec(),
+            last: v[7 + d..].to_vec(),
+            step: vec![0.0; d],
+        })
+    }
+
+    /// One user update at planner iteration `iteration`.
+    #[allow(clippy::too_many_arguments)]
+    pub fn update(&mut self, space: &Space, scale: &[f64], q: &[f64], iteration: u64, penetrating: bool, lead: f64) {
+        let d = space.dimension();
+        let k = 1.0 / WINDOW.min(self.updates as f64 + 1.0);
+        if self.last.len() == q.len() {
+            // Steps are one fewer than updates: their average starts at the first step.
+            let k = 1.0 / WINDOW.min(self.updates as f64);
+            self.step.resize(d, 0.0);
+            metric_log(space, scale, &self.last, q, &mut self.step);
+            let dt = iteration.saturating_sub(self.last_iteration).max(1) as f64;
+            self.speed += k * (norm(&self.step) / dt - self.speed);
+            if self.updates == 1 {
+                self.mean_step = self.step.clone(); // the trend starts at the first step
+            } else {
+                let mut dev = 0.0;
+                for (m, s) in self.mean_step.iter_mut().zip(&self.step) {
+                    dev += (s - *m) * (s - *m);
+                    *m += k * (s - *m);
+                }
+                self.wobble += k * (dev.sqrt() / std::f64::consts::SQRT_2 - self.wobble);
+            }
+        }
+        self.penetration += k * (f64::from(u8::from(penetrating)) - self.penetration);
+        self.lead += k * (lead - self.lead);
+        self.last.clear();
+        self.last.extend_from_slice(q);
+        self.last_iteration = iteration;
+        self.updates += 1;
+    }
+
+    /// The rules of the module doc.
+    pub fn adapt(&self, sigma0: f64, alpha0: f64, period: (u32, u32), range: f64) -> Adapted {
+        let precision = (1.0 - self.penetration).clamp(0.0, 1.0) * sigma0 / (sigma0 + self.wobble);
+        let sigma = (2.0 * self.wobble).clamp(sigma0, 4.0 * sigma0);
+        let span = f64::from(period.1.saturating_sub(period.0));
+        let period_max = period.0 + (span * precision).round() as u32;
+        let g = if range > 0.0 { (self.lead / range).min(1.0) } else { 0.0 };
+        let alpha = (alpha0 * (0.5 + 0.5 * precision) * (1.5 - g)).clamp(0.1, 0.9);
+        Adapted { sigma, period_max, alpha, precision }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::interactive::metric::metric_scale;
+    use crate::rng::Rng;
+
+    fn measure(jitter: f64, speed: f64, penetrate_every: u64) -> UserMeter {
+        let sp = Space::se2([-100.0, -100.0], [100.0, 100.0]).unwrap();
+        let scale = metric_scale(&sp, Some(1.0));
+        let mut rng = Rng::seed_from_u64(3);
+        let mut m = UserMeter::default();
+        for i in 0..2000u64 {
+            let x = -50.0 + speed * i as f64;
+            let q = [x + jitter * rng.normal(), jitter * rng.normal(), 0.0];
+            m.update(&sp, &scale, &q, i, penetrate_every > 0 && i % penetrate_every == 0, 0.5);
+        }
+        m
+    }
+
+    #[test]
+    fn the_meter_measures_speed_wobble_and_penetration() {
+        let steady = measure(0.0, 0.01, 0);
+        assert!((steady.speed - 0.01).abs() < 1e-9 && steady.wobble < 1e-9 && steady.penetration == 0.0);
+        let shaky = measure(0.1, 0.01, 4);
+        // Two jittered axes of 0.1: |Δ| − trend ≈ 0.1 √2 √2 / √2.
+        assert!(shaky.wobble > 0.1 && shaky.wobble < 0.2, "{}", shaky.wobble);
+        assert!((shaky.penetration - 0.25).abs() < 0.05, "{}", shaky.penetration);
+        assert!((shaky.lead - 0.5).abs() < 1e-9);
+        let back = UserMeter::restore(&shaky.save()).unwrap();
+        assert_eq!(back.save(), shaky.save());
+    }
+
+    #[test]
+    fn imprecise_users_get_a_wider_gaussian_more_exploration_and_less_authority() {
+        let (s0, a0, period, range) = (0.05, 0.5, (2, 20), 2.0);
+        let precise = measure(0.0, 0.01, 0).adapt(s0, a0, period, range);
+        let shaky = measure(0.1, 0.01, 4).adapt(s0, a0, period, range);
+        assert_eq!(precise.sigma, s0);
+        assert_eq!(precise.period_max, 20);
+        assert!((shaky.sigma - 4.0 * s0).abs() < 1e-12, "{shaky:?}");
+        assert!(shaky.period_max < 8, "{shaky:?}");
+        assert!(shaky.alpha < precise.alpha);
+        // A user far ahead of the tree gives Fa the lead.
+        let mut far = measure(0.0, 0.01, 0);
+        far.lead = 10.0;
+        assert!(far.adapt(s0, a0, period, range).alpha < 0.3);
+    }
+}
