@@ -71,7 +71,7 @@ pub const DEFAULT_SIGMA_FRACTION: f64 = 0.02;
 /// the robot; see `metric`): one rule for every problem, so a long robot
 /// in a big scene (bugtrap's rod) is not given a σ that turns it by tens
 /// of degrees.
-pub const DEFAULT_SIGMA_ROBOT_FRACTION: f64 = 0.25;
+pub const DEFAULT_SIGMA_ROBOT_FRACTION: f64 = 0.05;
 
 /// Default `k` and `collision_cost` of the choice of `q_near`.
 pub const DEFAULT_K: usize = 1;

@@ -5,6 +5,7 @@
 //! validates the motion as the motion validator would, and it can stop at
 //! the last free state:
 //! - **Collision**: not even the first step is free; no node is added;
+//!   (a zero-length extension moves nothing and is Reached, not Collision);
 //! - **Obstacle**: stopped short by a collision; the node is the last free step;
 //! - **Reached**: the whole extension is free — it reached `q_rand`, or the
 //!   point `range` away towards it (RRT's step), whichever is nearer.
@@ -61,8 +62,9 @@ impl Extender {
         let space = &si.space;
         let d = space.distance(from, to);
         if d == 0.0 {
+            // Nothing to move: not a collision (it would count against the node).
             out.copy_from_slice(from);
-            return Extension { class: ExtensionClass::Collision, covered: 0.0 };
+            return Extension { class: ExtensionClass::Reached, covered: 1.0 };
         }
         if d > range {
             space.interpolate(from, to, range / d, &mut self.target);

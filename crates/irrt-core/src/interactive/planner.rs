@@ -79,7 +79,7 @@ pub struct IrrtPlanner {
     pub(super) goal_node: Option<u32>,
     /// Nodes whose labels changed since `take_dirty` was last called.
     dirty: Vec<u32>,
-    q_rand: Vec<f64>,
+    pub(super) q_rand: Vec<f64>,
     q_new: Vec<f64>,
     zero_fu: Vec<f64>,
     pub(super) checks: u64,
@@ -163,13 +163,15 @@ impl IrrtPlanner {
         };
         match path {
             Some(p) if !p.is_empty() => self.sampler.set_predefined_path(&self.problem.si.space, p),
-            _ if self.config.sampler.needs_predefined_path() => return Err(IrrtError::input(
-                "sampler",
-                format!(
+            _ if self.config.sampler.needs_predefined_path() => {
+                return Err(IrrtError::input(
+                    "sampler",
+                    format!(
                     "'{}' samples around a predefined user path: give a simulated user with a path, or use 'path-live'",
                     self.config.sampler.name()
                 ),
-            )),
+                ))
+            }
             _ => {}
         }
         Ok(())
@@ -239,8 +241,14 @@ impl IrrtPlanner {
         StepOutcome { shot, class: ext.class, near, new_node }
     }
 
+    /// Adds a node directly (tests of the choice of `q_near`).
+    #[cfg(test)]
+    pub(super) fn add_node_for_tests(&mut self, q: &[f64], parent: u32) -> u32 {
+        self.add_node(q, parent, ExtensionClass::Reached)
+    }
+
     /// Step 4: the node of least `extension_cost` among the k nearest to `q_rand`.
-    fn choose_near(&mut self) -> (u32, f64) {
+    pub(super) fn choose_near(&mut self) -> (u32, f64) {
         let space = &self.problem.si.space;
         if self.config.k <= 1 {
             return self.tree.nearest(&self.q_rand, space).unwrap_or((0, 0.0));

@@ -279,3 +279,56 @@ fn session_follows_the_user_and_survives_a_panic() {
         other => panic!("expected a reported panic, got {other:?}"),
     }
 }
+
+#[test]
+fn with_k_nearest_a_node_with_a_high_collision_label_is_chosen_less_often() {
+    // Two nodes side by side facing the wall; the one nearer the wall has
+    // failed often. Count how often each is q_near for samples near both.
+    let choose = |k: usize| {
+        let cfg = IrrtConfig { k, collision_cost: 4.0, goal_bias: 0.0, seed: 7, ..IrrtConfig::default() };
+        let mut planner = IrrtPlanner::new(problem(0.0), cfg).unwrap();
+        let blocked = planner.add_node_for_tests(&[3.9, 0.0, 0.0], 0);
+        let free = planner.add_node_for_tests(&[3.7, 0.3, 0.0], 0);
+        for _ in 0..50 {
+            planner.stats[blocked as usize].record(ExtensionClass::Collision, 0.0);
+        }
+        assert!(planner.collision_label(blocked) > 0.9);
+        let mut rng = Rng::seed_from_u64(1);
+        let (mut nb, mut nf) = (0, 0);
+        for _ in 0..2000 {
+            let q = [3.8 + 0.3 * rng.uniform01(), 0.15 + 0.3 * (rng.uniform01() - 0.5), 0.0];
+            planner.q_rand.copy_from_slice(&q);
+            match planner.choose_near().0 {
+                b if b == blocked => nb += 1,
+                f if f == free => nf += 1,
+                _ => {}
+            }
+        }
+        (nb, nf)
+    };
+    let (b1, f1) = choose(1);
+    let (b5, f5) = choose(5);
+    assert!(b1 > f1, "plain nearest prefers the node nearer the samples: {b1} {f1}");
+    assert!(b5 * 4 < b1 && f5 > f1, "the label steers the choice: k=1 {b1}/{f1}, k=5 {b5}/{f5}");
+}
+
+#[test]
+fn a_sample_on_a_node_is_not_a_collision() {
+    // Goal bias 1 with the goal unreachable: after the first extension, a
+    // sample on a node (the start is the nearest) would repeat; none is a Collision.
+    let mut planner = IrrtPlanner::new(problem(0.0), IrrtConfig { seed: 3, ..IrrtConfig::default() }).unwrap();
+    planner.q_rand.copy_from_slice(&[-8.0, 0.0, 0.0]);
+    let before = planner.counts();
+    let (near, d) = planner.choose_near();
+    assert_eq!((near, d), (0, 0.0));
+    let mut out = vec![0.0; 3];
+    let e = Extender::new(&planner.problem().si).extend(
+        &planner.problem().si,
+        &[-8.0, 0.0, 0.0],
+        &[-8.0, 0.0, 0.0],
+        1.0,
+        &mut out,
+    );
+    assert_eq!(e.class, ExtensionClass::Reached, "a zero-length extension is no collision");
+    assert_eq!(planner.counts(), before);
+}
