@@ -2,6 +2,7 @@
 #   make demo    set up, then the interactive session on the labyrinth (prints the viewer's URL)
 #   make test    set up, then cargo test + pytest
 #   make bench   set up, then the benchmarks against OMPL + FCL (when built)
+#   make peer    build the OMPL + FCL peer (Debian packages; scripts/build_peer.sh) to /tmp/ompl_fcl
 #   make fuzz    set up, then coverage-guided fuzzing of every parser (fuzz/README.md; not part of make test)
 
 PYTHON ?= python3
@@ -12,7 +13,7 @@ STAMP := $(VENV)/.deps-stamp
 EXT_STAMP := $(VENV)/.ext-stamp
 RUST_SOURCES := $(shell find crates -name '*.rs' -o -name Cargo.toml) Cargo.toml Cargo.lock
 
-.PHONY: setup demo test test-rust test-python bench fuzz clean
+.PHONY: setup demo test test-rust test-python bench peer fuzz clean
 
 setup: $(EXT_STAMP)
 
@@ -44,6 +45,9 @@ test-python: setup
 bench: setup
 	$(PY) benchmarks/collision_throughput.py
 	$(PY) benchmarks/planners.py
+
+peer:
+	bash scripts/build_peer.sh
 
 FUZZ_SECONDS ?= 180
 FUZZ_TARGETS ?= cfg scene pathfile mesh_stl mesh_obj mesh_ply mesh_glb mesh_dae udp

@@ -1,12 +1,18 @@
 """The OMPL + FCL peer (`shared/tools/ompl_fcl_bench`), run beside irrt in the same benchmark.
 
 Found at ``$IRRT_PEER_BENCH``, else ``/tmp/ompl_fcl/ompl_fcl_bench`` (where its
-README's build lines put it). Build it with::
+README's build lines put it). Build it with ``scripts/build_peer.sh`` (or
+``make peer``), which runs its README's lines::
 
     apt-get install -y libompl-dev libfcl-dev libassimp-dev libccd-dev libeigen3-dev \
-        libboost-serialization-dev libboost-filesystem-dev cmake g++
+        libboost-serialization-dev libboost-filesystem-dev libboost-system-dev \
+        libboost-program-options-dev cmake g++
     mkdir -p /tmp/ompl_fcl && cd /tmp/ompl_fcl && \
         cmake PATH/TO/shared/tools/ompl_fcl_bench -DCMAKE_BUILD_TYPE=Release && make
+
+Its planners (`PEER_PLANNERS`, the names `peer_benchmark` passes on as
+they are): OMPL's RRT, RRT-Connect, KPIECE1, BKPIECE1, LBKPIECE1, EST, SBL
+and PRM with their default parameters (and the cfg's, as OMPL.app applies them).
 """
 
 from __future__ import annotations
@@ -26,6 +32,9 @@ PROBLEMS = [
     "2D/UniqueSolutionMaze.cfg", "3D/Easy.cfg", "3D/cubicles.cfg", "3D/Abstract.cfg", "3D/Home.cfg",
     "3D/alpha-1.5.cfg", "3D/Twistycool.cfg", "3D/bugtrap.cfg", "3D/Apartment.cfg",
 ]
+
+#: The planners `ompl_fcl_bench CFG PLANNER ...` accepts (its main.cpp, makePlanner).
+PEER_PLANNERS = ["rrt", "rrtconnect", "kpiece", "bkpiece", "lbkpiece", "est", "sbl", "prm"]
 
 
 def peer_binary() -> Path | None:
@@ -80,6 +89,8 @@ class PeerRun:
 
 def peer_benchmark(cfg: Path, planner: str, runs: int, time_limit: float, seed: int) -> list[PeerRun]:
     """One peer run per row of its CSV output (`ompl_fcl_bench CFG PLANNER RUNS TIME SEED`)."""
+    if planner not in PEER_PLANNERS:
+        raise ValueError(f"the peer has no planner {planner!r} (known: {', '.join(PEER_PLANNERS)})")
     binary = peer_binary()
     assert binary is not None
     p = subprocess.run([str(binary), str(cfg), planner, str(runs), str(time_limit), str(seed)],
