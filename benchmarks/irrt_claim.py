@@ -1,73 +1,131 @@
-"""The paper's claim, measured: a guiding user makes narrow passages easy.
+"""The paper's claim, measured: a guiding user against the best automatic planner of the same run.
 
-On narrow-passage problems where automatic RRT-Connect struggles, I-RRT with
-a simulated user following a path (with jitter) against RRT-Connect — irrt's
-and the OMPL + FCL peer's — over the same seeds and time limit: success and
-median time.
+For each problem: I-RRT guided by a simulated user who follows a path with
+jitter, against every automatic planner measured in this run on the same
+seeds 1..runs and time limit (`automatic.py`): irrt's RRT, RRT-Connect and
+I-RRT with no user (the guided runs' own `irrt.IRRT` config, whose
+extensions keep the free part up to the obstacle), and the OMPL + FCL peer's
+RRT, RRT-Connect, KPIECE, BKPIECE, LBKPIECE, EST, SBL and PRM. A user's
+benefit is the best of them over I-RRT. To bound the cost, a peer planner
+first runs `--screen` seeds; one that solves none of them is reported as
+`0/N screened` and run no further (irrt's planners always get every seed).
 
 Problems are OMPL.app `.cfg` files (relative to the shared folder) or
 built-in scene names (their `success` user path; the peer runs on the
 scene's `irrt scene export`). For a `.cfg`, the user path is the problem's
-stored OMPL.app `.path` when there is one;
-otherwise a path computed once by irrt's own planners with a long budget
-(`--make-paths`, cached in `benchmarks/.cache/`, never committed) stands in
-for the person's demonstration. The simulated user walks it in `--traverse`
-planner iterations (deterministic clock; several values give one row each:
-how fast the user may move before the tree cannot follow), and/or in
-`--walk-seconds` wall seconds (a person's pace: a hand guides a CAD part
-through a passage in seconds, not in the milliseconds 5000 iterations
-take), with Gaussian
-jitter of `--jitter` × the space's extent; σ = `--sigma` × the extent
-(except where PRECISION below says otherwise, printed in the row).
+stored OMPL.app `.path` when there is one; bugtrap's is the demonstration
+`bugtrap_demonstration.py` builds from the geometry; otherwise a path
+computed once by irrt's planners with a long budget (`--make-paths`, cached
+in `benchmarks/.cache/`, never committed) stands in for the person's
+demonstration. The user walks it in `--traverse` planner iterations
+(deterministic clock; one row per value: how fast the user may move before
+the tree cannot follow) and/or `--walk-seconds` wall seconds (a person's
+pace).
 
-Two users walk each path (`--leash`): one who ignores the planner (the
-paper's §VII user, `none`), and one on a leash of F × the extent who feels
-`Fa` and is pulled back along the path while `|Fa|` exceeds it (the
-paper's haptic feedback, §V-A; `irrt.SimulatedUser(leash=...)`).
+One rule for every problem, in units of the robot's size (`robot_size`):
+jitter `--jitter` × size (Gaussian); σ the `irrt.IRRT` default unless
+`--sigma` × size is given. Two users walk each path (`--leash`): `none`
+ignores the planner (the paper's §VII user); `F` feels `Fa` and walks back
+along the path while `|Fa|` exceeds F × size (the paper's haptic feedback,
+§V-A; `irrt.SimulatedUser(leash=...)`).
 
-bugtrap has no stored path and no planner finds one; its user path is the
-demonstration `bugtrap_demonstration.py` builds from the geometry (rod
-turned along the funnel and pushed out), as a person would show it.
+Medians are censored (an unsolved run counts as the time limit, stats.py);
+speed-up = the best automatic censored median / I-RRT's, `>` a lower bound
+when the best solves half the runs or fewer (`<` an upper bound when I-RRT
+does). A second table gives every automatic planner's cell per problem.
+Every solved irrt path is checked with `validate_path`.
 
-Medians are censored (an unsolved run counts as the time limit, see
-stats.py); when an automatic planner solves half the runs or fewer its
-median is "> limit" and the speed-up is a lower bound (printed with ">").
-`--auto-from F.json` reuses the RRT-Connect runs of `planners.py --out F.json`
-(same seeds 1..runs, same limit) instead of re-running them.
+`--out F.json` writes every run (tool, planner, problem, seed, solved,
+time_s, config); `--auto-from F.json ...` reuses the automatic runs of
+earlier `--out` files (or of `planners.py --out`) with the same time limit,
+so only the guided runs are made when only the user changes.
+`--automatic-only` runs the automatic set alone (no user path needed);
+`--skip-irrt-nouser` leaves the no-user I-RRT out of it.
 
-    .venv/bin/python benchmarks/irrt_claim.py [--runs 10] [--time-limit 30] [--traverse 5000 2000] [--walk-seconds 10]
-        [--problems 3D/alpha-1.5.cfg labyrinth ...] [--leash none 0.03] [--auto-from runs.json ...]
+    .venv/bin/python benchmarks/irrt_claim.py [--runs 10] [--time-limit 30] [--screen 3] [--traverse 1000 2000 5000]
+        [--walk-seconds 10] [--jitter 0.01] [--sigma F] [--leash none 0.03] [--problems 3D/alpha-1.5.cfg labyrinth ...]
+        [--out runs.json] [--auto-from runs.json ...] [--automatic-only] [--skip-irrt-nouser] [--progress]
 """
 
 from __future__ import annotations
 
 import argparse
-import json
 import tempfile
+from dataclasses import dataclass
 from pathlib import Path
 
 import irrt
-from irrt.io.pathfile import read_path, write_path
+import numpy as np
+from automatic import (
+    Run,
+    RunStore,
+    check_solution,
+    irrt_config_dict,
+    planner_label,
+    print_automatic_head,
+    print_automatic_row,
+    run_automatic,
+    run_cell,
+)
 from bugtrap_demonstration import demonstration
-from peer import OMPLAPP, peer_benchmark, require_omplapp, use_peer
-from stats import fmt, median_censored, solved_count
+from irrt.io.pathfile import read_path, write_path
+from peer import OMPLAPP, require_omplapp, use_peer
+from stats import censored_bound
 
-DEFAULT = ["3D/Twistycool.cfg", "3D/alpha-1.5.cfg", "3D/Home.cfg", "3D/Abstract.cfg", "3D/bugtrap.cfg",
-           "labyrinth", "silencer", "analysis"]
+DEFAULT = [
+    "3D/Twistycool.cfg",
+    "3D/alpha-1.5.cfg",
+    "3D/Home.cfg",
+    "3D/Abstract.cfg",
+    "3D/bugtrap.cfg",
+    "labyrinth",
+    "silencer",
+    "analysis",
+]
 CACHE = Path(__file__).resolve().parent / ".cache"
-# (σ, jitter) × extent where the common values do not fit the passage:
-# bugtrap's funnel neck leaves the rod 0.26 of clearance (0.3 % of the
-# extent, 2.5° of tilt), and the common values (σ 0.9, jitter 0.18, and
-# twice that in radians of rotation in the metric) never put a sample in
-# it. At jitter 0.001 × extent (10° of rotation) the tree still loses the
-# user in 1–6 runs of 10; at 0.0005 (5°) it follows. `--precision` overrides.
-PRECISION = {"bugtrap": (0.0005, 0.0005)}
 
 
-def precision_arg(text: str) -> tuple[str, tuple[float, float]]:
-    name, _, values = text.partition("=")
-    sigma, jitter = (float(v) for v in values.split(","))
-    return name, (sigma, jitter)
+def robot_size(problem: irrt.Problem) -> float:
+    """The length the user's jitter, σ and the leash are given in: the robot's radius
+    (`Problem.robot_radius`), or 5 % of the space's maximum extent for a problem without one."""
+    radius = getattr(problem, "robot_radius", None)
+    return float(radius) if radius else 0.05 * problem.maximum_extent
+
+
+@dataclass
+class Case:
+    """One problem of the benchmark: its irrt problem, the .cfg the peer runs, the user path."""
+
+    rel: str  # as given: a .cfg relative to the shared folder, or a scene name
+    name: str
+    problem: irrt.Problem
+    cfg: Path
+    path: np.ndarray | None
+    origin: str
+
+
+def load_case(
+    rel: str,
+    tmp: str,
+    with_path: bool = True,
+    make_paths: bool = False,
+    budget: float = 300.0,
+) -> Case:
+    """The problem `rel` (a scene is exported to a .cfg under `tmp` for the peer), with its user path."""
+    if rel.endswith(".cfg"):
+        cfg = OMPLAPP / rel
+        problem = irrt.Problem.from_cfg(cfg)
+        path, origin = (
+            user_path(cfg, problem, make_paths, budget) if with_path else (None, "-")
+        )
+        return Case(rel, cfg.stem, problem, cfg, path, origin)
+    scene = irrt.Scene.load(rel)
+    problem = scene.problem()
+    name = "success" if "success" in problem.user_paths else "user"
+    cfg = Path(scene.export_ompl(Path(tmp) / rel).cfg)
+    return Case(
+        rel, rel, problem, cfg, problem.user_paths[name], f"scene's '{name}' path"
+    )
 
 
 def user_path(cfg: Path, problem: irrt.Problem, make: bool, budget: float):
@@ -91,101 +149,240 @@ def user_path(cfg: Path, problem: irrt.Problem, make: bool, budget: float):
     return None, "no path found"
 
 
-def automatic(rel: str, problem: irrt.Problem, cfg: Path, args, have_peer: bool, reuse: dict):
-    """RRT-Connect times (None = unsolved) of irrt and the peer, seeds 1..runs."""
-    key = f"{rel} rrtconnect"  # a scene's runs (made on its exported .cfg) are stored under its name
-    if key in reuse:
-        runs = [r for r in reuse[key] if r["seed"] <= args.runs]
-        pick = lambda tool: [r["time_s"] if r["solved"] else None for r in runs if r["tool"] == tool]  # noqa: E731
-        return pick("irrt"), pick("peer") if have_peer else []
-    auto, peer_times = [], []
-    for s in range(args.runs):  # irrt and the peer alternate, so load falls on both alike
-        r = irrt.plan(problem, "rrtconnect", seed=s + 1, time_limit=args.time_limit)
-        auto.append(r.time_s if r.solved else None)
-        if have_peer:
-            (p,) = peer_benchmark(cfg, "rrtconnect", 1, args.time_limit, s + 1)
-            peer_times.append(p.time_s if p.solved else None)
-    return auto, peer_times
+def irrt_config(case: Case, sampler: str, sigma: float | None) -> irrt.IRRT:
+    """The I-RRT of the guided runs (and of the no-user automatic one): σ = `sigma` × robot size, or the default."""
+    return irrt.IRRT(
+        sampler=sampler,
+        sigma=None if sigma is None else sigma * robot_size(case.problem),
+    )
 
 
-def cell(times: list, limit: float) -> str:
-    m = median_censored(times, limit)
-    return f"{solved_count(times)}/{len(times)}".rjust(7) + " " + (fmt(m) if m is not None else f">{limit:.0f}").rjust(7)
+def simulated_user(
+    case: Case, duration: float, clock: str, jitter: float, leash: float | None
+) -> irrt.SimulatedUser:
+    """The user walking `case.path` in `duration` (iterations or seconds), with jitter and leash × robot size."""
+    size = robot_size(case.problem)
+    return irrt.SimulatedUser(
+        case.path,
+        speed=case.problem.path_length(case.path) / duration,
+        clock=clock,
+        jitter=jitter * size,
+        leash=None if leash is None else leash * size,
+    )
+
+
+def guided_runs(
+    case: Case,
+    cfg_irrt: irrt.IRRT,
+    user: irrt.SimulatedUser,
+    runs: int,
+    limit: float,
+    store: RunStore | None = None,
+) -> list[float | None]:
+    """I-RRT guided by `user`, seeds 1..runs: times (None = unsolved); each run added to `store`."""
+    config = {
+        **irrt_config_dict(cfg_irrt),
+        "user": {
+            "speed": user.speed,
+            "clock": user.clock,
+            "jitter": user.jitter,
+            "leash": user.leash,
+        },
+    }
+    times: list[float | None] = []
+    for seed in range(1, runs + 1):
+        r = irrt.plan(case.problem, cfg_irrt, user=user, seed=seed, time_limit=limit)
+        check_solution(case, r, f"guided I-RRT seed {seed}")
+        if store is not None:
+            store.add(
+                Run(
+                    "irrt",
+                    "irrt-guided",
+                    case.rel,
+                    seed,
+                    r.solved,
+                    r.time_s,
+                    r.checks,
+                    config,
+                )
+            )
+        times.append(r.time_s if r.solved else None)
+    return times
+
+
+def walks(
+    traverse: list[float], walk_seconds: list[float]
+) -> list[tuple[str, float, str]]:
+    """(label, duration, clock) of each user pace."""
+    return [(f"{t:.0f} it", t, "iterations") for t in traverse] + [
+        (f"{t:g} s", t, "seconds") for t in walk_seconds
+    ]
+
+
+def add_user_args(ap: argparse.ArgumentParser, traverse: list[float]) -> None:
+    """The options irrt_claim.py and precision_sweep.py share."""
+    ap.add_argument("--runs", type=int, default=10, help="seeds 1..runs")
+    ap.add_argument("--time-limit", type=float, default=30.0)
+    ap.add_argument("--problems", nargs="*", default=DEFAULT)
+    ap.add_argument("--sampler", default="irrt")
+    ap.add_argument(
+        "--sigma",
+        type=float,
+        default=None,
+        help="σ × the robot's size (default: irrt.IRRT's default)",
+    )
+    ap.add_argument(
+        "--traverse",
+        type=float,
+        nargs="*",
+        default=traverse,
+        help="iterations the user takes to walk the path",
+    )
+    ap.add_argument(
+        "--walk-seconds",
+        type=float,
+        nargs="*",
+        default=[],
+        help="also walk the path in this many wall seconds (a person's pace; clock=seconds)",
+    )
+    ap.add_argument(
+        "--make-paths", action="store_true", help="compute missing user paths (long)"
+    )
+    ap.add_argument(
+        "--path-budget",
+        type=float,
+        default=300.0,
+        help="seconds per attempt for --make-paths",
+    )
+
+
+def speedup(best: tuple[float, bool] | None, guided: tuple[float, bool] | None) -> str:
+    """best / guided censored medians: exact, `>` (best only a lower bound), `<` (guided one), or '-'."""
+    if best is None or guided is None or not guided[0] or not (best[1] or guided[1]):
+        return "-"
+    r = best[0] / guided[0]
+    return f"{'' if best[1] and guided[1] else '>' if guided[1] else '<'}{r:.{0 if r >= 10 else 1}f}x"
 
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--runs", type=int, default=10)
-    ap.add_argument("--time-limit", type=float, default=30.0)
-    ap.add_argument("--problems", nargs="*", default=DEFAULT)
-    ap.add_argument("--sampler", default="irrt")
-    ap.add_argument("--sigma", type=float, default=0.01, help="σ as a fraction of the maximum extent")
-    ap.add_argument("--jitter", type=float, default=0.002, help="user jitter as a fraction of the maximum extent")
-    ap.add_argument("--traverse", type=float, nargs="*", default=[5000], help="iterations the user takes to walk the path")
-    ap.add_argument("--walk-seconds", type=float, nargs="*", default=[],
-                    help="also walk the path in this many wall seconds (a person's pace; clock=seconds)")
-    ap.add_argument("--make-paths", action="store_true", help="compute missing user paths (long)")
-    ap.add_argument("--path-budget", type=float, default=300.0, help="seconds per attempt for --make-paths")
-    ap.add_argument("--precision", type=precision_arg, nargs="*", default=[], metavar="NAME=SIGMA,JITTER",
-                    help="σ and jitter (× extent) for one problem, e.g. bugtrap=0.0005,0.001")
-    ap.add_argument("--leash", nargs="+", default=["none", "0.03"],
-                    help="users: 'none' ignores Fa; F walks back while |Fa| > F x extent")
-    ap.add_argument("--auto-from", nargs="*", default=[], help="RRT-Connect runs from `planners.py --out` (files are merged)")
+    add_user_args(ap, [1000, 2000, 5000])
+    ap.add_argument(
+        "--jitter", type=float, default=0.01, help="user jitter × the robot's size"
+    )
+    ap.add_argument(
+        "--leash",
+        nargs="+",
+        default=["none", "0.03"],
+        help="users: 'none' ignores Fa; F walks back while |Fa| > F × the robot's size",
+    )
+    ap.add_argument(
+        "--screen",
+        type=int,
+        default=3,
+        help="seeds a peer planner runs first; one that solves none of them runs no further (0: no screening)",
+    )
+    ap.add_argument("--out", help="write every run to this JSON file (after each seed)")
+    ap.add_argument(
+        "--auto-from",
+        nargs="*",
+        default=[],
+        help="reuse the automatic runs of earlier --out files",
+    )
+    ap.add_argument(
+        "--automatic-only",
+        action="store_true",
+        help="run only the automatic set (and write --out)",
+    )
+    ap.add_argument(
+        "--skip-irrt-nouser",
+        action="store_true",
+        help="leave the no-user I-RRT out of the automatic set",
+    )
+    ap.add_argument(
+        "--progress",
+        action="store_true",
+        help="one line per new automatic run on stderr",
+    )
     ap.add_argument("--no-peer", action="store_true")
     args = ap.parse_args()
-    PRECISION.update(dict(args.precision))
     require_omplapp()
     have_peer = use_peer(args.no_peer)
-    reuse = {}
-    for f in args.auto_from:
-        saved = json.loads(Path(f).read_text())
-        assert saved["time_limit"] == args.time_limit, f"{f} was run with another time limit"
-        reuse.update(saved["runs"])
+    store = RunStore(args.time_limit, args.auto_from)
     L = args.time_limit
-    print(f"user: {args.sampler} sampler, sigma {args.sigma} x extent, jitter {args.jitter} x extent unless the row "
-          f"says; {args.runs} seeds, {L} s limit; medians censored at the limit")
-    print(f"{'problem':<12} {'walk':>8} {'leash':>6} {'I-RRT':>15} {'RRTC irrt':>15} {'RRTC peer':>15} {'speed-up':>9}  user path")
+    nouser = not args.skip_irrt_nouser
+    auto_set = (
+        "irrt RRT, RRT-Connect"
+        + (", I-RRT no user" if nouser else "")
+        + (", the peer's 8" if have_peer else "")
+    )
+    print(
+        f"{args.runs} seeds, {L} s limit, medians censored at the limit; automatic set: {auto_set}; "
+        f"'screened': a peer planner that solved none of the first {args.screen} seeds, not run further"
+    )
+    if not args.automatic_only:
+        sigma = (
+            "irrt.IRRT default" if args.sigma is None else f"{args.sigma} x robot size"
+        )
+        print(
+            f"user: {args.sampler} sampler, sigma {sigma}, jitter {args.jitter} x robot size, "
+            f"leash {' / '.join(args.leash)} (x robot size)"
+        )
+        print(
+            f"{'problem':<12} {'walk':>8} {'leash':>6} {'I-RRT':>13} {'best automatic':>32} {'speed-up':>9}  user path"
+        )
     tmp = tempfile.TemporaryDirectory()
+    table: list[tuple[str, object]] = []
+    cols = print_automatic_head(have_peer, nouser) if args.automatic_only else None
     for rel in args.problems:
-        if rel.endswith(".cfg"):
-            cfg = OMPLAPP / rel
-            problem = irrt.Problem.from_cfg(cfg)
-            path, origin = user_path(cfg, problem, args.make_paths, args.path_budget)
-        else:  # a built-in scene
-            scene = irrt.Scene.load(rel)
-            problem = scene.problem()
-            name = "success" if "success" in problem.user_paths else "user"
-            path, origin = problem.user_paths[name], f"scene's '{name}' path"
-            cfg = Path(scene.export_ompl(Path(tmp.name) / rel).cfg)
-        ext = problem.maximum_extent
-        if path is None:  # nothing to guide with: the automatic runs would compare with nothing
-            print(f"{cfg.stem:<12} {'-':>8} {'-':>6} {'-':>15} {'-':>15} {'-':>15} {'-':>9}  {origin}", flush=True)
+        case = load_case(
+            rel, tmp.name, not args.automatic_only, args.make_paths, args.path_budget
+        )
+        cfg_irrt = irrt_config(case, args.sampler, args.sigma)
+        # Nothing to guide with: no row, and no automatic runs to compare with nothing.
+        if case.path is None and not args.automatic_only:
+            print(
+                f"{case.name:<12} {'-':>8} {'-':>6} {'-':>13} {'-':>32} {'-':>9}  {case.origin}",
+                flush=True,
+            )
             continue
-        sigma, jitter = PRECISION.get(cfg.stem, (args.sigma, args.jitter))
-        if cfg.stem in PRECISION:
-            origin += f"; sigma {sigma}, jitter {jitter} x extent"
-        users = [(name, None if name == "none" else float(name) * ext) for name in args.leash]
-        auto, peer_times = automatic(rel, problem, cfg, args, have_peer, reuse)
-        bests = [m for m in (median_censored(auto, L), median_censored(peer_times, L) if have_peer else None)
-                 if m is not None]
-        best, bound = (min(bests), "") if bests else (L, ">")
-        walks = [(f"{t:.0f} it", t, "iterations") for t in args.traverse]
-        walks += [(f"{t:g} s", t, "seconds") for t in args.walk_seconds]
-        for (label, duration, clock), (leash_name, leash) in ((w, u) for u in users for w in walks):
-            user = irrt.SimulatedUser(path, speed=problem.path_length(path) / duration, clock=clock,
-                                      jitter=jitter * ext, leash=leash)
-            cfg_irrt = irrt.IRRT(sampler=args.sampler, sigma=sigma * ext)
-            guided: list[float | None] = []
-            for s in range(args.runs):
-                r = irrt.plan(problem, cfg_irrt, user=user, seed=s + 1, time_limit=L)
-                if r.solved:
-                    assert problem.validate_path(r.path).valid
-                guided.append(r.time_s if r.solved else None)
-            g = median_censored(guided, L)
-            speed = f"{bound}{best / g:.{0 if best >= 10 * g else 1}f}x" if g else "-"
-            line = f"{cfg.stem:<12} {label:>8} {leash_name:>6} {cell(guided, L)} {cell(auto, L)} "
-            line += f"{cell(peer_times, L) if have_peer else '-':>15} {speed:>9}  {origin}"
-            print(line, flush=True)
+        auto = run_automatic(
+            case,
+            cfg_irrt if nouser else None,
+            store,
+            args.runs,
+            args.screen,
+            have_peer,
+            args.out,
+            args.progress,
+        )
+        table.append((case.name, auto))
+        if args.automatic_only:
+            print_automatic_row(case.name, auto, cols)
+            continue
+        best = auto.best()
+        best_cell = f"{planner_label(*best)} {auto.cell(best)}" if best else "-"
+        origin = f"{case.origin}; robot size {robot_size(case.problem):.3g}"
+        for leash_name in args.leash:
+            leash = None if leash_name == "none" else float(leash_name)
+            for label, duration, clock in walks(args.traverse, args.walk_seconds):
+                user = simulated_user(case, duration, clock, args.jitter, leash)
+                guided = guided_runs(case, cfg_irrt, user, args.runs, L, store)
+                store.write(args.out)
+                speed = speedup(
+                    auto.bound(best) if best else None, censored_bound(guided, L)
+                )
+                print(
+                    f"{case.name:<12} {label:>8} {leash_name:>6} {run_cell(guided, L):>13} {best_cell:>32} "
+                    f"{speed:>9}  {origin}",
+                    flush=True,
+                )
+    store.write(args.out)
+    if not args.automatic_only and table:
+        print("\nevery automatic planner (solved/runs, censored median s)")
+        cols = print_automatic_head(have_peer, nouser)
+        for name, auto in table:
+            print_automatic_row(name, auto, cols)
 
 
 if __name__ == "__main__":
