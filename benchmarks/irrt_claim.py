@@ -139,13 +139,17 @@ def user_path(cfg: Path, problem: irrt.Problem, make: bool, budget: float):
         return read_path(cached, problem.space), "computed (cached)"
     if not make:
         return None, "no stored path (run with --make-paths)"
-    for seed in range(3):
-        for planner in ("rrtconnect", "rrt"):
+    # Seeds 100+ (never the benchmark's 1..runs); the no-user I-RRT is the
+    # fastest automatic planner on these problems, simplified as a person's
+    # demonstration would be.
+    for seed in range(100, 105):
+        for planner in (irrt.IRRT(), "rrtconnect"):
             r = irrt.plan(problem, planner, seed=seed, time_limit=budget, simplify=True)
             if r.solved:
                 CACHE.mkdir(exist_ok=True)
                 write_path(cached, r.path)
-                return r.path, f"computed by {planner} seed {seed} in {r.time_s:.0f} s"
+                name = planner if isinstance(planner, str) else "no-user I-RRT"
+                return r.path, f"computed by {name} seed {seed} in {r.time_s:.1f} s"
     return None, "no path found"
 
 

@@ -44,24 +44,27 @@ def test_user_makes_irrt_faster_than_no_user(slot):
 
 
 def test_a_leashed_user_leads_the_tree_where_a_fast_user_leaves_it_behind(slot):
-    # Walking at 0.05 per iteration, the user outruns MAG's tree at the slot;
+    # Walking at 0.1 per iteration, the user outruns MAG's tree at the slot;
     # feeling Fa (pulled back while |Fa| > 0.5) they lead it through instead.
     def solved(leash):
-        user = irrt.SimulatedUser(USER_PATH, speed=0.05, jitter=0.05, leash=leash)
+        user = irrt.SimulatedUser(USER_PATH, speed=0.1, jitter=0.05, leash=leash)
         runs = [irrt.plan(slot, irrt.IRRT(sampler="mag", sigma=0.5), user=user, seed=s, max_iterations=50_000) for s in range(5)]
         return [r for r in runs if r.solved]
 
-    assert len(solved(None)) <= 3
+    assert len(solved(None)) <= 2
     led = solved(0.5)
     assert len(led) == 5
     assert all(FclChecker(slot).path_is_valid(slot, r.path) for r in led)
-    again = irrt.plan(slot, irrt.IRRT(sampler="mag", sigma=0.5), user=irrt.SimulatedUser(USER_PATH, speed=0.05, jitter=0.05, leash=0.5),
+    again = irrt.plan(slot, irrt.IRRT(sampler="mag", sigma=0.5), user=irrt.SimulatedUser(USER_PATH, speed=0.1, jitter=0.05, leash=0.5),
                       seed=2, max_iterations=50_000)  # fmt: skip
     assert again.iterations == led[2].iterations and np.array_equal(again.path, led[2].path)
 
 
-def _weights(collision: np.ndarray, distance: np.ndarray) -> np.ndarray:
-    return (1.0 - collision) * (1.0 - distance) + 1e-3
+def _weights(collision: np.ndarray, goal_distance: np.ndarray) -> np.ndarray:
+    # labels.rs: the distance to the goal counts relative among the p nodes.
+    span = goal_distance.max() - goal_distance.min()
+    rel = (goal_distance - goal_distance.min()) / span if span > 0 else np.zeros_like(goal_distance)
+    return (1.0 - collision) * (1.0 - 0.9 * rel) + 1e-3
 
 
 def test_session_nodes_follow_the_user_moved_from_a_thread(slot):
@@ -102,10 +105,11 @@ def test_session_nodes_follow_the_user_moved_from_a_thread(slot):
     np.testing.assert_allclose(fb["q_user"], b)
     d = np.array([slot.native.distance(b, q) for q in nodes["states"]])
     nearest = np.argsort(d, kind="stable")[:10]
-    w = _weights(nodes["collision_labels"][nearest], nodes["distance_labels"][nearest])
+    goal_d = np.array([slot.native.distance(q, slot.goal) for q in nodes["states"][nearest]])
+    w = _weights(nodes["collision_labels"][nearest], goal_d)
     offsets = nodes["states"][nearest] - b
     offsets[:, 2] = (offsets[:, 2] + np.pi) % (2 * np.pi) - np.pi
-    offsets[:, 2] *= 0.5  # SE(2) rotation weight: metric coordinates
+    offsets[:, 2] *= slot.robot_radius  # metric coordinates: a rotation moves the robot's points by angle x radius
     expected = (w[:, None] * offsets).sum(0) / w.sum()
     np.testing.assert_allclose(fb["fa"], expected, atol=1e-5)
 

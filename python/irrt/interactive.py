@@ -23,6 +23,8 @@ from irrt.problem import Problem
 
 SAMPLERS = ("irrt", "mag", "path", "path-live", "mag+cs", "path+cs", "uniform")
 CLOCKS = ("iterations", "seconds")
+#: The largest ``k`` of the choice of ``q_near`` (the core's ``MAX_K``).
+MAX_K = 64
 
 
 @dataclass(frozen=True)
@@ -31,7 +33,7 @@ class IRRT:
 
     ``sigma`` is a displacement of the robot (a rotation counts as angle ×
     :attr:`Problem.robot_radius`); by default the least of 2 % of the space's
-    maximum extent and a quarter of the robot's radius, one rule for every
+    maximum extent and 5 % of the robot's radius, one rule for every
     problem. ``sigma_rotation`` (radians) overrides it for the rotation
     coordinates. ``alpha`` is the user's share of ``Fr`` with both forces
     in one unit (``Fu / fu_unit``, default σ; ``Fa / fa_saturation``,

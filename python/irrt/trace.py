@@ -50,6 +50,10 @@ class Trace:
     states: np.ndarray
     fu: np.ndarray
     footer: dict[str, Any] | None = None
+    #: The adaptive mode's values over the session (``# adapted`` lines):
+    #: dicts with ``t``, ``iteration``, ``sigma``, ``alpha``, ``uniform_period_max``
+    #: and what it measured (``precision``, ``user_speed``, ``user_wobble``, ...).
+    adapted: list[dict[str, Any]] = field(default_factory=list)
 
     @property
     def space(self) -> str:
@@ -106,6 +110,7 @@ class TraceWriter:
         self._flush_s = flush_s
         self.samples = 0
         self.rows = 0
+        self._last_adapted: tuple[float, tuple[Any, ...]] | None = None
 
     def append(self, t: float, iteration: int, q: np.ndarray, fu: np.ndarray) -> None:
         values = tuple(float(v) for v in q) + tuple(float(v) for v in fu)
@@ -129,6 +134,20 @@ class TraceWriter:
             if t - self._last_flush >= self._flush_s:
                 self._fh.flush()
                 self._last_flush = t
+
+    def adapted(self, t: float, iteration: int, values: dict[str, Any], every_s: float = 1.0) -> None:
+        """Records the adaptive mode's values (a ``# adapted {json}`` line; readers of
+        samples skip it), at most once every ``every_s`` seconds and only when they changed."""
+        key = tuple(round(float(v), 4) for v in values.values())
+        with self._lock:
+            if self._fh is None:
+                return
+            last = self._last_adapted
+            if last is not None and (t - last[0] < every_s or last[1] == key):
+                return
+            self._last_adapted = (t, key)
+            row = {"t": float(t), "iteration": int(iteration), **{k: float(v) for k, v in values.items()}}
+            self._fh.write(f"# adapted {json.dumps(row, sort_keys=True)}\n")
 
     def close(self, footer: dict[str, Any] | None = None) -> None:
         with self._lock:
@@ -186,6 +205,7 @@ def read_trace(path: str | os.PathLike[str], problem=None) -> Trace:
         )
     rows: list[list[float]] = []
     footer = None
+    adapted: list[dict[str, Any]] = []
     for number, line in enumerate(lines[2:], start=3):
         text = line.strip()
         if not text:
@@ -193,6 +213,10 @@ def read_trace(path: str | os.PathLike[str], problem=None) -> Trace:
         if text.startswith("#"):
             if text.startswith("# end "):
                 footer = _json_or_none(text[6:])
+            elif text.startswith("# adapted "):
+                row = _json_or_none(text[10:])
+                if row is not None:
+                    adapted.append(row)
             continue
         tokens = text.split()
         where = f"line {number}"
@@ -225,6 +249,7 @@ def read_trace(path: str | os.PathLike[str], problem=None) -> Trace:
         states=states,
         fu=np.ascontiguousarray(a[:, 2 + n :]),
         footer=footer,
+        adapted=adapted,
     )
 
 

@@ -85,6 +85,16 @@ impl NativeSession {
         d.set_item("paused", f.paused)?;
         d.set_item("finished", f.finished)?;
         d.set_item("user_latency_iterations", f.user_latency_iterations)?;
+        let adapted = PyDict::new(py);
+        adapted.set_item("sigma", f.sigma)?;
+        adapted.set_item("uniform_period_max", f.uniform_period_max)?;
+        adapted.set_item("alpha", f.alpha)?;
+        adapted.set_item("precision", f.user_precision)?;
+        adapted.set_item("user_speed", f.user_speed)?;
+        adapted.set_item("user_wobble", f.user_wobble)?;
+        adapted.set_item("user_penetration", f.user_penetration)?;
+        adapted.set_item("user_lead", f.user_lead)?;
+        d.set_item("adapted", adapted)?;
         Ok(d)
     }
 

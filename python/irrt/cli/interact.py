@@ -44,7 +44,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     d.add_argument("--spacemouse-turn", type=number(float, positive=True), default=1.0, help="spacemouse: full-deflection turn rate, rad/s")
     from irrt.cli.plan import add_irrt_arguments
 
-    add_irrt_arguments(p)
+    add_irrt_arguments(p, adaptive=True)
     from irrt.cli import session_run
 
     session_run.add_arguments(p, save=False)

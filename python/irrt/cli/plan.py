@@ -39,20 +39,29 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.set_defaults(run=run)
 
 
-def add_irrt_arguments(p: argparse.ArgumentParser) -> None:
-    """I-RRT's options (also used by other commands that run I-RRT)."""
+def add_irrt_arguments(p: argparse.ArgumentParser, *, adaptive: bool = False) -> None:
+    """I-RRT's options (also used by other commands that run I-RRT); ``adaptive``: the --adaptive default."""
     from irrt.interactive import CLOCKS, SAMPLERS
 
     g = p.add_argument_group("I-RRT (--planner irrt)")
-    g.add_argument("--sampler", choices=SAMPLERS, default="irrt")
-    g.add_argument("--sigma", type=number(float, positive=True), help="sampler std dev, scene units (default 2%% of the extent)")
+    g.add_argument("--sampler", choices=SAMPLERS, default="irrt",
+                   help="path: around the simulated user's predefined path; path-live: around the path walked so far")
+    g.add_argument("--sigma", type=number(float, positive=True),
+                   help="sampler std dev, a displacement of the robot (default: the least of 2%% of the extent and 5%% of the robot radius)")
+    g.add_argument("--sigma-rotation", type=number(float, positive=True), metavar="RAD",
+                   help="std dev of the rotation coordinates in radians (default: --sigma as a displacement)")
+    g.add_argument("--k", type=number(int, positive=True), default=1,
+                   help="q_near: least distance x (1 + collision-cost x collision label) among the k nearest (default 1: nearest)")
+    g.add_argument("--collision-cost", type=number(float), default=1.0, help="weight of the collision label in that cost (default 1)")
+    g.add_argument("--adaptive", action=argparse.BooleanOptionalAction, default=adaptive,
+                   help=f"set sigma, the uniform share and alpha from the measured user (default: {'on' if adaptive else 'off'})")
     g.add_argument("--alpha", type=number(float, unit=True), default=0.5, help="user share of Fr (default 0.5)")
     g.add_argument("--p", type=number(int, positive=True), default=10, help="nodes in Fa's centre of mass (default 10)")
     g.add_argument("--user-path", metavar="FILE|NAME", help="a .path file or a scene's named user path")
     g.add_argument("--user-trace", metavar="FILE", help="replay a user trace recorded by `irrt interact` (docs/trace.md), by --user-clock")
     g.add_argument("--user-speed", type=number(float, positive=True), help="C-space distance per --user-clock unit")
     g.add_argument("--user-clock", choices=CLOCKS, default="iterations")
-    g.add_argument("--user-jitter", type=number(float), default=0.0, help="Gaussian user imprecision (scene units)")
+    g.add_argument("--user-jitter", type=number(float), default=0.0, help="Gaussian user imprecision (a displacement of the robot)")
     g.add_argument("--user-leash", type=number(float, positive=True), metavar="D",
                    help="the user feels Fa and walks back along the path while |Fa| > D (scene units); default: ignores Fa")
 
@@ -62,7 +71,17 @@ def irrt_from_args(args: argparse.Namespace, problem):
     from irrt.errors import InputError
     from irrt.interactive import IRRT, SimulatedUser
 
-    config = IRRT(sampler=args.sampler, alpha=args.alpha, p=args.p, sigma=args.sigma)
+    from irrt.interactive import MAX_K
+
+    if args.k > MAX_K:
+        raise InputError(f"must be in [1, {MAX_K}], got {args.k}", field="--k")
+    if args.collision_cost < 0:
+        raise InputError(f"must be non-negative, got {args.collision_cost}", field="--collision-cost")
+    if args.sampler in ("path", "path+cs") and getattr(args, "user_path", None) is None:
+        raise InputError(f"'{args.sampler}' samples around a predefined user path: give --user-path, or use path-live",
+                         field="--sampler")
+    config = IRRT(sampler=args.sampler, alpha=args.alpha, p=args.p, sigma=args.sigma, sigma_rotation=args.sigma_rotation,
+                  k=args.k, collision_cost=args.collision_cost, adaptive=args.adaptive)
     if getattr(args, "user_trace", None) is not None:
         from irrt.trace import load_user
 

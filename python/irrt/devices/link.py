@@ -49,6 +49,8 @@ class UserLink:
         self._lock = threading.Lock()
         self._session = None
         self._recorder: TraceWriter | None = None
+        #: Write the adaptive mode's values into the trace (set for an adaptive run).
+        self.record_adapted = False
         self._t0 = time.monotonic()
         self._velocity = VelocityForce(self.metric)
         self.latest: LinkSample | None = None
@@ -134,6 +136,8 @@ class UserLink:
             t = now - self._t0
             if recorder is not None and self.failure is None:
                 recorder.append(t, iteration, q, fu_used)
+                if fb is not None and self.record_adapted:
+                    recorder.adapted(t, iteration, fb["adapted"])
             self.latest = LinkSample(
                 t=t,
                 iteration=iteration,

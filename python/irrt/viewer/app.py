@@ -175,7 +175,8 @@ class InteractiveApp:
         self.session, self.recorder, self.planner = session, recorder, planner
         self.link.attach(session, recorder)
         self.panel.applied(planner, sigma)
-        self.readout.restart(describe(planner, sigma))
+        self.readout.restart(describe(planner, sigma), adaptive=planner.adaptive)
+        self.link.record_adapted = planner.adaptive
         self._sigma = sigma
         self._path_shown = False
         self._last_labels = time.monotonic()

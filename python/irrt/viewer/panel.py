@@ -23,7 +23,8 @@ APPLIES = "_Changes apply on **Reset tree**._"
 
 def describe(planner: IRRT, sigma: float) -> str:
     """The parameters a run uses, one line (``sigma`` resolved to scene units)."""
-    return f"sampler {planner.sampler} · α {planner.alpha:g} · σ {sigma:.4g} · p {planner.p}"
+    mode = " · adaptive" if planner.adaptive else ""
+    return f"sampler {planner.sampler} · α {planner.alpha:g} · σ {sigma:.4g} · p {planner.p} · k {planner.k}{mode}"
 
 
 def _changes(old: IRRT, old_sigma: float, new: IRRT) -> list[str]:

@@ -12,6 +12,15 @@ from collections import deque
 from typing import Any
 
 
+def adapted_line(a: dict[str, Any]) -> str:
+    """The adaptive mode's line: what it set (σ, uniform every ≤ x, α) from what it measured."""
+    return (
+        f"adaptive: σ {a['sigma']:.3g} · uniform ≤ 1/{a['uniform_period_max']} · α {a['alpha']:.2f} "
+        f"← precision {a['precision']:.2f} (wobble {a['user_wobble']:.3g}, penetrating {100 * a['user_penetration']:.0f} %) "
+        f"· speed {a['user_speed']:.3g}/it · lead {a['user_lead']:.3g}"
+    )
+
+
 class Readout:
     """Formats feedback as markdown; ``update`` returns None when it is not time to redraw."""
 
@@ -20,9 +29,11 @@ class Readout:
         self.failure: str | None = None
         self.restart()
 
-    def restart(self, active: str = "") -> None:
-        """A new run; ``active``: the parameters it runs with (one line, shown first)."""
+    def restart(self, active: str = "", adaptive: bool = False) -> None:
+        """A new run; ``active``: the parameters it runs with (one line, shown first);
+        ``adaptive``: also show what the adaptive mode measured and set."""
         self.active = active
+        self.adaptive = adaptive
         self._history: deque[tuple[float, int, int]] = deque()
         self._last_text = -1e9
         self.iterations_per_s = 0.0
@@ -60,6 +71,7 @@ class Readout:
             f"time {fb['elapsed_s']:.1f} s · iteration {fb['iteration']:,}",
             solved,
             f"user {link.rate_hz():.0f} Hz · |Fa| {fa_norm:.3g}" + (" · **penetrating**" if penetrating else ""),
+            *([adapted_line(fb["adapted"])] if self.adaptive and "adapted" in fb else []),
             f"viewer: {tree.sent_nodes:,} nodes sent · {tree.scene_objects()} tree objects · frame {frames:,}",
         ]
         failure = self.failure or link.failure

@@ -94,6 +94,17 @@ pub struct Feedback {
     pub finished: bool,
     /// Iterations between the last `set_user` and the first sample using it.
     pub user_latency_iterations: Option<u64>,
+    /// σ, the uniform-shot period bound and α in force (the adaptive mode's).
+    pub sigma: f64,
+    pub uniform_period_max: u32,
+    pub alpha: f64,
+    /// What the adaptive mode measured: speed (per iteration), wobble,
+    /// penetration share, lead over the tree, precision.
+    pub user_speed: f64,
+    pub user_wobble: f64,
+    pub user_penetration: f64,
+    pub user_lead: f64,
+    pub user_precision: f64,
 }
 
 impl Feedback {
@@ -120,5 +131,14 @@ impl Feedback {
         self.user_latency_iterations = planner.user_latency();
         self.checks = planner.checks();
         self.elapsed_s = elapsed_s;
+        let (live, meter) = (planner.live(), planner.meter());
+        self.sigma = live.sigma;
+        self.uniform_period_max = live.period_max;
+        self.alpha = live.alpha;
+        self.user_precision = live.precision;
+        self.user_speed = meter.speed;
+        self.user_wobble = meter.wobble;
+        self.user_penetration = meter.penetration;
+        self.user_lead = meter.lead;
     }
 }
