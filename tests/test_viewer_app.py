@@ -81,9 +81,12 @@ def _fa_of_nearest(problem, q_user, nodes, p):
     """``Fa`` recomputed from the nodes: the label-weighted centre of the ``p`` nodes nearest to ``q_user`` (SE(2))."""
     d = np.array([problem.native.distance(q_user, q) for q in nodes["states"]])
     nearest = np.argsort(d, kind="stable")[:p]
-    w = (1.0 - nodes["collision_labels"][nearest]) * (1.0 - nodes["distance_labels"][nearest]) + 1e-3
+    goal_d = np.array([problem.native.distance(q, problem.goal) for q in nodes["states"][nearest]])
+    span = goal_d.max() - goal_d.min()
+    rel = (goal_d - goal_d.min()) / span if span > 0 else np.zeros_like(goal_d)  # relative among the p nodes
+    w = (1.0 - nodes["collision_labels"][nearest]) * (1.0 - 0.9 * rel) + 1e-3
     offsets = nodes["states"][nearest] - q_user
-    offsets[:, 2] = ((offsets[:, 2] + np.pi) % (2 * np.pi) - np.pi) * 0.5  # SE(2) rotation weight
+    offsets[:, 2] = ((offsets[:, 2] + np.pi) % (2 * np.pi) - np.pi) * problem.robot_radius  # rotation as displacement
     return (w[:, None] * offsets).sum(0) / w.sum()
 
 
@@ -117,11 +120,13 @@ def test_changed_parameters_apply_on_reset_tree(tmp_path):
         app.session.wait(0.2)
         fb, nodes = app.session.feedback(), app.session.nodes()
         # The native planner runs the new config: uniform samples leave the start's neighbourhood,
-        # Fa is the centre of the p = 3 nearest nodes, and Fr = α Fu + (1 − α) Fa with a still user (Fu = 0).
+        # Fa is the centre of the p = 3 nearest nodes, and Fr = α Fu' + (1 − α) Fa' with a still user
+        # (Fu = 0) and Fa' = Fa / its saturation (the range): the forces in one unit.
         assert near(nodes["states"]).mean() < 0.5
         np.testing.assert_allclose(fb["q_user"], start)
         np.testing.assert_allclose(fb["fa"], _fa_of_nearest(problem, start, nodes, 3), atol=1e-5)
-        np.testing.assert_allclose(fb["fr"], 0.8 * np.asarray(fb["fa"]), atol=1e-9)
+        saturation = app.session.planner.native(0).resolved(problem.native)[2]
+        np.testing.assert_allclose(fb["fr"], 0.8 * np.asarray(fb["fa"]) / saturation, atol=1e-9)
         app.session.resume()
 
         panel.sigma.value = -1.0  # below the widget's minimum: the planner refuses it, run 2 goes on
