@@ -3,7 +3,10 @@
 Planner specs are ``rrt``, ``rrtconnect`` or ``irrt`` with options after a
 colon: ``irrt:sampler=mag,sigma=0.5,speed=0.001,path=user``. Since specs
 are themselves comma-separated, an item with ``=`` and no ``:`` continues
-the previous spec's options. Run ``r`` of every planner uses seed
+the previous spec's options. irrt's options: ``sampler``, ``sigma``,
+``sigma_rotation``, ``alpha``, ``p``, ``k``, ``collision_cost``, ``adaptive``
+(0 or 1), ``range``, ``goal_bias``, and its simulated user's ``speed``,
+``path``, ``jitter``, ``leash``. Run ``r`` of every planner uses seed
 ``base seed + r`` (OMPL reseeds per run too), so ``irrt plan --seed``
 reproduces any run. Runs go one at a time by default, as in OMPL's
 Benchmark: timings of concurrent runs on a shared machine are not
@@ -24,6 +27,7 @@ OPTIONS: dict[str, dict[str, type]] = {
     "rrt": {"range": float, "goal_bias": float},
     "rrtconnect": {"range": float},
     "irrt": {"sampler": str, "sigma": float, "alpha": float, "p": int, "range": float, "goal_bias": float,
+             "sigma_rotation": float, "k": int, "collision_cost": float, "adaptive": int,
              "speed": float, "path": str, "jitter": float, "leash": float},
 }  # fmt: skip
 
@@ -141,7 +145,9 @@ def build(problem: Any, task: BenchTask) -> tuple[Any, Any, dict[str, Any]]:
     if task.planner.kind != "irrt":
         return task.planner.kind, None, kwargs
     config = IRRT(
-        sampler=o.get("sampler", "irrt"), sigma=o.get("sigma"), alpha=o.get("alpha", 0.5), p=o.get("p", 10)
+        sampler=o.get("sampler", "irrt"), sigma=o.get("sigma"), alpha=o.get("alpha", 0.5), p=o.get("p", 10),
+        sigma_rotation=o.get("sigma_rotation"), k=o.get("k", 1), collision_cost=o.get("collision_cost", 1.0),
+        adaptive=bool(o.get("adaptive", 0)),
     )
     user = None
     if task.user_path is not None:
