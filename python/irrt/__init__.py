@@ -21,6 +21,7 @@ from irrt.interactive import IRRT, Session, SimulatedUser, UserTrace
 from irrt.planning import PLANNERS, Result, plan, simplify
 from irrt.problem import PathCheck, Problem
 from irrt.scene import Scene
+from irrt.tree import Tree
 
 __all__ = [
     "__version__",
@@ -39,6 +40,7 @@ __all__ = [
     "SessionFileError",
     "SimulatedUser",
     "StopFlag",
+    "Tree",
     "UserTrace",
     "plan",
     "simplify",

@@ -150,6 +150,7 @@ def plan_irrt(
     simplify: bool = False,
     stop: StopFlag | None = None,
     max_memory_mb: float | None = None,
+    tree: bool = False,
 ) -> dict[str, Any]: ...
 
 class NativeSession:

@@ -12,6 +12,7 @@ import numpy as np
 from irrt import _core
 from irrt.errors import InputError
 from irrt.problem import Problem
+from irrt.tree import Tree
 
 #: Planner names: OMPL's two baselines and the paper's interactive planner.
 PLANNERS = ("rrt", "rrtconnect", "irrt")
@@ -36,6 +37,8 @@ class Result:
     extensions: dict[str, int] | None = None
     #: Bytes the trees and their nearest-neighbour indexes held at the end (plan() only, not a Session).
     tree_bytes: int | None = None
+    #: I-RRT with ``tree=True`` only: the final tree (:class:`irrt.Tree`; not in :meth:`to_json`).
+    tree: Tree | None = None
 
     @classmethod
     def from_raw(cls, raw: dict[str, Any], problem: Problem, seed: int) -> Result:
@@ -53,6 +56,7 @@ class Result:
             seed=int(seed),
             extensions=raw.get("extensions"),
             tree_bytes=raw.get("tree_bytes"),
+            tree=Tree.from_raw(raw["tree"]) if raw.get("tree") is not None else None,
         )
 
     def to_json(self) -> dict[str, Any]:
@@ -107,6 +111,7 @@ def plan(
     user: Any | None = None,
     stop: _core.StopFlag | None = None,
     max_memory_mb: float | None = None,
+    tree: bool = False,
 ) -> Result:
     """Plans from the problem's start to its goal; the GIL is released meanwhile.
 
@@ -121,6 +126,10 @@ def plan(
     a budget in MiB for the planner's own storage, turned into a node budget
     (:func:`memory_node_budget`); reaching it ends the run with status
     ``"memory_limit"`` instead of exhausting the machine.
+
+    ``tree``: I-RRT only; the result's ``tree`` is then the final tree
+    (:class:`irrt.Tree`: states, parents, labels, classes), copied out of the
+    planner before it is dropped.
     """
     from irrt.interactive import IRRT
 
@@ -151,10 +160,13 @@ def plan(
             simplify=simplify,
             stop=stop,
             max_memory_mb=max_memory_mb,
+            tree=bool(tree),
         )
         return Result.from_raw(raw, problem, seed)
     if user is not None:
         raise InputError("a simulated user needs the irrt planner", field="user")
+    if tree:
+        raise InputError("the final tree needs the irrt planner", field="tree")
     range = _positive("range", range if range is not None else _option(problem, planner, "range"))
     if goal_bias is not None and not (0.0 <= float(goal_bias) <= 1.0):
         raise InputError(f"must be in [0, 1], got {goal_bias}", field="goal_bias")

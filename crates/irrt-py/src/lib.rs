@@ -9,6 +9,7 @@ mod session;
 mod session_file;
 mod simplify;
 mod stop;
+mod tree;
 
 use pyo3::prelude::*;
 

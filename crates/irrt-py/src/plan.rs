@@ -17,6 +17,7 @@ use crate::errors::IntoPyResult;
 use crate::irrt_config::{user_model, NativeIrrtConfig};
 use crate::problem::NativeProblem;
 use crate::stop::StopFlag;
+use crate::tree::{copy_tree, nodes_dict};
 
 /// Returns a dict: solved, status, time_s, iterations, nodes, checks,
 /// path_length, path ((n, state_len) array), tree_bytes (held by the trees
@@ -163,10 +164,12 @@ pub(crate) fn counts_dict<'py>(py: Python<'py>, c: [u64; 3]) -> PyResult<Bound<'
 }
 
 /// I-RRT in the calling thread (GIL released), with an optional simulated
-/// user stepped inside the loop; same dict as `plan` plus `extensions`.
+/// user stepped inside the loop; same dict as `plan` plus `extensions`, and
+/// with `tree` the final tree (`tree::nodes_dict`, copied before the GIL is
+/// taken back).
 #[pyfunction]
 #[pyo3(signature = (problem, config, *, user=None, time_limit=None, max_iterations=None, max_nodes=None, simplify=false,
-                    stop=None, max_memory_mb=None))]
+                    stop=None, max_memory_mb=None, tree=false))]
 #[allow(clippy::too_many_arguments)]
 pub fn plan_irrt<'py>(
     py: Python<'py>,
@@ -179,6 +182,7 @@ pub fn plan_irrt<'py>(
     simplify: bool,
     stop: Option<&StopFlag>,
     max_memory_mb: Option<f64>,
+    tree: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
     let p = &problem.problem;
     let ptc = bounded(p, Storage::Irrt, (time_limit, max_iterations, max_nodes), stop, max_memory_mb)?;
@@ -188,12 +192,13 @@ pub fn plan_irrt<'py>(
         None => UserSource::None,
     };
     let seed = cfg.seed;
-    let (mut result, counts, tree_bytes) = py
+    let (mut result, counts, tree_bytes, nodes) = py
         .detach(|| -> irrt_core::Result<_> {
             let mut planner = IrrtPlanner::new(p.clone(), cfg)?;
             let r = planner.solve(&ptc, &mut source);
-            let tree = planner.tree();
-            Ok((r, planner.counts(), tree.node_bytes() + tree.index_bytes()))
+            let t = planner.tree();
+            let nodes = tree.then(|| copy_tree(&planner));
+            Ok((r, planner.counts(), t.node_bytes() + t.index_bytes(), nodes))
         })
         .py_err()?;
     if simplify && result.solved() {
@@ -201,5 +206,8 @@ pub fn plan_irrt<'py>(
     }
     let d = result_dict(py, p, result, "irrt", Some(counts))?;
     d.set_item("tree_bytes", tree_bytes)?;
+    if let Some(b) = nodes {
+        d.set_item("tree", nodes_dict(py, b, p.si.space.state_len())?)?;
+    }
     Ok(d)
 }

@@ -6,8 +6,6 @@ use std::path::PathBuf;
 use std::time::Duration;
 
 use irrt_core::interactive::Session;
-use irrt_core::IrrtError;
-use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyReadonlyArray1};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -16,6 +14,7 @@ use crate::errors::IntoPyResult;
 use crate::irrt_config::{user_model, NativeIrrtConfig};
 use crate::plan::{counts_dict, result_dict, termination};
 use crate::problem::NativeProblem;
+use crate::tree::nodes_dict;
 
 #[pyclass(module = "irrt._core", frozen)]
 pub struct NativeSession {
@@ -83,22 +82,11 @@ impl NativeSession {
         Ok(d)
     }
 
-    /// Nodes `since..`: states, parents, classes, collision_labels, distance_labels.
+    /// Nodes `since..`: start, states, parents, classes, collision_labels, distance_labels.
     #[pyo3(signature = (since=0))]
     fn nodes<'py>(&self, py: Python<'py>, since: usize) -> PyResult<Bound<'py, PyDict>> {
         let b = py.detach(|| self.session.nodes_since(since));
-        let n = self.session.problem().state_len();
-        let rows = b.parents.len();
-        let states = Array2::from_shape_vec((rows, n), b.states).map_err(|e| IrrtError::PlannerFailure(e.to_string())).py_err()?;
-        let d = PyDict::new(py);
-        d.set_item("start", b.start)?;
-        d.set_item("states", states.into_pyarray(py))?;
-        let parents: Vec<i64> = b.parents.iter().map(|&p| if p == u32::MAX { -1 } else { i64::from(p) }).collect();
-        d.set_item("parents", parents.into_pyarray(py))?;
-        d.set_item("classes", b.classes.into_pyarray(py))?;
-        d.set_item("collision_labels", b.collision_labels.into_pyarray(py))?;
-        d.set_item("distance_labels", b.distance_labels.into_pyarray(py))?;
-        Ok(d)
+        nodes_dict(py, b, self.session.problem().state_len())
     }
 
     /// The current labels of every published node, without the states:

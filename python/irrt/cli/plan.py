@@ -31,6 +31,8 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--goal-bias", type=number(float, unit=True), default=None, help="RRT only (default 0.05)")
     p.add_argument("--simplify", action="store_true", help="shortcut the path (re-validated)")
     p.add_argument("--path-out", metavar="FILE", help="write the path in OMPL's .path layout")
+    p.add_argument("--tree-out", metavar="FILE", help="irrt only: write the final tree as a numpy .npz (states, parents, "
+                   "collision_labels, distance_labels, classes, space, problem; irrt.Tree.load_npz reads it)")  # fmt: skip
     p.add_argument("--json", action="store_true", help="print one JSON object")
     add_irrt_arguments(p)
     from irrt.cli import session_run
@@ -105,6 +107,8 @@ def run(args: argparse.Namespace) -> int:
 
     session_run.check_resume(args)
     args.planner = args.planner or ("irrt" if args.resume is not None else "rrtconnect")
+    if args.tree_out is not None:  # before loading or planning anything
+        _check_tree_out(args)
     problem = Problem.load(args.problem)
     time_limit = args.time_limit
     if time_limit is None and args.max_iterations is None:
@@ -124,7 +128,7 @@ def run(args: argparse.Namespace) -> int:
             print(f"irrt: planning with {args.planner} for up to {limit} (Ctrl-C stops it, the result so far is printed)",
                   file=sys.stderr, flush=True)  # fmt: skip
         if args.resume is not None or args.save_session is not None:
-            return session_run.plan_session(args, problem, planner, user, time_limit)
+            return session_run.plan_session(args, problem, planner, user, time_limit, tree=args.tree_out is not None)
         return plan(
             problem,
             planner,
@@ -137,6 +141,7 @@ def run(args: argparse.Namespace) -> int:
             simplify=args.simplify,
             stop=interrupt.STOP,
             max_memory_mb=args.max_memory,
+            tree=args.tree_out is not None,
         )
 
     result = interrupt.run(work)
@@ -148,11 +153,34 @@ def run(args: argparse.Namespace) -> int:
         print(json.dumps(result.to_json()))
     else:
         _print_result(problem.name, result)
+    if args.tree_out is not None and result.tree is not None:
+        _write_tree(args.tree_out, result.tree, problem)
     if result.status == "stopped":
         unwritten = f" (no path for {args.path_out})" if args.path_out else ""
         print(f"irrt: interrupted: the planner stopped unsolved after {result.iterations} iterations{unwritten}", file=sys.stderr)
         return EXIT_INTERRUPTED
     return 0
+
+
+def _check_tree_out(args: argparse.Namespace) -> None:
+    """``--tree-out`` needs I-RRT and a place where a file can be written."""
+    from irrt.errors import InputError
+    from irrt.tree import check_writable
+
+    if args.planner != "irrt":
+        raise InputError(f"the final tree is written for the irrt planner only (add --planner irrt, not {args.planner})",
+                         field="--tree-out")  # fmt: skip
+    check_writable(args.tree_out, "--tree-out")
+
+
+def _write_tree(path: str, tree, problem) -> None:
+    """The tree file, written atomically; a failed write is one line naming ``--tree-out``."""
+    from irrt.errors import InputError
+
+    try:
+        tree.save_npz(path, space=problem.space, problem=problem.name)
+    except OSError as e:
+        raise InputError(f"cannot write the tree: {e.strerror or e}", file=path, field="--tree-out") from None
 
 
 def _print_result(name: str, result) -> None:

@@ -45,8 +45,9 @@ def check_resume(args: argparse.Namespace) -> None:
         raise InputError(f"the saved session sets its own parameters, seed and user: drop {names}", field="--resume")
 
 
-def plan_session(args: argparse.Namespace, problem, planner, user, time_limit: float | None):
-    """``irrt plan`` through a session (to resume or save one); Ctrl-C stops it and still saves. Returns a Result."""
+def plan_session(args: argparse.Namespace, problem, planner, user, time_limit: float | None, *, tree: bool = False):
+    """``irrt plan`` through a session (to resume or save one); Ctrl-C stops it and still saves. Returns a Result
+    (with ``tree``: holding the session's final tree)."""
     import dataclasses
 
     from irrt import interrupt
@@ -67,6 +68,10 @@ def plan_session(args: argparse.Namespace, problem, planner, user, time_limit: f
         if interrupt.requested():
             session.stop()
     result = session.result()
+    if tree:
+        from irrt.tree import Tree
+
+        result = dataclasses.replace(result, tree=Tree.from_raw(session.nodes(0)))
     if args.save_session is not None:
         info = session.save(args.save_session)
         print(f"irrt: saved session {args.save_session} ({info['nodes']} nodes at iteration {info['iterations']}, "
