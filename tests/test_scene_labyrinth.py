@@ -94,3 +94,18 @@ def test_layout_is_what_the_docs_say(scene):
     np.testing.assert_allclose(np.ptp(v, axis=0), [3.0, 1.4, 0.5])
     assert lab.CORRIDOR - lab.HEAD_WIDTH == pytest.approx(0.08)
     assert scene.start[0] < 5 and scene.start[1] < 5 and scene.goal[0] > 35 and scene.goal[1] > 35
+
+
+def test_dead_end_rooms_are_open_rooms_off_the_hub(scene, problem):
+    ev, et = scene.environment_mesh()
+    corners = np.asarray(ev)[np.asarray(et)][:, :, :2].mean(axis=1)  # triangle centroids
+    for name, room in lab.dead_end_rooms().items():
+        inside = (corners[:, 0] > room.x0) & (corners[:, 0] < room.x1) & (corners[:, 1] > room.y0) & (corners[:, 1] < room.y1)
+        assert not inside.any(), name  # no wall inside the room
+        # the arrow fits in the middle of the room, and just below its door in the hub
+        middle = ((room.x0 + room.x1) / 2, (room.y0 + room.y1) / 2, 0.0)
+        door = ((room.door[0] + room.door[1]) / 2, lab.HUB_CEILING - 1.0, 0.0)
+        assert problem.is_valid(np.array([middle, door])).all(), name
+        assert room.contains(np.array([middle])).all() and not room.contains(np.array([door])).any()
+    for path in scene.user_paths.values():
+        assert not lab.in_dead_end_rooms(path).any()  # the users never look into them

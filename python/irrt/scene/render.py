@@ -54,18 +54,27 @@ def _ghost_indices(n: int, ghosts: int) -> np.ndarray:
     return np.unique(np.linspace(0, n - 1, ghosts + 2).round().astype(int))[1:-1] if ghosts > 0 and n > 2 else np.array([], int)
 
 
-def _top_view(plt: Any, scene: Scene, names: list[str], ghosts: int) -> Any:
+def draw_top_obstacles(ax: Any, scene: Scene) -> None:
+    """Draws an SE(2) scene's obstacles in top view (filled, grey) and its bounds (dashed) on the axes ``ax``."""
     from matplotlib.collections import PolyCollection
-    from matplotlib.patches import Patch, Rectangle
+    from matplotlib.patches import Rectangle
 
     lo, hi = np.asarray(scene.bounds_low), np.asarray(scene.bounds_high)
-    span = hi - lo
-    fig, ax = plt.subplots(figsize=(7.5, 7.5 * span[1] / span[0] + 0.6))
     ev, et = scene.environment_mesh()
     if len(et):
         tri = np.asarray(ev)[np.asarray(et)][:, :, :2]
         ax.add_collection(PolyCollection(tri, facecolors=OBSTACLE_COLOUR, edgecolors=OBSTACLE_COLOUR, linewidths=0.3))
-    ax.add_patch(Rectangle(tuple(lo), span[0], span[1], fill=False, ls="--", lw=0.8, ec="black"))
+    ax.add_patch(Rectangle(tuple(lo[:2]), *(hi - lo)[:2], fill=False, ls="--", lw=0.8, ec="black"))
+
+
+def _top_view(plt: Any, scene: Scene, names: list[str], ghosts: int) -> Any:
+    from matplotlib.collections import PolyCollection
+    from matplotlib.patches import Patch
+
+    lo, hi = np.asarray(scene.bounds_low), np.asarray(scene.bounds_high)
+    span = hi - lo
+    fig, ax = plt.subplots(figsize=(7.5, 7.5 * span[1] / span[0] + 0.6))
+    draw_top_obstacles(ax, scene)
     robot = scene.robot_mesh()
     handles = []
     for k, name in enumerate(names):

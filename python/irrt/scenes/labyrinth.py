@@ -23,7 +23,9 @@ shaft) goes from the bottom-left corner to the top-right one::
   entrance and straight RRT extensions cannot follow the bend; a planner
   tracking a user through it can.
 * **R1, R2**, two big dead-end rooms opening off the hub H: a classic RRT
-  grows into them (Voronoi bias) and wastes its time there.
+  grows into them (Voronoi bias) and wastes its time there. :data:`ROOMS`
+  (also :func:`dead_end_rooms`) holds their interiors; the walls are built
+  from it, and ``benchmarks/fig6_dead_ends.py`` counts the tree nodes in them.
 * **D1 -> D2**, the deadlock: a corridor from the hub's end towards the goal
   room, as narrow as N1, with a right-angle bend the arrow cannot turn (a
   3.0 x 1.4 body in 1.48-wide arms; see ``tests/test_scene_labyrinth.py``,
@@ -42,6 +44,7 @@ translation) so that no validated move can step through the bend's walls.
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -69,6 +72,46 @@ START = (3.0, 3.0, 0.0)
 GOAL = (37.0, 37.0, 0.0)
 RESOLUTION = 0.0025
 POCKET = 4.2  #: side of the turning pocket of the control case (the arrow turns within a 3.1 circle)
+HUB_CEILING = 27.0  #: the hub's ceiling runs from here up to the rooms' floor, ROOM_FLOOR
+ROOM_FLOOR = 27.5
+INNER_WALL = 0.5  #: thickness of the walls between R2, R1 and G
+
+
+@dataclass(frozen=True)
+class Room:
+    """A room's interior [x0, x1] x [y0, y1] (the walls around it excluded), entered through a door in its
+    floor from x = door[0] to door[1]."""
+
+    x0: float
+    y0: float
+    x1: float
+    y1: float
+    door: tuple[float, float]
+
+    def contains(self, states: np.ndarray) -> np.ndarray:
+        """For each state (its first two coordinates: the reference point's x, y), whether it lies in the room."""
+        xy = np.atleast_2d(np.asarray(states, dtype=np.float64))[:, :2]
+        return (xy[:, 0] >= self.x0) & (xy[:, 0] <= self.x1) & (xy[:, 1] >= self.y0) & (xy[:, 1] <= self.y1)
+
+
+#: The two dead-end rooms off the hub (15.5 x 12.5 and 14 x 12.5), with their 5-wide doors.
+ROOMS = {
+    "R1": Room(14.0 + INNER_WALL, ROOM_FLOOR, 30.0, SIZE, door=(20.0, 25.0)),
+    "R2": Room(0.0, ROOM_FLOOR, 14.0, SIZE, door=(3.0, 8.0)),
+}
+
+
+def dead_end_rooms() -> dict[str, Room]:
+    """R1 and R2 by name (a copy of :data:`ROOMS`)."""
+    return dict(ROOMS)
+
+
+def in_dead_end_rooms(states: np.ndarray) -> np.ndarray:
+    """For each state, whether its reference point (x, y) lies in R1 or R2."""
+    inside = np.zeros(len(np.atleast_2d(states)), dtype=bool)
+    for room in ROOMS.values():
+        inside |= room.contains(states)
+    return inside
 
 
 def arrow() -> list[Part]:
@@ -88,6 +131,7 @@ def walls(corridor: float = CORRIDOR, deadlock_pocket: bool = False) -> list[Par
     """The maze's walls (solid rectangles and two outlines around N1); see the module docstring."""
     h = corridor / 2.0
     q = PASSAGE / 2.0
+    r1, r2 = ROOMS["R1"], ROOMS["R2"]
     points, tangents = n1_centre_line()
     out = frame(SIZE, SIZE)
     out += band_with_corridor(0.0, 20.5, 14.0, 22.0, points, tangents, corridor, name="S ceiling")
@@ -97,12 +141,12 @@ def walls(corridor: float = CORRIDOR, deadlock_pocket: bool = False) -> list[Par
         wall(20.5, 18.0, P1_X - q, 22.0, "BR ceiling"),
         wall(P1_X + q, 18.0, P2_X - q, 22.0, "BR ceiling"),
         wall(P2_X + q, 18.0, SIZE, 29.0, "P2 wall"),
-        # The hub's ceiling with the two openings into the dead-end rooms.
-        wall(0.0, 27.0, 3.0, 27.5, "H ceiling"),
-        wall(8.0, 27.0, 20.0, 27.5, "H ceiling"),
-        wall(25.0, 27.0, 30.0, 27.5, "H ceiling"),
-        wall(14.0, 27.5, 14.5, SIZE, "R2 / R1 wall"),
-        wall(30.0, 27.5, 30.5, SIZE, "R1 / G wall"),
+        # The hub's ceiling with the doors into the dead-end rooms, and the walls between the rooms.
+        wall(r2.x0, HUB_CEILING, r2.door[0], ROOM_FLOOR, "H ceiling"),
+        wall(r2.door[1], HUB_CEILING, r1.door[0], ROOM_FLOOR, "H ceiling"),
+        wall(r1.door[1], HUB_CEILING, r1.x1, ROOM_FLOOR, "H ceiling"),
+        wall(r2.x1, ROOM_FLOOR, r1.x0, SIZE, "R2 / R1 wall"),
+        wall(r1.x1, ROOM_FLOOR, r1.x1 + INNER_WALL, SIZE, "R1 / G wall"),
     ]
     # The deadlock block: D1 east from the hub's end, bending north into D2;
     # the bend's inner corner is (D2_X - h, D_Y + h).
