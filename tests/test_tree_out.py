@@ -139,3 +139,14 @@ def test_the_python_api_refuses_a_tree_for_other_planners(slot):
     with pytest.raises(irrt.InputError, match="irrt planner"):
         irrt.plan(slot, "rrt", max_iterations=10, tree=True)
     assert irrt.plan(slot, irrt.IRRT(), max_iterations=10).tree is None
+
+
+@pytest.mark.parametrize("content", [b"", b"not a zip file", None])
+def test_reading_a_bad_tree_file_is_an_input_error(tmp_path, content):
+    bad = tmp_path / "bad.npz"
+    if content is None:
+        np.savez(bad, states=np.zeros((1, 3)))  # an npz, but not a tree
+    else:
+        bad.write_bytes(content)
+    with pytest.raises(irrt.InputError, match="bad.npz"):
+        irrt.Tree.load_npz(bad)

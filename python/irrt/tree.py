@@ -16,6 +16,7 @@ from __future__ import annotations
 import itertools
 import os
 import tempfile
+import zipfile
 from dataclasses import dataclass
 from typing import Any
 
@@ -65,12 +66,19 @@ class Tree:
 
     @classmethod
     def load_npz(cls, path: str | os.PathLike[str]) -> tuple[Tree, str, str]:
-        """The tree, space and problem of a file written by :meth:`save_npz`."""
-        with np.load(os.fspath(path), allow_pickle=False) as z:
-            missing = [k for k in (*ARRAYS, "space", "problem") if k not in z.files]
-            if missing:
-                raise InputError(f"not a tree file: no {', '.join(missing)}", file=os.fspath(path))
-            return cls(**{k: z[k] for k in ARRAYS}), str(z["space"]), str(z["problem"])
+        """The tree, space and problem of a file written by :meth:`save_npz`; :class:`InputError` naming the
+        file if it cannot be read or is not a tree file."""
+        name = os.fspath(path)
+        try:
+            with np.load(name, allow_pickle=False) as z:
+                missing = [k for k in (*ARRAYS, "space", "problem") if k not in z.files]
+                if missing:
+                    raise InputError(f"not a tree file: no {', '.join(missing)}", file=name)
+                return cls(**{k: z[k] for k in ARRAYS}), str(z["space"]), str(z["problem"])
+        except (OSError, ValueError, EOFError, zipfile.BadZipFile) as e:
+            if isinstance(e, InputError):
+                raise
+            raise InputError(f"not a readable tree file: {e}", file=name) from None
 
 
 def check_writable(path: str | os.PathLike[str], field: str) -> None:
