@@ -99,7 +99,8 @@ def main(argv: list[str] | None = None) -> int:
     user = irrt.SimulatedUser(path, speed=problem.path_length(path) / args.traverse, jitter=0.0)
     rooms = ", ".join(f"{n} [{r.x0:g}, {r.x1:g}] x [{r.y0:g}, {r.y1:g}]" for n, r in labyrinth.ROOMS.items())
     print(f"labyrinth: dead-end rooms {rooms}; user path 'success' walked in {args.traverse} iterations (jitter 0); "
-          f"I-RRT {config.sampler} sampler, σ {'2 % of the extent' if args.sigma is None else f'{args.sigma:g} x extent'}; "
+          f"I-RRT {config.sampler} sampler, σ {config.native(0).resolved(problem.native)[0]:.4g} "
+          f"({'the default' if args.sigma is None else f'{args.sigma:g} x extent'}); "
           f"limits {args.max_iterations} iterations, {args.time_limit:g} s")  # fmt: skip
     head = f"{'solved':>22} {'iterations':>10} {'nodes':>9} {'time s':>8} {'in rooms':>10}"
     print(f"{'':>4} | {'(a) I-RRT guided by the user':^63} | {'(b) the same I-RRT, no user':^63}")
