@@ -30,9 +30,12 @@ $(EXT_STAMP): $(STAMP) $(RUST_SOURCES)
 	touch $@
 
 # The paper's Fig. 1 loop, live: I-RRT on the labyrinth guided by a simulated user; open the printed URL.
+# The autopilot walks the 93-long user path in about 20 s and the planner is capped at 1000 iterations/s,
+# so the tree follows the user past the dead-end rooms R1 and R2 (the paper's Fig. 6 a; uncapped, the
+# planner solves the labyrinth alone in about a second, before the user has moved).
 DEMO_PORT ?= 8080
 demo: setup
-	$(VENV)/bin/irrt interact labyrinth --device autopilot --port $(DEMO_PORT)
+	$(VENV)/bin/irrt interact labyrinth --device autopilot --autopilot-speed 4.7 --planner-rate 1000 --port $(DEMO_PORT)
 
 test: setup test-rust test-python
 

@@ -111,3 +111,21 @@ def test_the_trace_keeps_the_adaptive_values_and_still_replays(tmp_path, slot):
     # Once a second at most, and only on a change: t = 0 and the change at t = 1.5.
     assert [a["t"] for a in tr.adapted] == [0.0, 1.5]
     assert tr.adapted[1]["sigma"] == 0.2 and tr.adapted[1]["iteration"] == 30
+
+
+def test_a_rate_cap_is_set_live_and_bad_rates_are_input_errors(slot):
+    s = irrt.Session(slot, irrt.IRRT(), seed=1, max_iterations=50_000_000).start()
+    try:
+        for bad in (0.0, -5.0, float("nan"), float("inf")):
+            with pytest.raises(irrt.InputError, match="iterations per second"):
+                s.set_max_rate(bad)
+        s.set_max_rate(200.0)
+        s.wait(0.05)
+        s.set_max_rate(None)
+    finally:
+        s.stop()
+
+
+def test_interact_rejects_a_bad_planner_rate():
+    p = run("interact", "labyrinth", "--planner-rate", "-3")
+    assert p.returncode == 2 and "--planner-rate" in p.stderr

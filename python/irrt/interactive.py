@@ -11,6 +11,7 @@ rotation scaled so lengths are C-space distances (SE(2): ``w·dθ``; SE(3):
 
 from __future__ import annotations
 
+import math
 import os
 from dataclasses import asdict, dataclass
 from typing import Any
@@ -223,6 +224,16 @@ class Session:
             _panic_at_iteration=self._fault,
         )
         return self
+
+    def set_max_rate(self, rate: float | None) -> None:
+        """At most ``rate`` planner iterations per second (None: no cap), from now on.
+
+        For demonstrations: uncapped, the planner may solve a scene on its own
+        before a person has moved at all; capped, the tree grows at the pace
+        of the hand. The cap sleeps the planner thread only."""
+        if rate is not None and not (math.isfinite(rate) and rate > 0):
+            raise InputError(f"must be a positive number of iterations per second, got {rate}", field="max_rate")
+        self.native.set_max_rate(None if rate is None else float(rate))
 
     def set_user(self, q: Any, fu: Any | None = None) -> None:
         qa = self.problem.as_states(q, "q")[0]

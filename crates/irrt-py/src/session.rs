@@ -114,6 +114,12 @@ impl NativeSession {
         Ok(d)
     }
 
+    /// At most `rate` planner iterations per second (None: no cap), at once.
+    #[pyo3(signature = (rate=None))]
+    fn set_max_rate(&self, rate: Option<f64>) -> PyResult<()> {
+        self.session.set_max_rate(rate).py_err()
+    }
+
     fn pause(&self) {
         self.session.pause();
     }

@@ -32,6 +32,9 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
                    "sessions/PROBLEM-YYYYmmdd-HHMMSS, new for each session)")  # fmt: skip
     p.add_argument("--no-record", action="store_true", help="do not record the user's trace (saves and exports still go to --out)")
     p.add_argument("--duration", type=number(float, positive=True), default=None, help="close the session after this many seconds")
+    p.add_argument("--planner-rate", type=number(float, positive=True), metavar="IT_PER_S",
+                   help="at most this many planner iterations per second (default: no cap); for demonstrations, so the tree "
+                        "grows at the pace of the hand instead of solving the scene alone before the user moves")
     d = p.add_argument_group("devices")
     d.add_argument("--autopilot-path", metavar="NAME", help="autopilot: the scene's user path to follow (default: its first)")
     d.add_argument("--autopilot-speed", type=number(float, positive=True), help="autopilot: C-space distance per second (default 2%% of the extent)")
@@ -98,6 +101,7 @@ def run(args: argparse.Namespace) -> int:
         allow_remote=args.allow_remote,
         time_limit=args.time_limit,
         max_nodes=args.max_nodes,
+        planner_rate=args.planner_rate,
         resume=args.resume,
     )
     app = InteractiveApp(config)

@@ -66,6 +66,8 @@ class AppConfig:
     resume: str | None = None
     time_limit: float | None = None
     max_nodes: int | None = None
+    #: At most this many planner iterations per second (``--planner-rate``; None: no cap).
+    planner_rate: float | None = None
     update_hz: float = 10.0
     #: At most this many new nodes go to the browser per frame.
     max_frame_nodes: int = 1024
@@ -154,6 +156,8 @@ class InteractiveApp:
         sigma = planner.native(c.seed).resolved(self.problem.native)[0]
         resumed, self._resumed = self._resumed, None
         session = (resumed or Session(self.problem, planner, seed=c.seed, time_limit=c.time_limit, max_nodes=c.max_nodes)).start()
+        if c.planner_rate is not None:
+            session.set_max_rate(c.planner_rate)
         self.runs += 1
         recorder = None
         if self.out is not None and c.record:

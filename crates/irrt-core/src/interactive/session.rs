@@ -61,6 +61,8 @@ struct Shared {
     /// Last position given without a force, to derive `Fu` from velocity.
     last_position: Mutex<Option<(Vec<f64>, Instant)>>,
     mailbox: Mailbox,
+    /// Iterations per second at most (`f64` bits; 0: as fast as it goes).
+    max_rate: AtomicU64,
 }
 
 fn lock<T>(m: &Mutex<T>) -> MutexGuard<'_, T> {
@@ -138,6 +140,7 @@ impl Session {
             iterations: AtomicU64::new(planner.iterations()),
             last_position: Mutex::new(None),
             mailbox: Mailbox::default(),
+            max_rate: AtomicU64::new(0),
         });
         // Readers see the whole (possibly resumed) tree at once.
         lock(&shared.published).sync(&planner, &mut Vec::new());
@@ -188,6 +191,22 @@ impl Session {
             }
         };
         self.shared.user.write(UserInput { q, fu });
+        Ok(())
+    }
+
+    /// Caps the planner at `rate` iterations per second (`None`: no cap),
+    /// from any thread, at once. For demonstrations and teaching: a planner
+    /// that solves the labyrinth alone in half a second leaves a person
+    /// walking at their own pace nothing to lead; capped, the tree grows at
+    /// the pace of the hand (DESIGN.md §1 still holds: the cap sleeps the
+    /// planner thread, never the interaction loop).
+    pub fn set_max_rate(&self, rate: Option<f64>) -> Result<()> {
+        let bits = match rate {
+            None => 0,
+            Some(r) if r.is_finite() && r > 0.0 => r.to_bits(),
+            Some(_) => return Err(IrrtError::input("max_rate", "must be a positive number of iterations per second")),
+        };
+        self.shared.max_rate.store(bits, Ordering::Relaxed);
         Ok(())
     }
 
@@ -300,6 +319,7 @@ fn run_planner(
     let outcome = catch_unwind(AssertUnwindSafe(move || {
         let shared = inner;
         let mut dirty = Vec::new();
+        let mut pace = Pace::default();
         let result = planner.solve_with(&ptc, &mut source, |p, src, _| {
             if panic_at_iteration == Some(p.iterations()) {
                 panic!("injected fault at iteration {}", p.iterations());
@@ -308,6 +328,7 @@ fn run_planner(
             p.take_dirty(&mut dirty);
             publish(&shared, p, &mut dirty, t0, false);
             shared.mailbox.serve(p, src);
+            pace.wait(f64::from_bits(shared.max_rate.load(Ordering::Relaxed)));
             loop {
                 match shared.control.load(Ordering::Acquire) {
                     RUN => return true,
@@ -337,6 +358,35 @@ fn run_planner(
     });
     *lock(&shared.outcome) = Some(outcome);
     shared.finished.store(true, Ordering::Release);
+}
+
+/// The iteration-rate cap: each iteration is due `1 / rate` after the
+/// previous one; the thread sleeps once it is 2 ms ahead, and a cap set or
+/// changed (or a pause) restarts the schedule instead of catching up.
+#[derive(Default)]
+struct Pace {
+    due: Option<Instant>,
+    rate: f64,
+}
+
+impl Pace {
+    fn wait(&mut self, rate: f64) {
+        if rate.is_nan() || rate <= 0.0 {
+            self.due = None;
+            return;
+        }
+        let now = Instant::now();
+        let due = match self.due {
+            Some(d) if rate == self.rate && d + Duration::from_millis(100) > now => d,
+            _ => now,
+        };
+        self.rate = rate;
+        let next = due + Duration::from_secs_f64(1.0 / rate);
+        if next > now + Duration::from_millis(2) {
+            std::thread::sleep(next - now);
+        }
+        self.due = Some(next);
+    }
 }
 
 /// Publishes nodes and feedback; with `block` false it skips what is locked.

@@ -332,3 +332,28 @@ fn a_sample_on_a_node_is_not_a_collision() {
     assert_eq!(e.class, ExtensionClass::Reached, "a zero-length extension is no collision");
     assert_eq!(planner.counts(), before);
 }
+
+#[test]
+fn a_rate_cap_bounds_the_iterations_per_second() {
+    use super::session::Session;
+    use std::time::{Duration, Instant};
+    let cfg = IrrtConfig { seed: 2, ..IrrtConfig::default() };
+    let s = Session::start(problem(0.0), cfg, None, Termination::new().with_max_iterations(50_000_000)).unwrap();
+    assert!(s.set_max_rate(Some(-1.0)).is_err() && s.set_max_rate(Some(f64::NAN)).is_err());
+    s.set_max_rate(Some(500.0)).unwrap();
+    std::thread::sleep(Duration::from_millis(20)); // the cap takes effect at the next iteration
+    let (t0, i0) = (Instant::now(), s.feedback().iteration);
+    std::thread::sleep(Duration::from_millis(300));
+    let (dt, di) = (t0.elapsed().as_secs_f64(), s.feedback().iteration - i0);
+    // An upper bound only (a loaded machine runs slower, never faster).
+    assert!(di as f64 <= 500.0 * dt + 10.0, "{di} iterations in {dt} s");
+    s.set_max_rate(None).unwrap();
+    let i1 = s.feedback().iteration;
+    let mut tries = 0;
+    while s.feedback().iteration < i1 + 5000 && tries < 2000 {
+        std::thread::sleep(Duration::from_millis(5));
+        tries += 1;
+    }
+    assert!(s.feedback().iteration >= i1 + 5000, "uncapped again");
+    s.stop();
+}
