@@ -67,8 +67,8 @@ def test_new_options_run_from_the_cli():
     assert json.loads(p.stdout)["solved"]
 
 
-def _adapted(slot, jitter: float) -> dict:
-    user = irrt.SimulatedUser(USER_PATH, speed=0.002, jitter=jitter)
+def _adapted(slot, jitter: float, speed: float = 0.002) -> dict:
+    user = irrt.SimulatedUser(USER_PATH, speed=speed, jitter=jitter)
     s = irrt.Session(slot, irrt.IRRT(sigma=0.1, adaptive=True), user=user, seed=5, max_iterations=3000)
     s.start()
     assert s.wait(60.0)
@@ -77,14 +77,18 @@ def _adapted(slot, jitter: float) -> dict:
     return fb["adapted"]
 
 
-def test_the_adaptive_mode_widens_sigma_and_explores_more_for_an_imprecise_user(slot):
+def test_the_adaptive_mode_measures_the_user_and_sets_its_parameters_by_its_rules(slot):
     precise, shaky = _adapted(slot, 0.0), _adapted(slot, 0.2)
-    assert precise["sigma"] == pytest.approx(0.1) and precise["user_wobble"] < 1e-9
+    assert precise["user_wobble"] < 1e-9 and precise["precision"] == pytest.approx(1.0)
     assert precise["user_speed"] == pytest.approx(0.002, rel=0.05)
-    assert shaky["user_wobble"] > 0.1
-    assert shaky["sigma"] > 0.2 and shaky["sigma"] <= 0.4 + 1e-12
-    assert shaky["uniform_period_max"] < precise["uniform_period_max"]
-    assert shaky["alpha"] < precise["alpha"]
+    assert shaky["user_wobble"] > 0.1 and shaky["precision"] < 0.5
+    assert shaky["uniform_period_max"] < precise["uniform_period_max"]  # an imprecise user: more exploration
+    assert shaky["alpha"] < precise["alpha"]  # ... and less authority
+    for a in (precise, shaky):
+        assert 0.4 * 0.1 - 1e-12 <= a["sigma"] <= 2 * 0.1 + 1e-12
+        # adaptive.rs: σ = σ₀ (0.4 + 1.6 c), c = clamp(1 − lead / 4σ₀, 0, 1)
+        c = min(max(1.0 - a["user_lead"] / 0.4, 0.0), 1.0)
+        assert a["sigma"] == pytest.approx(0.1 * (0.4 + 1.6 * c))
 
 
 def test_a_fixed_run_reports_its_fixed_parameters(slot):

@@ -16,14 +16,22 @@
 //!
 //! From them, with `σ₀`, `α₀` and `[x_min, x_max]` the configured values:
 //! - precision `P = (1 − penetration) · σ₀ / (σ₀ + wobble)` ∈ (0, 1];
-//! - `σ = clamp(2 · wobble, σ₀, 4 σ₀)`: the Gaussian is at least as wide as
-//!   the user's own scatter, so the samples cover where they mean to be;
-//! - uniform-shot period range `[x_min, x_min + round((x_max − x_min) P)]`:
-//!   an imprecise user gets more exploration;
-//! - `α = clamp(α₀ (0.5 + 0.5 P) (1.5 − g), 0.1, 0.9)` with
-//!   `g = min(1, lead / range)`: the user leads while the tree keeps up
-//!   and they are precise; a user far ahead of a stuck tree lets `Fa`
-//!   bring the samples back to bridge the gap.
+//! - caught-up share `c = clamp(1 − lead / (4 σ₀), 0, 1)`: 1 when the tree
+//!   is at the user (a slow user, or one waiting), 0 when it is 4 σ₀ or more
+//!   behind (a fast user);
+//! - `σ = σ₀ (0.4 + 1.6 c)`: a fast user the tree lags behind is tracked
+//!   tightly (0.4 σ₀); where the tree has caught up, it explores around
+//!   and ahead of them (up to 2 σ₀);
+//! - uniform-shot bound `x_max' = x_min + round((x_max − x_min) (1 − 0.8 c) P)`:
+//!   a slow or imprecise user leaves more to the planner's own exploration,
+//!   a fast precise one gets the tracking;
+//! - `α = clamp(α₀ (0.5 + 0.5 P) (1 − 0.5 g), 0.1, 0.9)`, `g = min(1, lead / range)`:
+//!   an imprecise user, or one a whole range ahead of the tree, leaves
+//!   more of `Fr` to `Fa`, which brings the samples back to bridge the gap.
+//!
+//! The rules were set from `benchmarks/adaptive_vs_fixed.py` (fast and
+//! slow, precise and imprecise simulated users on the labyrinth, Twistycool
+//! and bugtrap): tight σ paid for fast users, exploration for slow ones.
 
 use super::metric::{metric_log, norm};
 use crate::space::{Space, StateSpace};
@@ -117,11 +125,12 @@ impl UserMeter {
     /// The rules of the module doc.
     pub fn adapt(&self, sigma0: f64, alpha0: f64, period: (u32, u32), range: f64) -> Adapted {
         let precision = (1.0 - self.penetration).clamp(0.0, 1.0) * sigma0 / (sigma0 + self.wobble);
-        let sigma = (2.0 * self.wobble).clamp(sigma0, 4.0 * sigma0);
+        let caught_up = (1.0 - self.lead / (4.0 * sigma0)).clamp(0.0, 1.0);
+        let sigma = sigma0 * (0.4 + 1.6 * caught_up);
         let span = f64::from(period.1.saturating_sub(period.0));
-        let period_max = period.0 + (span * precision).round() as u32;
+        let period_max = period.0 + (span * (1.0 - 0.8 * caught_up) * precision).round() as u32;
         let g = if range > 0.0 { (self.lead / range).min(1.0) } else { 0.0 };
-        let alpha = (alpha0 * (0.5 + 0.5 * precision) * (1.5 - g)).clamp(0.1, 0.9);
+        let alpha = (alpha0 * (0.5 + 0.5 * precision) * (1.0 - 0.5 * g)).clamp(0.1, 0.9);
         Adapted { sigma, period_max, alpha, precision }
     }
 }
@@ -159,16 +168,21 @@ mod tests {
     }
 
     #[test]
-    fn imprecise_users_get_a_wider_gaussian_more_exploration_and_less_authority() {
+    fn fast_users_are_tracked_slow_ones_explored_imprecise_ones_given_less_authority() {
         let (s0, a0, period, range) = (0.05, 0.5, (2, 20), 2.0);
-        let precise = measure(0.0, 0.01, 0).adapt(s0, a0, period, range);
-        let shaky = measure(0.1, 0.01, 4).adapt(s0, a0, period, range);
-        assert_eq!(precise.sigma, s0);
-        assert_eq!(precise.period_max, 20);
-        assert!((shaky.sigma - 4.0 * s0).abs() < 1e-12, "{shaky:?}");
-        assert!(shaky.period_max < 8, "{shaky:?}");
-        assert!(shaky.alpha < precise.alpha);
-        // A user far ahead of the tree gives Fa the lead.
+        let mut fast = measure(0.0, 0.01, 0);
+        fast.lead = 1.0; // the tree 20 σ behind
+        let mut slow = measure(0.0, 0.01, 0);
+        slow.lead = 0.0; // the tree at the user
+        let (f, s) = (fast.adapt(s0, a0, period, range), slow.adapt(s0, a0, period, range));
+        assert!((f.sigma - 0.4 * s0).abs() < 1e-12 && (s.sigma - 2.0 * s0).abs() < 1e-12, "{f:?} {s:?}");
+        assert_eq!(f.period_max, 20);
+        assert!(s.period_max < 7, "{s:?}");
+        let mut shaky = measure(0.1, 0.01, 4);
+        shaky.lead = 1.0;
+        let sh = shaky.adapt(s0, a0, period, range);
+        assert!(sh.precision < 0.5 && sh.period_max < f.period_max && sh.alpha < f.alpha, "{sh:?} {f:?}");
+        // A user a whole range ahead of the tree gives Fa the lead.
         let mut far = measure(0.0, 0.01, 0);
         far.lead = 10.0;
         assert!(far.adapt(s0, a0, period, range).alpha < 0.3);

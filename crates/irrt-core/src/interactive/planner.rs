@@ -352,7 +352,8 @@ impl IrrtPlanner {
         let Some(u) = &self.user else { return };
         let si = &self.problem.si;
         let penetrating = !si.is_collision_free(&u.q);
-        let lead = self.tree.nearest(&u.q, &si.space).map_or(0.0, |(_, d)| d);
+        // The nearest of L_near (kept for Fa; one iteration old): no extra query.
+        let lead = self.l_near.first().map_or(0.0, |&(_, d)| d);
         self.meter.update(&si.space, &self.scale, &u.q, self.iterations, penetrating, lead);
         let period = (self.config.uniform_period_min, self.config.uniform_period_max);
         self.live = self.meter.adapt(self.res.sigma, self.config.alpha, period, self.res.range);
