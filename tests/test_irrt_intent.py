@@ -83,12 +83,12 @@ def test_the_adaptive_mode_measures_the_user_and_sets_its_parameters_by_its_rule
     assert precise["user_speed"] == pytest.approx(0.002, rel=0.05)
     assert shaky["user_wobble"] > 0.1 and shaky["precision"] < 0.5
     assert shaky["uniform_period_max"] < precise["uniform_period_max"]  # an imprecise user: more exploration
-    assert shaky["alpha"] < precise["alpha"]  # ... and less authority
+    assert shaky["alpha"] <= precise["alpha"]  # ... and never more authority
     for a in (precise, shaky):
-        assert 0.4 * 0.1 - 1e-12 <= a["sigma"] <= 2 * 0.1 + 1e-12
-        # adaptive.rs: σ = σ₀ (0.4 + 1.6 c), c = clamp(1 − lead / 4σ₀, 0, 1)
+        assert 0.7 * 0.1 - 1e-12 <= a["sigma"] <= 1.3 * 0.1 + 1e-12
+        # adaptive.rs: σ = σ₀ (0.7 + 0.6 c), c = clamp(1 − lead / 4σ₀, 0, 1)
         c = min(max(1.0 - a["user_lead"] / 0.4, 0.0), 1.0)
-        assert a["sigma"] == pytest.approx(0.1 * (0.4 + 1.6 * c))
+        assert a["sigma"] == pytest.approx(0.1 * (0.7 + 0.6 * c))
 
 
 def test_a_fixed_run_reports_its_fixed_parameters(slot):

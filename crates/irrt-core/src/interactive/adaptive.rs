@@ -7,27 +7,34 @@
 //! exponential averages over about `WINDOW` user updates:
 //! - **speed**: metric displacement per planner iteration;
 //! - **wobble**: the jitter around the user's own trend, `|Δq − mean Δq| / √2`
-//!   (an independent jitter of standard deviation J per axis gives about
-//!   J √d);
+//!   with the trend `mean Δq` averaged over the last `TREND` updates only
+//!   (so a fast user's turns do not count as jitter); an independent jitter
+//!   of standard deviation J per axis gives about J √d;
 //! - **penetration**: the share of updates with the user's object inside
 //!   an obstacle;
 //! - **lead**: how far the user is ahead of the tree (distance to the
-//!   nearest node).
+//!   nearest node), averaged over the last `TREND` updates only, so the
+//!   regimes below switch as soon as the tree falls behind or catches up.
 //!
 //! From them, with `σ₀`, `α₀` and `[x_min, x_max]` the configured values:
 //! - precision `P = (1 − penetration) · σ₀ / (σ₀ + wobble)` ∈ (0, 1];
 //! - caught-up share `c = clamp(1 − lead / (4 σ₀), 0, 1)`: 1 when the tree
 //!   is at the user (a slow user, or one waiting), 0 when it is 4 σ₀ or more
 //!   behind (a fast user);
-//! - `σ = σ₀ (0.4 + 1.6 c)`: a fast user the tree lags behind is tracked
-//!   tightly (0.4 σ₀); where the tree has caught up, it explores around
-//!   and ahead of them (up to 2 σ₀);
-//! - uniform-shot bound `x_max' = x_min + round((x_max − x_min) (1 − 0.8 c) P)`:
-//!   a slow or imprecise user leaves more to the planner's own exploration,
-//!   a fast precise one gets the tracking;
-//! - `α = clamp(α₀ (0.5 + 0.5 P) (1 − 0.5 g), 0.1, 0.9)`, `g = min(1, lead / range)`:
-//!   an imprecise user, or one a whole range ahead of the tree, leaves
-//!   more of `Fr` to `Fa`, which brings the samples back to bridge the gap.
+//! - `σ = σ₀ (0.7 + 0.6 c)`: a fast user the tree lags behind is tracked
+//!   more tightly (0.7 σ₀); where the tree has caught up, it explores
+//!   around and ahead of them (1.3 σ₀). (A wider range, 0.4–2 σ₀, was
+//!   tried first: at 0.4 σ₀ the tree lost a fast, imprecise user.)
+//! - lost share `L = clamp((lead − range) / range, 0, 1)`: the tree cannot
+//!   reach the user's samples any more (the user ran ahead, or waits far
+//!   away at the end of their path);
+//! - uniform-shot bound `x_max' = x_min + round((x_max − x_min) (1 − 0.8 c) P (1 − L))`:
+//!   a slow or imprecise user, or one the tree has lost, leaves more to the
+//!   planner's own exploration, a fast precise one gets the tracking;
+//! - `α = α₀ (1 − 0.5 L)`: a user the tree has lost leaves half of their
+//!   share of `Fr` to `Fa`, which brings the samples back towards the tree.
+//!   (Lowering α for imprecise users, tried first, lost the tree on the
+//!   labyrinth: their motion still leads, their scatter is noise.)
 //!
 //! The rules were set from `benchmarks/adaptive_vs_fixed.py` (fast and
 //! slow, precise and imprecise simulated users on the labyrinth, Twistycool
@@ -38,6 +45,8 @@ use crate::space::{Space, StateSpace};
 
 /// User updates the averages span (their time constant).
 pub const WINDOW: f64 = 200.0;
+/// User updates the trend of the wobble spans.
+pub const TREND: f64 = 20.0;
 
 /// The values the adaptive mode sets.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -106,16 +115,17 @@ impl UserMeter {
             if self.updates == 1 {
                 self.mean_step = self.step.clone(); // the trend starts at the first step
             } else {
+                let kt = 1.0 / TREND.min(self.updates as f64);
                 let mut dev = 0.0;
                 for (m, s) in self.mean_step.iter_mut().zip(&self.step) {
                     dev += (s - *m) * (s - *m);
-                    *m += k * (s - *m);
+                    *m += kt * (s - *m);
                 }
                 self.wobble += k * (dev.sqrt() / std::f64::consts::SQRT_2 - self.wobble);
             }
         }
         self.penetration += k * (f64::from(u8::from(penetrating)) - self.penetration);
-        self.lead += k * (lead - self.lead);
+        self.lead += (1.0 / TREND.min(self.updates as f64 + 1.0)) * (lead - self.lead);
         self.last.clear();
         self.last.extend_from_slice(q);
         self.last_iteration = iteration;
@@ -126,11 +136,11 @@ impl UserMeter {
     pub fn adapt(&self, sigma0: f64, alpha0: f64, period: (u32, u32), range: f64) -> Adapted {
         let precision = (1.0 - self.penetration).clamp(0.0, 1.0) * sigma0 / (sigma0 + self.wobble);
         let caught_up = (1.0 - self.lead / (4.0 * sigma0)).clamp(0.0, 1.0);
-        let sigma = sigma0 * (0.4 + 1.6 * caught_up);
+        let sigma = sigma0 * (0.7 + 0.6 * caught_up);
         let span = f64::from(period.1.saturating_sub(period.0));
-        let period_max = period.0 + (span * (1.0 - 0.8 * caught_up) * precision).round() as u32;
-        let g = if range > 0.0 { (self.lead / range).min(1.0) } else { 0.0 };
-        let alpha = (alpha0 * (0.5 + 0.5 * precision) * (1.0 - 0.5 * g)).clamp(0.1, 0.9);
+        let lost = if range > 0.0 { ((self.lead - range) / range).clamp(0.0, 1.0) } else { 0.0 };
+        let period_max = period.0 + (span * (1.0 - 0.8 * caught_up) * precision * (1.0 - lost)).round() as u32;
+        let alpha = alpha0 * (1.0 - 0.5 * lost);
         Adapted { sigma, period_max, alpha, precision }
     }
 }
@@ -175,16 +185,17 @@ mod tests {
         let mut slow = measure(0.0, 0.01, 0);
         slow.lead = 0.0; // the tree at the user
         let (f, s) = (fast.adapt(s0, a0, period, range), slow.adapt(s0, a0, period, range));
-        assert!((f.sigma - 0.4 * s0).abs() < 1e-12 && (s.sigma - 2.0 * s0).abs() < 1e-12, "{f:?} {s:?}");
+        assert!((f.sigma - 0.7 * s0).abs() < 1e-12 && (s.sigma - 1.3 * s0).abs() < 1e-12, "{f:?} {s:?}");
         assert_eq!(f.period_max, 20);
         assert!(s.period_max < 7, "{s:?}");
         let mut shaky = measure(0.1, 0.01, 4);
         shaky.lead = 1.0;
         let sh = shaky.adapt(s0, a0, period, range);
-        assert!(sh.precision < 0.5 && sh.period_max < f.period_max && sh.alpha < f.alpha, "{sh:?} {f:?}");
-        // A user a whole range ahead of the tree gives Fa the lead.
+        assert!(sh.precision < 0.5 && sh.period_max < f.period_max && sh.alpha == f.alpha, "{sh:?} {f:?}");
+        // A user a whole range ahead of the tree gives Fa the lead; two ranges: the tree explores.
         let mut far = measure(0.0, 0.01, 0);
         far.lead = 10.0;
-        assert!(far.adapt(s0, a0, period, range).alpha < 0.3);
+        let lost = far.adapt(s0, a0, period, range);
+        assert!((lost.alpha - 0.25).abs() < 1e-12 && lost.period_max == 2, "{lost:?}");
     }
 }
