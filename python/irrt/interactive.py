@@ -5,8 +5,9 @@ runs natively; ``Session`` starts it in its own thread and every method
 here returns at once (none waits for the planner, none holds the GIL while
 touching shared state). Pseudo-forces (``fa``, ``fr``, ``fu``) are vectors
 in the space's metric tangent coordinates at ``q_user``: translation, then
-rotation scaled so lengths are C-space distances (SE(2): ``w·dθ``; SE(3):
-``w/2·ω``) — see ``crates/irrt-core/src/interactive/metric.rs``.
+rotation scaled by the robot's radius ``r`` so lengths are displacements of
+the robot's points (SE(2): ``r·dθ``; SE(3): ``r·ω``) — see
+``crates/irrt-core/src/interactive/metric.rs`` and docs/irrt.md.
 """
 
 from __future__ import annotations

@@ -2,9 +2,10 @@
 
 Devices work in poses (position + rotation); the planner in states and in
 *metric tangent vectors* (``crates/irrt-core/src/interactive/metric.rs``):
-translation, then the rotation scaled so a vector's length is its C-space
-distance — SE(2) ``(dx, dy, w·dθ)``, SE(3) ``(dx, dy, dz, (w/2)·ω)`` with ω
-the rotation vector in the body frame of the first state. ``Fu`` goes to the
+translation, then the rotation scaled by the robot's radius ``r`` so a
+vector's length is how far it moves the robot's points — SE(2)
+``(dx, dy, r·dθ)``, SE(3) ``(dx, dy, dz, r·ω)`` with ω the rotation vector in
+the body frame of the first state. ``Fu`` goes to the
 planner and ``Fa`` comes back in these coordinates, so the devices need the
 same ``log``/``retract`` as the native core; they are a few lines here, so
 the loop does not cross into native code for every device sample.
@@ -61,16 +62,20 @@ def wrap_angle(a: float) -> float:
 class Metric:
     """``log``/``retract`` in metric tangent coordinates and pose conversions for one problem.
 
-    The rotation scale is read off the native distance (``w`` for SE(2),
-    ``w/2`` for SE(3)), so it is the scene's rotation weight without a second
-    source of truth.
+    The rotation scale is the robot's radius (:attr:`Problem.robot_radius`),
+    as the native core's metric: a rotation counts as the displacement of the
+    robot's points. Without a robot it is read off the native distance
+    (``w`` for SE(2), ``w/2`` for SE(3)), so there is no second source of truth.
     """
 
     def __init__(self, problem: Problem) -> None:
         self.space = problem.space
         self.state_len = problem.state_len
         self.dimension = 3 if self.space == "se2" else 6
-        if self.space == "se2":
+        radius = problem.robot_radius
+        if radius is not None and radius > 0:
+            rot = float(radius)
+        elif self.space == "se2":
             rot = problem.native.distance(np.zeros(3), np.array([0.0, 0.0, 1.0]))
         else:
             a = np.array([0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0])
