@@ -37,11 +37,16 @@ coords = st.floats(-5, 5)
 @settings(max_examples=60, deadline=None)
 @given(coords, coords, angles, coords, coords, angles)
 def test_se2_log_length_is_the_native_distance(se2, x0, y0, t0, x1, y1, t1):
+    # The metric counts a rotation as the displacement of the robot's points
+    # (angle x robot radius, as the core's metric.rs); the native distance
+    # weighs it by the space's rotation weight w instead.
     m = Metric(se2)
     a, b = np.array([x0, y0, t0]), np.array([x1, y1, t1])
     v = m.log(a, b)
     trans, rot = float(np.linalg.norm(v[:2])), abs(v[2])
-    assert trans + rot == pytest.approx(se2.native.distance(a, b), abs=1e-9)
+    assert m.rotation_scale == se2.robot_radius
+    w = se2.native.distance(np.zeros(3), np.array([0.0, 0.0, 1.0]))
+    assert trans + rot * w / se2.robot_radius == pytest.approx(se2.native.distance(a, b), abs=1e-9)
     back = m.retract(a, v)
     assert se2.native.distance(back, b) < 1e-9
 
@@ -54,8 +59,11 @@ def test_se3_log_rotation_length_is_the_native_distance(se3, qa, qb):
     a = np.concatenate([[0.0, 0.0, 0.0], _quat(qa)])
     b = np.concatenate([[0.0, 0.0, 0.0], _quat(qb)])
     v = m.log(a, b)
+    # The native SO(3) distance is w/2 x the angle, the metric's r x the angle.
+    unit = se3.native.distance(np.array([0.0] * 6 + [1.0]), np.array([0.0] * 5 + [math.sin(0.25), math.cos(0.25)])) / 0.5
+    k = se3.robot_radius / unit
     # OMPL reports 0 when |qa . qb| > 1 - 1e-9, i.e. below an angle of acos(1 - 1e-9) = 4.47e-5
-    assert np.linalg.norm(v[3:]) == pytest.approx(se3.native.distance(a, b), abs=4.5e-5)
+    assert np.linalg.norm(v[3:]) == pytest.approx(k * se3.native.distance(a, b), abs=4.5e-5 * k)
     assert se3.native.distance(m.retract(a, v), b) < 1e-7
 
 
