@@ -14,6 +14,8 @@
 //!     solved if q_new connects to the goal freely          (10)
 //! ```
 //!
+//! Reading the user (step 1) and the adaptive mode live in `planner/user_input.rs`.
+//!
 //! `L_near` is kept exact incrementally: recomputed by a k-nearest query
 //! when the user moves, and updated with each new node otherwise. With
 //! `adaptive`, σ, the uniform-shot period and α come from the measured
@@ -28,15 +30,16 @@ use super::force::Forces;
 use super::labels::{com_weight, distance_label, extension_cost, relative, NodeStats};
 use super::metric::problem_metric_scale;
 use super::sampler::{SampleInput, Sampler, Shot};
-use super::simulated_user::UserClock;
 use super::user::{UserInput, UserSlot};
 use super::UserModel;
-use crate::error::{IrrtError, Result};
+use crate::error::Result;
 use crate::motion::MotionValidator;
 use crate::planner::{PlannerResult, Status, Termination, Tree, NO_PARENT};
 use crate::problem::Problem;
 use crate::rng::Rng;
 use crate::space::StateSpace;
+
+mod user_input;
 
 /// Where the planner reads the user from at each iteration.
 pub enum UserSource {
@@ -151,30 +154,6 @@ impl IrrtPlanner {
         };
         let k = self.live.sigma / self.res.sigma;
         self.stds = (0..d).map(|i| if i < first_rot { self.live.sigma } else { k * self.res.sigma_rotation }).collect();
-    }
-
-    /// Takes what the sampler needs from the user model the planner will
-    /// be stepped with (`path` samples around its predefined path); an
-    /// input error when the sampler needs a path and the user has none.
-    pub fn attach_user(&mut self, source: &UserSource) -> Result<()> {
-        let path = match source {
-            UserSource::Simulated(sim) => sim.predefined_path(),
-            _ => None,
-        };
-        match path {
-            Some(p) if !p.is_empty() => self.sampler.set_predefined_path(&self.problem.si.space, p),
-            _ if self.config.sampler.needs_predefined_path() => {
-                return Err(IrrtError::input(
-                    "sampler",
-                    format!(
-                    "'{}' samples around a predefined user path: give a simulated user with a path, or use 'path-live'",
-                    self.config.sampler.name()
-                ),
-                ))
-            }
-            _ => {}
-        }
-        Ok(())
     }
 
     fn add_node(&mut self, q: &[f64], parent: u32, class: ExtensionClass) -> u32 {
@@ -293,71 +272,6 @@ impl IrrtPlanner {
             (tree.state(id), w)
         });
         self.forces.update_fa(space, &self.scale, &u.q, neighbours, self.config.fa_gain, self.res.fa_saturation);
-    }
-
-    /// Reads the user from `source` (step 1) for clock time `t`.
-    fn read_user(&mut self, source: &mut UserSource, seen: &mut u64, t0: Instant) {
-        let space = &self.problem.si.space;
-        match source {
-            UserSource::None => {}
-            UserSource::Slot(slot) => {
-                if slot.check(self.iterations) == *seen {
-                    return;
-                }
-                // A copy per write (at most the device's rate), so a device
-                // re-sending a still pose does not redo the L_near query.
-                let before = self.user.as_ref().map(|u| u.q.clone());
-                let (v, stamp) = slot.read_if_newer(*seen, &mut self.user);
-                *seen = v;
-                // Iterations completed between the write and this read: 1
-                // when the write landed while an iteration ran.
-                self.user_latency = Some(self.iterations.saturating_sub(stamp));
-                if before.as_deref() != self.user.as_ref().map(|u| &u.q[..]) {
-                    self.user_moved = true;
-                    if let Some(u) = &self.user {
-                        self.sampler.record_user(space, &u.q, self.res.sigma);
-                    }
-                    self.measure_user();
-                }
-            }
-            UserSource::Simulated(sim) => {
-                let t = match sim.clock() {
-                    UserClock::Iterations => self.iterations as f64,
-                    UserClock::Seconds => t0.elapsed().as_secs_f64(),
-                };
-                let user = self.user.get_or_insert_with(|| UserInput { q: vec![], fu: vec![] });
-                sim.update(space, &self.scale, t, &self.forces.fa, user);
-                self.user_moved = true;
-                self.sampler.record_user(space, &user.q, self.res.sigma);
-                self.measure_user();
-            }
-        }
-    }
-
-    /// A resumed session's meter, and the parameters it gives.
-    pub(super) fn restore_meter(&mut self, meter: UserMeter) {
-        self.meter = meter;
-        if self.config.adaptive && self.meter.updates > 0 {
-            let period = (self.config.uniform_period_min, self.config.uniform_period_max);
-            self.live = self.meter.adapt(self.res.sigma, self.config.alpha, period, self.res.range);
-            self.set_stds();
-        }
-    }
-
-    /// The adaptive mode: measure the new `q_user`, set σ, the period and α.
-    fn measure_user(&mut self) {
-        if !self.config.adaptive {
-            return;
-        }
-        let Some(u) = &self.user else { return };
-        let si = &self.problem.si;
-        let penetrating = !si.is_collision_free(&u.q);
-        // The nearest of L_near (kept for Fa; one iteration old): no extra query.
-        let lead = self.l_near.first().map_or(0.0, |&(_, d)| d);
-        self.meter.update(&si.space, &self.scale, &u.q, self.iterations, penetrating, lead);
-        let period = (self.config.uniform_period_min, self.config.uniform_period_max);
-        self.live = self.meter.adapt(self.res.sigma, self.config.alpha, period, self.res.range);
-        self.set_stds();
     }
 
     /// Runs iterations until solved or `ptc` says stop; `on_step` sees each
