@@ -11,8 +11,8 @@ import pytest
 from irrt.cli import main
 from irrt.experiments.omplog import STATUS_NAMES, Experiment, PlannerRuns, render
 
-PLANNERS = "rrt,rrtconnect:range=4,irrt:sampler=mag,sigma=0.5,speed=0.02,path=user"
-NAMES = ["geometric_RRT", "geometric_RRTConnect[range=4.0]", "geometric_IRRT[sampler=mag,sigma=0.5,speed=0.02,path=user]"]
+PLANNERS = "rrt,rrtconnect:range=4,irrt:sampler=mag,sigma=0.1,speed=0.002,path=user"
+NAMES = ["geometric_RRT", "geometric_RRTConnect[range=4.0]", "geometric_IRRT[sampler=mag,sigma=0.1,speed=0.002,path=user]"]
 
 
 @pytest.fixture(scope="module")
@@ -54,11 +54,11 @@ def test_ompl_statistics_script_reads_back_every_run(log, tmp_path):
     assert [r["name"] for r in runs] == [n for n in NAMES for _ in range(3)]
     # Each run is the run `irrt plan` makes with the same seed (the log's values round-trip exactly).
     problem = irrt.Problem.load("analysis")
-    user = irrt.SimulatedUser(problem.user_paths["user"], speed=0.02)
+    user = irrt.SimulatedUser(problem.user_paths["user"], speed=0.002)
     planners = {
         NAMES[0]: {"planner": "rrt"},
         NAMES[1]: {"planner": "rrtconnect", "range": 4.0},
-        NAMES[2]: {"planner": irrt.IRRT(sampler="mag", sigma=0.5), "user": user},
+        NAMES[2]: {"planner": irrt.IRRT(sampler="mag", sigma=0.1), "user": user},
     }
     for i, run in enumerate(runs):
         kwargs = planners[run["name"]]
@@ -75,7 +75,7 @@ def test_ompl_statistics_script_reads_back_every_run(log, tmp_path):
             assert run["solution_length"] is None
         assert run["time"] > 0
         if run["name"] == NAMES[2]:
-            assert run["extensions_reached"] == result.extensions["reached"] and run["user_speed"] == 0.02
+            assert run["extensions_reached"] == result.extensions["reached"] and run["user_speed"] == 0.002
         else:
             assert run["extensions_reached"] is None
     # The views the script computes for Planner Arena's "best planner" pages exist.

@@ -54,7 +54,9 @@ def test_export_then_plan_and_validate_the_exported_cfg(tmp_path, capsys):
     cfg = tmp_path / "analysis.cfg"
     assert main(["validate", str(cfg), str(tmp_path / "analysis_user.path")]) == 0
     capsys.readouterr()
-    assert main(["plan", str(cfg), "--seed", "2", "--max-iterations", "200000", "--json"]) == 0
+    # Automatic planners do not get through this scene: a user walking the exported path (2000 iterations) guides I-RRT.
+    assert main(["plan", str(cfg), "--planner", "irrt", "--user-path", str(tmp_path / "analysis_user.path"),
+                 "--user-speed", "0.014", "--seed", "2", "--max-iterations", "20000", "--json"]) == 0  # fmt: skip
     assert json.loads(capsys.readouterr().out)["solved"]
 
 

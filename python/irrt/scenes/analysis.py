@@ -1,17 +1,49 @@
 """`analysis`: the environment of the paper's §VII experiments (Fig. 8), SE(2).
 
-A 20 x 20 plane: a free region (x < 12), a 3-thick wall with one narrow
-passage (0.7 wide, 3 long) and the goal just behind it. The robot is a
-1.2 x 0.5 block: 0.1 of clearance on each side in the passage, where it
-can turn by at most ~10 degrees. The simulated user path ``user`` (also
-shipped as ``success``) crosses the free region in a smooth curve, lines up
-with the passage, goes through it and ends on the goal.
+A 20 x 20 plane: a free region, then a walled channel to a closed goal room.
+The robot is a 1.2 x 0.5 block (half-diagonal 0.65)::
 
-The scale is chosen for the §VII sampling widths: with the robot about one
-unit long, sigma = 0.1 keeps samples within the robot's own footprint of the
-user (tight tracking), 0.5 and 1.0 cover the passage's surroundings, and
-sigma = 5.0 spreads them over most of the 20 x 20 plane and all angles
-(almost uniform). OMPL's default resolution (1 %) and weights apply.
+    y 16               +-----+
+                       |room |    goal (17, 14.5, 90 deg); walls 1 thick
+      13               +-+ +-+
+                           |      corridors 0.56 wide
+     9.5           C2======C3     chambers: discs of radius 0.68
+                   ||
+       4   mouth===C1             start (2, 3, 0) in the free region
+              11   13      17   x
+
+* Corridors leave 0.03 each side of the block; it cannot turn in them by
+  0.06 rad. Chambers C1 (13, 4), C2 (13, 9.5), C3 (17, 9.5) are 0.03 wider
+  than the half-diagonal, entered along one axis and left along the other:
+  the block turns by 90 degrees in place, its centre mid-turn within ~0.04
+  of the chamber's centre in most directions (tests/test_scene_analysis.py).
+* The walls are 1 thick, with the free region on their other side.
+
+Why automatic planning fails: while the block turns, its centre must stay
+in about 0.01 of area around a chamber's centre, so a chamber's turn is
+~6e-6 of the C-space (one uniform sample in ~170k); samples near the
+channel are nearer the tree outside the walls than the tree inside, which
+is then rarely extended; and a corridor is followed only by extensions
+aimed down its axis to within 0.03 and 0.05 rad.
+RRT, RRT-Connect and I-RRT without a user (whose extensions keep their free
+part, so it creeps) solve 0 of 10 seeds in 30 s on a loaded 2-core machine;
+in 30 s the no-user I-RRT gets through C1 and half-way to C2. A solid
+fill instead of 1-thick walls gave the inner tree all of the fill's samples:
+that I-RRT got through in 5-17 s. Walls 0.3 thick, the other way, also
+starved a user-guided tree at sigma = 0.5.
+
+Guided, by a simulated user walking ``user`` (also ``success``: the
+corridors' axes, a turn in place on each chamber's centre, 27.9 long), over
+seeds 1-10: MAG with sigma = 0.1 and a user taking 20000 iterations solves
+10/10, median 16.4k iterations (0.63 s); the default I-RRT with a user
+taking 2000 iterations 10/10, 1.6k (0.04 s), and 20000 iterations 10/10,
+16.3k (0.74 s). The tree keeps up with the user: the goal bias connects it
+as soon as the user enters the room, 82 % of the way.
+
+Scaled for the §VII widths: sigma = 0.1 keeps samples within the block's
+size of the user (4 % land where it can turn), 0.5 follows a slow user but
+loses a fast one, 1.0 and 5.0 (almost uniform) spread them too wide to get
+through. OMPL's default resolution (1 %) and weights apply.
 """
 
 from __future__ import annotations
@@ -21,42 +53,117 @@ import math
 import numpy as np
 
 from irrt.scene.model import Scene
-from irrt.scene.parts import box_part
-from irrt.scenes.common import ROBOT_Z, densify_se2, frame, wall
+from irrt.scene.parts import Part, box_part, extrusion_part
+from irrt.scenes.common import ROBOT_Z, WALL_Z, densify_se2, frame
 
-DESCRIPTION = "free region then a narrow passage, with the simulated user path of the §VII experiments (Fig. 8)"
+DESCRIPTION = "free region then three turning chambers in series, with the simulated user path of the §VII experiments (Fig. 8)"
 
 SIZE = 20.0
 BLOCK = (1.2, 0.5)
-WALL_X = (12.0, 15.0)
-PASSAGE_Y = 10.0  #: centre line of the passage
-PASSAGE = 0.7
+HALF_DIAGONAL = 0.5 * math.hypot(*BLOCK)  #: 0.65: the radius the block sweeps turning in place
+ENTRY_X, ENTRY_Y = 11.0, 4.0  #: the channel's mouth and the entry corridor's centre line
+#: Chamber centres, in order: reached along x, left along y, reached along y, left along x, ...
+CHAMBERS = ((13.0, 4.0), (13.0, 9.5), (17.0, 9.5))
+ROOM_Y = 13.0  #: floor of the goal room
+ROOM = (3.0, 3.0)  #: the goal room's inner size
+WALL = 1.0  #: thickness of the channel's and room's wall
+CORRIDOR_CLEARANCE = 0.03  #: each side of the block in a corridor
+CHAMBER_CLEARANCE = 0.03  #: free disc radius minus the half-diagonal
 START = (2.0, 3.0, 0.0)
-GOAL = (17.5, 13.0, math.pi / 2)
+ARC_STEP = 2.0 * math.pi / 128  #: the chambers' polygon edges span at most this angle
 
 
-def user_waypoints() -> list[tuple[float, float, float]]:
-    """A smooth approach across the free region, the passage on its centre line, then the goal."""
-    ts = np.linspace(0.0, 1.0, 17)
-    # x = 2 + 8 t, y = 3 + 7 sin(pi t / 2), heading along the curve (turning on the spot at the start).
-    arc = [(2.0 + 8.0 * t, 3.0 + 7.0 * math.sin(0.5 * math.pi * t), math.atan2(3.5 * math.pi * math.cos(0.5 * math.pi * t), 8.0))
-           for t in ts]  # fmt: skip
-    return [START] + arc + [(11.0, PASSAGE_Y, 0.0), (16.0, PASSAGE_Y, 0.0), (17.5, 11.0, math.pi / 2), GOAL]
+def _arc(c: np.ndarray, r: float, a0: float, a1: float, clockwise: bool) -> list[tuple[float, float]]:
+    """Points from angle a0 to a1 (both included) on the circle of radius ``r``, at most ARC_STEP apart."""
+    span = (a0 - a1) % (2 * math.pi) if clockwise else (a1 - a0) % (2 * math.pi)
+    n = max(1, math.ceil(span / ARC_STEP))
+    s = -1.0 if clockwise else 1.0
+    return [(float(c[0] + r * math.cos(a0 + s * span * i / n)), float(c[1] + r * math.sin(a0 + s * span * i / n)))
+            for i in range(n + 1)]  # fmt: skip
 
 
-def scene() -> Scene:
-    h = PASSAGE / 2.0
-    user = densify_se2(user_waypoints(), 0.05, 0.02)
+def _chunks(chambers: np.ndarray, h: float, rv: float, grow: float) -> list[list[tuple[float, float]]]:
+    """The channel's and room's outline grown by ``grow``, as runs of points (straight, arc, straight, ..., room,
+    then the other side): the inner and outer outlines have the same runs, so wall pieces pair them up."""
+    h, rv = h + grow, rv + grow
+    d = math.asin(h / rv)  # a corridor's edge (offset h from its axis) meets the circle d off the axis
+    arcs: tuple[list, list] = ([], [])  # per chamber, the arc on the left and on the right of the way in
+    for i, c in enumerate(chambers):
+        # Even chambers are reached along x and left upwards, odd ones reached upwards and left along x.
+        turn_left = i % 2 == 0
+        phi_in, phi_out = (math.pi, math.pi / 2) if turn_left else (1.5 * math.pi, 0.0)
+        pair = [_arc(c, rv, phi_in - d, phi_out + d, clockwise=True), _arc(c, rv, phi_in + d, phi_out - d, clockwise=False)]
+        if d >= math.pi / 4:  # grown this far, the inner side's corridor edges cross before the circle
+            pair[0 if turn_left else 1] = [(float(c[0] - h), float(c[1] + h)) if turn_left else (float(c[0] + h), float(c[1] - h))]
+        arcs[0].append(pair[0])
+        arcs[1].append(pair[1])
+    x = float(chambers[-1][0])
+    (x0, y0), (x1, y1) = room(chambers)
+    x0, y0, x1, y1 = x0 - grow, y0 - grow, x1 + grow, y1 + grow
+    out: list[list[tuple[float, float]]] = []
+    for side, (mouth, floor) in zip(arcs, (((ENTRY_X, ENTRY_Y + h), (x - h, y0)), ((ENTRY_X, ENTRY_Y - h), (x + h, y0)))):
+        ends = [mouth] + [q for arc in side for q in (arc[0], arc[-1])] + [floor]
+        for k, arc in enumerate(side):
+            out += [[ends[2 * k], ends[2 * k + 1]], arc]  # the corridor up to the chamber, then its arc
+        out.append([ends[-2], ends[-1]])
+    return out + [[(x - h, y0), (x0, y0), (x0, y1), (x1, y1), (x1, y0), (x + h, y0)]]
+
+
+def _split(inner: list, outer: list, most: int = 8) -> list[tuple[list, list]]:
+    """Both runs cut into the same number of pieces of at most ``most`` inner edges (cheap to triangulate)."""
+    m = 1 if len(outer) == 1 else max(1, math.ceil((len(inner) - 1) / most))
+    cut = lambda run, k: round(k * (len(run) - 1) / m)  # noqa: E731
+    return [(inner[cut(inner, k):cut(inner, k + 1) + 1], outer[cut(outer, k):cut(outer, k + 1) + 1] if m > 1 else outer)
+            for k in range(m)]  # fmt: skip
+
+
+def walls(corridor_clearance: float = CORRIDOR_CLEARANCE, chamber_clearance: float = CHAMBER_CLEARANCE,
+          chambers: tuple[tuple[float, float], ...] = CHAMBERS, thickness: float = WALL) -> list[Part]:  # fmt: skip
+    """The frame and a wall ``thickness`` thick around the channel and the room, open at the entry, in pieces."""
+    if len(chambers) % 2 == 0:
+        raise ValueError("the channel leaves its last chamber upwards, into the room: needs an odd number of chambers")
+    c = np.asarray(chambers, dtype=np.float64)
+    h = 0.5 * BLOCK[1] + corridor_clearance
+    # Inner vertices at rv, so that every chord stays at least the free radius from the centre.
+    rv = (HALF_DIAGONAL + chamber_clearance) / math.cos(0.5 * ARC_STEP)
+    pieces = [p for i, o in zip(_chunks(c, h, rv, 0.0), _chunks(c, h, rv, thickness)) for p in _split(i, o)]
+    return frame(SIZE, SIZE) + [extrusion_part(i + o[::-1], WALL_Z, name="channel wall") for i, o in pieces]
+
+
+def room(chambers: tuple[tuple[float, float], ...] = CHAMBERS) -> tuple[tuple[float, float], tuple[float, float]]:
+    """The goal room (lower-left, upper-right corners), centred above the last chamber."""
+    x = chambers[-1][0]
+    return (x - 0.5 * ROOM[0], ROOM_Y), (x + 0.5 * ROOM[0], ROOM_Y + ROOM[1])
+
+
+def goal(chambers: tuple[tuple[float, float], ...] = CHAMBERS) -> tuple[float, float, float]:
+    """The room's centre, pointing up (the way the channel enters it)."""
+    return (chambers[-1][0], ROOM_Y + 0.5 * ROOM[1], math.pi / 2)
+
+
+def user_waypoints(chambers: tuple[tuple[float, float], ...] = CHAMBERS) -> list[tuple[float, float, float]]:
+    """Across the free region to the entry, then each corridor's centre line, turning on each chamber's centre."""
+    out = [START, (ENTRY_X - 1.0, ENTRY_Y, 0.0)]
+    for i, (x, y) in enumerate(chambers):
+        a0, a1 = (0.0, math.pi / 2) if i % 2 == 0 else (math.pi / 2, 0.0)
+        out += [(x, y, a0), (x, y, a1)]
+    return out + [goal(chambers)]
+
+
+def scene(*, corridor_clearance: float = CORRIDOR_CLEARANCE, chamber_clearance: float = CHAMBER_CLEARANCE,
+          chambers: tuple[tuple[float, float], ...] = CHAMBERS, thickness: float = WALL) -> Scene:  # fmt: skip
+    """The scene; the keywords vary the design for tests (the user path follows ``chambers``)."""
+    # Dense on purpose: each move is below irrt's validation step, so validating the path checks its states.
+    user = densify_se2(user_waypoints(chambers), 0.05, 0.02)
     return Scene(
         name="analysis",
         space="se2",
         bounds_low=(0.0, 0.0),
         bounds_high=(SIZE, SIZE),
         start=np.array(START),
-        goal=np.array(GOAL),
+        goal=np.array(goal(chambers)),
         robot=[box_part((-BLOCK[0] / 2, -BLOCK[1] / 2, ROBOT_Z[0]), (BLOCK[0] / 2, BLOCK[1] / 2, ROBOT_Z[1]), "block")],
-        obstacles=frame(SIZE, SIZE)
-        + [wall(WALL_X[0], 0.0, WALL_X[1], PASSAGE_Y - h, "wall"), wall(WALL_X[0], PASSAGE_Y + h, WALL_X[1], SIZE, "wall")],
+        obstacles=walls(corridor_clearance, chamber_clearance, chambers, thickness),
         user_paths={"user": user, "success": user.copy()},
         description=DESCRIPTION,
         source="builtin:analysis",
