@@ -72,8 +72,8 @@ def test_each_chamber_barely_fits_the_turning_block(problem):
 def test_corridors_leave_0_03_each_side_and_no_room_to_turn(problem):
     h = 0.5 * ana.BLOCK[1] + ana.CORRIDOR_CLEARANCE
     assert h - 0.5 * ana.BLOCK[1] == pytest.approx(0.03)
-    (x1, y1), (x2, y2) = ana.CHAMBERS[0], ana.CHAMBERS[1]
-    middles = [(0.5 * (ana.ENTRY_X + x1), ana.ENTRY_Y, 0.0), (x1, 0.5 * (y1 + y2), np.pi / 2)]
+    (x1, y1), (x2, y2), (x3, _) = ana.CHAMBERS
+    middles = [(x1, 0.5 * (y1 + y2), np.pi / 2), (0.5 * (x2 + x3), y2, 0.0)]
     for x, y, a in middles:
         across = np.array([0.0, 1.0]) if a == 0.0 else np.array([1.0, 0.0])
         for off, free in ((0.025, True), (0.035, False)):

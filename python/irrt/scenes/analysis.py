@@ -3,47 +3,51 @@
 A 20 x 20 plane: a free region, then a walled channel to a closed goal room.
 The robot is a 1.2 x 0.5 block (half-diagonal 0.65)::
 
-    y 16               +-----+
-                       |room |    goal (17, 14.5, 90 deg); walls 1 thick
-      13               +-+ +-+
-                           |      corridors 0.56 wide
-     9.5           C2======C3     chambers: discs of radius 0.68
-                   ||
-       4   mouth===C1             start (2, 3, 0) in the free region
-              11   13      17   x
+    y 17.5                 +-----+
+                           |room |   goal (16, 16, 90 deg), inside 3 x 3
+    14.5                   +-+ +-+
+      11           C2========C3      chambers: discs of radius 0.68
+                   ||                corridors: 0.56 wide
+                   ||                walls: 0.6 thick
+       3   mouth===C1                start (2, 6, 0) in the free region
+           9       11        16   x
 
 * Corridors leave 0.03 each side of the block; it cannot turn in them by
-  0.06 rad. Chambers C1 (13, 4), C2 (13, 9.5), C3 (17, 9.5) are 0.03 wider
+  0.06 rad. Chambers C1 (11, 3), C2 (11, 11), C3 (16, 11) are 0.03 wider
   than the half-diagonal, entered along one axis and left along the other:
   the block turns by 90 degrees in place, its centre mid-turn within ~0.04
   of the chamber's centre in most directions (tests/test_scene_analysis.py).
-* The walls are 1 thick, with the free region on their other side.
+* The free region is on the walls' other side.
 
 Why automatic planning fails: while the block turns, its centre must stay
 in about 0.01 of area around a chamber's centre, so a chamber's turn is
 ~6e-6 of the C-space (one uniform sample in ~170k); samples near the
 channel are nearer the tree outside the walls than the tree inside, which
 is then rarely extended; and a corridor is followed only by extensions
-aimed down its axis to within 0.03 and 0.05 rad.
-RRT, RRT-Connect and I-RRT without a user (whose extensions keep their free
-part, so it creeps) solve 0 of 10 seeds in 30 s on a loaded 2-core machine;
-in 30 s the no-user I-RRT gets through C1 and half-way to C2. A solid
-fill instead of 1-thick walls gave the inner tree all of the fill's samples:
-that I-RRT got through in 5-17 s. Walls 0.3 thick, the other way, also
-starved a user-guided tree at sigma = 0.5.
+aimed down its axis to within 0.03 and 0.05 rad. RRT, RRT-Connect and
+I-RRT without a user (whose extensions keep their free part, so it creeps)
+solve 0 of 10 seeds in 30 s (1.2M-1.9M iterations each, 2-core machine);
+in 1.6M iterations the no-user I-RRT gets through C1 and a quarter to
+three fifths of the way up the corridor to C2 (seeds 1, 2).
+Earlier designs, for the record: a solid fill around the channel gave the
+inner tree all of the fill's samples (no-user I-RRT through in 5-17 s);
+walls 1 thick and corridors 4.1 and 2.6 long, 4/10 within 30 s on a
+lightly loaded machine (1.3M-1.6M iterations); walls 0.3 thick were
+harder still, but for a tree guided at sigma = 0.5 too.
 
 Guided, by a simulated user walking ``user`` (also ``success``: the
-corridors' axes, a turn in place on each chamber's centre, 27.9 long), over
+corridors' axes, a turn in place on each chamber's centre, 30.1 long), over
 seeds 1-10: MAG with sigma = 0.1 and a user taking 20000 iterations solves
-10/10, median 16.4k iterations (0.63 s); the default I-RRT with a user
-taking 2000 iterations 10/10, 1.6k (0.04 s), and 20000 iterations 10/10,
-16.3k (0.74 s). The tree keeps up with the user: the goal bias connects it
-as soon as the user enters the room, 82 % of the way.
+10/10, median 16.6k iterations (0.45 s); the default I-RRT with a user
+taking 2000 iterations 10/10, 1.7k (0.02 s), and 20000 iterations 10/10,
+16.6k (0.27 s). The tree keeps up with the user: the goal bias connects it
+once the user is in the room's doorway, 83 % of the way.
 
 Scaled for the §VII widths: sigma = 0.1 keeps samples within the block's
-size of the user (4 % land where it can turn), 0.5 follows a slow user but
-loses a fast one, 1.0 and 5.0 (almost uniform) spread them too wide to get
-through. OMPL's default resolution (1 %) and weights apply.
+size of the user (4 % land where it can turn), 0.5 follows a user taking
+60k iterations (2/3 seeds) but not one taking 12k, 1.0 and 5.0 (almost
+uniform) spread them too wide to get through. OMPL's default resolution
+(1 %) and weights apply.
 """
 
 from __future__ import annotations
@@ -56,20 +60,20 @@ from irrt.scene.model import Scene
 from irrt.scene.parts import Part, box_part, extrusion_part
 from irrt.scenes.common import ROBOT_Z, WALL_Z, densify_se2, frame
 
-DESCRIPTION = "free region then three turning chambers in series, with the simulated user path of the §VII experiments (Fig. 8)"
+DESCRIPTION = "free region, then a channel with three tight turning chambers; the §VII user path (Fig. 8)"
 
 SIZE = 20.0
 BLOCK = (1.2, 0.5)
 HALF_DIAGONAL = 0.5 * math.hypot(*BLOCK)  #: 0.65: the radius the block sweeps turning in place
-ENTRY_X, ENTRY_Y = 11.0, 4.0  #: the channel's mouth and the entry corridor's centre line
+ENTRY_X, ENTRY_Y = 9.0, 3.0  #: the channel's mouth and the entry corridor's centre line
 #: Chamber centres, in order: reached along x, left along y, reached along y, left along x, ...
-CHAMBERS = ((13.0, 4.0), (13.0, 9.5), (17.0, 9.5))
-ROOM_Y = 13.0  #: floor of the goal room
+CHAMBERS = ((11.0, 3.0), (11.0, 11.0), (16.0, 11.0))
+ROOM_Y = 14.5  #: floor of the goal room
 ROOM = (3.0, 3.0)  #: the goal room's inner size
-WALL = 1.0  #: thickness of the channel's and room's wall
+WALL = 0.6  #: thickness of the channel's and room's wall
 CORRIDOR_CLEARANCE = 0.03  #: each side of the block in a corridor
 CHAMBER_CLEARANCE = 0.03  #: free disc radius minus the half-diagonal
-START = (2.0, 3.0, 0.0)
+START = (2.0, 6.0, 0.0)
 ARC_STEP = 2.0 * math.pi / 128  #: the chambers' polygon edges span at most this angle
 
 
@@ -83,8 +87,8 @@ def _arc(c: np.ndarray, r: float, a0: float, a1: float, clockwise: bool) -> list
 
 
 def _chunks(chambers: np.ndarray, h: float, rv: float, grow: float) -> list[list[tuple[float, float]]]:
-    """The channel's and room's outline grown by ``grow``, as runs of points (straight, arc, straight, ..., room,
-    then the other side): the inner and outer outlines have the same runs, so wall pieces pair them up."""
+    """The channel's and room's outline grown by ``grow``, as runs of points: per side, straight, arc, straight,
+    ..., then the room. Inner and outer outlines have the same runs, so the wall's pieces pair them up."""
     h, rv = h + grow, rv + grow
     d = math.asin(h / rv)  # a corridor's edge (offset h from its axis) meets the circle d off the axis
     arcs: tuple[list, list] = ([], [])  # per chamber, the arc on the left and on the right of the way in
@@ -92,16 +96,21 @@ def _chunks(chambers: np.ndarray, h: float, rv: float, grow: float) -> list[list
         # Even chambers are reached along x and left upwards, odd ones reached upwards and left along x.
         turn_left = i % 2 == 0
         phi_in, phi_out = (math.pi, math.pi / 2) if turn_left else (1.5 * math.pi, 0.0)
-        pair = [_arc(c, rv, phi_in - d, phi_out + d, clockwise=True), _arc(c, rv, phi_in + d, phi_out - d, clockwise=False)]
+        left = _arc(c, rv, phi_in - d, phi_out + d, clockwise=True)
+        right = _arc(c, rv, phi_in + d, phi_out - d, clockwise=False)
         if d >= math.pi / 4:  # grown this far, the inner side's corridor edges cross before the circle
-            pair[0 if turn_left else 1] = [(float(c[0] - h), float(c[1] + h)) if turn_left else (float(c[0] + h), float(c[1] - h))]
-        arcs[0].append(pair[0])
-        arcs[1].append(pair[1])
+            if turn_left:
+                left = [(float(c[0] - h), float(c[1] + h))]
+            else:
+                right = [(float(c[0] + h), float(c[1] - h))]
+        arcs[0].append(left)
+        arcs[1].append(right)
     x = float(chambers[-1][0])
     (x0, y0), (x1, y1) = room(chambers)
     x0, y0, x1, y1 = x0 - grow, y0 - grow, x1 + grow, y1 + grow
     out: list[list[tuple[float, float]]] = []
-    for side, (mouth, floor) in zip(arcs, (((ENTRY_X, ENTRY_Y + h), (x - h, y0)), ((ENTRY_X, ENTRY_Y - h), (x + h, y0)))):
+    for side, sign in zip(arcs, (1.0, -1.0)):
+        mouth, floor = (ENTRY_X, ENTRY_Y + sign * h), (x - sign * h, y0)
         ends = [mouth] + [q for arc in side for q in (arc[0], arc[-1])] + [floor]
         for k, arc in enumerate(side):
             out += [[ends[2 * k], ends[2 * k + 1]], arc]  # the corridor up to the chamber, then its arc
@@ -112,9 +121,11 @@ def _chunks(chambers: np.ndarray, h: float, rv: float, grow: float) -> list[list
 def _split(inner: list, outer: list, most: int = 8) -> list[tuple[list, list]]:
     """Both runs cut into the same number of pieces of at most ``most`` inner edges (cheap to triangulate)."""
     m = 1 if len(outer) == 1 else max(1, math.ceil((len(inner) - 1) / most))
-    cut = lambda run, k: round(k * (len(run) - 1) / m)  # noqa: E731
-    return [(inner[cut(inner, k):cut(inner, k + 1) + 1], outer[cut(outer, k):cut(outer, k + 1) + 1] if m > 1 else outer)
-            for k in range(m)]  # fmt: skip
+
+    def part(run: list, k: int) -> list:
+        return run[round(k * (len(run) - 1) / m) : round((k + 1) * (len(run) - 1) / m) + 1]
+
+    return [(part(inner, k), part(outer, k)) for k in range(m)]
 
 
 def walls(corridor_clearance: float = CORRIDOR_CLEARANCE, chamber_clearance: float = CHAMBER_CLEARANCE,
