@@ -25,8 +25,11 @@ DEFAULT_SAMPLERS = (*PAPER_SAMPLERS, "irrt")
 #: Fig. 9's standard deviations (scene units; the `analysis` scene is scaled for them).
 DEFAULT_SIGMAS = (0.1, 0.5, 1.0, 5.0)
 #: C-space distance per planner iteration (the paper's step ε). On the
-#: `analysis` scene (user path ≈ 22.5 long) the slowest user needs ~900k
-#: iterations to reach the goal and the fastest ~9k.
+#: `analysis` scene (user path 30.1 long) the users reach the goal after
+#: 1.2M, 301k, 60k and 12k iterations. The slowest needs 2.5-4x what a 10 s
+#: run makes on this 2-core machine (290k-475k at light load), so those
+#: runs hit a 10 s limit; at 900 s MAG still gets there (~250 s). The
+#: fastest is still followed at σ = 0.1 (every sampler solves, ~10k).
 DEFAULT_SPEEDS = (2.5e-5, 1e-4, 5e-4, 2.5e-3)
 DEFAULT_RUNS = 50
 DEFAULT_TIME_LIMIT = 900.0
