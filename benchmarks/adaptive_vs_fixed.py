@@ -44,7 +44,12 @@ def cell(runs: list[float | None], budget: int) -> str:
     m = median_censored(runs, float(budget))
     return f"{solved_count(runs)}/{len(runs)} " + (f"{m:.0f}" if m is not None else f">{budget}")
 
-USERS = {"fast+precise": (1000.0, 0.005), "slow+precise": (10000.0, 0.005), "fast+imprecise": (1000.0, 0.05)}
+
+USERS = {
+    "fast+precise": (1000.0, 0.005),
+    "slow+precise": (10000.0, 0.005),
+    "fast+imprecise": (1000.0, 0.05),
+}
 SIGMAS = (0.02, 0.05, 0.2)
 PERIODS = (20, 5)
 
@@ -62,14 +67,18 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--runs", type=int, default=10)
     ap.add_argument("--max-iterations", type=int, default=300_000)
-    ap.add_argument("--problems", nargs="+", default=["labyrinth", "3D/Twistycool.cfg", "3D/bugtrap.cfg"])
+    ap.add_argument(
+        "--problems", nargs="+", default=["labyrinth", "3D/Twistycool.cfg", "3D/bugtrap.cfg"]
+    )
     ap.add_argument("--out", help="write every run to this JSON file")
     args = ap.parse_args()
     require_omplapp()
     L = args.max_iterations
     store = RunStore(float(L))
     tmp = tempfile.TemporaryDirectory()
-    print(f"{args.runs} seeds, {L} iterations each; cells: solved/runs and censored median iterations")
+    print(
+        f"{args.runs} seeds, {L} iterations each; cells: solved/runs and censored median iterations"
+    )
     for rel in args.problems:
         case = load_case(rel, tmp.name)
         if case.path is None:
@@ -77,7 +86,11 @@ def main() -> None:
             continue
         configs = settings(robot_size(case.problem))
         print(f"\n{case.name} (robot size {robot_size(case.problem):.3g})")
-        print(f"{'user':<15} " + " ".join(f"{k:>15}" for k in configs) + f" {'best fixed':>12} {'ad/best':>8} {'ad/def':>7}")
+        print(
+            f"{'user':<15} "
+            + " ".join(f"{k:>15}" for k in configs)
+            + f" {'best fixed':>12} {'ad/best':>8} {'ad/def':>7}"
+        )
         for name, (traverse, jitter) in USERS.items():
             user = simulated_user(case, traverse, "iterations", jitter, None)
             medians, cells = {}, []
@@ -86,7 +99,18 @@ def main() -> None:
                 for seed in range(1, args.runs + 1):
                     r = irrt.plan(case.problem, cfg, user=user, seed=seed, max_iterations=L)
                     check_solution(case, r, f"{label} seed {seed}")
-                    store.add(Run("irrt", f"irrt {label} {name}", case.rel, seed, r.solved, float(r.iterations), r.checks, {}))
+                    store.add(
+                        Run(
+                            "irrt",
+                            f"irrt {label} {name}",
+                            case.rel,
+                            seed,
+                            r.solved,
+                            float(r.iterations),
+                            r.checks,
+                            {},
+                        )
+                    )
                     times.append(float(r.iterations) if r.solved else None)
                 store.write(args.out)
                 medians[label] = median_censored(times, L)
@@ -95,8 +119,13 @@ def main() -> None:
             best = min(fixed, key=lambda k: fixed[k]) if fixed else None
             ad = medians["adaptive"]
             to_best = f"{ad / fixed[best]:.2f}" if best and ad is not None else "-"
-            to_def = f"{ad / medians['default']:.2f}" if ad is not None and medians["default"] else "-"
-            print(f"{name:<15} " + " ".join(cells) + f" {best or '-':>12} {to_best:>8} {to_def:>7}", flush=True)
+            to_def = (
+                f"{ad / medians['default']:.2f}" if ad is not None and medians["default"] else "-"
+            )
+            print(
+                f"{name:<15} " + " ".join(cells) + f" {best or '-':>12} {to_best:>8} {to_def:>7}",
+                flush=True,
+            )
 
 
 if __name__ == "__main__":

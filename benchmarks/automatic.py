@@ -44,7 +44,9 @@ NAMES = {
 class Run:
     tool: str  # "irrt" or "peer"
     planner: str  # rrt, rrtconnect, irrt-nouser, irrt-guided, or a peer planner
-    problem: str  # as given on the command line: a .cfg relative to the shared folder, or a scene name
+    problem: (
+        str  # as given on the command line: a .cfg relative to the shared folder, or a scene name
+    )
     seed: int
     solved: bool
     time_s: float
@@ -79,9 +81,9 @@ class RunStore:
         self.runs: dict[tuple, Run] = {}
         for f in files:
             saved = json.loads(Path(f).read_text())
-            assert saved["time_limit"] == time_limit, (
-                f"{f} was run with a {saved['time_limit']} s limit, not {time_limit}"
-            )
+            assert (
+                saved["time_limit"] == time_limit
+            ), f"{f} was run with a {saved['time_limit']} s limit, not {time_limit}"
             for r in _saved_runs(saved["runs"]):
                 self.runs[r.key()] = r
 
@@ -93,9 +95,7 @@ class RunStore:
         seed: int,
         config: dict | None = None,
     ) -> Run | None:
-        return self.runs.get(
-            Run(tool, planner, problem, seed, False, 0.0, 0, config or {}).key()
-        )
+        return self.runs.get(Run(tool, planner, problem, seed, False, 0.0, 0, config or {}).key())
 
     def add(self, run: Run) -> Run:
         self.runs[run.key()] = run
@@ -111,9 +111,7 @@ class RunStore:
                     indent=0,
                 )
             )
-            tmp.replace(
-                path
-            )  # a run stopped while writing keeps the previous file whole
+            tmp.replace(path)  # a run stopped while writing keeps the previous file whole
 
 
 def _saved_runs(runs: list | dict) -> list[Run]:
@@ -164,11 +162,7 @@ class Automatic:
 def run_cell(times: list[float | None], limit: float, screened: bool = False) -> str:
     """`solved/runs median`: the censored median, `>x` a lower bound when half or more are unsolved."""
     ok = f"{solved_count(times)}/{len(times)}"
-    return (
-        f"{ok} screened"
-        if screened
-        else f"{ok} {fmt_bound(censored_bound(times, limit))}"
-    )
+    return f"{ok} screened" if screened else f"{ok} {fmt_bound(censored_bound(times, limit))}"
 
 
 def run_automatic(
@@ -185,11 +179,7 @@ def run_automatic(
 
     `cfg_irrt` None skips the no-user I-RRT. Every new run is added to `store`
     (written to `out` after each seed)."""
-    planners = [
-        ("irrt", p)
-        for p in IRRT_AUTOMATIC
-        if p != "irrt-nouser" or cfg_irrt is not None
-    ]
+    planners = [("irrt", p) for p in IRRT_AUTOMATIC if p != "irrt-nouser" or cfg_irrt is not None]
     planners += [("peer", p) for p in PEER_PLANNERS] if have_peer else []
     times: dict[tuple[str, str], list[float | None]] = {p: [] for p in planners}
     screened: set[tuple[str, str]] = set()
@@ -201,9 +191,7 @@ def run_automatic(
             config = irrt_config_dict(cfg_irrt) if planner == "irrt-nouser" else {}
             run = store.get(case.rel, tool, planner, seed, config)
             if run is None:
-                run = store.add(
-                    _execute(case, tool, planner, seed, limit, cfg_irrt, config)
-                )
+                run = store.add(_execute(case, tool, planner, seed, limit, cfg_irrt, config))
                 if progress:
                     print(
                         f"# {case.name} seed {seed} {planner_label(tool, planner)}: "
@@ -213,9 +201,7 @@ def run_automatic(
                     )
             times[tool, planner].append(run.time_s if run.solved else None)
         if seed == screen and screen < runs:
-            screened = {
-                p for p in planners if p[0] == "peer" and solved_count(times[p]) == 0
-            }
+            screened = {p for p in planners if p[0] == "peer" and solved_count(times[p]) == 0}
         store.write(out)
     return Automatic(times, screened, limit)
 
@@ -246,9 +232,7 @@ def check_solution(case, result, what: str) -> None:
     """A solved irrt result's path must pass `validate_path` (the problem's own check)."""
     if result.solved:
         check = case.problem.validate_path(result.path)
-        assert check.valid, (
-            f"{case.name} {what}: reported path invalid: {check.describe()}"
-        )
+        assert check.valid, f"{case.name} {what}: reported path invalid: {check.describe()}"
 
 
 def print_automatic_head(have_peer: bool, nouser: bool) -> list[tuple[str, str]]:
@@ -262,9 +246,7 @@ def print_automatic_head(have_peer: bool, nouser: bool) -> list[tuple[str, str]]
     return cols
 
 
-def print_automatic_row(
-    name: str, auto: Automatic, cols: list[tuple[str, str]]
-) -> None:
+def print_automatic_row(name: str, auto: Automatic, cols: list[tuple[str, str]]) -> None:
     best = auto.best()
     cells = " ".join(f"{auto.cell(p) if p in auto.times else '-':>13}" for p in cols)
     print(f"{name:<12} {cells}  {planner_label(*best) if best else '-'}", flush=True)

@@ -46,7 +46,9 @@ def rod_axis(robot_vertices: np.ndarray) -> np.ndarray:
 def turning(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """The shortest rotation taking unit vector `a` to `b`, as (x, y, z, w) — irrt's SE(3) layout."""
     q = np.r_[np.cross(a, b), 1.0 + float(a @ b)]
-    return q / np.linalg.norm(q)  # a = -b has no shortest turn; the rod and the tube are not antiparallel here
+    return q / np.linalg.norm(
+        q
+    )  # a = -b has no shortest turn; the rod and the tube are not antiparallel here
 
 
 def tube_centre(env_vertices: np.ndarray, env_triangles: np.ndarray) -> tuple[np.ndarray, float]:
@@ -74,10 +76,16 @@ def demonstration(cfg_path: Path) -> tuple[np.ndarray, str]:
     mouth_y = NECK_DEPTHS[0] + 2.0  # the tube opens into the shell about here
     waypoints = [
         start,
-        np.r_[x, mouth_y + half + 1.0, z - 1.5, q_along],  # turn the rod along the tube, above its mouth
+        np.r_[
+            x, mouth_y + half + 1.0, z - 1.5, q_along
+        ],  # turn the rod along the tube, above its mouth
         np.r_[x, mouth_y + half, z, q_along],  # its tip at the mouth
-        np.r_[x, OUTSIDE_Y, z, q_along],  # pushed straight out along the tube and clear of the shell
-        np.r_[goal[0] - 5.0, OUTSIDE_Y, goal[2], goal[3:]],  # turn back while moving to the goal's side
+        np.r_[
+            x, OUTSIDE_Y, z, q_along
+        ],  # pushed straight out along the tube and clear of the shell
+        np.r_[
+            goal[0] - 5.0, OUTSIDE_Y, goal[2], goal[3:]
+        ],  # turn back while moving to the goal's side
         goal,
     ]
     note = f"rod radius {np.linalg.norm(np.cross(robot, axis), axis=1).max():.2f}, tube neck radius {radius:.2f}"
@@ -86,7 +94,9 @@ def demonstration(cfg_path: Path) -> tuple[np.ndarray, str]:
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--out", type=Path, default=Path(__file__).resolve().parent / ".cache" / "bugtrap.path")
+    ap.add_argument(
+        "--out", type=Path, default=Path(__file__).resolve().parent / ".cache" / "bugtrap.path"
+    )
     args = ap.parse_args()
     require_omplapp()
     cfg = OMPLAPP / CFG
@@ -97,7 +107,9 @@ def main() -> None:
         raise SystemExit(f"the demonstration collides at segment {check.index} ({check.kind})")
     args.out.parent.mkdir(exist_ok=True)
     write_path(args.out, path)
-    print(f"{args.out}: {len(path)} waypoints, length {problem.path_length(path):.1f}, valid; {note}")
+    print(
+        f"{args.out}: {len(path)} waypoints, length {problem.path_length(path):.1f}, valid; {note}"
+    )
 
 
 if __name__ == "__main__":

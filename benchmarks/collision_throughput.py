@@ -28,7 +28,9 @@ from peer import HERE, OMPLAPP, peer_states, require_omplapp, use_peer
 DEFAULT = ["2D/Maze_planar.cfg", "3D/alpha-1.5.cfg", "3D/cubicles.cfg", "3D/Apartment.cfg"]
 
 
-def near_path_states(problem: irrt.Problem, path: np.ndarray, count: int, sigma: float, seed: int) -> np.ndarray:
+def near_path_states(
+    problem: irrt.Problem, path: np.ndarray, count: int, sigma: float, seed: int
+) -> np.ndarray:
     """`count` states near `path`: points along it, positions jittered by `sigma` × the
     extent, angles by `sigma` × π — the near-contact states a planner mostly checks
     in a narrow passage (uniform states are mostly far from or deep in obstacles)."""
@@ -50,7 +52,9 @@ def near_path_states(problem: irrt.Problem, path: np.ndarray, count: int, sigma:
     return q
 
 
-def irrt_checks_per_s(problem: irrt.Problem, states: np.ndarray, repeats: int) -> tuple[float, np.ndarray]:
+def irrt_checks_per_s(
+    problem: irrt.Problem, states: np.ndarray, repeats: int
+) -> tuple[float, np.ndarray]:
     problem.is_valid(states[:200], threads=1)  # warm-up, as the peer does
     best = float("inf")
     for _ in range(repeats):
@@ -65,21 +69,33 @@ def main() -> None:
     ap.add_argument("--states", type=int, default=20_000)
     ap.add_argument("--problems", nargs="*", default=DEFAULT)
     ap.add_argument("--seed", type=int, default=1)
-    ap.add_argument("--near-path", type=float, metavar="SIGMA",
-                    help="states near the problem's stored .path (jitter SIGMA x extent) instead of uniform")
+    ap.add_argument(
+        "--near-path",
+        type=float,
+        metavar="SIGMA",
+        help="states near the problem's stored .path (jitter SIGMA x extent) instead of uniform",
+    )
     ap.add_argument("--repeats", type=int, default=3, help="timing: best of N passes (each tool)")
     args = ap.parse_args()
     require_omplapp()
     have_peer = use_peer()
-    print(f"{'problem':<16} {'states':>7} {'colliding':>9} {'peer checks/s':>14} {'irrt checks/s':>14} {'ratio':>6} {'agreement':>10}")
+    print(
+        f"{'problem':<16} {'states':>7} {'colliding':>9} {'peer checks/s':>14} {'irrt checks/s':>14} {'ratio':>6} {'agreement':>10}"
+    )
     with tempfile.TemporaryDirectory() as tmp:
         for rel in args.problems:
             cfg = OMPLAPP / rel
             problem = irrt.Problem.from_cfg(cfg)
             if args.near_path is not None:
                 # the stored OMPL.app solution, else one cached by irrt_claim.py --make-paths
-                stored = next((p for p in (cfg.with_suffix(".path"), HERE / ".cache" / f"{cfg.stem}.path")
-                               if p.exists()), None)
+                stored = next(
+                    (
+                        p
+                        for p in (cfg.with_suffix(".path"), HERE / ".cache" / f"{cfg.stem}.path")
+                        if p.exists()
+                    ),
+                    None,
+                )
                 if stored is None:
                     print(f"{cfg.stem:<16} no stored or cached .path: skipped")
                     continue

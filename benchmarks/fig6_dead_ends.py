@@ -77,15 +77,29 @@ def row(r: Run) -> str:
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--seeds", type=int, nargs="+", default=list(range(1, 11)))
-    ap.add_argument("--traverse", type=int, default=20_000, help="iterations the user takes to walk the path")
+    ap.add_argument(
+        "--traverse", type=int, default=20_000, help="iterations the user takes to walk the path"
+    )
     ap.add_argument("--max-iterations", type=int, default=2_000_000)
     ap.add_argument("--time-limit", type=float, default=120.0, help="seconds per run (a safety)")
-    ap.add_argument("--sigma", type=float, default=None, help="sampler σ as a fraction of the extent (default IRRT's)")
+    ap.add_argument(
+        "--sigma",
+        type=float,
+        default=None,
+        help="sampler σ as a fraction of the extent (default IRRT's)",
+    )
     ap.add_argument("--png", metavar="DIR", help="write DIR/fig6-labyrinth.png")
-    ap.add_argument("--png-seed", type=int, default=None, help="the seed pictured (default: the median unguided fraction's)")
+    ap.add_argument(
+        "--png-seed",
+        type=int,
+        default=None,
+        help="the seed pictured (default: the median unguided fraction's)",
+    )
     args = ap.parse_args(argv)
     if args.traverse <= 0 or args.max_iterations <= 0 or not args.time_limit > 0 or not args.seeds:
-        ap.error("--traverse, --max-iterations, --time-limit must be positive and --seeds non-empty")
+        ap.error(
+            "--traverse, --max-iterations, --time-limit must be positive and --seeds non-empty"
+        )
     if args.png is not None and args.png_seed is not None and args.png_seed not in args.seeds:
         ap.error(f"--png-seed {args.png_seed} is not among --seeds")
     if args.png is not None and not os.path.isdir(args.png):
@@ -97,7 +111,9 @@ def main(argv: list[str] | None = None) -> int:
     ext = problem.maximum_extent
     config = irrt.IRRT(sampler="irrt", sigma=None if args.sigma is None else args.sigma * ext)
     user = irrt.SimulatedUser(path, speed=problem.path_length(path) / args.traverse, jitter=0.0)
-    rooms = ", ".join(f"{n} [{r.x0:g}, {r.x1:g}] x [{r.y0:g}, {r.y1:g}]" for n, r in labyrinth.ROOMS.items())
+    rooms = ", ".join(
+        f"{n} [{r.x0:g}, {r.x1:g}] x [{r.y0:g}, {r.y1:g}]" for n, r in labyrinth.ROOMS.items()
+    )
     print(f"labyrinth: dead-end rooms {rooms}; user path 'success' walked in {args.traverse} iterations (jitter 0); "
           f"I-RRT {config.sampler} sampler, σ {config.native(0).resolved(problem.native)[0]:.4g} "
           f"({'the default' if args.sigma is None else f'{args.sigma:g} x extent'}); "
@@ -124,8 +140,13 @@ def main(argv: list[str] | None = None) -> int:
         a, b = (run(problem, config, u, seed, args, keep_tree=True) for u in (user, None))
         for again, first in ((a, guided), (b, unguided)):
             before = next(r for r in first if r.seed == seed)
-            if (again.result.iterations, again.result.nodes) != (before.result.iterations, before.result.nodes):
-                print(f"warning: seed {seed} repeated differently ({again.result.status}); the picture shows the repeat")
+            if (again.result.iterations, again.result.nodes) != (
+                before.result.iterations,
+                before.result.nodes,
+            ):
+                print(
+                    f"warning: seed {seed} repeated differently ({again.result.status}); the picture shows the repeat"
+                )
         out = os.path.join(args.png, "fig6-labyrinth.png")
         draw(scene, path, a, b, out)
         print(f"wrote {out} (seed {seed})")
@@ -156,7 +177,15 @@ def draw(scene: irrt.Scene, user_path: np.ndarray, a: Run, b: Run, out: str) -> 
         for name, room in labyrinth.ROOMS.items():
             ax.add_patch(Rectangle((room.x0, room.y0), room.x1 - room.x0, room.y1 - room.y0, fc="#fdd49e", ec="none",
                                    alpha=0.6, zorder=0))  # fmt: skip
-            ax.text((room.x0 + room.x1) / 2, room.y1 - 1.2, name, ha="center", va="top", fontsize=11, zorder=5)
+            ax.text(
+                (room.x0 + room.x1) / 2,
+                room.y1 - 1.2,
+                name,
+                ha="center",
+                va="top",
+                fontsize=11,
+                zorder=5,
+            )
         tree = run_.result.tree
         assert tree is not None
         child = np.arange(1, len(tree))
@@ -164,22 +193,43 @@ def draw(scene: irrt.Scene, user_path: np.ndarray, a: Run, b: Run, out: str) -> 
         ax.add_collection(LineCollection(cast(Any, segments), colors="#08519c", linewidths=0.25, alpha=0.7, zorder=2,
                                          rasterized=True))  # fmt: skip
         if run_ is a:
-            ax.plot(user_path[:, 0], user_path[:, 1], color=PATH_COLOURS[1], lw=1.6, zorder=3, label="user path 'success'")
+            ax.plot(
+                user_path[:, 0],
+                user_path[:, 1],
+                color=PATH_COLOURS[1],
+                lw=1.6,
+                zorder=3,
+                label="user path 'success'",
+            )
             ax.legend(loc="lower right", fontsize=8)
         if run_.result.solved:
-            ax.plot(run_.result.path[:, 0], run_.result.path[:, 1], color="#2ca02c", lw=1.2, ls="--", zorder=4)
+            ax.plot(
+                run_.result.path[:, 0],
+                run_.result.path[:, 1],
+                color="#2ca02c",
+                lw=1.2,
+                ls="--",
+                zorder=4,
+            )
         for state, colour in ((scene.start, START_COLOUR), (scene.goal, GOAL_COLOUR)):
             ax.plot(state[0], state[1], "o", color=colour, ms=6, zorder=5)
         res = run_.result
-        status = f"solved in {res.iterations} iterations" if res.solved else f"unsolved ({res.status})"
-        ax.set_title(f"{title}\n{res.nodes} nodes, {100 * run_.fraction:.1f} % in R1/R2; {status}", fontsize=10)
+        status = (
+            f"solved in {res.iterations} iterations" if res.solved else f"unsolved ({res.status})"
+        )
+        ax.set_title(
+            f"{title}\n{res.nodes} nodes, {100 * run_.fraction:.1f} % in R1/R2; {status}",
+            fontsize=10,
+        )
         lo, hi = scene.bounds_low, scene.bounds_high
         ax.set_xlim(lo[0] - 1, hi[0] + 1)
         ax.set_ylim(lo[1] - 1, hi[1] + 1)
         ax.set_aspect("equal")
         ax.set_xticks([])
         ax.set_yticks([])
-    fig.suptitle(f"labyrinth, seed {a.seed}: the trees and the dead-end rooms R1, R2 (paper Fig. 6)", y=0.99)
+    fig.suptitle(
+        f"labyrinth, seed {a.seed}: the trees and the dead-end rooms R1, R2 (paper Fig. 6)", y=0.99
+    )
     fig.tight_layout(rect=(0, 0, 1, 0.96))
     fig.savefig(out, dpi=110)
     plt.close(fig)

@@ -115,17 +115,13 @@ def load_case(
     if rel.endswith(".cfg"):
         cfg = OMPLAPP / rel
         problem = irrt.Problem.from_cfg(cfg)
-        path, origin = (
-            user_path(cfg, problem, make_paths, budget) if with_path else (None, "-")
-        )
+        path, origin = user_path(cfg, problem, make_paths, budget) if with_path else (None, "-")
         return Case(rel, cfg.stem, problem, cfg, path, origin)
     scene = irrt.Scene.load(rel)
     problem = scene.problem()
     name = "success" if "success" in problem.user_paths else "user"
     cfg = Path(scene.export_ompl(Path(tmp) / rel).cfg)
-    return Case(
-        rel, rel, problem, cfg, problem.user_paths[name], f"scene's '{name}' path"
-    )
+    return Case(rel, rel, problem, cfg, problem.user_paths[name], f"scene's '{name}' path")
 
 
 def user_path(cfg: Path, problem: irrt.Problem, make: bool, budget: float):
@@ -214,9 +210,7 @@ def guided_runs(
     return times
 
 
-def walks(
-    traverse: list[float], walk_seconds: list[float]
-) -> list[tuple[str, float, str]]:
+def walks(traverse: list[float], walk_seconds: list[float]) -> list[tuple[str, float, str]]:
     """(label, duration, clock) of each user pace."""
     return [(f"{t:.0f} it", t, "iterations") for t in traverse] + [
         (f"{t:g} s", t, "seconds") for t in walk_seconds
@@ -249,9 +243,7 @@ def add_user_args(ap: argparse.ArgumentParser, traverse: list[float]) -> None:
         default=[],
         help="also walk the path in this many wall seconds (a person's pace; clock=seconds)",
     )
-    ap.add_argument(
-        "--make-paths", action="store_true", help="compute missing user paths (long)"
-    )
+    ap.add_argument("--make-paths", action="store_true", help="compute missing user paths (long)")
     ap.add_argument(
         "--path-budget",
         type=float,
@@ -265,15 +257,15 @@ def speedup(best: tuple[float, bool] | None, guided: tuple[float, bool] | None) 
     if best is None or guided is None or not guided[0] or not (best[1] or guided[1]):
         return "-"
     r = best[0] / guided[0]
-    return f"{'' if best[1] and guided[1] else '>' if guided[1] else '<'}{r:.{0 if r >= 10 else 1}f}x"
+    return (
+        f"{'' if best[1] and guided[1] else '>' if guided[1] else '<'}{r:.{0 if r >= 10 else 1}f}x"
+    )
 
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     add_user_args(ap, [1000, 2000, 5000])
-    ap.add_argument(
-        "--jitter", type=float, default=0.01, help="user jitter × the robot's size"
-    )
+    ap.add_argument("--jitter", type=float, default=0.01, help="user jitter × the robot's size")
     ap.add_argument(
         "--leash",
         nargs="+",
@@ -325,9 +317,7 @@ def main() -> None:
         f"'screened': a peer planner that solved none of the first {args.screen} seeds, not run further"
     )
     if not args.automatic_only:
-        sigma = (
-            "irrt.IRRT default" if args.sigma is None else f"{args.sigma} x robot size"
-        )
+        sigma = "irrt.IRRT default" if args.sigma is None else f"{args.sigma} x robot size"
         print(
             f"user: {args.sampler} sampler, sigma {sigma}, jitter {args.jitter} x robot size, "
             f"leash {' / '.join(args.leash)} (x robot size)"
@@ -339,9 +329,7 @@ def main() -> None:
     table: list[tuple[str, object]] = []
     cols = print_automatic_head(have_peer, nouser) if args.automatic_only else None
     for rel in args.problems:
-        case = load_case(
-            rel, tmp.name, not args.automatic_only, args.make_paths, args.path_budget
-        )
+        case = load_case(rel, tmp.name, not args.automatic_only, args.make_paths, args.path_budget)
         cfg_irrt = irrt_config(case, args.sampler, args.sigma)
         # Nothing to guide with: no row, and no automatic runs to compare with nothing.
         if case.path is None and not args.automatic_only:
@@ -373,9 +361,7 @@ def main() -> None:
                 user = simulated_user(case, duration, clock, args.jitter, leash)
                 guided = guided_runs(case, cfg_irrt, user, args.runs, L, store)
                 store.write(args.out)
-                speed = speedup(
-                    auto.bound(best) if best else None, censored_bound(guided, L)
-                )
+                speed = speedup(auto.bound(best) if best else None, censored_bound(guided, L))
                 print(
                     f"{case.name:<12} {label:>8} {leash_name:>6} {run_cell(guided, L):>13} {best_cell:>32} "
                     f"{speed:>9}  {origin}",

@@ -44,12 +44,19 @@ def main() -> None:
     ap.add_argument("--rounds", type=int, default=3)
     args = ap.parse_args()
     problem = irrt.Problem.from_arrays(
-        space="se3", bounds_low=(-8, -8, -8), bounds_high=(8, 8, 8),
-        robot=box((-0.4, -0.4, -2.0), (0.4, 0.4, 2.0)), environment=box((-8, -8, -0.4), (8, 8, 0.4)),
-        start=(0, 0, -5, 0, 0, 0, 1), goal=(0, 0, 5, 0, 0, 0, 1), name="sealed-plate",
+        space="se3",
+        bounds_low=(-8, -8, -8),
+        bounds_high=(8, 8, 8),
+        robot=box((-0.4, -0.4, -2.0), (0.4, 0.4, 2.0)),
+        environment=box((-8, -8, -0.4), (8, 8, 0.4)),
+        start=(0, 0, -5, 0, 0, 0, 1),
+        goal=(0, 0, 5, 0, 0, 0, 1),
+        name="sealed-plate",
     )
     home = problem.start.copy()
-    session = irrt.Session(problem, irrt.IRRT(sampler="irrt", sigma=2.0), seed=1, max_iterations=10**12).start()
+    session = irrt.Session(
+        problem, irrt.IRRT(sampler="irrt", sigma=2.0), seed=1, max_iterations=10**12
+    ).start()
     session.set_user(home, np.zeros(6))
     t0 = time.perf_counter()
     while session.feedback()["nodes"] < args.nodes:
@@ -70,8 +77,10 @@ def main() -> None:
         latencies.append(fb["user_latency_iterations"])
     session.set_user(home, np.zeros(6))
     # 1 = the write landed while an iteration ran, and the next one used it.
-    print(f"set_user -> first sample using it: at most {max(latencies)} iteration(s) later "
-          f"(mean {statistics.mean(latencies):.2f} over {len(latencies)} moves)")
+    print(
+        f"set_user -> first sample using it: at most {max(latencies)} iteration(s) later "
+        f"(mean {statistics.mean(latencies):.2f} over {len(latencies)} moves)"
+    )
 
     # 2. feedback() cost
     n = 20_000
@@ -110,9 +119,11 @@ def main() -> None:
             stop.set()
             th.join()
     q, i, b = (statistics.median(x) for x in (quiet, idle, busy))
-    print(f"planner iterations/s: {q:,.0f} without the device thread, {b:,.0f} with set_user at 1 kHz "
-          f"({100 * b / q:.0f} %); control, a thread waking at 1 kHz that sends nothing: {i:,.0f} "
-          f"({100 * i / q:.0f} %); nodes now {session.feedback()['nodes']:,}")
+    print(
+        f"planner iterations/s: {q:,.0f} without the device thread, {b:,.0f} with set_user at 1 kHz "
+        f"({100 * b / q:.0f} %); control, a thread waking at 1 kHz that sends nothing: {i:,.0f} "
+        f"({100 * i / q:.0f} %); nodes now {session.feedback()['nodes']:,}"
+    )
     session.stop()
     session.wait(10)
 

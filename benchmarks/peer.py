@@ -24,13 +24,25 @@ from dataclasses import dataclass
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
-OMPLAPP = Path(os.environ.get("IRRT_OMPLAPP", HERE.parents[1] / "shared" / "benchmarks" / "omplapp"))
+OMPLAPP = Path(
+    os.environ.get("IRRT_OMPLAPP", HERE.parents[1] / "shared" / "benchmarks" / "omplapp")
+)
 
 #: Every shared problem, in the order of the peer's README table.
 PROBLEMS = [
-    "2D/Maze_planar.cfg", "2D/BugTrap_planar.cfg", "2D/RandomPolygons_planar.cfg", "2D/Barriers.cfg",
-    "2D/UniqueSolutionMaze.cfg", "3D/Easy.cfg", "3D/cubicles.cfg", "3D/Abstract.cfg", "3D/Home.cfg",
-    "3D/alpha-1.5.cfg", "3D/Twistycool.cfg", "3D/bugtrap.cfg", "3D/Apartment.cfg",
+    "2D/Maze_planar.cfg",
+    "2D/BugTrap_planar.cfg",
+    "2D/RandomPolygons_planar.cfg",
+    "2D/Barriers.cfg",
+    "2D/UniqueSolutionMaze.cfg",
+    "3D/Easy.cfg",
+    "3D/cubicles.cfg",
+    "3D/Abstract.cfg",
+    "3D/Home.cfg",
+    "3D/alpha-1.5.cfg",
+    "3D/Twistycool.cfg",
+    "3D/bugtrap.cfg",
+    "3D/Apartment.cfg",
 ]
 
 #: The planners `ompl_fcl_bench CFG PLANNER ...` accepts (its main.cpp, makePlanner).
@@ -71,8 +83,12 @@ def peer_states(cfg: Path, states_file: Path, out_file: Path) -> PeerStates:
     """The peer's validity verdicts (and checks/s) on the states of a .path-layout file."""
     binary = peer_binary()
     assert binary is not None
-    p = subprocess.run([str(binary), str(cfg), "--states", str(states_file), str(out_file)],
-                       capture_output=True, text=True, check=True)
+    p = subprocess.run(
+        [str(binary), str(cfg), "--states", str(states_file), str(out_file)],
+        capture_output=True,
+        text=True,
+        check=True,
+    )
     m = re.search(r"checks_per_s=([0-9.]+)", p.stdout)
     if m is None:
         raise RuntimeError(f"unexpected peer output: {p.stdout!r} {p.stderr!r}")
@@ -87,13 +103,23 @@ class PeerRun:
     checks: int
 
 
-def peer_benchmark(cfg: Path, planner: str, runs: int, time_limit: float, seed: int) -> list[PeerRun]:
+def peer_benchmark(
+    cfg: Path, planner: str, runs: int, time_limit: float, seed: int
+) -> list[PeerRun]:
     """One peer run per row of its CSV output (`ompl_fcl_bench CFG PLANNER RUNS TIME SEED`)."""
     if planner not in PEER_PLANNERS:
         raise ValueError(f"the peer has no planner {planner!r} (known: {', '.join(PEER_PLANNERS)})")
     binary = peer_binary()
     assert binary is not None
-    p = subprocess.run([str(binary), str(cfg), planner, str(runs), str(time_limit), str(seed)],
-                       capture_output=True, text=True, check=True)
-    rows = [line.split(",") for line in p.stdout.splitlines() if line and not line.startswith(("#", "problem,"))]
+    p = subprocess.run(
+        [str(binary), str(cfg), planner, str(runs), str(time_limit), str(seed)],
+        capture_output=True,
+        text=True,
+        check=True,
+    )
+    rows = [
+        line.split(",")
+        for line in p.stdout.splitlines()
+        if line and not line.startswith(("#", "problem,"))
+    ]
     return [PeerRun(solved=r[5] == "1", time_s=float(r[7]), checks=int(r[9])) for r in rows]

@@ -40,8 +40,16 @@ class Run:
     checks: int
 
 
-def run_row(rel: str, planner: str, runs: int, time_limit: float, seed: int, have_peer: bool,
-            max_runs: int, budget_s: float) -> list[Run]:
+def run_row(
+    rel: str,
+    planner: str,
+    runs: int,
+    time_limit: float,
+    seed: int,
+    have_peer: bool,
+    max_runs: int,
+    budget_s: float,
+) -> list[Run]:
     cfg = OMPLAPP / rel
     problem = irrt.Problem.from_cfg(cfg)
     out: list[Run] = []
@@ -53,7 +61,9 @@ def run_row(rel: str, planner: str, runs: int, time_limit: float, seed: int, hav
         res = irrt.plan(problem, planner, seed=seed + r, time_limit=time_limit)
         if res.solved:
             check = problem.validate_path(res.path)
-            assert check.valid, f"{rel} {planner} seed {res.seed}: reported path invalid: {check.describe()}"
+            assert (
+                check.valid
+            ), f"{rel} {planner} seed {res.seed}: reported path invalid: {check.describe()}"
         out.append(Run("irrt", seed + r, res.solved, res.time_s, res.checks))
         if have_peer:
             (p,) = peer_benchmark(cfg, planner, 1, time_limit, seed + r)
@@ -86,8 +96,14 @@ def summary(rel: str, planner: str, runs: list[Run], limit: float, have_peer: bo
 
 def print_head(have_peer: bool) -> None:
     head = f"{'ok':>7} {'med s':>8} {'cens s':>8} {'checks':>9}"
-    print(f"{'':<22} {'':<10} {'irrt':^33}" + (f" | {'OMPL + FCL':^33} | {'irrt / peer':^20}" if have_peer else ""))
-    print(f"{'problem':<22} {'planner':<10} {head}" + (f" | {head} | {'med':>6} {'cens':>6} {'/check':>6}" if have_peer else ""))
+    print(
+        f"{'':<22} {'':<10} {'irrt':^33}"
+        + (f" | {'OMPL + FCL':^33} | {'irrt / peer':^20}" if have_peer else "")
+    )
+    print(
+        f"{'problem':<22} {'planner':<10} {head}"
+        + (f" | {head} | {'med':>6} {'cens':>6} {'/check':>6}" if have_peer else "")
+    )
 
 
 def main() -> None:
@@ -98,7 +114,9 @@ def main() -> None:
     ap.add_argument("--problems", nargs="*", default=PROBLEMS)
     ap.add_argument("--seed", type=int, default=1, help="first seed; run r uses seed + r")
     ap.add_argument("--max-runs", type=int, default=100, help="seeds a cheap row may grow to")
-    ap.add_argument("--budget", type=float, default=20.0, help="wall seconds a row may spend on extra seeds")
+    ap.add_argument(
+        "--budget", type=float, default=20.0, help="wall seconds a row may spend on extra seeds"
+    )
     ap.add_argument("--jobs", type=int, default=1, help="(problem, planner) rows run at once")
     ap.add_argument("--out", help="write every run to this JSON file")
     ap.add_argument("--no-peer", action="store_true")
@@ -118,8 +136,20 @@ def main() -> None:
     rows = [(rel, planner) for rel in args.problems for planner in args.planners]
     everything = {}
     with ProcessPoolExecutor(max_workers=max(1, args.jobs)) as pool:
-        futures = [pool.submit(run_row, rel, pl, args.runs, args.time_limit, args.seed, have_peer,
-                               args.max_runs, args.budget) for rel, pl in rows]
+        futures = [
+            pool.submit(
+                run_row,
+                rel,
+                pl,
+                args.runs,
+                args.time_limit,
+                args.seed,
+                have_peer,
+                args.max_runs,
+                args.budget,
+            )
+            for rel, pl in rows
+        ]
         for (rel, planner), fut in zip(rows, futures):
             runs = fut.result()
             everything[f"{rel} {planner}"] = [asdict(r) for r in runs]

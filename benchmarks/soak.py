@@ -75,7 +75,9 @@ def one_run(nodes: int, seed: int) -> dict:
     sampler = threading.Thread(target=sample, daemon=True)
     sampler.start()
     cpu = time.process_time()
-    r = irrt.plan(problem, "rrt", seed=seed, goal_bias=0.0, max_nodes=nodes, max_iterations=100 * nodes)
+    r = irrt.plan(
+        problem, "rrt", seed=seed, goal_bias=0.0, max_nodes=nodes, max_iterations=100 * nodes
+    )
     cpu = time.process_time() - cpu
     done.set()
     sampler.join()
@@ -92,9 +94,13 @@ def run_in_child(nodes: int, seed: int) -> dict:
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--milestones", default="10000,100000,1000000", help="node counts, comma-separated")
+    ap.add_argument(
+        "--milestones", default="10000,100000,1000000", help="node counts, comma-separated"
+    )
     ap.add_argument("--seed", type=int, default=1)
-    ap.add_argument("--one", type=int, default=None, help=argparse.SUPPRESS)  # a child process's single run
+    ap.add_argument(
+        "--one", type=int, default=None, help=argparse.SUPPRESS
+    )  # a child process's single run
     args = ap.parse_args()
     if args.one is not None:
         print(json.dumps(one_run(args.one, args.seed)))
@@ -107,7 +113,10 @@ def main() -> None:
     header = f"{'nodes':>9} {'iterations':>10} {'time s':>8} {'mean it/s':>9} {'it/s N/10→N':>11} " \
              f"{'RSS B/node':>10} {'tree B/node':>11} {'model B/node':>12}"  # fmt: skip
     print(header, flush=True)
-    runs = {n: run_in_child(n, args.seed) for n in sorted({m // 10 for m in milestones} | set(milestones))}
+    runs = {
+        n: run_in_child(n, args.seed)
+        for n in sorted({m // 10 for m in milestones} | set(milestones))
+    }
     for n in milestones:
         before, at = runs[n // 10], runs[n]
         rate = (at["iterations"] - before["iterations"]) / (at["cpu_s"] - before["cpu_s"])
@@ -115,7 +124,9 @@ def main() -> None:
               f"{rate:>11,.0f} {at['rss_bytes'] / n:>10.1f} {at['tree_bytes'] / n:>11.1f} {at['model_bytes']:>12}",
               flush=True)  # fmt: skip
     load1 = os.getloadavg()
-    print(f"soak: {time.monotonic() - t0:.0f} s in all; load average now {load1[0]:.2f} {load1[1]:.2f} {load1[2]:.2f}")
+    print(
+        f"soak: {time.monotonic() - t0:.0f} s in all; load average now {load1[0]:.2f} {load1[1]:.2f} {load1[2]:.2f}"
+    )
 
 
 if __name__ == "__main__":

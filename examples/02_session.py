@@ -18,7 +18,9 @@ from irrt.trace import TraceWriter, read_trace
 problem = irrt.Problem.load("labyrinth")
 cursor = PathCursor(problem, problem.user_paths["success"])
 link = UserLink(problem)
-recorder = TraceWriter("example.trace", {"problem": problem.name, "space": problem.space, "seed": 0})
+recorder = TraceWriter(
+    "example.trace", {"problem": problem.name, "space": problem.space, "seed": 0}
+)
 with irrt.Session(problem, irrt.IRRT(sampler="irrt"), seed=0, time_limit=60).start() as session:
     link.attach(session, recorder)
     t0 = time.monotonic()
@@ -27,7 +29,9 @@ with irrt.Session(problem, irrt.IRRT(sampler="irrt"), seed=0, time_limit=60).sta
         fa = link.submit(cursor.state_at(s))
         fb = session.feedback()
         if int(60 * (time.monotonic() - t0)) % 30 == 0:
-            print(f"{fb['elapsed_s']:6.2f} s  {fb['nodes']:7d} nodes  |Fa| {np.linalg.norm(fa):.3f}  {fb['extensions']}")
+            print(
+                f"{fb['elapsed_s']:6.2f} s  {fb['nodes']:7d} nodes  |Fa| {np.linalg.norm(fa):.3f}  {fb['extensions']}"
+            )
         time.sleep(1 / 60)
     link.detach()
     recorder.close({"solved": session.feedback()["solved"]})
@@ -35,5 +39,11 @@ with irrt.Session(problem, irrt.IRRT(sampler="irrt"), seed=0, time_limit=60).sta
 print("solved:", result is not None and result.solved)
 trace = read_trace("example.trace", problem)
 print(f"recorded {len(trace)} samples; replaying them by iterations:")
-replay = irrt.plan(problem, irrt.IRRT(sampler="irrt"), user=trace.user("iterations"), seed=0, max_iterations=2_000_000)
+replay = irrt.plan(
+    problem,
+    irrt.IRRT(sampler="irrt"),
+    user=trace.user("iterations"),
+    seed=0,
+    max_iterations=2_000_000,
+)
 print(f"replay: solved={replay.solved} at iteration {replay.iterations}")

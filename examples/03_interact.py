@@ -9,7 +9,13 @@ import irrt
 from irrt.viewer import AppConfig, InteractiveApp
 
 problem = irrt.Problem.load("labyrinth")
-config = AppConfig(problem=problem, planner=irrt.IRRT(sampler="irrt"), device="autopilot", port=8080, record_dir="traces")
+config = AppConfig(
+    problem=problem,
+    planner=irrt.IRRT(sampler="irrt"),
+    device="autopilot",
+    port=8080,
+    record_dir="traces",
+)
 with InteractiveApp(config) as app:
     print("open", app.url)
     app.wait(60.0)

@@ -27,5 +27,7 @@ for seq in range(5000):
     iteration, nodes = struct.unpack_from("<QQ", reply, 20)
     force = struct.unpack_from(f"<{count}d", reply, 36)
     if seq % 500 == 0:
-        print(f"seq {echo}: iteration {iteration}, {nodes} nodes, force {tuple(round(f, 3) for f in force)}, solved={bool(flags & 1)}")
+        print(
+            f"seq {echo}: iteration {iteration}, {nodes} nodes, force {tuple(round(f, 3) for f in force)}, solved={bool(flags & 1)}"
+        )
     time.sleep(0.002)

@@ -23,7 +23,11 @@ def shot(name: str, config: AppConfig, ready, settle: float = 2.0) -> None:
             B.wait_for(lambda: ready(app), 120, f"{name} to be ready")
             app.session.pause()
             time.sleep(settle)
-            B.wait_for(lambda: app.tree.count == len(app.session.nodes()["parents"]), 120, "the viewer to catch up")
+            B.wait_for(
+                lambda: app.tree.count == len(app.session.nodes()["parents"]),
+                120,
+                "the viewer to catch up",
+            )
             time.sleep(settle)
             page.screenshot(path=str(DOCS / name), timeout=120_000)
             print("wrote", DOCS / name)
@@ -37,11 +41,28 @@ if __name__ == "__main__":
     lab = irrt.Problem.load("labyrinth")
     shot(
         "interact-labyrinth.png",
-        AppConfig(problem=lab, planner=irrt.IRRT(sampler="mag"), device="autopilot", seed=4, port=0, record_dir=None, max_frame_nodes=1024),
+        AppConfig(
+            problem=lab,
+            planner=irrt.IRRT(sampler="mag"),
+            device="autopilot",
+            seed=4,
+            port=0,
+            record_dir=None,
+            max_frame_nodes=1024,
+        ),
         lambda app: app.device.progress > 0.35,
     )
     shot(
         "interact-solved.png",
-        AppConfig(problem=lab, planner=irrt.IRRT(sampler="irrt"), device="autopilot", seed=1, port=0, record_dir=None),
-        lambda app: app.path.path is not None and (app.path.playing or app.play_path()) and app.path._s > 0.4 * app.path.cursor.length,
+        AppConfig(
+            problem=lab,
+            planner=irrt.IRRT(sampler="irrt"),
+            device="autopilot",
+            seed=1,
+            port=0,
+            record_dir=None,
+        ),
+        lambda app: app.path.path is not None
+        and (app.path.playing or app.play_path())
+        and app.path._s > 0.4 * app.path.cursor.length,
     )

@@ -30,9 +30,16 @@ def report(label: str, runs: list) -> None:
 
 
 print(f"{'user':>18} {'solved':>7} {'median it':>10} {'median s':>9}")
-report("no user", [irrt.plan(problem, planner, seed=s, max_iterations=200_000) for s in range(1, 6)])
+report(
+    "no user", [irrt.plan(problem, planner, seed=s, max_iterations=200_000) for s in range(1, 6)]
+)
 for iterations in (5000, 2000, 1000):
     for leash in (None, 1.0 * size):
-        user = irrt.SimulatedUser(path, speed=problem.path_length(path) / iterations, jitter=0.01 * size, leash=leash)
-        runs = [irrt.plan(problem, planner, user=user, seed=s, max_iterations=200_000) for s in range(1, 6)]
+        user = irrt.SimulatedUser(
+            path, speed=problem.path_length(path) / iterations, jitter=0.01 * size, leash=leash
+        )
+        runs = [
+            irrt.plan(problem, planner, user=user, seed=s, max_iterations=200_000)
+            for s in range(1, 6)
+        ]
         report(f"{iterations} it, {'no leash' if leash is None else 'leash'}", runs)

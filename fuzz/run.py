@@ -39,15 +39,28 @@ from fuzz import seeds, targets  # noqa: E402
 
 
 def main(argv: list[str]) -> None:
-    own, _, passthrough = (argv[: argv.index("--")], None, argv[argv.index("--") + 1 :]) if "--" in argv else (argv, None, [])
+    own, _, passthrough = (
+        (argv[: argv.index("--")], None, argv[argv.index("--") + 1 :])
+        if "--" in argv
+        else (argv, None, [])
+    )
     p = argparse.ArgumentParser(prog="fuzz/run.py", description=__doc__.split("\n\n")[0])
     p.add_argument("target", nargs="?", choices=sorted(targets.TARGETS))
     p.add_argument("inputs", nargs="*", help="replay these files once each instead of fuzzing")
     p.add_argument("--list", action="store_true", help="list the targets")
     p.add_argument("--seconds", type=int, default=180, help="fuzzing time (default 180)")
-    p.add_argument("--timeout", type=int, default=30, help="seconds one input may take before it counts as a hang (default 30)")
+    p.add_argument(
+        "--timeout",
+        type=int,
+        default=30,
+        help="seconds one input may take before it counts as a hang (default 30)",
+    )
     p.add_argument("--corpus", help="corpus folder (default fuzz/corpus/TARGET)")
-    p.add_argument("--crashes", default=os.path.join(HERE, "crashes"), help="where failing inputs go (default fuzz/crashes)")
+    p.add_argument(
+        "--crashes",
+        default=os.path.join(HERE, "crashes"),
+        help="where failing inputs go (default fuzz/crashes)",
+    )
     args = p.parse_args(own)
     if args.list or args.target is None:
         print("\n".join(sorted(targets.TARGETS)))

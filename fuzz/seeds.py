@@ -19,7 +19,9 @@ import struct
 import numpy as np
 
 # A unit cube (8 corners, 12 outward triangles) and one extra degenerate triangle of each kind.
-CUBE_V = np.array([[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0], [0, 0, 1], [1, 0, 1], [1, 1, 1], [0, 1, 1]], float)
+CUBE_V = np.array(
+    [[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0], [0, 0, 1], [1, 0, 1], [1, 1, 1], [0, 1, 1]], float
+)
 CUBE_T = np.array([[0, 2, 1], [0, 3, 2], [4, 5, 6], [4, 6, 7], [0, 1, 5], [0, 5, 4],
                    [1, 2, 6], [1, 6, 5], [2, 3, 7], [2, 7, 6], [3, 0, 4], [3, 4, 7]])  # fmt: skip
 DEGENERATE_T = np.array([[0, 0, 0], [0, 1, 1], [0, 1, 0]])  # a point, a segment, a repeated corner
@@ -68,7 +70,7 @@ goal.theta = 0.0
 sampler = uniform
 """
 
-SCENE_TOML = '''name = "fuzz"
+SCENE_TOML = """name = "fuzz"
 description = "every part type"
 space = "se3"
 start = [-6.0, -5.0, 0.5, 0.0, 0.0, 0.0, 1.0]
@@ -122,9 +124,9 @@ triangles = [[0, 1, 2], [3, 3, 3], [0, 1, 1]]
 
 [user_paths]
 inline = [[-6.0, -5.0, 0.5, 0.0, 0.0, 0.0, 1.0], [6.0, 5.0, 0.5, 0.0, 0.0, 0.0, 1.0]]
-'''
+"""
 
-SE2_SCENE_TOML = '''space = "se2"
+SE2_SCENE_TOML = """space = "se2"
 start = [-6.0, -5.0, 1.5707963267948966]
 goal = [6.0, 5.0, 1.5707963267948966]
 
@@ -142,7 +144,7 @@ file = "world.stl"
 
 [user_paths]
 file = "user.path"
-'''
+"""
 
 
 def cfg_seeds() -> list[bytes]:
@@ -162,7 +164,9 @@ def path_seeds() -> list[bytes]:
 # ------------------------------------------------------------------ meshes
 def binary_stl(vertices: np.ndarray, triangles: np.ndarray) -> bytes:
     """A binary STL (80-byte header, count, 50-byte facets with zero normals)."""
-    with np.errstate(over="ignore"):  # generated coordinates past float32's range become inf, as in a real file
+    with np.errstate(
+        over="ignore"
+    ):  # generated coordinates past float32's range become inf, as in a real file
         corners = np.asarray(vertices, dtype="<f4")[np.asarray(triangles)]
     out = io.BytesIO()
     out.write(b"irrt fuzz seed".ljust(80, b" ") + struct.pack("<I", len(corners)))
@@ -191,7 +195,12 @@ def ply(vertices: np.ndarray, triangles: np.ndarray) -> bytes:
     v, t = np.asarray(vertices).tolist(), np.asarray(triangles).tolist()
     head = ["ply", "format ascii 1.0", f"element vertex {len(v)}", "property float x", "property float y",
             "property float z", f"element face {len(t)}", "property list uchar int vertex_indices", "end_header"]  # fmt: skip
-    return ("\n".join(head + [f"{x!r} {y!r} {z!r}" for x, y, z in v] + [f"3 {a} {b} {c}" for a, b, c in t]) + "\n").encode()
+    return (
+        "\n".join(
+            head + [f"{x!r} {y!r} {z!r}" for x, y, z in v] + [f"3 {a} {b} {c}" for a, b, c in t]
+        )
+        + "\n"
+    ).encode()
 
 
 def glb(vertices: np.ndarray, triangles: np.ndarray) -> bytes:
@@ -215,7 +224,9 @@ def dae(positions: np.ndarray, primitives: str, *, up: str = "Y_UP", unit: str =
                 '<param name="Y" type="float"/><param name="Z" type="float"/></accessor></technique_common></source>')  # fmt: skip
 
     sources = source("p", positions) + (source("n", np.asarray(positions) - 0.5) if normals else "")
-    vin = '<input semantic="POSITION" source="#p"/>' + ('<input semantic="NORMAL" source="#n"/>' if normals else "")
+    vin = '<input semantic="POSITION" source="#p"/>' + (
+        '<input semantic="NORMAL" source="#n"/>' if normals else ""
+    )
     asset = (f'<unit meter="{unit}"/>' if unit else "") + f"<up_axis>{up}</up_axis>"
     lib = f"<library_nodes>{library}</library_nodes>" if library else ""
     inst = '<instance_node url="#lib"/>' if library else ""
@@ -244,7 +255,9 @@ def collada_seeds() -> list[bytes]:
               f'<linestrips count="1">{_vertex_input()}<p>0 1 2</p></linestrips>')  # fmt: skip
     node = ('<translate>1 2 3</translate><rotate>0 0 1 30</rotate><scale>2 2 2</scale>'
             '<matrix>1 0 0 0 0 1 0 0 0 0 1 0.5 0 0 0 1</matrix>')  # fmt: skip
-    library = '<node id="lib"><lookat>0 0 5 0 0 0 0 1 0</lookat><instance_geometry url="#g"/></node>'
+    library = (
+        '<node id="lib"><lookat>0 0 5 0 0 0 0 1 0</lookat><instance_geometry url="#g"/></node>'
+    )
     return [
         dae(v, triangles),
         dae(v, triangles, up="Z_UP", unit="0.001", normals=True),
@@ -269,14 +282,19 @@ def udp_seeds() -> list[bytes]:
     from irrt.devices.udp import pack_pose
 
     q = np.array([-3.0, 0.0, 2.0, 0.0, 0.0, 0.0, 1.0])
-    return [pack_pose(q, seq=1, t=0.5), pack_pose(q, np.array([0.1, 0, 0, 0, 0, 0.2]), seq=2, t=1.0)]
+    return [
+        pack_pose(q, seq=1, t=0.5),
+        pack_pose(q, np.array([0.1, 0, 0, 0, 0, 0.2]), seq=2, t=1.0),
+    ]
 
 
 def seeds(target: str) -> list[bytes]:
     """The seed inputs of ``target`` (a key of :data:`fuzz.targets.TARGETS`)."""
     if target.startswith("mesh_"):
         return mesh_seeds(target[5:])
-    return {"cfg": cfg_seeds, "scene": scene_seeds, "pathfile": path_seeds, "udp": udp_seeds}[target]()
+    return {"cfg": cfg_seeds, "scene": scene_seeds, "pathfile": path_seeds, "udp": udp_seeds}[
+        target
+    ]()
 
 
 def write_corpus(target: str, folder: str) -> list[str]:
@@ -324,7 +342,15 @@ def dictionary(target: str) -> list[bytes]:
         import struct as s
 
         values = [float("nan"), float("inf"), 1e300, -1e300, 5e-324, 0.0, 1.0]
-        return [b"IRRT", b"\x01", b"\x02", b"\x07", b"\x06", *(s.pack("<d", v) for v in values), s.pack("<I", 0xFFFFFFFF)]
+        return [
+            b"IRRT",
+            b"\x01",
+            b"\x02",
+            b"\x07",
+            b"\x06",
+            *(s.pack("<d", v) for v in values),
+            s.pack("<I", 0xFFFFFFFF),
+        ]
     return [w.encode() for w in _WORDS[target] + _NUMBERS]
 
 

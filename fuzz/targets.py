@@ -47,7 +47,9 @@ class Workspace:
         shutil.copy(exported.robot_mesh, os.path.join(self.root, "robot.stl"))
         shutil.copy(exported.world_mesh, os.path.join(self.root, "world.stl"))
         with open(os.path.join(self.root, "user.path"), "w", encoding="utf-8") as fh:
-            fh.write(f"{' '.join(map(repr, scene.start.tolist()))}\n{' '.join(map(repr, scene.goal.tolist()))}\n")
+            fh.write(
+                f"{' '.join(map(repr, scene.start.tolist()))}\n{' '.join(map(repr, scene.goal.tolist()))}\n"
+            )
         self.se2 = scene.problem()
         self.se3 = _small_se3_problem()
         self._udp = None
@@ -66,7 +68,9 @@ class Workspace:
             from irrt.devices.udp import UdpDevice
 
             link = UserLink(self.se3)
-            session = irrt.Session(self.se3, irrt.IRRT(sampler="mag", sigma=0.5), seed=1, max_iterations=10**12).start()
+            session = irrt.Session(
+                self.se3, irrt.IRRT(sampler="mag", sigma=0.5), seed=1, max_iterations=10**12
+            ).start()
             session.pause()
             link.attach(session)
             device = UdpDevice(7, 6, port=0)
@@ -170,7 +174,9 @@ def check_problem(problem):
     """
     step = problem.native.longest_valid_segment
     if not (np.isfinite(problem.maximum_extent) and np.isfinite(step) and step > 0):
-        raise Finding(f"accepted a problem with extent {problem.maximum_extent} and validation step {step}")
+        raise Finding(
+            f"accepted a problem with extent {problem.maximum_extent} and validation step {step}"
+        )
     return problem
 
 

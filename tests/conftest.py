@@ -17,7 +17,11 @@ settings.register_profile("deterministic", derandomize=True, print_blob=True)
 settings.register_profile("explore", derandomize=False, print_blob=True)
 settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "deterministic"))
 
-OMPLAPP = Path(os.environ.get("IRRT_OMPLAPP", Path(__file__).resolve().parents[2] / "shared" / "benchmarks" / "omplapp"))
+OMPLAPP = Path(
+    os.environ.get(
+        "IRRT_OMPLAPP", Path(__file__).resolve().parents[2] / "shared" / "benchmarks" / "omplapp"
+    )
+)
 
 
 def omplapp_cfg(rel: str) -> Path:

@@ -15,7 +15,13 @@ class FakeHid:
     then ``idle`` forever (b"": no new data); ``unplugged`` makes reads fail as hidapi's do for a device that is gone."""
 
     vendor_id, product_id = 0x46D, 0xC626
-    product_string, manufacturer_string, release_number, serial_number, path = "SpaceNavigator", "3Dconnexion", 1, "", "/dev/hidraw-fake"
+    product_string, manufacturer_string, release_number, serial_number, path = (
+        "SpaceNavigator",
+        "3Dconnexion",
+        1,
+        "",
+        "/dev/hidraw-fake",
+    )
 
     def __init__(self, reports=(), idle: bytes = b"") -> None:
         self.reports, self.idle, self.unplugged = list(reports), idle, False
@@ -39,4 +45,6 @@ def plug(monkeypatch, devices: list[FakeHid]) -> None:
     """pyspacemouse finds the fake devices in ``devices`` (a list the test may change: unplug, plug back in)."""
     import pyspacemouse.api as api
 
-    monkeypatch.setattr(api, "Enumeration", lambda: SimpleNamespace(find=lambda: devices, device_list=devices))
+    monkeypatch.setattr(
+        api, "Enumeration", lambda: SimpleNamespace(find=lambda: devices, device_list=devices)
+    )

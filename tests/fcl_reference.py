@@ -17,7 +17,9 @@ def _model(vertices: np.ndarray, triangles: np.ndarray) -> fcl.BVHModel:
 def rotation_of(state: np.ndarray, space: str) -> tuple[np.ndarray, np.ndarray]:
     if space == "se2":
         c, s = np.cos(state[2]), np.sin(state[2])
-        return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]]), np.array([state[0], state[1], 0.0])
+        return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]]), np.array(
+            [state[0], state[1], 0.0]
+        )
     x, y, z, w = state[3:7] / np.linalg.norm(state[3:7])
     r = np.array(
         [

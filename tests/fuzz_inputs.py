@@ -28,8 +28,15 @@ from fuzz import seeds, targets  # noqa: E402
 #: HYPOTHESIS_PROFILE=explore`` makes a long hypothesis run of new examples),
 #: no per-example deadline (the machine may be busy), and no complaint about
 #: slow or large inputs.
-FUZZ = settings(max_examples=int(os.environ.get("IRRT_FUZZ_EXAMPLES", "150")), deadline=None,
-                suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large, HealthCheck.function_scoped_fixture])
+FUZZ = settings(
+    max_examples=int(os.environ.get("IRRT_FUZZ_EXAMPLES", "150")),
+    deadline=None,
+    suppress_health_check=[
+        HealthCheck.too_slow,
+        HealthCheck.data_too_large,
+        HealthCheck.function_scoped_fixture,
+    ],
+)
 
 NASTY_NUMBERS = ["nan", "NaN", "inf", "-inf", "1e308", "-1e308", "1e400", "1e-300", "5e-324", "1e30", "-1e30", "1e60",
                  "0", "-0", "-1", "1e-7", "99999999999999999999", "0x10", "1_0", "", "abc"]  # fmt: skip
@@ -48,7 +55,9 @@ def mutated(draw: st.DrawFn, target: str) -> bytes:
     for _ in range(draw(st.integers(1, 4))):
         n = len(data)
         at = draw(st.integers(0, n))
-        kind = draw(st.sampled_from(["truncate", "flip", "delete", "insert", "duplicate", "number"]))
+        kind = draw(
+            st.sampled_from(["truncate", "flip", "delete", "insert", "duplicate", "number"])
+        )
         if kind == "truncate":
             del data[at:]
         elif kind == "flip" and n:

@@ -11,7 +11,12 @@ from irrt.experiments.omplog import STATUS_CODES, format_value
 
 def test_planner_specs_split_on_commas_with_option_continuation():
     specs = parse_planners(["rrt,irrt:sampler=mag,sigma=0.5,speed=0.01", "rrtconnect:range=3,irrt"])
-    assert [s.label for s in specs] == ["rrt", "irrt:sampler=mag,sigma=0.5,speed=0.01", "rrtconnect:range=3.0", "irrt"]
+    assert [s.label for s in specs] == [
+        "rrt",
+        "irrt:sampler=mag,sigma=0.5,speed=0.01",
+        "rrtconnect:range=3.0",
+        "irrt",
+    ]
     assert specs[1].opts == {"sampler": "mag", "sigma": 0.5, "speed": 0.01}
     assert specs[0].ompl_name == "geometric_RRT" and specs[3].ompl_name == "geometric_IRRT"
 
@@ -55,8 +60,18 @@ def test_an_irrt_spec_builds_its_users_jitter_and_leash():
 
 
 def test_status_and_values_in_ompl_spelling():
-    assert STATUS_CODES["exact_solution"] == 6 and STATUS_CODES["timeout"] == STATUS_CODES["iteration_limit"] == 4
-    assert [format_value(v) for v in (True, False, None, 0.1, float("nan"), 3)] == ["1", "0", "", "0.1", "nan", "3"]
+    assert (
+        STATUS_CODES["exact_solution"] == 6
+        and STATUS_CODES["timeout"] == STATUS_CODES["iteration_limit"] == 4
+    )
+    assert [format_value(v) for v in (True, False, None, 0.1, float("nan"), 3)] == [
+        "1",
+        "0",
+        "",
+        "0.1",
+        "nan",
+        "3",
+    ]
 
 
 def test_two_problems_two_logs_and_a_table(tmp_path, capsys):
@@ -64,10 +79,16 @@ def test_two_problems_two_logs_and_a_table(tmp_path, capsys):
     assert main(["bench", "slot", "analysis", "--planners", "rrtconnect", "--runs", "2", "--max-iterations", "3000",
                  "--log", str(log)]) == 0  # fmt: skip
     out = capsys.readouterr().out
-    assert (tmp_path / "b.slot.log").exists() and (tmp_path / "b.analysis.log").exists() and not log.exists()
+    assert (
+        (tmp_path / "b.slot.log").exists()
+        and (tmp_path / "b.analysis.log").exists()
+        and not log.exists()
+    )
     assert "irrt bench" in out and "rrtconnect" in out and "/2" in out
     text = (tmp_path / "b.slot.log").read_text()
-    assert text.startswith("irrt version ") and "\nExperiment slot\n" in text and text.endswith(".\n")
+    assert (
+        text.startswith("irrt version ") and "\nExperiment slot\n" in text and text.endswith(".\n")
+    )
 
 
 @pytest.mark.parametrize(
@@ -75,8 +96,14 @@ def test_two_problems_two_logs_and_a_table(tmp_path, capsys):
     [
         (["analysis", "--planners", "prm"], "unknown planner"),
         (["analysis", "--planners", "irrt", "--user-path", "user"], "needs a positive speed"),
-        (["analysis", "--planners", "irrt", "--user-path", "nope", "--user-speed", "0.1"], "no such file or named user path"),
-        (["analysis", "--planners", "rrt", "--user-speed", "0.1"], "--user-speed needs an irrt planner"),
+        (
+            ["analysis", "--planners", "irrt", "--user-path", "nope", "--user-speed", "0.1"],
+            "no such file or named user path",
+        ),
+        (
+            ["analysis", "--planners", "rrt", "--user-speed", "0.1"],
+            "--user-speed needs an irrt planner",
+        ),
         (["nowhere", "--planners", "rrt"], "no such problem file"),
         (["analysis", "--planners", "rrt", "--log", "/no/such/dir/x.log"], "no such directory"),
     ],
@@ -132,27 +159,56 @@ def test_a_recorded_user_trace_guides_the_irrt_runs(tmp_path, capsys):
     user = load_user(slot, trace, "iterations")
     fcl = FclChecker(slot)
     for r, run in enumerate(runs):
-        result = irrt.plan(slot, irrt.IRRT(sampler="mag", sigma=0.5), user=user, seed=5 + r, max_iterations=300000)
-        assert result.solved and run["solved BOOLEAN"] == "1" and run["correct solution BOOLEAN"] == "1"
-        assert int(run["iterations INTEGER"]) == result.iterations and int(run["graph states INTEGER"]) == result.nodes
+        result = irrt.plan(
+            slot, irrt.IRRT(sampler="mag", sigma=0.5), user=user, seed=5 + r, max_iterations=300000
+        )
+        assert (
+            result.solved
+            and run["solved BOOLEAN"] == "1"
+            and run["correct solution BOOLEAN"] == "1"
+        )
+        assert (
+            int(run["iterations INTEGER"]) == result.iterations
+            and int(run["graph states INTEGER"]) == result.nodes
+        )
         assert float(run["solution length REAL"]) == result.path_length
         assert fcl.path_is_valid(slot, result.path)
-        alone = irrt.plan(slot, irrt.IRRT(sampler="mag", sigma=0.5), seed=5 + r, max_iterations=result.iterations)
-        assert not alone.solved or alone.iterations != result.iterations  # the runs did follow the user
+        alone = irrt.plan(
+            slot, irrt.IRRT(sampler="mag", sigma=0.5), seed=5 + r, max_iterations=result.iterations
+        )
+        assert (
+            not alone.solved or alone.iterations != result.iterations
+        )  # the runs did follow the user
     # By seconds, as it happened: the same trace replayed on the wall clock.
     assert main(["bench", "slot", "--planners", "irrt:sampler=mag,sigma=0.5", "--user-trace", str(trace),
                  "--user-clock", "seconds", "--runs", "1", "--time-limit", "20", "--log", str(log)]) == 0  # fmt: skip
     common, runs = _planner_blocks(log.read_text())["geometric_IRRT[sampler=mag,sigma=0.5]"]
-    assert common["user_clock"] == "seconds" and runs[0]["solved BOOLEAN"] == "1" and runs[0]["correct solution BOOLEAN"] == "1"
+    assert (
+        common["user_clock"] == "seconds"
+        and runs[0]["solved BOOLEAN"] == "1"
+        and runs[0]["correct solution BOOLEAN"] == "1"
+    )
     assert np.isfinite(float(runs[0]["solution length REAL"]))
 
 
 @pytest.mark.parametrize(
     "problem, args, message",
     [
-        ("slot", ["--planners", "irrt", "--user-path", "user", "--user-speed", "0.1"], "drop --user-path/--user-speed"),
-        ("slot", ["--planners", "rrt,irrt:path=user,speed=0.1"], "--user-trace needs an irrt planner without a path="),
-        ("keyhole", ["--planners", "irrt"], "cannot guide this se3 problem"),  # the slot's trace is SE(2)
+        (
+            "slot",
+            ["--planners", "irrt", "--user-path", "user", "--user-speed", "0.1"],
+            "drop --user-path/--user-speed",
+        ),
+        (
+            "slot",
+            ["--planners", "rrt,irrt:path=user,speed=0.1"],
+            "--user-trace needs an irrt planner without a path=",
+        ),
+        (
+            "keyhole",
+            ["--planners", "irrt"],
+            "cannot guide this se3 problem",
+        ),  # the slot's trace is SE(2)
     ],
 )
 def test_bad_trace_options_are_one_line_exit_2(tmp_path, capsys, problem, args, message):
@@ -160,12 +216,43 @@ def test_bad_trace_options_are_one_line_exit_2(tmp_path, capsys, problem, args, 
 
     trace = tmp_path / "slot.trace"
     _slot_trace(trace)
-    assert main(["bench", problem, *args, "--user-trace", str(trace), "--runs", "1", "--max-iterations", "100"]) == 2
+    assert (
+        main(
+            [
+                "bench",
+                problem,
+                *args,
+                "--user-trace",
+                str(trace),
+                "--runs",
+                "1",
+                "--max-iterations",
+                "100",
+            ]
+        )
+        == 2
+    )
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and message in err[0], err
 
 
 def test_user_clock_needs_a_trace(capsys):
-    assert main(["bench", "slot", "--planners", "irrt", "--user-clock", "seconds", "--runs", "1", "--max-iterations", "100"]) == 2
+    assert (
+        main(
+            [
+                "bench",
+                "slot",
+                "--planners",
+                "irrt",
+                "--user-clock",
+                "seconds",
+                "--runs",
+                "1",
+                "--max-iterations",
+                "100",
+            ]
+        )
+        == 2
+    )
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "--user-clock needs --user-trace" in err[0], err

@@ -12,7 +12,11 @@ from irrt.cli import main
 from irrt.experiments.omplog import STATUS_NAMES, Experiment, PlannerRuns, render
 
 PLANNERS = "rrt,rrtconnect:range=4,irrt:sampler=mag,sigma=0.1,speed=0.002,path=user"
-NAMES = ["geometric_RRT", "geometric_RRTConnect[range=4.0]", "geometric_IRRT[sampler=mag,sigma=0.1,speed=0.002,path=user]"]
+NAMES = [
+    "geometric_RRT",
+    "geometric_RRTConnect[range=4.0]",
+    "geometric_IRRT[sampler=mag,sigma=0.1,speed=0.002,path=user]",
+]
 
 
 @pytest.fixture(scope="module")
@@ -46,7 +50,10 @@ def test_ompl_statistics_script_reads_back_every_run(log, tmp_path):
     configs = {r["name"]: r["settings"] for r in con.execute("SELECT * FROM plannerConfigs")}
     assert list(configs) == NAMES
     assert "sampler = mag" in configs[NAMES[2]] and "range = 4" in configs[NAMES[1]]
-    enums = [r["description"] for r in con.execute("SELECT * FROM enums WHERE name = 'status' ORDER BY value")]
+    enums = [
+        r["description"]
+        for r in con.execute("SELECT * FROM enums WHERE name = 'status' ORDER BY value")
+    ]
     assert enums == list(STATUS_NAMES)
     runs = con.execute(
         "SELECT p.name, r.* FROM runs r JOIN plannerConfigs p ON p.id = r.plannerid ORDER BY r.id"
@@ -75,7 +82,10 @@ def test_ompl_statistics_script_reads_back_every_run(log, tmp_path):
             assert run["solution_length"] is None
         assert run["time"] > 0
         if run["name"] == NAMES[2]:
-            assert run["extensions_reached"] == result.extensions["reached"] and run["user_speed"] == 0.002
+            assert (
+                run["extensions_reached"] == result.extensions["reached"]
+                and run["user_speed"] == 0.002
+            )
         else:
             assert run["extensions_reached"] is None
     # The views the script computes for Planner Arena's "best planner" pages exist.
@@ -90,8 +100,12 @@ def test_planner_arena_opens_the_database(log, tmp_path):
 
     data = load_database(statistics_db(log, tmp_path))
     assert data["problem_names"] == ["analysis"]
-    assert {"time", "solved", "status", "solution length", "graph states"} <= set(data["attributes"])
-    assert sorted(set(data["runs"]["planner"].cast(str).to_list())) == sorted(n.removeprefix("geometric_") for n in NAMES)
+    assert {"time", "solved", "status", "solution length", "graph states"} <= set(
+        data["attributes"]
+    )
+    assert sorted(set(data["runs"]["planner"].cast(str).to_list())) == sorted(
+        n.removeprefix("geometric_") for n in NAMES
+    )
     assert data["runs"].height == 9
 
 

@@ -11,21 +11,43 @@ import numpy as np
 import pytest
 import trimesh
 
-import irrt
 from fcl_reference import FclChecker
 
 
 def run(*args: str) -> subprocess.CompletedProcess:
-    return subprocess.run([sys.executable, "-m", "irrt", *args], capture_output=True, text=True, timeout=300)
+    return subprocess.run(
+        [sys.executable, "-m", "irrt", *args], capture_output=True, text=True, timeout=300
+    )
 
 
 def test_plan_json_and_path_file_round_trip(tmp_path, slot):
     out = tmp_path / "slot.path"
-    p = run("plan", "slot", "--planner", "rrtconnect", "--seed", "2", "--max-iterations", "200000", "--json",
-            "--path-out", str(out))
+    p = run(
+        "plan",
+        "slot",
+        "--planner",
+        "rrtconnect",
+        "--seed",
+        "2",
+        "--max-iterations",
+        "200000",
+        "--json",
+        "--path-out",
+        str(out),
+    )
     assert p.returncode == 0, p.stderr
     doc = json.loads(p.stdout)
-    for key in ("solved", "status", "time_s", "iterations", "nodes", "checks", "path_length", "space", "path"):
+    for key in (
+        "solved",
+        "status",
+        "time_s",
+        "iterations",
+        "nodes",
+        "checks",
+        "path_length",
+        "space",
+        "path",
+    ):
         assert key in doc
     assert doc["solved"] and doc["space"] == "se2"
     rows = np.loadtxt(out)
@@ -58,10 +80,18 @@ def _write_cfg(tmp_path: Path, **overrides: str) -> Path:
     robot.export(tmp_path / "robot.stl")
     world.export(tmp_path / "world.stl")
     keys = {
-        "robot": "robot.stl", "world": "world.stl",
-        "start.x": "0", "start.y": "0", "start.theta": "0",
-        "goal.x": "8", "goal.y": "8", "goal.theta": "0",
-        "volume.min.x": "-10", "volume.min.y": "-10", "volume.max.x": "10", "volume.max.y": "10",
+        "robot": "robot.stl",
+        "world": "world.stl",
+        "start.x": "0",
+        "start.y": "0",
+        "start.theta": "0",
+        "goal.x": "8",
+        "goal.y": "8",
+        "goal.theta": "0",
+        "volume.min.x": "-10",
+        "volume.min.y": "-10",
+        "volume.max.x": "10",
+        "volume.max.y": "10",
     }
     keys.update(overrides)
     body = "[problem]\n" + "".join(f"{k} = {v}\n" for k, v in keys.items() if v is not None)
@@ -118,9 +148,29 @@ def test_plan_irrt_with_a_user_path_file(tmp_path, slot):
     user = tmp_path / "user.path"
     user.write_text("-6 -5 1.5707963\n-3 0 0\n3 0 0\n6 5 1.5707963\n")
     out = tmp_path / "irrt.path"
-    p = run("plan", "slot", "--planner", "irrt", "--sampler", "mag", "--sigma", "0.5", "--user-path", str(user),
-            "--user-speed", "0.005", "--user-jitter", "0.05", "--seed", "1", "--max-iterations", "200000", "--json",
-            "--path-out", str(out))
+    p = run(
+        "plan",
+        "slot",
+        "--planner",
+        "irrt",
+        "--sampler",
+        "mag",
+        "--sigma",
+        "0.5",
+        "--user-path",
+        str(user),
+        "--user-speed",
+        "0.005",
+        "--user-jitter",
+        "0.05",
+        "--seed",
+        "1",
+        "--max-iterations",
+        "200000",
+        "--json",
+        "--path-out",
+        str(out),
+    )
     assert p.returncode == 0, p.stderr
     doc = json.loads(p.stdout)
     assert doc["solved"] and doc["planner"] == "irrt"
@@ -132,9 +182,31 @@ def test_plan_irrt_with_a_leashed_user_is_led_through(tmp_path, slot):
     user = tmp_path / "user.path"
     user.write_text("-6 -5 1.5707963\n-3 0 0\n3 0 0\n6 5 1.5707963\n")
     out = tmp_path / "irrt.path"
-    p = run("plan", "slot", "--planner", "irrt", "--sampler", "mag", "--sigma", "0.5", "--user-path", str(user),
-            "--user-speed", "0.05", "--user-jitter", "0.05", "--user-leash", "0.5", "--seed", "1",
-            "--max-iterations", "50000", "--json", "--path-out", str(out))
+    p = run(
+        "plan",
+        "slot",
+        "--planner",
+        "irrt",
+        "--sampler",
+        "mag",
+        "--sigma",
+        "0.5",
+        "--user-path",
+        str(user),
+        "--user-speed",
+        "0.05",
+        "--user-jitter",
+        "0.05",
+        "--user-leash",
+        "0.5",
+        "--seed",
+        "1",
+        "--max-iterations",
+        "50000",
+        "--json",
+        "--path-out",
+        str(out),
+    )
     assert p.returncode == 0, p.stderr
     assert json.loads(p.stdout)["solved"]
     assert FclChecker(slot).path_is_valid(slot, np.loadtxt(out))
@@ -158,4 +230,6 @@ def test_plan_irrt_bad_input_exit_2(args, expect):
 
 def test_interact_points_a_user_leash_at_the_autopilot():
     p = run("interact", "labyrinth", "--user-leash", "1.0")
-    assert p.returncode == 2 and "--autopilot-leash" in p.stderr and "Traceback" not in p.stderr, p.stderr
+    assert (
+        p.returncode == 2 and "--autopilot-leash" in p.stderr and "Traceback" not in p.stderr
+    ), p.stderr

@@ -30,7 +30,9 @@ def test_generated_scene_agrees_with_fcl_on_10000_poses(keyhole):
     ours, theirs = _agreement(keyhole, states)
     assert 0.2 < theirs.mean() < 0.8, "the poses must mix free and colliding verdicts"
     disagree = np.flatnonzero(ours != theirs)
-    assert disagree.size == 0, f"{disagree.size} disagreements, first states: {states[disagree[:3]]}"
+    assert (
+        disagree.size == 0
+    ), f"{disagree.size} disagreements, first states: {states[disagree[:3]]}"
 
 
 @pytest.mark.parametrize("rel", ["3D/alpha-1.5.cfg", "3D/cubicles.cfg"])

@@ -21,7 +21,10 @@ def test_autopilot_walks_its_path_at_its_speed_and_stops_at_the_end(labyrinth):
     dev = AutopilotDevice(labyrinth, path, speed=2.0, path_name="success")
     np.testing.assert_allclose(dev.tick(10.0)[0], path[0])
     q = dev.tick(11.0)[0]  # one second at 2 units/s
-    assert labyrinth.native.distance(path[0], q) == pytest.approx(2.0, rel=1e-6, abs=1e-6) or dev.length < 2.0
+    assert (
+        labyrinth.native.distance(path[0], q) == pytest.approx(2.0, rel=1e-6, abs=1e-6)
+        or dev.length < 2.0
+    )
     dev.speed = 0.0
     np.testing.assert_allclose(dev.tick(12.0)[0], q)
     dev.speed = 1e6
@@ -63,7 +66,9 @@ def test_autopilot_drives_a_session_through_its_thread(labyrinth):
         dev.stop()
         assert dev.errors == 0, dev.last_error
         q = s.feedback()["q_user"]
-        assert q is not None and labyrinth.native.distance(q, labyrinth.user_paths["deadlock"][0]) > 0
+        assert (
+            q is not None and labyrinth.native.distance(q, labyrinth.user_paths["deadlock"][0]) > 0
+        )
 
 
 def test_viewer_device_takes_gizmo_poses_and_key_steps():

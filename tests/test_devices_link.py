@@ -60,7 +60,12 @@ def test_se3_log_rotation_length_is_the_native_distance(se3, qa, qb):
     b = np.concatenate([[0.0, 0.0, 0.0], _quat(qb)])
     v = m.log(a, b)
     # The native SO(3) distance is w/2 x the angle, the metric's r x the angle.
-    unit = se3.native.distance(np.array([0.0] * 6 + [1.0]), np.array([0.0] * 5 + [math.sin(0.25), math.cos(0.25)])) / 0.5
+    unit = (
+        se3.native.distance(
+            np.array([0.0] * 6 + [1.0]), np.array([0.0] * 5 + [math.sin(0.25), math.cos(0.25)])
+        )
+        / 0.5
+    )
     k = se3.robot_radius / unit
     # OMPL reports 0 when |qa . qb| > 1 - 1e-9, i.e. below an angle of acos(1 - 1e-9) = 4.47e-5
     assert np.linalg.norm(v[3:]) == pytest.approx(k * se3.native.distance(a, b), abs=4.5e-5 * k)
@@ -68,7 +73,10 @@ def test_se3_log_rotation_length_is_the_native_distance(se3, qa, qb):
 
 
 def test_pose_round_trip(se2, se3):
-    for problem, q in ((se2, np.array([1.0, -2.0, 2.5])), (se3, np.concatenate([[1.0, 2.0, 3.0], _quat([0.1, 0.2, 0.3, 0.9])]))):
+    for problem, q in (
+        (se2, np.array([1.0, -2.0, 2.5])),
+        (se3, np.concatenate([[1.0, 2.0, 3.0], _quat([0.1, 0.2, 0.3, 0.9])])),
+    ):
         m = Metric(problem)
         pos, wxyz = m.pose(q)
         np.testing.assert_allclose(m.state(pos, wxyz), q, atol=1e-12)
@@ -94,7 +102,9 @@ def _wait_iterations(session, count):
 
 def test_link_feeds_the_session_records_the_trace_and_returns_fa(se2, tmp_path):
     link = UserLink(se2)
-    session = irrt.Session(se2, irrt.IRRT(sampler="mag", sigma=0.5), seed=1, max_iterations=10_000_000).start()
+    session = irrt.Session(
+        se2, irrt.IRRT(sampler="mag", sigma=0.5), seed=1, max_iterations=10_000_000
+    ).start()
     writer = TraceWriter(tmp_path / "t.trace", {"space": "se2", "problem": "slot", "seed": 1})
     try:
         link.attach(session, writer)
@@ -103,7 +113,9 @@ def test_link_feeds_the_session_records_the_trace_and_returns_fa(se2, tmp_path):
             fa = link.submit(q + [0.01 * i, 0.0, 0.0], now=100.0 + 0.01 * i)
             _wait_iterations(session, 200 * (i + 1))
         assert fa.shape == (3,)
-        for _ in range(2000):  # the planner picks the last sample up at its next iteration (a safety net)
+        for _ in range(
+            2000
+        ):  # the planner picks the last sample up at its next iteration (a safety net)
             fb = session.feedback()
             if np.allclose(fb["q_user"], q + [0.29, 0.0, 0.0]):
                 break
@@ -119,7 +131,9 @@ def test_link_feeds_the_session_records_the_trace_and_returns_fa(se2, tmp_path):
     tr = read_trace(tmp_path / "t.trace", se2)
     assert len(tr) == 30
     assert np.all(np.diff(tr.iterations) >= 0) and tr.iterations[-1] > tr.iterations[0]
-    np.testing.assert_allclose(tr.fu[-1], [0.1 * FU_HORIZON_SECONDS / 0.1, 0, 0], rtol=1e-6)  # 1 unit/s, 0.5 s horizon
+    np.testing.assert_allclose(
+        tr.fu[-1], [0.1 * FU_HORIZON_SECONDS / 0.1, 0, 0], rtol=1e-6
+    )  # 1 unit/s, 0.5 s horizon
 
 
 def test_link_rejects_malformed_samples_and_survives_a_planner_failure(se2):
@@ -128,7 +142,9 @@ def test_link_rejects_malformed_samples_and_survives_a_planner_failure(se2):
         link.submit([0.0, np.nan, 0.0])
     with pytest.raises(irrt.InputError, match="fu"):
         link.submit([0.0, 0.0, 0.0], [1.0, 2.0])
-    session = irrt.Session(se2, irrt.IRRT(), seed=1, max_iterations=10_000_000, _panic_at_iteration=50).start()
+    session = irrt.Session(
+        se2, irrt.IRRT(), seed=1, max_iterations=10_000_000, _panic_at_iteration=50
+    ).start()
     link.attach(session)
     session.wait(10)
     fa = link.submit([-6.0, -5.0, 0.0])  # does not raise: the device keeps running

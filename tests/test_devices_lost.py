@@ -25,7 +25,9 @@ SAFETY = 30.0
 
 @pytest.fixture()
 def session(slot):
-    s = irrt.Session(slot, irrt.IRRT(sampler="mag", sigma=0.5), seed=3, max_iterations=100_000_000).start()
+    s = irrt.Session(
+        slot, irrt.IRRT(sampler="mag", sigma=0.5), seed=3, max_iterations=100_000_000
+    ).start()
     link = UserLink(slot)
     link.attach(s)
     yield s, link
@@ -63,7 +65,10 @@ def test_a_silent_udp_driver_is_lost_then_reconnected(session, capfd):
         client.close()
         device.stop()
     err = capfd.readouterr().err
-    assert err.count("irrt: udp: no pose from the driver") == 1 and "the session goes on with the last user state" in err
+    assert (
+        err.count("irrt: udp: no pose from the driver") == 1
+        and "the session goes on with the last user state" in err
+    )
     assert "irrt: udp: reconnected" in err
 
 
@@ -80,7 +85,11 @@ def test_an_unplugged_spacemouse_is_lost_then_reconnected(session, capfd, monkey
                            reconnect_s=0.05)  # fmt: skip
     try:
         dev.start(link)
-        wait_for(lambda: link.latest is not None and np.any(link.latest.fu), SAFETY, "the SpaceMouse pushing")
+        wait_for(
+            lambda: link.latest is not None and np.any(link.latest.fu),
+            SAFETY,
+            "the SpaceMouse pushing",
+        )
         first = plugged.pop()
         first.unplugged = True
         wait_for(lambda: dev.presence.is_lost, SAFETY, "the SpaceMouse to be reported lost")
@@ -91,12 +100,16 @@ def test_an_unplugged_spacemouse_is_lost_then_reconnected(session, capfd, monkey
         np.testing.assert_allclose(link.latest.q, held)  # nothing moves the user while it is gone
         plugged.append(FakeHid(idle=slow_x))  # plugged back in
         wait_for(lambda: not dev.presence.is_lost and dev.connected, SAFETY, "the reconnection")
-        wait_for(lambda: link.latest.q[0] > held[0], SAFETY, "the SpaceMouse to move the user again")
+        wait_for(
+            lambda: link.latest.q[0] > held[0], SAFETY, "the SpaceMouse to move the user again"
+        )
         assert "reconnected" in dev.status()
     finally:
         dev.stop()
     err = capfd.readouterr().err
-    assert err.count("irrt: spacemouse: SpaceMouse read failed") == 1 and "the session goes on" in err
+    assert (
+        err.count("irrt: spacemouse: SpaceMouse read failed") == 1 and "the session goes on" in err
+    )
     assert "irrt: spacemouse: reconnected" in err
 
 

@@ -14,7 +14,9 @@ from irrt.devices.spacemouse import SpaceMouseDevice, dead_zone, open_spacemouse
 
 
 def state(**axes):
-    return SimpleNamespace(**{k: axes.get(k, 0.0) for k in ("x", "y", "z", "roll", "pitch", "yaw")}, buttons=[0, 0])
+    return SimpleNamespace(
+        **{k: axes.get(k, 0.0) for k in ("x", "y", "z", "roll", "pitch", "yaw")}, buttons=[0, 0]
+    )
 
 
 class ScriptedReader:
@@ -40,12 +42,22 @@ def slot():
 
 
 def test_dead_zone():
-    np.testing.assert_allclose(dead_zone(np.array([0.04, -0.04, 0.525, -1.0, 2.0]), 0.05), [0, 0, 0.5, -1.0, 1.0])
+    np.testing.assert_allclose(
+        dead_zone(np.array([0.04, -0.04, 0.525, -1.0, 2.0]), 0.05), [0, 0, 0.5, -1.0, 1.0]
+    )
 
 
 def test_velocity_is_integrated_into_the_pose_and_sent_as_fu(slot):
     reader = ScriptedReader([state(x=1.0), state(x=1.0), state(y=-0.5, yaw=1.0)])
-    dev = SpaceMouseDevice(Metric(slot), np.array([0.0, 0.0, 0.0]), slot.bounds, reader=reader, max_speed=2.0, max_turn=1.0, deadzone=0.0)
+    dev = SpaceMouseDevice(
+        Metric(slot),
+        np.array([0.0, 0.0, 0.0]),
+        slot.bounds,
+        reader=reader,
+        max_speed=2.0,
+        max_turn=1.0,
+        deadzone=0.0,
+    )
     q0, fu0 = dev.tick(0.0)  # first sample: no dt yet
     np.testing.assert_allclose(q0, [0, 0, 0])
     q1, fu1 = dev.tick(0.1)
@@ -63,12 +75,22 @@ def test_the_pose_stays_in_the_bounds_and_se3_rotates_about_world_axes():
     keyhole = irrt.Problem.load("keyhole")
     m = Metric(keyhole)
     reader = ScriptedReader([state(z=1.0, yaw=1.0)])
-    dev = SpaceMouseDevice(m, keyhole.start, keyhole.bounds, reader=reader, max_speed=100.0, max_turn=np.pi / 2, deadzone=0.0)
+    dev = SpaceMouseDevice(
+        m,
+        keyhole.start,
+        keyhole.bounds,
+        reader=reader,
+        max_speed=100.0,
+        max_turn=np.pi / 2,
+        deadzone=0.0,
+    )
     dev.tick(0.0)
     q, fu = dev.tick(0.1)
     assert q[2] == pytest.approx(min(keyhole.start[2] + 10.0, keyhole.bounds[1][2]))
     np.testing.assert_allclose(q[3:], [0, 0, np.sin(np.pi / 40), np.cos(np.pi / 40)], atol=1e-12)
-    assert fu.shape == (6,) and fu[5] == pytest.approx(FU_HORIZON_SECONDS * m.rotation_scale * np.pi / 2)
+    assert fu.shape == (6,) and fu[5] == pytest.approx(
+        FU_HORIZON_SECONDS * m.rotation_scale * np.pi / 2
+    )
 
 
 def test_unplugged_mid_session_holds_the_pose_and_reconnects(slot):
@@ -82,7 +104,15 @@ def test_unplugged_mid_session_holds_the_pose_and_reconnects(slot):
             raise irrt.InputError("no SpaceMouse found", field="--device")
         return spare
 
-    dev = SpaceMouseDevice(Metric(slot), np.zeros(3), slot.bounds, reader=reader, opener=opener, deadzone=0.0, reconnect_s=1.0)
+    dev = SpaceMouseDevice(
+        Metric(slot),
+        np.zeros(3),
+        slot.bounds,
+        reader=reader,
+        opener=opener,
+        deadzone=0.0,
+        reconnect_s=1.0,
+    )
     dev.tick(0.0)
     q, _ = dev.tick(0.05)
     reader.fail = True
@@ -102,8 +132,16 @@ def test_not_plugged_in_is_one_clear_input_error(monkeypatch):
     except ImportError:
         pyspacemouse = None
     if pyspacemouse is not None:
-        monkeypatch.setattr(pyspacemouse, "open", lambda **kw: (_ for _ in ()).throw(RuntimeError("No connected or supported devices found.")))
-    with pytest.raises(irrt.InputError, match="no SpaceMouse found|needs the optional package pyspacemouse") as e:
+        monkeypatch.setattr(
+            pyspacemouse,
+            "open",
+            lambda **kw: (_ for _ in ()).throw(
+                RuntimeError("No connected or supported devices found.")
+            ),
+        )
+    with pytest.raises(
+        irrt.InputError, match="no SpaceMouse found|needs the optional package pyspacemouse"
+    ) as e:
         open_spacemouse()
     assert e.value.field == "--device"
 
@@ -120,7 +158,9 @@ def test_through_the_real_pyspacemouse_with_a_fake_hid_reader(monkeypatch, slot)
     pytest.importorskip("pyspacemouse")
     plug(monkeypatch, [FakeHid([x_report(350)] * 10)])  # full +x deflection
     reader = open_spacemouse()
-    dev = SpaceMouseDevice(Metric(slot), np.zeros(3), slot.bounds, reader=reader, max_speed=1.0, deadzone=0.0)
+    dev = SpaceMouseDevice(
+        Metric(slot), np.zeros(3), slot.bounds, reader=reader, max_speed=1.0, deadzone=0.0
+    )
     link = UserLink(slot)
     dev.tick(0.0)
     q, fu = dev.tick(0.1)

@@ -19,7 +19,9 @@ HEADER = "<4sBBBBId"  # magic, version, kind, flags, count, seq, t — as docume
 def pose_packet(q, fu=None, seq=0, t=0.0):
     """A POSE packet built from the documentation, independently of irrt's own packer."""
     flags = 1 if fu is not None else 0
-    body = struct.pack(f"<{len(q)}d", *q) + (struct.pack(f"<{len(fu)}d", *fu) if fu is not None else b"")
+    body = struct.pack(f"<{len(q)}d", *q) + (
+        struct.pack(f"<{len(fu)}d", *fu) if fu is not None else b""
+    )
     return struct.pack(HEADER, b"IRRT", 1, 1, flags, len(q), seq, t) + body
 
 
@@ -27,7 +29,9 @@ def read_force(data, dimension):
     magic, version, kind, flags, count, seq, t = struct.unpack_from(HEADER, data)
     iteration, nodes = struct.unpack_from("<QQ", data, 20)
     force = struct.unpack_from(f"<{count}d", data, 36)
-    assert (magic, version, kind, count) == (b"IRRT", 1, 2, dimension) and len(data) == 36 + 8 * count
+    assert (magic, version, kind, count) == (b"IRRT", 1, 2, dimension) and len(
+        data
+    ) == 36 + 8 * count
     return seq, flags, iteration, nodes, np.array(force)
 
 
@@ -35,7 +39,9 @@ def read_force(data, dimension):
 def running(slot):
     device = UdpDevice(3, 3, host="127.0.0.1", port=0, gain=2.0)
     link = UserLink(slot)
-    session = irrt.Session(slot, irrt.IRRT(sampler="mag", sigma=0.5), seed=3, max_iterations=100_000_000).start()
+    session = irrt.Session(
+        slot, irrt.IRRT(sampler="mag", sigma=0.5), seed=3, max_iterations=100_000_000
+    ).start()
     link.attach(session)
     device.start(link)
     client = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
@@ -51,7 +57,9 @@ def test_poses_in_forces_out_at_a_haptic_rate(running):
     device, link, session, client = running
     start = np.array([-6.0, -5.0, np.pi / 2])
     replies = []
-    for seq in range(300):  # a driver's loop: send a pose, read the force (1 kHz pacing is the driver's job)
+    for seq in range(
+        300
+    ):  # a driver's loop: send a pose, read the force (1 kHz pacing is the driver's job)
         q = start + [0.002 * seq, 0.0, 0.0]
         client.sendto(pose_packet(q, seq=seq, t=seq / 1000.0), device.address)
         replies.append(read_force(client.recv(4096), 3))
@@ -115,7 +123,9 @@ def test_a_quiet_driver_leaves_the_user_still(running):
 def test_a_busy_port_is_one_clear_input_error():
     first = UdpDevice(3, 3, port=0)
     try:
-        with pytest.raises(irrt.InputError, match=r"cannot listen on UDP 127\.0\.0\.1:\d+: the port is in use") as e:
+        with pytest.raises(
+            irrt.InputError, match=r"cannot listen on UDP 127\.0\.0\.1:\d+: the port is in use"
+        ) as e:
             UdpDevice(3, 3, port=first.address[1])
         assert e.value.field == "--udp-port"
     finally:

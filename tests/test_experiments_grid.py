@@ -8,7 +8,12 @@ from irrt.experiments.grid import Grid, derive_seed, differences, parse_list
 
 
 def small(**kw) -> Grid:
-    base = {"samplers": ("mag", "path", "irrt"), "sigmas": (0.1, 1.0), "speeds": (0.001, 0.01), "runs": 3}
+    base = {
+        "samplers": ("mag", "path", "irrt"),
+        "sigmas": (0.1, 1.0),
+        "speeds": (0.001, 0.01),
+        "runs": 3,
+    }
     return Grid(**(base | kw))
 
 
@@ -18,11 +23,18 @@ def test_expansion_covers_every_point_and_run_once():
     assert len(runs) == grid.size == 3 * 2 * 2 * 3
     assert len({r.key for r in runs}) == len(runs)
     assert {(r.sampler, r.sigma, r.speed, r.run) for r in runs} == {
-        (s, g, v, k) for s in grid.samplers for g in grid.sigmas for v in grid.speeds for k in range(3)
+        (s, g, v, k)
+        for s in grid.samplers
+        for g in grid.sigmas
+        for v in grid.speeds
+        for k in range(3)
     }
     # Run index outermost: a sweep cut short has covered every point about evenly.
     assert [r.run for r in runs[:12]] == [0] * 12
-    assert all(r.time_limit == grid.time_limit and r.scene == "analysis" and r.user_path == "user" for r in runs)
+    assert all(
+        r.time_limit == grid.time_limit and r.scene == "analysis" and r.user_path == "user"
+        for r in runs
+    )
 
 
 def test_seeds_depend_on_the_point_and_run_only():

@@ -8,10 +8,11 @@ import pytest
 
 ray = pytest.importorskip("ray")
 
-from irrt.errors import InputError
-from irrt.experiments import Grid, LocalPool, prepare, run_sweep
-from irrt.experiments.ray_cluster import RayExecutor, _host_port
-from irrt.experiments.store import DB_NAME
+# After the skip: these import Ray.
+from irrt.errors import InputError  # noqa: E402
+from irrt.experiments import Grid, LocalPool, prepare, run_sweep  # noqa: E402
+from irrt.experiments.ray_cluster import RayExecutor, _host_port  # noqa: E402
+from irrt.experiments.store import DB_NAME  # noqa: E402
 
 COLUMNS = "key, seed, solved, status, iterations, nodes, checks, path_length, ext_collision, ext_obstacle, ext_reached"
 
@@ -42,7 +43,9 @@ def test_ray_tasks_give_the_local_rows(local_ray, tmp_path):
     run_sweep(grid, tmp_path / "local", LocalPool(1), progress=False)
     assert report.ran == grid.size == 8
     assert rows(tmp_path / "ray") == rows(tmp_path / "local")
-    workers = {w for (w,) in sqlite3.connect(tmp_path / "ray" / DB_NAME).execute("SELECT worker FROM runs")}
+    workers = {
+        w for (w,) in sqlite3.connect(tmp_path / "ray" / DB_NAME).execute("SELECT worker FROM runs")
+    }
     assert workers  # rows carry where they ran
 
 

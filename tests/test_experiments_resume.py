@@ -30,7 +30,10 @@ def stored(out) -> dict[str, tuple]:
         return {}
     con = sqlite3.connect(f"file:{db}?mode=ro", uri=True, timeout=10)
     try:
-        return {k: rest for k, *rest in con.execute("SELECT key, iterations, nodes, finished_at FROM runs")}
+        return {
+            k: rest
+            for k, *rest in con.execute("SELECT key, iterations, nodes, finished_at FROM runs")
+        }
     except sqlite3.OperationalError:  # tables not created yet
         return {}
     finally:
@@ -47,16 +50,24 @@ def test_kill_mid_run_then_resume(tmp_path):
     proc.wait()
     before = stored(out)
     assert 4 <= len(before) < TOTAL, "the sweep was not cut mid-run"
-    time.sleep(1.1)  # finished_at has a one-second resolution: a re-run row would show a later stamp
+    time.sleep(
+        1.1
+    )  # finished_at has a one-second resolution: a re-run row would show a later stamp
     done = analysis(out)
     stdout, stderr = done.communicate(timeout=120)
     assert done.returncode == 0, stderr
     after = stored(out)
     assert len(after) == TOTAL
     assert {k: after[k] for k in before} == before  # finished rows neither lost nor recomputed
-    assert f"{TOTAL - len(before)} runs in" in stdout and f"{len(before)} were already stored" in stdout
+    assert (
+        f"{TOTAL - len(before)} runs in" in stdout
+        and f"{len(before)} were already stored" in stdout
+    )
     con = sqlite3.connect(out / DB_NAME)
-    assert con.execute("SELECT COUNT(*), COUNT(DISTINCT key) FROM runs").fetchone() == (TOTAL, TOTAL)
+    assert con.execute("SELECT COUNT(*), COUNT(DISTINCT key) FROM runs").fetchone() == (
+        TOTAL,
+        TOTAL,
+    )
     con.close()
     csv_rows = (out / "results.csv").read_text().splitlines()
     assert len(csv_rows) == TOTAL + 1 and len(set(csv_rows)) == TOTAL + 1

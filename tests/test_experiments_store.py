@@ -13,7 +13,18 @@ from irrt.experiments.store import DB_NAME, NAMES, Store
 
 
 def grid(**kw) -> Grid:
-    return Grid(**({"samplers": ("mag",), "sigmas": (0.1, 1.0), "speeds": (0.01,), "runs": 2, "scene_hash": "h"} | kw))
+    return Grid(
+        **(
+            {
+                "samplers": ("mag",),
+                "sigmas": (0.1, 1.0),
+                "speeds": (0.01,),
+                "runs": 2,
+                "scene_hash": "h",
+            }
+            | kw
+        )
+    )
 
 
 def fake_result(spec, iterations=10) -> dict:
@@ -31,7 +42,9 @@ def test_rows_are_committed_once_and_resume_sees_them(tmp_path):
     specs = g.runs_list()
     with Store.open(tmp_path, g) as store:
         assert store.add(specs[0], fake_result(specs[0]))
-        assert not store.add(specs[0], fake_result(specs[0], iterations=99))  # a duplicate delivery is ignored
+        assert not store.add(
+            specs[0], fake_result(specs[0], iterations=99)
+        )  # a duplicate delivery is ignored
         # Committed at once: another connection sees it while the store is open.
         other = sqlite3.connect(tmp_path / DB_NAME)
         assert other.execute("SELECT iterations FROM runs").fetchall() == [(10,)]
@@ -65,7 +78,12 @@ def test_another_grid_is_refused_and_left_untouched(tmp_path):
         s = g.runs_list()[0]
         store.add(s, fake_result(s))
     before = digest(tmp_path / DB_NAME)
-    for other in (grid(runs=3), grid(sigmas=(0.5,)), grid(scene_hash="edited"), grid(time_limit=10.0)):
+    for other in (
+        grid(runs=3),
+        grid(sigmas=(0.5,)),
+        grid(scene_hash="edited"),
+        grid(time_limit=10.0),
+    ):
         with pytest.raises(InputError, match="another grid"):
             Store.open(tmp_path, other)
     assert digest(tmp_path / DB_NAME) == before

@@ -37,7 +37,12 @@ def test_sweep_writes_rows_figure_and_summary_and_resumes_to_nothing(tmp_path):
         png = (tmp_path / name).read_bytes()
         assert png[:8] == b"\x89PNG\r\n\x1a\n" and len(png) > 20_000
     summary = (tmp_path / "summary.md").read_text()
-    assert "**σ = 0.1**" in summary and "**σ = 5**" in summary and "| MAG |" in summary and "PATH+CS" in summary
+    assert (
+        "**σ = 0.1**" in summary
+        and "**σ = 5**" in summary
+        and "| MAG |" in summary
+        and "PATH+CS" in summary
+    )
     assert "rows: 16 of 16" in summary
     assert len((tmp_path / "results.csv").read_text().splitlines()) == 17
     again = run_sweep(grid, tmp_path, LocalPool(1), progress=False)

@@ -60,7 +60,9 @@ def test_a_nul_in_a_mesh_name_is_an_input_error(ws):
         irrt.Problem.from_cfg(cfg_with(ws, "world = world.stl\0"))
 
 
-@pytest.mark.parametrize("lines", [("volume.min.x = -1e308", "volume.max.x = 1e308"), ("start.x = -1e200",)])
+@pytest.mark.parametrize(
+    "lines", [("volume.min.x = -1e308", "volume.max.x = 1e308"), ("start.x = -1e200",)]
+)
 def test_bounds_with_an_infinite_extent_are_refused(ws, lines):
     """Found by fuzzing: an extent of inf made the validation step inf, so a path through the walls validated."""
     with pytest.raises(InputError, match="diagonal") as e:
@@ -87,6 +89,10 @@ def test_the_start_goal_motion_of_the_seed_is_invalid_and_stays_so(ws):
 
 def test_a_huge_rotation_axis_gives_the_rotation_about_it(ws):
     """Found by fuzzing: the axis' squares overflowed and the rotation became the identity."""
-    text = seeds.SE3_CFG.replace("goal.axis.x = 1.0", "goal.axis.x = 1e200").replace("goal.theta = 0.0", "goal.theta = 1.0")
+    text = seeds.SE3_CFG.replace("goal.axis.x = 1.0", "goal.axis.x = 1e200").replace(
+        "goal.theta = 0.0", "goal.theta = 1.0"
+    )
     problem = irrt.Problem.from_cfg(ws.write("axis.cfg", text.encode()))
-    np.testing.assert_allclose(problem.goal[3:], [math.sin(0.5), 0.0, 0.0, math.cos(0.5)], atol=1e-15)
+    np.testing.assert_allclose(
+        problem.goal[3:], [math.sin(0.5), 0.0, 0.0, math.cos(0.5)], atol=1e-15
+    )

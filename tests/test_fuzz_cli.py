@@ -15,7 +15,6 @@ from concurrent.futures import ThreadPoolExecutor
 import pytest
 from fuzz_inputs import mutated, no_hang, seeds, targets, ws  # noqa: F401  (fixtures)
 from hypothesis import given, settings
-from hypothesis import strategies as st
 
 from irrt.errors import InputError
 
@@ -53,7 +52,9 @@ CASES = {
 
 
 def irrt(*args: str) -> subprocess.CompletedProcess:
-    return subprocess.run([sys.executable, "-m", "irrt", *args], capture_output=True, text=True, timeout=300)
+    return subprocess.run(
+        [sys.executable, "-m", "irrt", *args], capture_output=True, text=True, timeout=300
+    )
 
 
 def check_one_line(result: subprocess.CompletedProcess, name: str) -> None:
@@ -67,7 +68,9 @@ def test_bad_files_exit_2_with_one_line_naming_the_file(ws):
     folder = os.path.join(ws.root, "cli")
     os.makedirs(folder, exist_ok=True)
     for extra in ("robot.stl", "world.stl", "user.path"):
-        os.link(os.path.join(ws.root, extra), os.path.join(folder, extra)) if not os.path.exists(os.path.join(folder, extra)) else None
+        os.link(os.path.join(ws.root, extra), os.path.join(folder, extra)) if not os.path.exists(
+            os.path.join(folder, extra)
+        ) else None
     ok = os.path.join(folder, "ok.cfg")
     with open(ok, "wb") as fh:
         fh.write(CFG.encode())
@@ -101,7 +104,9 @@ def test_the_good_cfg_validates(ws):
     """The baseline the bad cases differ from: exit 1 (the straight path hits the wall), nothing on stderr."""
     path = ws.write("ok.cfg", CFG.encode())
     result = irrt("validate", path, os.path.join(ws.root, "user.path"))
-    assert result.returncode == 1 and result.stderr == "" and "motion 0 -> 1 collides" in result.stdout
+    assert (
+        result.returncode == 1 and result.stderr == "" and "motion 0 -> 1 collides" in result.stdout
+    )
 
 
 @pytest.mark.parametrize("name", sorted(CASES))

@@ -22,7 +22,13 @@ WRITERS = {"stl": seeds.binary_stl, "ascii.stl": seeds.ascii_stl, "obj": seeds.o
            "dae": lambda v, t: seeds.dae(v, f'<triangles count="{len(t)}"><input semantic="VERTEX" source="#v" '
                                             f'offset="0"/><p>{" ".join(map(str, np.ravel(t)))}</p></triangles>')}  # fmt: skip
 #: The precision each file format stores coordinates in (as the loaders read them).
-STORED = {"stl": np.float32, "ascii.stl": np.float64, "obj": np.float64, "ply": np.float32, "dae": np.float32}
+STORED = {
+    "stl": np.float32,
+    "ascii.stl": np.float64,
+    "obj": np.float64,
+    "ply": np.float32,
+    "dae": np.float32,
+}
 SPECIAL = [np.nan, np.inf, -np.inf, 1e30, -1e30, 1e60, 1e-60, 0.0, -0.0, 1.0]
 
 
@@ -60,8 +66,15 @@ def test_generated_triangles_load_or_raise_mesh_errors(ws, fmt, mesh):
     v, t, kind = mesh
     path = ws.write(f"gen.{fmt}", WRITERS[fmt](v, t))
     with np.errstate(all="ignore"):
-        stored = v.astype(STORED[fmt]).astype(np.float64)  # float32 formats: 1e60 is inf, 1e-60 is 0
-    in_range = np.isfinite(stored).all() and not ((np.abs(stored) > 3.4e38) | ((stored != 0) & (np.abs(stored) < MIN_COORDINATE))).any()
+        stored = v.astype(STORED[fmt]).astype(
+            np.float64
+        )  # float32 formats: 1e60 is inf, 1e-60 is 0
+    in_range = (
+        np.isfinite(stored).all()
+        and not (
+            (np.abs(stored) > 3.4e38) | ((stored != 0) & (np.abs(stored) < MIN_COORDINATE))
+        ).any()
+    )
     assert MAX_COORDINATE > 3.4e38  # so, past float32's range, the float32 conversion decides
     try:
         m = load_mesh(path)
@@ -70,7 +83,9 @@ def test_generated_triangles_load_or_raise_mesh_errors(ws, fmt, mesh):
         assert not in_range, str(e)  # only bad coordinates are refused
         return
     assert in_range, f"{kind}: loaded {v.tolist()}"
-    assert len(m.triangles) == len(t) + 2 * (fmt == "obj")  # every triangle kept, zero-area ones too (the OBJ writer adds a quad)
+    assert len(m.triangles) == len(t) + 2 * (
+        fmt == "obj"
+    )  # every triangle kept, zero-area ones too (the OBJ writer adds a quad)
     with open(path, "rb") as fh:
         run(f"mesh_{'stl' if 'stl' in fmt else fmt}", ws, fh.read())
 
@@ -80,7 +95,9 @@ def test_generated_triangles_load_or_raise_mesh_errors(ws, fmt, mesh):
 def test_collada_counts_too_large_for_an_int_are_mesh_errors(ws, attribute):
     """Found by hypothesis: a 20-digit count or stride raised OverflowError (numpy's C long); a 2^31 - 1 one
     would have allocated 8 GB before finding too few values."""
-    original = attribute.split(" count=")[0] + (' count="24"' if "float_array" in attribute else ' count="8" stride="3"')
+    original = attribute.split(" count=")[0] + (
+        ' count="24"' if "float_array" in attribute else ' count="8" stride="3"'
+    )
     text = seeds.collada_seeds()[0].decode()
     assert original in text
     with pytest.raises(MeshError, match="cannot read COLLADA mesh"):
@@ -91,10 +108,23 @@ def test_nested_instances_that_expand_exponentially_are_refused(ws):
     """Found while reviewing the COLLADA reader after the fuzz findings: each library node instancing the next
     twice doubles the scene at each level; 12 levels took 7 s, 30 would never end. Capped at MAX_NODES."""
     depth = 20
-    lib = "".join(f'<node id="n{i}"><instance_node url="#n{i + 1}"/><instance_node url="#n{i + 1}"/></node>' for i in range(depth))
+    lib = "".join(
+        f'<node id="n{i}"><instance_node url="#n{i + 1}"/><instance_node url="#n{i + 1}"/></node>'
+        for i in range(depth)
+    )
     lib += f'<node id="n{depth}"><instance_geometry url="#g"/></node>'
-    text = seeds.collada_seeds()[0].decode().replace("<library_visual_scenes>", f"<library_nodes>{lib}</library_nodes><library_visual_scenes>")
-    text = text.replace('<instance_geometry url="#g"/></node></visual_scene>', '<instance_node url="#n0"/></node></visual_scene>')
+    text = (
+        seeds.collada_seeds()[0]
+        .decode()
+        .replace(
+            "<library_visual_scenes>",
+            f"<library_nodes>{lib}</library_nodes><library_visual_scenes>",
+        )
+    )
+    text = text.replace(
+        '<instance_geometry url="#g"/></node></visual_scene>',
+        '<instance_node url="#n0"/></node></visual_scene>',
+    )
     with pytest.raises(MeshError, match="more than 10000 nodes"):
         load_mesh(ws.write("laughs.dae", text.encode()))
 

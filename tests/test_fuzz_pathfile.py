@@ -35,7 +35,11 @@ def test_generated_path_files_give_states_or_an_irrt_error(ws, data):
 
 
 @FUZZ
-@given(q=st.lists(st.floats(allow_nan=False, allow_infinity=False), min_size=4, max_size=4).filter(lambda q: max(map(abs, q)) > 1e-3))
+@given(
+    q=st.lists(st.floats(allow_nan=False, allow_infinity=False), min_size=4, max_size=4).filter(
+        lambda q: max(map(abs, q)) > 1e-3
+    )
+)
 def test_renormalised_quaternions_are_unit_or_identity(q):
     """Every finite quaternion comes out a unit quaternion (OMPL's rule, with huge ones scaled first)."""
     out = normalize_quaternions(np.array([q]))[0]

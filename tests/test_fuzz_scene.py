@@ -13,7 +13,11 @@ from irrt.scene.tomlfile import read_scene
 
 SCALARS = st.one_of(st.sampled_from(NASTY_NUMBERS[:14]), st.integers(-3, 1 << 70).map(str),
                     st.floats(allow_nan=False, allow_infinity=False).map(repr), st.sampled_from(['"x"', "true", '""']))  # fmt: skip
-VALUES = st.recursive(SCALARS, lambda inner: st.lists(inner, max_size=8).map(lambda v: f"[{', '.join(v)}]"), max_leaves=30)
+VALUES = st.recursive(
+    SCALARS,
+    lambda inner: st.lists(inner, max_size=8).map(lambda v: f"[{', '.join(v)}]"),
+    max_leaves=30,
+)
 PART_KEYS = ["type", "size", "min", "max", "radius", "radii", "length", "segments", "polygon", "z", "file", "scale",
              "vertices", "triangles", "position", "axis", "angle_deg", "name"]  # fmt: skip
 TYPES = ['"box"', '"cylinder"', '"extrusion"', '"mesh"', '"triangles"', '"sphere"']
@@ -23,12 +27,25 @@ TYPES = ['"box"', '"cylinder"', '"extrusion"', '"mesh"', '"triangles"', '"sphere
 def generated_scene(draw: st.DrawFn) -> bytes:
     """The SE(3) seed with extra parts of random keys and values, and random top-level values."""
     text = seeds.SCENE_TOML
-    for key in draw(st.lists(st.sampled_from(["space", "start", "goal", "resolution", "rotation_weight", "goal_threshold"]), max_size=2)):
-        text = "\n".join(f"{key} = {draw(VALUES)}" if line.startswith(f"{key} =") else line for line in text.split("\n"))
+    for key in draw(
+        st.lists(
+            st.sampled_from(
+                ["space", "start", "goal", "resolution", "rotation_weight", "goal_threshold"]
+            ),
+            max_size=2,
+        )
+    ):
+        text = "\n".join(
+            f"{key} = {draw(VALUES)}" if line.startswith(f"{key} =") else line
+            for line in text.split("\n")
+        )
     for _ in range(draw(st.integers(0, 3))):
         table = draw(st.sampled_from(["robot", "obstacles"]))
         body = [f"type = {draw(st.one_of(st.sampled_from(TYPES), VALUES, st.just('{dae = 1}')))}"]
-        body += [f"{k} = {draw(VALUES)}" for k in draw(st.lists(st.sampled_from(PART_KEYS[1:]), max_size=4, unique=True))]
+        body += [
+            f"{k} = {draw(VALUES)}"
+            for k in draw(st.lists(st.sampled_from(PART_KEYS[1:]), max_size=4, unique=True))
+        ]
         text = text.replace("[user_paths]", f"[[{table}]]\n" + "\n".join(body) + "\n\n[user_paths]")
     return text.encode()
 
@@ -47,12 +64,16 @@ def test_generated_scene_parts_give_a_problem_or_an_irrt_error(ws, data):
 
 def scene_with(ws, old: str, new: str) -> str:
     assert old in seeds.SCENE_TOML
-    return ws.write("case.toml", seeds.SCENE_TOML.replace(old, new).encode("utf-8", "surrogateescape"))
+    return ws.write(
+        "case.toml", seeds.SCENE_TOML.replace(old, new).encode("utf-8", "surrogateescape")
+    )
 
 
 def test_a_scene_file_that_is_not_utf8_is_an_input_error(ws):
     """Found by fuzzing: tomllib's UnicodeDecodeError escaped read_scene."""
-    path = ws.write("latin1.toml", seeds.SCENE_TOML.replace('"every part type"', '"caf\xe9"').encode("latin-1"))
+    path = ws.write(
+        "latin1.toml", seeds.SCENE_TOML.replace('"every part type"', '"caf\xe9"').encode("latin-1")
+    )
     with pytest.raises(InputError, match="not UTF-8") as e:
         read_scene(path)
     assert e.value.file == path
@@ -105,8 +126,14 @@ def test_a_resolution_below_the_minimum_is_refused(ws):
 
 def test_a_huge_start_quaternion_is_the_rotation_it_stands_for(ws):
     """Found by fuzzing: its squares overflowed, it was normalised to zero and the start reported 'in collision'."""
-    path = scene_with(ws, "start = [-6.0, -5.0, 0.5, 0.0, 0.0, 0.0, 1.0]", "start = [-6.0, -5.0, 0.5, 0.0, 0.0, 0.0, 1e200]")
-    np.testing.assert_array_equal(read_scene(path).problem().start, [-6.0, -5.0, 0.5, 0.0, 0.0, 0.0, 1.0])
+    path = scene_with(
+        ws,
+        "start = [-6.0, -5.0, 0.5, 0.0, 0.0, 0.0, 1.0]",
+        "start = [-6.0, -5.0, 0.5, 0.0, 0.0, 0.0, 1e200]",
+    )
+    np.testing.assert_array_equal(
+        read_scene(path).problem().start, [-6.0, -5.0, 0.5, 0.0, 0.0, 0.0, 1.0]
+    )
 
 
 @pytest.mark.parametrize(("old", "new"), [("size = [0.2, 0.2, 0.2]", "size = [1e60, 0.2, 0.2]"),
@@ -116,4 +143,6 @@ def test_parts_outside_the_collision_range_are_refused_naming_the_part(ws, old, 
     path = scene_with(ws, old, new)
     with pytest.raises(InputError, match=r"coordinates must be within ±1e\+50") as e:
         read_scene(path)
-    assert e.value.file == path and e.value.field == ("obstacles[3]" if "scale" in new else "robot[0]")
+    assert e.value.file == path and e.value.field == (
+        "obstacles[3]" if "scale" in new else "robot[0]"
+    )

@@ -52,8 +52,12 @@ def test_the_session_keeps_being_fed_after_any_packet(ws):
         assert device.handle(pack_pose(q, seq=5), ("127.0.0.1", 9), link) is not None
         np.testing.assert_array_equal(link.latest.q, q)
     np.testing.assert_array_equal(link.metric.state_len, 7)
-    device.handle(pack_pose(np.array([-3.0, 0.0, 2.0, 1e200, 0.0, 0.0, 0.0])), ("127.0.0.1", 9), link)
-    np.testing.assert_allclose(link.latest.q[3:], [1.0, 0.0, 0.0, 0.0])  # the huge quaternion is its rotation
+    device.handle(
+        pack_pose(np.array([-3.0, 0.0, 2.0, 1e200, 0.0, 0.0, 0.0])), ("127.0.0.1", 9), link
+    )
+    np.testing.assert_allclose(
+        link.latest.q[3:], [1.0, 0.0, 0.0, 0.0]
+    )  # the huge quaternion is its rotation
 
 
 @pytest.fixture()
@@ -76,7 +80,9 @@ def test_a_listening_device_answers_a_good_pose_after_any_burst(device, batch):
         client.settimeout(10.0)
         for packet in batch:
             client.sendto(packet[:65000], device.address)
-        client.sendto(pack_pose(np.array([-3.0, 0.0, 2.0, 0.0, 0.0, 0.0, 1.0]), seq=424242), device.address)
+        client.sendto(
+            pack_pose(np.array([-3.0, 0.0, 2.0, 0.0, 0.0, 0.0, 1.0]), seq=424242), device.address
+        )
         while True:  # replies to valid members of the burst may come first
             seq = struct.unpack_from("<I", client.recv(1 << 16), 8)[0]
             if seq == 424242:

@@ -102,7 +102,12 @@ def test_plan_is_stopped_through_its_stop_flag_and_prints_the_result(tmp_path):
     os.close(master)
     assert proc.returncode == 130, text
     doc = json.loads(stdout)
-    assert doc["status"] == "stopped" and not doc["solved"] and doc["iterations"] > 0 and doc["nodes"] > 0
+    assert (
+        doc["status"] == "stopped"
+        and not doc["solved"]
+        and doc["iterations"] > 0
+        and doc["nodes"] > 0
+    )
     assert doc["path"] == [] and not out.exists()  # unsolved: no path, as after a timeout
     assert "interrupted" in text and "no path for" in text and "Traceback" not in text
 
@@ -147,7 +152,9 @@ def test_run_turns_the_first_ctrl_c_into_the_stop_flag_and_the_second_into_keybo
     with pytest.raises(KeyboardInterrupt):
         interrupt.run(ctrl_c_then_wait(2))
     released.set()
-    assert signal.getsignal(signal.SIGINT) is previous  # the handler is only installed while work runs
+    assert (
+        signal.getsignal(signal.SIGINT) is previous
+    )  # the handler is only installed while work runs
 
 
 def parse_ompl_log(text: str) -> dict[str, list[list[str]]]:
@@ -249,5 +256,8 @@ def test_analysis_keeps_the_stored_rows_says_how_to_resume_and_resumes(tmp_path)
     again = subprocess.run(irrt_cmd("analysis", *ANALYSIS, "--out", str(out)), capture_output=True, text=True,
                            timeout=SAFETY)  # fmt: skip
     assert again.returncode == 0, again.stderr
-    assert f"{ANALYSIS_TOTAL - done} runs in" in again.stdout and f"{done} were already stored" in again.stdout
+    assert (
+        f"{ANALYSIS_TOTAL - done} runs in" in again.stdout
+        and f"{done} were already stored" in again.stdout
+    )
     assert stored(out) == ANALYSIS_TOTAL

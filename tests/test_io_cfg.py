@@ -43,7 +43,15 @@ def folder(tmp_path):
     return tmp_path
 
 
-def cfg(folder, keys: dict, *, drop=(), planner: str = "", head: str = "[problem]\n", name: str = "p.cfg"):
+def cfg(
+    folder,
+    keys: dict,
+    *,
+    drop=(),
+    planner: str = "",
+    head: str = "[problem]\n",
+    name: str = "p.cfg",
+):
     body = head + "".join(f"{k} = {v}\n" for k, v in keys.items() if k not in drop) + planner
     path = folder / name
     path.write_text(body)
@@ -53,7 +61,9 @@ def cfg(folder, keys: dict, *, drop=(), planner: str = "", head: str = "[problem
 def test_se2_problem(folder):
     p = read_cfg(cfg(folder, SE2, planner="[planner]\nrrt=\nrrt.range=10\n"))
     assert p.space == "se2" and p.name == "p" and p.path == str(folder / "p.cfg")
-    assert p.robot_mesh_path == str(folder / "robot.stl") and p.world_mesh_path == str(folder / "world.stl")
+    assert p.robot_mesh_path == str(folder / "robot.stl") and p.world_mesh_path == str(
+        folder / "world.stl"
+    )
     assert p.start.tolist() == [1.0, -2.0, 0.5] and p.goal.tolist() == [8.0, 7.25, -3.0]
     assert p.bounds_low.tolist() == [-10, -10] and p.bounds_high.tolist() == [10, 10]
     assert p.threshold == 1e-6 and p.planner_options == {"rrt": {"range": "10"}} and p.extra == {}
@@ -61,18 +71,27 @@ def test_se2_problem(folder):
 
 
 def test_se3_problem_and_axis_angle_quaternions(folder):
-    p = read_cfg(cfg(folder, SE3 | {"name": "my problem", "threshold": "0.01", "sampler": "obstacle_based"}))
+    p = read_cfg(
+        cfg(folder, SE3 | {"name": "my problem", "threshold": "0.01", "sampler": "obstacle_based"})
+    )
     assert p.space == "se3" and p.name == "my problem" and p.threshold == 0.01
     assert p.start.tolist() == [1, 2, 3, 0, 0, 0, 1]
     half = math.pi / 4  # axis (0, 0, 2) is normalised as OMPL's setAxisAngle does
-    np.testing.assert_allclose(p.goal, [4, 5, 6, 0, 0, math.sin(half), math.cos(half)], rtol=0, atol=1e-15)
+    np.testing.assert_allclose(
+        p.goal, [4, 5, 6, 0, 0, math.sin(half), math.cos(half)], rtol=0, atol=1e-15
+    )
     assert p.extra == {"sampler": "obstacle_based"}
     zero_axis = read_cfg(cfg(folder, SE3 | {"goal.axis.z": "0"}))
     assert zero_axis.goal[3:].tolist() == [0, 0, 0, 1]  # OMPL: identity for a (near) zero axis
 
 
 def test_any_z_or_axis_key_makes_it_se3(folder):
-    for key, value in [("start.z", "0"), ("goal.z", "0"), ("start.axis.x", "1"), ("goal.axis.x", "1")]:
+    for key, value in [
+        ("start.z", "0"),
+        ("goal.z", "0"),
+        ("start.axis.x", "1"),
+        ("goal.axis.x", "1"),
+    ]:
         with pytest.raises(InputError) as err:
             read_cfg(cfg(folder, SE2 | {key: value}))
         assert err.value.field.startswith("problem.")  # now SE(3): the other SE(3) keys are missing
@@ -117,7 +136,9 @@ def test_readconfig_syntax(folder):
     path = folder / "syntax.cfg"
     path.write_text(text)
     p = read_cfg(path)
-    assert p.start[0] == 1.0 and p.world_mesh_path == str(folder / "world.stl")  # the last value wins
+    assert p.start[0] == 1.0 and p.world_mesh_path == str(
+        folder / "world.stl"
+    )  # the last value wins
     assert p.extra == {} and p.planner_options == {}
 
 
@@ -173,12 +194,18 @@ def test_geometry_is_the_robot_shifted_by_its_assimp_centre_in_float32(folder, k
         centre[2] = 0
     assert g.centre.dtype == F32 and np.array_equal(g.centre, centre)
     assert g.robot_vertices.dtype == np.float64
-    assert np.array_equal(g.robot_vertices, (robot.vertices.astype(F32) - centre).astype(np.float64))
-    assert np.array_equal(g.robot_triangles, robot.triangles) and np.array_equal(g.env_triangles, env.triangles)
+    assert np.array_equal(
+        g.robot_vertices, (robot.vertices.astype(F32) - centre).astype(np.float64)
+    )
+    assert np.array_equal(g.robot_triangles, robot.triangles) and np.array_equal(
+        g.env_triangles, env.triangles
+    )
     assert np.array_equal(g.env_vertices, env.vertices)
     rv, rt, ev, et, c = g  # a plain tuple too
     assert rv is g.robot_vertices and c is g.centre
-    np.testing.assert_allclose(g.robot_vertices.mean(axis=0)[:2], 0, atol=1e-6)  # the box is centred
+    np.testing.assert_allclose(
+        g.robot_vertices.mean(axis=0)[:2], 0, atol=1e-6
+    )  # the box is centred
 
 
 # ------------------------------------------------------------------ the shared OMPL.app problems
@@ -208,10 +235,14 @@ def test_every_shared_problem_parses_like_the_peer_tool(rel):
     assert (p.bounds_low <= p.start[:k]).all() and (p.start[:k] <= p.bounds_high).all()
     assert (p.bounds_low <= p.goal[:k]).all() and (p.goal[:k] <= p.bounds_high).all()
     if k == 3:
-        assert np.allclose(np.linalg.norm(p.start[3:]), 1) and np.allclose(np.linalg.norm(p.goal[3:]), 1)
+        assert np.allclose(np.linalg.norm(p.start[3:]), 1) and np.allclose(
+            np.linalg.norm(p.goal[3:]), 1
+        )
     extent = float(np.linalg.norm(p.bounds_high - p.bounds_low)) + math.pi / 2
     assert round(extent, 3) == pytest.approx(TOOL_EXTENTS[rel], abs=1.5e-3)
     g = load_cfg_geometry(p)
     assert (len(g.robot_triangles), len(g.env_triangles)) == TOOL_TRIANGLES[rel]
     if rel == "3D/alpha-1.5.cfg":
-        assert p.planner_options["rrt"] == {"range": "10"} and p.extra == {"sampler": "obstacle_based"}
+        assert p.planner_options["rrt"] == {"range": "10"} and p.extra == {
+            "sampler": "obstacle_based"
+        }

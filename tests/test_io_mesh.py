@@ -19,18 +19,32 @@ from irrt.io.mesh import assimp_vertex_mean, load_mesh
 F32 = np.float32
 
 # A unit cube: 8 corners, 12 outward triangles.
-CUBE_V = np.array([[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0], [0, 0, 1], [1, 0, 1], [1, 1, 1], [0, 1, 1]], float)
+CUBE_V = np.array(
+    [[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0], [0, 0, 1], [1, 0, 1], [1, 1, 1], [0, 1, 1]], float
+)
 CUBE_T = np.array([[0, 2, 1], [0, 3, 2], [4, 5, 6], [4, 6, 7], [0, 1, 5], [0, 5, 4],
                    [1, 2, 6], [1, 6, 5], [2, 3, 7], [2, 7, 6], [3, 0, 4], [3, 4, 7]])  # fmt: skip
 
 
-def dae(positions, triangles=None, *, up="Y_UP", node="", normals=None, lines=None, polylist=None, unit=None) -> str:
+def dae(
+    positions,
+    triangles=None,
+    *,
+    up="Y_UP",
+    node="",
+    normals=None,
+    lines=None,
+    polylist=None,
+    unit=None,
+) -> str:
     """A minimal COLLADA document (triangles, optional per-vertex normals, lines or polylist)."""
     pos = " ".join(str(v) for p in positions for v in p)
     vin = '<input semantic="POSITION" source="#p"/>'
     src = f'<source id="p"><float_array id="pa" count="{3 * len(positions)}">{pos}</float_array>'
     src += f'<technique_common><accessor source="#pa" count="{len(positions)}" stride="3">'
-    src += '<param name="X" type="float"/><param name="Y" type="float"/><param name="Z" type="float"/>'
+    src += (
+        '<param name="X" type="float"/><param name="Y" type="float"/><param name="Z" type="float"/>'
+    )
     src += "</accessor></technique_common></source>"
     if normals is not None:
         nrm = " ".join(str(v) for p in normals for v in p)
@@ -50,11 +64,13 @@ def dae(positions, triangles=None, *, up="Y_UP", node="", normals=None, lines=No
     if polylist is not None:
         vc = " ".join(str(len(f)) for f in polylist)
         p = " ".join(str(i) for f in polylist for i in f)
-        prims += f'<polylist count="{len(polylist)}">{vert}<vcount>{vc}</vcount><p>{p}</p></polylist>'
+        prims += (
+            f'<polylist count="{len(polylist)}">{vert}<vcount>{vc}</vcount><p>{p}</p></polylist>'
+        )
     asset = (f'<unit meter="{unit}"/>' if unit else "") + f"<up_axis>{up}</up_axis>"
     return (
         '<?xml version="1.0"?><COLLADA xmlns="http://www.collada.org/2005/11/COLLADASchema" version="1.4.1">'
-        f"<asset>{asset}</asset><library_geometries><geometry id=\"g\"><mesh>{src}"
+        f'<asset>{asset}</asset><library_geometries><geometry id="g"><mesh>{src}'
         f'<vertices id="v">{vin}</vertices>{prims}</mesh></geometry></library_geometries>'
         f'<library_visual_scenes><visual_scene id="s"><node id="n">{node}<instance_geometry url="#g"/></node>'
         '</visual_scene></library_visual_scenes><scene><instance_visual_scene url="#s"/></scene></COLLADA>'
@@ -119,8 +135,12 @@ def test_assimp_vertex_counts_of_generated_cubes(tmp_path):
     assert len(flat.assimp_vertices) == 24 and len(flat.vertices) == 36
     shared = load_mesh(write(tmp_path, "smooth.dae", dae(CUBE_V, CUBE_T, normals=CUBE_V - 0.5)))
     assert len(shared.assimp_vertices) == 8
-    with_lines = load_mesh(write(tmp_path, "lines.dae", dae(CUBE_V, CUBE_T, lines=[[0, 6], [1, 7], [0, 6]])))
-    assert len(with_lines.assimp_vertices) == 24 + 4 and len(with_lines.triangles) == 12  # lines: vertices only
+    with_lines = load_mesh(
+        write(tmp_path, "lines.dae", dae(CUBE_V, CUBE_T, lines=[[0, 6], [1, 7], [0, 6]]))
+    )
+    assert (
+        len(with_lines.assimp_vertices) == 24 + 4 and len(with_lines.triangles) == 12
+    )  # lines: vertices only
 
 
 def test_collada_z_up_is_converted_to_y_up(tmp_path):
@@ -142,14 +162,25 @@ def test_collada_node_transforms_are_applied(tmp_path):
     np.testing.assert_allclose(mesh.vertices, [[10, 20, 30], [10, 22, 30], [8, 20, 30]], atol=1e-5)
     matrix = "<matrix>1 0 0 5  0 -1 0 0  0 0 1 0  0 0 0 1</matrix>"
     mesh = load_mesh(write(tmp_path, "m.dae", dae(tri, [[0, 1, 2]], node=matrix, up="Z_UP")))
-    assert np.array_equal(mesh.vertices, [[5, 0, 0], [6, 0, 0], [5, 0, 1]])  # node first, then (x, z, -y)
+    assert np.array_equal(
+        mesh.vertices, [[5, 0, 0], [6, 0, 0], [5, 0, 1]]
+    )  # node first, then (x, z, -y)
 
 
 def test_collada_numbers_are_parsed_like_assimp():
     # assimp 5.2.5's fast_atof: float(int part) + float(fraction), not the correctly rounded float
     text = "216.5915909 59.9625416 -43.6580601 3.7799002 1e-3 .5 2,5 -0"
     got = parse_floats(text, 8)  # general parser (".5" and the comma are unusual)
-    assert got.tolist() == [F32(216.59158), F32(59.96254), F32(-43.65806), F32(3.7799), F32(0.001), 0.5, 2.5, 0.0]
+    assert got.tolist() == [
+        F32(216.59158),
+        F32(59.96254),
+        F32(-43.65806),
+        F32(3.7799),
+        F32(0.001),
+        0.5,
+        2.5,
+        0.0,
+    ]
     assert got[0] != F32(216.5915909) and np.signbit(got[7])
     assert np.array_equal(parse_floats(text, 5), got[:5])  # vectorised common case, same arithmetic
     with pytest.raises(ValueError):
@@ -161,12 +192,20 @@ def test_collada_quads_fan_from_their_concave_corner(tmp_path):
     quad = [[0.0, 0.0, 0.0], [2.0, 1.0, 0.0], [0.5, 0.5, 0.0], [1.0, 2.0, 0.0]]
     mesh = load_mesh(write(tmp_path, "q.dae", dae(quad, polylist=[[0, 1, 2, 3]])))
     assert same_triangles(mesh.vertices, mesh.triangles, quad, [[2, 3, 0], [2, 0, 1]])
-    assert mesh.vertices[mesh.triangles[0]].tolist() == [quad[2], quad[3], quad[0]]  # assimp 5.2.5's corner order
+    assert mesh.vertices[mesh.triangles[0]].tolist() == [
+        quad[2],
+        quad[3],
+        quad[0],
+    ]  # assimp 5.2.5's corner order
     pentagon = [[0.0, 0.0, 0.0], [2.0, 0.0, 0.0], [2.0, 2.0, 0.0], [1.0, 0.5, 0.0], [0.0, 2.0, 0.0]]
     mesh = load_mesh(write(tmp_path, "p.dae", dae(pentagon, polylist=[[0, 1, 2, 3, 4]])))
-    area = sum(0.5 * abs(np.cross(t[1] - t[0], t[2] - t[0])[2]) for t in mesh.vertices[mesh.triangles])
+    area = sum(
+        0.5 * abs(np.cross(t[1] - t[0], t[2] - t[0])[2]) for t in mesh.vertices[mesh.triangles]
+    )
     assert area == pytest.approx(2.5)  # ear cutting: the triangles tile the concave polygon
-    assert mesh.vertices.tolist() == [pentagon[i] for i in (1, 2, 3, 3, 4, 0, 0, 1, 3)]  # assimp 5.2.5
+    assert mesh.vertices.tolist() == [
+        pentagon[i] for i in (1, 2, 3, 3, 4, 0, 0, 1, 3)
+    ]  # assimp 5.2.5
 
 
 def test_joined_vertices_need_a_shared_hash_bucket(tmp_path):
@@ -174,9 +213,17 @@ def test_joined_vertices_need_a_shared_hash_bucket(tmp_path):
     # (6 if near positions never merged, 3 if they always did)
     base = [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]]
     near = [[0.0, 0.0, 1e-06], [1.0, 2e-06, 0.0], [0.0, 1.0, 1e-06]]
-    mesh = load_mesh(write(tmp_path, "near.dae", dae(base + near, [[0, 1, 2], [3, 4, 5]], normals=[[0, 0, 1]] * 6)))
+    mesh = load_mesh(
+        write(
+            tmp_path, "near.dae", dae(base + near, [[0, 1, 2], [3, 4, 5]], normals=[[0, 0, 1]] * 6)
+        )
+    )
     assert len(mesh.assimp_vertices) == 5  # assimp 5.2.5
-    assert mesh.vertices[3].tolist() == [0.0, 0.0, 0.0]  # the merged corner takes the kept vertex's position
+    assert mesh.vertices[3].tolist() == [
+        0.0,
+        0.0,
+        0.0,
+    ]  # the merged corner takes the kept vertex's position
 
 
 def test_assimp_vertex_mean_is_a_float32_running_sum():
@@ -193,7 +240,9 @@ def test_assimp_vertex_mean_is_a_float32_running_sum():
     expected = total * (F32(1) / F32(len(pts)))
     got = assimp_vertex_mean(_M())
     assert got.dtype == F32 and np.array_equal(got, expected)
-    assert not np.array_equal(got, pts.astype(np.float64).mean(axis=0).astype(F32))  # order and precision matter
+    assert not np.array_equal(
+        got, pts.astype(np.float64).mean(axis=0).astype(F32)
+    )  # order and precision matter
 
 
 # ------------------------------------------------------------------ errors
@@ -209,7 +258,9 @@ def test_unreadable_files_raise_one_line_mesh_errors(tmp_path, ext, kind):
         path.write_bytes(contents[kind])
     with pytest.raises(MeshError) as err:
         load_mesh(path)
-    assert str(path) in str(err.value) and err.value.file == str(path) and "\n" not in str(err.value)
+    assert (
+        str(path) in str(err.value) and err.value.file == str(path) and "\n" not in str(err.value)
+    )
 
 
 @pytest.mark.parametrize("ext", ["stl", "obj", "dae"])
@@ -242,7 +293,9 @@ def test_zero_area_triangles_are_kept(tmp_path):
     t = np.vstack([CUBE_T, [[8, 8, 8], [0, 1, 0]]])
     for ext in ("stl", "dae"):
         path = tmp_path / f"degenerate.{ext}"
-        path.write_text(dae(v, t)) if ext == "dae" else trimesh.Trimesh(v, t, process=False).export(path)
+        path.write_text(dae(v, t)) if ext == "dae" else trimesh.Trimesh(v, t, process=False).export(
+            path
+        )
         assert len(load_mesh(path).triangles) == 14
 
 

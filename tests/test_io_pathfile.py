@@ -26,7 +26,9 @@ def test_round_trip_is_exact(tmp_path_factory, states):
     space = "se2" if states.shape[1] == 3 else "se3"
     back = read_path(path, space, renormalize=False)
     assert back.shape == states.shape and back.dtype == np.float64
-    assert np.array_equal(back.view(np.uint64), states.view(np.uint64))  # bit for bit, -0.0 included
+    assert np.array_equal(
+        back.view(np.uint64), states.view(np.uint64)
+    )  # bit for bit, -0.0 included
     if space == "se3":
         renormalised = read_path(path, space)
         assert np.array_equal(renormalised[:, :3], states[:, :3])
@@ -40,7 +42,9 @@ def test_blank_lines_are_skipped_and_quaternions_renormalised(tmp_path):
     assert states.shape == (3, 7)
     assert states[0].tolist() == [1, 2, 3, 0, 0, 0, 1]  # far from unit: divided by its norm
     nrmsq = 0.75 + 0.5000000001**2  # near unit: OMPL's first-order scale 2 / (1 + |q|^2)
-    assert states[1, 3:].tolist() == [v * (2.0 / (1.0 + nrmsq)) for v in (0.5, 0.5, 0.5, 0.5000000001)]
+    assert states[1, 3:].tolist() == [
+        v * (2.0 / (1.0 + nrmsq)) for v in (0.5, 0.5, 0.5, 0.5000000001)
+    ]
     assert states[2, 3:].tolist() == [0, 0, 0, 1]  # (almost) zero: identity
     assert np.allclose(np.linalg.norm(states[:, 3:], axis=1), 1)
     se2 = tmp_path / "b.path"
@@ -91,7 +95,14 @@ def test_write_uses_full_precision(tmp_path):
 
 
 def test_normalize_quaternions_matches_ompl_enforce_bounds():
-    q = np.array([[0.0, 0.0, 0.0, 1.0], [1.0, 1.0, 1.0, 1.0], [0.0, 0.0, 0.0, 1e-4], [0.0, 0.0, 0.0, 1.00000001]])
+    q = np.array(
+        [
+            [0.0, 0.0, 0.0, 1.0],
+            [1.0, 1.0, 1.0, 1.0],
+            [0.0, 0.0, 0.0, 1e-4],
+            [0.0, 0.0, 0.0, 1.00000001],
+        ]
+    )
     out = normalize_quaternions(q)
     assert out[0].tolist() == [0, 0, 0, 1] and out[1].tolist() == [0.5, 0.5, 0.5, 0.5]
     assert out[2].tolist() == [0, 0, 0, 1]  # |q|^2 < 1e-6

@@ -10,12 +10,16 @@ import pytest
 import irrt
 from fcl_reference import FclChecker
 
-USER_PATH = np.array([[-6.0, -5.0, np.pi / 2], [-3.0, 0.0, 0.0], [3.0, 0.0, 0.0], [6.0, 5.0, np.pi / 2]])
+USER_PATH = np.array(
+    [[-6.0, -5.0, np.pi / 2], [-3.0, 0.0, 0.0], [3.0, 0.0, 0.0], [6.0, 5.0, np.pi / 2]]
+)
 
 
 def test_simulated_user_guides_irrt_to_a_valid_path(slot):
     user = irrt.SimulatedUser(USER_PATH, speed=0.01, jitter=0.05)
-    r = irrt.plan(slot, irrt.IRRT(sampler="mag", sigma=0.5), user=user, seed=4, max_iterations=200_000)
+    r = irrt.plan(
+        slot, irrt.IRRT(sampler="mag", sigma=0.5), user=user, seed=4, max_iterations=200_000
+    )
     assert r.solved, r.status
     assert FclChecker(slot).path_is_valid(slot, r.path)
     assert sum(r.extensions.values()) == r.iterations
@@ -28,8 +32,12 @@ def test_every_sampler_solves_with_the_user_and_is_deterministic(slot, sampler):
     # Slow enough for the tree to keep up: a fast user can leave MAG stuck
     # behind the slot (the paper's speed effect), which is not what this tests.
     user = irrt.SimulatedUser(USER_PATH, speed=0.002, jitter=0.05)
-    a = irrt.plan(slot, irrt.IRRT(sampler=sampler, sigma=0.5), user=user, seed=9, max_iterations=300_000)
-    b = irrt.plan(slot, irrt.IRRT(sampler=sampler, sigma=0.5), user=user, seed=9, max_iterations=300_000)
+    a = irrt.plan(
+        slot, irrt.IRRT(sampler=sampler, sigma=0.5), user=user, seed=9, max_iterations=300_000
+    )
+    b = irrt.plan(
+        slot, irrt.IRRT(sampler=sampler, sigma=0.5), user=user, seed=9, max_iterations=300_000
+    )
     assert a.solved, (sampler, a.status)
     assert a.iterations == b.iterations and np.array_equal(a.path, b.path)
     assert FclChecker(slot).path_is_valid(slot, a.path)
@@ -37,7 +45,12 @@ def test_every_sampler_solves_with_the_user_and_is_deterministic(slot, sampler):
 
 def test_user_makes_irrt_faster_than_no_user(slot):
     user = irrt.SimulatedUser(USER_PATH, speed=0.005, jitter=0.05)
-    guided = [irrt.plan(slot, irrt.IRRT(sampler="mag", sigma=0.5), user=user, seed=s, max_iterations=400_000) for s in range(3)]
+    guided = [
+        irrt.plan(
+            slot, irrt.IRRT(sampler="mag", sigma=0.5), user=user, seed=s, max_iterations=400_000
+        )
+        for s in range(3)
+    ]
     alone = [irrt.plan(slot, irrt.IRRT(), seed=s, max_iterations=400_000) for s in range(3)]
     assert all(g.solved for g in guided)
     assert np.median([g.iterations for g in guided]) * 5 < np.median([a.iterations for a in alone])
@@ -48,7 +61,12 @@ def test_a_leashed_user_leads_the_tree_where_a_fast_user_leaves_it_behind(slot):
     # feeling Fa (pulled back while |Fa| > 0.5) they lead it through instead.
     def solved(leash):
         user = irrt.SimulatedUser(USER_PATH, speed=0.1, jitter=0.05, leash=leash)
-        runs = [irrt.plan(slot, irrt.IRRT(sampler="mag", sigma=0.5), user=user, seed=s, max_iterations=50_000) for s in range(5)]
+        runs = [
+            irrt.plan(
+                slot, irrt.IRRT(sampler="mag", sigma=0.5), user=user, seed=s, max_iterations=50_000
+            )
+            for s in range(5)
+        ]
         return [r for r in runs if r.solved]
 
     assert len(solved(None)) <= 2
@@ -68,7 +86,9 @@ def _weights(collision: np.ndarray, goal_distance: np.ndarray) -> np.ndarray:
 
 
 def test_session_nodes_follow_the_user_moved_from_a_thread(slot):
-    session = irrt.Session(slot, irrt.IRRT(sampler="mag", sigma=0.4), seed=2, max_iterations=50_000_000).start()
+    session = irrt.Session(
+        slot, irrt.IRRT(sampler="mag", sigma=0.4), seed=2, max_iterations=50_000_000
+    ).start()
     a, b = np.array([-6.0, -5.0, np.pi / 2]), np.array([-6.0, 5.0, np.pi / 2])
 
     def grow_until(min_nodes: int) -> None:
@@ -109,7 +129,9 @@ def test_session_nodes_follow_the_user_moved_from_a_thread(slot):
     w = _weights(nodes["collision_labels"][nearest], goal_d)
     offsets = nodes["states"][nearest] - b
     offsets[:, 2] = (offsets[:, 2] + np.pi) % (2 * np.pi) - np.pi
-    offsets[:, 2] *= slot.robot_radius  # metric coordinates: a rotation moves the robot's points by angle x radius
+    offsets[:, 2] *= (
+        slot.robot_radius
+    )  # metric coordinates: a rotation moves the robot's points by angle x radius
     expected = (w[:, None] * offsets).sum(0) / w.sum()
     np.testing.assert_allclose(fb["fa"], expected, atol=1e-5)
 
@@ -165,7 +187,9 @@ def test_session_with_deterministic_user_matches_plan(slot):
 
 
 def test_planner_thread_panic_is_a_python_exception_and_session_restarts(slot):
-    s = irrt.Session(slot, irrt.IRRT(), seed=1, max_iterations=100_000, _panic_at_iteration=10).start()
+    s = irrt.Session(
+        slot, irrt.IRRT(), seed=1, max_iterations=100_000, _panic_at_iteration=10
+    ).start()
     assert s.wait(10)
     with pytest.raises(irrt.PlannerError, match="injected fault"):
         s.result()
@@ -183,18 +207,27 @@ def test_bad_irrt_parameters_are_input_errors(slot):
     with pytest.raises(irrt.InputError, match="alpha"):
         irrt.plan(slot, irrt.IRRT(alpha=2.0), max_iterations=10)
     with pytest.raises(irrt.InputError, match="user_path"):
-        irrt.plan(slot, "irrt", user=irrt.SimulatedUser(np.zeros((3, 7)), speed=0.1), max_iterations=10)
+        irrt.plan(
+            slot, "irrt", user=irrt.SimulatedUser(np.zeros((3, 7)), speed=0.1), max_iterations=10
+        )
     with pytest.raises(irrt.InputError, match="user_speed"):
         irrt.plan(slot, "irrt", user=irrt.SimulatedUser(USER_PATH, speed=-1), max_iterations=10)
 
 
 def test_a_replayed_trace_is_deterministic_and_solves(slot):
     # A "recording": the user's positions at planner iterations 0, 2000, 4000, 6000.
-    trace = irrt.UserTrace(times=np.array([0.0, 2000.0, 4000.0, 6000.0]), states=USER_PATH, clock="iterations")
+    trace = irrt.UserTrace(
+        times=np.array([0.0, 2000.0, 4000.0, 6000.0]), states=USER_PATH, clock="iterations"
+    )
     cfg = irrt.IRRT(sampler="mag", sigma=0.5)
     a = irrt.plan(slot, cfg, user=trace, seed=2, max_iterations=200_000)
     b = irrt.plan(slot, cfg, user=trace, seed=2, max_iterations=200_000)
     assert a.solved and a.iterations == b.iterations and np.array_equal(a.path, b.path)
     assert FclChecker(slot).path_is_valid(slot, a.path)
     with pytest.raises(irrt.InputError, match="time stamps"):
-        irrt.plan(slot, cfg, user=irrt.UserTrace(np.array([1.0, 0.0, 2.0, 3.0]), USER_PATH), max_iterations=10)
+        irrt.plan(
+            slot,
+            cfg,
+            user=irrt.UserTrace(np.array([1.0, 0.0, 2.0, 3.0]), USER_PATH),
+            max_iterations=10,
+        )

@@ -16,11 +16,15 @@ import irrt
 from fcl_reference import FclChecker
 from irrt.trace import TraceWriter, read_trace
 
-USER_PATH = np.array([[-6.0, -5.0, np.pi / 2], [-3.0, 0.0, 0.0], [3.0, 0.0, 0.0], [6.0, 5.0, np.pi / 2]])
+USER_PATH = np.array(
+    [[-6.0, -5.0, np.pi / 2], [-3.0, 0.0, 0.0], [3.0, 0.0, 0.0], [6.0, 5.0, np.pi / 2]]
+)
 
 
 def run(*args: str) -> subprocess.CompletedProcess:
-    return subprocess.run([sys.executable, "-m", "irrt", *args], capture_output=True, text=True, timeout=300)
+    return subprocess.run(
+        [sys.executable, "-m", "irrt", *args], capture_output=True, text=True, timeout=300
+    )
 
 
 def test_the_robot_radius_is_its_farthest_vertex_about_its_z_axis(slot):
@@ -35,25 +39,46 @@ def test_the_robot_radius_is_its_farthest_vertex_about_its_z_axis(slot):
 
 def test_path_sampling_uses_the_predefined_path_and_needs_one(slot):
     user = irrt.SimulatedUser(USER_PATH, speed=0.01, jitter=0.05)
-    r = irrt.plan(slot, irrt.IRRT(sampler="path", sigma=0.5), user=user, seed=2, max_iterations=100_000)
+    r = irrt.plan(
+        slot, irrt.IRRT(sampler="path", sigma=0.5), user=user, seed=2, max_iterations=100_000
+    )
     assert r.solved and FclChecker(slot).path_is_valid(slot, r.path)
     with pytest.raises(irrt.InputError, match="predefined"):
         irrt.plan(slot, irrt.IRRT(sampler="path"), seed=1, max_iterations=10)
-    live = irrt.plan(slot, irrt.IRRT(sampler="path-live", sigma=0.5), user=user, seed=2, max_iterations=100_000)
+    live = irrt.plan(
+        slot, irrt.IRRT(sampler="path-live", sigma=0.5), user=user, seed=2, max_iterations=100_000
+    )
     assert live.solved and FclChecker(slot).path_is_valid(slot, live.path)
 
 
-@pytest.mark.parametrize("kwargs", [dict(k=0), dict(k=65), dict(sigma_rotation=-1.0), dict(collision_cost=-1.0),
-                                    dict(alpha=1.5), dict(sigma=float("nan")), dict(fu_unit=0.0)])
+@pytest.mark.parametrize(
+    "kwargs",
+    [
+        dict(k=0),
+        dict(k=65),
+        dict(sigma_rotation=-1.0),
+        dict(collision_cost=-1.0),
+        dict(alpha=1.5),
+        dict(sigma=float("nan")),
+        dict(fu_unit=0.0),
+    ],
+)
 def test_bad_parameters_are_input_errors(slot, kwargs):
     with pytest.raises(irrt.InputError):
         irrt.plan(slot, irrt.IRRT(**kwargs), seed=1, max_iterations=10)
 
 
-@pytest.mark.parametrize("args, option", [(["--k", "65"], "--k"), (["--k", "0"], "--k"),
-                                          (["--sigma-rotation", "-1"], "--sigma-rotation"),
-                                          (["--collision-cost", "-2"], "--collision-cost"),
-                                          (["--sampler", "path"], "--sampler"), (["--alpha", "2"], "--alpha")])
+@pytest.mark.parametrize(
+    "args, option",
+    [
+        (["--k", "65"], "--k"),
+        (["--k", "0"], "--k"),
+        (["--sigma-rotation", "-1"], "--sigma-rotation"),
+        (["--collision-cost", "-2"], "--collision-cost"),
+        (["--sampler", "path"], "--sampler"),
+        (["--alpha", "2"], "--alpha"),
+    ],
+)
 def test_bad_options_name_the_option_and_exit_2(args, option):
     p = run("plan", "slot", "--planner", "irrt", "--max-iterations", "10", *args)
     assert p.returncode == 2, p.stderr
@@ -61,15 +86,37 @@ def test_bad_options_name_the_option_and_exit_2(args, option):
 
 
 def test_new_options_run_from_the_cli():
-    p = run("plan", "labyrinth", "--planner", "irrt", "--max-iterations", "30000", "--seed", "3", "--k", "4", "--adaptive",
-            "--sigma-rotation", "0.05", "--user-path", "success", "--user-speed", "0.05", "--user-jitter", "0.02", "--json")
+    p = run(
+        "plan",
+        "labyrinth",
+        "--planner",
+        "irrt",
+        "--max-iterations",
+        "30000",
+        "--seed",
+        "3",
+        "--k",
+        "4",
+        "--adaptive",
+        "--sigma-rotation",
+        "0.05",
+        "--user-path",
+        "success",
+        "--user-speed",
+        "0.05",
+        "--user-jitter",
+        "0.02",
+        "--json",
+    )
     assert p.returncode == 0, p.stderr
     assert json.loads(p.stdout)["solved"]
 
 
 def _adapted(slot, jitter: float, speed: float = 0.002) -> dict:
     user = irrt.SimulatedUser(USER_PATH, speed=speed, jitter=jitter)
-    s = irrt.Session(slot, irrt.IRRT(sigma=0.1, adaptive=True), user=user, seed=5, max_iterations=3000)
+    s = irrt.Session(
+        slot, irrt.IRRT(sigma=0.1, adaptive=True), user=user, seed=5, max_iterations=3000
+    )
     s.start()
     assert s.wait(60.0)
     fb = s.feedback()
@@ -82,7 +129,9 @@ def test_the_adaptive_mode_measures_the_user_and_sets_its_parameters_by_its_rule
     assert precise["user_wobble"] < 1e-9 and precise["precision"] == pytest.approx(1.0)
     assert precise["user_speed"] == pytest.approx(0.002, rel=0.05)
     assert shaky["user_wobble"] > 0.1 and shaky["precision"] < 0.5
-    assert shaky["uniform_period_max"] < precise["uniform_period_max"]  # an imprecise user: more exploration
+    assert (
+        shaky["uniform_period_max"] < precise["uniform_period_max"]
+    )  # an imprecise user: more exploration
     assert shaky["alpha"] <= precise["alpha"]  # ... and never more authority
     for a in (precise, shaky):
         assert 0.7 * 0.1 - 1e-12 <= a["sigma"] <= 1.3 * 0.1 + 1e-12
@@ -92,13 +141,22 @@ def test_the_adaptive_mode_measures_the_user_and_sets_its_parameters_by_its_rule
 
 
 def test_a_fixed_run_reports_its_fixed_parameters(slot):
-    s = irrt.Session(slot, irrt.IRRT(sigma=0.1, alpha=0.3), user=irrt.SimulatedUser(USER_PATH, speed=0.01, jitter=0.2),
-                     seed=5, max_iterations=500)
+    s = irrt.Session(
+        slot,
+        irrt.IRRT(sigma=0.1, alpha=0.3),
+        user=irrt.SimulatedUser(USER_PATH, speed=0.01, jitter=0.2),
+        seed=5,
+        max_iterations=500,
+    )
     s.start()
     assert s.wait(60.0)
     a = s.feedback()["adapted"]
     s.stop()
-    assert (a["sigma"], a["alpha"], a["uniform_period_max"]) == (pytest.approx(0.1), pytest.approx(0.3), 20)
+    assert (a["sigma"], a["alpha"], a["uniform_period_max"]) == (
+        pytest.approx(0.1),
+        pytest.approx(0.3),
+        20,
+    )
 
 
 def test_the_trace_keeps_the_adaptive_values_and_still_replays(tmp_path, slot):

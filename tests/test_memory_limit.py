@@ -13,20 +13,29 @@ from irrt.planning import memory_node_budget
 
 @pytest.fixture(scope="module")
 def labyrinth():
-    return irrt.Problem.load("labyrinth")  # hard enough that no planner here solves it within a few thousand nodes
+    return irrt.Problem.load(
+        "labyrinth"
+    )  # hard enough that no planner here solves it within a few thousand nodes
 
 
 def test_the_budget_is_the_limit_over_the_peak_bytes_of_a_node(labyrinth):
     budget, per_node = memory_node_budget(labyrinth, "rrt", 1.0)
     fixed = 4096 * (3 * 8 + 4)  # a tree's initial room for 4096 states and parents
-    assert per_node == 2 * (3 * 8 + 4 + 4 * 8 + 4)  # SE(2): state and parent, index entry; twice, for the peak
+    assert per_node == 2 * (
+        3 * 8 + 4 + 4 * 8 + 4
+    )  # SE(2): state and parent, index entry; twice, for the peak
     assert budget == ((1 << 20) - fixed) // per_node
-    assert memory_node_budget(labyrinth, "rrtconnect", 1.0) == (((1 << 20) - 2 * fixed) // per_node, per_node)
+    assert memory_node_budget(labyrinth, "rrtconnect", 1.0) == (
+        ((1 << 20) - 2 * fixed) // per_node,
+        per_node,
+    )
     irrt_budget, irrt_node = memory_node_budget(labyrinth, "irrt", 1.0)
     session_budget, session_node = memory_node_budget(labyrinth, "session", 1.0)
     assert per_node < irrt_node < session_node and budget > irrt_budget > session_budget
     keyhole = irrt.Problem.load("keyhole")
-    assert memory_node_budget(keyhole, "rrtconnect", 1.0)[1] == 2 * (60 + 60)  # SE(3): 60 bytes a node, 60 its index
+    assert memory_node_budget(keyhole, "rrtconnect", 1.0)[1] == 2 * (
+        60 + 60
+    )  # SE(3): 60 bytes a node, 60 its index
     with pytest.raises(irrt.InputError, match="unknown planner"):
         memory_node_budget(labyrinth, "prm", 1.0)
 
@@ -36,11 +45,15 @@ def test_a_tiny_limit_stops_each_planner_at_its_budget(labyrinth, planner):
     budget, _ = memory_node_budget(labyrinth, planner, 0.25)
     r = irrt.plan(labyrinth, planner, seed=1, max_memory_mb=0.25, max_iterations=10_000_000)
     assert r.status == "memory_limit" and not r.solved
-    if planner == "rrtconnect":  # its CONNECT step may add a few nodes in the iteration that crosses the budget
+    if (
+        planner == "rrtconnect"
+    ):  # its CONNECT step may add a few nodes in the iteration that crosses the budget
         assert budget <= r.nodes <= budget + 10
     else:
         assert r.nodes == budget
-    assert 0 < r.tree_bytes <= 0.25 * (1 << 20)  # the trees' own byte count (with spare capacity) is under the limit
+    assert (
+        0 < r.tree_bytes <= 0.25 * (1 << 20)
+    )  # the trees' own byte count (with spare capacity) is under the limit
 
 
 def test_the_cli_option_and_bad_values(labyrinth):
@@ -49,9 +62,17 @@ def test_the_cli_option_and_bad_values(labyrinth):
                         "--json"], capture_output=True, text=True, timeout=300)  # fmt: skip
     assert p.returncode == 0, p.stderr
     doc = json.loads(p.stdout)
-    assert doc["status"] == "memory_limit" and doc["nodes"] == budget and doc["tree_bytes"] <= 0.25 * (1 << 20)
+    assert (
+        doc["status"] == "memory_limit"
+        and doc["nodes"] == budget
+        and doc["tree_bytes"] <= 0.25 * (1 << 20)
+    )
     bad = subprocess.run([sys.executable, "-m", "irrt", "plan", "labyrinth", "--max-memory", "-1"], capture_output=True,
                          text=True, timeout=300)  # fmt: skip
-    assert bad.returncode == 2 and "--max-memory" in bad.stderr and len(bad.stderr.strip().splitlines()) == 1
+    assert (
+        bad.returncode == 2
+        and "--max-memory" in bad.stderr
+        and len(bad.stderr.strip().splitlines()) == 1
+    )
     with pytest.raises(irrt.InputError, match="positive"):
         irrt.plan(labyrinth, "rrt", max_memory_mb=0.0)

@@ -78,8 +78,13 @@ def test_start_in_collision_is_refused():
     v, t = base.env_mesh
     with pytest.raises(irrt.InvalidStateError, match="start"):
         bad = irrt.Problem.from_arrays(
-            space="se2", bounds_low=(-10, -10), bounds_high=(10, 10), robot=base.robot_mesh,
-            environment=(v, t), start=(0.0, 5.0, 0.0), goal=(6.0, 5.0, 0.0),
+            space="se2",
+            bounds_low=(-10, -10),
+            bounds_high=(10, 10),
+            robot=base.robot_mesh,
+            environment=(v, t),
+            start=(0.0, 5.0, 0.0),
+            goal=(6.0, 5.0, 0.0),
         )
         irrt.plan(bad, "rrt", max_iterations=10)
 
@@ -100,7 +105,9 @@ def test_cfg_planner_options_are_applied():
     assert problem.planner_options["rrt"]["range"] == "10"
     from_cfg = irrt.plan(problem, "rrt", seed=1, max_iterations=2000)
     explicit = irrt.plan(problem, "rrt", seed=1, max_iterations=2000, range=10.0)
-    default = irrt.plan(problem, "rrt", seed=1, max_iterations=2000, range=0.2 * problem.maximum_extent)
+    default = irrt.plan(
+        problem, "rrt", seed=1, max_iterations=2000, range=0.2 * problem.maximum_extent
+    )
     assert (from_cfg.nodes, from_cfg.checks) == (explicit.nodes, explicit.checks)
     assert (from_cfg.nodes, from_cfg.checks) != (default.nodes, default.checks)
 
@@ -108,9 +115,16 @@ def test_cfg_planner_options_are_applied():
 @pytest.mark.parametrize(
     "rel",
     [
-        "2D/Barriers.cfg", "2D/BugTrap_planar.cfg", "2D/Maze_planar.cfg", "2D/RandomPolygons_planar.cfg",
-        "2D/UniqueSolutionMaze.cfg", "3D/Apartment.cfg", "3D/Easy.cfg", "3D/Twistycool.cfg",
-        "3D/alpha-1.5.cfg", "3D/cubicles.cfg",
+        "2D/Barriers.cfg",
+        "2D/BugTrap_planar.cfg",
+        "2D/Maze_planar.cfg",
+        "2D/RandomPolygons_planar.cfg",
+        "2D/UniqueSolutionMaze.cfg",
+        "3D/Apartment.cfg",
+        "3D/Easy.cfg",
+        "3D/Twistycool.cfg",
+        "3D/alpha-1.5.cfg",
+        "3D/cubicles.cfg",
     ],
 )
 def test_every_stored_omplapp_path_is_collision_free(rel):

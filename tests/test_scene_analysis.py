@@ -45,7 +45,9 @@ def test_user_path_is_valid_dense_and_ends_on_the_goal(scene, problem):
     # It turns in place on each chamber's centre, from one corridor's axis to the next one's.
     for x, y in ana.CHAMBERS:
         here = user[np.hypot(user[:, 0] - x, user[:, 1] - y) < 1e-9]
-        np.testing.assert_allclose([here[:, 2].min(), here[:, 2].max()], [0.0, np.pi / 2], atol=1e-12)
+        np.testing.assert_allclose(
+            [here[:, 2].min(), here[:, 2].max()], [0.0, np.pi / 2], atol=1e-12
+        )
         assert len(here) > 40
 
 
@@ -63,7 +65,9 @@ def test_each_chamber_barely_fits_the_turning_block(problem):
         reach = []
         for phi in np.linspace(0.0, 2 * np.pi, 36, endpoint=False):
             r = np.arange(0.0, 0.2, 0.002)
-            s = np.column_stack([x + r * np.cos(phi), y + r * np.sin(phi), np.full(r.shape, 0.5 * (a0 + a1))])
+            s = np.column_stack(
+                [x + r * np.cos(phi), y + r * np.sin(phi), np.full(r.shape, 0.5 * (a0 + a1))]
+            )
             free = problem.is_valid(s)
             reach.append(r[np.argmin(free)] if not free.all() else r[-1])
         assert min(reach) > 0.02 and np.median(reach) < 0.05
@@ -82,7 +86,9 @@ def test_corridors_leave_0_03_each_side_and_no_room_to_turn(problem):
                 assert bool(problem.is_valid(q)[0]) is free
         # 0.06 rad off the axis collides wherever the block is across the corridor.
         for off in np.linspace(-0.03, 0.03, 13):
-            q = np.array([[x + off * across[0], y + off * across[1], t] for t in (a - 0.06, a + 0.06)])
+            q = np.array(
+                [[x + off * across[0], y + off * across[1], t] for t in (a - 0.06, a + 0.06)]
+            )
             assert not problem.is_valid(q).any()
 
 
@@ -119,7 +125,9 @@ def passes_every_chamber_turning(problem, path) -> bool:
 
 @pytest.mark.parametrize("planner", ["rrt", "rrtconnect", "irrt"])
 def test_automatic_planners_do_not_get_through_on_a_budget_the_guided_user_needs(problem, planner):
-    result = irrt.plan(problem, irrt.IRRT() if planner == "irrt" else planner, seed=1, max_iterations=BUDGET)
+    result = irrt.plan(
+        problem, irrt.IRRT() if planner == "irrt" else planner, seed=1, max_iterations=BUDGET
+    )
     assert not result.solved and result.status == "iteration_limit"
 
 
@@ -127,7 +135,11 @@ def test_automatic_planners_do_not_get_through_on_a_budget_the_guided_user_needs
 def test_a_simulated_user_guides_i_rrt_through(scene, problem, sampler, sigma, n):
     path = scene.user_paths["user"]
     user = irrt.SimulatedUser(path, speed=problem.path_length(path) / n)
-    result = irrt.plan(problem, irrt.IRRT(sampler=sampler, sigma=sigma), user=user, seed=1, max_iterations=BUDGET)
-    assert result.solved and result.iterations < n  # the goal bias connects once the tree is in the room
+    result = irrt.plan(
+        problem, irrt.IRRT(sampler=sampler, sigma=sigma), user=user, seed=1, max_iterations=BUDGET
+    )
+    assert (
+        result.solved and result.iterations < n
+    )  # the goal bias connects once the tree is in the room
     assert FclChecker(problem).path_is_valid(problem, result.path)
     assert passes_every_chamber_turning(problem, result.path)

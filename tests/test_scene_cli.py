@@ -37,14 +37,19 @@ def test_render_draws_obstacles_start_goal_and_paths(tmp_path, capsys, name):
         target = np.array([int(rgb[i : i + 2], 16) for i in (1, 3, 5)]) / 255.0
         return float(np.mean(np.all(np.abs(img - target) < 0.08, axis=2)))
 
-    assert share("#2ca02c") > 1e-4 and share("#d62728") > 1e-4  # start (green) and goal (red) are drawn
+    assert (
+        share("#2ca02c") > 1e-4 and share("#d62728") > 1e-4
+    )  # start (green) and goal (red) are drawn
     assert share("#1f77b4") > 1e-4  # the first user path
 
 
 def test_render_rejects_a_bad_output_name_and_an_unknown_path(tmp_path, capsys):
     assert main(["scene", "render", "slot", "--out", str(tmp_path / "x.jpg")]) == 2
     assert "--out" in capsys.readouterr().err
-    assert main(["scene", "render", "labyrinth", "--out", str(tmp_path / "x.png"), "--path", "nope"]) == 2
+    assert (
+        main(["scene", "render", "labyrinth", "--out", str(tmp_path / "x.png"), "--path", "nope"])
+        == 2
+    )
     assert "no such user path" in capsys.readouterr().err
 
 

@@ -19,7 +19,12 @@ from irrt.io.mesh import assimp_vertex_mean, load_mesh
 from irrt.io.pathfile import read_path, write_path
 
 PEER = Path(os.environ.get("IRRT_PEER_BENCH", "/tmp/ompl_fcl/ompl_fcl_bench"))
-SCENES = ["labyrinth", "silencer", "analysis", "keyhole"]  # keyhole: a robot whose origin is not its centre
+SCENES = [
+    "labyrinth",
+    "silencer",
+    "analysis",
+    "keyhole",
+]  # keyhole: a robot whose origin is not its centre
 
 
 @pytest.fixture(scope="module")
@@ -60,7 +65,10 @@ def test_from_cfg_gives_the_scenes_verdicts_on_mapped_states(exported, name):
     for path_name, file in export.paths.items():
         states = read_path(file, scene.space)
         np.testing.assert_allclose(states, export.to_ompl(scene.user_paths[path_name]), atol=1e-12)
-        assert cfg.validate_path(states).valid == problem.validate_path(scene.user_paths[path_name]).valid
+        assert (
+            cfg.validate_path(states).valid
+            == problem.validate_path(scene.user_paths[path_name]).valid
+        )
 
 
 def test_cfg_keys_and_centred_builtin_robots(exported):
@@ -73,7 +81,10 @@ def test_cfg_keys_and_centred_builtin_robots(exported):
     assert sorted(p.name for p in folder.iterdir()) == sorted(
         ["labyrinth.cfg", "labyrinth_robot.stl", "labyrinth_env.stl", "labyrinth_success.path",
          "labyrinth_deadlock.path"])  # fmt: skip
-    for name in ("labyrinth", "silencer"):  # built-in robots sit on their assimp centre: states barely move
+    for name in (
+        "labyrinth",
+        "silencer",
+    ):  # built-in robots sit on their assimp centre: states barely move
         assert np.linalg.norm(exported[name][1].shift) < 1e-6
     assert np.linalg.norm(exported["keyhole"][1].shift) > 0.5  # the general case is exercised too
     se3 = Path(exported["silencer"][1].cfg).read_text()
@@ -91,7 +102,9 @@ def test_peer_tool_gives_the_same_verdicts_and_validates_the_user_paths(exported
     scene, export, _ = exported[name]
     states = _inner_states(scene, export, 3000, seed=13)
     write_path(tmp_path / "states.path", export.to_ompl(states))
-    run = _peer(export.cfg, "--states", str(tmp_path / "states.path"), str(tmp_path / "verdicts.txt"))
+    run = _peer(
+        export.cfg, "--states", str(tmp_path / "states.path"), str(tmp_path / "verdicts.txt")
+    )
     assert run.returncode == 0, run.stderr
     peer = np.loadtxt(tmp_path / "verdicts.txt").astype(bool)
     np.testing.assert_array_equal(peer, scene.problem().is_valid(states))

@@ -22,7 +22,9 @@ def docs_example(folder: Path) -> Path:
     text = DOCS.read_text(encoding="utf-8")
     block = re.search(r"```toml\n(.*?)```", text, re.S).group(1)
     (folder / "meshes").mkdir(exist_ok=True)
-    write_stl(str(folder / "meshes" / "clamp.stl"), *box((-50, -50, -50), (50, 50, 50)))  # millimetres
+    write_stl(
+        str(folder / "meshes" / "clamp.stl"), *box((-50, -50, -50), (50, 50, 50))
+    )  # millimetres
     (folder / "bracket_success.path").write_text("0 0 1 0 0 0 1\n0 0 0 0 0 0.38268343236 0.92387953251\n"
                                                  "0 0 -1 0 0 0.70710678118 0.70710678118\n")  # fmt: skip
     out = folder / "bracket.toml"
@@ -37,7 +39,10 @@ def test_documented_example_loads_with_every_part_type(tmp_path):
     assert {p.kind for p in scene.obstacles} == {"box", "cylinder", "mesh", "triangles"}
     assert scene.resolution == 0.005 and scene.rotation_weight == 1.0
     assert set(scene.user_paths) == {"success", "approach"}
-    assert scene.user_paths["success"].shape == (3, 7) and scene.user_paths["approach"].shape == (2, 7)
+    assert scene.user_paths["success"].shape == (3, 7) and scene.user_paths["approach"].shape == (
+        2,
+        7,
+    )
     # The mesh was scaled from millimetres and posed: a 0.1 cube around (-1, -1, 0.5).
     clamp = next(p for p in scene.obstacles if p.kind == "mesh").mesh()[0]
     np.testing.assert_allclose(clamp.min(axis=0), [-1.05, -1.05, 0.45])
@@ -61,7 +66,10 @@ def test_builtin_scenes_round_trip_through_toml(tmp_path, name):
     assert back.user_paths.keys() == scene.user_paths.keys()
     for key in scene.user_paths:  # floats are written in shortest round-trip form: exact
         np.testing.assert_array_equal(back.user_paths[key], scene.user_paths[key])
-    for a, b in ((scene.robot_mesh(), back.robot_mesh()), (scene.environment_mesh(), back.environment_mesh())):
+    for a, b in (
+        (scene.robot_mesh(), back.robot_mesh()),
+        (scene.environment_mesh(), back.environment_mesh()),
+    ):
         np.testing.assert_array_equal(a[0], b[0])
         np.testing.assert_array_equal(a[1], b[1])
     p, q = scene.problem(), back.problem()
@@ -112,7 +120,7 @@ def bad(tmp_path: Path, text: str, capsys) -> str:
 
 def test_the_base_file_is_good(tmp_path, capsys):
     f = tmp_path / "good.toml"
-    f.write_text(BASE + '[user_paths]\nu = [[-3.0, 0.0, 0.0], [3.0, 0.0, 0.0]]\n')
+    f.write_text(BASE + "[user_paths]\nu = [[-3.0, 0.0, 0.0], [3.0, 0.0, 0.0]]\n")
     assert main(["plan", str(f), "--max-iterations", "20000", "--seed", "1"]) == 0
     assert irrt.Scene.load(f).user_paths["u"].shape == (2, 3)
 
@@ -120,25 +128,75 @@ def test_the_base_file_is_good(tmp_path, capsys):
 @pytest.mark.parametrize(
     ("edit", "field", "says"),
     [
-        (lambda t: t.replace('space = "se2"', 'space = "se2"\ncolour = "red"'), "colour", "unknown key"),
-        (lambda t: t + "[[obstacles]]\ntype = \"cylinder\"\nraduis = 1.0\nlength = 1.0\n", "obstacles[1].raduis",
-         "unknown key"),
-        (lambda t: t.replace("low = [-5.0, -5.0]", "low = [-5.0, -5.0]\nmiddle = 0"), "bounds.middle", "unknown key"),
-        (lambda t: t.replace("size = [1.0, 0.5, 0.5]", "size = [1.0, 0.0, 0.5]"), "robot[0].size", "positive"),
-        (lambda t: t + "[[obstacles]]\ntype = \"cylinder\"\nradius = -1.0\nlength = 1.0\n", "obstacles[1].radius",
-         "positive"),
-        (lambda t: t + "[[obstacles]]\ntype = \"extrusion\"\npolygon = [[0, 0], [3, 3], [3, 0], [0, 1]]\nz = [0, 1]\n",
-         "obstacles[1].polygon", "not simple"),
-        (lambda t: t + "[[obstacles]]\ntype = \"extrusion\"\npolygon = [[0, 0], [1, 0], [2, 0]]\nz = [0, 1]\n",
-         "obstacles[1].polygon", "zero area"),
-        (lambda t: t + "[[obstacles]]\ntype = \"mesh\"\nfile = \"nowhere.stl\"\n", "obstacles[1].file", "no such mesh"),
-        (lambda t: t + "[[obstacles]]\ntype = \"sphere\"\n", "obstacles[1].type", "must be one of box, cylinder"),
-        (lambda t: t.replace("start = [-3.0, 0.0, 0.0]", "start = [-7.0, 0.0, 0.0]"), "start", "outside the bounds"),
-        (lambda t: t.replace("goal = [3.0, 0.0, 0.0]", "goal = [0.0, -3.0, 0.0]"), "goal", "in collision"),
-        (lambda t: t.replace("start = [-3.0, 0.0, 0.0]", "start = [-3.0, 0.0]"), "start", "3 numbers"),
-        (lambda t: t + '[user_paths]\nu = [[-3.0, 0.0, 0.0, 1.0]]\n', "user_paths.u", "3 numbers"),
+        (
+            lambda t: t.replace('space = "se2"', 'space = "se2"\ncolour = "red"'),
+            "colour",
+            "unknown key",
+        ),
+        (
+            lambda t: t + '[[obstacles]]\ntype = "cylinder"\nraduis = 1.0\nlength = 1.0\n',
+            "obstacles[1].raduis",
+            "unknown key",
+        ),
+        (
+            lambda t: t.replace("low = [-5.0, -5.0]", "low = [-5.0, -5.0]\nmiddle = 0"),
+            "bounds.middle",
+            "unknown key",
+        ),
+        (
+            lambda t: t.replace("size = [1.0, 0.5, 0.5]", "size = [1.0, 0.0, 0.5]"),
+            "robot[0].size",
+            "positive",
+        ),
+        (
+            lambda t: t + '[[obstacles]]\ntype = "cylinder"\nradius = -1.0\nlength = 1.0\n',
+            "obstacles[1].radius",
+            "positive",
+        ),
+        (
+            lambda t: t
+            + '[[obstacles]]\ntype = "extrusion"\npolygon = [[0, 0], [3, 3], [3, 0], [0, 1]]\nz = [0, 1]\n',
+            "obstacles[1].polygon",
+            "not simple",
+        ),
+        (
+            lambda t: t
+            + '[[obstacles]]\ntype = "extrusion"\npolygon = [[0, 0], [1, 0], [2, 0]]\nz = [0, 1]\n',
+            "obstacles[1].polygon",
+            "zero area",
+        ),
+        (
+            lambda t: t + '[[obstacles]]\ntype = "mesh"\nfile = "nowhere.stl"\n',
+            "obstacles[1].file",
+            "no such mesh",
+        ),
+        (
+            lambda t: t + '[[obstacles]]\ntype = "sphere"\n',
+            "obstacles[1].type",
+            "must be one of box, cylinder",
+        ),
+        (
+            lambda t: t.replace("start = [-3.0, 0.0, 0.0]", "start = [-7.0, 0.0, 0.0]"),
+            "start",
+            "outside the bounds",
+        ),
+        (
+            lambda t: t.replace("goal = [3.0, 0.0, 0.0]", "goal = [0.0, -3.0, 0.0]"),
+            "goal",
+            "in collision",
+        ),
+        (
+            lambda t: t.replace("start = [-3.0, 0.0, 0.0]", "start = [-3.0, 0.0]"),
+            "start",
+            "3 numbers",
+        ),
+        (lambda t: t + "[user_paths]\nu = [[-3.0, 0.0, 0.0, 1.0]]\n", "user_paths.u", "3 numbers"),
         (lambda t: t.replace('space = "se2"', 'space = "se4"'), "space", "se2"),
-        (lambda t: t.replace("[[robot]]\ntype = \"box\"\nsize = [1.0, 0.5, 0.5]\n", ""), "robot", "missing"),
+        (
+            lambda t: t.replace('[[robot]]\ntype = "box"\nsize = [1.0, 0.5, 0.5]\n', ""),
+            "robot",
+            "missing",
+        ),
         (lambda t: t.replace("high = [5.0, 5.0]", "high = [5.0, nan]"), "bounds.high", "finite"),
     ],
 )
@@ -166,7 +224,9 @@ def test_invalid_toml_and_missing_file(tmp_path, capsys):
 def test_mesh_parts_in_every_supported_format(tmp_path, ext):
     import trimesh
 
-    cube = trimesh.creation.box(extents=(1.0, 8.0, 1.0))  # a wall across the plane, centred on the origin
+    cube = trimesh.creation.box(
+        extents=(1.0, 8.0, 1.0)
+    )  # a wall across the plane, centred on the origin
     cube.export(tmp_path / f"wall.{ext}")
     text = BASE.replace("[[obstacles]]\ntype = \"box\"\nmin = [-0.5, -5.0, -1.0]\nmax = [0.5, -1.0, 1.0]\n",
                         f"[[obstacles]]\ntype = \"mesh\"\nfile = \"wall.{ext}\"\nposition = [0.0, -5.0, 0.0]\n")  # fmt: skip
@@ -176,4 +236,7 @@ def test_mesh_parts_in_every_supported_format(tmp_path, ext):
     np.testing.assert_allclose(v.min(axis=0), [-0.5, -9.0, -0.5], atol=1e-6)
     np.testing.assert_allclose(v.max(axis=0), [0.5, -1.0, 0.5], atol=1e-6)
     problem = scene.problem()
-    assert not problem.is_valid(np.array([0.0, -3.0, 0.0]))[0] and problem.is_valid(np.array([0.0, 3.0, 0.0]))[0]
+    assert (
+        not problem.is_valid(np.array([0.0, -3.0, 0.0]))[0]
+        and problem.is_valid(np.array([0.0, 3.0, 0.0]))[0]
+    )

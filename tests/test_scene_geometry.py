@@ -13,8 +13,29 @@ from hypothesis import strategies as st
 from irrt.geometry import (as_polygon, cylinder, elliptic_cylinder, extrude, matrix_from_quaternion,
                            quaternion_from_matrix, rotation_about, signed_area, triangulate)  # fmt: skip
 
-ARROW = [(-1.5, -0.4), (0.375, -0.4), (0.375, -0.7), (1.5, 0.0), (0.375, 0.7), (0.375, 0.4), (-1.5, 0.4)]
-COMB = [(0, 0), (5, 0), (5, 3), (4, 3), (4, 1), (3, 1), (3, 3), (2, 3), (2, 1), (1, 1), (1, 3), (0, 3)]
+ARROW = [
+    (-1.5, -0.4),
+    (0.375, -0.4),
+    (0.375, -0.7),
+    (1.5, 0.0),
+    (0.375, 0.7),
+    (0.375, 0.4),
+    (-1.5, 0.4),
+]
+COMB = [
+    (0, 0),
+    (5, 0),
+    (5, 3),
+    (4, 3),
+    (4, 1),
+    (3, 1),
+    (3, 3),
+    (2, 3),
+    (2, 1),
+    (1, 1),
+    (1, 3),
+    (0, 3),
+]
 
 
 def _covers(poly: np.ndarray, tris: np.ndarray) -> None:
@@ -31,7 +52,9 @@ def _covers(poly: np.ndarray, tris: np.ndarray) -> None:
     assert Path(p).contains_points(centroids).all()
 
 
-@pytest.mark.parametrize("poly", [ARROW, COMB, [(0, 0), (1, 0), (0, 1)], [(0, 0), (2, 0), (2, 2), (1, 1), (0, 2)]])
+@pytest.mark.parametrize(
+    "poly", [ARROW, COMB, [(0, 0), (1, 0), (0, 1)], [(0, 0), (2, 0), (2, 2), (1, 1), (0, 2)]]
+)
 def test_ear_clipping_tiles_convex_and_concave_outlines(poly):
     tris = triangulate(poly)
     assert len(tris) <= len(poly) - 2  # fewer when clipping leaves a vertex on a straight line
@@ -89,7 +112,9 @@ def test_cylinders_are_inscribed_and_oval_ones_follow_their_radii():
     assert m.is_watertight
     exact = math.pi * 2.0
     assert 0.99 * exact < m.volume < exact
-    assert np.ptp(v, axis=0) == pytest.approx([2.0, 2.0, 2.0])  # 64 corners: the axes' ends are corners
+    assert np.ptp(v, axis=0) == pytest.approx(
+        [2.0, 2.0, 2.0]
+    )  # 64 corners: the axes' ends are corners
     v, t = elliptic_cylinder(0.16, 0.09, 0.5, 48)
     assert np.ptp(v, axis=0) == pytest.approx([0.32, 0.18, 0.5])
     for bad in ((0.0, 1.0, 1.0), (1.0, -1.0, 1.0), (1.0, 1.0, 0.0)):

@@ -14,8 +14,12 @@ def test_irrt_with_the_scene_user_path_solves_and_fcl_agrees(name):
     problem = irrt.Scene.load(name).problem()
     user_path = problem.user_paths["success" if "success" in problem.user_paths else "user"]
     extent = problem.maximum_extent
-    user = irrt.SimulatedUser(user_path, speed=problem.path_length(user_path) / 5000, jitter=0.002 * extent)
-    result = irrt.plan(problem, irrt.IRRT(sigma=0.005 * extent), user=user, seed=1, max_iterations=200_000)
+    user = irrt.SimulatedUser(
+        user_path, speed=problem.path_length(user_path) / 5000, jitter=0.002 * extent
+    )
+    result = irrt.plan(
+        problem, irrt.IRRT(sigma=0.005 * extent), user=user, seed=1, max_iterations=200_000
+    )
     assert result.solved, result.status
     assert FclChecker(problem).path_is_valid(problem, result.path)
 
@@ -26,6 +30,11 @@ def test_the_labyrinth_deadlock_path_alone_does_not_lead_to_the_goal():
     problem = irrt.Scene.load("labyrinth").problem()
     path = problem.user_paths["deadlock"]
     user = irrt.SimulatedUser(path, speed=problem.path_length(path) / 5000)
-    result = irrt.plan(problem, irrt.IRRT(sampler="mag", sigma=0.005 * problem.maximum_extent, goal_bias=0.0),
-                       user=user, seed=1, max_iterations=60_000)
+    result = irrt.plan(
+        problem,
+        irrt.IRRT(sampler="mag", sigma=0.005 * problem.maximum_extent, goal_bias=0.0),
+        user=user,
+        seed=1,
+        max_iterations=60_000,
+    )
     assert not result.solved

@@ -100,7 +100,12 @@ def test_dead_end_rooms_are_open_rooms_off_the_hub(scene, problem):
     ev, et = scene.environment_mesh()
     corners = np.asarray(ev)[np.asarray(et)][:, :, :2].mean(axis=1)  # triangle centroids
     for name, room in lab.dead_end_rooms().items():
-        inside = (corners[:, 0] > room.x0) & (corners[:, 0] < room.x1) & (corners[:, 1] > room.y0) & (corners[:, 1] < room.y1)
+        inside = (
+            (corners[:, 0] > room.x0)
+            & (corners[:, 0] < room.x1)
+            & (corners[:, 1] > room.y0)
+            & (corners[:, 1] < room.y1)
+        )
         assert not inside.any(), name  # no wall inside the room
         # the arrow fits in the middle of the room, and just below its door in the hub
         middle = ((room.x0 + room.x1) / 2, (room.y0 + room.y1) / 2, 0.0)

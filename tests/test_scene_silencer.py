@@ -37,7 +37,9 @@ def at(x: float, z: float, pitch: float, yaw: float = 0.0) -> np.ndarray:
 
 def test_dimensions_are_a_real_silencer_in_metres():
     v = merge([p.mesh() for p in sil.design_robot()])[0]
-    np.testing.assert_allclose(np.ptp(v, axis=0), [0.68, 0.58, 0.18], atol=1e-9)  # pipes, pins, body height
+    np.testing.assert_allclose(
+        np.ptp(v, axis=0), [0.68, 0.58, 0.18], atol=1e-9
+    )  # pipes, pins, body height
     body = sil.design_robot()[0].mesh()[0]
     np.testing.assert_allclose(np.ptp(body, axis=0), [0.32, 0.50, 0.18], atol=1e-9)
 
@@ -77,7 +79,13 @@ def test_it_needs_a_turn_to_pass_the_slot(problem):
     z = 0.5 * sum(sil.SLOT_DEPTH)
     mid = 0.5 * sum(sil.SLOT)
     assert problem.is_valid(at(mid, z, -90.0))[0]
-    for pitch in (0.0, -30.0, -60.0, -75.0, 30.0):  # not turned enough: nowhere across the slot fits
+    for pitch in (
+        0.0,
+        -30.0,
+        -60.0,
+        -75.0,
+        30.0,
+    ):  # not turned enough: nowhere across the slot fits
         assert not any(problem.is_valid(at(x, z, pitch))[0] for x in xs), pitch
     # Nor with a small yaw: the 0.58-long silencer spans the 0.19-wide slot only when square to it.
     assert not problem.is_valid(at(mid, z, -90.0, yaw=2.0))[0]
@@ -86,5 +94,7 @@ def test_it_needs_a_turn_to_pass_the_slot(problem):
 
 def test_automatic_rrtconnect_does_not_get_out_on_a_budget_that_solves_keyhole(problem):
     budget = 25_000
-    assert irrt.plan(irrt.Problem.load("keyhole"), "rrtconnect", seed=0, max_iterations=budget).solved
+    assert irrt.plan(
+        irrt.Problem.load("keyhole"), "rrtconnect", seed=0, max_iterations=budget
+    ).solved
     assert not irrt.plan(problem, "rrtconnect", seed=0, max_iterations=budget).solved

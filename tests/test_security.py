@@ -25,7 +25,16 @@ from irrt.session_file import SUFFIX as SESSION_SUFFIX
 from irrt.viewer import AppConfig, InteractiveApp
 from irrt.viewer.outdir import OutputFolder, default_folder, safe_name
 
-CRAFTED = ["../../etc/x", "/etc/passwd", "..", "sub/../../up", "a\0b\nc", "C:\\Windows\\x", "~/.ssh/authorized_keys", " ../x "]
+CRAFTED = [
+    "../../etc/x",
+    "/etc/passwd",
+    "..",
+    "sub/../../up",
+    "a\0b\nc",
+    "C:\\Windows\\x",
+    "~/.ssh/authorized_keys",
+    " ../x ",
+]
 
 
 # ------------------------------------------------------------------ listening
@@ -34,7 +43,9 @@ def test_loopback_addresses_are_local(host):
     assert is_loopback(host) and check_host(host, False, "--host") is None
 
 
-@pytest.mark.parametrize("host", ["0.0.0.0", "::", "", "192.168.1.10", "8.8.8.8", "no-such-host.invalid"])
+@pytest.mark.parametrize(
+    "host", ["0.0.0.0", "::", "", "192.168.1.10", "8.8.8.8", "no-such-host.invalid"]
+)
 def test_other_addresses_need_allow_remote_and_then_warn(host):
     assert not is_loopback(host)
     with pytest.raises(InputError, match="--allow-remote") as e:
@@ -43,7 +54,9 @@ def test_other_addresses_need_allow_remote_and_then_warn(host):
     assert "no authentication" in check_host(host, True, "--udp-host")
 
 
-@pytest.mark.parametrize("args", [["--host", "0.0.0.0"], ["--host", "::"], ["--device", "udp", "--udp-host", "0.0.0.0"]])
+@pytest.mark.parametrize(
+    "args", [["--host", "0.0.0.0"], ["--host", "::"], ["--device", "udp", "--udp-host", "0.0.0.0"]]
+)
 def test_interact_refuses_a_remote_address_without_allow_remote(args, capsys, tmp_path):
     assert main(["interact", "slot", "--port", "0", "--out", str(tmp_path), *args]) == 2
     err = capsys.readouterr().err.strip()
@@ -57,7 +70,11 @@ def test_interact_listens_remotely_with_allow_remote_and_warns(capsys, tmp_path)
     assert code == 0
     captured = capsys.readouterr()
     warnings = [line for line in captured.err.splitlines() if line.startswith("irrt: warning:")]
-    assert len(warnings) == 1 and "--host 0.0.0.0" in warnings[0] and "no authentication" in warnings[0]
+    assert (
+        len(warnings) == 1
+        and "--host 0.0.0.0" in warnings[0]
+        and "no authentication" in warnings[0]
+    )
     assert f"files go to {tmp_path / 'out'}/" in captured.out
 
 
@@ -92,7 +109,14 @@ def test_the_default_is_loopback_only(slot, tmp_path):
 @pytest.mark.parametrize("name", CRAFTED)
 def test_safe_names_have_no_separators_or_leading_dots(name):
     s = safe_name(name)
-    assert s and "/" not in s and "\\" not in s and not s.startswith(".") and s.isprintable() and os.path.basename(s) == s
+    assert (
+        s
+        and "/" not in s
+        and "\\" not in s
+        and not s.startswith(".")
+        and s.isprintable()
+        and os.path.basename(s) == s
+    )
 
 
 def test_safe_names_keep_ordinary_names_and_limit_the_length():
@@ -144,7 +168,9 @@ def test_a_crafted_panel_file_name_cannot_leave_the_output_folder(app, tmp_path,
 def test_a_problem_named_like_a_path_still_writes_inside(slot, tmp_path):
     import dataclasses
 
-    evil = dataclasses.replace(slot, name="../../../evil")  # as a .cfg's or .toml's `name` could set it
+    evil = dataclasses.replace(
+        slot, name="../../../evil"
+    )  # as a .cfg's or .toml's `name` could set it
     a = InteractiveApp(AppConfig(problem=evil, port=0, record_dir=str(tmp_path / "out")))
     try:
         a.save_session()
@@ -172,7 +198,9 @@ def test_without_an_output_folder_nothing_is_written(slot, tmp_path, monkeypatch
 def test_the_viewer_serves_no_file_outside_its_client(app, target):
     host, port = "127.0.0.1", app.server.get_port()
     with socket.create_connection((host, port), timeout=10) as s:
-        s.sendall(f"GET {target} HTTP/1.1\r\nHost: {host}:{port}\r\nConnection: close\r\n\r\n".encode())
+        s.sendall(
+            f"GET {target} HTTP/1.1\r\nHost: {host}:{port}\r\nConnection: close\r\n\r\n".encode()
+        )
         reply = b""
         while chunk := s.recv(65536):
             reply += chunk

@@ -11,7 +11,9 @@ import pytest
 
 import irrt
 
-USER_PATH = np.array([[-6.0, -5.0, np.pi / 2], [-3.0, 0.0, 0.0], [3.0, 0.0, 0.0], [6.0, 5.0, np.pi / 2]])
+USER_PATH = np.array(
+    [[-6.0, -5.0, np.pi / 2], [-3.0, 0.0, 0.0], [3.0, 0.0, 0.0], [6.0, 5.0, np.pi / 2]]
+)
 CFG = irrt.IRRT(sampler="mag", sigma=0.5)
 
 
@@ -37,7 +39,12 @@ def _state(s: irrt.Session) -> dict:
     out = {k: v.tobytes() for k, v in nodes.items() if isinstance(v, np.ndarray)}
     for k in ("fa", "fr", "com", "q_user"):
         out[k] = None if fb[k] is None else fb[k].tobytes()
-    out.update({k: fb[k] for k in ("iteration", "nodes", "extensions", "checks", "solved", "solved_at_iteration")})
+    out.update(
+        {
+            k: fb[k]
+            for k in ("iteration", "nodes", "extensions", "checks", "solved", "solved_at_iteration")
+        }
+    )
     return out
 
 
@@ -63,7 +70,9 @@ def test_a_resumed_session_solves_where_the_uninterrupted_one_does(problem, tmp_
     assert whole.solved
     first = _run(problem, whole.iterations // 2, user=_user(0.005))
     first.save(tmp_path / "half.irrts")
-    resumed = irrt.Session.load(tmp_path / "half.irrts", max_iterations=200_000).start()  # problem from the file
+    resumed = irrt.Session.load(
+        tmp_path / "half.irrts", max_iterations=200_000
+    ).start()  # problem from the file
     assert resumed.problem.name == "slot"
     assert resumed.wait(120)
     r = resumed.result()
@@ -119,12 +128,26 @@ def _refused(tmp_path, data: bytes, problem, kind: str, *words: str) -> None:
 
 def test_a_file_from_another_problem_is_refused(problem, tmp_path):
     data = _saved(problem, tmp_path)
-    assert irrt._core.NativeSavedSession.read(str(tmp_path / "good.irrts")).fingerprint == problem.fingerprint
-    assert irrt.Problem.load("slot").fingerprint == problem.fingerprint != irrt.Problem.load("keyhole").fingerprint
-    _refused(tmp_path, data, irrt.Problem.load("keyhole"), "problem", "another problem 'slot'", "differs")
+    assert (
+        irrt._core.NativeSavedSession.read(str(tmp_path / "good.irrts")).fingerprint
+        == problem.fingerprint
+    )
+    assert (
+        irrt.Problem.load("slot").fingerprint
+        == problem.fingerprint
+        != irrt.Problem.load("keyhole").fingerprint
+    )
+    _refused(
+        tmp_path, data, irrt.Problem.load("keyhole"), "problem", "another problem 'slot'", "differs"
+    )
     moved = irrt.Problem.from_arrays(
-        space="se2", bounds_low=problem.bounds[0], bounds_high=problem.bounds[1], robot=problem.robot_mesh,
-        environment=problem.env_mesh, start=problem.start, goal=problem.goal + np.array([0.0, 0.0, 0.1]),
+        space="se2",
+        bounds_low=problem.bounds[0],
+        bounds_high=problem.bounds[1],
+        robot=problem.robot_mesh,
+        environment=problem.env_mesh,
+        start=problem.start,
+        goal=problem.goal + np.array([0.0, 0.0, 0.1]),
     )
     _refused(tmp_path, data, moved, "problem", "differs")
 
@@ -150,8 +173,13 @@ def test_truncated_damaged_and_foreign_files_are_clear_errors(problem, tmp_path)
 
 def test_load_without_a_problem_needs_one_it_can_find(problem, tmp_path):
     arrays = irrt.Problem.from_arrays(
-        space="se2", bounds_low=problem.bounds[0], bounds_high=problem.bounds[1], robot=problem.robot_mesh,
-        environment=problem.env_mesh, start=problem.start, goal=problem.goal,
+        space="se2",
+        bounds_low=problem.bounds[0],
+        bounds_high=problem.bounds[1],
+        robot=problem.robot_mesh,
+        environment=problem.env_mesh,
+        start=problem.start,
+        goal=problem.goal,
     )
     s = irrt.Session(arrays, CFG, seed=1, max_iterations=50).start()
     s.wait(30)
@@ -163,18 +191,34 @@ def test_load_without_a_problem_needs_one_it_can_find(problem, tmp_path):
 
 
 def _cli(*args: str) -> subprocess.CompletedProcess:
-    return subprocess.run([sys.executable, "-m", "irrt", *args], capture_output=True, text=True, timeout=300)
+    return subprocess.run(
+        [sys.executable, "-m", "irrt", *args], capture_output=True, text=True, timeout=300
+    )
 
 
 def test_cli_plan_saves_and_resumes_a_session(tmp_path):
     f = str(tmp_path / "cli.irrts")
-    user = ["--planner", "irrt", "--sampler", "mag", "--sigma", "0.5", "--user-path", str(tmp_path / "u.path"),
-            "--user-speed", "0.001", "--seed", "3"]
+    user = [
+        "--planner",
+        "irrt",
+        "--sampler",
+        "mag",
+        "--sigma",
+        "0.5",
+        "--user-path",
+        str(tmp_path / "u.path"),
+        "--user-speed",
+        "0.001",
+        "--seed",
+        "3",
+    ]
     np.savetxt(tmp_path / "u.path", USER_PATH)
     a = _cli("plan", "slot", *user, "--max-iterations", "1000", "--save-session", f, "--json")
     assert a.returncode == 0, a.stderr
     assert json.loads(a.stdout)["iterations"] == 1000 and "saved session" in a.stderr
-    b = _cli("plan", "slot", "--planner", "irrt", "--resume", f, "--max-iterations", "700", "--json")
+    b = _cli(
+        "plan", "slot", "--planner", "irrt", "--resume", f, "--max-iterations", "700", "--json"
+    )
     assert b.returncode == 0, b.stderr
     whole = _cli("plan", "slot", *user, "--max-iterations", "1700", "--json")
     resumed, uninterrupted = json.loads(b.stdout), json.loads(whole.stdout)
@@ -182,8 +226,21 @@ def test_cli_plan_saves_and_resumes_a_session(tmp_path):
     assert resumed["extensions"] == uninterrupted["extensions"]
     bad = _cli("plan", "keyhole", "--planner", "irrt", "--resume", f, "--max-iterations", "10")
     assert bad.returncode == 2
-    assert bad.stderr.count("\n") == 1 and f in bad.stderr and "another problem" in bad.stderr, bad.stderr
-    mixed = _cli("plan", "slot", "--planner", "irrt", "--resume", f, "--user-speed", "0.1", "--max-iterations", "10")
+    assert (
+        bad.stderr.count("\n") == 1 and f in bad.stderr and "another problem" in bad.stderr
+    ), bad.stderr
+    mixed = _cli(
+        "plan",
+        "slot",
+        "--planner",
+        "irrt",
+        "--resume",
+        f,
+        "--user-speed",
+        "0.1",
+        "--max-iterations",
+        "10",
+    )
     assert mixed.returncode == 2 and "--resume" in mixed.stderr, mixed.stderr
 
 
@@ -205,12 +262,18 @@ def test_the_viewer_saves_a_running_session_and_interact_resumes_it(tmp_path):
     saved = app.session_paths[0]
     assert saved.startswith(str(tmp_path)) and saved.endswith(".irrts")
     nodes = irrt.Session.load(saved, problem).saved.nodes
-    again = InteractiveApp(AppConfig(problem=problem, port=0, record_dir=str(tmp_path), resume=saved))
+    again = InteractiveApp(
+        AppConfig(problem=problem, port=0, record_dir=str(tmp_path), resume=saved)
+    )
     try:
-        assert again.planner == CFG and again.config.seed == 5, "parameters and seed come from the file"
+        assert (
+            again.planner == CFG and again.config.seed == 5
+        ), "parameters and seed come from the file"
         assert again.session.feedback()["nodes"] >= nodes
         wait_for(lambda: again.tree.count >= nodes, 20, "the resumed tree in the viewer")
     finally:
         again.close()
     with pytest.raises(irrt.SessionFileError, match="another problem"):
-        InteractiveApp(AppConfig(problem=irrt.Problem.load("keyhole"), port=0, record_dir=None, resume=saved))
+        InteractiveApp(
+            AppConfig(problem=irrt.Problem.load("keyhole"), port=0, record_dir=None, resume=saved)
+        )

@@ -32,7 +32,9 @@ def test_same_simplifier_as_plan_with_simplify(slot, slot_path):
     planned = irrt.plan(slot, "rrt", seed=5, max_iterations=BUDGET, simplify=True)
     # plan(simplify=True) shortcuts with the planner's seed: the same call, the same path.
     np.testing.assert_array_equal(irrt.simplify(slot, slot_path, seed=5), planned.path)
-    np.testing.assert_array_equal(irrt.simplify(slot, slot_path, seed=9), irrt.simplify(slot, slot_path, seed=9))
+    np.testing.assert_array_equal(
+        irrt.simplify(slot, slot_path, seed=9), irrt.simplify(slot, slot_path, seed=9)
+    )
 
 
 def test_se3_path_and_a_list_input(keyhole):
@@ -56,7 +58,11 @@ def test_bad_input_raises_input_errors_naming_the_path(slot, slot_path):
     samples = slot.sample_uniform(200, seed=1)
     blocked[1] = samples[~slot.is_valid(samples)][0]  # a state in collision
     for native in (True, False):
-        call = (lambda p: _core.simplify(slot.native, p)) if native else (lambda p: irrt.simplify(slot, p))
+        call = (
+            (lambda p: _core.simplify(slot.native, p))
+            if native
+            else (lambda p: irrt.simplify(slot, p))
+        )
         with pytest.raises(irrt.InputError, match="3") as e:
             call(slot_path[:, :2].copy())
         assert e.value.field == "path"

@@ -11,7 +11,16 @@ import irrt
 from irrt.cli import main
 from irrt.trace import TraceWriter, columns, read_trace
 
-HEADER = {"problem": "slot", "source": "slot", "space": "se2", "seed": 3, "planner": {"sampler": "mag"}, "device": "test", "rate_hz": 60.0, "fu_source": "velocity"}
+HEADER = {
+    "problem": "slot",
+    "source": "slot",
+    "space": "se2",
+    "seed": 3,
+    "planner": {"sampler": "mag"},
+    "device": "test",
+    "rate_hz": 60.0,
+    "fu_source": "velocity",
+}
 
 
 def write(path, rows, header=HEADER):
@@ -39,7 +48,11 @@ def test_round_trip_keeps_every_value_exactly(tmp_path):
 
 def test_a_still_user_keeps_only_the_ends_of_the_run(tmp_path):
     q, z = [1.0, 2.0, 0.5], [0.0, 0.0, 0.0]
-    rows = [(0.0, 0, [0.0, 0.0, 0.0], z)] + [(0.01 * i, i, q, z) for i in range(1, 500)] + [(5.0, 500, [2.0, 2.0, 0.5], z)]
+    rows = (
+        [(0.0, 0, [0.0, 0.0, 0.0], z)]
+        + [(0.01 * i, i, q, z) for i in range(1, 500)]
+        + [(5.0, 500, [2.0, 2.0, 0.5], z)]
+    )
     w = write(tmp_path / "still.trace", rows)
     assert w.samples == 501 and w.rows == 4  # start, first still, last still, moved
     tr = read_trace(tmp_path / "still.trace")
@@ -50,7 +63,11 @@ def test_a_still_user_keeps_only_the_ends_of_the_run(tmp_path):
 def test_se3_trace_and_space_checks(tmp_path):
     header = dict(HEADER, space="se3", problem="keyhole")
     q = [0.0, 0.0, -5.0, 0.0, 0.0, 0.0, 1.0]
-    write(tmp_path / "k.trace", [(0.0, 0, q, [0.0] * 6), (1.0, 100, [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 2.0], [0.1] * 6)], header)
+    write(
+        tmp_path / "k.trace",
+        [(0.0, 0, q, [0.0] * 6), (1.0, 100, [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 2.0], [0.1] * 6)],
+        header,
+    )
     tr = read_trace(tmp_path / "k.trace", irrt.Problem.load("keyhole"))
     np.testing.assert_allclose(tr.states[1, 3:], [0, 0, 0, 1])  # renormalised
     with pytest.raises(irrt.InputError, match="se3 problem .* cannot guide this se2 problem"):
@@ -63,13 +80,17 @@ def test_se3_trace_and_space_checks(tmp_path):
         ("hello\n", "line 1", "not an irrt trace"),
         ("# irrt-trace 2\n# {}\n", "line 1", "version 2"),
         ("# irrt-trace 1\n# {not json\n", "line 2", "not JSON"),
-        ("# irrt-trace 1\n# {\"space\": \"r7\"}\n", "line 2", "unknown space"),
-        ("# irrt-trace 1\n# {\"space\": \"se2\"}\n0 0 1 2 3 0 0\n", "line 3", "expected 8 numbers"),
-        ("# irrt-trace 1\n# {\"space\": \"se2\"}\n0 0 1 2 nan 0 0 0\n", "line 3", "finite"),
-        ("# irrt-trace 1\n# {\"space\": \"se2\"}\n0 0 1 2 x 0 0 0\n", "line 3", "not a number"),
-        ("# irrt-trace 1\n# {\"space\": \"se2\"}\n1 5 1 2 3 0 0 0\n\n0.5 6 1 2 3 0 0 0\n", "line 5", "must not decrease"),
-        ("# irrt-trace 1\n# {\"space\": \"se2\"}\n1 2.5 1 2 3 0 0 0\n", "line 3", "integer"),
-        ("# irrt-trace 1\n# {\"space\": \"se2\"}\n", None, "no samples"),
+        ('# irrt-trace 1\n# {"space": "r7"}\n', "line 2", "unknown space"),
+        ('# irrt-trace 1\n# {"space": "se2"}\n0 0 1 2 3 0 0\n', "line 3", "expected 8 numbers"),
+        ('# irrt-trace 1\n# {"space": "se2"}\n0 0 1 2 nan 0 0 0\n', "line 3", "finite"),
+        ('# irrt-trace 1\n# {"space": "se2"}\n0 0 1 2 x 0 0 0\n', "line 3", "not a number"),
+        (
+            '# irrt-trace 1\n# {"space": "se2"}\n1 5 1 2 3 0 0 0\n\n0.5 6 1 2 3 0 0 0\n',
+            "line 5",
+            "must not decrease",
+        ),
+        ('# irrt-trace 1\n# {"space": "se2"}\n1 2.5 1 2 3 0 0 0\n', "line 3", "integer"),
+        ('# irrt-trace 1\n# {"space": "se2"}\n', None, "no samples"),
     ],
 )
 def test_malformed_files_name_the_file_and_line(tmp_path, text, where, message):
@@ -88,7 +109,9 @@ def test_missing_file_is_an_input_error(tmp_path):
 
 def _slot_trace(path):
     """A user sweeping the slot scene's passage, as a session would record it."""
-    path_states = np.array([[-6.0, -5.0, np.pi / 2], [-3.0, 0.0, 0.0], [3.0, 0.0, 0.0], [6.0, 5.0, np.pi / 2]])
+    path_states = np.array(
+        [[-6.0, -5.0, np.pi / 2], [-3.0, 0.0, 0.0], [3.0, 0.0, 0.0], [6.0, 5.0, np.pi / 2]]
+    )
     user = irrt.SimulatedUser(path_states, speed=0.002)
     rows, its = [], np.arange(0, 12000, 50)
     cursor = irrt.devices.metric.PathCursor(irrt.Problem.load("slot"), path_states)
@@ -103,8 +126,12 @@ def test_replay_by_iterations_is_deterministic(tmp_path, slot):
 
     _slot_trace(tmp_path / "slot.trace")
     user = irrt.trace.load_user(slot, tmp_path / "slot.trace", "iterations")
-    a = irrt.plan(slot, irrt.IRRT(sampler="mag", sigma=0.5), user=user, seed=5, max_iterations=300_000)
-    b = irrt.plan(slot, irrt.IRRT(sampler="mag", sigma=0.5), user=user, seed=5, max_iterations=300_000)
+    a = irrt.plan(
+        slot, irrt.IRRT(sampler="mag", sigma=0.5), user=user, seed=5, max_iterations=300_000
+    )
+    b = irrt.plan(
+        slot, irrt.IRRT(sampler="mag", sigma=0.5), user=user, seed=5, max_iterations=300_000
+    )
     assert a.solved, a.status
     assert a.iterations == b.iterations and np.array_equal(a.path, b.path)
     assert slot.validate_path(a.path).valid
@@ -120,7 +147,11 @@ def test_cli_plan_replays_a_trace(tmp_path, capsys):
     first = json.loads(capsys.readouterr().out)
     assert main(argv) == 0
     second = json.loads(capsys.readouterr().out)
-    assert first["solved"] and first["iterations"] == second["iterations"] and first["path"] == second["path"]
+    assert (
+        first["solved"]
+        and first["iterations"] == second["iterations"]
+        and first["path"] == second["path"]
+    )
     assert main(argv[:-3] + ["--user-clock", "seconds", "--time-limit", "20", "--json"]) == 0
     assert json.loads(capsys.readouterr().out)["planner"] == "irrt"
 
@@ -134,13 +165,36 @@ def test_cli_plan_replays_a_trace(tmp_path, capsys):
 )
 def test_cli_rejects_bad_trace_use_in_one_line(tmp_path, capsys, extra, message):
     _slot_trace(tmp_path / "slot.trace")
-    code = main(["plan", "slot", "--user-trace", str(tmp_path / "slot.trace"), "--max-iterations", "10", *extra])
+    code = main(
+        [
+            "plan",
+            "slot",
+            "--user-trace",
+            str(tmp_path / "slot.trace"),
+            "--max-iterations",
+            "10",
+            *extra,
+        ]
+    )
     err = capsys.readouterr().err
     assert code == 2 and message in err and len(err.strip().splitlines()) == 1
 
 
 def test_cli_rejects_a_trace_of_another_space(tmp_path, capsys):
     _slot_trace(tmp_path / "slot.trace")
-    code = main(["plan", "keyhole", "--planner", "irrt", "--user-trace", str(tmp_path / "slot.trace"), "--max-iterations", "10"])
+    code = main(
+        [
+            "plan",
+            "keyhole",
+            "--planner",
+            "irrt",
+            "--user-trace",
+            str(tmp_path / "slot.trace"),
+            "--max-iterations",
+            "10",
+        ]
+    )
     err = capsys.readouterr().err
-    assert code == 2 and "cannot guide this se3 problem" in err and len(err.strip().splitlines()) == 1
+    assert (
+        code == 2 and "cannot guide this se3 problem" in err and len(err.strip().splitlines()) == 1
+    )

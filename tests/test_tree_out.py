@@ -18,7 +18,9 @@ IRRT_ARGS = ["--planner", "irrt", "--sampler", "mag", "--sigma", "0.5", "--user-
 
 
 def run(*args: str) -> subprocess.CompletedProcess:
-    return subprocess.run([sys.executable, "-m", "irrt", *args], capture_output=True, text=True, timeout=300)
+    return subprocess.run(
+        [sys.executable, "-m", "irrt", *args], capture_output=True, text=True, timeout=300
+    )
 
 
 @pytest.fixture(scope="module")
@@ -46,11 +48,22 @@ def test_the_file_round_trips_and_is_the_planners_tree(written, slot):
     from irrt.io.pathfile import read_path
 
     user = irrt.SimulatedUser(read_path(str(user_path), "se2"), speed=0.005)
-    r = irrt.plan(slot, irrt.IRRT(sampler="mag", sigma=0.5), user=user, seed=1, max_iterations=200_000, tree=True)
+    r = irrt.plan(
+        slot,
+        irrt.IRRT(sampler="mag", sigma=0.5),
+        user=user,
+        seed=1,
+        max_iterations=200_000,
+        tree=True,
+    )
     assert r.solved and r.tree is not None and len(r.tree) == r.nodes
     for k in ARRAYS:
         np.testing.assert_array_equal(getattr(r.tree, k), arrays[k])
-    assert tree.states.dtype == np.float64 and tree.parents.dtype == np.int64 and tree.classes.dtype == np.uint8
+    assert (
+        tree.states.dtype == np.float64
+        and tree.parents.dtype == np.int64
+        and tree.classes.dtype == np.uint8
+    )
     assert tree.states.shape == (len(tree), slot.state_len)
 
 
@@ -61,7 +74,10 @@ def test_parents_form_a_tree_rooted_at_the_start(written, slot):
     # every parent was added before its child, so following parents always ends at the root
     assert np.all((tree.parents[1:] >= 0) & (tree.parents[1:] < children))
     assert tree.classes[0] == CLASS_NAMES.index("reached")
-    assert set(np.unique(tree.classes)) <= {CLASS_NAMES.index("obstacle"), CLASS_NAMES.index("reached")}
+    assert set(np.unique(tree.classes)) <= {
+        CLASS_NAMES.index("obstacle"),
+        CLASS_NAMES.index("reached"),
+    }
     assert np.all((tree.collision_labels >= 0) & (tree.collision_labels <= 1))
     # the run was solved: the goal is a node, and its branch is the path
     goal = np.flatnonzero(np.all(tree.states == slot.goal, axis=1))
@@ -92,7 +108,10 @@ def test_an_unwritable_place_is_exit_2_before_planning(tmp_path, monkeypatch, ca
     (tmp_path / "a-file").write_text("not a folder")
     _no_planning(monkeypatch)
     target = str(tmp_path / where)
-    assert main(["plan", "slot", "--planner", "irrt", "--max-iterations", "10", "--tree-out", target]) == 2
+    assert (
+        main(["plan", "slot", "--planner", "irrt", "--max-iterations", "10", "--tree-out", target])
+        == 2
+    )
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "--tree-out" in err
 
@@ -117,7 +136,12 @@ def test_a_failed_write_keeps_the_old_file(tmp_path, monkeypatch, capsys):
         raise OSError(28, "No space left on device")
 
     monkeypatch.setattr(np, "savez", broken_savez)
-    assert main(["plan", "slot", "--planner", "irrt", "--max-iterations", "50", "--tree-out", str(out)]) == 2
+    assert (
+        main(
+            ["plan", "slot", "--planner", "irrt", "--max-iterations", "50", "--tree-out", str(out)]
+        )
+        == 2
+    )
     assert "--tree-out" in capsys.readouterr().err
     assert out.read_bytes() == b"already written"
     assert [p.name for p in tmp_path.iterdir()] == ["tree.npz"]  # no temporary file left

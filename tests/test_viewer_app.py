@@ -21,7 +21,14 @@ from fcl_reference import FclChecker  # noqa: E402
 
 def test_the_viewer_streams_the_tree_and_records_each_run(tmp_path):
     problem = irrt.Problem.load("slot")
-    app = InteractiveApp(AppConfig(problem=problem, planner=irrt.IRRT(sampler="mag", sigma=0.5), port=0, record_dir=str(tmp_path)))
+    app = InteractiveApp(
+        AppConfig(
+            problem=problem,
+            planner=irrt.IRRT(sampler="mag", sigma=0.5),
+            port=0,
+            record_dir=str(tmp_path),
+        )
+    )
     try:
         assert app.url.startswith("http://127.0.0.1:")
         wait_for(lambda: app.tree.count > 500, 20, "nodes in the viewer")
@@ -31,7 +38,11 @@ def test_the_viewer_streams_the_tree_and_records_each_run(tmp_path):
         n = len(app.session.nodes()["parents"])
         wait_for(lambda: app.tree.count == n, 10, "the viewer to catch up")
         app.device.set_pose(np.array([-5.0, -3.0, 1.5]))  # reachable by MAG from the start
-        wait_for(lambda: app.link.latest is not None and app.link.latest.q[0] == -5.0, 10, "the device sample")
+        wait_for(
+            lambda: app.link.latest is not None and app.link.latest.q[0] == -5.0,
+            10,
+            "the device sample",
+        )
         assert app.toggle_pause() is False
         app.reset()
         assert app.runs == 2 and app.tree.count <= app.session.feedback()["nodes"]
@@ -47,7 +58,9 @@ def test_the_viewer_streams_the_tree_and_records_each_run(tmp_path):
 
 def test_a_solved_run_shows_plays_and_exports_the_path(tmp_path):
     problem = irrt.Problem.load("labyrinth")
-    app = InteractiveApp(AppConfig(problem=problem, seed=1, port=0, record_dir=None, device="autopilot"))
+    app = InteractiveApp(
+        AppConfig(problem=problem, seed=1, port=0, record_dir=None, device="autopilot")
+    )
     try:
         wait_for(lambda: app.path.path is not None, 60, "the solution path")
         assert app.play_path() is True
@@ -83,37 +96,65 @@ def _fa_of_nearest(problem, q_user, nodes, p):
     nearest = np.argsort(d, kind="stable")[:p]
     goal_d = np.array([problem.native.distance(q, problem.goal) for q in nodes["states"][nearest]])
     span = goal_d.max() - goal_d.min()
-    rel = (goal_d - goal_d.min()) / span if span > 0 else np.zeros_like(goal_d)  # relative among the p nodes
+    rel = (
+        (goal_d - goal_d.min()) / span if span > 0 else np.zeros_like(goal_d)
+    )  # relative among the p nodes
     w = (1.0 - nodes["collision_labels"][nearest]) * (1.0 - 0.9 * rel) + 1e-3
     offsets = nodes["states"][nearest] - q_user
-    offsets[:, 2] = ((offsets[:, 2] + np.pi) % (2 * np.pi) - np.pi) * problem.robot_radius  # rotation as displacement
+    offsets[:, 2] = (
+        (offsets[:, 2] + np.pi) % (2 * np.pi) - np.pi
+    ) * problem.robot_radius  # rotation as displacement
     return (w[:, None] * offsets).sum(0) / w.sum()
 
 
 def test_changed_parameters_apply_on_reset_tree(tmp_path):
     problem = irrt.Problem.load("slot")
-    app = InteractiveApp(AppConfig(problem=problem, planner=irrt.IRRT(sampler="mag", sigma=0.5), port=0, record_dir=str(tmp_path)))
+    app = InteractiveApp(
+        AppConfig(
+            problem=problem,
+            planner=irrt.IRRT(sampler="mag", sigma=0.5),
+            port=0,
+            record_dir=str(tmp_path),
+        )
+    )
     try:
         panel = app.panel
         assert "apply on **Reset tree**" in panel.pending.content
-        wait_for(lambda: "sampler mag · α 0.5 · σ 0.5 · p 10" in panel.readout.content, 20, "the readout")
+        wait_for(
+            lambda: "sampler mag · α 0.5 · σ 0.5 · p 10" in panel.readout.content, 20, "the readout"
+        )
         wait_for(lambda: app.tree.count > 300, 20, "nodes of the first run")
         start = problem.start
         near = lambda states: np.hypot(states[:, 0] - start[0], states[:, 1] - start[1]) < 2.0  # noqa: E731
-        assert near(app.session.nodes()["states"]).mean() > 0.7  # MAG around the still user at the start
+        assert (
+            near(app.session.nodes()["states"]).mean() > 0.7
+        )  # MAG around the still user at the start
 
         panel.sampler.value = "uniform"
         panel.alpha.value = 0.2
         panel.p.value = 3
         assert panel.pending.content.startswith("**pending:**")
-        assert "sampler mag → uniform" in panel.pending.content and "α 0.5 → 0.2" in panel.pending.content
-        assert app.session.planner.sampler == "mag" and app.runs == 1  # nothing applies before Reset tree
+        assert (
+            "sampler mag → uniform" in panel.pending.content
+            and "α 0.5 → 0.2" in panel.pending.content
+        )
+        assert (
+            app.session.planner.sampler == "mag" and app.runs == 1
+        )  # nothing applies before Reset tree
 
         panel.reset.value = True  # press Reset tree
         assert app.runs == 2
-        assert (app.session.planner.sampler, app.session.planner.alpha, app.session.planner.p) == ("uniform", 0.2, 3)
+        assert (app.session.planner.sampler, app.session.planner.alpha, app.session.planner.p) == (
+            "uniform",
+            0.2,
+            3,
+        )
         assert "apply on **Reset tree**" in panel.pending.content
-        wait_for(lambda: "sampler uniform · α 0.2 · σ 0.5 · p 3" in panel.readout.content, 20, "the readout of run 2")
+        wait_for(
+            lambda: "sampler uniform · α 0.2 · σ 0.5 · p 3" in panel.readout.content,
+            20,
+            "the readout of run 2",
+        )
         wait_for(lambda: app.tree.count > 400, 20, "nodes of the second run")
         app.session.pause()
         wait_for(lambda: app.session.feedback()["paused"], 10, "the pause")
@@ -129,13 +170,20 @@ def test_changed_parameters_apply_on_reset_tree(tmp_path):
         np.testing.assert_allclose(fb["fr"], 0.8 * np.asarray(fb["fa"]) / saturation, atol=1e-9)
         app.session.resume()
 
-        panel.sigma.value = -1.0  # below the widget's minimum: the planner refuses it, run 2 goes on
+        panel.sigma.value = (
+            -1.0
+        )  # below the widget's minimum: the planner refuses it, run 2 goes on
         panel.reset.value = True
         assert app.runs == 2 and panel.pending.content.startswith("**not applied:**")
     finally:
         app.close()
     second = read_trace(app.trace_paths[1], problem)
-    assert {k: second.header["planner"][k] for k in ("sampler", "alpha", "p", "sigma")} == {"sampler": "uniform", "alpha": 0.2, "p": 3, "sigma": 0.5}
+    assert {k: second.header["planner"][k] for k in ("sampler", "alpha", "p", "sigma")} == {
+        "sampler": "uniform",
+        "alpha": 0.2,
+        "p": 3,
+        "sigma": 0.5,
+    }
 
 
 def test_bad_input_is_one_line_and_exit_2(capsys):
@@ -159,7 +207,15 @@ def test_bad_input_is_one_line_and_exit_2(capsys):
 def test_a_missing_spacemouse_is_one_line_and_exit_2(capsys, monkeypatch):
     import irrt.devices.spacemouse as sm
 
-    monkeypatch.setattr(sm, "open_spacemouse", lambda device=None: (_ for _ in ()).throw(irrt.InputError("no SpaceMouse found (No connected or supported devices found.)", field="--device")))
+    monkeypatch.setattr(
+        sm,
+        "open_spacemouse",
+        lambda device=None: (_ for _ in ()).throw(
+            irrt.InputError(
+                "no SpaceMouse found (No connected or supported devices found.)", field="--device"
+            )
+        ),
+    )
     assert main(["interact", "slot", "--device", "spacemouse", "--port", "0", "--no-record"]) == 2
     err = capsys.readouterr().err
     assert "no SpaceMouse found" in err and len(err.strip().splitlines()) == 1

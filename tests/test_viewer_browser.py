@@ -72,12 +72,15 @@ def test_a_gizmo_drag_moves_the_user_and_grows_nodes_there(app, page):
     a = B.screen_point(client, np.asarray(app.scene.gizmo.position) + [arrow, 0, 0], box)
     b = B.screen_point(client, np.asarray(app.scene.gizmo.position) + [arrow + 5.0, 0, 0], box)
     B.drag(p, a, b, steps=10)
-    B.wait_for(lambda: app.link.latest.q[0] > before[0] + 2.0, SLOW, "the object to follow the drag")
+    B.wait_for(
+        lambda: app.link.latest.q[0] > before[0] + 2.0, SLOW, "the object to follow the drag"
+    )
     target = app.link.latest.q.copy()
     assert abs(target[1] - before[1]) < 0.5  # along x only
     k = app.session.feedback()["nodes"]
     app.toggle_pause()  # resume: the planner reads the new q_user
     try:
+
         def user_moved() -> dict | None:
             f = app.session.feedback()
             return f if f["q_user"] is not None and f["q_user"][0] > before[0] + 2.0 else None
@@ -128,17 +131,31 @@ def test_a_browser_that_leaves_mid_run_comes_back_to_the_current_state(app, brow
     shown = B.wait_for(lambda: displayed_nodes(p), SLOW, "the node count in the readout")
     p.close()  # the browser goes away ...
     B.wait_for(lambda: not app.server.get_clients(), SLOW, "the disconnect")
-    B.wait_for(lambda: app.device.presence.is_lost, SLOW, "the viewer device to report its browser lost")
+    B.wait_for(
+        lambda: app.device.presence.is_lost, SLOW, "the viewer device to report its browser lost"
+    )
     it = app.session.feedback()["iteration"]
-    B.wait_for(lambda: app.session.feedback()["iteration"] > it + 1000, SLOW, "the planner to go on without a browser")
+    B.wait_for(
+        lambda: app.session.feedback()["iteration"] > it + 1000,
+        SLOW,
+        "the planner to go on without a browser",
+    )
     assert not app.session.finished and app.readout.failure is None  # ... the session went on
     app.session.pause()  # a small tree for the software-rendered page
     B.wait_for(lambda: app.session.feedback()["paused"], SLOW, "the pause")
     nodes = app.session.feedback()["nodes"]
-    again, _ = B.open_viewer(browser, app, width=700, height=500, timeout=SLOW)  # ... and comes back
+    again, _ = B.open_viewer(
+        browser, app, width=700, height=500, timeout=SLOW
+    )  # ... and comes back
     try:
-        B.wait_for(lambda: B.image_spread(again.screenshot())[0] > 50, SLOW, "the scene in the new page")
-        count = B.wait_for(lambda: (n := displayed_nodes(again)) is not None and n >= nodes and n, SLOW, "the current count")
+        B.wait_for(
+            lambda: B.image_spread(again.screenshot())[0] > 50, SLOW, "the scene in the new page"
+        )
+        count = B.wait_for(
+            lambda: (n := displayed_nodes(again)) is not None and n >= nodes and n,
+            SLOW,
+            "the current count",
+        )
         assert count >= shown > 0
         again.get_by_text("reconnected").first.wait_for()  # the device status in the panel
         assert not app.device.presence.is_lost and app.device.presence.losses == 1

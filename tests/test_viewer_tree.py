@@ -18,7 +18,11 @@ def server():
 
 
 def batch(start, m, rng):
-    parents = np.array([max(0, start + i - 1 - int(rng.integers(0, 50))) for i in range(m)]) if start or m else np.zeros(0)
+    parents = (
+        np.array([max(0, start + i - 1 - int(rng.integers(0, 50))) for i in range(m)])
+        if start or m
+        else np.zeros(0)
+    )
     if start == 0:
         parents[0] = -1
     return {
@@ -52,11 +56,15 @@ def test_recolour_sends_only_changed_chunks_and_switches_label(server):
     b = batch(0, 3 * FRESH + 10, rng)
     tree.add(b)
     assert tree.recolor(b) == 0
-    b["collision_labels"][5] = 1.0 - b["collision_labels"][5] if abs(b["collision_labels"][5] - 0.5) > 0.1 else 1.0
+    b["collision_labels"][5] = (
+        1.0 - b["collision_labels"][5] if abs(b["collision_labels"][5] - 0.5) > 0.1 else 1.0
+    )
     assert tree.recolor(b) == 1
     tree.set_mode("distance")
     first = tree.chunks()[0]
-    np.testing.assert_array_equal(first.points.colors, colors_of(b["distance_labels"][: first.stop], "distance"))
+    np.testing.assert_array_equal(
+        first.points.colors, colors_of(b["distance_labels"][: first.stop], "distance")
+    )
     tree.set_edges_visible(False)
     assert not any(c.edges.visible for c in tree.chunks())
     tree.reset()

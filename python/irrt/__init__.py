@@ -16,7 +16,14 @@ Quick start::
 from __future__ import annotations
 
 from irrt._core import StopFlag, __version__
-from irrt.errors import InputError, InvalidStateError, IrrtError, MeshError, PlannerError, SessionFileError
+from irrt.errors import (
+    InputError,
+    InvalidStateError,
+    IrrtError,
+    MeshError,
+    PlannerError,
+    SessionFileError,
+)
 from irrt.interactive import IRRT, Session, SimulatedUser, UserTrace
 from irrt.planning import PLANNERS, Result, plan, simplify
 from irrt.problem import PathCheck, Problem

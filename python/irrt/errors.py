@@ -52,7 +52,14 @@ class SessionFileError(InputError):
     (truncated or damaged), ``"problem"`` (saved for another problem).
     """
 
-    def __init__(self, message: str, *, file: str | None = None, field: str | None = None, kind: str = "corrupt"):
+    def __init__(
+        self,
+        message: str,
+        *,
+        file: str | None = None,
+        field: str | None = None,
+        kind: str = "corrupt",
+    ):
         super().__init__(message, file=file, field=field)
         self.kind = kind
 

@@ -66,7 +66,9 @@ class IRRT:
 
     def native(self, seed: int) -> _core.NativeIrrtConfig:
         if self.sampler not in SAMPLERS:
-            raise InputError(f"unknown sampler {self.sampler!r} (known: {', '.join(SAMPLERS)})", field="sampler")
+            raise InputError(
+                f"unknown sampler {self.sampler!r} (known: {', '.join(SAMPLERS)})", field="sampler"
+            )
         return _core.NativeIrrtConfig(**asdict(self), seed=int(seed))
 
 
@@ -90,10 +92,16 @@ class SimulatedUser:
 
     def native(self, problem: Problem) -> _core.NativeUserPath:
         if self.clock not in CLOCKS:
-            raise InputError(f"unknown clock {self.clock!r} (known: {', '.join(CLOCKS)})", field="user_clock")
+            raise InputError(
+                f"unknown clock {self.clock!r} (known: {', '.join(CLOCKS)})", field="user_clock"
+            )
         path = problem.as_states(self.path, "user_path")
         return _core.NativeUserPath(
-            path, speed=float(self.speed), clock=self.clock, jitter=float(self.jitter), fu_horizon=self.fu_horizon,
+            path,
+            speed=float(self.speed),
+            clock=self.clock,
+            jitter=float(self.jitter),
+            fu_horizon=self.fu_horizon,
             leash=None if self.leash is None else float(self.leash),
         )
 
@@ -111,7 +119,9 @@ class UserTrace:
 
     def native(self, problem: Problem) -> _core.NativeUserTrace:
         if self.clock not in CLOCKS:
-            raise InputError(f"unknown clock {self.clock!r} (known: {', '.join(CLOCKS)})", field="user_clock")
+            raise InputError(
+                f"unknown clock {self.clock!r} (known: {', '.join(CLOCKS)})", field="user_clock"
+            )
         states = problem.as_states(self.states, "user_trace")
         times = np.ascontiguousarray(self.times, dtype=np.float64).reshape(-1)
         fu = None if self.fu is None else np.ascontiguousarray(self.fu, dtype=np.float64)
@@ -147,7 +157,9 @@ class Session:
         self.planner = planner or IRRT()
         self.user = user
         self.seed = seed
-        self._limits = dict(time_limit=time_limit, max_iterations=max_iterations, max_nodes=max_nodes)
+        self._limits = dict(
+            time_limit=time_limit, max_iterations=max_iterations, max_nodes=max_nodes
+        )
         if all(v is None for v in self._limits.values()):
             self._limits["time_limit"] = 3600.0 * 24  # an interactive session runs until stopped
         self._native: _core.NativeSession | None = None
@@ -202,7 +214,9 @@ class Session:
         thread without the GIL. Returns ``bytes``, ``nodes`` and ``iterations`` saved."""
         from irrt import session_file
 
-        meta = session_file.meta_text(self.problem, {"seed": self.seed, "planner": asdict(self.planner)})
+        meta = session_file.meta_text(
+            self.problem, {"seed": self.seed, "planner": asdict(self.planner)}
+        )
         return self.native.save(os.fspath(path), label=self.problem.name, meta=meta)
 
     @property
@@ -215,7 +229,9 @@ class Session:
         if self._native is not None and not self._native.finished:
             raise InputError("the session is already running", field="session")
         if self.saved is not None:
-            self._native = self.saved.start(self.problem.native, **self._limits, live_user=self._live_user)
+            self._native = self.saved.start(
+                self.problem.native, **self._limits, live_user=self._live_user
+            )
             return self
         self._native = _core.NativeSession(
             self.problem.native,
@@ -233,7 +249,9 @@ class Session:
         before a person has moved at all; capped, the tree grows at the pace
         of the hand. The cap sleeps the planner thread only."""
         if rate is not None and not (math.isfinite(rate) and rate > 0):
-            raise InputError(f"must be a positive number of iterations per second, got {rate}", field="max_rate")
+            raise InputError(
+                f"must be a positive number of iterations per second, got {rate}", field="max_rate"
+            )
         self.native.set_max_rate(None if rate is None else float(rate))
 
     def set_user(self, q: Any, fu: Any | None = None) -> None:

@@ -71,7 +71,9 @@ def run(fn: Callable[..., T], *args: Any) -> T:
     previous = signal.signal(signal.SIGINT, _handle)
     try:
         thread.start()
-        while thread.is_alive():  # a signal the kernel gave another thread is handled at the next wake-up
+        while (
+            thread.is_alive()
+        ):  # a signal the kernel gave another thread is handled at the next wake-up
             thread.join(0.1)
     finally:
         signal.signal(signal.SIGINT, previous)

@@ -25,4 +25,7 @@ MIN_COORDINATE = 1e-50
 def coordinates_in_range(vertices: np.ndarray) -> bool:
     """Every coordinate finite and zero or within [MIN_COORDINATE, MAX_COORDINATE] in magnitude."""
     size = np.abs(np.asarray(vertices, dtype=np.float64))
-    return bool(np.isfinite(size).all() and not ((size > MAX_COORDINATE) | ((size > 0) & (size < MIN_COORDINATE))).any())
+    return bool(
+        np.isfinite(size).all()
+        and not ((size > MAX_COORDINATE) | ((size > 0) & (size < MIN_COORDINATE))).any()
+    )

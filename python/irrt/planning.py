@@ -94,7 +94,9 @@ def _option(problem: Problem, planner: str, key: str) -> float | None:
     try:
         return float(raw)
     except ValueError:
-        raise InputError(f"not a number: {raw!r}", file=problem.source, field=f"planner.{planner}.{key}") from None
+        raise InputError(
+            f"not a number: {raw!r}", file=problem.source, field=f"planner.{planner}.{key}"
+        ) from None
 
 
 def plan(
@@ -136,7 +138,9 @@ def plan(
     if planner == "irrt":
         planner = IRRT()
     if not isinstance(planner, IRRT) and planner not in PLANNERS:
-        raise InputError(f"unknown planner {planner!r} (known: {', '.join(PLANNERS)})", field="planner")
+        raise InputError(
+            f"unknown planner {planner!r} (known: {', '.join(PLANNERS)})", field="planner"
+        )
     time_limit = _positive("time_limit", time_limit)
     if max_iterations is not None and max_iterations <= 0:
         raise InputError("must be positive", field="max_iterations")

@@ -74,7 +74,10 @@ class Problem:
         planner_options: dict[str, dict[str, str]] | None = None,
         user_paths: dict[str, np.ndarray] | None = None,
     ) -> Problem:
-        rv, rt = (np.ascontiguousarray(robot[0], dtype=np.float64), np.ascontiguousarray(robot[1], dtype=np.int64))
+        rv, rt = (
+            np.ascontiguousarray(robot[0], dtype=np.float64),
+            np.ascontiguousarray(robot[1], dtype=np.int64),
+        )
         ev, et = (
             np.ascontiguousarray(environment[0], dtype=np.float64),
             np.ascontiguousarray(environment[1], dtype=np.int64),
@@ -116,7 +119,11 @@ class Problem:
         try:
             resolution = 0.01 if raw is None else float(raw)
         except ValueError:
-            raise InputError(f"not a number: {raw!r}", file=str(path), field="problem.longest_valid_segment_fraction") from None
+            raise InputError(
+                f"not a number: {raw!r}",
+                file=str(path),
+                field="problem.longest_valid_segment_fraction",
+            ) from None
         if not MIN_RESOLUTION <= resolution <= 1.0:
             raise InputError(f"must be in [{MIN_RESOLUTION:g}, 1], got {raw}", file=str(path),
                              field="problem.longest_valid_segment_fraction")  # fmt: skip
@@ -155,7 +162,8 @@ class Problem:
         if os.path.exists(text):
             raise InputError("unsupported problem file (expected a .cfg or .toml file)", file=text)
         raise InputError(
-            f"no such problem file or built-in scene (built-in: {', '.join(scenes.names())})", file=text
+            f"no such problem file or built-in scene (built-in: {', '.join(scenes.names())})",
+            file=text,
         )
 
     # ------------------------------------------------------------ properties
@@ -204,7 +212,10 @@ class Problem:
         if arr.ndim == 1:
             arr = arr.reshape(1, -1)
         if arr.ndim != 2 or arr.shape[1] != self.state_len:
-            raise InputError(f"expected rows of {self.state_len} values ({self.layout()}), got shape {arr.shape}", field=what)
+            raise InputError(
+                f"expected rows of {self.state_len} values ({self.layout()}), got shape {arr.shape}",
+                field=what,
+            )
         if not np.all(np.isfinite(arr)):
             raise InputError("contains NaN or infinity", field=what)
         return np.ascontiguousarray(arr)

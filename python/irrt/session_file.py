@@ -72,5 +72,11 @@ def user_of(saved: _core.NativeSavedSession) -> Any:
     if u is None:
         return None
     if u["kind"] == "path":
-        return SimulatedUser(u["path"], speed=u["speed"], clock=u["clock"], jitter=u["jitter"], fu_horizon=u["fu_horizon"])
+        return SimulatedUser(
+            u["path"],
+            speed=u["speed"],
+            clock=u["clock"],
+            jitter=u["jitter"],
+            fu_horizon=u["fu_horizon"],
+        )
     return UserTrace(u["times"], u["states"], fu=u["fu"], clock=u["clock"])

@@ -32,7 +32,10 @@ from irrt.errors import InputError
 MAGIC = "# irrt-trace"
 VERSION = 1
 _LAYOUT = {"se2": ("x", "y", "theta"), "se3": ("x", "y", "z", "qx", "qy", "qz", "qw")}
-_FU = {"se2": ("fu_x", "fu_y", "fu_theta"), "se3": ("fu_x", "fu_y", "fu_z", "fu_rx", "fu_ry", "fu_rz")}
+_FU = {
+    "se2": ("fu_x", "fu_y", "fu_theta"),
+    "se3": ("fu_x", "fu_y", "fu_z", "fu_rx", "fu_ry", "fu_rz"),
+}
 
 
 def columns(space: str) -> list[str]:
@@ -67,7 +70,9 @@ class Trace:
         from irrt.interactive import CLOCKS, UserTrace
 
         if clock not in CLOCKS:
-            raise InputError(f"unknown clock {clock!r} (known: {', '.join(CLOCKS)})", field="--user-clock")
+            raise InputError(
+                f"unknown clock {clock!r} (known: {', '.join(CLOCKS)})", field="--user-clock"
+            )
         times = self.iterations.astype(np.float64) if clock == "iterations" else self.times
         return UserTrace(times=times, states=self.states, fu=self.fu, clock=clock)
 
@@ -80,7 +85,9 @@ class TraceWriter:
     ``close``, which also writes the footer line.
     """
 
-    def __init__(self, path: str | os.PathLike[str], header: dict[str, Any], *, flush_s: float = 1.0) -> None:
+    def __init__(
+        self, path: str | os.PathLike[str], header: dict[str, Any], *, flush_s: float = 1.0
+    ) -> None:
         self.path = os.fspath(path)
         space = header["space"]
         if space not in _LAYOUT:
@@ -115,7 +122,9 @@ class TraceWriter:
     def append(self, t: float, iteration: int, q: np.ndarray, fu: np.ndarray) -> None:
         values = tuple(float(v) for v in q) + tuple(float(v) for v in fu)
         if len(values) != self._n + self._d:
-            raise InputError(f"expected {self._n} state and {self._d} Fu values", field="trace sample")
+            raise InputError(
+                f"expected {self._n} state and {self._d} Fu values", field="trace sample"
+            )
         row = f"{float(t)!r} {int(iteration)} " + " ".join(repr(v) for v in values) + "\n"
         with self._lock:
             if self._fh is None:
@@ -135,7 +144,9 @@ class TraceWriter:
                 self._fh.flush()
                 self._last_flush = t
 
-    def adapted(self, t: float, iteration: int, values: dict[str, Any], every_s: float = 1.0) -> None:
+    def adapted(
+        self, t: float, iteration: int, values: dict[str, Any], every_s: float = 1.0
+    ) -> None:
         """Records the adaptive mode's values (a ``# adapted {json}`` line; readers of
         samples skip it), at most once every ``every_s`` seconds and only when they changed."""
         key = tuple(round(float(v), 4) for v in values.values())
@@ -146,7 +157,11 @@ class TraceWriter:
             if last is not None and (t - last[0] < every_s or last[1] == key):
                 return
             self._last_adapted = (t, key)
-            row = {"t": float(t), "iteration": int(iteration), **{k: float(v) for k, v in values.items()}}
+            row = {
+                "t": float(t),
+                "iteration": int(iteration),
+                **{k: float(v) for k, v in values.items()},
+            }
             self._fh.write(f"# adapted {json.dumps(row, sort_keys=True)}\n")
 
     def close(self, footer: dict[str, Any] | None = None) -> None:
@@ -177,13 +192,21 @@ def read_trace(path: str | os.PathLike[str], problem=None) -> Trace:
     except (OSError, UnicodeDecodeError) as e:
         raise InputError(f"cannot read the trace file: {e}", file=name) from None
     if not lines or not lines[0].startswith(MAGIC):
-        raise InputError(f"not an irrt trace (the first line must be '{MAGIC} {VERSION}')", file=name, field="line 1")
+        raise InputError(
+            f"not an irrt trace (the first line must be '{MAGIC} {VERSION}')",
+            file=name,
+            field="line 1",
+        )
     try:
         version = int(lines[0][len(MAGIC) :].strip())
     except ValueError:
         raise InputError("unreadable format version", file=name, field="line 1") from None
     if version != VERSION:
-        raise InputError(f"trace format version {version}; this irrt reads version {VERSION}", file=name, field="line 1")
+        raise InputError(
+            f"trace format version {version}; this irrt reads version {VERSION}",
+            file=name,
+            field="line 1",
+        )
     if len(lines) < 2 or not lines[1].startswith("# "):
         raise InputError("missing the header line", file=name, field="line 2")
     try:
@@ -195,7 +218,9 @@ def read_trace(path: str | os.PathLike[str], problem=None) -> Trace:
         raise InputError(f"unknown space {space!r} in the header", file=name, field="line 2")
     n, d = len(_LAYOUT[space]), len(_FU[space])
     if header.get("state_len", n) != n or header.get("dimension", d) != d:
-        raise InputError(f"state_len/dimension do not match space {space}", file=name, field="line 2")
+        raise InputError(
+            f"state_len/dimension do not match space {space}", file=name, field="line 2"
+        )
     if problem is not None and (problem.space != space or problem.state_len != n):
         raise InputError(
             f"a trace of a {space} problem ({n} values a state) cannot guide this {problem.space} problem "
@@ -221,7 +246,11 @@ def read_trace(path: str | os.PathLike[str], problem=None) -> Trace:
         tokens = text.split()
         where = f"line {number}"
         if len(tokens) != 2 + n + d:
-            raise InputError(f"expected {2 + n + d} numbers ({' '.join(columns(space))}), found {len(tokens)}", file=name, field=where)
+            raise InputError(
+                f"expected {2 + n + d} numbers ({' '.join(columns(space))}), found {len(tokens)}",
+                file=name,
+                field=where,
+            )
         try:
             values = [float(t) for t in tokens]
         except ValueError:
@@ -240,7 +269,9 @@ def read_trace(path: str | os.PathLike[str], problem=None) -> Trace:
     if space == "se3":
         norms = np.linalg.norm(states[:, 3:], axis=1)
         if np.any(norms < 1e-6):
-            raise InputError("a zero quaternion", file=name, field=f"line {3 + int(np.argmax(norms < 1e-6))}")
+            raise InputError(
+                "a zero quaternion", file=name, field=f"line {3 + int(np.argmax(norms < 1e-6))}"
+            )
         states[:, 3:] /= norms[:, None]
     return Trace(
         header=header,

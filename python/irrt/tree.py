@@ -57,7 +57,12 @@ class Tree:
         tmp = f"{target}.tmp{os.getpid()}-{next(_TMP_COUNTER)}"
         try:
             with open(tmp, "xb") as f:  # exclusive: never truncates another writer's file
-                np.savez(f, **{k: getattr(self, k) for k in ARRAYS}, space=np.str_(space), problem=np.str_(problem))
+                np.savez(
+                    f,
+                    **{k: getattr(self, k) for k in ARRAYS},
+                    space=np.str_(space),
+                    problem=np.str_(problem),
+                )
             os.replace(tmp, target)
         except BaseException:
             if os.path.exists(tmp):
@@ -92,4 +97,6 @@ def check_writable(path: str | os.PathLike[str], field: str) -> None:
         with tempfile.NamedTemporaryFile(prefix=".tree-", suffix=".check", dir=folder):
             pass
     except OSError as e:
-        raise InputError(f"cannot write here: {e.strerror or e}", file=target, field=field) from None
+        raise InputError(
+            f"cannot write here: {e.strerror or e}", file=target, field=field
+        ) from None

@@ -22,21 +22,74 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
             "User speeds are C-space distance per planner iteration (deterministic for a seed)."
         ),
     )
-    p.add_argument("--scene", default="analysis", help="built-in scene, .toml or .cfg (default: analysis)")
-    p.add_argument("--user-path", default="user", metavar="NAME|FILE", help="the simulated user's path (default: user)")
-    p.add_argument("--samplers", default=",".join(g.DEFAULT_SAMPLERS), help="comma-separated (default: %(default)s)")
-    p.add_argument("--sigmas", default=",".join(f"{s:g}" for s in g.DEFAULT_SIGMAS), help="default: %(default)s")
-    p.add_argument("--speeds", default=",".join(f"{s:g}" for s in g.DEFAULT_SPEEDS), help="default: %(default)s")
-    p.add_argument("--runs", type=number(int, positive=True), default=None, help=f"per point (default {g.DEFAULT_RUNS})")
+    p.add_argument(
+        "--scene", default="analysis", help="built-in scene, .toml or .cfg (default: analysis)"
+    )
+    p.add_argument(
+        "--user-path",
+        default="user",
+        metavar="NAME|FILE",
+        help="the simulated user's path (default: user)",
+    )
+    p.add_argument(
+        "--samplers",
+        default=",".join(g.DEFAULT_SAMPLERS),
+        help="comma-separated (default: %(default)s)",
+    )
+    p.add_argument(
+        "--sigmas",
+        default=",".join(f"{s:g}" for s in g.DEFAULT_SIGMAS),
+        help="default: %(default)s",
+    )
+    p.add_argument(
+        "--speeds",
+        default=",".join(f"{s:g}" for s in g.DEFAULT_SPEEDS),
+        help="default: %(default)s",
+    )
+    p.add_argument(
+        "--runs",
+        type=number(int, positive=True),
+        default=None,
+        help=f"per point (default {g.DEFAULT_RUNS})",
+    )
     p.add_argument("--time-limit", type=number(float, positive=True), default=None,
                    help=f"seconds per run (default {g.DEFAULT_TIME_LIMIT:g})")  # fmt: skip
-    p.add_argument("--max-iterations", type=number(int, positive=True), default=None, help="iteration budget per run")
-    p.add_argument("--alpha", type=number(float, unit=True), default=0.5, help="user share of Fr (default 0.5)")
-    p.add_argument("--p", type=number(int, positive=True), default=10, help="nodes in Fa's centre of mass (default 10)")
-    p.add_argument("--seed", type=number(int), default=0, help="base seed; run seeds derive from it (default 0)")
-    p.add_argument("--workers", type=number(int, positive=True), default=None, help="local processes (default: cores)")
-    p.add_argument("--ray", metavar="ADDRESS", default=None, help="run as Ray tasks on this cluster (HOST:PORT or auto)")
-    p.add_argument("--out", type=Path, default=None, help="results directory (default: irrt-analysis[-quick])")
+    p.add_argument(
+        "--max-iterations",
+        type=number(int, positive=True),
+        default=None,
+        help="iteration budget per run",
+    )
+    p.add_argument(
+        "--alpha", type=number(float, unit=True), default=0.5, help="user share of Fr (default 0.5)"
+    )
+    p.add_argument(
+        "--p",
+        type=number(int, positive=True),
+        default=10,
+        help="nodes in Fa's centre of mass (default 10)",
+    )
+    p.add_argument(
+        "--seed",
+        type=number(int),
+        default=0,
+        help="base seed; run seeds derive from it (default 0)",
+    )
+    p.add_argument(
+        "--workers",
+        type=number(int, positive=True),
+        default=None,
+        help="local processes (default: cores)",
+    )
+    p.add_argument(
+        "--ray",
+        metavar="ADDRESS",
+        default=None,
+        help="run as Ray tasks on this cluster (HOST:PORT or auto)",
+    )
+    p.add_argument(
+        "--out", type=Path, default=None, help="results directory (default: irrt-analysis[-quick])"
+    )
     p.add_argument("--quick", action="store_true",
                    help=f"preset: {g.QUICK_RUNS} runs, {g.QUICK_TIME_LIMIT:g} s limit (< 10 min on 2 cores)")  # fmt: skip
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
@@ -49,7 +102,11 @@ def grid_from_args(args: argparse.Namespace):
 
     quick = args.quick
     runs = args.runs if args.runs is not None else (g.QUICK_RUNS if quick else g.DEFAULT_RUNS)
-    limit = args.time_limit if args.time_limit is not None else (g.QUICK_TIME_LIMIT if quick else g.DEFAULT_TIME_LIMIT)
+    limit = (
+        args.time_limit
+        if args.time_limit is not None
+        else (g.QUICK_TIME_LIMIT if quick else g.DEFAULT_TIME_LIMIT)
+    )
     samplers = tuple(s.strip() for s in args.samplers.split(",") if s.strip())
     return g.Grid(
         scene=args.scene,
@@ -85,11 +142,15 @@ def run(args: argparse.Namespace) -> int:
 
     grid = prepare(grid_from_args(args))
     out = args.out or Path("irrt-analysis-quick" if args.quick else "irrt-analysis")
-    check_out_dir(out, grid)  # before connecting anywhere: a refused sweep leaves the results untouched
+    check_out_dir(
+        out, grid
+    )  # before connecting anywhere: a refused sweep leaves the results untouched
     executor = executor_from_args(args)
     where = executor.describe()
     try:  # Ctrl-C ends the sweep after the rows already stored, then the figures are drawn from them
-        report = interrupt.run(lambda: run_sweep(grid, out, executor, progress=not args.no_progress))
+        report = interrupt.run(
+            lambda: run_sweep(grid, out, executor, progress=not args.no_progress)
+        )
     finally:
         executor.close()
     rate = "" if report.ran == 0 else f" ({report.runs_per_minute:.1f} runs/min on {where})"

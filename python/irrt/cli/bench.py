@@ -25,16 +25,44 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
             "Run r uses seed --seed + r."
         ),
     )
-    p.add_argument("problems", nargs="+", metavar="PROBLEM", help="built-in scene names, .toml or .cfg files")
+    p.add_argument(
+        "problems", nargs="+", metavar="PROBLEM", help="built-in scene names, .toml or .cfg files"
+    )
     p.add_argument("--planners", action="append", required=True, metavar="SPEC[,SPEC...]",
                    help="rrt, rrtconnect, irrt[:key=value,...] (repeatable)")  # fmt: skip
-    p.add_argument("--runs", type=number(int, positive=True), default=10, help="runs per planner (default 10)")
-    p.add_argument("--time-limit", type=number(float, positive=True), default=None, help="seconds per run (default 10)")
-    p.add_argument("--max-iterations", type=number(int, positive=True), default=None, help="iteration budget per run")
-    p.add_argument("--user-path", metavar="NAME|FILE", help="simulated user path for irrt specs without path=")
-    p.add_argument("--user-speed", type=number(float, positive=True), help="user speed for irrt specs without speed=")
-    p.add_argument("--user-trace", metavar="FILE", help="a recorded user trace for irrt specs without path= (docs/trace.md)")
-    p.add_argument("--user-clock", choices=CLOCKS, help="replay --user-trace by iterations (default: deterministic) or seconds")
+    p.add_argument(
+        "--runs", type=number(int, positive=True), default=10, help="runs per planner (default 10)"
+    )
+    p.add_argument(
+        "--time-limit",
+        type=number(float, positive=True),
+        default=None,
+        help="seconds per run (default 10)",
+    )
+    p.add_argument(
+        "--max-iterations",
+        type=number(int, positive=True),
+        default=None,
+        help="iteration budget per run",
+    )
+    p.add_argument(
+        "--user-path", metavar="NAME|FILE", help="simulated user path for irrt specs without path="
+    )
+    p.add_argument(
+        "--user-speed",
+        type=number(float, positive=True),
+        help="user speed for irrt specs without speed=",
+    )
+    p.add_argument(
+        "--user-trace",
+        metavar="FILE",
+        help="a recorded user trace for irrt specs without path= (docs/trace.md)",
+    )
+    p.add_argument(
+        "--user-clock",
+        choices=CLOCKS,
+        help="replay --user-trace by iterations (default: deterministic) or seconds",
+    )
     p.add_argument("--seed", type=number(int), default=0, help="seed of run 0 (default 0)")
     p.add_argument("--workers", type=number(int, positive=True), default=1,
                    help="concurrent runs (default 1: OMPL runs one at a time, for comparable timings)")  # fmt: skip
@@ -67,7 +95,10 @@ def run(args: argparse.Namespace) -> int:
     users = {spec: b.user_of(spec, args.user_path, args.user_speed) for spec in planners}
     traced = _traced_specs(args, planners, users)
     if args.user_speed is not None and not any(path for path, _ in users.values()):
-        raise InputError("--user-speed needs an irrt planner with a user path (--user-path or path=)", field="--user-speed")
+        raise InputError(
+            "--user-speed needs an irrt planner with a user path (--user-path or path=)",
+            field="--user-speed",
+        )
     clock = args.user_clock or "iterations"
     blocks: dict[tuple[str, b.PlannerSpec], b.Block] = {}
     tasks = []
@@ -80,19 +111,29 @@ def run(args: argparse.Namespace) -> int:
                 load_user_path(problem, path)  # fail before any run, not in a worker
             common = b.common_properties(problem, spec, path, speed)
             if spec in traced:
-                bench_user.trace_user(n, args.user_trace, clock)  # a bad trace fails here, not in a worker
+                bench_user.trace_user(
+                    n, args.user_trace, clock
+                )  # a bad trace fails here, not in a worker
                 common = bench_user.trace_properties(common, args.user_trace, clock)
             blocks[(n, spec)] = b.Block(spec, common)
             for r in range(args.runs):
                 task = (n, spec, r, args.seed + r, time_limit, args.max_iterations, path, speed)
-                tasks.append(bench_user.TraceTask(*task, args.user_trace, clock) if spec in traced else b.BenchTask(*task))
+                tasks.append(
+                    bench_user.TraceTask(*task, args.user_trace, clock)
+                    if spec in traced
+                    else b.BenchTask(*task)
+                )
     if args.log is not None and args.log.parent and not args.log.parent.exists():
         raise InputError("no such directory", file=str(args.log.parent), field="--log")
     started = time.monotonic()
     spent: dict[str, float] = dict.fromkeys(names, 0.0)
 
-    def collect() -> None:  # in a helper thread: Ctrl-C stops it after the finished runs (irrt.interrupt)
-        for done, (task, props) in enumerate(LocalPool(args.workers).run(bench_user.execute, tasks), 1):
+    def collect() -> (
+        None
+    ):  # in a helper thread: Ctrl-C stops it after the finished runs (irrt.interrupt)
+        for done, (task, props) in enumerate(
+            LocalPool(args.workers).run(bench_user.execute, tasks), 1
+        ):
             blocks[(task.problem, task.planner)].runs[task.run] = props
             spent[task.problem] += props["time REAL"]
             print(b.progress_line(done, len(tasks), task, props), file=sys.stderr, flush=True)
@@ -104,7 +145,8 @@ def run(args: argparse.Namespace) -> int:
             problem = problems[n]
             setup = "\n".join(f"{k}: {v}" for k, v in problem.describe().items())
             setup += "\n\nProperties of benchmarked planners:\n" + "\n".join(
-                f"{blocks[(n, s)].planner.ompl_name}: " + ", ".join(f"{k}={v}" for k, v in blocks[(n, s)].common.items())
+                f"{blocks[(n, s)].planner.ompl_name}: "
+                + ", ".join(f"{k}={v}" for k, v in blocks[(n, s)].common.items())
                 for s in planners
             )
             exp = omplog.experiment_for(
@@ -116,7 +158,10 @@ def run(args: argparse.Namespace) -> int:
             )  # fmt: skip
             omplog.write_log(path, exp)
             print(f"wrote {path}")
-    labels = {s: s.label + (f" + trace {Path(args.user_trace).name} ({clock})" if s in traced else "") for s in planners}
+    labels = {
+        s: s.label + (f" + trace {Path(args.user_trace).name} ({clock})" if s in traced else "")
+        for s in planners
+    }
     _print_table(names, planners, blocks, b.summarize, labels)
     if interrupt.requested():
         done = sum(len(block.runs) for block in blocks.values())
@@ -132,13 +177,21 @@ def _traced_specs(args: argparse.Namespace, planners, users) -> set:
 
     if args.user_trace is None:
         if args.user_clock is not None:
-            raise InputError("--user-clock needs --user-trace (user paths run on the iteration clock)", field="--user-clock")
+            raise InputError(
+                "--user-clock needs --user-trace (user paths run on the iteration clock)",
+                field="--user-clock",
+            )
         return set()
     if args.user_path is not None or args.user_speed is not None:
-        raise InputError("--user-trace replays a recorded user: drop --user-path/--user-speed", field="--user-trace")
+        raise InputError(
+            "--user-trace replays a recorded user: drop --user-path/--user-speed",
+            field="--user-trace",
+        )
     traced = {s for s in planners if s.kind == "irrt" and users[s][0] is None}
     if not traced:
-        raise InputError("--user-trace needs an irrt planner without a path= of its own", field="--user-trace")
+        raise InputError(
+            "--user-trace needs an irrt planner without a path= of its own", field="--user-trace"
+        )
     return traced
 
 
@@ -149,10 +202,23 @@ def _print_table(names, planners, blocks, summarize, labels) -> None:
     def f(x: float | None, fmt: str) -> str:
         return "-" if x is None else format(x, fmt)
 
-    table = Table(title="irrt bench (times in s; medians of iterations, tree states, solution length)")
-    for col in ("problem", "planner", "solved", "mean time", "median time", "iterations", "states", "length"):
+    table = Table(
+        title="irrt bench (times in s; medians of iterations, tree states, solution length)"
+    )
+    for col in (
+        "problem",
+        "planner",
+        "solved",
+        "mean time",
+        "median time",
+        "iterations",
+        "states",
+        "length",
+    ):
         left = col in ("problem", "planner")
-        table.add_column(col, justify="left" if left else "right", overflow="fold" if left else "ellipsis")
+        table.add_column(
+            col, justify="left" if left else "right", overflow="fold" if left else "ellipsis"
+        )
     for n in names:
         for spec in planners:
             s = summarize(blocks[(n, spec)].ordered())
@@ -161,6 +227,8 @@ def _print_table(names, planners, blocks, summarize, labels) -> None:
                 f(s["median_iterations"], ".0f"), f(s["median_states"], ".0f"), f(s["median_length"], ".3f"),
             )  # fmt: skip
     console = Console()
-    if not console.is_terminal:  # a log or a pipe: no reason to fold the planner labels at 80 columns
+    if (
+        not console.is_terminal
+    ):  # a log or a pipe: no reason to fold the planner labels at 80 columns
         console = Console(width=max(console.width, 140))
     console.print(table)

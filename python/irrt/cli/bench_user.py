@@ -53,4 +53,10 @@ def execute(task: BenchTask) -> dict[str, Any]:
 
 def trace_properties(common: dict[str, str], path: str, clock: str) -> dict[str, str]:
     """A planner block's settings with the recorded user in place of a user path."""
-    return {**common, "user_path": "none", "user_speed": "none", "user_trace": path, "user_clock": clock}
+    return {
+        **common,
+        "user_path": "none",
+        "user_speed": "none",
+        "user_trace": path,
+        "user_clock": clock,
+    }

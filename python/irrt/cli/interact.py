@@ -17,34 +17,98 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         description="Run I-RRT live with a user device and show it in a browser (viser). "
         "Every planner run records the user's trace (docs/trace.md) for `irrt plan --user-trace`.",
     )
-    p.add_argument("problem", help="an OMPL.app .cfg file, a .toml scene file or a built-in scene name")
+    p.add_argument(
+        "problem", help="an OMPL.app .cfg file, a .toml scene file or a built-in scene name"
+    )
     p.add_argument("--host", default="127.0.0.1", help="address to listen on (default 127.0.0.1: this machine only; "
                    "another needs --allow-remote)")  # fmt: skip
     p.add_argument("--allow-remote", action="store_true", help="let --host and --udp-host be addresses other machines "
                    "reach (there is no authentication: anyone who reaches them can drive the session)")  # fmt: skip
-    p.add_argument("--port", type=number(int), default=8080, help="HTTP port of the viewer (default 8080; 0: any free port)")
-    p.add_argument("--device", default="viewer", help=f"user input: {', '.join(DEVICES)} (default viewer)")
+    p.add_argument(
+        "--port",
+        type=number(int),
+        default=8080,
+        help="HTTP port of the viewer (default 8080; 0: any free port)",
+    )
+    p.add_argument(
+        "--device", default="viewer", help=f"user input: {', '.join(DEVICES)} (default viewer)"
+    )
     p.add_argument("--seed", type=number(int), default=0)
-    p.add_argument("--time-limit", type=number(float, positive=True), default=None, help="seconds per planner run (default: until stopped)")
-    p.add_argument("--max-nodes", type=number(int, positive=True), default=None, help="stop a run at this many nodes")
+    p.add_argument(
+        "--time-limit",
+        type=number(float, positive=True),
+        default=None,
+        help="seconds per planner run (default: until stopped)",
+    )
+    p.add_argument(
+        "--max-nodes",
+        type=number(int, positive=True),
+        default=None,
+        help="stop a run at this many nodes",
+    )
     p.add_argument("--out", "--record-dir", dest="out", metavar="DIR", help="the session's output folder: each run's "
                    "trace, saved sessions, exported paths; the viewer writes nowhere else (default "
                    "sessions/PROBLEM-YYYYmmdd-HHMMSS, new for each session)")  # fmt: skip
-    p.add_argument("--no-record", action="store_true", help="do not record the user's trace (saves and exports still go to --out)")
-    p.add_argument("--duration", type=number(float, positive=True), default=None, help="close the session after this many seconds")
-    p.add_argument("--planner-rate", type=number(float, positive=True), metavar="IT_PER_S",
-                   help="at most this many planner iterations per second (default: no cap); for demonstrations, so the tree "
-                        "grows at the pace of the hand instead of solving the scene alone before the user moves")
+    p.add_argument(
+        "--no-record",
+        action="store_true",
+        help="do not record the user's trace (saves and exports still go to --out)",
+    )
+    p.add_argument(
+        "--duration",
+        type=number(float, positive=True),
+        default=None,
+        help="close the session after this many seconds",
+    )
+    p.add_argument(
+        "--planner-rate",
+        type=number(float, positive=True),
+        metavar="IT_PER_S",
+        help="at most this many planner iterations per second (default: no cap); for demonstrations, so the tree "
+        "grows at the pace of the hand instead of solving the scene alone before the user moves",
+    )
     d = p.add_argument_group("devices")
-    d.add_argument("--autopilot-path", metavar="NAME", help="autopilot: the scene's user path to follow (default: its first)")
-    d.add_argument("--autopilot-speed", type=number(float, positive=True), help="autopilot: C-space distance per second (default 2%% of the extent)")
-    d.add_argument("--autopilot-leash", type=number(float, positive=True), metavar="D",
-                   help="autopilot: feel Fa and walk back along the path while |Fa| > D (default: ignore Fa)")
-    d.add_argument("--udp-host", default="127.0.0.1", help="udp: address to listen on (default 127.0.0.1; another needs --allow-remote)")
-    d.add_argument("--udp-port", type=number(int), default=5005, help="udp: port to listen on (default 5005)")
-    d.add_argument("--force-gain", type=number(float), default=1.0, help="udp: force sent = gain · Fa (default 1.0)")
-    d.add_argument("--spacemouse-speed", type=number(float, positive=True), help="spacemouse: full-deflection speed, units/s")
-    d.add_argument("--spacemouse-turn", type=number(float, positive=True), default=1.0, help="spacemouse: full-deflection turn rate, rad/s")
+    d.add_argument(
+        "--autopilot-path",
+        metavar="NAME",
+        help="autopilot: the scene's user path to follow (default: its first)",
+    )
+    d.add_argument(
+        "--autopilot-speed",
+        type=number(float, positive=True),
+        help="autopilot: C-space distance per second (default 2%% of the extent)",
+    )
+    d.add_argument(
+        "--autopilot-leash",
+        type=number(float, positive=True),
+        metavar="D",
+        help="autopilot: feel Fa and walk back along the path while |Fa| > D (default: ignore Fa)",
+    )
+    d.add_argument(
+        "--udp-host",
+        default="127.0.0.1",
+        help="udp: address to listen on (default 127.0.0.1; another needs --allow-remote)",
+    )
+    d.add_argument(
+        "--udp-port", type=number(int), default=5005, help="udp: port to listen on (default 5005)"
+    )
+    d.add_argument(
+        "--force-gain",
+        type=number(float),
+        default=1.0,
+        help="udp: force sent = gain · Fa (default 1.0)",
+    )
+    d.add_argument(
+        "--spacemouse-speed",
+        type=number(float, positive=True),
+        help="spacemouse: full-deflection speed, units/s",
+    )
+    d.add_argument(
+        "--spacemouse-turn",
+        type=number(float, positive=True),
+        default=1.0,
+        help="spacemouse: full-deflection turn rate, rad/s",
+    )
     from irrt.cli.plan import add_irrt_arguments
 
     add_irrt_arguments(p, adaptive=True)
@@ -65,14 +129,26 @@ def run(args: argparse.Namespace) -> int:
     from irrt.viewer.outdir import default_folder
 
     if args.device not in DEVICES:  # before loading anything: one line, exit 2
-        raise InputError(f"unknown device {args.device!r} (known: {', '.join(DEVICES)})", field="--device")
+        raise InputError(
+            f"unknown device {args.device!r} (known: {', '.join(DEVICES)})", field="--device"
+        )
     if args.user_path is not None or getattr(args, "user_trace", None) is not None:
-        raise InputError("interact takes its user from --device (use --device autopilot --autopilot-path NAME)", field="--user-path")
+        raise InputError(
+            "interact takes its user from --device (use --device autopilot --autopilot-path NAME)",
+            field="--user-path",
+        )
     if args.user_leash is not None:
-        raise InputError("interact's simulated user is the autopilot: use --device autopilot --autopilot-leash D", field="--user-leash")
+        raise InputError(
+            "interact's simulated user is the autopilot: use --device autopilot --autopilot-leash D",
+            field="--user-leash",
+        )
     session_run.check_resume(args)
-    hosts = [("--host", args.host)] + ([("--udp-host", args.udp_host)] if args.device == "udp" else [])
-    for warning in [check_host(host, args.allow_remote, option) for option, host in hosts]:  # before loading anything
+    hosts = [("--host", args.host)] + (
+        [("--udp-host", args.udp_host)] if args.device == "udp" else []
+    )
+    for warning in [
+        check_host(host, args.allow_remote, option) for option, host in hosts
+    ]:  # before loading anything
         if warning:
             print(f"irrt: warning: {warning}", file=sys.stderr, flush=True)
     problem = Problem.load(args.problem)
@@ -106,12 +182,21 @@ def run(args: argparse.Namespace) -> int:
     )
     app = InteractiveApp(config)
     try:
-        print(f"irrt interact: {problem.name} ({problem.space}) with the {args.device} device", flush=True)
+        print(
+            f"irrt interact: {problem.name} ({problem.space}) with the {args.device} device",
+            flush=True,
+        )
         if args.resume is not None:
             saved = app.session.saved
-            print(f"continuing {args.resume} (saved at iteration {saved.iterations}, {saved.nodes} nodes)", flush=True)
+            print(
+                f"continuing {args.resume} (saved at iteration {saved.iterations}, {saved.nodes} nodes)",
+                flush=True,
+            )
         print(f"open {app.url}  (Ctrl-C to stop)", flush=True)
-        print(f"files go to {app.out}/" + ("" if config.record else " (user traces not recorded)"), flush=True)
+        print(
+            f"files go to {app.out}/" + ("" if config.record else " (user traces not recorded)"),
+            flush=True,
+        )
         app.wait(args.duration)
     except KeyboardInterrupt:
         pass

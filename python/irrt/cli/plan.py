@@ -20,15 +20,28 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
             "and the exit code is 130."
         ),
     )
-    p.add_argument("problem", help="an OMPL.app .cfg file or a built-in scene name (irrt scene list)")
-    p.add_argument("--planner", choices=PLANNERS, default=None, help="default rrtconnect (irrt with --resume)")
+    p.add_argument(
+        "problem", help="an OMPL.app .cfg file or a built-in scene name (irrt scene list)"
+    )
+    p.add_argument(
+        "--planner", choices=PLANNERS, default=None, help="default rrtconnect (irrt with --resume)"
+    )
     p.add_argument("--seed", type=number(int), default=0)
-    p.add_argument("--time-limit", type=number(float, positive=True), default=None, help="seconds (default 30)")
+    p.add_argument(
+        "--time-limit", type=number(float, positive=True), default=None, help="seconds (default 30)"
+    )
     p.add_argument("--max-iterations", type=number(int, positive=True), default=None)
     p.add_argument("--max-memory", type=number(float, positive=True), default=None, metavar="MB",
                    help="MiB for the planner's own storage, as a node budget (status memory_limit when reached)")  # fmt: skip
-    p.add_argument("--range", type=number(float, positive=True), default=None, help="longest motion added at once")
-    p.add_argument("--goal-bias", type=number(float, unit=True), default=None, help="RRT only (default 0.05)")
+    p.add_argument(
+        "--range",
+        type=number(float, positive=True),
+        default=None,
+        help="longest motion added at once",
+    )
+    p.add_argument(
+        "--goal-bias", type=number(float, unit=True), default=None, help="RRT only (default 0.05)"
+    )
     p.add_argument("--simplify", action="store_true", help="shortcut the path (re-validated)")
     p.add_argument("--path-out", metavar="FILE", help="write the path in OMPL's .path layout")
     p.add_argument("--tree-out", metavar="FILE", help="irrt only: write the final tree as a numpy .npz (states, parents, "
@@ -46,26 +59,76 @@ def add_irrt_arguments(p: argparse.ArgumentParser, *, adaptive: bool = False) ->
     from irrt.interactive import CLOCKS, SAMPLERS
 
     g = p.add_argument_group("I-RRT (--planner irrt)")
-    g.add_argument("--sampler", choices=SAMPLERS, default="irrt",
-                   help="path: around the simulated user's predefined path; path-live: around the path walked so far")
-    g.add_argument("--sigma", type=number(float, positive=True),
-                   help="sampler std dev, a displacement of the robot (default: the least of 2%% of the extent and 5%% of the robot radius)")
-    g.add_argument("--sigma-rotation", type=number(float, positive=True), metavar="RAD",
-                   help="std dev of the rotation coordinates in radians (default: --sigma as a displacement)")
-    g.add_argument("--k", type=number(int, positive=True), default=1,
-                   help="q_near: least distance x (1 + collision-cost x collision label) among the k nearest (default 1: nearest)")
-    g.add_argument("--collision-cost", type=number(float), default=1.0, help="weight of the collision label in that cost (default 1)")
-    g.add_argument("--adaptive", action=argparse.BooleanOptionalAction, default=adaptive,
-                   help=f"set sigma, the uniform share and alpha from the measured user (default: {'on' if adaptive else 'off'})")
-    g.add_argument("--alpha", type=number(float, unit=True), default=0.5, help="user share of Fr (default 0.5)")
-    g.add_argument("--p", type=number(int, positive=True), default=10, help="nodes in Fa's centre of mass (default 10)")
-    g.add_argument("--user-path", metavar="FILE|NAME", help="a .path file or a scene's named user path")
-    g.add_argument("--user-trace", metavar="FILE", help="replay a user trace recorded by `irrt interact` (docs/trace.md), by --user-clock")
-    g.add_argument("--user-speed", type=number(float, positive=True), help="C-space distance per --user-clock unit")
+    g.add_argument(
+        "--sampler",
+        choices=SAMPLERS,
+        default="irrt",
+        help="path: around the simulated user's predefined path; path-live: around the path walked so far",
+    )
+    g.add_argument(
+        "--sigma",
+        type=number(float, positive=True),
+        help="sampler std dev, a displacement of the robot (default: the least of 2%% of the extent and 5%% of the robot radius)",
+    )
+    g.add_argument(
+        "--sigma-rotation",
+        type=number(float, positive=True),
+        metavar="RAD",
+        help="std dev of the rotation coordinates in radians (default: --sigma as a displacement)",
+    )
+    g.add_argument(
+        "--k",
+        type=number(int, positive=True),
+        default=1,
+        help="q_near: least distance x (1 + collision-cost x collision label) among the k nearest (default 1: nearest)",
+    )
+    g.add_argument(
+        "--collision-cost",
+        type=number(float),
+        default=1.0,
+        help="weight of the collision label in that cost (default 1)",
+    )
+    g.add_argument(
+        "--adaptive",
+        action=argparse.BooleanOptionalAction,
+        default=adaptive,
+        help=f"set sigma, the uniform share and alpha from the measured user (default: {'on' if adaptive else 'off'})",
+    )
+    g.add_argument(
+        "--alpha", type=number(float, unit=True), default=0.5, help="user share of Fr (default 0.5)"
+    )
+    g.add_argument(
+        "--p",
+        type=number(int, positive=True),
+        default=10,
+        help="nodes in Fa's centre of mass (default 10)",
+    )
+    g.add_argument(
+        "--user-path", metavar="FILE|NAME", help="a .path file or a scene's named user path"
+    )
+    g.add_argument(
+        "--user-trace",
+        metavar="FILE",
+        help="replay a user trace recorded by `irrt interact` (docs/trace.md), by --user-clock",
+    )
+    g.add_argument(
+        "--user-speed",
+        type=number(float, positive=True),
+        help="C-space distance per --user-clock unit",
+    )
     g.add_argument("--user-clock", choices=CLOCKS, default="iterations")
-    g.add_argument("--user-jitter", type=number(float), default=0.0, help="Gaussian user imprecision (a displacement of the robot)")
-    g.add_argument("--user-leash", type=number(float, positive=True), metavar="D",
-                   help="the user feels Fa and walks back along the path while |Fa| > D (scene units); default: ignores Fa")
+    g.add_argument(
+        "--user-jitter",
+        type=number(float),
+        default=0.0,
+        help="Gaussian user imprecision (a displacement of the robot)",
+    )
+    g.add_argument(
+        "--user-leash",
+        type=number(float, positive=True),
+        metavar="D",
+        help="the user feels Fa and walks back along the path while |Fa| > D (scene units); default: ignores Fa",
+    )
 
 
 def irrt_from_args(args: argparse.Namespace, problem):
@@ -78,17 +141,32 @@ def irrt_from_args(args: argparse.Namespace, problem):
     if args.k > MAX_K:
         raise InputError(f"must be in [1, {MAX_K}], got {args.k}", field="--k")
     if args.collision_cost < 0:
-        raise InputError(f"must be non-negative, got {args.collision_cost}", field="--collision-cost")
+        raise InputError(
+            f"must be non-negative, got {args.collision_cost}", field="--collision-cost"
+        )
     if args.sampler in ("path", "path+cs") and getattr(args, "user_path", None) is None:
-        raise InputError(f"'{args.sampler}' samples around a predefined user path: give --user-path, or use path-live",
-                         field="--sampler")
-    config = IRRT(sampler=args.sampler, alpha=args.alpha, p=args.p, sigma=args.sigma, sigma_rotation=args.sigma_rotation,
-                  k=args.k, collision_cost=args.collision_cost, adaptive=args.adaptive)
+        raise InputError(
+            f"'{args.sampler}' samples around a predefined user path: give --user-path, or use path-live",
+            field="--sampler",
+        )
+    config = IRRT(
+        sampler=args.sampler,
+        alpha=args.alpha,
+        p=args.p,
+        sigma=args.sigma,
+        sigma_rotation=args.sigma_rotation,
+        k=args.k,
+        collision_cost=args.collision_cost,
+        adaptive=args.adaptive,
+    )
     if getattr(args, "user_trace", None) is not None:
         from irrt.trace import load_user
 
         if args.user_path is not None or args.user_speed is not None:
-            raise InputError("--user-trace replays a recorded user: drop --user-path/--user-speed", field="--user-trace")
+            raise InputError(
+                "--user-trace replays a recorded user: drop --user-path/--user-speed",
+                field="--user-trace",
+            )
         return config, load_user(problem, args.user_trace, args.user_clock)
     if args.user_path is None:
         for given, flag in ((args.user_speed, "--user-speed"), (args.user_leash, "--user-leash")):
@@ -98,7 +176,10 @@ def irrt_from_args(args: argparse.Namespace, problem):
     if args.user_speed is None:
         raise InputError("--user-path needs --user-speed", field="--user-speed")
     return config, SimulatedUser(
-        load_user_path(problem, args.user_path), speed=args.user_speed, clock=args.user_clock, jitter=args.user_jitter,
+        load_user_path(problem, args.user_path),
+        speed=args.user_speed,
+        clock=args.user_clock,
+        jitter=args.user_jitter,
         leash=args.user_leash,
     )
 
@@ -115,7 +196,9 @@ def load_user_path(problem, spec: str):
     if os.path.exists(spec):
         return read_path(spec, problem.space)
     known = ", ".join(problem.user_paths) or "none"
-    raise InputError(f"no such file or named user path (this problem's: {known})", file=spec, field="--user-path")
+    raise InputError(
+        f"no such file or named user path (this problem's: {known})", file=spec, field="--user-path"
+    )
 
 
 def run(args: argparse.Namespace) -> int:
@@ -143,11 +226,17 @@ def run(args: argparse.Namespace) -> int:
 
     def work():  # in a helper thread, the Ctrl-C handler installed (irrt.interrupt)
         if sys.stderr.isatty():
-            limit = f"{time_limit:g} s" if time_limit is not None else f"{args.max_iterations} iterations"
+            limit = (
+                f"{time_limit:g} s"
+                if time_limit is not None
+                else f"{args.max_iterations} iterations"
+            )
             print(f"irrt: planning with {args.planner} for up to {limit} (Ctrl-C stops it, the result so far is printed)",
                   file=sys.stderr, flush=True)  # fmt: skip
         if args.resume is not None or args.save_session is not None:
-            return session_run.plan_session(args, problem, planner, user, time_limit, tree=args.tree_out is not None)
+            return session_run.plan_session(
+                args, problem, planner, user, time_limit, tree=args.tree_out is not None
+            )
         return plan(
             problem,
             planner,
@@ -176,7 +265,10 @@ def run(args: argparse.Namespace) -> int:
         _write_tree(args.tree_out, result.tree, problem)
     if result.status == "stopped":
         unwritten = f" (no path for {args.path_out})" if args.path_out else ""
-        print(f"irrt: interrupted: the planner stopped unsolved after {result.iterations} iterations{unwritten}", file=sys.stderr)
+        print(
+            f"irrt: interrupted: the planner stopped unsolved after {result.iterations} iterations{unwritten}",
+            file=sys.stderr,
+        )
         return EXIT_INTERRUPTED
     return 0
 
@@ -199,7 +291,9 @@ def _write_tree(path: str, tree, problem) -> None:
     try:
         tree.save_npz(path, space=problem.space, problem=problem.name)
     except OSError as e:
-        raise InputError(f"cannot write the tree: {e.strerror or e}", file=path, field="--tree-out") from None
+        raise InputError(
+            f"cannot write the tree: {e.strerror or e}", file=path, field="--tree-out"
+        ) from None
 
 
 def _print_result(name: str, result) -> None:

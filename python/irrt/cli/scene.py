@@ -24,17 +24,23 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     ex.add_argument("directory", metavar="DIR")
     ex.set_defaults(run=run_export)
 
-    rd = ss.add_parser("render", help="a PNG: top view (SE(2)) or 3D view (SE(3)) with start, goal, user paths")
+    rd = ss.add_parser(
+        "render", help="a PNG: top view (SE(2)) or 3D view (SE(3)) with start, goal, user paths"
+    )
     rd.add_argument("scene", help=SCENE_HELP)
     rd.add_argument("--out", required=True, metavar="FILE.png")
     rd.add_argument("--path", action="append", dest="paths", metavar="NAME",
                     help="draw only this user path (repeatable; default: all)")  # fmt: skip
     rd.set_defaults(run=run_render)
 
-    sv = ss.add_parser("save", help="write a scene as a .toml scene file (e.g. to start a new one from a built-in)")
+    sv = ss.add_parser(
+        "save", help="write a scene as a .toml scene file (e.g. to start a new one from a built-in)"
+    )
     sv.add_argument("scene", help=SCENE_HELP)
     sv.add_argument("out", metavar="FILE.toml")
-    sv.add_argument("--path-files", action="store_true", help="user paths as .path files beside it, not inline")
+    sv.add_argument(
+        "--path-files", action="store_true", help="user paths as .path files beside it, not inline"
+    )
     sv.set_defaults(run=run_save)
 
 
@@ -59,7 +65,9 @@ def run_export(args: argparse.Namespace) -> int:
     print(f"wrote {out.cfg}")
     for path in (out.robot_mesh, out.world_mesh, *out.paths.values()):
         print(f"wrote {path}")
-    print(f"robot frame shift s = {' '.join(f'{v:.9g}' for v in out.shift)} (states mapped (R, t) -> (R, t + R s))")
+    print(
+        f"robot frame shift s = {' '.join(f'{v:.9g}' for v in out.shift)} (states mapped (R, t) -> (R, t + R s))"
+    )
     return 0
 
 

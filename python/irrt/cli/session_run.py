@@ -42,10 +42,21 @@ def check_resume(args: argparse.Namespace) -> None:
     given = [d for d in FROM_FILE if hasattr(args, d) and getattr(args, d) != defaults.get(d)]
     if given:
         names = ", ".join("--" + d.replace("_", "-") for d in given)
-        raise InputError(f"the saved session sets its own parameters, seed and user: drop {names}", field="--resume")
+        raise InputError(
+            f"the saved session sets its own parameters, seed and user: drop {names}",
+            field="--resume",
+        )
 
 
-def plan_session(args: argparse.Namespace, problem, planner, user, time_limit: float | None, *, tree: bool = False):
+def plan_session(
+    args: argparse.Namespace,
+    problem,
+    planner,
+    user,
+    time_limit: float | None,
+    *,
+    tree: bool = False,
+):
     """``irrt plan`` through a session (to resume or save one); Ctrl-C stops it and still saves. Returns a Result
     (with ``tree``: holding the session's final tree)."""
     import dataclasses
@@ -54,15 +65,22 @@ def plan_session(args: argparse.Namespace, problem, planner, user, time_limit: f
     from irrt.interactive import Session
 
     if args.planner != "irrt":
-        raise InputError("saved sessions are I-RRT sessions: add --planner irrt", field="--resume" if args.resume else "--save-session")
+        raise InputError(
+            "saved sessions are I-RRT sessions: add --planner irrt",
+            field="--resume" if args.resume else "--save-session",
+        )
     if args.max_memory is not None:
         raise InputError("not available with --resume / --save-session", field="--max-memory")
     limits = {"time_limit": time_limit, "max_iterations": args.max_iterations}
     if args.resume is not None:
         session = Session.load(args.resume, problem, **limits)
     else:
-        overrides = {k: v for k, v in (("range", args.range), ("goal_bias", args.goal_bias)) if v is not None}
-        session = Session(problem, dataclasses.replace(planner, **overrides), user=user, seed=args.seed, **limits)
+        overrides = {
+            k: v for k, v in (("range", args.range), ("goal_bias", args.goal_bias)) if v is not None
+        }
+        session = Session(
+            problem, dataclasses.replace(planner, **overrides), user=user, seed=args.seed, **limits
+        )
     session.start()
     while not session.wait(0.1):
         if interrupt.requested():

@@ -28,7 +28,16 @@ def run(args: argparse.Namespace) -> int:
     path = read_path(args.path, problem.space)
     check = problem.validate_path(path)
     if args.json:
-        print(json.dumps({"valid": check.valid, "index": check.index, "kind": check.kind, "states": len(path)}))
+        print(
+            json.dumps(
+                {
+                    "valid": check.valid,
+                    "index": check.index,
+                    "kind": check.kind,
+                    "states": len(path),
+                }
+            )
+        )
     else:
         print(f"{args.path}: {len(path)} states, {check.describe()}")
     return 0 if check.valid else EXIT_INVALID

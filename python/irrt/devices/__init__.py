@@ -43,7 +43,9 @@ def default_speed(problem: Problem) -> float:
     return 0.02 * problem.maximum_extent
 
 
-def make_device(name: str, problem: Problem, metric: Metric, options: DeviceOptions = DeviceOptions()) -> Device:
+def make_device(
+    name: str, problem: Problem, metric: Metric, options: DeviceOptions = DeviceOptions()
+) -> Device:
     """The device called ``name`` for ``problem``, or one clear InputError."""
     if name == "viewer":
         from irrt.devices.viewer import ViewerDevice
@@ -53,17 +55,39 @@ def make_device(name: str, problem: Problem, metric: Metric, options: DeviceOpti
         from irrt.devices.autopilot import AutopilotDevice
 
         if not problem.user_paths:
-            raise InputError(f"problem {problem.name!r} has no named user path to follow", field="--device autopilot")
+            raise InputError(
+                f"problem {problem.name!r} has no named user path to follow",
+                field="--device autopilot",
+            )
         path_name = options.autopilot_path or next(iter(problem.user_paths))
         if path_name not in problem.user_paths:
-            raise InputError(f"no user path {path_name!r} (this problem's: {', '.join(problem.user_paths)})", field="--autopilot-path")
-        speed = options.autopilot_speed if options.autopilot_speed is not None else default_speed(problem)
-        return AutopilotDevice(problem, problem.user_paths[path_name], speed, path_name=path_name, leash=options.autopilot_leash)
+            raise InputError(
+                f"no user path {path_name!r} (this problem's: {', '.join(problem.user_paths)})",
+                field="--autopilot-path",
+            )
+        speed = (
+            options.autopilot_speed
+            if options.autopilot_speed is not None
+            else default_speed(problem)
+        )
+        return AutopilotDevice(
+            problem,
+            problem.user_paths[path_name],
+            speed,
+            path_name=path_name,
+            leash=options.autopilot_leash,
+        )
     if name == "spacemouse":
         from irrt.devices.spacemouse import SpaceMouseDevice
 
-        speed = options.spacemouse_speed if options.spacemouse_speed is not None else 2.0 * default_speed(problem)
-        return SpaceMouseDevice(metric, problem.start, problem.bounds, max_speed=speed, max_turn=options.spacemouse_turn)
+        speed = (
+            options.spacemouse_speed
+            if options.spacemouse_speed is not None
+            else 2.0 * default_speed(problem)
+        )
+        return SpaceMouseDevice(
+            metric, problem.start, problem.bounds, max_speed=speed, max_turn=options.spacemouse_turn
+        )
     if name == "udp":
         from irrt.devices.udp import UdpDevice
 

@@ -73,7 +73,11 @@ class AutopilotDevice(TickerDevice):
 
     def pulled_back(self) -> bool:
         """On a leash and the last ``Fa`` pulls harder than it."""
-        return self.leash is not None and self.fa.size > 0 and float(np.linalg.norm(self.fa)) > self.leash
+        return (
+            self.leash is not None
+            and self.fa.size > 0
+            and float(np.linalg.norm(self.fa)) > self.leash
+        )
 
     def tick(self, now: float) -> tuple[np.ndarray, None]:
         with self._lock:
@@ -86,5 +90,13 @@ class AutopilotDevice(TickerDevice):
 
     def status(self) -> str:
         name = f" '{self.path_name}'" if self.path_name else ""
-        state = "done" if self.progress >= 1.0 else ("pulled back" if self.pulled_back() and self.running else ("running" if self.running else "held"))
+        state = (
+            "done"
+            if self.progress >= 1.0
+            else (
+                "pulled back"
+                if self.pulled_back() and self.running
+                else ("running" if self.running else "held")
+            )
+        )
         return f"autopilot{name} · {100 * self.progress:.0f} % · {self._speed:.3g}/s · {state}"

@@ -128,7 +128,9 @@ class TickerDevice(Device):
         if self._thread is not None:
             return
         self._stop.clear()
-        self._thread = threading.Thread(target=self._run, args=(link,), name=f"irrt-device-{self.name}", daemon=True)
+        self._thread = threading.Thread(
+            target=self._run, args=(link,), name=f"irrt-device-{self.name}", daemon=True
+        )
         self._thread.start()
 
     def _run(self, link: UserLink) -> None:

@@ -101,7 +101,9 @@ class UserLink:
             q[3:] /= n
         return q
 
-    def submit(self, q: np.ndarray, fu: np.ndarray | None = None, *, now: float | None = None) -> np.ndarray:
+    def submit(
+        self, q: np.ndarray, fu: np.ndarray | None = None, *, now: float | None = None
+    ) -> np.ndarray:
         """Gives the planner the user's state; returns ``Fa`` (zeros before the planner has a user).
 
         ``fu``: the device's own force (metric tangent, ``dimension`` values),
@@ -116,11 +118,17 @@ class UserLink:
                 raise InputError(f"expected {d} finite values", field="fu")
         with self._lock:
             session, recorder = self._session, self._recorder
-            with np.errstate(over="ignore", invalid="ignore"):  # a non-finite velocity is refused just below
+            with np.errstate(
+                over="ignore", invalid="ignore"
+            ):  # a non-finite velocity is refused just below
                 fu_used = fu if fu is not None else self._velocity.update(now, q)
                 if fu is not None:
-                    self._velocity.update(now, q)  # keep the history for a later position-only sample
-            if not np.all(np.isfinite(fu_used)):  # a jump too far for the velocity (finite poses can overflow it)
+                    self._velocity.update(
+                        now, q
+                    )  # keep the history for a later position-only sample
+            if not np.all(
+                np.isfinite(fu_used)
+            ):  # a jump too far for the velocity (finite poses can overflow it)
                 self._velocity.reset()
                 raise InputError("the velocity to this state is not finite", field="q_user")
             iteration, fa, fb = 0, np.zeros(d), None

@@ -79,15 +79,21 @@ class Metric:
             rot = problem.native.distance(np.zeros(3), np.array([0.0, 0.0, 1.0]))
         else:
             a = np.array([0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0])
-            b = np.array([0.0, 0.0, 0.0, 0.0, 0.0, math.sin(0.25), math.cos(0.25)])  # 0.5 rad about z
+            b = np.array(
+                [0.0, 0.0, 0.0, 0.0, 0.0, math.sin(0.25), math.cos(0.25)]
+            )  # 0.5 rad about z
             rot = problem.native.distance(a, b) / 0.5
-        self.rotation_scale = rot if rot > 0 else 1.0  # as metric.rs: keep a zero weight at unit scale
+        self.rotation_scale = (
+            rot if rot > 0 else 1.0
+        )  # as metric.rs: keep a zero weight at unit scale
 
     # -------------------------------------------------------------- tangent
     def log(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
         """The metric tangent vector at ``a`` that ``retract`` takes to ``b``."""
         if self.space == "se2":
-            return np.array([b[0] - a[0], b[1] - a[1], self.rotation_scale * wrap_angle(b[2] - a[2])])
+            return np.array(
+                [b[0] - a[0], b[1] - a[1], self.rotation_scale * wrap_angle(b[2] - a[2])]
+            )
         qa_conj = np.array([-a[3], -a[4], -a[5], a[6]])
         rel = quat_mul(qa_conj, np.asarray(b[3:7], dtype=np.float64))
         return np.concatenate([np.asarray(b[:3]) - a[:3], self.rotation_scale * quat_log(rel)])
@@ -95,15 +101,22 @@ class Metric:
     def retract(self, a: np.ndarray, v: np.ndarray) -> np.ndarray:
         """``a`` moved by the metric tangent vector ``v`` (rotation in ``a``'s body frame)."""
         if self.space == "se2":
-            return np.array([a[0] + v[0], a[1] + v[1], wrap_angle(a[2] + v[2] / self.rotation_scale)])
-        q = quat_mul(np.asarray(a[3:7], dtype=np.float64), quat_exp(np.asarray(v[3:6]) / self.rotation_scale))
+            return np.array(
+                [a[0] + v[0], a[1] + v[1], wrap_angle(a[2] + v[2] / self.rotation_scale)]
+            )
+        q = quat_mul(
+            np.asarray(a[3:7], dtype=np.float64), quat_exp(np.asarray(v[3:6]) / self.rotation_scale)
+        )
         return np.concatenate([np.asarray(a[:3]) + v[:3], q / np.linalg.norm(q)])
 
     def rotate_world(self, a: np.ndarray, omega_world: np.ndarray) -> np.ndarray:
         """``a`` rotated by the world-frame rotation vector ``omega_world`` (radians) about its own origin."""
         if self.space == "se2":
             return np.array([a[0], a[1], wrap_angle(a[2] + float(omega_world[2]))])
-        q = quat_mul(quat_exp(np.asarray(omega_world, dtype=np.float64)), np.asarray(a[3:7], dtype=np.float64))
+        q = quat_mul(
+            quat_exp(np.asarray(omega_world, dtype=np.float64)),
+            np.asarray(a[3:7], dtype=np.float64),
+        )
         return np.concatenate([np.asarray(a[:3], dtype=np.float64), q / np.linalg.norm(q)])
 
     # ---------------------------------------------------------------- poses
@@ -112,7 +125,9 @@ class Metric:
         if self.space == "se2":
             h = 0.5 * float(q[2])
             return np.array([q[0], q[1], 0.0]), np.array([math.cos(h), 0.0, 0.0, math.sin(h)])
-        return np.array(q[:3], dtype=np.float64), np.array([q[6], q[3], q[4], q[5]], dtype=np.float64)
+        return np.array(q[:3], dtype=np.float64), np.array(
+            [q[6], q[3], q[4], q[5]], dtype=np.float64
+        )
 
     def state(self, position: np.ndarray, wxyz: np.ndarray) -> np.ndarray:
         """The state of a pose; SE(2) keeps x, y and the yaw of the rotated x axis."""
@@ -121,11 +136,17 @@ class Metric:
             yaw = math.atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
             return np.array([float(position[0]), float(position[1]), wrap_angle(yaw)])
         n = math.sqrt(w * w + x * x + y * y + z * z) or 1.0
-        return np.array([position[0], position[1], position[2], x / n, y / n, z / n, w / n], dtype=np.float64)
+        return np.array(
+            [position[0], position[1], position[2], x / n, y / n, z / n, w / n], dtype=np.float64
+        )
 
     def translation(self, v: np.ndarray) -> np.ndarray:
         """The translation part of a tangent vector as xyz (SE(2): z = 0)."""
-        return np.array([v[0], v[1], 0.0]) if self.space == "se2" else np.asarray(v[:3], dtype=np.float64)
+        return (
+            np.array([v[0], v[1], 0.0])
+            if self.space == "se2"
+            else np.asarray(v[:3], dtype=np.float64)
+        )
 
 
 class VelocityForce:
@@ -137,7 +158,9 @@ class VelocityForce:
     falls to zero once the window has passed.
     """
 
-    def __init__(self, metric: Metric, window_s: float = 0.1, horizon_s: float = FU_HORIZON_SECONDS) -> None:
+    def __init__(
+        self, metric: Metric, window_s: float = 0.1, horizon_s: float = FU_HORIZON_SECONDS
+    ) -> None:
         self.metric = metric
         self.window_s = window_s
         self.horizon_s = horizon_s

@@ -42,9 +42,14 @@ def open_spacemouse(device: str | None = None) -> Reader:
     try:
         import pyspacemouse
     except ImportError:
-        raise InputError(f"the spacemouse device needs the optional package pyspacemouse ({INSTALL_HINT})", field="--device") from None
+        raise InputError(
+            f"the spacemouse device needs the optional package pyspacemouse ({INSTALL_HINT})",
+            field="--device",
+        ) from None
     try:
-        return pyspacemouse.open(device=device, nonblocking=True, axis_convention=pyspacemouse.AxisConvention.HID_Z_UP)
+        return pyspacemouse.open(
+            device=device, nonblocking=True, axis_convention=pyspacemouse.AxisConvention.HID_Z_UP
+        )
     except Exception as e:  # pyspacemouse raises RuntimeError/ValueError/OSError for a missing device or HID library
         raise InputError(
             f"no SpaceMouse found ({e}); is it plugged in, is the HID library installed "
@@ -82,7 +87,9 @@ class SpaceMouseDevice(TickerDevice):
         super().__init__(rate_hz)
         self.metric = metric
         self._opener = opener or open_spacemouse
-        self.reader = reader if reader is not None else self._opener()  # InputError when none is plugged in
+        self.reader = (
+            reader if reader is not None else self._opener()
+        )  # InputError when none is plugged in
         self.q = np.array(start, dtype=np.float64)
         self.low = np.array(bounds[0], dtype=np.float64)
         self.high = np.array(bounds[1], dtype=np.float64)
@@ -96,7 +103,12 @@ class SpaceMouseDevice(TickerDevice):
 
     def command(self, state: Any) -> tuple[np.ndarray, np.ndarray]:
         """World-frame (velocity xyz, angular velocity xyz) commanded by a reader state."""
-        axes = dead_zone(np.array([state.x, state.y, state.z, state.roll, state.pitch, state.yaw], dtype=np.float64), self.deadzone)
+        axes = dead_zone(
+            np.array(
+                [state.x, state.y, state.z, state.roll, state.pitch, state.yaw], dtype=np.float64
+            ),
+            self.deadzone,
+        )
         v, w = axes[:3] * self.max_speed, axes[3:] * self.max_turn
         if self.metric.space == "se2":
             v[2], w[0], w[1] = 0.0, 0.0, 0.0
@@ -145,8 +157,12 @@ class SpaceMouseDevice(TickerDevice):
                 self.reader.close()
             except Exception:
                 pass
-            return self.q.copy(), np.zeros(self.metric.dimension)  # the last pose, and the user no longer pushes
-        dt = 0.0 if self._last is None else min(now - self._last, 0.1)  # a stalled thread must not jump the pose
+            return self.q.copy(), np.zeros(
+                self.metric.dimension
+            )  # the last pose, and the user no longer pushes
+        dt = (
+            0.0 if self._last is None else min(now - self._last, 0.1)
+        )  # a stalled thread must not jump the pose
         self._last = now
         v, w = self.command(state)
         q = self.q.copy()
@@ -167,5 +183,7 @@ class SpaceMouseDevice(TickerDevice):
     def status(self) -> str:
         if not self.connected:
             return f"spacemouse · disconnected ({self.last_error}); holding the last user state"
-        return f"spacemouse · {self.max_speed:.3g} units/s, {self.max_turn:.3g} rad/s" + self.presence.describe()
-
+        return (
+            f"spacemouse · {self.max_speed:.3g} units/s, {self.max_turn:.3g} rad/s"
+            + self.presence.describe()
+        )

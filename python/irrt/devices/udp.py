@@ -48,18 +48,28 @@ FLAG_FU = 1
 FLAG_SOLVED, FLAG_PAUSED, FLAG_FAILED = 1, 2, 4
 
 
-def pack_pose(q: np.ndarray, fu: np.ndarray | None = None, *, seq: int = 0, t: float = 0.0) -> bytes:
+def pack_pose(
+    q: np.ndarray, fu: np.ndarray | None = None, *, seq: int = 0, t: float = 0.0
+) -> bytes:
     """A POSE packet (what a driver sends)."""
     q = np.asarray(q, dtype="<f8").reshape(-1)
     flags = FLAG_FU if fu is not None else 0
-    body = q.tobytes() + (np.asarray(fu, dtype="<f8").reshape(-1).tobytes() if fu is not None else b"")
+    body = q.tobytes() + (
+        np.asarray(fu, dtype="<f8").reshape(-1).tobytes() if fu is not None else b""
+    )
     return HEADER.pack(MAGIC, VERSION, KIND_POSE, flags, len(q), seq & 0xFFFFFFFF, float(t)) + body
 
 
-def pack_force(force: np.ndarray, *, seq: int, t: float, iteration: int, nodes: int, flags: int) -> bytes:
+def pack_force(
+    force: np.ndarray, *, seq: int, t: float, iteration: int, nodes: int, flags: int
+) -> bytes:
     """A FORCE packet (what irrt answers)."""
     f = np.asarray(force, dtype="<f8").reshape(-1)
-    return HEADER.pack(MAGIC, VERSION, KIND_FORCE, flags, len(f), seq & 0xFFFFFFFF, float(t)) + FORCE_TAIL.pack(iteration, nodes) + f.tobytes()
+    return (
+        HEADER.pack(MAGIC, VERSION, KIND_FORCE, flags, len(f), seq & 0xFFFFFFFF, float(t))
+        + FORCE_TAIL.pack(iteration, nodes)
+        + f.tobytes()
+    )
 
 
 def unpack_force(data: bytes) -> dict:
@@ -69,7 +79,14 @@ def unpack_force(data: bytes) -> dict:
         raise ValueError("not an irrt FORCE packet")
     iteration, nodes = FORCE_TAIL.unpack_from(data, HEADER.size)
     force = np.frombuffer(data, dtype="<f8", count=count, offset=HEADER.size + FORCE_TAIL.size)
-    return {"seq": seq, "t": t, "flags": flags, "iteration": iteration, "nodes": nodes, "force": force.copy()}
+    return {
+        "seq": seq,
+        "t": t,
+        "flags": flags,
+        "iteration": iteration,
+        "nodes": nodes,
+        "force": force.copy(),
+    }
 
 
 class MalformedPacket(InputError):
@@ -80,10 +97,14 @@ class MalformedPacket(InputError):
         self.reason = reason
 
 
-def unpack_pose(data: bytes, state_len: int, dimension: int) -> tuple[int, float, np.ndarray, np.ndarray | None]:
+def unpack_pose(
+    data: bytes, state_len: int, dimension: int
+) -> tuple[int, float, np.ndarray, np.ndarray | None]:
     """(seq, t, q, fu or None) of a POSE packet, or MalformedPacket."""
     if len(data) < HEADER.size:
-        raise MalformedPacket("short", f"{len(data)} bytes, shorter than the {HEADER.size}-byte header")
+        raise MalformedPacket(
+            "short", f"{len(data)} bytes, shorter than the {HEADER.size}-byte header"
+        )
     magic, version, kind, flags, count, seq, t = HEADER.unpack_from(data)
     if magic != MAGIC:
         raise MalformedPacket("magic", f"magic {magic!r}, expected {MAGIC!r}")
@@ -101,7 +122,9 @@ def unpack_pose(data: bytes, state_len: int, dimension: int) -> tuple[int, float
     if not np.all(np.isfinite(values)) or not np.isfinite(t):
         raise MalformedPacket("nan", "NaN or infinity in the packet")
     q = values[:state_len].astype(np.float64)
-    if state_len == 7 and math.hypot(*q[3:]) < 1e-9:  # hypot: a huge quaternion's squares would overflow
+    if (
+        state_len == 7 and math.hypot(*q[3:]) < 1e-9
+    ):  # hypot: a huge quaternion's squares would overflow
         raise MalformedPacket("quaternion", "a zero quaternion")
     fu = values[state_len:].astype(np.float64) if has_fu else None
     return seq, float(t), q, fu
@@ -115,7 +138,9 @@ class UdpDevice(Device):
 
     def __init__(self, state_len: int, dimension: int, *, host: str = "127.0.0.1", port: int = 5005, gain: float = 1.0, quiet_s: float = 0.25, lost_s: float = 1.0,
                  allow_remote: bool = False) -> None:  # fmt: skip
-        check_host(host, allow_remote, "--udp-host")  # another machine's driver only when asked for (irrt.listen)
+        check_host(
+            host, allow_remote, "--udp-host"
+        )  # another machine's driver only when asked for (irrt.listen)
         self.state_len, self.dimension = state_len, dimension
         self.gain = float(gain)
         self.quiet_s = quiet_s
@@ -134,20 +159,30 @@ class UdpDevice(Device):
         except OSError as e:
             self.sock.close()
             why = "the port is in use" if e.errno == errno.EADDRINUSE else e.strerror or str(e)
-            raise InputError(f"cannot listen on UDP {host}:{port}: {why} (choose another with --udp-port)", field="--udp-port") from None
+            raise InputError(
+                f"cannot listen on UDP {host}:{port}: {why} (choose another with --udp-port)",
+                field="--udp-port",
+            ) from None
         self.sock.settimeout(0.05)
         self.address = self.sock.getsockname()
 
     def start(self, link: UserLink) -> None:
         if self._thread is None:
-            self._thread = threading.Thread(target=self._run, args=(link,), name="irrt-device-udp", daemon=True)
+            self._thread = threading.Thread(
+                target=self._run, args=(link,), name="irrt-device-udp", daemon=True
+            )
             self._thread.start()
 
     def _drop(self, e: MalformedPacket, peer: tuple[str, int]) -> None:
         self.dropped[e.reason] += 1
-        if e.reason not in self._reported:  # one clear message per kind of defect, then only the counter
+        if (
+            e.reason not in self._reported
+        ):  # one clear message per kind of defect, then only the counter
             self._reported.add(e.reason)
-            print(f"irrt: udp: dropped a malformed packet from {peer[0]}:{peer[1]}: {e} (further ones are counted)", file=sys.stderr)
+            print(
+                f"irrt: udp: dropped a malformed packet from {peer[0]}:{peer[1]}: {e} (further ones are counted)",
+                file=sys.stderr,
+            )
 
     def _run(self, link: UserLink) -> None:
         last_valid = time.monotonic()
@@ -161,7 +196,9 @@ class UdpDevice(Device):
                     held = True  # the driver went quiet: the user stays, and stops pushing
                     link.submit(link.latest.q, np.zeros(self.dimension), now=now)
                 if held and self.peer is not None and now - last_valid > self.lost_s:
-                    self.presence.lost(f"no pose from the driver at {self.peer[0]}:{self.peer[1]} for {self.lost_s:g} s")
+                    self.presence.lost(
+                        f"no pose from the driver at {self.peer[0]}:{self.peer[1]} for {self.lost_s:g} s"
+                    )
                 continue
             except OSError:
                 if self._stop.is_set():
@@ -179,7 +216,9 @@ class UdpDevice(Device):
             except OSError:
                 pass  # the driver's socket is gone; it will send again or not
 
-    def handle(self, data: bytes, peer: tuple[str, int], link: UserLink, *, now: float | None = None) -> bytes | None:
+    def handle(
+        self, data: bytes, peer: tuple[str, int], link: UserLink, *, now: float | None = None
+    ) -> bytes | None:
         """One datagram: the FORCE reply to a valid POSE, or None when it is dropped (and counted).
 
         Never raises for what a packet holds: a malformed one, or one the
@@ -197,8 +236,19 @@ class UdpDevice(Device):
         self.received += 1
         self.peer = peer
         s = link.latest
-        flags = (FLAG_FAILED if link.failure else 0) | (FLAG_SOLVED if s and s.solved else 0) | (FLAG_PAUSED if s and s.paused else 0)
-        return pack_force(self.gain * fa, seq=seq, t=t, iteration=s.iteration if s else 0, nodes=s.nodes if s else 0, flags=flags)
+        flags = (
+            (FLAG_FAILED if link.failure else 0)
+            | (FLAG_SOLVED if s and s.solved else 0)
+            | (FLAG_PAUSED if s and s.paused else 0)
+        )
+        return pack_force(
+            self.gain * fa,
+            seq=seq,
+            t=t,
+            iteration=s.iteration if s else 0,
+            nodes=s.nodes if s else 0,
+            flags=flags,
+        )
 
     def stop(self) -> None:
         self._stop.set()
@@ -211,5 +261,8 @@ class UdpDevice(Device):
         drops = sum(self.dropped.values())
         detail = ", ".join(f"{k} {v}" for k, v in sorted(self.dropped.items()))
         peer = f" from {self.peer[0]}:{self.peer[1]}" if self.peer else " (waiting for a driver)"
-        line = f"udp {self.address[0]}:{self.address[1]}{peer} · {self.received} poses · {drops} dropped" + (f" ({detail})" if drops else "")
+        line = (
+            f"udp {self.address[0]}:{self.address[1]}{peer} · {self.received} poses · {drops} dropped"
+            + (f" ({detail})" if drops else "")
+        )
         return line + self.presence.describe()

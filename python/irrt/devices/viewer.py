@@ -26,7 +26,9 @@ class ViewerDevice(TickerDevice):
     name = "viewer"
     gives_force = False
 
-    def __init__(self, metric: Metric, start: np.ndarray, *, rate_hz: float = 60.0, step: float = 0.5) -> None:
+    def __init__(
+        self, metric: Metric, start: np.ndarray, *, rate_hz: float = 60.0, step: float = 0.5
+    ) -> None:
         super().__init__(rate_hz)
         self.metric = metric
         self._lock = threading.Lock()

@@ -21,4 +21,15 @@ from irrt.experiments.stats import Cell, aggregate
 from irrt.experiments.store import Store
 from irrt.experiments.sweep import SweepReport, prepare, run_sweep
 
-__all__ = ["Cell", "Grid", "LocalPool", "RunSpec", "Store", "SweepReport", "aggregate", "derive_seed", "prepare", "run_sweep"]
+__all__ = [
+    "Cell",
+    "Grid",
+    "LocalPool",
+    "RunSpec",
+    "Store",
+    "SweepReport",
+    "aggregate",
+    "derive_seed",
+    "prepare",
+    "run_sweep",
+]

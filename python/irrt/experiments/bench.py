@@ -45,7 +45,9 @@ class PlannerSpec:
 
     @property
     def label(self) -> str:
-        return self.kind + (":" + ",".join(f"{k}={v}" for k, v in self.options) if self.options else "")
+        return self.kind + (
+            ":" + ",".join(f"{k}={v}" for k, v in self.options) if self.options else ""
+        )
 
     @property
     def ompl_name(self) -> str:
@@ -61,24 +63,37 @@ def _parse_option(kind: str, item: str) -> tuple[str, Any]:
         raise InputError(f"bad planner option {item!r} (expected KEY=VALUE)", field="--planners")
     allowed = OPTIONS[kind]
     if key not in allowed:
-        raise InputError(f"unknown option {key!r} for {kind} (known: {', '.join(allowed)})", field="--planners")
+        raise InputError(
+            f"unknown option {key!r} for {kind} (known: {', '.join(allowed)})", field="--planners"
+        )
     try:
         parsed = allowed[key](value)
     except ValueError:
-        raise InputError(f"{kind} option {key}: not a number: {value!r}", field="--planners") from None
+        raise InputError(
+            f"{kind} option {key}: not a number: {value!r}", field="--planners"
+        ) from None
     if isinstance(parsed, float) and (not math.isfinite(parsed) or parsed < 0):
-        raise InputError(f"{kind} option {key}: must be a finite non-negative number, got {value}", field="--planners")
+        raise InputError(
+            f"{kind} option {key}: must be a finite non-negative number, got {value}",
+            field="--planners",
+        )
     if key == "sampler":
         from irrt.interactive import SAMPLERS
 
         if parsed not in SAMPLERS:
-            raise InputError(f"unknown sampler {parsed!r} (known: {', '.join(SAMPLERS)})", field="--planners")
+            raise InputError(
+                f"unknown sampler {parsed!r} (known: {', '.join(SAMPLERS)})", field="--planners"
+            )
     return key, parsed
 
 
 def parse_planners(texts: list[str] | str) -> list[PlannerSpec]:
     """``"rrt,irrt:sampler=mag,sigma=0.5"`` → two specs (see the module docstring)."""
-    items = [t.strip() for text in ([texts] if isinstance(texts, str) else texts) for t in text.split(",")]
+    items = [
+        t.strip()
+        for text in ([texts] if isinstance(texts, str) else texts)
+        for t in text.split(",")
+    ]
     items = [t for t in items if t]
     if not items:
         raise InputError("no planner given", field="--planners")
@@ -92,7 +107,9 @@ def parse_planners(texts: list[str] | str) -> list[PlannerSpec]:
         kind, _, first = item.partition(":")
         kind = kind.strip().lower()
         if kind not in BASE_PLANNERS:
-            raise InputError(f"unknown planner {kind!r} (known: {', '.join(BASE_PLANNERS)})", field="--planners")
+            raise InputError(
+                f"unknown planner {kind!r} (known: {', '.join(BASE_PLANNERS)})", field="--planners"
+            )
         specs.append((kind, [_parse_option(kind, first)] if first.strip() else []))
     out = []
     for kind, options in specs:
@@ -119,7 +136,9 @@ class BenchTask:
     user_speed: float | None = None
 
 
-def user_of(planner: PlannerSpec, default_path: str | None, default_speed: float | None) -> tuple[str | None, float | None]:
+def user_of(
+    planner: PlannerSpec, default_path: str | None, default_speed: float | None
+) -> tuple[str | None, float | None]:
     """The user path and speed an I-RRT spec runs with (its own options first); none for RRT."""
     if planner.kind != "irrt":
         return None, None
@@ -129,7 +148,10 @@ def user_of(planner: PlannerSpec, default_path: str | None, default_speed: float
     if path is None:
         return None, None
     if speed is None or speed <= 0:
-        raise InputError(f"{planner.label}: a user path needs a positive speed (speed= or --user-speed)", field="--user-speed")
+        raise InputError(
+            f"{planner.label}: a user path needs a positive speed (speed= or --user-speed)",
+            field="--user-speed",
+        )
     return path, float(speed)
 
 
@@ -141,12 +163,19 @@ def build(problem: Any, task: BenchTask) -> tuple[Any, Any, dict[str, Any]]:
 
     o = task.planner.opts
     kwargs: dict[str, Any] = {k: o[k] for k in ("range", "goal_bias") if k in o}
-    kwargs["stop"] = interrupt.STOP  # Ctrl-C stops an in-process run at once (its row is then dropped)
+    kwargs["stop"] = (
+        interrupt.STOP
+    )  # Ctrl-C stops an in-process run at once (its row is then dropped)
     if task.planner.kind != "irrt":
         return task.planner.kind, None, kwargs
     config = IRRT(
-        sampler=o.get("sampler", "irrt"), sigma=o.get("sigma"), alpha=o.get("alpha", 0.5), p=o.get("p", 10),
-        sigma_rotation=o.get("sigma_rotation"), k=o.get("k", 1), collision_cost=o.get("collision_cost", 1.0),
+        sampler=o.get("sampler", "irrt"),
+        sigma=o.get("sigma"),
+        alpha=o.get("alpha", 0.5),
+        p=o.get("p", 10),
+        sigma_rotation=o.get("sigma_rotation"),
+        k=o.get("k", 1),
+        collision_cost=o.get("collision_cost", 1.0),
         adaptive=bool(o.get("adaptive", 0)),
     )
     user = None
@@ -176,7 +205,9 @@ def progress_line(done: int, total: int, task: BenchTask, props: dict[str, Any])
     return f"[{done}/{total}] {task.problem} {task.planner.label} run {task.run}: {verdict} in {props['time REAL']:.4g} s"
 
 
-def common_properties(problem: Any, planner: PlannerSpec, user_path: str | None, user_speed: float | None) -> dict[str, str]:
+def common_properties(
+    problem: Any, planner: PlannerSpec, user_path: str | None, user_speed: float | None
+) -> dict[str, str]:
     """The block's ``name = value`` lines: the settings the planner actually ran with."""
     from irrt.planning import _option
 

@@ -24,11 +24,21 @@ COLOURS = {
     "irrt": "black",
     "uniform": "tab:gray",
 }
-LABELS = {"mag": "MAG", "path": "PATH", "mag+cs": "MAG+CS", "path+cs": "PATH+CS", "irrt": "I-RRT", "uniform": "uniform"}
+LABELS = {
+    "mag": "MAG",
+    "path": "PATH",
+    "mag+cs": "MAG+CS",
+    "path+cs": "PATH+CS",
+    "irrt": "I-RRT",
+    "uniform": "uniform",
+}
 
 
 #: What a figure can plot: (Cell attribute prefix, y label).
-METRICS = {"time": ("computing time (s)", "time"), "iterations": ("planner iterations", "iterations")}
+METRICS = {
+    "time": ("computing time (s)", "time"),
+    "iterations": ("planner iterations", "iterations"),
+}
 
 
 def plot_fig9(
@@ -64,7 +74,9 @@ def plot_fig9(
     speeds = sorted(speeds)
     ncols = 1 if len(sigmas) == 1 else 2
     nrows = math.ceil(len(sigmas) / ncols)
-    fig, axes = plt.subplots(nrows, ncols, figsize=(5.5 * ncols, 4.0 * nrows), squeeze=False, sharex=True, sharey=True)
+    fig, axes = plt.subplots(
+        nrows, ncols, figsize=(5.5 * ncols, 4.0 * nrows), squeeze=False, sharex=True, sharey=True
+    )
     for index, sigma in enumerate(sigmas):
         ax = axes[index // ncols][index % ncols]
         for sampler in samplers:
@@ -77,7 +89,9 @@ def plot_fig9(
             ax.fill_between(x, q1, q3, color=colour, alpha=0.15, lw=0)
             median = [stat(c, "median") for _, c in pts]
             ax.plot(x, median, "o-", color=colour, lw=1.8, ms=4, label=LABELS.get(sampler, sampler))
-            ax.plot(x, [stat(c, "mean") for _, c in pts], "x--", color=colour, lw=1.0, ms=5, alpha=0.8)
+            ax.plot(
+                x, [stat(c, "mean") for _, c in pts], "x--", color=colour, lw=1.0, ms=5, alpha=0.8
+            )
         if limit:
             ax.axhline(limit, color="0.3", ls=":", lw=1.2)
             what = " time limit" if metric == "time" else " iteration budget"
@@ -95,9 +109,14 @@ def plot_fig9(
     handles, labels = axes[0][0].get_legend_handles_labels()
     from matplotlib.lines import Line2D
 
-    handles += [Line2D([], [], color="0.3", ls="-", marker="o", ms=4), Line2D([], [], color="0.3", ls="--", marker="x")]
+    handles += [
+        Line2D([], [], color="0.3", ls="-", marker="o", ms=4),
+        Line2D([], [], color="0.3", ls="--", marker="x"),
+    ]
     labels += ["median (band: quartiles)", "mean"]
-    fig.legend(handles, labels, loc="lower center", ncol=min(len(labels), 7), fontsize=8, frameon=False)
+    fig.legend(
+        handles, labels, loc="lower center", ncol=min(len(labels), 7), fontsize=8, frameon=False
+    )
     if title:
         fig.suptitle(title, fontsize=11)
     fig.tight_layout(rect=(0, 0.06, 1, 0.96 if title else 1))

@@ -70,7 +70,9 @@ def run_key(sampler: str, sigma: float, speed: float, run: int) -> str:
     return f"{sampler}|{float(sigma)!r}|{float(speed)!r}|{int(run)}"
 
 
-def derive_seed(base_seed: int, scene: str, sampler: str, sigma: float, speed: float, run: int) -> int:
+def derive_seed(
+    base_seed: int, scene: str, sampler: str, sigma: float, speed: float, run: int
+) -> int:
     """A stable 63-bit seed from the grid point and the run index (SHA-256, not Python's salted hash)."""
     text = f"{int(base_seed)}|{scene}|{run_key(sampler, sigma, speed, run)}"
     return int.from_bytes(hashlib.sha256(text.encode()).digest()[:8], "little") & (2**63 - 1)
@@ -102,14 +104,20 @@ class Grid:
         """Rejects an empty or malformed grid with one clear message."""
         from irrt.interactive import SAMPLERS
 
-        for name, axis in (("--samplers", self.samplers), ("--sigmas", self.sigmas), ("--speeds", self.speeds)):
+        for name, axis in (
+            ("--samplers", self.samplers),
+            ("--sigmas", self.sigmas),
+            ("--speeds", self.speeds),
+        ):
             if len(axis) == 0:
                 raise InputError("empty grid: no values given", field=name)
             if len(set(axis)) != len(axis):
                 raise InputError(f"repeated value in {list(axis)}", field=name)
         unknown = [s for s in self.samplers if s not in SAMPLERS]
         if unknown:
-            raise InputError(f"unknown sampler {unknown[0]!r} (known: {', '.join(SAMPLERS)})", field="--samplers")
+            raise InputError(
+                f"unknown sampler {unknown[0]!r} (known: {', '.join(SAMPLERS)})", field="--samplers"
+            )
         for name, axis in (("--sigmas", self.sigmas), ("--speeds", self.speeds)):
             for v in axis:
                 if not (isinstance(v, float) and math.isfinite(v) and v > 0):
@@ -179,7 +187,9 @@ class Grid:
 def differences(stored: dict[str, Any], wanted: dict[str, Any]) -> list[str]:
     """Human-readable ``field: stored ≠ wanted`` for every field that differs."""
     keys = sorted(set(stored) | set(wanted))
-    return [f"{k} {stored.get(k)!r} ≠ {wanted.get(k)!r}" for k in keys if stored.get(k) != wanted.get(k)]
+    return [
+        f"{k} {stored.get(k)!r} ≠ {wanted.get(k)!r}" for k in keys if stored.get(k) != wanted.get(k)
+    ]
 
 
 def scene_fingerprint(problem: Any, user_path: Any) -> str:

@@ -163,7 +163,9 @@ def write_log(path: str | os.PathLike[str], exp: Experiment) -> Path:
     return path
 
 
-def run_properties(result: Any, *, correct: bool | None, user_speed: float | None = None) -> dict[str, Any]:
+def run_properties(
+    result: Any, *, correct: bool | None, user_speed: float | None = None
+) -> dict[str, Any]:
     """OMPL's per-run properties for an :class:`irrt.Result` (the ones irrt can measure honestly).
 
     OMPL's ``memory REAL`` is not written: irrt does not measure a run's

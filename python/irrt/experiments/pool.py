@@ -62,7 +62,9 @@ class LocalPool:
     def describe(self) -> str:
         return f"{self.workers} local worker{'s' if self.workers != 1 else ''}"
 
-    def run(self, fn: Callable[[T], Any], items: Sequence[T]) -> Generator[tuple[T, Any], None, None]:
+    def run(
+        self, fn: Callable[[T], Any], items: Sequence[T]
+    ) -> Generator[tuple[T, Any], None, None]:
         if not items:
             return
         if self.workers == 1 or len(items) == 1:

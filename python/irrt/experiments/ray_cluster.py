@@ -34,7 +34,10 @@ def _host_port(address: str) -> tuple[str, int] | None:
         return None
     url = urlparse(address if "://" in address else f"gcs://{address}")
     if not url.hostname:
-        raise InputError(f"not a Ray address: {address!r} (expected HOST:PORT, ray://HOST:PORT or auto)", field="--ray")
+        raise InputError(
+            f"not a Ray address: {address!r} (expected HOST:PORT, ray://HOST:PORT or auto)",
+            field="--ray",
+        )
     try:
         port = url.port
     except ValueError:
@@ -50,7 +53,9 @@ def _probe(address: str, timeout: float = 5.0) -> None:
         with socket.create_connection(target, timeout=timeout):
             pass
     except OSError as e:
-        raise InputError(f"unreachable Ray address {address!r}: {e.strerror or e}", field="--ray") from None
+        raise InputError(
+            f"unreachable Ray address {address!r}: {e.strerror or e}", field="--ray"
+        ) from None
 
 
 class RayExecutor:
@@ -66,7 +71,9 @@ class RayExecutor:
         try:
             import ray
         except ImportError:
-            raise InputError("Ray is not installed (pip install 'irrt[ray]')", field="--ray") from None
+            raise InputError(
+                "Ray is not installed (pip install 'irrt[ray]')", field="--ray"
+            ) from None
         self._ray = ray
         self._owned = False
         if ray.is_initialized():
@@ -78,19 +85,25 @@ class RayExecutor:
             ray.init(address=address, log_to_driver=False, configure_logging=False)
         except Exception as e:  # noqa: BLE001 - ConnectionError, RuntimeError, ...: one line, whatever Ray raised
             first = str(e).strip().splitlines()[0] if str(e).strip() else type(e).__name__
-            raise InputError(f"cannot connect to Ray at {address!r}: {first}", field="--ray") from None
+            raise InputError(
+                f"cannot connect to Ray at {address!r}: {first}", field="--ray"
+            ) from None
         self._owned = True
 
     def describe(self) -> str:
         cpus = self._ray.cluster_resources().get("CPU", 0)
         return f"Ray cluster ({int(cpus)} CPUs)"
 
-    def run(self, fn: Callable[[T], Any], items: Sequence[T]) -> Generator[tuple[T, Any], None, None]:
+    def run(
+        self, fn: Callable[[T], Any], items: Sequence[T]
+    ) -> Generator[tuple[T, Any], None, None]:
         ray = self._ray
         remote = ray.remote(num_cpus=1, max_retries=3)(_indexed)
         pending = [remote.remote((fn, i, item)) for i, item in enumerate(items)]
         try:
-            while pending and not interrupt.requested():  # Ctrl-C: the tasks in flight are cancelled below
+            while (
+                pending and not interrupt.requested()
+            ):  # Ctrl-C: the tasks in flight are cancelled below
                 ready, pending = ray.wait(pending, num_returns=1, timeout=0.2)
                 for ref in ready:
                     index, result = ray.get(ref)

@@ -52,7 +52,9 @@ def aggregate(rows: Iterable[dict[str, Any]]) -> list[Cell]:
     for (sampler, sigma, speed), rs in groups.items():
         t = np.array([r["time_s"] for r in rs], dtype=float)
         it = np.array([r["iterations"] for r in rs], dtype=float)
-        ext = np.array([[r["ext_collision"], r["ext_obstacle"], r["ext_reached"]] for r in rs], dtype=float).sum(axis=0)
+        ext = np.array(
+            [[r["ext_collision"], r["ext_obstacle"], r["ext_reached"]] for r in rs], dtype=float
+        ).sum(axis=0)
         q1, med, q3 = np.percentile(t, [25, 50, 75])
         iq1, imed, iq3 = np.percentile(it, [25, 50, 75])
         cells.append(

@@ -169,7 +169,8 @@ class Store:
         row["solved"] = int(bool(row["solved"]))
         values = tuple(row.get(n) for n in NAMES)
         cur = self.con.execute(
-            f"INSERT OR IGNORE INTO runs ({', '.join(NAMES)}) VALUES ({', '.join('?' * len(NAMES))})", values
+            f"INSERT OR IGNORE INTO runs ({', '.join(NAMES)}) VALUES ({', '.join('?' * len(NAMES))})",
+            values,
         )
         if cur.rowcount != 1:
             return False
@@ -177,7 +178,9 @@ class Store:
         return True
 
     def rows(self) -> list[dict[str, Any]]:
-        cur = self.con.execute(f"SELECT {', '.join(NAMES)} FROM runs ORDER BY sigma, sampler, speed, run")
+        cur = self.con.execute(
+            f"SELECT {', '.join(NAMES)} FROM runs ORDER BY sigma, sampler, speed, run"
+        )
         return [dict(zip(NAMES, r)) for r in cur]
 
     def count(self) -> int:

@@ -30,7 +30,10 @@ def compact_table(cells: Sequence[Cell], grid: Grid) -> list[str]:
     table = by_point(cells)
     lines: list[str] = []
     for sigma in sorted(grid.sigmas):
-        lines += [f"**σ = {sigma:g}**: mean / median computing time (s); `*` = some runs hit the time limit", ""]
+        lines += [
+            f"**σ = {sigma:g}**: mean / median computing time (s); `*` = some runs hit the time limit",
+            "",
+        ]
         speeds = sorted(grid.speeds)
         lines.append("| sampler | " + " | ".join(f"speed {_speed(v)}" for v in speeds) + " |")
         lines.append("|---|" + "---|" * len(speeds))
@@ -38,7 +41,11 @@ def compact_table(cells: Sequence[Cell], grid: Grid) -> list[str]:
             row = []
             for v in speeds:
                 c = table.get((sampler, sigma, v))
-                row.append("–" if c is None else f"{_t(c.mean_time)} / {_t(c.median_time)}{' *' if c.hit_limit else ''}")
+                row.append(
+                    "–"
+                    if c is None
+                    else f"{_t(c.mean_time)} / {_t(c.median_time)}{' *' if c.hit_limit else ''}"
+                )
             lines.append(f"| {LABELS.get(sampler, sampler)} | " + " | ".join(row) + " |")
         lines.append("")
     return lines
@@ -59,7 +66,12 @@ def full_table(cells: Sequence[Cell]) -> list[str]:
 
 
 def write_summary(
-    path: str | Path, grid: Grid, cells: Sequence[Cell], *, done: int, sessions: Sequence[dict[str, Any]]
+    path: str | Path,
+    grid: Grid,
+    cells: Sequence[Cell],
+    *,
+    done: int,
+    sessions: Sequence[dict[str, Any]],
 ) -> Path:
     """Writes the Markdown summary; ``sessions`` are the sweep's (possibly resumed) executions."""
     wall = sum(s.get("wall_s", 0.0) for s in sessions)
@@ -75,7 +87,8 @@ def write_summary(
         f"- time limit {grid.time_limit:g} s"
         + (f", iteration budget {grid.max_iterations}" if grid.max_iterations else "")
         + f"; α = {grid.alpha:g}, p = {grid.p}; base seed {grid.seed}; scene fingerprint `{grid.scene_hash}`",
-        f"- rows: {done} of {grid.size}" + ("" if done == grid.size else " (incomplete: resume with the same command)"),
+        f"- rows: {done} of {grid.size}"
+        + ("" if done == grid.size else " (incomplete: resume with the same command)"),
     ]
     if sessions:
         rate = 60.0 * runs_run / wall if wall > 0 else float("nan")
@@ -84,7 +97,11 @@ def write_summary(
             f"- computed in {len(sessions)} session(s), {wall:.0f} s wall for {runs_run} runs "
             f"({rate:.1f} runs/min; {'; '.join(hosts)})"
         )
-    lines += ["", "Computing time is the planner's wall time; a run stopped by the limit counts with the time it used.", ""]
+    lines += [
+        "",
+        "Computing time is the planner's wall time; a run stopped by the limit counts with the time it used.",
+        "",
+    ]
     lines += compact_table(cells, grid)
     lines += ["## All points", ""] + full_table(cells) + [""]
     path = Path(path)

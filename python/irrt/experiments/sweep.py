@@ -35,7 +35,9 @@ SUMMARY_NAME = "summary.md"
 class Executor(Protocol):
     name: str
 
-    def run(self, fn: Callable[[Any], Any], items: list[Any]) -> Generator[tuple[Any, Any], None, None]: ...
+    def run(
+        self, fn: Callable[[Any], Any], items: list[Any]
+    ) -> Generator[tuple[Any, Any], None, None]: ...
 
     def describe(self) -> str: ...
 

@@ -38,7 +38,9 @@ def as_polygon(points: object) -> np.ndarray:
     if not np.all(np.isfinite(p)):
         raise ValueError("polygon has NaN or infinite coordinates")
     if np.abs(p).max() > MAX_COORDINATE:  # also keeps the area test below from overflowing
-        raise ValueError(f"polygon has coordinates beyond ±{MAX_COORDINATE:g} (the collision checker's range)")
+        raise ValueError(
+            f"polygon has coordinates beyond ±{MAX_COORDINATE:g} (the collision checker's range)"
+        )
     if len(np.unique(p, axis=0)) != len(p):
         raise ValueError("polygon repeats a vertex")
     scale = float(np.ptp(p, axis=0).max()) ** 2
@@ -76,11 +78,17 @@ def _segments_touch(a: np.ndarray, b: np.ndarray, c: np.ndarray, d: np.ndarray, 
     """Closed segments ab and cd intersect (collinear overlaps included)."""
     d1, d2 = _cross(c, d, a), _cross(c, d, b)
     d3, d4 = _cross(a, b, c), _cross(a, b, d)
-    if ((d1 > eps and d2 < -eps) or (d1 < -eps and d2 > eps)) and ((d3 > eps and d4 < -eps) or (d3 < -eps and d4 > eps)):
+    if ((d1 > eps and d2 < -eps) or (d1 < -eps and d2 > eps)) and (
+        (d3 > eps and d4 < -eps) or (d3 < -eps and d4 > eps)
+    ):
         return True
 
     def on(p: np.ndarray, q: np.ndarray, r: np.ndarray, cr: float) -> bool:  # r on segment pq
-        return abs(cr) <= eps and min(p[0], q[0]) <= r[0] <= max(p[0], q[0]) and min(p[1], q[1]) <= r[1] <= max(p[1], q[1])
+        return (
+            abs(cr) <= eps
+            and min(p[0], q[0]) <= r[0] <= max(p[0], q[0])
+            and min(p[1], q[1]) <= r[1] <= max(p[1], q[1])
+        )
 
     return on(c, d, a, d1) or on(c, d, b, d2) or on(a, b, c, d3) or on(a, b, d, d4)
 
@@ -110,7 +118,9 @@ def triangulate(points: object) -> np.ndarray:
     n = len(p)
     order = list(range(n)) if signed_area(p) > 0 else list(range(n - 1, -1, -1))
     if _is_convex(p):  # every corner is an ear: a fan (cylinders' polygons take this path)
-        return np.array([(order[0], order[i], order[i + 1]) for i in range(1, n - 1)], dtype=np.int64)
+        return np.array(
+            [(order[0], order[i], order[i + 1]) for i in range(1, n - 1)], dtype=np.int64
+        )
     eps = _REL_EPS * float(np.ptp(p, axis=0).max()) ** 2
     triangles: list[tuple[int, int, int]] = []
     guard = 0

@@ -13,12 +13,18 @@ TriangleMesh = tuple[np.ndarray, np.ndarray]
 # Corner order: bit 0 = x, bit 1 = y, bit 2 = z (0 = low, 1 = high).
 _BOX_TRIANGLES = np.array(
     [
-        [0, 2, 1], [1, 2, 3],  # z low
-        [4, 5, 6], [5, 7, 6],  # z high
-        [0, 1, 4], [1, 5, 4],  # y low
-        [2, 6, 3], [3, 6, 7],  # y high
-        [0, 4, 2], [2, 4, 6],  # x low
-        [1, 3, 5], [3, 7, 5],  # x high
+        [0, 2, 1],
+        [1, 2, 3],  # z low
+        [4, 5, 6],
+        [5, 7, 6],  # z high
+        [0, 1, 4],
+        [1, 5, 4],  # y low
+        [2, 6, 3],
+        [3, 6, 7],  # y high
+        [0, 4, 2],
+        [2, 4, 6],  # x low
+        [1, 3, 5],
+        [3, 7, 5],  # x high
     ],
     dtype=np.int64,
 )
@@ -30,7 +36,12 @@ def box(low: tuple[float, float, float], high: tuple[float, float, float]) -> Tr
     hi = np.asarray(high, dtype=np.float64)
     if lo.shape != (3,) or hi.shape != (3,) or np.any(hi <= lo):
         raise ValueError(f"box needs low < high on every axis, got {low} .. {high}")
-    corners = np.array([[hi[0] if i & 1 else lo[0], hi[1] if i & 2 else lo[1], hi[2] if i & 4 else lo[2]] for i in range(8)])
+    corners = np.array(
+        [
+            [hi[0] if i & 1 else lo[0], hi[1] if i & 2 else lo[1], hi[2] if i & 4 else lo[2]]
+            for i in range(8)
+        ]
+    )
     return corners, _BOX_TRIANGLES.copy()
 
 

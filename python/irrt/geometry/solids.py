@@ -53,7 +53,9 @@ def cylinder(radius: float, length: float, segments: int = 32) -> TriangleMesh:
     return elliptic_cylinder(radius, radius, length, segments)
 
 
-def elliptic_cylinder(radius_x: float, radius_y: float, length: float, segments: int = 32) -> TriangleMesh:
+def elliptic_cylinder(
+    radius_x: float, radius_y: float, length: float, segments: int = 32
+) -> TriangleMesh:
     """An oval cylinder along z, centred on the origin (semi-axes along x and y)."""
     if not (length > 0 and math.isfinite(length)):
         raise ValueError(f"length must be positive, got {length}")

@@ -94,7 +94,8 @@ def _move_mesh(mesh: AiMesh, t: np.ndarray) -> None:
     if det4(t) < 0:
         starts = np.concatenate([[0], np.cumsum(mesh.face_sizes)[:-1]])
         mesh.face_index = np.concatenate(
-            [mesh.face_index[s : s + n][::-1] for s, n in zip(starts, mesh.face_sizes)] or [mesh.face_index]
+            [mesh.face_index[s : s + n][::-1] for s, n in zip(starts, mesh.face_sizes)]
+            or [mesh.face_index]
         )
     it = normal_matrix(t)
     mesh.positions = transform_points(t, mesh.positions)
@@ -103,7 +104,10 @@ def _move_mesh(mesh: AiMesh, t: np.ndarray) -> None:
     if mesh.normals is not None:
         mesh.normals = transform_points(lin, mesh.normals)
     if mesh.tangents is not None and mesh.bitangents is not None:
-        mesh.tangents, mesh.bitangents = transform_points(lin, mesh.tangents), transform_points(lin, mesh.bitangents)
+        mesh.tangents, mesh.bitangents = (
+            transform_points(lin, mesh.tangents),
+            transform_points(lin, mesh.bitangents),
+        )
 
 
 def sort_by_primitive_type(scene: AiScene) -> None:

@@ -34,7 +34,9 @@ def _libm(name: str, nargs: int) -> Callable[..., np.float32]:
     return lambda *args: F32(fn(*args))
 
 
-powf, cosf, sinf, acosf = (_libm(n, k) for n, k in (("powf", 2), ("cosf", 1), ("sinf", 1), ("acosf", 1)))
+powf, cosf, sinf, acosf = (
+    _libm(n, k) for n, k in (("powf", 2), ("cosf", 1), ("sinf", 1), ("acosf", 1))
+)
 
 
 # ------------------------------------------------------- float32 matrices
@@ -50,7 +52,9 @@ def mat_mul(a: np.ndarray, b: np.ndarray) -> np.ndarray:
 def transform_points(m: np.ndarray, p: np.ndarray) -> np.ndarray:
     """``m * v`` for each row of ``p`` (aiMatrix4x4 * aiVector3D, float32)."""
     x, y, z = p[:, 0], p[:, 1], p[:, 2]
-    return np.stack([m[r, 0] * x + m[r, 1] * y + m[r, 2] * z + m[r, 3] for r in range(3)], axis=1).astype(F32)
+    return np.stack(
+        [m[r, 0] * x + m[r, 1] * y + m[r, 2] * z + m[r, 3] for r in range(3)], axis=1
+    ).astype(F32)
 
 
 def det4(m: np.ndarray) -> np.float32:

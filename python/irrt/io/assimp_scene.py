@@ -26,7 +26,9 @@ class AiMesh:
     normals: np.ndarray | None = None
     tangents: np.ndarray | None = None
     bitangents: np.ndarray | None = None
-    uv: np.ndarray | None = None  #: first texture-coordinate set, the only one vertex joining compares
+    uv: np.ndarray | None = (
+        None  #: first texture-coordinate set, the only one vertex joining compares
+    )
 
 
 @dataclass

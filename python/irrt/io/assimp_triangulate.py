@@ -56,7 +56,10 @@ def _quad_start(p: np.ndarray, q: np.ndarray) -> np.ndarray:
     found = np.zeros(len(q), bool)
     for i in range(4):
         v = p[q[:, i]]
-        left, diag, right = (scale_by_inverse_length((p[q[:, (i + k) % 4]] - v).astype(F32), False) for k in (3, 2, 1))
+        left, diag, right = (
+            scale_by_inverse_length((p[q[:, (i + k) % 4]] - v).astype(F32), False)
+            for k in (3, 2, 1)
+        )
         dl, dr = ((a * diag).astype(F32) for a in (left, right))
         dl, dr = dl[:, 0] + dl[:, 1] + dl[:, 2], dr[:, 0] + dr[:, 1] + dr[:, 2]
         angle = np.array([acosf(a) + acosf(b) for a, b in zip(dl, dr)], F32)

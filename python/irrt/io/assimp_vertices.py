@@ -21,7 +21,9 @@ from irrt.io.assimp_math import cross, scale_by_inverse_length
 from irrt.io.assimp_scene import AiMesh
 
 F32 = np.float32
-_EPS2 = F32(1e-5) * F32(1e-5)  # JoinVerticesProcess: squared distance under which attributes are equal
+_EPS2 = F32(1e-5) * F32(
+    1e-5
+)  # JoinVerticesProcess: squared distance under which attributes are equal
 
 
 def gen_face_normals(mesh: AiMesh) -> None:
@@ -57,7 +59,9 @@ def join_vertices(mesh: AiMesh) -> tuple[np.ndarray, np.ndarray]:
     """
     n = len(mesh.positions)
     remap = np.arange(n)
-    if not len(mesh.face_sizes):  # assimp skips meshes without faces (e.g. a polygon it failed to cut)
+    if not len(
+        mesh.face_sizes
+    ):  # assimp skips meshes without faces (e.g. a polygon it failed to cut)
         return remap.copy(), remap
     used = np.zeros(n, bool)
     used[mesh.face_index] = True
@@ -68,7 +72,9 @@ def join_vertices(mesh: AiMesh) -> tuple[np.ndarray, np.ndarray]:
     if not len(idx):
         return idx, remap
     cols = [mesh.positions[idx] + F32(0)] + [a[idx] for a in attrs]  # + 0 makes -0.0 equal to 0.0
-    _, first, cls = np.unique(_rows(np.concatenate(cols, axis=1)), return_index=True, return_inverse=True)
+    _, first, cls = np.unique(
+        _rows(np.concatenate(cols, axis=1)), return_index=True, return_inverse=True
+    )
     order = np.argsort(first)  # classes of bit-identical vertices, by first appearance
     rank = np.empty_like(order)
     rank[order] = np.arange(len(order))
@@ -76,7 +82,9 @@ def join_vertices(mesh: AiMesh) -> tuple[np.ndarray, np.ndarray]:
     bucket = _position_hash(mesh.positions[rep]) % np.uint64(_bucket_count(n))
     srt = np.lexsort((np.arange(len(rep)), bucket))
     pairs = [np.zeros((0, 2), np.int64)]
-    for d in range(1, len(rep)):  # every pair of representatives sharing a bucket, earlier one first
+    for d in range(
+        1, len(rep)
+    ):  # every pair of representatives sharing a bucket, earlier one first
         same = np.flatnonzero(bucket[srt[:-d]] == bucket[srt[d:]])
         if not len(same):
             break
@@ -85,7 +93,9 @@ def join_vertices(mesh: AiMesh) -> tuple[np.ndarray, np.ndarray]:
     equal = np.ones(len(p), bool)
     for a in [mesh.positions] + attrs:
         diff = (a[rep[p[:, 0]]] - a[rep[p[:, 1]]]).astype(F32)
-        equal &= ~((diff[:, 0] * diff[:, 0] + diff[:, 1] * diff[:, 1] + diff[:, 2] * diff[:, 2]) > _EPS2)
+        equal &= ~(
+            (diff[:, 0] * diff[:, 0] + diff[:, 1] * diff[:, 1] + diff[:, 2] * diff[:, 2]) > _EPS2
+        )
     p = p[equal][np.lexsort((p[equal][:, 0], p[equal][:, 1]))]
     keep = np.ones(len(rep), bool)
     for i, j in p:
@@ -95,7 +105,9 @@ def join_vertices(mesh: AiMesh) -> tuple[np.ndarray, np.ndarray]:
     remap[idx] = rep[cls]
     merged = ~keep  # their vertices map to the latest kept equal vertex that precedes them
     fwd, back = merged[p[:, 1]] & keep[p[:, 0]], merged[p[:, 0]] & keep[p[:, 1]]
-    key = np.concatenate([p[fwd, 1], p[back, 0]]) * (n + 1) + np.concatenate([rep[p[fwd, 0]], rep[p[back, 1]]])
+    key = np.concatenate([p[fwd, 1], p[back, 0]]) * (n + 1) + np.concatenate(
+        [rep[p[fwd, 0]], rep[p[back, 1]]]
+    )
     key.sort()
     member = merged[cls]
     at = np.searchsorted(key, cls[member] * (n + 1) + idx[member]) - 1
@@ -136,7 +148,9 @@ def _position_hash(p: np.ndarray) -> np.ndarray:
     seed = np.zeros(len(p), np.uint64)
     with np.errstate(over="ignore"):
         for c in range(3):
-            h = (_SEED ^ (np.uint64(4) * _MUL)) ^ p[:, c].astype(F32).view(np.uint32).astype(np.uint64)
+            h = (_SEED ^ (np.uint64(4) * _MUL)) ^ p[:, c].astype(F32).view(np.uint32).astype(
+                np.uint64
+            )
             h = (h * _MUL ^ (h * _MUL >> np.uint64(47))) * _MUL
             h = np.where(p[:, c] == 0, np.uint64(0), h ^ (h >> np.uint64(47)))
             seed ^= h + np.uint64(0x9E3779B9) + (seed << np.uint64(6)) + (seed >> np.uint64(2))

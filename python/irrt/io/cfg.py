@@ -99,7 +99,9 @@ def read_cfg(path: str | os.PathLike[str]) -> CfgProblem:
     for key in ("robot", "world"):
         if not problem.get(key):
             raise InputError("missing mesh file name", file=name, field=f"problem.{key}")
-        meshes[key] = os.path.normpath(folder + "/" + problem[key])  # the tool concatenates dir + "/" + value
+        meshes[key] = os.path.normpath(
+            folder + "/" + problem[key]
+        )  # the tool concatenates dir + "/" + value
 
     def state(prefix: str) -> np.ndarray:
         if planar:
@@ -111,7 +113,9 @@ def read_cfg(path: str | os.PathLike[str]) -> CfgProblem:
     start, goal = state("start"), state("goal")
     threshold = num("threshold") if "threshold" in problem else 1e-6
     if threshold < 0:
-        raise InputError(f"must not be negative: {threshold!r}", file=name, field="problem.threshold")
+        raise InputError(
+            f"must not be negative: {threshold!r}", file=name, field="problem.threshold"
+        )
     dim = 2 if planar else 3
     if all(f"volume.{e}.{a}" in problem for a in _AXES[:dim] for e in ("min", "max")):
         low = np.array([num(f"volume.min.{a}") for a in _AXES[:dim]])
@@ -121,7 +125,9 @@ def read_cfg(path: str | os.PathLike[str]) -> CfgProblem:
                 raise InputError(f"volume.min.{a} = {lo!r} is not below volume.max.{a} = {hi!r}",
                                  file=name, field=f"problem.volume.min.{a}")  # fmt: skip
     else:  # OMPL.app's fallback: the box around the environment's vertices
-        env = _cached_mesh(meshes["world"], name, "world").assimp_vertices[:, :dim].astype(np.float64)
+        env = (
+            _cached_mesh(meshes["world"], name, "world").assimp_vertices[:, :dim].astype(np.float64)
+        )
         low, high = env.min(axis=0), env.max(axis=0)
     low = np.minimum(low, np.minimum(start[:dim], goal[:dim]))  # grown, never shrunk
     high = np.maximum(high, np.maximum(start[:dim], goal[:dim]))
@@ -149,7 +155,10 @@ def load_cfg_geometry(cfg: CfgProblem) -> CfgGeometry:
     The robot is shifted by its assimp vertex mean in float32 (``p -= centre``;
     in SE(2) only x and y of the centre); both meshes then go to float64.
     """
-    robot, env = _cached_mesh(cfg.robot_mesh_path, cfg.path, "robot"), _cached_mesh(cfg.world_mesh_path, cfg.path, "world")
+    robot, env = (
+        _cached_mesh(cfg.robot_mesh_path, cfg.path, "robot"),
+        _cached_mesh(cfg.world_mesh_path, cfg.path, "world"),
+    )
     centre = assimp_vertex_mean(robot)
     if cfg.space == "se2":
         centre[2] = np.float32(0)
@@ -199,7 +208,11 @@ def _planner_options(keys: list[tuple[str, str]]) -> dict[str, dict[str, str]]:
                 instances += 1
                 if instances > 1:
                     break
-            elif key.startswith(planner + ".") and len(key) > len(planner) + 1 and key[len(planner) + 1 :] != "name":
+            elif (
+                key.startswith(planner + ".")
+                and len(key) > len(planner) + 1
+                and key[len(planner) + 1 :] != "name"
+            ):
                 params[key[len(planner) + 1 :]] = value
         options[planner] = params
     return options
@@ -235,7 +248,9 @@ def _cached_mesh(path: str, cfg_path: str, key: str) -> Mesh:
             return load_mesh(path)  # raises the MeshError naming the file
         return _load_cached(os.path.realpath(path), st.st_mtime_ns, st.st_size, path)
     except MeshError as e:
-        raise MeshError(f"{e.message} (problem.{key} of {cfg_path})", file=e.file, field=e.field) from None
+        raise MeshError(
+            f"{e.message} (problem.{key} of {cfg_path})", file=e.file, field=e.field
+        ) from None
 
 
 @functools.lru_cache(maxsize=8)

@@ -135,7 +135,9 @@ class _Document:
             elif tag == "scene":
                 self._scene(el)
             elif tag == "library_controllers":
-                self.controllers = self.controllers or any(local_name(c) == "controller" for c in child_elements(el))
+                self.controllers = self.controllers or any(
+                    local_name(c) == "controller" for c in child_elements(el)
+                )
             elif tag in ("library_cameras", "library_lights"):
                 self.attachables |= {c.get("id", "") for c in child_elements(el)
                                      if local_name(c) in ("camera", "light")}  # fmt: skip
@@ -187,7 +189,10 @@ class _Document:
             elif tag in ("instance_node", "instance_geometry", "instance_controller", "instance_camera",
                          "instance_light"):  # fmt: skip
                 url = c.get("url", "")
-                if tag in ("instance_node", "instance_camera", "instance_light") and "url" not in c.attrib:
+                if (
+                    tag in ("instance_node", "instance_camera", "instance_light")
+                    and "url" not in c.attrib
+                ):
                     continue
                 if not url.startswith("#"):
                     if tag == "instance_node":
@@ -200,19 +205,27 @@ class _Document:
                 else:
                     mats = {}
                     for b in child_elements(c):
-                        for t in (child_elements(b) if local_name(b) == "bind_material" else []):
-                            for im in (child_elements(t) if local_name(t) == "technique_common" else []):
+                        for t in child_elements(b) if local_name(b) == "bind_material" else []:
+                            for im in (
+                                child_elements(t) if local_name(t) == "technique_common" else []
+                            ):
                                 if local_name(im) == "instance_material":
-                                    mats[im.get("symbol", "")] = im.get("target", "").removeprefix("#")
+                                    mats[im.get("symbol", "")] = im.get("target", "").removeprefix(
+                                        "#"
+                                    )
                     node.geometries.append((url[1:], mats))
 
     # ------------------------------------------------------------ scene
     def build_scene(self) -> tuple[AiScene, set[str]]:
         """ColladaLoader: the node hierarchy, one aiMesh per used submesh, root transform."""
         if self.scene is None:
-            raise ColladaFormatError("no <scene> with an <instance_visual_scene>: the file came out empty")
+            raise ColladaFormatError(
+                "no <scene> with an <instance_visual_scene>: the file came out empty"
+            )
         if self.controllers:
-            raise ColladaFormatError("skinned or morphed geometry (<library_controllers>) is not supported")
+            raise ColladaFormatError(
+                "skinned or morphed geometry (<library_controllers>) is not supported"
+            )
         meshes: list[AiMesh] = []
         index: dict[tuple[str, int, str], int] = {}
         locked, counter, active, built = set(self.locked), [0], set(), [0]
@@ -227,14 +240,18 @@ class _Document:
                 raise ColladaFormatError(f"node {n.id or n.name!r} instances itself")
             built[0] += 1
             if built[0] > MAX_NODES:
-                raise ColladaFormatError(f"the scene expands to more than {MAX_NODES} nodes (instances of instances)")
+                raise ColladaFormatError(
+                    f"the scene expands to more than {MAX_NODES} nodes (instances of instances)"
+                )
             active.add(id(n))
             name = n.id or n.sid
             if not name:
                 name, counter[0] = f"$ColladaAutoName$_{counter[0]}", counter[0] + 1
             node = AiNode(name, _node_transform(n.transforms))
             inst = [self.nodes.get(k) or find(self.scene, k) for k in n.instances]
-            node.children = [build(c) for c in n.children] + [build(c) for c in inst if c is not None]
+            node.children = [build(c) for c in n.children] + [
+                build(c) for c in inst if c is not None
+            ]
             node.meshes = self._meshes_for(n, meshes, index)
             if any(a in self.attachables for a in n.attached):
                 locked.add(name)
@@ -256,7 +273,9 @@ class _Document:
                 continue  # assimp warns and skips unknown geometry
             if geo.arrays is None:
                 geo.arrays = {k: s.array() for k, s in geo.streams.items()}
-                geo.arrays["sizes"] = np.concatenate(geo.face_sizes) if geo.face_sizes else np.zeros(0, np.int64)
+                geo.arrays["sizes"] = (
+                    np.concatenate(geo.face_sizes) if geo.face_sizes else np.zeros(0, np.int64)
+                )
             vs = fs = 0
             for sm, (mat, nf) in enumerate(geo.submeshes):
                 if nf == 0:

@@ -27,8 +27,25 @@ F32 = np.float32
 _KINDS = {"POSITION": "position", "TEXCOORD": "tex", "NORMAL": "normal", "COLOR": "color", "VERTEX": "vertex",
           "BINORMAL": "bitangent", "TEXBINORMAL": "bitangent", "TANGENT": "tangent",
           "TEXTANGENT": "tangent"}  # fmt: skip
-_PADS = {"normal": (0, 1, 0), "tangent": (1, 0, 0), "bitangent": (0, 0, 1)}  # texture coordinates pad with 0
-_SUB = {"X": 0, "R": 0, "S": 0, "U": 0, "Y": 1, "G": 1, "T": 1, "V": 1, "Z": 2, "B": 2, "P": 2, "A": 3}
+_PADS = {
+    "normal": (0, 1, 0),
+    "tangent": (1, 0, 0),
+    "bitangent": (0, 0, 1),
+}  # texture coordinates pad with 0
+_SUB = {
+    "X": 0,
+    "R": 0,
+    "S": 0,
+    "U": 0,
+    "Y": 1,
+    "G": 1,
+    "T": 1,
+    "V": 1,
+    "Z": 2,
+    "B": 2,
+    "P": 2,
+    "A": 3,
+}
 
 
 @dataclass(eq=False)
@@ -83,6 +100,7 @@ class Geometry:
     submeshes: list[tuple[str, int]] = field(default_factory=list)
     arrays: dict[str, np.ndarray] | None = None
 
+
 class GeometryReader:
     """The geometry half of assimp's ColladaParser state: float arrays, accessors and geometries by id.
 
@@ -118,7 +136,15 @@ class GeometryReader:
                         raise ColladaFormatError(f"unexpected <{local_name(c)}> in <vertices>")
                     if (inp := self._input(c)) is not None:
                         geo.per_vertex.append(inp)
-            elif tag in ("triangles", "lines", "linestrips", "polygons", "polylist", "trifans", "tristrips"):
+            elif tag in (
+                "triangles",
+                "lines",
+                "linestrips",
+                "polygons",
+                "polylist",
+                "trifans",
+                "tristrips",
+            ):
                 self._primitives(el, geo, tag)
 
     def _source(self, el: etree._Element) -> None:
@@ -129,7 +155,9 @@ class GeometryReader:
                 count = attr_int(d, "count")
                 if count < 0:
                     raise ColladaFormatError(f"negative count in <{tag}>")
-                self.data[d.get("id", "")] = parse_floats(d.text or "", count) if tag == "float_array" else None
+                self.data[d.get("id", "")] = (
+                    parse_floats(d.text or "", count) if tag == "float_array" else None
+                )
             elif tag == "technique_common":
                 acc = next((a for a in child_elements(d) if local_name(a) == "accessor"), None)
                 if acc is None:
@@ -137,11 +165,18 @@ class GeometryReader:
                 src = acc.get("source", "")
                 if not src.startswith("#"):
                     raise ColladaFormatError(f"unknown reference format {src!r} in <accessor>")
-                sub, params = [0, 0, 0, 0], [p for p in descendant_elements(acc) if local_name(p) == "param"]
+                sub, params = (
+                    [0, 0, 0, 0],
+                    [p for p in descendant_elements(acc) if local_name(p) == "param"],
+                )
                 for k, p in enumerate(params):
                     if p.get("name") in _SUB:
                         sub[_SUB[p.get("name")]] = k
-                count, offset, stride = attr_int(acc, "count"), attr_int(acc, "offset"), attr_int(acc, "stride", 1)
+                count, offset, stride = (
+                    attr_int(acc, "count"),
+                    attr_int(acc, "offset"),
+                    attr_int(acc, "stride", 1),
+                )
                 if min(count, offset, stride) < 0:
                     raise ColladaFormatError("negative count, offset or stride in <accessor>")
                 self.accessors[el.get("id", "")] = _Accessor(count, offset, stride, src[1:], sub)
@@ -178,15 +213,27 @@ class GeometryReader:
                 raise ColladaFormatError(f"unexpected <{sub}> in <{tag}>")
         geo.submeshes.append((el.get("material", ""), faces))
 
-    def _p(self, el: etree._Element, geo: Geometry, inputs: list[_Input], count: int, vcount: np.ndarray, tag: str) -> int:
+    def _p(
+        self,
+        el: etree._Element,
+        geo: Geometry,
+        inputs: list[_Input],
+        count: int,
+        vcount: np.ndarray,
+        tag: str,
+    ) -> int:
         """One <p>: per-corner attributes appended to the geometry (ColladaParser::ReadPrimitives)."""
         stride = max([1] + [i.offset + 1 for i in inputs])
         vo = next((i.offset for i in reversed(inputs) if i.kind == "vertex"), None)
-        expected = {"polylist": int(vcount.sum()), "lines": 2 * count, "triangles": 3 * count}.get(tag, 0)
+        expected = {"polylist": int(vcount.sum()), "lines": 2 * count, "triangles": 3 * count}.get(
+            tag, 0
+        )
         idx = np.maximum(parse_ints(el.text, "p"), 0) if count > 0 else np.zeros(0, np.int64)
         if expected > 0 and len(idx) != expected * stride:
             if tag != "lines":
-                raise ColladaFormatError(f"<{tag}> has {len(idx)} indices, expected {expected * stride}")
+                raise ColladaFormatError(
+                    f"<{tag}> has {len(idx)} indices, expected {expected * stride}"
+                )
             count = len(idx) // stride // 2  # assimp's work-around for SketchUp's line counts
         elif expected == 0 and len(idx) % stride:
             raise ColladaFormatError(f"<{tag}> index count is not a multiple of its inputs")
@@ -223,7 +270,9 @@ class GeometryReader:
         base = corners * stride
         if len(base) and base.max() + stride > len(idx):
             raise ColladaFormatError(f"<{tag}> has too few indices")
-        pushes = [(i, idx[base + vo]) for i in geo.per_vertex] + [(i, idx[base + i.offset]) for i in inputs]
+        pushes = [(i, idx[base + vo]) for i in geo.per_vertex] + [
+            (i, idx[base + i.offset]) for i in inputs
+        ]
         self._push(geo, pushes, len(corners))
         geo.face_sizes.append(np.asarray(sizes, np.int64))
         return n
@@ -236,7 +285,9 @@ class GeometryReader:
                 continue
             acc = inp.resolved
             if len(ids) and ids.max() >= acc.count:
-                raise ColladaFormatError(f"index {ids.max()} out of range of source {inp.accessor!r}")
+                raise ColladaFormatError(
+                    f"index {ids.max()} out of range of source {inp.accessor!r}"
+                )
             cols = (acc.offset + ids * acc.stride)[:, None] + np.array(acc.sub)[None, :]
             if cols.size and cols.max() >= len(acc.data):
                 raise ColladaFormatError(f"source {inp.accessor!r} is shorter than its accessor")

@@ -111,12 +111,19 @@ def _read(name: str, ext: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         except (OSError, ValueError) as e:  # ColladaFormatError is a ValueError
             raise MeshError(f"cannot read COLLADA mesh: {_one_line(e)}", file=name) from None
         except RecursionError:
-            raise MeshError("cannot read COLLADA mesh: nodes nested too deeply", file=name) from None
+            raise MeshError(
+                "cannot read COLLADA mesh: nodes nested too deeply", file=name
+            ) from None
         tris = np.arange(len(corners), dtype=np.int64).reshape(-1, 3)
         vertices = corners.astype(np.float64)
-    elif ext == ".stl" and (stl := _binary_stl(name)) is not None:  # exact: assimp reads these floats as is
+    elif (
+        ext == ".stl" and (stl := _binary_stl(name)) is not None
+    ):  # exact: assimp reads these floats as is
         corners, normals = stl
-        vertices, tris = corners.astype(np.float64), np.arange(len(corners), dtype=np.int64).reshape(-1, 3)
+        vertices, tris = (
+            corners.astype(np.float64),
+            np.arange(len(corners), dtype=np.int64).reshape(-1, 3),
+        )
         mesh = AiMesh(corners, np.full(len(tris), 3), np.arange(len(corners)), normals)
         verts = corners[join_vertices(mesh)[0]]
     elif ext in _TRIMESH_FORMATS:
@@ -155,7 +162,9 @@ def _binary_stl(name: str) -> tuple[np.ndarray, np.ndarray] | None:
         raise MeshError(f"cannot read STL mesh: {_one_line(e)}", file=name) from None
     if len(data) < 84 or 84 + 50 * int.from_bytes(data[80:84], "little") != len(data):
         return None  # assimp's test for binary STL; anything else is read as ASCII
-    rec = np.frombuffer(data, np.dtype([("n", "<f4", 3), ("v", "<f4", (3, 3)), ("a", "<u2")]), offset=84)
+    rec = np.frombuffer(
+        data, np.dtype([("n", "<f4", 3), ("v", "<f4", (3, 3)), ("a", "<u2")]), offset=84
+    )
     return rec["v"].reshape(-1, 3).astype(F32), np.repeat(rec["n"], 3, axis=0).astype(F32)
 
 
@@ -163,7 +172,9 @@ def _load_trimesh(name: str, kind: str) -> tuple[np.ndarray, np.ndarray]:
     """Vertices and triangles of a trimesh-readable file, scene transforms applied, unprocessed."""
     import trimesh  # noqa: PLC0415  (heavy import, only for these formats)
 
-    logging.getLogger("trimesh").addHandler(logging.NullHandler())  # its parsers log tracebacks; the MeshError says it
+    logging.getLogger("trimesh").addHandler(
+        logging.NullHandler()
+    )  # its parsers log tracebacks; the MeshError says it
     try:
         loaded = trimesh.load(name, file_type=kind, process=False)
         if isinstance(loaded, trimesh.Scene):
@@ -173,7 +184,9 @@ def _load_trimesh(name: str, kind: str) -> tuple[np.ndarray, np.ndarray]:
         vertices = np.array(loaded.vertices, dtype=np.float64).reshape(-1, 3)
         tris = np.array(loaded.faces, dtype=np.int64).reshape(-1, 3)
     except Exception as e:  # noqa: BLE001 - trimesh and its parsers raise anything on corrupt input
-        why = "unrecognised content" if isinstance(e, ImportError) else _one_line(e)  # trimesh's text fallback
+        why = (
+            "unrecognised content" if isinstance(e, ImportError) else _one_line(e)
+        )  # trimesh's text fallback
         raise MeshError(f"cannot read {kind.upper()} mesh: {why}", file=name) from None
     if len(tris) and (tris.min() < 0 or tris.max() >= len(vertices)):
         raise MeshError("mesh has triangle indices out of range", file=name)
@@ -197,7 +210,9 @@ def _load_collada(name: str) -> tuple[np.ndarray, np.ndarray]:
     scene, locked = read_collada(name)
     if not scene.meshes:  # assimp would substitute a skeleton mesh; there is nothing to collide
         raise ColladaFormatError("the scene has no geometry")
-    if not all(np.isfinite(m.positions).all() for m in scene.meshes):  # before vertex joining, which merges NaN away
+    if not all(
+        np.isfinite(m.positions).all() for m in scene.meshes
+    ):  # before vertex joining, which merges NaN away
         raise ColladaFormatError("mesh has NaN or infinite vertex coordinates")
     scene = optimize_graph(scene, locked)
     for mesh in scene.meshes:

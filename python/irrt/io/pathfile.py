@@ -31,7 +31,9 @@ def read_path(path: str | os.PathLike[str], space: str, *, renormalize: bool = T
     """
     name = os.fspath(path)
     if space not in _COLUMNS:
-        raise InputError(f"unknown state space {space!r} (expected 'se2' or 'se3')", file=name, field="space")
+        raise InputError(
+            f"unknown state space {space!r} (expected 'se2' or 'se3')", file=name, field="space"
+        )
     k = _COLUMNS[space]
     try:
         with open(name, encoding="utf-8") as fh:
@@ -47,7 +49,11 @@ def read_path(path: str | os.PathLike[str], space: str, *, renormalize: bool = T
             continue
         where = f"line {number}"
         if len(tokens) != k:
-            raise InputError(f"expected {k} numbers ({_LAYOUT[space]}), found {len(tokens)}", file=name, field=where)
+            raise InputError(
+                f"expected {k} numbers ({_LAYOUT[space]}), found {len(tokens)}",
+                file=name,
+                field=where,
+            )
         for t in tokens:
             if not _DECIMAL.fullmatch(t):
                 raise InputError(f"not a number: {t!r}", file=name, field=where)
@@ -66,7 +72,11 @@ def write_path(path: str | os.PathLike[str], states: np.ndarray) -> None:
     name = os.fspath(path)
     a = np.asarray(states, dtype=np.float64)
     if a.ndim != 2 or a.shape[1] not in (3, 7):
-        raise InputError(f"states must be an (n, 3) or (n, 7) array, got shape {a.shape}", file=name, field="states")
+        raise InputError(
+            f"states must be an (n, 3) or (n, 7) array, got shape {a.shape}",
+            file=name,
+            field="states",
+        )
     if not np.isfinite(a).all():
         raise InputError("states must be finite", file=name, field="states")
     text = "".join(" ".join(repr(v) for v in row) + "\n" for row in a.tolist())

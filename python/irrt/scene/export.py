@@ -52,7 +52,9 @@ class Export:
         return shift_states(states, self.shift, self.space)
 
 
-def approximate_assimp_centre(vertices: np.ndarray, triangles: np.ndarray, planar: bool) -> np.ndarray:
+def approximate_assimp_centre(
+    vertices: np.ndarray, triangles: np.ndarray, planar: bool
+) -> np.ndarray:
     """The mean of assimp's vertex list for a triangle list written as STL, in float64.
 
     assimp keeps one vertex per distinct (position, flat normal) among the
@@ -104,7 +106,9 @@ def export_ompl(scene: Scene, directory: str | os.PathLike[str]) -> Export:
     try:
         os.makedirs(folder, exist_ok=True)
     except OSError as e:
-        raise InputError(f"cannot create the export folder: {e.strerror or e}", file=folder) from None
+        raise InputError(
+            f"cannot create the export folder: {e.strerror or e}", file=folder
+        ) from None
     rv, rt = scene.robot_mesh()
     ev, et = scene.environment_mesh()
     if not len(et):
@@ -139,7 +143,9 @@ def export_ompl(scene: Scene, directory: str | os.PathLike[str]) -> Export:
     if scene.resolution != 0.01:
         lines.append(f"longest_valid_segment_fraction = {scene.resolution!r}")
     if scene.rotation_weight is not None:
-        lines.append(f"# note: the scene's rotation_weight {scene.rotation_weight!r} has no OMPL.app key; OMPL's default applies")
+        lines.append(
+            f"# note: the scene's rotation_weight {scene.rotation_weight!r} has no OMPL.app key; OMPL's default applies"
+        )
     lines += ["", "[planner]", "rrtconnect=", "rrt="]
     cfg = os.path.join(folder, f"{stem}.cfg")
     with open(cfg, "w", encoding="utf-8") as fh:
@@ -149,7 +155,14 @@ def export_ompl(scene: Scene, directory: str | os.PathLike[str]) -> Export:
         file = os.path.join(folder, f"{stem}_{file_stem(name)}.path")
         write_path(file, shift_states(states, shift, scene.space))
         paths[name] = file
-    return Export(cfg, os.path.join(folder, robot_file), os.path.join(folder, world_file), shift, scene.space, paths)
+    return Export(
+        cfg,
+        os.path.join(folder, robot_file),
+        os.path.join(folder, world_file),
+        shift,
+        scene.space,
+        paths,
+    )
 
 
 def _state_lines(prefix: str, state: np.ndarray, space: str) -> list[str]:

@@ -36,7 +36,9 @@ def state_pose(state: np.ndarray, space: str) -> tuple[np.ndarray, np.ndarray]:
 
     if space == "se2":
         c, s = math.cos(state[2]), math.sin(state[2])
-        return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]]), np.array([state[0], state[1], 0.0])
+        return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]]), np.array(
+            [state[0], state[1], 0.0]
+        )
     return matrix_from_quaternion(state[3:7]), np.asarray(state[:3], dtype=np.float64)
 
 
@@ -80,7 +82,10 @@ class Scene:
             return cls.from_cfg(text)
         if text.endswith(".toml") or os.path.isfile(text):
             return read_scene(text)
-        raise InputError(f"no such scene file or built-in scene (built-in: {', '.join(scenes.names())})", file=text)
+        raise InputError(
+            f"no such scene file or built-in scene (built-in: {', '.join(scenes.names())})",
+            file=text,
+        )
 
     @classmethod
     def from_cfg(cls, path: str | os.PathLike[str]) -> Scene:
@@ -190,22 +195,46 @@ class Scene:
         for key in ("bounds_low", "bounds_high"):
             v = getattr(self, key)
             if len(v) != k or not all(math.isfinite(x) for x in v):
-                raise InputError(f"needs {k} finite numbers for {self.space}", file=src, field=key.replace("_", "."))
+                raise InputError(
+                    f"needs {k} finite numbers for {self.space}",
+                    file=src,
+                    field=key.replace("_", "."),
+                )
         for a, (lo, hi) in zip("xyz", zip(self.bounds_low, self.bounds_high)):
             if not lo < hi:
-                raise InputError(f"low {lo} is not below high {hi} on {a}", file=src, field="bounds")
+                raise InputError(
+                    f"low {lo} is not below high {hi} on {a}", file=src, field="bounds"
+                )
         for key in ("start", "goal"):
             v = np.asarray(getattr(self, key), dtype=np.float64)
             if v.shape != (n,) or not np.all(np.isfinite(v)):
-                raise InputError(f"needs {n} finite numbers ({LAYOUT[self.space]})", file=src, field=key)
-            if self.space == "se3" and not math.hypot(*v[3:]) > 1e-9:  # hypot: no overflow for a huge one
+                raise InputError(
+                    f"needs {n} finite numbers ({LAYOUT[self.space]})", file=src, field=key
+                )
+            if (
+                self.space == "se3" and not math.hypot(*v[3:]) > 1e-9
+            ):  # hypot: no overflow for a huge one
                 raise InputError("quaternion must not be zero", file=src, field=key)
-        if self.rotation_weight is not None and not (math.isfinite(self.rotation_weight) and self.rotation_weight >= 0):
-            raise InputError(f"must be a finite number >= 0, got {self.rotation_weight}", file=src, field="rotation_weight")
+        if self.rotation_weight is not None and not (
+            math.isfinite(self.rotation_weight) and self.rotation_weight >= 0
+        ):
+            raise InputError(
+                f"must be a finite number >= 0, got {self.rotation_weight}",
+                file=src,
+                field="rotation_weight",
+            )
         if not (math.isfinite(self.resolution) and MIN_RESOLUTION <= self.resolution <= 1):
-            raise InputError(f"must be in [{MIN_RESOLUTION:g}, 1], got {self.resolution}", file=src, field="resolution")
+            raise InputError(
+                f"must be in [{MIN_RESOLUTION:g}, 1], got {self.resolution}",
+                file=src,
+                field="resolution",
+            )
         if not (math.isfinite(self.goal_threshold) and self.goal_threshold >= 0):
-            raise InputError(f"must be a finite number >= 0, got {self.goal_threshold}", file=src, field="goal_threshold")
+            raise InputError(
+                f"must be a finite number >= 0, got {self.goal_threshold}",
+                file=src,
+                field="goal_threshold",
+            )
         for name, path in self.user_paths.items():
             p = np.asarray(path)
             if p.ndim != 2 or p.shape[1] != n or len(p) < 1:

@@ -18,7 +18,7 @@ from typing import Any
 import numpy as np
 
 from irrt.errors import InputError
-from irrt.geometry import as_polygon, box, cylinder, elliptic_cylinder, extrude, rotation_about, transformed
+from irrt.geometry import as_polygon, box, elliptic_cylinder, extrude, rotation_about, transformed
 from irrt.geometry.primitives import TriangleMesh
 
 #: Keys every part takes (its pose, in the frame of its owner: the world for
@@ -61,7 +61,12 @@ def _vector(key: str, value: Any, n: int, *, positive: bool = False) -> tuple[fl
 
 
 def _positive(key: str, value: Any) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value) or not value > 0:
+    if (
+        isinstance(value, bool)
+        or not isinstance(value, (int, float))
+        or not math.isfinite(value)
+        or not value > 0
+    ):
         raise PartError(key, f"must be a positive number, got {value!r}")
     return float(value)
 
@@ -87,13 +92,18 @@ class Part:
     def make(cls, table: dict[str, Any], base_dir: str = ".") -> Part:
         """A part from a scene-file table (``type`` plus keys); PartError names a bad key."""
         kind = table.get("type")
-        if not isinstance(kind, str) or kind not in SCHEMA:  # a table or an array is no type (nor hashable)
+        if (
+            not isinstance(kind, str) or kind not in SCHEMA
+        ):  # a table or an array is no type (nor hashable)
             got = "missing" if "type" not in table else f"got {kind!r}"
             raise PartError("type", f"{got}: must be one of {', '.join(SCHEMA)}")
         allowed = set(SCHEMA[kind]) | set(POSE_KEYS) | {"type", "name"}
         for key in table:
             if key not in allowed:
-                raise PartError(key, f"unknown key for a {kind} (allowed: {', '.join(sorted(allowed - {'type'}))})")
+                raise PartError(
+                    key,
+                    f"unknown key for a {kind} (allowed: {', '.join(sorted(allowed - {'type'}))})",
+                )
         name = table.get("name", "")
         if not isinstance(name, str):
             raise PartError("name", f"must be a string, got {name!r}")
@@ -102,7 +112,11 @@ class Part:
         if not any(axis):
             raise PartError("axis", "must not be the zero vector")
         angle = table.get("angle_deg", 0.0)
-        if isinstance(angle, bool) or not isinstance(angle, (int, float)) or not math.isfinite(angle):
+        if (
+            isinstance(angle, bool)
+            or not isinstance(angle, (int, float))
+            or not math.isfinite(angle)
+        ):
             raise PartError("angle_deg", f"must be a finite number, got {angle!r}")
         params = _CHECKS[kind]({k: v for k, v in table.items() if k in SCHEMA[kind]})
         part = cls(kind, params, position, axis, float(angle), name, base_dir)
@@ -144,13 +158,19 @@ class Part:
             except ValueError as e:
                 raise PartError("polygon", str(e)) from None
         elif self.kind == "triangles":
-            local = (np.array(p["vertices"], dtype=np.float64), np.array(p["triangles"], dtype=np.int64))
+            local = (
+                np.array(p["vertices"], dtype=np.float64),
+                np.array(p["triangles"], dtype=np.int64),
+            )
         else:
             from irrt.io.mesh import load_mesh
 
             m = load_mesh(self.mesh_path())
             scale = p.get("scale", 1.0)
-            local = (np.asarray(m.vertices) * np.asarray(scale, dtype=np.float64), np.asarray(m.triangles).copy())
+            local = (
+                np.asarray(m.vertices) * np.asarray(scale, dtype=np.float64),
+                np.asarray(m.triangles).copy(),
+            )
         return transformed(local, self.rotation(), np.asarray(self.position))
 
     def mesh_path(self) -> str:
@@ -166,7 +186,9 @@ class Part:
             if key in self.params:
                 v = self.params[key]
                 nested = key in ("polygon", "vertices", "triangles")
-                out[key] = [list(q) for q in v] if nested else (list(v) if isinstance(v, tuple) else v)
+                out[key] = (
+                    [list(q) for q in v] if nested else (list(v) if isinstance(v, tuple) else v)
+                )
         if any(self.position):
             out["position"] = list(self.position)
         if self.angle_deg:
@@ -191,7 +213,9 @@ def _check_box(p: dict[str, Any]) -> dict[str, Any]:
 def _check_cylinder(p: dict[str, Any]) -> dict[str, Any]:
     out: dict[str, Any] = {}
     if ("radius" in p) == ("radii" in p):
-        raise PartError("radius", "a cylinder needs exactly one of radius (circular) or radii (oval: [rx, ry])")
+        raise PartError(
+            "radius", "a cylinder needs exactly one of radius (circular) or radii (oval: [rx, ry])"
+        )
     if "radius" in p:
         out["radius"] = _positive("radius", p["radius"])
     else:
@@ -233,7 +257,9 @@ def _check_mesh(p: dict[str, Any]) -> dict[str, Any]:
     out: dict[str, Any] = {"file": f}
     if "scale" in p:
         s = p["scale"]
-        out["scale"] = _vector("scale", s, 3, positive=True) if isinstance(s, list) else _positive("scale", s)
+        out["scale"] = (
+            _vector("scale", s, 3, positive=True) if isinstance(s, list) else _positive("scale", s)
+        )
     return out
 
 
@@ -241,12 +267,20 @@ def _check_triangles(p: dict[str, Any]) -> dict[str, Any]:
     """An inline triangle list: zero-area triangles are allowed (CAD exports have them), bad indices are not."""
     for key in ("vertices", "triangles"):
         if not isinstance(p.get(key), list) or not p[key]:
-            raise PartError(key, "missing or empty (vertices: [[x, y, z], ...], triangles: [[i, j, k], ...])")
+            raise PartError(
+                key, "missing or empty (vertices: [[x, y, z], ...], triangles: [[i, j, k], ...])"
+            )
     verts = tuple(_vector("vertices", v, 3) for v in p["vertices"])
     tris = []
     for t in p["triangles"]:
-        if not isinstance(t, list) or len(t) != 3 or not all(isinstance(i, int) and not isinstance(i, bool) for i in t):
-            raise PartError("triangles", f"each triangle must be 3 integer vertex indices, got {t!r}")
+        if (
+            not isinstance(t, list)
+            or len(t) != 3
+            or not all(isinstance(i, int) and not isinstance(i, bool) for i in t)
+        ):
+            raise PartError(
+                "triangles", f"each triangle must be 3 integer vertex indices, got {t!r}"
+            )
         if not all(0 <= i < len(verts) for i in t):
             raise PartError("triangles", f"index out of range 0..{len(verts) - 1}: {t!r}")
         tris.append(tuple(t))
@@ -258,7 +292,9 @@ _CHECKS = {"box": _check_box, "cylinder": _check_cylinder, "extrusion": _check_e
 
 
 # ------------------------------------------------------------------ helpers for scene code
-def box_part(low: tuple[float, float, float], high: tuple[float, float, float], name: str = "", **pose: Any) -> Part:
+def box_part(
+    low: tuple[float, float, float], high: tuple[float, float, float], name: str = "", **pose: Any
+) -> Part:
     """A box from its corners (in the part frame)."""
     return Part.make({"type": "box", "min": list(low), "max": list(high), "name": name, **pose})
 
@@ -272,18 +308,32 @@ def cylinder_part(radius: float | tuple[float, float], length: float, name: str 
                   **pose: Any) -> Part:  # fmt: skip
     """A circular (``radius``) or oval (``(rx, ry)``) cylinder along the part's z axis."""
     key = {"radii": list(radius)} if isinstance(radius, tuple) else {"radius": radius}
-    return Part.make({"type": "cylinder", **key, "length": length, "segments": segments, "name": name, **pose})
+    return Part.make(
+        {"type": "cylinder", **key, "length": length, "segments": segments, "name": name, **pose}
+    )
 
 
-def triangles_part(vertices: np.ndarray, triangles: np.ndarray, name: str = "", **pose: Any) -> Part:
+def triangles_part(
+    vertices: np.ndarray, triangles: np.ndarray, name: str = "", **pose: Any
+) -> Part:
     """An inline triangle mesh (for generated shapes no primitive describes)."""
     return Part.make({"type": "triangles", "vertices": np.asarray(vertices, dtype=np.float64).tolist(),
                       "triangles": np.asarray(triangles, dtype=np.int64).tolist(), "name": name, **pose})  # fmt: skip
 
 
-def extrusion_part(polygon: list[tuple[float, float]], z: tuple[float, float], name: str = "", **pose: Any) -> Part:
+def extrusion_part(
+    polygon: list[tuple[float, float]], z: tuple[float, float], name: str = "", **pose: Any
+) -> Part:
     """A 2D outline swept along z."""
-    return Part.make({"type": "extrusion", "polygon": [list(q) for q in polygon], "z": list(z), "name": name, **pose})
+    return Part.make(
+        {
+            "type": "extrusion",
+            "polygon": [list(q) for q in polygon],
+            "z": list(z),
+            "name": name,
+            **pose,
+        }
+    )
 
 
 __all__ = ["POSE_KEYS", "SCHEMA", "Part", "PartError", "box_part", "cylinder_part", "extrusion_part",

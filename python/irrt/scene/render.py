@@ -18,7 +18,17 @@ from irrt.scene.model import Scene, state_pose
 
 PATH_COLOURS = ("#1f77b4", "#e6550d", "#9467bd", "#8c564b", "#e377c2", "#17becf")
 START_COLOUR, GOAL_COLOUR, OBSTACLE_COLOUR = "#2ca02c", "#d62728", "#7f7f7f"
-PART_COLOURS = ("#8c8c8c", "#b5a27a", "#7a8fb5", "#a07ab5", "#7ab5a0", "#b57a7a", "#c2c27a", "#7ab0c2", "#9e9e6e")
+PART_COLOURS = (
+    "#8c8c8c",
+    "#b5a27a",
+    "#7a8fb5",
+    "#a07ab5",
+    "#7ab5a0",
+    "#b57a7a",
+    "#c2c27a",
+    "#7ab0c2",
+    "#9e9e6e",
+)
 
 
 def posed(mesh: TriangleMesh, state: np.ndarray, space: str) -> np.ndarray:
@@ -41,7 +51,9 @@ def render_scene(scene: Scene, out: str | os.PathLike[str], *, paths: list[str] 
         if n not in scene.user_paths:
             from irrt.errors import InputError
 
-            raise InputError(f"no such user path (has: {', '.join(scene.user_paths) or 'none'})", field="paths")
+            raise InputError(
+                f"no such user path (has: {', '.join(scene.user_paths) or 'none'})", field="paths"
+            )
     if scene.space == "se2":
         fig = _top_view(plt, scene, names, 6 if ghosts is None else ghosts)
     else:
@@ -51,7 +63,11 @@ def render_scene(scene: Scene, out: str | os.PathLike[str], *, paths: list[str] 
 
 
 def _ghost_indices(n: int, ghosts: int) -> np.ndarray:
-    return np.unique(np.linspace(0, n - 1, ghosts + 2).round().astype(int))[1:-1] if ghosts > 0 and n > 2 else np.array([], int)
+    return (
+        np.unique(np.linspace(0, n - 1, ghosts + 2).round().astype(int))[1:-1]
+        if ghosts > 0 and n > 2
+        else np.array([], int)
+    )
 
 
 def draw_top_obstacles(ax: Any, scene: Scene) -> None:
@@ -63,7 +79,11 @@ def draw_top_obstacles(ax: Any, scene: Scene) -> None:
     ev, et = scene.environment_mesh()
     if len(et):
         tri = np.asarray(ev)[np.asarray(et)][:, :, :2]
-        ax.add_collection(PolyCollection(tri, facecolors=OBSTACLE_COLOUR, edgecolors=OBSTACLE_COLOUR, linewidths=0.3))
+        ax.add_collection(
+            PolyCollection(
+                tri, facecolors=OBSTACLE_COLOUR, edgecolors=OBSTACLE_COLOUR, linewidths=0.3
+            )
+        )
     ax.add_patch(Rectangle(tuple(lo[:2]), *(hi - lo)[:2], fill=False, ls="--", lw=0.8, ec="black"))
 
 
@@ -87,7 +107,10 @@ def _top_view(plt: Any, scene: Scene, names: list[str], ghosts: int) -> Any:
             ax.add_collection(PolyCollection(posed(robot, path[i], "se2")[:, :, :2], facecolors=colour, alpha=0.25,
                                              edgecolors="none", zorder=2))  # fmt: skip
         handles.append(Patch(color=colour, label=f"user path '{name}' ({len(path)} states)"))
-    for state, colour, label in ((scene.start, START_COLOUR, "start"), (scene.goal, GOAL_COLOUR, "goal")):
+    for state, colour, label in (
+        (scene.start, START_COLOUR, "start"),
+        (scene.goal, GOAL_COLOUR, "goal"),
+    ):
         ax.add_collection(PolyCollection(posed(robot, state, "se2")[:, :, :2], facecolors=colour,
                                          edgecolors=colour, linewidths=0.3, zorder=4))  # fmt: skip
         handles.append(Patch(color=colour, label=label))
@@ -98,12 +121,21 @@ def _top_view(plt: Any, scene: Scene, names: list[str], ghosts: int) -> Any:
     ax.set_xlabel("x")
     ax.set_ylabel("y")
     ax.set_title(f"{scene.name} (SE(2), top view)")
-    ax.legend(handles=handles, loc="upper center", bbox_to_anchor=(0.5, -0.08), ncol=2, fontsize=8, frameon=False)
+    ax.legend(
+        handles=handles,
+        loc="upper center",
+        bbox_to_anchor=(0.5, -0.08),
+        ncol=2,
+        fontsize=8,
+        frameon=False,
+    )
     fig.tight_layout()
     return fig
 
 
-def _view_3d(plt: Any, scene: Scene, names: list[str], ghosts: int, elev: float, azim: float) -> Any:
+def _view_3d(
+    plt: Any, scene: Scene, names: list[str], ghosts: int, elev: float, azim: float
+) -> Any:
     from matplotlib.patches import Patch
     from mpl_toolkits.mplot3d.art3d import Poly3DCollection
 
@@ -117,7 +149,9 @@ def _view_3d(plt: Any, scene: Scene, names: list[str], ghosts: int, elev: float,
     for k, (label, tris) in enumerate(groups.items()):
         tri = np.concatenate(tris)
         colour = PART_COLOURS[k % len(PART_COLOURS)]
-        ax.add_collection3d(Poly3DCollection(tri, facecolors=_shade(tri, colour), edgecolors="none", alpha=0.35))
+        ax.add_collection3d(
+            Poly3DCollection(tri, facecolors=_shade(tri, colour), edgecolors="none", alpha=0.35)
+        )
         points.append(tri.reshape(-1, 3))
         handles.append(Patch(color=colour, alpha=0.6, label=label))
     robot = scene.robot_mesh()
@@ -127,11 +161,18 @@ def _view_3d(plt: Any, scene: Scene, names: list[str], ghosts: int, elev: float,
         ax.plot(path[:, 0], path[:, 1], path[:, 2], color=colour, lw=1.8)
         for i in _ghost_indices(len(path), ghosts):
             tri = posed(robot, path[i], "se3")
-            ax.add_collection3d(Poly3DCollection(tri, facecolors=colour, edgecolors="none", alpha=0.18))
+            ax.add_collection3d(
+                Poly3DCollection(tri, facecolors=colour, edgecolors="none", alpha=0.18)
+            )
         handles.append(Patch(color=colour, label=f"user path '{name}' ({len(path)} states)"))
-    for state, colour, label in ((scene.start, START_COLOUR, "start"), (scene.goal, GOAL_COLOUR, "goal")):
+    for state, colour, label in (
+        (scene.start, START_COLOUR, "start"),
+        (scene.goal, GOAL_COLOUR, "goal"),
+    ):
         tri = posed(robot, state, "se3")
-        ax.add_collection3d(Poly3DCollection(tri, facecolors=_shade(tri, colour), edgecolors="none", alpha=0.9))
+        ax.add_collection3d(
+            Poly3DCollection(tri, facecolors=_shade(tri, colour), edgecolors="none", alpha=0.9)
+        )
         points.append(tri.reshape(-1, 3))
         handles.append(Patch(color=colour, label=label))
     allp = np.vstack(points)
@@ -145,7 +186,14 @@ def _view_3d(plt: Any, scene: Scene, names: list[str], ghosts: int, elev: float,
     ax.set_ylabel("y")
     ax.set_zlabel("z")
     ax.set_title(f"{scene.name} (SE(3))")
-    ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(0.0, 1.0), ncol=1, fontsize=7, frameon=False)
+    ax.legend(
+        handles=handles,
+        loc="upper left",
+        bbox_to_anchor=(0.0, 1.0),
+        ncol=1,
+        fontsize=7,
+        frameon=False,
+    )
     fig.tight_layout()
     return fig
 

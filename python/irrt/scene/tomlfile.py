@@ -46,7 +46,9 @@ def read_scene(path: str | os.PathLike[str]) -> Scene:
     except UnicodeDecodeError as e:
         raise InputError(f"not UTF-8 text: {e}", file=name) from None
     except (OSError, ValueError) as e:  # ValueError: a NUL in the name
-        raise InputError(f"cannot read scene file: {getattr(e, 'strerror', None) or e}", file=name) from None
+        raise InputError(
+            f"cannot read scene file: {getattr(e, 'strerror', None) or e}", file=name
+        ) from None
     base = os.path.dirname(os.path.abspath(name))
 
     def fail(field: str, message: str) -> InputError:
@@ -56,8 +58,15 @@ def read_scene(path: str | os.PathLike[str]) -> Scene:
         if key not in TOP_KEYS:
             raise fail(key, f"unknown key (allowed: {', '.join(TOP_KEYS)})")
     space = doc.get("space")
-    if not isinstance(space, str) or space not in STATE_LEN:  # a table or an array is no space (nor hashable)
-        raise fail("space", f"must be \"se2\" or \"se3\", got {space!r}" if "space" in doc else "missing (\"se2\" or \"se3\")")
+    if (
+        not isinstance(space, str) or space not in STATE_LEN
+    ):  # a table or an array is no space (nor hashable)
+        raise fail(
+            "space",
+            f'must be "se2" or "se3", got {space!r}'
+            if "space" in doc
+            else 'missing ("se2" or "se3")',
+        )
     dims = 2 if space == "se2" else 3
     bounds = doc.get("bounds")
     if not isinstance(bounds, dict):
@@ -95,7 +104,9 @@ def read_scene(path: str | os.PathLike[str]) -> Scene:
     return scene
 
 
-def _numbers(value: Any, n: int, field: str, fail: Any, layout: str | None = None) -> tuple[float, ...]:
+def _numbers(
+    value: Any, n: int, field: str, fail: Any, layout: str | None = None
+) -> tuple[float, ...]:
     what = f"{n} numbers" + (f" ({layout})" if layout else "")
     if value is None:
         raise fail(field, f"missing ({what})")
@@ -113,7 +124,9 @@ def _string(value: Any, field: str, fail: Any) -> str:
     return value
 
 
-def _optional_number(doc: dict[str, Any], key: str, fail: Any, default: float | None = None) -> float | None:
+def _optional_number(
+    doc: dict[str, Any], key: str, fail: Any, default: float | None = None
+) -> float | None:
     if key not in doc:
         return default
     v = doc[key]
@@ -148,7 +161,9 @@ def _meshes(parts: list[Part], key: str, fail: Any) -> tuple[np.ndarray, np.ndar
             raise fail(f"{key}[{i}].file", f"{e.message}: {e.file}") from None
         except PartError as e:
             raise fail(f"{key}[{i}].{e.key}", e.message) from None
-        if not coordinates_in_range(meshes[-1][0]):  # sized, scaled or placed out of the collision checker's range
+        if not coordinates_in_range(
+            meshes[-1][0]
+        ):  # sized, scaled or placed out of the collision checker's range
             raise fail(f"{key}[{i}]", f"its vertices reach {np.abs(meshes[-1][0]).max():g}, or a nonzero coordinate below "
                                       f"{MIN_COORDINATE:g}: coordinates must be within ±{MAX_COORDINATE:g}")  # fmt: skip
     return merge(meshes)
@@ -158,7 +173,7 @@ def _user_paths(value: Any, space: str, base: str, fail: Any) -> dict[str, np.nd
     from irrt.io.pathfile import read_path
 
     if not isinstance(value, dict):
-        raise fail("user_paths", "must be a table: NAME = \"file.path\" or NAME = [[state], ...]")
+        raise fail("user_paths", 'must be a table: NAME = "file.path" or NAME = [[state], ...]')
     out: dict[str, np.ndarray] = {}
     n = STATE_LEN[space]
     for key, v in value.items():
@@ -173,12 +188,16 @@ def _user_paths(value: Any, space: str, base: str, fail: Any) -> dict[str, np.nd
         elif isinstance(v, list) and v and all(isinstance(row, list) for row in v):
             out[key] = np.array([_numbers(row, n, field, fail, LAYOUT[space]) for row in v])
         else:
-            raise fail(field, f"must be a .path file name or a non-empty list of states ({LAYOUT[space]})")
+            raise fail(
+                field, f"must be a .path file name or a non-empty list of states ({LAYOUT[space]})"
+            )
     return out
 
 
 # ------------------------------------------------------------------ writing
-def write_scene(scene: Scene, path: str | os.PathLike[str], *, user_path_files: bool = False) -> None:
+def write_scene(
+    scene: Scene, path: str | os.PathLike[str], *, user_path_files: bool = False
+) -> None:
     """Write ``scene`` to ``path`` (see :meth:`Scene.save`)."""
     name = os.fspath(path)
     folder = os.path.dirname(os.path.abspath(name))
@@ -187,14 +206,23 @@ def write_scene(scene: Scene, path: str | os.PathLike[str], *, user_path_files: 
              f"name = {_value(scene.name)}"]  # fmt: skip
     if scene.description:
         lines.append(f"description = {_value(scene.description)}")
-    lines += [f"space = {_value(scene.space)}", f"start = {_value(scene.start)}", f"goal = {_value(scene.goal)}"]
+    lines += [
+        f"space = {_value(scene.space)}",
+        f"start = {_value(scene.start)}",
+        f"goal = {_value(scene.goal)}",
+    ]
     if scene.rotation_weight is not None:
         lines.append(f"rotation_weight = {_value(scene.rotation_weight)}")
     if scene.resolution != DEFAULT_RESOLUTION:
         lines.append(f"resolution = {_value(scene.resolution)}")
     if scene.goal_threshold != DEFAULT_GOAL_THRESHOLD:
         lines.append(f"goal_threshold = {_value(scene.goal_threshold)}")
-    lines += ["", "[bounds]", f"low = {_value(scene.bounds_low)}", f"high = {_value(scene.bounds_high)}"]
+    lines += [
+        "",
+        "[bounds]",
+        f"low = {_value(scene.bounds_low)}",
+        f"high = {_value(scene.bounds_high)}",
+    ]
     for key, parts in (("robot", scene.robot), ("obstacles", scene.obstacles)):
         for part in parts:
             lines += ["", f"[[{key}]]"]
@@ -231,7 +259,9 @@ def _value(v: Any) -> str:
     """A TOML value: strings JSON-escaped (a subset of TOML's), floats in shortest round-trip form."""
     if isinstance(v, np.ndarray):
         v = v.tolist()
-    if isinstance(v, str):  # JSON's escapes are TOML's; DEL is the one control character JSON leaves bare
+    if isinstance(
+        v, str
+    ):  # JSON's escapes are TOML's; DEL is the one control character JSON leaves bare
         return json.dumps(v, ensure_ascii=False).replace("\x7f", "\\u007f")
     if isinstance(v, bool):
         return "true" if v else "false"

@@ -60,7 +60,9 @@ from irrt.scene.model import Scene
 from irrt.scene.parts import Part, box_part, extrusion_part
 from irrt.scenes.common import ROBOT_Z, WALL_Z, densify_se2, frame
 
-DESCRIPTION = "free region, then a channel with three tight turning chambers; the §VII user path (Fig. 8)"
+DESCRIPTION = (
+    "free region, then a channel with three tight turning chambers; the §VII user path (Fig. 8)"
+)
 
 SIZE = 20.0
 BLOCK = (1.2, 0.5)
@@ -77,7 +79,9 @@ START = (2.0, 6.0, 0.0)
 ARC_STEP = 2.0 * math.pi / 128  #: the chambers' polygon edges span at most this angle
 
 
-def _arc(c: np.ndarray, r: float, a0: float, a1: float, clockwise: bool) -> list[tuple[float, float]]:
+def _arc(
+    c: np.ndarray, r: float, a0: float, a1: float, clockwise: bool
+) -> list[tuple[float, float]]:
     """Points from angle a0 to a1 (both included) on the circle of radius ``r``, at most ARC_STEP apart."""
     span = (a0 - a1) % (2 * math.pi) if clockwise else (a1 - a0) % (2 * math.pi)
     n = max(1, math.ceil(span / ARC_STEP))
@@ -86,19 +90,28 @@ def _arc(c: np.ndarray, r: float, a0: float, a1: float, clockwise: bool) -> list
             for i in range(n + 1)]  # fmt: skip
 
 
-def _chunks(chambers: np.ndarray, h: float, rv: float, grow: float) -> list[list[tuple[float, float]]]:
+def _chunks(
+    chambers: np.ndarray, h: float, rv: float, grow: float
+) -> list[list[tuple[float, float]]]:
     """The channel's and room's outline grown by ``grow``, as runs of points: per side, straight, arc, straight,
     ..., then the room. Inner and outer outlines have the same runs, so the wall's pieces pair them up."""
     h, rv = h + grow, rv + grow
-    d = math.asin(h / rv)  # a corridor's edge (offset h from its axis) meets the circle d off the axis
-    arcs: tuple[list, list] = ([], [])  # per chamber, the arc on the left and on the right of the way in
+    d = math.asin(
+        h / rv
+    )  # a corridor's edge (offset h from its axis) meets the circle d off the axis
+    arcs: tuple[list, list] = (
+        [],
+        [],
+    )  # per chamber, the arc on the left and on the right of the way in
     for i, c in enumerate(chambers):
         # Even chambers are reached along x and left upwards, odd ones reached upwards and left along x.
         turn_left = i % 2 == 0
         phi_in, phi_out = (math.pi, math.pi / 2) if turn_left else (1.5 * math.pi, 0.0)
         left = _arc(c, rv, phi_in - d, phi_out + d, clockwise=True)
         right = _arc(c, rv, phi_in + d, phi_out - d, clockwise=False)
-        if d >= math.pi / 4:  # grown this far, the inner side's corridor edges cross before the circle
+        if (
+            d >= math.pi / 4
+        ):  # grown this far, the inner side's corridor edges cross before the circle
             if turn_left:
                 left = [(float(c[0] - h), float(c[1] + h))]
             else:
@@ -113,7 +126,10 @@ def _chunks(chambers: np.ndarray, h: float, rv: float, grow: float) -> list[list
         mouth, floor = (ENTRY_X, ENTRY_Y + sign * h), (x - sign * h, y0)
         ends = [mouth] + [q for arc in side for q in (arc[0], arc[-1])] + [floor]
         for k, arc in enumerate(side):
-            out += [[ends[2 * k], ends[2 * k + 1]], arc]  # the corridor up to the chamber, then its arc
+            out += [
+                [ends[2 * k], ends[2 * k + 1]],
+                arc,
+            ]  # the corridor up to the chamber, then its arc
         out.append([ends[-2], ends[-1]])
     return out + [[(x - h, y0), (x0, y0), (x0, y1), (x1, y1), (x1, y0), (x + h, y0)]]
 
@@ -132,16 +148,26 @@ def walls(corridor_clearance: float = CORRIDOR_CLEARANCE, chamber_clearance: flo
           chambers: tuple[tuple[float, float], ...] = CHAMBERS, thickness: float = WALL) -> list[Part]:  # fmt: skip
     """The frame and a wall ``thickness`` thick around the channel and the room, open at the entry, in pieces."""
     if len(chambers) % 2 == 0:
-        raise ValueError("the channel leaves its last chamber upwards, into the room: needs an odd number of chambers")
+        raise ValueError(
+            "the channel leaves its last chamber upwards, into the room: needs an odd number of chambers"
+        )
     c = np.asarray(chambers, dtype=np.float64)
     h = 0.5 * BLOCK[1] + corridor_clearance
     # Inner vertices at rv, so that every chord stays at least the free radius from the centre.
     rv = (HALF_DIAGONAL + chamber_clearance) / math.cos(0.5 * ARC_STEP)
-    pieces = [p for i, o in zip(_chunks(c, h, rv, 0.0), _chunks(c, h, rv, thickness)) for p in _split(i, o)]
-    return frame(SIZE, SIZE) + [extrusion_part(i + o[::-1], WALL_Z, name="channel wall") for i, o in pieces]
+    pieces = [
+        p
+        for i, o in zip(_chunks(c, h, rv, 0.0), _chunks(c, h, rv, thickness))
+        for p in _split(i, o)
+    ]
+    return frame(SIZE, SIZE) + [
+        extrusion_part(i + o[::-1], WALL_Z, name="channel wall") for i, o in pieces
+    ]
 
 
-def room(chambers: tuple[tuple[float, float], ...] = CHAMBERS) -> tuple[tuple[float, float], tuple[float, float]]:
+def room(
+    chambers: tuple[tuple[float, float], ...] = CHAMBERS,
+) -> tuple[tuple[float, float], tuple[float, float]]:
     """The goal room (lower-left, upper-right corners), centred above the last chamber."""
     x = chambers[-1][0]
     return (x - 0.5 * ROOM[0], ROOM_Y), (x + 0.5 * ROOM[0], ROOM_Y + ROOM[1])
@@ -152,7 +178,9 @@ def goal(chambers: tuple[tuple[float, float], ...] = CHAMBERS) -> tuple[float, f
     return (chambers[-1][0], ROOM_Y + 0.5 * ROOM[1], math.pi / 2)
 
 
-def user_waypoints(chambers: tuple[tuple[float, float], ...] = CHAMBERS) -> list[tuple[float, float, float]]:
+def user_waypoints(
+    chambers: tuple[tuple[float, float], ...] = CHAMBERS,
+) -> list[tuple[float, float, float]]:
     """Across the free region to the entry, then each corridor's centre line, turning on each chamber's centre."""
     out = [START, (ENTRY_X - 1.0, ENTRY_Y, 0.0)]
     for i, (x, y) in enumerate(chambers):
@@ -173,7 +201,13 @@ def scene(*, corridor_clearance: float = CORRIDOR_CLEARANCE, chamber_clearance: 
         bounds_high=(SIZE, SIZE),
         start=np.array(START),
         goal=np.array(goal(chambers)),
-        robot=[box_part((-BLOCK[0] / 2, -BLOCK[1] / 2, ROBOT_Z[0]), (BLOCK[0] / 2, BLOCK[1] / 2, ROBOT_Z[1]), "block")],
+        robot=[
+            box_part(
+                (-BLOCK[0] / 2, -BLOCK[1] / 2, ROBOT_Z[0]),
+                (BLOCK[0] / 2, BLOCK[1] / 2, ROBOT_Z[1]),
+                "block",
+            )
+        ],
         obstacles=walls(corridor_clearance, chamber_clearance, chambers, thickness),
         user_paths={"user": user, "success": user.copy()},
         description=DESCRIPTION,

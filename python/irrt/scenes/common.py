@@ -34,7 +34,9 @@ def wrap_angle(theta: float) -> float:
     return float((theta + np.pi) % (2.0 * np.pi) - np.pi)
 
 
-def densify_se2(waypoints: list[tuple[float, float, float]], step: float, angle_step: float) -> np.ndarray:
+def densify_se2(
+    waypoints: list[tuple[float, float, float]], step: float, angle_step: float
+) -> np.ndarray:
     """Waypoints joined by straight moves (shortest-arc turns) cut so no move exceeds either step.
 
     User paths are stored dense on purpose: when every move is shorter than
@@ -48,7 +50,15 @@ def densify_se2(waypoints: list[tuple[float, float, float]], step: float, angle_
         n = max(1, int(np.ceil(max(np.hypot(*(b[:2] - a[:2])) / step, abs(dtheta) / angle_step))))
         for i in range(1, n):
             t = i / n
-            out.append(np.array([a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]), wrap_angle(a[2] + t * dtheta)]))
+            out.append(
+                np.array(
+                    [
+                        a[0] + t * (b[0] - a[0]),
+                        a[1] + t * (b[1] - a[1]),
+                        wrap_angle(a[2] + t * dtheta),
+                    ]
+                )
+            )
         out.append(b)  # the waypoint itself, exactly
     return np.array(out)
 
@@ -95,7 +105,9 @@ def assimp_centre(parts: list[Part], planar: bool) -> np.ndarray:
     return approximate_assimp_centre(v, t, planar)
 
 
-def s_bend(x: float, y0: float, y1: float, radius: float, straight: float, segments: int = 24) -> tuple[np.ndarray, np.ndarray]:
+def s_bend(
+    x: float, y0: float, y1: float, radius: float, straight: float, segments: int = 24
+) -> tuple[np.ndarray, np.ndarray]:
     """Centre line (points, unit tangents) of a corridor going up from (x, y0) to y1.
 
     Straight for ``straight``, an arc of ``radius`` bending right, the mirror
@@ -129,9 +141,14 @@ def band_with_corridor(x0: float, x1: float, y0: float, y1: float, points: np.nd
     """
     from irrt.scene.parts import extrusion_part
 
-    normals = np.column_stack([tangents[:, 1], -tangents[:, 0]])  # pointing right of the direction of travel
+    normals = np.column_stack(
+        [tangents[:, 1], -tangents[:, 0]]
+    )  # pointing right of the direction of travel
     left = points - 0.5 * width * normals
     right = points + 0.5 * width * normals
     left_outline = [(x0, y0)] + [tuple(p) for p in left] + [(x0, y1)]
     right_outline = [(x1, y1)] + [tuple(p) for p in right[::-1]] + [(x1, y0)]
-    return [extrusion_part(left_outline, WALL_Z, name=name), extrusion_part(right_outline, WALL_Z, name=name)]
+    return [
+        extrusion_part(left_outline, WALL_Z, name=name),
+        extrusion_part(right_outline, WALL_Z, name=name),
+    ]

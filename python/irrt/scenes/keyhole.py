@@ -33,7 +33,9 @@ def plate() -> tuple[np.ndarray, np.ndarray]:
     # Zero-area triangles on the plate's top face: collinear and repeated corners.
     extra_v = np.array([[-3.0, 3.0, t], [-2.0, 3.0, t], [-1.5, 3.0, t], [2.5, -2.5, t]])
     base = len(v)
-    extra_t = np.array([[base, base + 1, base + 2], [base + 3, base + 3, base + 3], [base, base + 2, base + 1]])
+    extra_t = np.array(
+        [[base, base + 1, base + 2], [base + 3, base + 3, base + 3], [base, base + 2, base + 1]]
+    )
     return np.vstack([v, extra_v]), np.vstack([tris, extra_t])
 
 

@@ -50,7 +50,15 @@ import numpy as np
 
 from irrt.scene.model import Scene
 from irrt.scene.parts import Part, extrusion_part
-from irrt.scenes.common import ROBOT_Z, assimp_centre, band_with_corridor, densify_se2, frame, s_bend, wall
+from irrt.scenes.common import (
+    ROBOT_Z,
+    assimp_centre,
+    band_with_corridor,
+    densify_se2,
+    frame,
+    s_bend,
+    wall,
+)
 
 DESCRIPTION = "arrow-shaped block through a 2D maze: hidden narrow passage, dead-end rooms, a deadlock (paper §VI-A)"
 
@@ -58,7 +66,15 @@ SIZE = 40.0
 #: The arrow's outline (tail at -1.5, tip at +1.5). The head base sits at
 #: x = 0.375 so the outline's vertex mean is the origin: the robot frame is
 #: then OMPL.app's (the mean of assimp's vertex list), see scenes.common.
-ARROW = [(-1.5, -0.4), (0.375, -0.4), (0.375, -0.7), (1.5, 0.0), (0.375, 0.7), (0.375, 0.4), (-1.5, 0.4)]
+ARROW = [
+    (-1.5, -0.4),
+    (0.375, -0.4),
+    (0.375, -0.7),
+    (1.5, 0.0),
+    (0.375, 0.7),
+    (0.375, 0.4),
+    (-1.5, 0.4),
+]
 HEAD_WIDTH = 1.4
 CORRIDOR = 1.48  #: width of N1 and of the deadlock corridor (clearance 0.04 each side of the head)
 PASSAGE = 2.5  #: width of P1 and P2
@@ -71,7 +87,9 @@ P2_X = 38.25  #: centre line of P2
 START = (3.0, 3.0, 0.0)
 GOAL = (37.0, 37.0, 0.0)
 RESOLUTION = 0.0025
-POCKET = 4.2  #: side of the turning pocket of the control case (the arrow turns within a 3.1 circle)
+POCKET = (
+    4.2  #: side of the turning pocket of the control case (the arrow turns within a 3.1 circle)
+)
 HUB_CEILING = 27.0  #: the hub's ceiling runs from here up to the rooms' floor, ROOM_FLOOR
 ROOM_FLOOR = 27.5
 INNER_WALL = 0.5  #: thickness of the walls between R2, R1 and G
@@ -91,7 +109,12 @@ class Room:
     def contains(self, states: np.ndarray) -> np.ndarray:
         """For each state (its first two coordinates: the reference point's x, y), whether it lies in the room."""
         xy = np.atleast_2d(np.asarray(states, dtype=np.float64))[:, :2]
-        return (xy[:, 0] >= self.x0) & (xy[:, 0] <= self.x1) & (xy[:, 1] >= self.y0) & (xy[:, 1] <= self.y1)
+        return (
+            (xy[:, 0] >= self.x0)
+            & (xy[:, 0] <= self.x1)
+            & (xy[:, 1] >= self.y0)
+            & (xy[:, 1] <= self.y1)
+        )
 
 
 #: The two dead-end rooms off the hub (15.5 x 12.5 and 14 x 12.5), with their 5-wide doors.

@@ -50,7 +50,11 @@ def _along_x(**pose: object) -> dict[str, object]:
 
 
 def _along_y(**pose: object) -> dict[str, object]:
-    return {"axis": [1.0, 0.0, 0.0], "angle_deg": -90.0, **pose}  # a cylinder's z axis turned onto y
+    return {
+        "axis": [1.0, 0.0, 0.0],
+        "angle_deg": -90.0,
+        **pose,
+    }  # a cylinder's z axis turned onto y
 
 
 def design_robot() -> list[Part]:
@@ -58,12 +62,24 @@ def design_robot() -> list[Part]:
     return [
         cylinder_part(BODY_RADII, BODY_LENGTH, name="oval body", segments=48, **_along_y()),
         # Inlet: leaves the front face (x = -0.16) at y = -0.15 and runs 0.22 forward.
-        cylinder_part(PIPE_RADIUS, 0.30, name="inlet pipe", segments=24, **_along_x(position=[-0.23, -0.15, 0.0])),
+        cylinder_part(
+            PIPE_RADIUS,
+            0.30,
+            name="inlet pipe",
+            segments=24,
+            **_along_x(position=[-0.23, -0.15, 0.0]),
+        ),
         # Tailpipe: leaves the rear face at y = +0.15 and runs 0.14 back.
-        cylinder_part(PIPE_RADIUS, 0.24, name="tailpipe", segments=24, **_along_x(position=[0.18, 0.15, 0.0])),
+        cylinder_part(
+            PIPE_RADIUS, 0.24, name="tailpipe", segments=24, **_along_x(position=[0.18, 0.15, 0.0])
+        ),
         # Hanger pins on the end plates (the rubber hangers hold them when mounted).
-        cylinder_part(0.006, 0.06, name="hanger pin", segments=12, **_along_y(position=[0.0, -0.26, 0.0])),
-        cylinder_part(0.006, 0.06, name="hanger pin", segments=12, **_along_y(position=[0.0, 0.26, 0.0])),
+        cylinder_part(
+            0.006, 0.06, name="hanger pin", segments=12, **_along_y(position=[0.0, -0.26, 0.0])
+        ),
+        cylinder_part(
+            0.006, 0.06, name="hanger pin", segments=12, **_along_y(position=[0.0, 0.26, 0.0])
+        ),
     ]
 
 
@@ -101,8 +117,12 @@ def environment() -> list[Part]:
         box_part((0.20, -0.56, 0.300), (1.30, -SLOT_Y + 0.004, 0.303), "floor panel"),
         box_part((-0.90, 0.55, 0.10), (1.30, 0.67, 0.30), "side rail"),
         box_part((-0.90, -0.67, 0.10), (1.30, -0.55, 0.30), "side rail"),
-        cylinder_part(0.008, 0.155, name="rubber hanger", segments=12, position=[0.0, 0.33, 0.0475]),
-        cylinder_part(0.008, 0.155, name="rubber hanger", segments=12, position=[0.0, -0.33, 0.0475]),
+        cylinder_part(
+            0.008, 0.155, name="rubber hanger", segments=12, position=[0.0, 0.33, 0.0475]
+        ),
+        cylinder_part(
+            0.008, 0.155, name="rubber hanger", segments=12, position=[0.0, -0.33, 0.0475]
+        ),
     ]
 
 
@@ -126,7 +146,9 @@ def design_waypoints() -> np.ndarray:
 
 def scene() -> Scene:
     c = centre()
-    waypoints = shift_states(design_waypoints(), c, "se3")  # the same placements, in the robot frame
+    waypoints = shift_states(
+        design_waypoints(), c, "se3"
+    )  # the same placements, in the robot frame
     success = densify_se3(waypoints, 0.004, 0.004)
     return Scene(
         name="silencer",

@@ -83,7 +83,10 @@ def check_port(host: str, port: int) -> None:
         s.bind((host, port))
     except OSError as e:
         why = "the port is in use" if e.errno == errno.EADDRINUSE else e.strerror or str(e)
-        raise InputError(f"cannot listen on {host}:{port}: {why} (choose another with --port, or --port 0 for any free one)", field="--port") from None
+        raise InputError(
+            f"cannot listen on {host}:{port}: {why} (choose another with --port, or --port 0 for any free one)",
+            field="--port",
+        ) from None
     finally:
         s.close()
 
@@ -96,7 +99,9 @@ class InteractiveApp:
         self.problem = p = c.problem
         self._resumed: Session | None = None
         if c.resume is not None:  # a bad file: SessionFileError before any server
-            self._resumed = Session.load(c.resume, p, time_limit=c.time_limit, max_nodes=c.max_nodes, live_user=True)
+            self._resumed = Session.load(
+                c.resume, p, time_limit=c.time_limit, max_nodes=c.max_nodes, live_user=True
+            )
             self.config = c = replace(c, planner=self._resumed.planner, seed=self._resumed.seed)
         self.metric = Metric(p)
         self.planner = c.planner
@@ -104,16 +109,22 @@ class InteractiveApp:
         check_host(c.host, c.allow_remote, "--host")
         check_port(c.host, c.port)
         self.out = OutputFolder(c.record_dir) if c.record_dir is not None else None
-        self.device = make_device(c.device, p, self.metric, c.device_options)  # bad device: InputError before any server
+        self.device = make_device(
+            c.device, p, self.metric, c.device_options
+        )  # bad device: InputError before any server
         try:
             self.server = viser.ViserServer(host=c.host, port=c.port, verbose=False)
         except OSError as e:
             self.device.stop()
-            raise InputError(f"cannot start the viewer on {c.host}:{c.port}: {e}", field="--port") from None
+            raise InputError(
+                f"cannot start the viewer on {c.host}:{c.port}: {e}", field="--port"
+            ) from None
         if c.port and self.server.get_port() != c.port:  # lost a race for the port
             self.server.stop()
             self.device.stop()
-            raise InputError(f"cannot listen on {c.host}:{c.port}: the port is in use", field="--port")
+            raise InputError(
+                f"cannot listen on {c.host}:{c.port}: the port is in use", field="--port"
+            )
         self._lock = threading.RLock()
         self.scene = SceneLayer(self.server, p, self.metric, draggable=c.device == "viewer")
         size, z = self.scene.size, self.scene.overlay_z
@@ -127,8 +138,12 @@ class InteractiveApp:
         if isinstance(self.device, ViewerDevice):
             self.scene.on_pose(self.device.set_pose)
             # the browser is this device: a closed last tab is a lost device, a new tab reconnects it
-            self.server.on_client_connect(lambda client: self.device.browser_joined(client.client_id))
-            self.server.on_client_disconnect(lambda client: self.device.browser_left(client.client_id))
+            self.server.on_client_connect(
+                lambda client: self.device.browser_joined(client.client_id)
+            )
+            self.server.on_client_disconnect(
+                lambda client: self.device.browser_left(client.client_id)
+            )
         self.link = UserLink(p, self.metric)
         self.session: Session | None = None
         self.recorder: TraceWriter | None = None
@@ -155,7 +170,12 @@ class InteractiveApp:
         c = self.config
         sigma = planner.native(c.seed).resolved(self.problem.native)[0]
         resumed, self._resumed = self._resumed, None
-        session = (resumed or Session(self.problem, planner, seed=c.seed, time_limit=c.time_limit, max_nodes=c.max_nodes)).start()
+        session = (
+            resumed
+            or Session(
+                self.problem, planner, seed=c.seed, time_limit=c.time_limit, max_nodes=c.max_nodes
+            )
+        ).start()
         if c.planner_rate is not None:
             session.set_max_rate(c.planner_rate)
         self.runs += 1
@@ -171,8 +191,16 @@ class InteractiveApp:
                 device=c.device,
                 rate_hz=self.device.rate_hz,
                 fu_source="device" if self.device.gives_force else "velocity",
-                extra={"time_limit": c.time_limit, "max_nodes": c.max_nodes, "run": self.runs,
-                       **({"resumed_from": c.resume, "from_iteration": resumed.saved.iterations} if resumed else {})},  # fmt: skip
+                extra={
+                    "time_limit": c.time_limit,
+                    "max_nodes": c.max_nodes,
+                    "run": self.runs,
+                    **(
+                        {"resumed_from": c.resume, "from_iteration": resumed.saved.iterations}
+                        if resumed
+                        else {}
+                    ),
+                },  # fmt: skip
             )
             recorder = TraceWriter(path, header.as_dict())
             self.trace_paths.append(path)
@@ -199,7 +227,12 @@ class InteractiveApp:
         session.wait(5.0)
         if recorder is not None:
             fb = self._safe_feedback(session) or {}
-            recorder.close({k: fb.get(k) for k in ("iteration", "nodes", "solved", "solved_at_iteration", "solved_at_s")})
+            recorder.close(
+                {
+                    k: fb.get(k)
+                    for k in ("iteration", "nodes", "solved", "solved_at_iteration", "solved_at_s")
+                }
+            )
 
     def reset(self) -> None:
         """Reset tree: a new planner run with the panel's parameters (and a new trace file).
@@ -265,10 +298,14 @@ class InteractiveApp:
                 self.panel.set_solved(True)
         self.path.step()
         self.frames += 1
-        if fb["paused"] != self._shown_paused:  # however it was paused (button, key, API), the button says so
+        if (
+            fb["paused"] != self._shown_paused
+        ):  # however it was paused (button, key, API), the button says so
             self._shown_paused = fb["paused"]
             self.panel.set_paused(fb["paused"])
-        text = self.readout.update(fb, link=self.link, tree=self.tree, penetrating=penetrating, frames=self.frames)
+        text = self.readout.update(
+            fb, link=self.link, tree=self.tree, penetrating=penetrating, frames=self.frames
+        )
         if text is not None and text != self._shown_text:
             self._shown_text = text
             self.panel.readout.content = text
@@ -325,7 +362,9 @@ class InteractiveApp:
         with self._lock:
             if self.path.path is None:
                 return "no path yet"
-            auto = f"{self.problem.name}-run{self.runs}{'-simplified' if self.path.simplified else ''}"
+            auto = (
+                f"{self.problem.name}-run{self.runs}{'-simplified' if self.path.simplified else ''}"
+            )
             name = safe_name(self.panel.file_name.value.strip() or auto) + ".path"
             text, n = path_text(self.path.path), len(self.path.path)
         saved = ""
@@ -392,4 +431,3 @@ class InteractiveApp:
 
     def __exit__(self, *exc: object) -> None:
         self.close()
-

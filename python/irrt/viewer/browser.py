@@ -56,14 +56,22 @@ def wait_for(predicate, timeout: float, what: str, poll: float = 0.05) -> Any:
     raise TimeoutError(f"timed out after {timeout:g} s waiting for {what}")
 
 
-def open_viewer(browser: Any, app: Any, *, width: int = 1200, height: int = 800, timeout: float = 20.0) -> tuple[Any, Any]:
+def open_viewer(
+    browser: Any, app: Any, *, width: int = 1200, height: int = 800, timeout: float = 20.0
+) -> tuple[Any, Any]:
     """A page on ``app``'s viewer, connected and with its camera reported: (page, viser ClientHandle)."""
     before = set(app.server.get_clients())
     page = browser.new_page(viewport={"width": width, "height": height})
     page.goto(app.url)
-    new = wait_for(lambda: set(app.server.get_clients()) - before, timeout, "the browser to connect")
+    new = wait_for(
+        lambda: set(app.server.get_clients()) - before, timeout, "the browser to connect"
+    )
     client = app.server.get_clients()[next(iter(new))]
-    wait_for(lambda: client.camera.fov > 0 and client.camera.image_width > 0, timeout, "the browser's camera")
+    wait_for(
+        lambda: client.camera.fov > 0 and client.camera.image_width > 0,
+        timeout,
+        "the browser's camera",
+    )
     page.wait_for_selector("canvas", state="attached", timeout=timeout * 1000)
     return page, client
 
@@ -84,7 +92,9 @@ def screen_point(client: Any, point: np.ndarray, canvas: dict[str, float]) -> tu
     cam = client.camera
     c = rotation(cam.wxyz).T @ (np.asarray(point, dtype=np.float64) - np.asarray(cam.position))
     f = 0.5 * canvas["height"] / np.tan(0.5 * cam.fov)
-    return canvas["x"] + 0.5 * canvas["width"] + f * c[0] / c[2], canvas["y"] + 0.5 * canvas["height"] + f * c[1] / c[2]
+    return canvas["x"] + 0.5 * canvas["width"] + f * c[0] / c[2], canvas["y"] + 0.5 * canvas[
+        "height"
+    ] + f * c[1] / c[2]
 
 
 def canvas_box(page: Any) -> dict[str, float]:

@@ -41,7 +41,9 @@ def sampling_covariance(fr: np.ndarray, sigma: float, sampler: str, dims: int) -
     return cov
 
 
-def ellipse_segments(centre: np.ndarray, cov: np.ndarray, *, k: float = 2.0, n: int = 64) -> np.ndarray:
+def ellipse_segments(
+    centre: np.ndarray, cov: np.ndarray, *, k: float = 2.0, n: int = 64
+) -> np.ndarray:
     """(m, 2, 3) line segments of the k-σ contour(s) of a 2×2 or 3×3 covariance around ``centre``."""
     vals, vecs = np.linalg.eigh(cov)
     radii = k * np.sqrt(np.clip(vals, 0, None))
@@ -49,7 +51,9 @@ def ellipse_segments(centre: np.ndarray, cov: np.ndarray, *, k: float = 2.0, n: 
     loops = []
     pairs = [(0, 1)] if len(vals) == 2 else [(0, 1), (1, 2), (0, 2)]
     for i, j in pairs:
-        pts = np.outer(np.cos(t), radii[i] * vecs[:, i]) + np.outer(np.sin(t), radii[j] * vecs[:, j])
+        pts = np.outer(np.cos(t), radii[i] * vecs[:, i]) + np.outer(
+            np.sin(t), radii[j] * vecs[:, j]
+        )
         if len(vals) == 2:
             pts = np.column_stack([pts, np.zeros(len(t))])
         pts = pts + centre
@@ -60,7 +64,9 @@ def ellipse_segments(centre: np.ndarray, cov: np.ndarray, *, k: float = 2.0, n: 
 class ForcesLayer:
     """Owns ``/forces``; driven by the update thread only."""
 
-    def __init__(self, server: viser.ViserServer, metric: Metric, *, size: float, overlay_z: float) -> None:
+    def __init__(
+        self, server: viser.ViserServer, metric: Metric, *, size: float, overlay_z: float
+    ) -> None:
         self.server = server
         self.metric = metric
         self.size = size
@@ -68,14 +74,32 @@ class ForcesLayer:
         scene = server.scene
         r = 0.004 * size
         self.fa = scene.add_arrows(
-            "/forces/fa", np.zeros((1, 2, 3), np.float32), FA_COLOR, shaft_radius=r, head_radius=2.5 * r, head_length=6 * r, visible=False
+            "/forces/fa",
+            np.zeros((1, 2, 3), np.float32),
+            FA_COLOR,
+            shaft_radius=r,
+            head_radius=2.5 * r,
+            head_length=6 * r,
+            visible=False,
         )
-        self.com = scene.add_icosphere("/forces/com", radius=0.008 * size, color=COM_COLOR, visible=False)
+        self.com = scene.add_icosphere(
+            "/forces/com", radius=0.008 * size, color=COM_COLOR, visible=False
+        )
         self.ellipse = scene.add_line_segments(
-            "/forces/ellipse", np.zeros((1, 2, 3), np.float32), ELLIPSE_COLOR, thickness=2.0, thickness_units="screen", visible=False
+            "/forces/ellipse",
+            np.zeros((1, 2, 3), np.float32),
+            ELLIPSE_COLOR,
+            thickness=2.0,
+            thickness_units="screen",
+            visible=False,
         )
         self.trace = scene.add_line_segments(
-            "/forces/trace", np.zeros((1, 2, 3), np.float32), TRACE_COLOR, thickness=2.0, thickness_units="screen", visible=False
+            "/forces/trace",
+            np.zeros((1, 2, 3), np.float32),
+            TRACE_COLOR,
+            thickness=2.0,
+            thickness_units="screen",
+            visible=False,
         )
         self._trace: list[np.ndarray] = []
         self._trace_dirty = False
@@ -96,8 +120,18 @@ class ForcesLayer:
                 h.visible = False
             return
         p = self._at(q_user)
-        key = (p.tobytes(), np.asarray(fb["fa"]).tobytes(), np.asarray(fb["fr"]).tobytes(), str(fb.get("com")), sigma, sampler, self.show_ellipse)
-        if key == self._last_key:  # nothing moved: send nothing (a paused planner costs the browser nothing)
+        key = (
+            p.tobytes(),
+            np.asarray(fb["fa"]).tobytes(),
+            np.asarray(fb["fr"]).tobytes(),
+            str(fb.get("com")),
+            sigma,
+            sampler,
+            self.show_ellipse,
+        )
+        if (
+            key == self._last_key
+        ):  # nothing moved: send nothing (a paused planner costs the browser nothing)
             return
         self._last_key = key
         fa_t = self.metric.translation(np.asarray(fb["fa"], dtype=np.float64))

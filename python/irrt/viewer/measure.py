@@ -22,7 +22,6 @@ from __future__ import annotations
 import argparse
 import os
 import statistics
-import threading
 import time
 
 import numpy as np
@@ -91,7 +90,9 @@ def latency(app: InteractiveApp, repeats: int, sigma: float, timeout: float) -> 
 
         def first_near() -> float | None:
             new = app.session.nodes(since=k)["states"]
-            if len(new) and np.any(np.hypot(new[:, 0] - target[0], new[:, 1] - target[1]) < 2.0 * sigma):
+            if len(new) and np.any(
+                np.hypot(new[:, 0] - target[0], new[:, 1] - target[1]) < 2.0 * sigma
+            ):
                 return time.monotonic()
             return None
 
@@ -107,7 +108,9 @@ def main() -> None:
     ap.add_argument("--problem", default="labyrinth")
     ap.add_argument("--sampler", default="mag")
     ap.add_argument("--seed", type=int, default=4)
-    ap.add_argument("--nodes", type=int, default=100_000, help="tree size of the measurement window's end")
+    ap.add_argument(
+        "--nodes", type=int, default=100_000, help="tree size of the measurement window's end"
+    )
     ap.add_argument("--repeats", type=int, default=5)
     ap.add_argument("--timeout", type=float, default=300.0)
     args = ap.parse_args()
@@ -122,7 +125,9 @@ def main() -> None:
     ref = headless(problem, planner, args.seed, low, high, args.timeout)
     say(f"headless: {ref:,.0f} iterations/s; now with the viewer and a browser")
 
-    app = InteractiveApp(AppConfig(problem=problem, planner=planner, seed=args.seed, port=0, record_dir=None))
+    app = InteractiveApp(
+        AppConfig(problem=problem, planner=planner, seed=args.seed, port=0, record_dir=None)
+    )
     app.session.pause()  # the page loads on a small tree, as a user would have it
     try:
         with B.chromium() as browser:
@@ -132,7 +137,11 @@ def main() -> None:
             page.add_init_script(COUNT_WORKER_MESSAGES)
             updates = lambda: int(page.evaluate("window.irrtUpdates || 0"))  # noqa: E731
             page.goto(app.url)
-            client = B.wait_for(lambda: next(iter(app.server.get_clients().values()), None), args.timeout, "the browser")
+            client = B.wait_for(
+                lambda: next(iter(app.server.get_clients().values()), None),
+                args.timeout,
+                "the browser",
+            )
             B.wait_for(lambda: client.camera.fov > 0, args.timeout, "the camera")
             u0 = updates()  # read while the page is idle (an evaluate waits for a busy page)
             t0 = time.monotonic()
@@ -148,7 +157,9 @@ def main() -> None:
             time.sleep(1.0)
             ta, ua = time.monotonic(), updates()
             time.sleep(2.0)
-            fps_late = (updates() - ua) / (time.monotonic() - ta)  # the planner paused: the viewer catching up
+            fps_late = (updates() - ua) / (
+                time.monotonic() - ta
+            )  # the planner paused: the viewer catching up
             say(f"with viewer: {viewer_rate:,.0f} iterations/s; latency runs")
             from_server = latency(app, args.repeats, sigma, args.timeout)
             nodes = app.session.feedback()["nodes"]
@@ -157,13 +168,31 @@ def main() -> None:
         app.close()
     load = os.getloadavg()
     rows = [
-        ("tree", f"{args.problem}, sampler {args.sampler}, seed {args.seed}: window {low:,}–{high:,} nodes; {nodes:,} at the end ({shown:,} in the viewer)"),
-        ("updates reaching the browser", f"{fps_window:.1f} update batches/s reached the page while growing to {high:,}; {fps_late:.1f}/s catching up after"),
-        ("planner iterations/s", f"with viewer + browser {viewer_rate:,.0f}; headless {ref:,.0f}; ratio {100 * viewer_rate / ref:.0f} %"),
-        ("viewer's own work", f"{frame_ms:.1f} ms a frame, {100 * frame_share:.0f} % of a core (the rest is the browser's software WebGL)"),
-        ("gizmo move → first node near it", f"median {1000 * statistics.median(from_server):.1f} ms from the move reaching the server "
-                                            f"(runs: {', '.join(f'{1000 * v:.1f}' for v in from_server)} ms)"),  # fmt: skip
-        ("machine", f"{os.cpu_count()} cores, load average {load[0]:.1f} {load[1]:.1f} {load[2]:.1f}"),
+        (
+            "tree",
+            f"{args.problem}, sampler {args.sampler}, seed {args.seed}: window {low:,}–{high:,} nodes; {nodes:,} at the end ({shown:,} in the viewer)",
+        ),
+        (
+            "updates reaching the browser",
+            f"{fps_window:.1f} update batches/s reached the page while growing to {high:,}; {fps_late:.1f}/s catching up after",
+        ),
+        (
+            "planner iterations/s",
+            f"with viewer + browser {viewer_rate:,.0f}; headless {ref:,.0f}; ratio {100 * viewer_rate / ref:.0f} %",
+        ),
+        (
+            "viewer's own work",
+            f"{frame_ms:.1f} ms a frame, {100 * frame_share:.0f} % of a core (the rest is the browser's software WebGL)",
+        ),
+        (
+            "gizmo move → first node near it",
+            f"median {1000 * statistics.median(from_server):.1f} ms from the move reaching the server "
+            f"(runs: {', '.join(f'{1000 * v:.1f}' for v in from_server)} ms)",
+        ),  # fmt: skip
+        (
+            "machine",
+            f"{os.cpu_count()} cores, load average {load[0]:.1f} {load[1]:.1f} {load[2]:.1f}",
+        ),
     ]
     for k, v in rows:
         print(f"{k:34s} {v}")

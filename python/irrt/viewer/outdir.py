@@ -49,10 +49,14 @@ class OutputFolder:
         try:
             os.makedirs(self.path, exist_ok=True)
         except OSError as e:
-            raise InputError(f"cannot create the output folder: {e.strerror or e}", file=self.path) from None
+            raise InputError(
+                f"cannot create the output folder: {e.strerror or e}", file=self.path
+            ) from None
         path = os.path.join(self.path, safe_name(name) + suffix)
         root = os.path.realpath(self.path)
-        if os.path.dirname(os.path.realpath(path)) != root:  # e.g. a symbolic link planted in the folder
+        if (
+            os.path.dirname(os.path.realpath(path)) != root
+        ):  # e.g. a symbolic link planted in the folder
             raise InputError("resolves outside the session's output folder", file=path)
         return path
 

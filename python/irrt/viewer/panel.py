@@ -70,32 +70,67 @@ class Panel:
         with gui.add_folder("Planner (I-RRT)"):
             self.sampler = gui.add_dropdown("sampler", SAMPLERS, initial_value=planner.sampler)
             self.alpha = gui.add_slider("α (user share)", 0.0, 1.0, 0.05, float(planner.alpha))
-            self.sigma = gui.add_number("σ", float(sigma), min=1e-6, step=round(sigma / 10, 6) or 1e-6)
+            self.sigma = gui.add_number(
+                "σ", float(sigma), min=1e-6, step=round(sigma / 10, 6) or 1e-6
+            )
             self.p = gui.add_slider("p (COM nodes)", 1, 50, 1, int(planner.p))
             self.pending = gui.add_markdown(APPLIES)
-            self.pause = gui.add_button("Pause", icon=viser.Icon.PLAYER_PAUSE, hint="pause or resume the planner (space)")
-            self.reset = gui.add_button("Reset tree", icon=viser.Icon.REFRESH, color="red", hint="start a new run with these parameters")
-            where = f"files go to `{out_dir}`" if out_dir else "_no output folder: nothing is saved_"
-            self.file_name = gui.add_text("file name", "", hint=f"for Save session and Export .path ({where.strip('_')}); empty: automatic")
+            self.pause = gui.add_button(
+                "Pause", icon=viser.Icon.PLAYER_PAUSE, hint="pause or resume the planner (space)"
+            )
+            self.reset = gui.add_button(
+                "Reset tree",
+                icon=viser.Icon.REFRESH,
+                color="red",
+                hint="start a new run with these parameters",
+            )
+            where = (
+                f"files go to `{out_dir}`" if out_dir else "_no output folder: nothing is saved_"
+            )
+            self.file_name = gui.add_text(
+                "file name",
+                "",
+                hint=f"for Save session and Export .path ({where.strip('_')}); empty: automatic",
+            )
             self.files = gui.add_markdown(where)
-            self.save = gui.add_button("Save session", icon=viser.Icon.DEVICE_FLOPPY, hint="save this run to continue it later (irrt interact --resume FILE)")
+            self.save = gui.add_button(
+                "Save session",
+                icon=viser.Icon.DEVICE_FLOPPY,
+                hint="save this run to continue it later (irrt interact --resume FILE)",
+            )
             self.save_note = gui.add_markdown("")
         with gui.add_folder("Readout"):
             self.readout = gui.add_markdown("starting…")
         with gui.add_folder("View"):
-            self.color = gui.add_dropdown("colour nodes by", tuple(f"{m} label" for m in MODES), initial_value="collision label")
+            self.color = gui.add_dropdown(
+                "colour nodes by",
+                tuple(f"{m} label" for m in MODES),
+                initial_value="collision label",
+            )
             self.edges = gui.add_checkbox("edges", True)
             self.ellipse = gui.add_checkbox("sampling ellipse", True)
         with gui.add_folder("Device"):
             self.device = gui.add_markdown(device)
             self.speed = None
             if autopilot_speed is not None:
-                self.speed = gui.add_slider("autopilot speed (/s)", 0.0, round(0.2 * extent, 3), round(extent / 1000, 4) or 0.001, float(autopilot_speed))
-                self.restart = gui.add_button("Restart autopilot", icon=viser.Icon.PLAYER_TRACK_PREV)
+                self.speed = gui.add_slider(
+                    "autopilot speed (/s)",
+                    0.0,
+                    round(0.2 * extent, 3),
+                    round(extent / 1000, 4) or 0.001,
+                    float(autopilot_speed),
+                )
+                self.restart = gui.add_button(
+                    "Restart autopilot", icon=viser.Icon.PLAYER_TRACK_PREV
+                )
                 self.speed.on_update(lambda e: actions.set_autopilot_speed(float(self.speed.value)))
                 self.restart.on_click(lambda e: actions.restart_autopilot())
             if device == "viewer":
-                keys = "arrows x/y" + (", PageUp/PageDown z, Q/E yaw, R/F pitch, Z/C roll" if space == "se3" else ", Q/E yaw")
+                keys = "arrows x/y" + (
+                    ", PageUp/PageDown z, Q/E yaw, R/F pitch, Z/C roll"
+                    if space == "se3"
+                    else ", Q/E yaw"
+                )
                 gui.add_markdown(f"Drag the gizmo, or keys: {keys}; space pauses.")
         with gui.add_folder("Path"):
             self.play = gui.add_button("Play path", icon=viser.Icon.PLAYER_PLAY, disabled=True)
@@ -124,26 +159,48 @@ class Panel:
         self.simplify.on_click(lambda e: setattr(self.path_note, "content", a.simplify_path()))
         self.export.on_click(lambda e: setattr(self.path_note, "content", a.export_path(e.client)))
         gui = self.server.gui
-        gui.add_command("Pause / resume the planner", hotkey="space").on_trigger(lambda e: self.set_paused(a.toggle_pause()))
+        gui.add_command("Pause / resume the planner", hotkey="space").on_trigger(
+            lambda e: self.set_paused(a.toggle_pause())
+        )
         if device != "viewer":
             return
         keys: list[tuple[str, str, float]] = [
-            ("arrowright", "x", 1), ("arrowleft", "x", -1), ("arrowup", "y", 1), ("arrowdown", "y", -1), ("Q", "yaw", 1), ("E", "yaw", -1),
+            ("arrowright", "x", 1),
+            ("arrowleft", "x", -1),
+            ("arrowup", "y", 1),
+            ("arrowdown", "y", -1),
+            ("Q", "yaw", 1),
+            ("E", "yaw", -1),
         ]
         if space == "se3":
-            keys += [("pageup", "z", 1), ("pagedown", "z", -1), ("R", "pitch", 1), ("F", "pitch", -1), ("Z", "roll", 1), ("C", "roll", -1)]
+            keys += [
+                ("pageup", "z", 1),
+                ("pagedown", "z", -1),
+                ("R", "pitch", 1),
+                ("F", "pitch", -1),
+                ("Z", "roll", 1),
+                ("C", "roll", -1),
+            ]
         for key, axis, sign in keys:
             cmd = gui.add_command(f"Move the object: {'+' if sign > 0 else '−'}{axis}", hotkey=key)  # type: ignore[arg-type]
             cmd.on_trigger(lambda e, axis=axis, sign=sign: a.nudge(axis, sign))
 
     def _mark_pending(self) -> None:
         changes = _changes(self._planner, self._sigma, self.planner())
-        self.pending.content = f"**pending:** {', '.join(changes)} — press **Reset tree** to apply" if changes else APPLIES
+        self.pending.content = (
+            f"**pending:** {', '.join(changes)} — press **Reset tree** to apply"
+            if changes
+            else APPLIES
+        )
 
     def planner(self) -> IRRT:
         """The I-RRT parameters the panel shows (what the next run uses)."""
         return replace(
-            self._planner, sampler=str(self.sampler.value), alpha=float(self.alpha.value), sigma=float(self.sigma.value), p=int(self.p.value)
+            self._planner,
+            sampler=str(self.sampler.value),
+            alpha=float(self.alpha.value),
+            sigma=float(self.sigma.value),
+            p=int(self.p.value),
         )
 
     def applied(self, planner: IRRT, sigma: float) -> None:

@@ -34,7 +34,15 @@ def path_text(path: np.ndarray) -> str:
 class PathLayer:
     """Owns ``/path``; ``show`` a solution, ``step`` the animation each frame."""
 
-    def __init__(self, server: viser.ViserServer, problem: Problem, metric: Metric, *, size: float, overlay_z: float) -> None:
+    def __init__(
+        self,
+        server: viser.ViserServer,
+        problem: Problem,
+        metric: Metric,
+        *,
+        size: float,
+        overlay_z: float,
+    ) -> None:
         self.server = server
         self.problem = problem
         self.metric = metric
@@ -49,7 +57,9 @@ class PathLayer:
         self.simplified = False
         self.line: viser.LineSegmentsHandle | None = None
         rv, rt = problem.robot_mesh
-        self.ghost = server.scene.add_mesh_simple("/path/ghost", rv, rt, color=PATH_COLOR, opacity=0.75, visible=False, **MESH)
+        self.ghost = server.scene.add_mesh_simple(
+            "/path/ghost", rv, rt, color=PATH_COLOR, opacity=0.75, visible=False, **MESH
+        )
 
     def show(self, path: np.ndarray) -> None:
         """Draws ``path`` (n, state_len) and parks the ghost at its start."""
@@ -58,10 +68,16 @@ class PathLayer:
         pts = np.array([self.metric.pose(q)[0] for q in self.path], dtype=np.float32)
         if self.metric.space == "se2":
             pts[:, 2] = self.overlay_z
-        segs = np.stack([pts[:-1], pts[1:]], axis=1) if len(pts) > 1 else np.zeros((1, 2, 3), np.float32)
+        segs = (
+            np.stack([pts[:-1], pts[1:]], axis=1)
+            if len(pts) > 1
+            else np.zeros((1, 2, 3), np.float32)
+        )
         if self.line is not None:
             self.line.remove()
-        self.line = self.server.scene.add_line_segments("/path/line", segs, PATH_COLOR, thickness=3.0, thickness_units="screen")
+        self.line = self.server.scene.add_line_segments(
+            "/path/line", segs, PATH_COLOR, thickness=3.0, thickness_units="screen"
+        )
         self._s, self._last = 0.0, None
         self._place(self.path[0])
         self.ghost.visible = True

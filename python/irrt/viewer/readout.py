@@ -50,7 +50,9 @@ class Readout:
             self.iterations_per_s = (h[-1][1] - i0) / (now - t0)
             self.nodes_per_s = (h[-1][2] - n0) / (now - t0)
 
-    def update(self, fb: dict[str, Any], *, link: Any, tree: Any, penetrating: bool, frames: int) -> str | None:
+    def update(
+        self, fb: dict[str, Any], *, link: Any, tree: Any, penetrating: bool, frames: int
+    ) -> str | None:
         now = time.monotonic()
         self._rates(now, fb)
         if now - self._last_text < self.period:
@@ -58,7 +60,9 @@ class Readout:
         self._last_text = now
         ext = fb["extensions"]
         if fb["solved"]:
-            solved = f"**solved** at iteration {fb['solved_at_iteration']:,} ({fb['solved_at_s']:.2f} s)"
+            solved = (
+                f"**solved** at iteration {fb['solved_at_iteration']:,} ({fb['solved_at_s']:.2f} s)"
+            )
         else:
             solved = "not yet solved"
         state = "paused" if fb["paused"] else ("finished" if fb["finished"] else "running")
@@ -70,7 +74,8 @@ class Readout:
             f"Collision {ext['collision']:,} · Obstacle {ext['obstacle']:,} · Reached {ext['reached']:,}",
             f"time {fb['elapsed_s']:.1f} s · iteration {fb['iteration']:,}",
             solved,
-            f"user {link.rate_hz():.0f} Hz · |Fa| {fa_norm:.3g}" + (" · **penetrating**" if penetrating else ""),
+            f"user {link.rate_hz():.0f} Hz · |Fa| {fa_norm:.3g}"
+            + (" · **penetrating**" if penetrating else ""),
             *([adapted_line(fb["adapted"])] if self.adaptive and "adapted" in fb else []),
             f"viewer: {tree.sent_nodes:,} nodes sent · {tree.scene_objects()} tree objects · frame {frames:,}",
         ]

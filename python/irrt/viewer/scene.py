@@ -39,7 +39,9 @@ def scene_extent(problem: Problem) -> tuple[np.ndarray, float]:
 class SceneLayer:
     """Meshes and the user's object; call :meth:`show_user` from the update thread."""
 
-    def __init__(self, server: viser.ViserServer, problem: Problem, metric: Metric, *, draggable: bool) -> None:
+    def __init__(
+        self, server: viser.ViserServer, problem: Problem, metric: Metric, *, draggable: bool
+    ) -> None:
         self.server = server
         self.problem = problem
         self.metric = metric
@@ -47,7 +49,9 @@ class SceneLayer:
         rv, rt = problem.robot_mesh
         ev, et = problem.env_mesh
         #: The height at which SE(2) overlays (tree, forces) are drawn: just above the obstacles.
-        self.overlay_z = float(ev[:, 2].max()) + 0.02 * self.size if problem.space == "se2" and len(ev) else 0.0
+        self.overlay_z = (
+            float(ev[:, 2].max()) + 0.02 * self.size if problem.space == "se2" and len(ev) else 0.0
+        )
         scene = server.scene
         scene.set_up_direction("+z")
         scene.add_mesh_simple("/obstacles", ev, et, color=OBSTACLE, **MESH)
@@ -74,8 +78,12 @@ class SceneLayer:
     def _ghost(self, name: str, q: np.ndarray, color: tuple[int, int, int]) -> None:
         rv, rt = self.problem.robot_mesh
         pos, wxyz = self.metric.pose(q)
-        self.server.scene.add_mesh_simple(name, rv, rt, color=color, opacity=0.45, position=pos, wxyz=wxyz, **MESH)
-        self.server.scene.add_label(f"{name}/label", name[1:], position=(0.0, 0.0, 0.06 * self.size))
+        self.server.scene.add_mesh_simple(
+            name, rv, rt, color=color, opacity=0.45, position=pos, wxyz=wxyz, **MESH
+        )
+        self.server.scene.add_label(
+            f"{name}/label", name[1:], position=(0.0, 0.0, 0.06 * self.size)
+        )
 
     def _set_camera(self) -> None:
         c, s = self.centre, self.size
@@ -99,7 +107,11 @@ class SceneLayer:
             return
         q = self.metric.state(self.gizmo.position, self.gizmo.wxyz)
         if self.problem.space == "se2" and abs(float(self.gizmo.position[2])) > 1e-9:
-            self.gizmo.position = (float(q[0]), float(q[1]), 0.0)  # keep the plane (an SE(2) object has no z)
+            self.gizmo.position = (
+                float(q[0]),
+                float(q[1]),
+                0.0,
+            )  # keep the plane (an SE(2) object has no z)
         self._on_pose(q)
 
     # ------------------------------------------------------------ output

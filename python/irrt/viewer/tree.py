@@ -88,7 +88,9 @@ class _Chunk:
 class TreeLayer:
     """Owns the tree's scene objects under ``/tree``; driven by the update thread only."""
 
-    def __init__(self, server: viser.ViserServer, *, size: float, overlay_z: float, space: str) -> None:
+    def __init__(
+        self, server: viser.ViserServer, *, size: float, overlay_z: float, space: str
+    ) -> None:
         self.server = server
         self.point_size = 0.006 * size
         self.overlay_z = overlay_z
@@ -124,7 +126,9 @@ class TreeLayer:
     def positions(self, states: np.ndarray) -> np.ndarray:
         """Display positions of states: SE(2) at the overlay height, SE(3) their translation."""
         if self.space == "se2":
-            return np.column_stack([states[:, 0], states[:, 1], np.full(len(states), self.overlay_z)]).astype(np.float32)
+            return np.column_stack(
+                [states[:, 0], states[:, 1], np.full(len(states), self.overlay_z)]
+            ).astype(np.float32)
         return np.ascontiguousarray(states[:, :3], dtype=np.float32)
 
     def add(self, batch: dict) -> int:
@@ -158,11 +162,23 @@ class TreeLayer:
         colors = colors_of(self._labels[self.mode].view(a, b), self.mode)
         name = f"/tree/g{self._generation}/{tag}{a}"
         points = self.server.scene.add_point_cloud(
-            f"{name}/nodes", self._pos.view(a, b), colors, point_size=self.point_size, point_shape="circle", precision="float32"
+            f"{name}/nodes",
+            self._pos.view(a, b),
+            colors,
+            point_size=self.point_size,
+            point_shape="circle",
+            precision="float32",
         )
         vertices, faces = self._edge_mesh(a, b)
         edges = self.server.scene.add_mesh_simple(
-            f"{name}/edges", vertices, faces, color=EDGE, wireframe=True, cast_shadow=False, receive_shadow=False, visible=self.show_edges
+            f"{name}/edges",
+            vertices,
+            faces,
+            color=EDGE,
+            wireframe=True,
+            cast_shadow=False,
+            receive_shadow=False,
+            visible=self.show_edges,
         )
         return _Chunk(a, b, points, edges, colors)
 
