@@ -15,12 +15,12 @@ use crate::validity::SpaceInformation;
 /// The per-coordinate factors from `log` coordinates to metric ones for a
 /// robot of radius `robot_radius` (`None`: the space's distance weights).
 pub fn metric_scale(space: &Space, robot_radius: Option<f64>) -> Vec<f64> {
-    let d = space.dimension();
-    let mut s = vec![1.0; d];
-    let (first_rot, weight) = match space {
-        Space::RealVector(_) => (d, 1.0),
-        Space::Se2(s2) => (2, s2.rotation_weight()),
-        Space::Se3(s3) => (3, 0.5 * s3.rotation_weight()),
+    let mut s = vec![1.0; space.dimension()];
+    let first_rot = first_rotation(space);
+    let weight = match space {
+        Space::RealVector(_) => 1.0,
+        Space::Se2(s2) => s2.rotation_weight(),
+        Space::Se3(s3) => 0.5 * s3.rotation_weight(),
     };
     let factor = match robot_radius {
         Some(r) if r.is_finite() && r > 0.0 => r,
@@ -33,6 +33,15 @@ pub fn metric_scale(space: &Space, robot_radius: Option<f64>) -> Vec<f64> {
         *v = factor;
     }
     s
+}
+
+/// Index of the first rotational tangent coordinate (the dimension when there is none).
+pub fn first_rotation(space: &Space) -> usize {
+    match space {
+        Space::RealVector(_) => space.dimension(),
+        Space::Se2(_) => 2,
+        Space::Se3(_) => 3,
+    }
 }
 
 /// The metric of a problem's space and robot.

@@ -5,7 +5,7 @@
 //! - `metric`: the weighted tangent coordinates all pseudo-forces live in;
 //! - `user`: the user state slot written from any thread (§V-A, `Fu`);
 //! - `simulated_user`: a user following a path (§VII); `trace_user`: a recorded user replayed;
-//! - `sampler`: the paper's samplers (§V-B and §VII);
+//! - `sampler`: the paper's samplers (§V-B and §VII); `polyline`: a path and its arc length;
 //! - `extend`: extension by ε steps classified Collision/Obstacle/Reached (§V-D);
 //! - `labels`: node labels and the centre-of-mass weights (§V-C, §V-E);
 //! - `force`: `Fa`, `Fr` in one unit (§V-A, §VIII's normalisation);
@@ -23,6 +23,7 @@ pub mod labels;
 mod mailbox;
 pub mod metric;
 pub mod planner;
+pub mod polyline;
 pub mod publish;
 pub mod sampler;
 pub mod session;

@@ -147,11 +147,7 @@ impl IrrtPlanner {
     /// Standard deviations for σ = `live.sigma`, the rotational σ in proportion.
     fn set_stds(&mut self) {
         let d = self.problem.si.space.dimension();
-        let first_rot = match &self.problem.si.space {
-            crate::space::Space::RealVector(_) => d,
-            crate::space::Space::Se2(_) => 2,
-            crate::space::Space::Se3(_) => 3,
-        };
+        let first_rot = super::metric::first_rotation(&self.problem.si.space);
         let k = self.live.sigma / self.res.sigma;
         self.stds = (0..d).map(|i| if i < first_rot { self.live.sigma } else { k * self.res.sigma_rotation }).collect();
     }

@@ -27,6 +27,7 @@
 
 use super::config::{IrrtConfig, SamplerKind};
 use super::metric::{metric_log, metric_retract, norm};
+use super::polyline::Polyline;
 use crate::rng::Rng;
 use crate::space::{Space, StateSpace};
 
@@ -70,9 +71,8 @@ pub struct Sampler {
     shots: u64,
     /// The user's path so far (flat states), one point per σ/2 of motion.
     trace: Vec<f64>,
-    /// The user's predefined path and its arc length at each vertex (`path`).
-    predefined: Vec<f64>,
-    cumulative: Vec<f64>,
+    /// The user's predefined path (`path`).
+    predefined: Polyline,
     z: Vec<f64>,
     tmp: Vec<f64>,
     centre: Vec<f64>,
@@ -85,8 +85,7 @@ impl Sampler {
             kind,
             shots: 0,
             trace: Vec::new(),
-            predefined: Vec::new(),
-            cumulative: Vec::new(),
+            predefined: Polyline::default(),
             z: vec![0.0; d],
             tmp: vec![0.0; d],
             centre: vec![0.0; space.state_len()],
@@ -113,13 +112,7 @@ impl Sampler {
 
     /// The predefined path `path` samples around (flat states).
     pub fn set_predefined_path(&mut self, space: &Space, path: &[f64]) {
-        let n = space.state_len();
-        self.predefined = path.to_vec();
-        self.cumulative = vec![0.0];
-        for (a, b) in path.chunks_exact(n).zip(path.chunks_exact(n).skip(1)) {
-            let last = self.cumulative.last().copied().unwrap_or(0.0);
-            self.cumulative.push(last + space.distance(a, b));
-        }
+        self.predefined = Polyline::new(space, path.to_vec());
     }
 
     pub fn has_predefined_path(&self) -> bool {
@@ -169,19 +162,15 @@ impl Sampler {
 
     /// A point of the predefined path, uniform by arc length, into `self.centre`.
     fn predefined_point(&mut self, rng: &mut Rng, space: &Space) {
-        let n = space.state_len();
-        let total = self.cumulative.last().copied().unwrap_or(0.0);
-        let last = self.cumulative.len().saturating_sub(1);
-        if last == 0 || total <= 0.0 {
-            self.centre.copy_from_slice(&self.predefined[..n]);
+        let total = self.predefined.total_length();
+        if total <= 0.0 {
+            // No length to draw along (one vertex, or all at one place): its start.
+            let n = space.state_len();
+            self.centre.copy_from_slice(&self.predefined.states()[..n]);
             return;
         }
         let s = rng.uniform01() * total;
-        let seg = self.cumulative.partition_point(|&c| c <= s).clamp(1, last) - 1;
-        let (c0, c1) = (self.cumulative[seg], self.cumulative[seg + 1]);
-        let t = if c1 > c0 { ((s - c0) / (c1 - c0)).clamp(0.0, 1.0) } else { 1.0 };
-        let (a, b) = (&self.predefined[seg * n..(seg + 1) * n], &self.predefined[(seg + 1) * n..(seg + 2) * n]);
-        space.interpolate(a, b, t, &mut self.centre);
+        self.predefined.point_at(space, s, &mut self.centre);
     }
 
     /// One `q_rand`.

@@ -22,6 +22,7 @@
 //! paper's §VII.
 
 use super::metric::{metric_log, metric_retract, norm};
+use super::polyline::Polyline;
 use super::user::UserInput;
 use crate::error::{IrrtError, Result};
 use crate::rng::Rng;
@@ -55,9 +56,7 @@ impl UserClock {
 
 #[derive(Clone, Debug)]
 pub struct SimulatedUser {
-    path: Vec<f64>,
-    /// Arc length at each vertex of the path.
-    cumulative: Vec<f64>,
+    path: Polyline,
     speed: f64,
     pub clock: UserClock,
     jitter: f64,
@@ -101,15 +100,9 @@ impl SimulatedUser {
         if !(fu_horizon.is_finite() && fu_horizon >= 0.0) {
             return Err(IrrtError::input("fu_horizon", "must be a finite non-negative number"));
         }
-        let mut cumulative = vec![0.0];
-        for (a, b) in path.chunks_exact(n).zip(path.chunks_exact(n).skip(1)) {
-            let last = cumulative.last().copied().unwrap_or(0.0);
-            cumulative.push(last + space.distance(a, b));
-        }
         let d = space.dimension();
         Ok(SimulatedUser {
-            path,
-            cumulative,
+            path: Polyline::new(space, path),
             speed,
             clock,
             jitter,
@@ -178,7 +171,7 @@ impl SimulatedUser {
     }
 
     pub fn total_length(&self) -> f64 {
-        self.cumulative.last().copied().unwrap_or(0.0)
+        self.path.total_length()
     }
 
     /// Clock time at which the user reaches the end of the path.
@@ -194,20 +187,7 @@ impl SimulatedUser {
 
     /// The state at arc length `s` along the path (clamped to its ends), and the segment index.
     fn nominal_at(&mut self, space: &Space, s: f64) -> usize {
-        let n = space.state_len();
-        let last = self.cumulative.len() - 1;
-        let s = s.clamp(0.0, self.total_length());
-        // First vertex whose arc length exceeds s; the segment ends there.
-        let seg = self.cumulative.partition_point(|&c| c <= s).clamp(1, last.max(1)) - 1;
-        if last == 0 {
-            self.nominal.copy_from_slice(&self.path[..n]);
-            return 0;
-        }
-        let (c0, c1) = (self.cumulative[seg], self.cumulative[seg + 1]);
-        let t = if c1 > c0 { (s - c0) / (c1 - c0) } else { 1.0 };
-        let (a, b) = (&self.path[seg * n..(seg + 1) * n], &self.path[(seg + 1) * n..(seg + 2) * n]);
-        space.interpolate(a, b, t.clamp(0.0, 1.0), &mut self.nominal);
-        seg
+        self.path.point_at(space, s, &mut self.nominal)
     }
 }
 
@@ -217,12 +197,12 @@ impl super::UserModel for SimulatedUser {
     }
 
     fn predefined_path(&self) -> Option<&[f64]> {
-        Some(&self.path)
+        Some(self.path.states())
     }
 
     fn save(&self) -> super::UserModelState {
         super::UserModelState::Path {
-            path: self.path.clone(),
+            path: self.path.states().to_vec(),
             speed: self.speed,
             clock: self.clock,
             jitter: self.jitter,
@@ -243,8 +223,8 @@ impl super::UserModel for SimulatedUser {
         out.q.resize(n, 0.0);
         out.fu.resize(space.dimension(), 0.0);
         out.fu.iter_mut().for_each(|v| *v = 0.0);
-        if direction != 0.0 && s < self.total_length() && self.cumulative.len() > 1 {
-            let (a, b) = (&self.path[seg * n..(seg + 1) * n], &self.path[(seg + 1) * n..(seg + 2) * n]);
+        if direction != 0.0 && s < self.total_length() && self.path.segments() > 0 {
+            let (a, b) = self.path.segment(n, seg);
             metric_log(space, scale, a, b, &mut self.tangent);
             let len = norm(&self.tangent);
             if len > 0.0 {
