@@ -105,7 +105,7 @@ def main(argv: list[str] | None = None) -> int:
     if args.png is not None and not os.path.isdir(args.png):
         ap.error(f"--png: no such folder: {args.png}")
 
-    scene = irrt.Scene.load("labyrinth")
+    scene = irrt.load_scene("labyrinth")
     problem = scene.problem()
     path = scene.user_paths["success"]
     ext = problem.maximum_extent

@@ -117,10 +117,10 @@ def load_case(
         problem = irrt.Problem.from_cfg(cfg)
         path, origin = user_path(cfg, problem, make_paths, budget) if with_path else (None, "-")
         return Case(rel, cfg.stem, problem, cfg, path, origin)
-    scene = irrt.Scene.load(rel)
+    scene = irrt.load_scene(rel)
     problem = scene.problem()
     name = "success" if "success" in problem.user_paths else "user"
-    cfg = Path(scene.export_ompl(Path(tmp) / rel).cfg)
+    cfg = Path(irrt.scene.export_ompl(scene, Path(tmp) / rel).cfg)
     return Case(rel, rel, problem, cfg, problem.user_paths[name], f"scene's '{name}' path")
 
 

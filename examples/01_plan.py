@@ -2,7 +2,7 @@
 
 import irrt
 
-problem = irrt.Problem.load("labyrinth")
+problem = irrt.load("labyrinth")
 result = irrt.plan(problem, "rrtconnect", seed=1, time_limit=30, simplify=True)
 print(
     f"solved={result.solved} in {result.time_s:.3f} s, {len(result.path)} states, length {result.path_length:.2f}"

@@ -15,7 +15,7 @@ from irrt.devices import UserLink
 from irrt.devices.metric import PathCursor
 from irrt.trace import TraceWriter, read_trace
 
-problem = irrt.Problem.load("labyrinth")
+problem = irrt.load("labyrinth")
 cursor = PathCursor(problem, problem.user_paths["success"])
 link = UserLink(problem)
 recorder = TraceWriter(

@@ -8,7 +8,7 @@ I-RRT for a minute, then closes the session and prints the trace files
 import irrt
 from irrt.viewer import AppConfig, InteractiveApp
 
-problem = irrt.Problem.load("labyrinth")
+problem = irrt.load("labyrinth")
 config = AppConfig(
     problem=problem,
     planner=irrt.IRRT(sampler="irrt"),

@@ -38,7 +38,7 @@ def shot(name: str, config: AppConfig, ready, settle: float = 2.0) -> None:
 if __name__ == "__main__":
     if (why := B.unavailable()) is not None:
         sys.exit(why)
-    lab = irrt.Problem.load("labyrinth")
+    lab = irrt.load("labyrinth")
     shot(
         "interact-labyrinth.png",
         AppConfig(

@@ -16,7 +16,7 @@ import numpy as np
 
 import irrt
 
-problem = irrt.Problem.load("labyrinth")
+problem = irrt.load("labyrinth")
 path, size = problem.user_paths["success"], problem.robot_radius
 planner = irrt.IRRT()  # the irrt sampler, default σ
 

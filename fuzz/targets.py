@@ -37,13 +37,14 @@ class Workspace:
     """
 
     def __init__(self, root: str | None = None) -> None:
-        from irrt.scene import Scene
+        from irrt.resolve import load_scene
+        from irrt.scene import export_ompl
 
         self.owned = root is None
         self.root = root or tempfile.mkdtemp(prefix="irrt-fuzz-")
         os.makedirs(self.root, exist_ok=True)
-        scene = Scene.load("slot")
-        exported = scene.export_ompl(os.path.join(self.root, "export"))
+        scene = load_scene("slot")
+        exported = export_ompl(scene, os.path.join(self.root, "export"))
         shutil.copy(exported.robot_mesh, os.path.join(self.root, "robot.stl"))
         shutil.copy(exported.world_mesh, os.path.join(self.root, "world.stl"))
         with open(os.path.join(self.root, "user.path"), "w", encoding="utf-8") as fh:

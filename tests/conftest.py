@@ -35,11 +35,11 @@ def omplapp_cfg(rel: str) -> Path:
 def slot():
     import irrt
 
-    return irrt.Problem.load("slot")
+    return irrt.load("slot")
 
 
 @pytest.fixture(scope="session")
 def keyhole():
     import irrt
 
-    return irrt.Problem.load("keyhole")
+    return irrt.load("keyhole")

@@ -55,7 +55,7 @@ def test_an_irrt_spec_builds_its_users_jitter_and_leash():
     (spec,) = parse_planners(["irrt:sampler=mag,speed=0.05,path=user,jitter=0.1,leash=0.5"])
     task = BenchTask(problem="analysis", planner=spec, run=0, seed=1, time_limit=None, max_iterations=10,
                      user_path="user", user_speed=0.05)  # fmt: skip
-    _, user, _ = build(irrt.Problem.load("analysis"), task)
+    _, user, _ = build(irrt.load("analysis"), task)
     assert (user.jitter, user.leash, user.speed) == (0.1, 0.5, 0.05)
 
 
@@ -155,7 +155,7 @@ def test_a_recorded_user_trace_guides_the_irrt_runs(tmp_path, capsys):
     assert common["user_path"] == "none" and common["sampler"] == "mag"
     assert "user_trace" not in blocks["geometric_RRTConnect"][0]
     # Each run is the run `irrt plan --user-trace` makes with the same seed, and its path is valid under FCL.
-    slot = irrt.Problem.load("slot")
+    slot = irrt.load("slot")
     user = load_user(slot, trace, "iterations")
     fcl = FclChecker(slot)
     for r, run in enumerate(runs):

@@ -60,7 +60,7 @@ def test_ompl_statistics_script_reads_back_every_run(log, tmp_path):
     ).fetchall()
     assert [r["name"] for r in runs] == [n for n in NAMES for _ in range(3)]
     # Each run is the run `irrt plan` makes with the same seed (the log's values round-trip exactly).
-    problem = irrt.Problem.load("analysis")
+    problem = irrt.load("analysis")
     user = irrt.SimulatedUser(problem.user_paths["user"], speed=0.002)
     planners = {
         NAMES[0]: {"planner": "rrt"},

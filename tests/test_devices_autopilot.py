@@ -13,7 +13,7 @@ from irrt.devices.viewer import ViewerDevice
 
 @pytest.fixture(scope="module")
 def labyrinth():
-    return irrt.Problem.load("labyrinth")
+    return irrt.load("labyrinth")
 
 
 def test_autopilot_walks_its_path_at_its_speed_and_stops_at_the_end(labyrinth):
@@ -72,7 +72,7 @@ def test_autopilot_drives_a_session_through_its_thread(labyrinth):
 
 
 def test_viewer_device_takes_gizmo_poses_and_key_steps():
-    slot = irrt.Problem.load("slot")
+    slot = irrt.load("slot")
     dev = ViewerDevice(Metric(slot), slot.start, step=0.5)
     dev.set_pose(np.array([1.0, 2.0, 0.0]))
     np.testing.assert_allclose(dev.tick(0.0)[0], [1.0, 2.0, 0.0])
@@ -81,7 +81,7 @@ def test_viewer_device_takes_gizmo_poses_and_key_steps():
     np.testing.assert_allclose(dev.nudge("yaw", 1), [1.5, 1.5, np.radians(5)])
     np.testing.assert_allclose(dev.nudge("z", 1), [1.5, 1.5, np.radians(5)])  # SE(2) has no z
     assert dev.tick(1.0)[1] is None and dev.moves == 4  # the ignored z step is not a move
-    keyhole = irrt.Problem.load("keyhole")
+    keyhole = irrt.load("keyhole")
     d3 = ViewerDevice(Metric(keyhole), keyhole.start, step=0.25)
     q = d3.nudge("z", 1)
     np.testing.assert_allclose(q[:3], keyhole.start[:3] + [0, 0, 0.25])

@@ -17,12 +17,12 @@ from irrt.trace import TraceWriter, read_trace
 
 @pytest.fixture(scope="module")
 def se2():
-    return irrt.Problem.load("slot")
+    return irrt.load("slot")
 
 
 @pytest.fixture(scope="module")
 def se3():
-    return irrt.Problem.load("keyhole")
+    return irrt.load("keyhole")
 
 
 def _quat(v):
@@ -157,7 +157,7 @@ def test_make_device_errors_are_one_clear_input_error(se2):
         make_device("joystick", se2, m)
     with pytest.raises(irrt.InputError, match="no named user path"):
         make_device("autopilot", se2, m)
-    lab = irrt.Problem.load("labyrinth")
+    lab = irrt.load("labyrinth")
     from irrt.devices import DeviceOptions
 
     with pytest.raises(irrt.InputError, match="no user path 'nope'"):

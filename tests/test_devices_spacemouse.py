@@ -38,7 +38,7 @@ class ScriptedReader:
 
 @pytest.fixture(scope="module")
 def slot():
-    return irrt.Problem.load("slot")
+    return irrt.load("slot")
 
 
 def test_dead_zone():
@@ -72,7 +72,7 @@ def test_velocity_is_integrated_into_the_pose_and_sent_as_fu(slot):
 
 
 def test_the_pose_stays_in_the_bounds_and_se3_rotates_about_world_axes():
-    keyhole = irrt.Problem.load("keyhole")
+    keyhole = irrt.load("keyhole")
     m = Metric(keyhole)
     reader = ScriptedReader([state(z=1.0, yaw=1.0)])
     dev = SpaceMouseDevice(

@@ -113,7 +113,7 @@ def test_the_good_cfg_validates(ws):
 def test_each_case_is_an_input_error_in_process(ws, name):
     """The same files through the Python API: an InputError (what the CLI turns into exit 2)."""
     from irrt.io.pathfile import read_path
-    from irrt.problem import Problem
+    from irrt.resolve import load
 
     data, others, command = CASES[name]
     for other, content in others.items():
@@ -123,5 +123,5 @@ def test_each_case_is_an_input_error_in_process(ws, name):
         if name.endswith(".path"):
             read_path(path, "se2")
         else:
-            problem = Problem.load(path)
+            problem = load(path)
             read_path(os.path.join(ws.root, "user.path"), problem.space)

@@ -113,7 +113,7 @@ def test_plan_is_stopped_through_its_stop_flag_and_prints_the_result(tmp_path):
 
 
 def test_a_stop_flag_ends_plan_and_plan_irrt_from_another_thread():
-    labyrinth = irrt.Problem.load("labyrinth")
+    labyrinth = irrt.load("labyrinth")
     flag = irrt.StopFlag()
     flag.set()
     before = irrt.plan(labyrinth, "rrt", time_limit=600, stop=flag)

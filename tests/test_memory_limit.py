@@ -13,7 +13,7 @@ from irrt.planning import memory_node_budget
 
 @pytest.fixture(scope="module")
 def labyrinth():
-    return irrt.Problem.load(
+    return irrt.load(
         "labyrinth"
     )  # hard enough that no planner here solves it within a few thousand nodes
 
@@ -32,7 +32,7 @@ def test_the_budget_is_the_limit_over_the_peak_bytes_of_a_node(labyrinth):
     irrt_budget, irrt_node = memory_node_budget(labyrinth, "irrt", 1.0)
     session_budget, session_node = memory_node_budget(labyrinth, "session", 1.0)
     assert per_node < irrt_node < session_node and budget > irrt_budget > session_budget
-    keyhole = irrt.Problem.load("keyhole")
+    keyhole = irrt.load("keyhole")
     assert memory_node_budget(keyhole, "rrtconnect", 1.0)[1] == 2 * (
         60 + 60
     )  # SE(3): 60 bytes a node, 60 its index

@@ -74,7 +74,7 @@ def test_rrt_range_limits_edge_length(slot):
 
 
 def test_start_in_collision_is_refused():
-    base = irrt.Problem.load("slot")
+    base = irrt.load("slot")
     v, t = base.env_mesh
     with pytest.raises(irrt.InvalidStateError, match="start"):
         bad = irrt.Problem.from_arrays(

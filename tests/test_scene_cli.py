@@ -72,7 +72,7 @@ def test_save_gives_a_scene_file_every_command_takes(tmp_path, capsys):
     assert main(["validate", str(out), str(tmp_path / "lab_success.path")]) == 0
     assert main(["scene", "export", str(out), str(tmp_path / "export")]) == 0
     assert (tmp_path / "export" / "labyrinth.cfg").exists()
-    problem = irrt.Problem.load(str(out))
+    problem = irrt.load(str(out))
     assert problem.name == "labyrinth" and problem.source == str(out)
     assert set(problem.user_paths) == {"success", "deadlock"}
 
@@ -80,20 +80,20 @@ def test_save_gives_a_scene_file_every_command_takes(tmp_path, capsys):
 def test_scene_api_is_exported_and_unknown_names_are_input_errors():
     assert irrt.Scene is irrt.scene.Scene
     with pytest.raises(irrt.InputError, match="built-in"):
-        irrt.Scene.load("no-such-scene")
+        irrt.load_scene("no-such-scene")
     with pytest.raises(irrt.InputError, match="built-in"):
-        irrt.Problem.load("no-such-scene")
+        irrt.load("no-such-scene")
 
 
 def test_an_omplapp_cfg_is_a_scene_too(tmp_path, capsys):
     from conftest import omplapp_cfg
 
     cfg = omplapp_cfg("2D/Maze_planar.cfg")
-    scene = irrt.Scene.load(cfg)
+    scene = irrt.load_scene(cfg)
     ref = irrt.Problem.from_cfg(cfg)
     states = ref.sample_uniform(3000, seed=3)
     np.testing.assert_array_equal(scene.problem().is_valid(states), ref.is_valid(states))
     assert main(["scene", "render", str(cfg), "--out", str(tmp_path / "maze.png")]) == 0
     assert main(["scene", "save", str(cfg), str(tmp_path / "maze.toml")]) == 0
-    back = irrt.Problem.load(str(tmp_path / "maze.toml"))
+    back = irrt.load(str(tmp_path / "maze.toml"))
     np.testing.assert_array_equal(back.is_valid(states), ref.is_valid(states))

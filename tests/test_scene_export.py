@@ -31,9 +31,9 @@ SCENES = [
 def exported(tmp_path_factory):
     out = {}
     for name in SCENES:
-        scene = irrt.Scene.load(name)
+        scene = irrt.load_scene(name)
         folder = tmp_path_factory.mktemp(name)
-        out[name] = (scene, scene.export_ompl(folder), folder)
+        out[name] = (scene, irrt.scene.export_ompl(scene, folder), folder)
     return out
 
 

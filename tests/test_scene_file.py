@@ -33,7 +33,7 @@ def docs_example(folder: Path) -> Path:
 
 
 def test_documented_example_loads_with_every_part_type(tmp_path):
-    scene = irrt.Scene.load(docs_example(tmp_path))
+    scene = irrt.load_scene(docs_example(tmp_path))
     assert scene.name == "bracket" and scene.space == "se3"
     assert [p.kind for p in scene.robot] == ["extrusion", "cylinder"]
     assert {p.kind for p in scene.obstacles} == {"box", "cylinder", "mesh", "triangles"}
@@ -47,7 +47,7 @@ def test_documented_example_loads_with_every_part_type(tmp_path):
     clamp = next(p for p in scene.obstacles if p.kind == "mesh").mesh()[0]
     np.testing.assert_allclose(clamp.min(axis=0), [-1.05, -1.05, 0.45])
     np.testing.assert_allclose(clamp.max(axis=0), [-0.95, -0.95, 0.55])
-    problem = irrt.Problem.load(str(tmp_path / "bracket.toml"))
+    problem = irrt.load(str(tmp_path / "bracket.toml"))
     assert problem.is_valid(np.array([scene.start, scene.goal])).all()
     # The bracket cannot sit in the plate: a state in the plate's plane off the slot collides.
     assert not problem.is_valid(np.array([1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0]))[0]
@@ -55,9 +55,9 @@ def test_documented_example_loads_with_every_part_type(tmp_path):
 
 @pytest.mark.parametrize("name", ["slot", "keyhole", "labyrinth", "silencer", "analysis"])
 def test_builtin_scenes_round_trip_through_toml(tmp_path, name):
-    scene = irrt.Scene.load(name)
+    scene = irrt.load_scene(name)
     out = tmp_path / f"{name}.toml"
-    scene.save(out, user_path_files=(name == "labyrinth"))
+    irrt.scene.write_scene(scene, out, user_path_files=(name == "labyrinth"))
     back = read_scene(out)
     assert (back.name, back.space, back.resolution, back.description) == (scene.name, scene.space,
                                                                            scene.resolution, scene.description)  # fmt: skip
@@ -79,13 +79,13 @@ def test_builtin_scenes_round_trip_through_toml(tmp_path, name):
 
 def test_mesh_parts_are_found_relative_to_the_scene_file_and_rewritten_on_save(tmp_path):
     src = docs_example(tmp_path)
-    scene = irrt.Scene.load(src)
+    scene = irrt.load_scene(src)
     other = tmp_path / "elsewhere" / "deeper"
     other.mkdir(parents=True)
-    scene.save(other / "copy.toml")
+    irrt.scene.write_scene(scene, other / "copy.toml")
     text = (other / "copy.toml").read_text()
     assert 'file = "../../meshes/clamp.stl"' in text
-    back = irrt.Scene.load(other / "copy.toml")
+    back = irrt.load_scene(other / "copy.toml")
     np.testing.assert_array_equal(back.environment_mesh()[0], scene.environment_mesh()[0])
 
 
@@ -122,7 +122,7 @@ def test_the_base_file_is_good(tmp_path, capsys):
     f = tmp_path / "good.toml"
     f.write_text(BASE + "[user_paths]\nu = [[-3.0, 0.0, 0.0], [3.0, 0.0, 0.0]]\n")
     assert main(["plan", str(f), "--max-iterations", "20000", "--seed", "1"]) == 0
-    assert irrt.Scene.load(f).user_paths["u"].shape == (2, 3)
+    assert irrt.load_scene(f).user_paths["u"].shape == (2, 3)
 
 
 @pytest.mark.parametrize(
@@ -231,7 +231,7 @@ def test_mesh_parts_in_every_supported_format(tmp_path, ext):
     text = BASE.replace("[[obstacles]]\ntype = \"box\"\nmin = [-0.5, -5.0, -1.0]\nmax = [0.5, -1.0, 1.0]\n",
                         f"[[obstacles]]\ntype = \"mesh\"\nfile = \"wall.{ext}\"\nposition = [0.0, -5.0, 0.0]\n")  # fmt: skip
     (tmp_path / "s.toml").write_text(text)
-    scene = irrt.Scene.load(tmp_path / "s.toml")
+    scene = irrt.load_scene(tmp_path / "s.toml")
     v = scene.environment_mesh()[0]
     np.testing.assert_allclose(v.min(axis=0), [-0.5, -9.0, -0.5], atol=1e-6)
     np.testing.assert_allclose(v.max(axis=0), [0.5, -1.0, 0.5], atol=1e-6)

@@ -11,7 +11,7 @@ from fcl_reference import FclChecker
 
 @pytest.mark.parametrize("name", ["labyrinth", "silencer", "analysis"])
 def test_irrt_with_the_scene_user_path_solves_and_fcl_agrees(name):
-    problem = irrt.Scene.load(name).problem()
+    problem = irrt.load_scene(name).problem()
     user_path = problem.user_paths["success" if "success" in problem.user_paths else "user"]
     extent = problem.maximum_extent
     user = irrt.SimulatedUser(
@@ -27,7 +27,7 @@ def test_irrt_with_the_scene_user_path_solves_and_fcl_agrees(name):
 def test_the_labyrinth_deadlock_path_alone_does_not_lead_to_the_goal():
     """A user stuck in the deadlock passage: with MAG (no uniform samples) the
     planner only tracks the user and cannot finish within the budget."""
-    problem = irrt.Scene.load("labyrinth").problem()
+    problem = irrt.load_scene("labyrinth").problem()
     path = problem.user_paths["deadlock"]
     user = irrt.SimulatedUser(path, speed=problem.path_length(path) / 5000)
     result = irrt.plan(

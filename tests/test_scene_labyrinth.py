@@ -84,7 +84,7 @@ def test_no_path_through_the_deadlock_bend_but_one_with_a_turning_pocket():
 
 def test_automatic_rrtconnect_does_not_get_through_on_a_budget_that_solves_slot(problem):
     budget = 100_000
-    assert irrt.plan(irrt.Problem.load("slot"), "rrtconnect", seed=0, max_iterations=budget).solved
+    assert irrt.plan(irrt.load("slot"), "rrtconnect", seed=0, max_iterations=budget).solved
     assert not irrt.plan(problem, "rrtconnect", seed=0, max_iterations=budget).solved
 
 

@@ -94,7 +94,5 @@ def test_it_needs_a_turn_to_pass_the_slot(problem):
 
 def test_automatic_rrtconnect_does_not_get_out_on_a_budget_that_solves_keyhole(problem):
     budget = 25_000
-    assert irrt.plan(
-        irrt.Problem.load("keyhole"), "rrtconnect", seed=0, max_iterations=budget
-    ).solved
+    assert irrt.plan(irrt.load("keyhole"), "rrtconnect", seed=0, max_iterations=budget).solved
     assert not irrt.plan(problem, "rrtconnect", seed=0, max_iterations=budget).solved

@@ -20,7 +20,7 @@ CFG = irrt.IRRT(sampler="mag", sigma=0.5)
 @pytest.fixture()
 def problem():
     # A problem of its own: validity checks are counted per problem.
-    return irrt.Problem.load("slot")
+    return irrt.load("slot")
 
 
 def _user(speed: float = 0.001) -> irrt.SimulatedUser:
@@ -70,7 +70,7 @@ def test_a_resumed_session_solves_where_the_uninterrupted_one_does(problem, tmp_
     assert whole.solved
     first = _run(problem, whole.iterations // 2, user=_user(0.005))
     first.save(tmp_path / "half.irrts")
-    resumed = irrt.Session.load(
+    resumed = irrt.load_session(
         tmp_path / "half.irrts", max_iterations=200_000
     ).start()  # problem from the file
     assert resumed.problem.name == "slot"
@@ -132,14 +132,8 @@ def test_a_file_from_another_problem_is_refused(problem, tmp_path):
         irrt._core.NativeSavedSession.read(str(tmp_path / "good.irrts")).fingerprint
         == problem.fingerprint
     )
-    assert (
-        irrt.Problem.load("slot").fingerprint
-        == problem.fingerprint
-        != irrt.Problem.load("keyhole").fingerprint
-    )
-    _refused(
-        tmp_path, data, irrt.Problem.load("keyhole"), "problem", "another problem 'slot'", "differs"
-    )
+    assert irrt.load("slot").fingerprint == problem.fingerprint != irrt.load("keyhole").fingerprint
+    _refused(tmp_path, data, irrt.load("keyhole"), "problem", "another problem 'slot'", "differs")
     moved = irrt.Problem.from_arrays(
         space="se2",
         bounds_low=problem.bounds[0],
@@ -185,8 +179,9 @@ def test_load_without_a_problem_needs_one_it_can_find(problem, tmp_path):
     s.wait(30)
     s.save(tmp_path / "arrays.irrts")
     with pytest.raises(irrt.SessionFileError, match="give the problem") as e:
-        irrt.Session.load(tmp_path / "arrays.irrts")
+        irrt.load_session(tmp_path / "arrays.irrts")
     assert e.value.kind == "problem"
+    assert irrt.load_session(tmp_path / "arrays.irrts", arrays).saved.iterations == 50
     assert irrt.Session.load(tmp_path / "arrays.irrts", arrays).saved.iterations == 50
 
 
@@ -244,12 +239,48 @@ def test_cli_plan_saves_and_resumes_a_session(tmp_path):
     assert mixed.returncode == 2 and "--resume" in mixed.stderr, mixed.stderr
 
 
+@pytest.mark.parametrize(
+    "given",
+    [
+        ["--alpha", "0.5"],  # each equal to its default: given explicitly all the same
+        ["--seed", "0"],
+        ["--p", "10"],
+        ["--sampler", "irrt"],
+        ["--k", "1"],
+        ["--collision-cost", "1"],
+        ["--adaptive"],
+        ["--no-adaptive"],
+        ["--user-clock", "iterations"],
+        ["--user-jitter", "0"],
+        ["--alpha", "0.7"],
+    ],
+)
+@pytest.mark.parametrize("command", ["plan", "interact"])
+def test_resume_refuses_an_option_given_explicitly_even_at_its_default(command, given, capsys):
+    from irrt.cli import main
+
+    if command == "interact":
+        pytest.importorskip("viser")
+    assert main([command, "slot", "--resume", "never-read.irrts", *given]) == 2
+    err = capsys.readouterr().err
+    assert (
+        err.count("\n") == 1 and "--resume" in err and f"drop {given[0].replace('no-', '')}" in err
+    ), err
+
+
+def test_resume_names_every_option_given(capsys):
+    from irrt.cli import main
+
+    assert main(["plan", "slot", "--resume", "f.irrts", "--seed", "0", "--alpha", "0.5"]) == 2
+    assert "drop --seed, --alpha" in capsys.readouterr().err
+
+
 def test_the_viewer_saves_a_running_session_and_interact_resumes_it(tmp_path):
     pytest.importorskip("viser")
     from irrt.viewer import AppConfig, InteractiveApp
     from irrt.viewer.browser import wait_for
 
-    problem = irrt.Problem.load("slot")
+    problem = irrt.load("slot")
     cfg = AppConfig(problem=problem, planner=CFG, seed=5, port=0, record_dir=str(tmp_path))
     app = InteractiveApp(cfg)
     try:
@@ -275,5 +306,5 @@ def test_the_viewer_saves_a_running_session_and_interact_resumes_it(tmp_path):
         again.close()
     with pytest.raises(irrt.SessionFileError, match="another problem"):
         InteractiveApp(
-            AppConfig(problem=irrt.Problem.load("keyhole"), port=0, record_dir=None, resume=saved)
+            AppConfig(problem=irrt.load("keyhole"), port=0, record_dir=None, resume=saved)
         )

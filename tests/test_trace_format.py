@@ -68,10 +68,10 @@ def test_se3_trace_and_space_checks(tmp_path):
         [(0.0, 0, q, [0.0] * 6), (1.0, 100, [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 2.0], [0.1] * 6)],
         header,
     )
-    tr = read_trace(tmp_path / "k.trace", irrt.Problem.load("keyhole"))
+    tr = read_trace(tmp_path / "k.trace", irrt.load("keyhole"))
     np.testing.assert_allclose(tr.states[1, 3:], [0, 0, 0, 1])  # renormalised
     with pytest.raises(irrt.InputError, match="se3 problem .* cannot guide this se2 problem"):
-        read_trace(tmp_path / "k.trace", irrt.Problem.load("slot"))
+        read_trace(tmp_path / "k.trace", irrt.load("slot"))
 
 
 @pytest.mark.parametrize(
@@ -114,7 +114,7 @@ def _slot_trace(path):
     )
     user = irrt.SimulatedUser(path_states, speed=0.002)
     rows, its = [], np.arange(0, 12000, 50)
-    cursor = irrt.devices.metric.PathCursor(irrt.Problem.load("slot"), path_states)
+    cursor = irrt.devices.metric.PathCursor(irrt.load("slot"), path_states)
     for it in its:
         q = cursor.state_at(user.speed * it)
         rows.append((it / 1000.0, int(it), q, np.zeros(3)))

@@ -20,7 +20,7 @@ from fcl_reference import FclChecker  # noqa: E402
 
 
 def test_the_viewer_streams_the_tree_and_records_each_run(tmp_path):
-    problem = irrt.Problem.load("slot")
+    problem = irrt.load("slot")
     app = InteractiveApp(
         AppConfig(
             problem=problem,
@@ -57,7 +57,7 @@ def test_the_viewer_streams_the_tree_and_records_each_run(tmp_path):
 
 
 def test_a_solved_run_shows_plays_and_exports_the_path(tmp_path):
-    problem = irrt.Problem.load("labyrinth")
+    problem = irrt.load("labyrinth")
     app = InteractiveApp(
         AppConfig(problem=problem, seed=1, port=0, record_dir=None, device="autopilot")
     )
@@ -108,7 +108,7 @@ def _fa_of_nearest(problem, q_user, nodes, p):
 
 
 def test_changed_parameters_apply_on_reset_tree(tmp_path):
-    problem = irrt.Problem.load("slot")
+    problem = irrt.load("slot")
     app = InteractiveApp(
         AppConfig(
             problem=problem,

@@ -29,7 +29,7 @@ SLOW = 30.0  # seconds: safety nets for a loaded 2-core machine rendering WebGL 
 def app(tmp_path_factory):
     from irrt.viewer import AppConfig, InteractiveApp
 
-    problem = irrt.Problem.load("labyrinth")
+    problem = irrt.load("labyrinth")
     a = InteractiveApp(AppConfig(problem=problem, planner=irrt.IRRT(sampler="mag"), seed=4, port=0,
                                  record_dir=str(tmp_path_factory.mktemp("traces")), max_frame_nodes=256))  # fmt: skip
     B.wait_for(lambda: a.tree.count > 300, SLOW, "a first tree")

@@ -2,12 +2,14 @@
 
 The native engine (``irrt._core``, Rust) holds the spaces, the collision
 checker, the nearest-neighbour structures and the planners; this package
-loads problems, runs planners and prints results.
+loads problems, runs planners and prints results. This module is the public
+façade: it re-exports the library's layers (ARCHITECTURE.md) and nothing below
+it imports it.
 
 Quick start::
 
     import irrt
-    problem = irrt.Problem.load("slot")            # a built-in scene, a .toml scene file or a .cfg path
+    problem = irrt.load("slot")                    # a built-in scene, a .toml scene file or a .cfg path
     result = irrt.plan(problem, planner="rrtconnect", seed=1, time_limit=10)
     assert problem.validate_path(result.path).valid
     shorter = irrt.simplify(problem, result.path, seed=1)   # shortcut any valid path
@@ -27,6 +29,7 @@ from irrt.errors import (
 from irrt.interactive import IRRT, Session, SimulatedUser, UserTrace
 from irrt.planning import PLANNERS, Result, plan, simplify
 from irrt.problem import PathCheck, Problem
+from irrt.resolve import load, load_scene, load_session
 from irrt.scene import Scene
 from irrt.tree import Tree
 
@@ -49,6 +52,9 @@ __all__ = [
     "StopFlag",
     "Tree",
     "UserTrace",
+    "load",
+    "load_scene",
+    "load_session",
     "plan",
     "simplify",
 ]

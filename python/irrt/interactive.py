@@ -137,7 +137,7 @@ class Session:
     planner thread raises :class:`irrt.PlannerError` from these calls.
 
     ``save(path)`` writes the whole session to a file (docs/session-format.md)
-    while it runs; ``Session.load(path)`` gives a session whose ``start()``
+    while it runs; ``Session.load(path, problem)`` gives a session whose ``start()``
     continues exactly from there.
     """
 
@@ -172,7 +172,7 @@ class Session:
     def load(
         cls,
         path: str | os.PathLike[str],
-        problem: Problem | None = None,
+        problem: Problem,
         *,
         time_limit: float | None = None,
         max_iterations: int | None = None,
@@ -182,7 +182,7 @@ class Session:
         """The session saved in ``path``, ready to ``start()`` where it was saved (the same tree, user, random
         stream and counters: it continues exactly as if never interrupted).
 
-        ``problem`` defaults to the one the file names (a built-in scene or the file it was loaded from). A file
+        ``problem`` is the one it was saved on (:func:`irrt.load_session` finds the one the file names). A file
         saved for another problem, of a newer format, truncated or damaged raises
         :class:`irrt.SessionFileError` naming the file. The limits count from the saved iteration.
         ``live_user``: drop a saved simulated user; the user then comes from ``set_user`` (a device).
@@ -190,8 +190,6 @@ class Session:
         from irrt import session_file
 
         saved = session_file.read(path)
-        if problem is None:
-            problem = session_file.problem_of(saved)
         saved.check_problem(problem.native)
         config = saved.config()
         seed = config.pop("seed")

@@ -1,9 +1,9 @@
 """Saved sessions (docs/session-format.md): what :meth:`irrt.Session.save` writes besides the native state, and how
-:meth:`irrt.Session.load` finds the problem, the parameters and the user again.
+:meth:`irrt.Session.load` finds the parameters and the user again (and :func:`irrt.load_session` the problem).
 
 The native layer writes and checks the file (header, problem fingerprint, checksum, the complete planner and
 user-model state); this module adds the ``meta`` text — JSON naming the problem (its name and source, so
-``Session.load(path)`` can load it again), the irrt version and when it was saved — and turns the saved
+``irrt.load_session(path)`` can load it again), the irrt version and when it was saved — and turns the saved
 parameters back into :class:`irrt.IRRT` and :class:`irrt.SimulatedUser` / :class:`irrt.UserTrace`.
 """
 
@@ -49,13 +49,14 @@ def read(path: str | os.PathLike[str]) -> _core.NativeSavedSession:
     return _core.NativeSavedSession.read(os.fspath(path))
 
 
-def problem_of(saved: _core.NativeSavedSession) -> Problem:
-    """The problem a file names (a built-in scene, or the .cfg / .toml file it came from)."""
+def problem_source(saved: _core.NativeSavedSession) -> str:
+    """The problem spec a file names (a built-in scene, or the .cfg / .toml file it came from) for
+    :func:`irrt.load`; a SessionFileError when it names none that can be loaded here."""
     meta = meta_of(saved)
     source = str(meta.get("source", ""))
     spec = source.removeprefix("builtin:")
     if source.startswith("builtin:") or (spec and os.path.exists(spec)):
-        return Problem.load(spec)
+        return spec
     named = f" '{saved.label}'" if saved.label else ""
     raise SessionFileError(
         f"saved for problem{named} from {source or 'an unknown source'}, which cannot be loaded here: give the problem",

@@ -12,24 +12,16 @@ import sys
 from collections.abc import Sequence
 
 from irrt.cli import analysis, bench, interact, plan, scene, validate
+from irrt.cli.args import EXIT_BAD_INPUT, EXIT_FAILURE, EXIT_INTERRUPTED, Parser
 from irrt.errors import InputError, IrrtError
 
-EXIT_FAILURE = 1
-EXIT_BAD_INPUT = 2
-EXIT_INTERRUPTED = 130
+__all__ = ["EXIT_BAD_INPUT", "EXIT_FAILURE", "EXIT_INTERRUPTED", "build_parser", "main"]
 
 COMMANDS = (plan, validate, scene, bench, analysis, interact)
 
 
-class _Parser(argparse.ArgumentParser):
-    """argparse, but a usage error is one line (and exit code 2), not the whole usage block."""
-
-    def error(self, message: str) -> None:  # type: ignore[override]
-        self.exit(EXIT_BAD_INPUT, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
-
-
 def build_parser() -> argparse.ArgumentParser:
-    parser = _Parser(prog="irrt", description="Interactive motion planning (I-RRT) for CAD scenes.")
+    parser = Parser(prog="irrt", description="Interactive motion planning (I-RRT) for CAD scenes.")
     sub = parser.add_subparsers(dest="command", required=True)
     for command in COMMANDS:
         command.add_parser(sub)

@@ -137,7 +137,7 @@ def run(args: argparse.Namespace) -> int:
     import sys
 
     from irrt import interrupt
-    from irrt.cli import EXIT_INTERRUPTED
+    from irrt.cli.args import EXIT_INTERRUPTED
     from irrt.experiments.sweep import check_out_dir, prepare, run_sweep
 
     grid = prepare(grid_from_args(args))

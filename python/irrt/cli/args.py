@@ -1,9 +1,63 @@
-"""Argument types shared by the commands."""
+"""What the commands share: the parser, its argument types and the exit codes.
+
+The parser reports a usage error in one line (exit code 2) and remembers which options the command
+line gave (:func:`given`): ``--resume`` refuses an option given explicitly, even at its default.
+"""
 
 from __future__ import annotations
 
 import argparse
 import math
+from typing import Any
+
+EXIT_FAILURE = 1
+EXIT_BAD_INPUT = 2
+EXIT_INTERRUPTED = 130
+
+#: The namespace attribute holding the dest names of the options the command line gave.
+_GIVEN = "given_options"
+
+
+class _Store(argparse.Action):
+    """argparse's ``store`` action, which also notes the option as given."""
+
+    def __call__(
+        self,
+        parser: argparse.ArgumentParser,
+        namespace: argparse.Namespace,
+        values: Any,
+        option_string: str | None = None,
+    ) -> None:
+        self.store(parser, namespace, values, option_string)
+        vars(namespace).setdefault(_GIVEN, set()).add(self.dest)
+
+    def store(self, parser: Any, namespace: argparse.Namespace, values: Any, option: Any) -> None:
+        setattr(namespace, self.dest, values)
+
+
+class Flag(_Store, argparse.BooleanOptionalAction):
+    """``--x / --no-x``, noted as given like a stored option."""
+
+    def store(self, parser: Any, namespace: argparse.Namespace, values: Any, option: Any) -> None:
+        argparse.BooleanOptionalAction.__call__(self, parser, namespace, values, option)
+
+
+class Parser(argparse.ArgumentParser):
+    """argparse, but a usage error is one line (and exit code 2), not the whole usage block; options
+    stored with the default action are noted as given (subcommands' parsers are of this class too)."""
+
+    def __init__(self, *args: Any, **kwargs: Any) -> None:
+        super().__init__(*args, **kwargs)
+        self.register("action", None, _Store)
+        self.register("action", "store", _Store)
+
+    def error(self, message: str) -> None:  # type: ignore[override]
+        self.exit(EXIT_BAD_INPUT, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
+
+
+def given(args: argparse.Namespace) -> set[str]:
+    """The dest names of the options the command line gave (parsed by :class:`Parser`)."""
+    return set(getattr(args, _GIVEN, ()))
 
 
 def number(kind: type, *, positive: bool = False, unit: bool = False):

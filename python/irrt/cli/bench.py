@@ -81,9 +81,10 @@ def log_paths(log: Path, names: list[str]) -> dict[str, Path]:
 
 def run(args: argparse.Namespace) -> int:
     from irrt import interrupt
-    from irrt.cli import EXIT_INTERRUPTED, bench_user
+    from irrt.cli.args import EXIT_INTERRUPTED
     from irrt.errors import InputError
     from irrt.experiments import bench as b
+    from irrt.experiments import bench_user
     from irrt.experiments import omplog
     from irrt.experiments.pool import LocalPool
     from irrt.experiments.runner import load_problem
@@ -106,9 +107,9 @@ def run(args: argparse.Namespace) -> int:
         for spec in planners:
             path, speed = users[spec]
             if path is not None:
-                from irrt.cli.plan import load_user_path
+                from irrt.resolve import user_path
 
-                load_user_path(problem, path)  # fail before any run, not in a worker
+                user_path(problem, path)  # fail before any run, not in a worker
             common = b.common_properties(problem, spec, path, speed)
             if spec in traced:
                 bench_user.trace_user(

@@ -124,7 +124,7 @@ def run(args: argparse.Namespace) -> int:
     from irrt.devices import DEVICES, DeviceOptions
     from irrt.errors import InputError
     from irrt.listen import check_host
-    from irrt.problem import Problem
+    from irrt.resolve import load
     from irrt.viewer import AppConfig, InteractiveApp
     from irrt.viewer.outdir import default_folder
 
@@ -151,7 +151,7 @@ def run(args: argparse.Namespace) -> int:
     ]:  # before loading anything
         if warning:
             print(f"irrt: warning: {warning}", file=sys.stderr, flush=True)
-    problem = Problem.load(args.problem)
+    problem = load(args.problem)
     out = args.out or default_folder(problem.name)
     planner, _ = irrt_from_args(args, problem)
     config = AppConfig(

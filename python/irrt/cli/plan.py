@@ -6,7 +6,7 @@ import argparse
 import json
 import sys
 
-from irrt.cli.args import number
+from irrt.cli.args import Flag, number
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
@@ -21,7 +21,8 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         ),
     )
     p.add_argument(
-        "problem", help="an OMPL.app .cfg file or a built-in scene name (irrt scene list)"
+        "problem",
+        help="a built-in scene name (irrt scene list), a .toml scene file or an OMPL.app .cfg file",
     )
     p.add_argument(
         "--planner", choices=PLANNERS, default=None, help="default rrtconnect (irrt with --resume)"
@@ -90,7 +91,7 @@ def add_irrt_arguments(p: argparse.ArgumentParser, *, adaptive: bool = False) ->
     )
     g.add_argument(
         "--adaptive",
-        action=argparse.BooleanOptionalAction,
+        action=Flag,
         default=adaptive,
         help=f"set sigma, the uniform share and alpha from the measured user (default: {'on' if adaptive else 'off'})",
     )
@@ -134,9 +135,8 @@ def add_irrt_arguments(p: argparse.ArgumentParser, *, adaptive: bool = False) ->
 def irrt_from_args(args: argparse.Namespace, problem):
     """The IRRT config and the simulated user (or None) the arguments describe."""
     from irrt.errors import InputError
-    from irrt.interactive import IRRT, SimulatedUser
-
-    from irrt.interactive import MAX_K
+    from irrt.interactive import IRRT, MAX_K, SimulatedUser
+    from irrt.resolve import user_path
 
     if args.k > MAX_K:
         raise InputError(f"must be in [1, {MAX_K}], got {args.k}", field="--k")
@@ -176,7 +176,7 @@ def irrt_from_args(args: argparse.Namespace, problem):
     if args.user_speed is None:
         raise InputError("--user-path needs --user-speed", field="--user-speed")
     return config, SimulatedUser(
-        load_user_path(problem, args.user_path),
+        user_path(problem, args.user_path),
         speed=args.user_speed,
         clock=args.user_clock,
         jitter=args.user_jitter,
@@ -184,34 +184,18 @@ def irrt_from_args(args: argparse.Namespace, problem):
     )
 
 
-def load_user_path(problem, spec: str):
-    """A scene's named user path, else a .path file."""
-    import os
-
-    from irrt.errors import InputError
-    from irrt.io.pathfile import read_path
-
-    if spec in problem.user_paths:
-        return problem.user_paths[spec]
-    if os.path.exists(spec):
-        return read_path(spec, problem.space)
-    known = ", ".join(problem.user_paths) or "none"
-    raise InputError(
-        f"no such file or named user path (this problem's: {known})", file=spec, field="--user-path"
-    )
-
-
 def run(args: argparse.Namespace) -> int:
     from irrt import interrupt
-    from irrt.cli import EXIT_INTERRUPTED, session_run
+    from irrt.cli import session_run
+    from irrt.cli.args import EXIT_INTERRUPTED
     from irrt.planning import plan
-    from irrt.problem import Problem
+    from irrt.resolve import load
 
     session_run.check_resume(args)
     args.planner = args.planner or ("irrt" if args.resume is not None else "rrtconnect")
     if args.tree_out is not None:  # before loading or planning anything
         _check_tree_out(args)
-    problem = Problem.load(args.problem)
+    problem = load(args.problem)
     time_limit = args.time_limit
     if time_limit is None and args.max_iterations is None:
         time_limit = 30.0

@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 import os
 
-SCENE_HELP = "a built-in scene name (irrt scene list) or a .toml scene file"
+SCENE_HELP = "a built-in scene name (irrt scene list), a .toml scene file or an OMPL.app .cfg file"
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
@@ -58,10 +58,10 @@ def run_list(args: argparse.Namespace) -> int:
 
 
 def run_export(args: argparse.Namespace) -> int:
-    from irrt.scene.model import Scene
+    from irrt.resolve import load_scene
+    from irrt.scene import export_ompl
 
-    scene = Scene.load(args.scene)
-    out = scene.export_ompl(args.directory)
+    out = export_ompl(load_scene(args.scene), args.directory)
     print(f"wrote {out.cfg}")
     for path in (out.robot_mesh, out.world_mesh, *out.paths.values()):
         print(f"wrote {path}")
@@ -73,23 +73,23 @@ def run_export(args: argparse.Namespace) -> int:
 
 def run_render(args: argparse.Namespace) -> int:
     from irrt.errors import InputError
-    from irrt.scene.model import Scene
+    from irrt.resolve import load_scene
+    from irrt.scene import render_scene
 
     if not args.out.lower().endswith(".png"):
         raise InputError("the picture is a PNG: give a file name ending in .png", field="--out")
     folder = os.path.dirname(os.path.abspath(args.out))
     if not os.path.isdir(folder):
         raise InputError("no such folder", file=folder, field="--out")
-    scene = Scene.load(args.scene)
-    scene.render(args.out, paths=args.paths)
+    render_scene(load_scene(args.scene), args.out, paths=args.paths)
     print(f"wrote {args.out}")
     return 0
 
 
 def run_save(args: argparse.Namespace) -> int:
-    from irrt.scene.model import Scene
+    from irrt.resolve import load_scene
+    from irrt.scene import write_scene
 
-    scene = Scene.load(args.scene)
-    scene.save(args.out, user_path_files=args.path_files)
+    write_scene(load_scene(args.scene), args.out, user_path_files=args.path_files)
     print(f"wrote {args.out}")
     return 0

@@ -10,11 +10,13 @@ from __future__ import annotations
 import argparse
 import sys
 
+from irrt.cli.args import given as args_given
 from irrt.errors import InputError
 
 #: Options whose values a resumed session takes from the file (dest names).
-FROM_FILE = ("seed", "sampler", "sigma", "alpha", "p", "user_path", "user_trace", "user_speed", "user_clock",
-             "user_jitter", "user_leash", "range", "goal_bias")  # fmt: skip
+FROM_FILE = ("seed", "sampler", "sigma", "sigma_rotation", "alpha", "p", "k", "collision_cost", "adaptive",
+             "user_path", "user_trace", "user_speed", "user_clock", "user_jitter", "user_leash", "range",
+             "goal_bias")  # fmt: skip
 
 
 def add_arguments(p: argparse.ArgumentParser, *, save: bool) -> None:
@@ -26,20 +28,12 @@ def add_arguments(p: argparse.ArgumentParser, *, save: bool) -> None:
                        "to continue it with --resume or `irrt interact --resume`")  # fmt: skip
 
 
-def _defaults() -> dict[str, object]:
-    from irrt.cli.plan import add_irrt_arguments
-
-    p = argparse.ArgumentParser()
-    add_irrt_arguments(p)
-    return {**{d: p.get_default(d) for d in FROM_FILE}, "seed": 0}  # None for options it lacks
-
-
 def check_resume(args: argparse.Namespace) -> None:
-    """Refuses options a resumed session would ignore (one InputError naming them)."""
+    """Refuses options a resumed session would ignore, given on the command line even with their default
+    values (one InputError naming them)."""
     if getattr(args, "resume", None) is None:
         return
-    defaults = _defaults()
-    given = [d for d in FROM_FILE if hasattr(args, d) and getattr(args, d) != defaults.get(d)]
+    given = [d for d in FROM_FILE if d in args_given(args)]
     if given:
         names = ", ".join("--" + d.replace("_", "-") for d in given)
         raise InputError(

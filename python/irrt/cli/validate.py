@@ -22,9 +22,9 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     from irrt.io.pathfile import read_path
-    from irrt.problem import Problem
+    from irrt.resolve import load
 
-    problem = Problem.load(args.problem)
+    problem = load(args.problem)
     path = read_path(args.path, problem.space)
     check = problem.validate_path(path)
     if args.json:

@@ -7,7 +7,8 @@
 - :mod:`~irrt.experiments.sweep`: the sweep itself
 - :mod:`~irrt.experiments.stats`, :mod:`~irrt.experiments.figure`,
   :mod:`~irrt.experiments.summary`: Fig. 9 and the table behind it
-- :mod:`~irrt.experiments.bench`, :mod:`~irrt.experiments.omplog`: ``irrt bench``
+- :mod:`~irrt.experiments.bench`, :mod:`~irrt.experiments.bench_user`,
+  :mod:`~irrt.experiments.omplog`: ``irrt bench`` (also with a recorded user)
   and OMPL's benchmark log format
 
 Nothing here imports Ray or matplotlib until it is used.

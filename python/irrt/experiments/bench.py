@@ -158,8 +158,8 @@ def user_of(
 def build(problem: Any, task: BenchTask) -> tuple[Any, Any, dict[str, Any]]:
     """The planner object, the simulated user (or None) and plan()'s keyword options for ``task``."""
     from irrt import interrupt
-    from irrt.cli.plan import load_user_path
     from irrt.interactive import IRRT, SimulatedUser
+    from irrt.resolve import user_path
 
     o = task.planner.opts
     kwargs: dict[str, Any] = {k: o[k] for k in ("range", "goal_bias") if k in o}
@@ -180,7 +180,7 @@ def build(problem: Any, task: BenchTask) -> tuple[Any, Any, dict[str, Any]]:
     )
     user = None
     if task.user_path is not None:
-        user = SimulatedUser(load_user_path(problem, task.user_path), speed=float(task.user_speed or 0), clock="iterations",
+        user = SimulatedUser(user_path(problem, task.user_path), speed=float(task.user_speed or 0), clock="iterations",
                              jitter=float(o.get("jitter", 0.0)), leash=o.get("leash"))  # fmt: skip
     return config, user, kwargs
 

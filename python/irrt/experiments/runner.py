@@ -33,17 +33,17 @@ RESULT_FIELDS = (
 
 @lru_cache(maxsize=4)
 def load_problem(scene: str) -> Any:
-    """``Problem.load(scene)``, once per process."""
-    from irrt.problem import Problem
+    """``irrt.load(scene)``, once per process."""
+    from irrt.resolve import load
 
-    return Problem.load(scene)
+    return load(scene)
 
 
 @lru_cache(maxsize=8)
 def _user_path(scene: str, name: str) -> Any:
-    from irrt.cli.plan import load_user_path
+    from irrt.resolve import user_path
 
-    return load_user_path(load_problem(scene), name)
+    return user_path(load_problem(scene), name)
 
 
 def load_scene(scene: str, user_path: str) -> tuple[Any, Any]:

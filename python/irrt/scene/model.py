@@ -4,7 +4,9 @@ A scene is the editable description of a problem (what a ``.toml`` scene
 file holds, what the built-in scenes are made of); :meth:`Scene.problem`
 turns it into the native :class:`~irrt.problem.Problem` the planners run on,
 after checking what the native core does not: start and goal inside the
-bounds and collision-free, user paths of the right width.
+bounds and collision-free, user paths of the right width. The modules above
+this one read and write it: :mod:`~irrt.scene.tomlfile` (``.toml`` files),
+:mod:`~irrt.scene.export` (OMPL.app problems), :mod:`~irrt.scene.render` (PNGs).
 """
 
 from __future__ import annotations
@@ -50,6 +52,7 @@ class Scene:
     ``resolution`` is the motion-validation step as a fraction of the space's
     maximum extent (OMPL's ``longest_valid_segment_fraction``, default 1 %).
     ``source`` is the scene file (or ``builtin:NAME``) that errors name.
+    :func:`irrt.load_scene` resolves a name or a file to one.
     """
 
     name: str
@@ -68,25 +71,7 @@ class Scene:
     source: str = "<scene>"
     _cache: dict[str, Any] = field(default_factory=dict, init=False, repr=False, compare=False)
 
-    # ------------------------------------------------------------------ loading
-    @classmethod
-    def load(cls, spec: str | os.PathLike[str]) -> Scene:
-        """A built-in scene by name (``irrt scene list``), a ``.toml`` scene file or an OMPL.app ``.cfg``."""
-        from irrt import scenes
-        from irrt.scene.tomlfile import read_scene
-
-        text = os.fspath(spec)
-        if text in scenes.names() and not os.path.exists(text):
-            return scenes.scene(text)
-        if text.endswith(".cfg"):
-            return cls.from_cfg(text)
-        if text.endswith(".toml") or os.path.isfile(text):
-            return read_scene(text)
-        raise InputError(
-            f"no such scene file or built-in scene (built-in: {', '.join(scenes.names())})",
-            file=text,
-        )
-
+    # ------------------------------------------------------------------ from a cfg
     @classmethod
     def from_cfg(cls, path: str | os.PathLike[str]) -> Scene:
         """An OMPL.app ``.cfg`` problem as a scene (to render, save or re-export it).
@@ -112,17 +97,6 @@ class Scene:
             goal_threshold=cfg.threshold,
             source=os.fspath(path),
         )
-
-    def save(self, path: str | os.PathLike[str], *, user_path_files: bool = False) -> None:
-        """Write the scene as a ``.toml`` file that :meth:`load` reads back (see docs/scenes.md).
-
-        With ``user_path_files`` each user path goes to ``STEM_<path>.path``
-        beside it instead of inline. Mesh parts keep their file names,
-        rewritten relative to the new file's folder.
-        """
-        from irrt.scene.tomlfile import write_scene
-
-        write_scene(self, path, user_path_files=user_path_files)
 
     # ------------------------------------------------------------------ geometry
     @property
@@ -251,19 +225,6 @@ class Scene:
         if self.space == "se2" and not -math.pi <= state[2] < math.pi:
             return f"theta = {state[2]} is outside [-pi, pi)"
         return None
-
-    # ------------------------------------------------------------------ outputs
-    def export_ompl(self, directory: str | os.PathLike[str]) -> Any:
-        """Write an OMPL.app problem (``NAME.cfg``, STL meshes, ``NAME_<path>.path``); see :mod:`irrt.scene.export`."""
-        from irrt.scene.export import export_ompl
-
-        return export_ompl(self, directory)
-
-    def render(self, out: str | os.PathLike[str], **options: Any) -> None:
-        """A PNG: top view for SE(2), 3D view for SE(3); see :func:`irrt.scene.render.render_scene`."""
-        from irrt.scene.render import render_scene
-
-        render_scene(self, out, **options)
 
     def describe(self) -> dict[str, Any]:
         return {

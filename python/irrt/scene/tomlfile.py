@@ -198,7 +198,12 @@ def _user_paths(value: Any, space: str, base: str, fail: Any) -> dict[str, np.nd
 def write_scene(
     scene: Scene, path: str | os.PathLike[str], *, user_path_files: bool = False
 ) -> None:
-    """Write ``scene`` to ``path`` (see :meth:`Scene.save`)."""
+    """Write ``scene`` as a ``.toml`` file that :func:`read_scene` reads back (see docs/scenes.md).
+
+    With ``user_path_files`` each user path goes to ``STEM_<path>.path``
+    beside it instead of inline. Mesh parts keep their file names,
+    rewritten relative to the new file's folder.
+    """
     name = os.fspath(path)
     folder = os.path.dirname(os.path.abspath(name))
     stem = os.path.splitext(os.path.basename(name))[0]

@@ -12,7 +12,6 @@ from __future__ import annotations
 import numpy as np
 
 from irrt.geometry import box, merge
-from irrt.problem import Problem
 from irrt.scene.model import Scene
 from irrt.scene.parts import triangles_part
 
@@ -58,7 +57,3 @@ def scene() -> Scene:
         description=DESCRIPTION,
         source="builtin:keyhole",
     )
-
-
-def build() -> Problem:
-    return scene().problem()

@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import numpy as np
 
-from irrt.problem import Problem
 from irrt.scene.model import Scene
 from irrt.scene.parts import Part, box_part
 
@@ -44,7 +43,3 @@ def scene() -> Scene:
         description=DESCRIPTION,
         source="builtin:slot",
     )
-
-
-def build() -> Problem:
-    return scene().problem()

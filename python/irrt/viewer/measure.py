@@ -116,7 +116,7 @@ def main() -> None:
     args = ap.parse_args()
     if (why := B.unavailable()) is not None:
         raise SystemExit(f"cannot measure with a browser: {why}")
-    problem = irrt.Problem.load(args.problem)
+    problem = irrt.load(args.problem)
     planner = irrt.IRRT(sampler=args.sampler)
     sigma = planner.native(args.seed).resolved(problem.native)[0]
     low, high = int(0.8 * args.nodes), args.nodes
