@@ -94,13 +94,13 @@ def test_every_edge_is_a_valid_motion(written, slot):
 def _no_planning(monkeypatch):
     """Makes loading the problem or planning fail the test: the checks must come first."""
     import irrt.planning
-    import irrt.problem
+    import irrt.resolve
 
     def fail(*_a, **_k):
         raise AssertionError("planning started")
 
     monkeypatch.setattr(irrt.planning, "plan", fail)
-    monkeypatch.setattr(irrt.problem.Problem, "load", fail)
+    monkeypatch.setattr(irrt.resolve, "load", fail)
 
 
 @pytest.mark.parametrize("where", ["missing/tree.npz", "a-file/tree.npz", "."])
