@@ -120,7 +120,10 @@ def violations(edges: dict[str, set[str]]) -> list[str]:
     out = []
     for a in sorted(edges):
         for b in sorted(edges[a]):
-            (la, ga), (lb, gb) = place(a), place(b)  # type: ignore[misc]
+            pa, pb = place(a), place(b)
+            if pa is None or pb is None:
+                continue  # test_every_module_has_a_layer names it
+            (la, ga), (lb, gb) = pa, pb
             if lb > la:
                 out.append(
                     f"{a} ({LAYERS[la][0]}) imports {b} from the higher layer {LAYERS[lb][0]}"
@@ -173,8 +176,10 @@ def test_the_scan_sees_function_local_and_relative_imports(tmp_path):
     )
 
 
-@pytest.mark.parametrize("module", ["irrt", "irrt.scene.model", "irrt.io.cfg", "irrt.cli.plan"])
-def test_the_table_places_modules_by_their_longest_name(module):
-    layer, _ = place(module)  # type: ignore[misc]
-    expected = {"irrt": 5, "irrt.scene.model": 3, "irrt.io.cfg": 0, "irrt.cli.plan": 8}[module]
-    assert layer == expected
+@pytest.mark.parametrize(
+    ("module", "layer"),
+    [("irrt", "resolver and façade"), ("irrt.scene.model", "scene"), ("irrt.scenes.slot", "built-in scenes"),
+     ("irrt.io.cfg", "data types"), ("irrt.cli.plan", "command line")],
+)  # fmt: skip
+def test_the_table_places_a_module_by_its_longest_name(module, layer):
+    assert LAYERS[place(module)[0]][0] == layer  # type: ignore[index]
