@@ -155,6 +155,13 @@ class Automatic:
         ]
         return min(ranked)[2] if ranked else None
 
+    def best_label(self) -> str:
+        """The best planner's name, or "none solves" when the best solved no run (all tie at the limit)."""
+        best = self.best()
+        if best is None:
+            return "-"
+        return planner_label(*best) if solved_count(self.times[best]) else "none solves"
+
     def cell(self, planner: tuple[str, str]) -> str:
         return run_cell(self.times[planner], self.limit, planner in self.screened)
 
@@ -247,6 +254,5 @@ def print_automatic_head(have_peer: bool, nouser: bool) -> list[tuple[str, str]]
 
 
 def print_automatic_row(name: str, auto: Automatic, cols: list[tuple[str, str]]) -> None:
-    best = auto.best()
     cells = " ".join(f"{auto.cell(p) if p in auto.times else '-':>13}" for p in cols)
-    print(f"{name:<12} {cells}  {planner_label(*best) if best else '-'}", flush=True)
+    print(f"{name:<12} {cells}  {auto.best_label()}", flush=True)

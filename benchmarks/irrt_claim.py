@@ -61,7 +61,6 @@ from automatic import (
     RunStore,
     check_solution,
     irrt_config_dict,
-    planner_label,
     print_automatic_head,
     print_automatic_row,
     run_automatic,
@@ -353,7 +352,7 @@ def main() -> None:
             print_automatic_row(case.name, auto, cols)
             continue
         best = auto.best()
-        best_cell = f"{planner_label(*best)} {auto.cell(best)}" if best else "-"
+        best_cell = f"{auto.best_label()} {auto.cell(best)}" if best else "-"
         origin = f"{case.origin}; robot size {robot_size(case.problem):.3g}"
         for leash_name in args.leash:
             leash = None if leash_name == "none" else float(leash_name)
