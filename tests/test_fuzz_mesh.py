@@ -1,4 +1,4 @@
-"""Fuzzing mesh loading (irrt.io.mesh and the COLLADA modules) and the native mesh checks behind it.
+"""Fuzzing mesh loading (irrt.io.mesh: assimp in a child process) and the native mesh checks behind it.
 
 Every file — truncated, empty, corrupted, or written from generated
 triangles with NaN/inf, 1e30 and 1e60 coordinates, zero-area, duplicate and
@@ -21,14 +21,8 @@ from irrt.limits import MAX_COORDINATE, MIN_COORDINATE
 WRITERS = {"stl": seeds.binary_stl, "ascii.stl": seeds.ascii_stl, "obj": seeds.obj, "ply": seeds.ply,
            "dae": lambda v, t: seeds.dae(v, f'<triangles count="{len(t)}"><input semantic="VERTEX" source="#v" '
                                             f'offset="0"/><p>{" ".join(map(str, np.ravel(t)))}</p></triangles>')}  # fmt: skip
-#: The precision each file format stores coordinates in (as the loaders read them).
-STORED = {
-    "stl": np.float32,
-    "ascii.stl": np.float64,
-    "obj": np.float64,
-    "ply": np.float32,
-    "dae": np.float32,
-}
+#: The precision each file format's coordinates are read in: assimp's float32 (ai_real) for every format.
+STORED = dict.fromkeys(WRITERS, np.float32)
 SPECIAL = [np.nan, np.inf, -np.inf, 1e30, -1e30, 1e60, 1e-60, 0.0, -0.0, 1.0]
 
 
@@ -106,7 +100,8 @@ def test_collada_counts_too_large_for_an_int_are_mesh_errors(ws, attribute):
 
 def test_nested_instances_that_expand_exponentially_are_refused(ws):
     """Found while reviewing the COLLADA reader after the fuzz findings: each library node instancing the next
-    twice doubles the scene at each level; 12 levels took 7 s, 30 would never end. Capped at MAX_NODES."""
+    twice doubles the scene at each level; 12 levels took 7 s, 30 would never end. assimp expands them all:
+    the memory cap of the import (irrt.io.mesh.IMPORT_MEMORY_BASE) stops it within seconds."""
     depth = 20
     lib = "".join(
         f'<node id="n{i}"><instance_node url="#n{i + 1}"/><instance_node url="#n{i + 1}"/></node>'
@@ -125,7 +120,9 @@ def test_nested_instances_that_expand_exponentially_are_refused(ws):
         '<instance_geometry url="#g"/></node></visual_scene>',
         '<instance_node url="#n0"/></node></visual_scene>',
     )
-    with pytest.raises(MeshError, match="more than 10000 nodes"):
+    with pytest.raises(
+        MeshError, match="cannot read COLLADA mesh: assimp needed more than 512 MiB of memory"
+    ):
         load_mesh(ws.write("laughs.dae", text.encode()))
 
 

@@ -1,8 +1,9 @@
-"""Mesh loading: formats, COLLADA with assimp's semantics, errors, and the OMPL.app robot centres.
+"""Mesh loading through assimp: formats, COLLADA's up axis and transforms, errors, and the OMPL.app robot centres.
 
-Values marked "assimp 5.2.5" were printed by assimp itself (Debian bookworm's
-libassimp5, the library of the peer tool) for the very files these tests
-write; the OMPL.app table was printed by the peer tool ``ompl_fcl_bench``.
+The OMPL.app table was printed by the peer tool ``ompl_fcl_bench`` (assimp
+5.2.5); the loader (assimp 6.0.5) must reproduce it bit for bit. Where the two
+assimp versions differ (on files of no shared problem) is
+tests/test_assimp_versions.py.
 """
 
 from __future__ import annotations
@@ -13,7 +14,6 @@ import trimesh
 
 from conftest import omplapp_cfg
 from irrt.errors import MeshError
-from irrt.io.collada import parse_floats
 from irrt.io.mesh import assimp_vertex_mean, load_mesh
 
 F32 = np.float32
@@ -167,24 +167,14 @@ def test_collada_node_transforms_are_applied(tmp_path):
     )  # node first, then (x, z, -y)
 
 
-def test_collada_numbers_are_parsed_like_assimp():
-    # assimp 5.2.5's fast_atof: float(int part) + float(fraction), not the correctly rounded float
-    text = "216.5915909 59.9625416 -43.6580601 3.7799002 1e-3 .5 2,5 -0"
-    got = parse_floats(text, 8)  # general parser (".5" and the comma are unusual)
-    assert got.tolist() == [
-        F32(216.59158),
-        F32(59.96254),
-        F32(-43.65806),
-        F32(3.7799),
-        F32(0.001),
-        0.5,
-        2.5,
-        0.0,
-    ]
-    assert got[0] != F32(216.5915909) and np.signbit(got[7])
-    assert np.array_equal(parse_floats(text, 5), got[:5])  # vectorised common case, same arithmetic
-    with pytest.raises(ValueError):
-        parse_floats("1 2", 3)
+def test_collada_numbers_are_parsed_like_assimp(tmp_path):
+    # assimp's fast_atof: float(int part) + float(fraction), not the correctly rounded float
+    text = "216.5915909 59.9625416 -43.6580601 3.7799002 1e-3 .5 2,5 -0 1"
+    doc = dae([[0, 0, 0]] * 3, [[0, 1, 2]]).replace(" ".join(["0"] * 9), text)
+    got = load_mesh(write(tmp_path, "numbers.dae", doc)).vertices.astype(F32).ravel()
+    assert got.tolist() == [F32(216.59158), F32(59.96254), F32(-43.65806), F32(3.7799), F32(0.001),
+                            0.5, 2.5, 0.0, 1.0]  # fmt: skip
+    assert got[0] != F32(216.5915909)  # ".5" and the decimal comma are read too
 
 
 def test_collada_quads_fan_from_their_concave_corner(tmp_path):
@@ -196,34 +186,15 @@ def test_collada_quads_fan_from_their_concave_corner(tmp_path):
         quad[2],
         quad[3],
         quad[0],
-    ]  # assimp 5.2.5's corner order
+    ]  # assimp's corner order
     pentagon = [[0.0, 0.0, 0.0], [2.0, 0.0, 0.0], [2.0, 2.0, 0.0], [1.0, 0.5, 0.0], [0.0, 2.0, 0.0]]
     mesh = load_mesh(write(tmp_path, "p.dae", dae(pentagon, polylist=[[0, 1, 2, 3, 4]])))
     area = sum(
         0.5 * abs(np.cross(t[1] - t[0], t[2] - t[0])[2]) for t in mesh.vertices[mesh.triangles]
     )
-    assert area == pytest.approx(2.5)  # ear cutting: the triangles tile the concave polygon
-    assert mesh.vertices.tolist() == [
-        pentagon[i] for i in (1, 2, 3, 3, 4, 0, 0, 1, 3)
-    ]  # assimp 5.2.5
-
-
-def test_joined_vertices_need_a_shared_hash_bucket(tmp_path):
-    # assimp 5.2.5 merges positions closer than 1e-5 only when libstdc++ puts them in one bucket
-    # (6 if near positions never merged, 3 if they always did)
-    base = [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]]
-    near = [[0.0, 0.0, 1e-06], [1.0, 2e-06, 0.0], [0.0, 1.0, 1e-06]]
-    mesh = load_mesh(
-        write(
-            tmp_path, "near.dae", dae(base + near, [[0, 1, 2], [3, 4, 5]], normals=[[0, 0, 1]] * 6)
-        )
-    )
-    assert len(mesh.assimp_vertices) == 5  # assimp 5.2.5
-    assert mesh.vertices[3].tolist() == [
-        0.0,
-        0.0,
-        0.0,
-    ]  # the merged corner takes the kept vertex's position
+    assert len(mesh.triangles) == 3 and area == pytest.approx(
+        2.5
+    )  # the triangles tile the concave polygon
 
 
 def test_assimp_vertex_mean_is_a_float32_running_sum():
@@ -284,7 +255,7 @@ def test_files_without_triangles_raise_mesh_errors(tmp_path):
     with pytest.raises(MeshError, match="unsupported mesh format"):
         load_mesh(write(tmp_path, "mesh.xyz", "1 2 3\n"))
     broken = dae(CUBE_V, CUBE_T).replace('<triangles count="12">', '<triangles count="13">')
-    with pytest.raises(MeshError, match="indices"):
+    with pytest.raises(MeshError, match="index count"):
         load_mesh(write(tmp_path, "count.dae", broken))
 
 
