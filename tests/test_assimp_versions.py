@@ -20,7 +20,7 @@ import pytest
 from conftest import OMPLAPP, omplapp_cfg
 from irrt.io import assimp
 from irrt.io.mesh import load_mesh
-from test_io_mesh import dae, write
+from mesh_files import dae, write
 
 ASSIMP5 = os.environ.get("IRRT_ASSIMP5", "libassimp.so.5")
 

@@ -15,6 +15,7 @@ import trimesh
 from conftest import omplapp_cfg
 from irrt.errors import MeshError
 from irrt.io.mesh import assimp_vertex_mean, load_mesh
+from mesh_files import dae, export, write
 
 F32 = np.float32
 
@@ -24,63 +25,6 @@ CUBE_V = np.array(
 )
 CUBE_T = np.array([[0, 2, 1], [0, 3, 2], [4, 5, 6], [4, 6, 7], [0, 1, 5], [0, 5, 4],
                    [1, 2, 6], [1, 6, 5], [2, 3, 7], [2, 7, 6], [3, 0, 4], [3, 4, 7]])  # fmt: skip
-
-
-def dae(
-    positions,
-    triangles=None,
-    *,
-    up="Y_UP",
-    node="",
-    normals=None,
-    lines=None,
-    polylist=None,
-    unit=None,
-) -> str:
-    """A minimal COLLADA document (triangles, optional per-vertex normals, lines or polylist)."""
-    pos = " ".join(str(v) for p in positions for v in p)
-    vin = '<input semantic="POSITION" source="#p"/>'
-    src = f'<source id="p"><float_array id="pa" count="{3 * len(positions)}">{pos}</float_array>'
-    src += f'<technique_common><accessor source="#pa" count="{len(positions)}" stride="3">'
-    src += (
-        '<param name="X" type="float"/><param name="Y" type="float"/><param name="Z" type="float"/>'
-    )
-    src += "</accessor></technique_common></source>"
-    if normals is not None:
-        nrm = " ".join(str(v) for p in normals for v in p)
-        src += f'<source id="n"><float_array id="na" count="{3 * len(normals)}">{nrm}</float_array>'
-        src += f'<technique_common><accessor source="#na" count="{len(normals)}" stride="3">'
-        src += '<param name="X" type="float"/><param name="Y" type="float"/><param name="Z" type="float"/>'
-        src += "</accessor></technique_common></source>"
-        vin += '<input semantic="NORMAL" source="#n"/>'
-    prims = ""
-    vert = '<input semantic="VERTEX" source="#v" offset="0"/>'
-    if triangles is not None:
-        p = " ".join(str(i) for t in triangles for i in t)
-        prims += f'<triangles count="{len(triangles)}">{vert}<p>{p}</p></triangles>'
-    if lines is not None:
-        p = " ".join(str(i) for t in lines for i in t)
-        prims += f'<lines count="{len(lines)}">{vert}<p>{p}</p></lines>'
-    if polylist is not None:
-        vc = " ".join(str(len(f)) for f in polylist)
-        p = " ".join(str(i) for f in polylist for i in f)
-        prims += (
-            f'<polylist count="{len(polylist)}">{vert}<vcount>{vc}</vcount><p>{p}</p></polylist>'
-        )
-    asset = (f'<unit meter="{unit}"/>' if unit else "") + f"<up_axis>{up}</up_axis>"
-    return (
-        '<?xml version="1.0"?><COLLADA xmlns="http://www.collada.org/2005/11/COLLADASchema" version="1.4.1">'
-        f'<asset>{asset}</asset><library_geometries><geometry id="g"><mesh>{src}'
-        f'<vertices id="v">{vin}</vertices>{prims}</mesh></geometry></library_geometries>'
-        f'<library_visual_scenes><visual_scene id="s"><node id="n">{node}<instance_geometry url="#g"/></node>'
-        '</visual_scene></library_visual_scenes><scene><instance_visual_scene url="#s"/></scene></COLLADA>'
-    )
-
-
-def write(tmp_path, name: str, text: str):
-    path = tmp_path / name
-    path.write_text(text)
-    return path
 
 
 def same_triangles(v1, t1, v2, t2, tol: float = 1e-5) -> bool:
@@ -106,7 +50,7 @@ def test_each_format_gives_back_the_same_triangles(tmp_path, ext, shape):
     }[shape]()
     source.apply_translation((10.0, -3.0, 0.25))
     path = tmp_path / f"mesh.{ext}"
-    source.export(path)
+    export(source, path)
     mesh = load_mesh(path)
     assert mesh.vertices.dtype == np.float64 and mesh.triangles.dtype == np.int64
     assert mesh.vertices.shape[1] == 3 and mesh.triangles.shape == (len(source.faces), 3)
@@ -221,7 +165,7 @@ def test_assimp_vertex_mean_is_a_float32_running_sum():
 @pytest.mark.parametrize("kind", ["missing", "empty", "truncated", "garbage"])
 def test_unreadable_files_raise_one_line_mesh_errors(tmp_path, ext, kind):
     good = tmp_path / f"good.{ext}"
-    trimesh.creation.box().export(good)
+    export(trimesh.creation.box(), good)
     path = tmp_path / f"bad_{kind}.{ext}"
     data = good.read_bytes()
     contents = {"empty": b"", "truncated": data[: len(data) // 2], "garbage": bytes(range(256)) * 3}

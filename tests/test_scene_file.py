@@ -223,11 +223,12 @@ def test_invalid_toml_and_missing_file(tmp_path, capsys):
 @pytest.mark.parametrize("ext", ["stl", "obj", "ply", "glb", "dae"])
 def test_mesh_parts_in_every_supported_format(tmp_path, ext):
     import trimesh
+    from mesh_files import export
 
     cube = trimesh.creation.box(
         extents=(1.0, 8.0, 1.0)
     )  # a wall across the plane, centred on the origin
-    cube.export(tmp_path / f"wall.{ext}")
+    export(cube, tmp_path / f"wall.{ext}")
     text = BASE.replace("[[obstacles]]\ntype = \"box\"\nmin = [-0.5, -5.0, -1.0]\nmax = [0.5, -1.0, 1.0]\n",
                         f"[[obstacles]]\ntype = \"mesh\"\nfile = \"wall.{ext}\"\nposition = [0.0, -5.0, 0.0]\n")  # fmt: skip
     (tmp_path / "s.toml").write_text(text)

@@ -1,24 +1,30 @@
 """assimp itself, through its C API: the scene OMPL.app's loader gets for a mesh file.
 
-The library is ``libassimp.so`` of the ``cmeel-assimp`` wheel (a pinned
-dependency; it sits under ``cmeel.prefix/lib`` of the environment, beside
-the ``libz.so`` of ``cmeel-zlib`` that it finds through its ``$ORIGIN``
-runpath). The binding is this small ctypes shim over ``aiImportFile`` /
-``aiReleaseImport`` rather than ``impasse`` or ``assimp-py``: those ship or
-look for a libassimp of their own choosing (so the version that decides a
-grazing contact would not be the pinned one), build a full Python object
-tree of every material and animation, and need a compiler (assimp-py) or
-cffi at install time; here ctypes reads only what OMPL.app reads
-(``aiScene.mRootNode``/``mMeshes``, ``aiNode`` transforms and mesh lists,
-``aiMesh`` vertices and faces), through leading-field views of assimp 6's
-structs (``scene.h``, ``mesh.h``: a prefix of each struct, so the fields after
-it can change without breaking the shim), and copies them into numpy.
+The library is ``libassimp.so`` of the ``cmeel-assimp`` wheel (pinned in
+pyproject.toml; it sits under ``cmeel.prefix/lib`` of the environment). Its
+``libz.so.1`` is the one of ``cmeel-zlib`` (``cmeel.prefix/lib64``, which its
+``$ORIGIN`` runpath does not reach), loaded first, or else the system's.
 
-The import uses OMPL.app's flags (``RigidBodyGeometry::addRobotMesh``):
+The binding is this small ctypes shim rather than ``impasse`` or
+``assimp-py``. ``impasse`` (cffi) declares assimp 5's structs, finds a
+libassimp by its own search and wraps every struct in a Python object;
+``assimp-py`` is a compiled extension carrying its own static assimp behind
+one ``import_file(path, flags)`` call. The shim uses the pinned library,
+whose triangulation and vertex joining decide grazing contacts; it imports
+in two steps (``aiImportFile``, then ``aiApplyPostProcessing``, which is what
+``ReadFile`` with the flags does), so that the coordinates can be checked
+before vertex joining merges a NaN vertex away; it can load another
+libassimp (OMPL.app's 5.2.5, to compare: tests/test_assimp_versions.py); and
+it reads only what OMPL.app reads (``aiScene.mRootNode``/``mMeshes``,
+``aiNode`` transforms and mesh lists, ``aiMesh`` vertices and faces) through
+a leading prefix of each struct (``scene.h``, ``mesh.h``), so later fields
+may change without breaking it, copying them into numpy.
+
+The post-processing is OMPL.app's (``RigidBodyGeometry::addRobotMesh``):
 ``GenNormals | Triangulate | JoinIdenticalVertices | SortByPType |
-OptimizeGraph``. :func:`read_scene` returns the scene as plain data; it runs
-in the calling process, so a caller that must survive a crash of the C++
-library on a malformed file runs it through :mod:`irrt.io.isolated`.
+OptimizeGraph``. :func:`read_scene` runs in the calling process; a caller
+that must survive a crash of the C++ library on a malformed file runs it
+through :mod:`irrt.io.isolated`.
 """
 
 from __future__ import annotations

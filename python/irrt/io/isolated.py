@@ -1,13 +1,17 @@
 """A function run in a forked child process, so that native code crashing on bad input cannot end the caller.
 
-assimp is a C++ library; a malformed mesh file can make an importer read out
-of bounds, exhaust memory or loop (its fuzzing history has all three). The
-loader therefore imports in a child: :func:`call` forks, runs the function
-there with its output silenced, its address space capped (``memory_bytes``
-above the parent's) and a time limit (``time_limit_s``), and sends the result (or the exception) back
-pickled through a pipe. A child that dies — a signal, the cap, the limit —
-becomes :class:`ChildFailed` in the caller, which stays alive. A fork costs a
-few milliseconds; where ``os.fork`` is missing the function runs in-process.
+assimp is a C++ library, and malformed mesh files break it: 6.0.5 segfaults
+on some (tests/test_isolated.py), and a 2 KB COLLADA file whose nodes
+instance each other exponentially makes it allocate without end. The loader
+therefore imports in a child: :func:`call` forks, runs the function there
+with its output silenced, its address space capped (``memory_bytes`` above
+the parent's) and a time limit (``time_limit_s``), and sends the result (or
+the exception) back pickled through a pipe. A child that dies (a signal, the
+cap, the limit) becomes :class:`ChildFailed` in the caller, which stays
+alive. A fork per call (about 10 ms of CPU for a small mesh, against 1 ms
+in-process) rather than a long-lived worker, so that a file that corrupts
+the library's heap without crashing cannot spoil the next one; where
+``os.fork`` is missing the function runs in-process.
 """
 
 from __future__ import annotations
@@ -17,6 +21,7 @@ import os
 import pickle
 import select
 import signal
+import sys
 import time
 import warnings
 from collections.abc import Callable
@@ -94,8 +99,9 @@ def _child(
     try:
         faulthandler.disable()  # a crash here is reported by the parent, not dumped on the terminal
         devnull = os.open(os.devnull, os.O_WRONLY)
-        os.dup2(devnull, 1)
+        os.dup2(devnull, 1)  # the library's output
         os.dup2(devnull, 2)
+        sys.stdout = sys.stderr = open(devnull, "w")  # noqa: SIM115 - Python's, until os._exit
         _cap_memory(memory_bytes)
         try:
             payload: tuple[bool, object] = (True, fn(*args))

@@ -15,9 +15,9 @@ vertex list.
 
 assimp 6.0.5 (this loader) and 5.2.5 (the peer's, Debian bookworm's
 libassimp5) give bit-identical triangle corners and vertex lists for every
-mesh of the shared OMPL.app problems; ``tests/test_io_mesh.py`` checks the
-robot centres and vertex counts against the peer's, and docs/meshes.md lists
-what is known to differ between the two versions on other files.
+mesh of the shared OMPL.app problems (tests/test_assimp_versions.py), and the
+peer's robot centres and verdicts (tests/test_peer_omplapp.py); docs/meshes.md
+lists what is known to differ between the two versions on other files.
 
 Zero-area triangles are kept: the collision checker handles them.
 """
@@ -31,17 +31,17 @@ import numpy as np
 
 from irrt.errors import MeshError
 from irrt.io import isolated
-from irrt.io.assimp import AssimpError, NodeData, SceneData, read_scene
+from irrt.io.assimp import AssimpError, NodeData, SceneData, library, read_scene
 from irrt.limits import MAX_COORDINATE, MIN_COORDINATE, coordinates_in_range
 
 __all__ = ["F32", "Mesh", "MeshError", "assimp_vertex_mean", "load_mesh"]
 
 F32 = np.float32
-#: The formats load_mesh reads, by extension, with the name its errors use.
 #: Memory an import may take: 512 MiB plus 64 bytes per byte of input. On the shared problems
 #: assimp and the walk took at most 12 MB plus 9 bytes per byte; a COLLADA file whose nodes
 #: instance each other exponentially (a 2 KB file, a million nodes) stops at the cap in seconds.
 IMPORT_MEMORY_BASE, IMPORT_MEMORY_PER_BYTE = 512 << 20, 64
+#: The formats load_mesh reads, by extension, with the name its errors use.
 FORMATS = {
     ".stl": "STL",
     ".obj": "OBJ",
@@ -83,6 +83,10 @@ def load_mesh(path: str | os.PathLike[str], *, assimp_library: str | None = None
     if ext not in FORMATS:
         raise MeshError(f"unsupported mesh format {ext or '(no extension)'!r} (use .stl .obj .ply .gltf .glb .dae)",
                         file=name)  # fmt: skip
+    try:
+        library(assimp_library)  # loaded here, once, rather than by every child
+    except AssimpError as e:
+        raise MeshError(f"cannot read {FORMATS[ext]} mesh: {_one_line(e)}", file=name) from None
     memory = IMPORT_MEMORY_BASE + IMPORT_MEMORY_PER_BYTE * _input_size(name, ext)
     try:
         corners, verts, raw_finite = isolated.call(
