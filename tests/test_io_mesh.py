@@ -196,6 +196,11 @@ def test_files_without_triangles_raise_mesh_errors(tmp_path):
     only_lines = write(tmp_path, "lines.dae", dae(CUBE_V, lines=[[0, 1], [2, 3]]))
     with pytest.raises(MeshError, match="no triangles"):
         load_mesh(only_lines)
+    no_geometry = write(
+        tmp_path, "nodes.dae", dae(CUBE_V, CUBE_T).replace('<instance_geometry url="#g"/>', "")
+    )
+    with pytest.raises(MeshError, match="no geometry"):  # not the skeleton mesh assimp stands in
+        load_mesh(no_geometry)
     with pytest.raises(MeshError, match="unsupported mesh format"):
         load_mesh(write(tmp_path, "mesh.xyz", "1 2 3\n"))
     broken = dae(CUBE_V, CUBE_T).replace('<triangles count="12">', '<triangles count="13">')

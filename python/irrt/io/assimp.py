@@ -42,6 +42,7 @@ __all__ = ["OMPLAPP_FLAGS", "AssimpError", "NodeData", "SceneData", "library", "
 # postprocess.h
 _JOIN_IDENTICAL_VERTICES, _TRIANGULATE, _GEN_NORMALS = 0x2, 0x8, 0x20
 _SORT_BY_PTYPE, _OPTIMIZE_GRAPH = 0x8000, 0x400000
+_SCENE_FLAGS_INCOMPLETE = 0x1  # scene.h
 #: The post-processing OMPL.app asks for.
 OMPLAPP_FLAGS = (
     _GEN_NORMALS | _TRIANGULATE | _JOIN_IDENTICAL_VERTICES | _SORT_BY_PTYPE | _OPTIMIZE_GRAPH
@@ -107,6 +108,7 @@ class SceneData:
     triangles: list[np.ndarray]
     root: NodeData
     raw_finite: bool  #: every vertex coordinate was finite as imported, before post-processing
+    incomplete: bool  #: AI_SCENE_FLAGS_INCOMPLETE, e.g. no geometry (a skeleton mesh stands in)
 
 
 @functools.cache
@@ -180,10 +182,11 @@ def read_scene(path: str, flags: int = OMPLAPP_FLAGS, library_path: str | None =
             raise AssimpError("the scene has no root node")
         meshes = [_mesh_data(s.mMeshes[i].contents) for i in range(s.mNumMeshes)]
         root = _node_data(s.mRootNode.contents, s.mNumMeshes, 0)
+        incomplete = bool(s.mFlags & _SCENE_FLAGS_INCOMPLETE)
     finally:
         if scene:
             lib.aiReleaseImport(scene)
-    return SceneData([m[0] for m in meshes], [m[1] for m in meshes], root, raw_finite)
+    return SceneData([m[0] for m in meshes], [m[1] for m in meshes], root, raw_finite, incomplete)
 
 
 def _error(lib: C.CDLL) -> str:

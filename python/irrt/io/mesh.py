@@ -89,7 +89,7 @@ def load_mesh(path: str | os.PathLike[str], *, assimp_library: str | None = None
         raise MeshError(f"cannot read {FORMATS[ext]} mesh: {_one_line(e)}", file=name) from None
     memory = IMPORT_MEMORY_BASE + IMPORT_MEMORY_PER_BYTE * _input_size(name, ext)
     try:
-        corners, verts, raw_finite = isolated.call(
+        corners, verts, raw_finite, incomplete = isolated.call(
             _import, name, assimp_library, memory_bytes=memory
         )
     except AssimpError as e:
@@ -103,6 +103,8 @@ def load_mesh(path: str | os.PathLike[str], *, assimp_library: str | None = None
         raise MeshError(
             f"cannot read {FORMATS[ext]} mesh: assimp {_one_line(e)}", file=name
         ) from None
+    if incomplete:  # assimp stands in a skeleton mesh for a COLLADA file without geometry
+        raise MeshError("mesh file has no geometry (assimp marks the scene incomplete)", file=name)
     if not raw_finite or not np.isfinite(corners).all() or not np.isfinite(verts).all():
         raise MeshError("mesh has NaN or infinite vertex coordinates (or ones beyond float32's range, ±3.4e38, "
                         "in which OMPL.app's loader, assimp, stores them)", file=name)  # fmt: skip
@@ -135,12 +137,12 @@ def _input_size(name: str, ext: str) -> int:
         return sum(e.stat().st_size for e in entries if e.is_file())
 
 
-def _import(name: str, library_path: str | None) -> tuple[np.ndarray, np.ndarray, bool]:
-    """In the child: assimp's scene, walked (triangle corners, vertex list, finite before joining)."""
+def _import(name: str, library_path: str | None) -> tuple[np.ndarray, np.ndarray, bool, bool]:
+    """In the child: assimp's scene, walked (triangle corners, vertex list, finite before joining, incomplete)."""
     with np.errstate(all="ignore"):  # inf * 0 in a transform: the caller's checks report it
         scene = read_scene(name, library_path=library_path)
         corners, verts = _world_geometry(scene)
-    return corners, verts, scene.raw_finite
+    return corners, verts, scene.raw_finite, scene.incomplete
 
 
 def _world_geometry(scene: SceneData) -> tuple[np.ndarray, np.ndarray]:
