@@ -34,6 +34,7 @@ import functools
 import os
 from dataclasses import dataclass, field
 from importlib import metadata
+from pathlib import Path
 
 import numpy as np
 
@@ -141,11 +142,11 @@ def _cmeel_library() -> str:
         dist = metadata.distribution("cmeel-assimp")
     except metadata.PackageNotFoundError:
         raise AssimpError("the cmeel-assimp package (libassimp) is not installed") from None
-    prefix = dist.locate_file("cmeel.prefix")
+    prefix = Path(str(dist.locate_file("cmeel.prefix")))
     zlib = prefix / "lib64" / "libz.so.1"  # cmeel-zlib's, outside libassimp's $ORIGIN runpath
     if zlib.is_file():  # loaded first, it is the libz.so.1 libassimp binds to (else the system's)
-        C.CDLL(os.fspath(zlib), mode=C.RTLD_GLOBAL)
-    return os.fspath(prefix / "lib" / f"libassimp.so.{dist.version.split('.')[0]}")
+        C.CDLL(str(zlib), mode=C.RTLD_GLOBAL)
+    return str(prefix / "lib" / f"libassimp.so.{dist.version.split('.')[0]}")
 
 
 def version(library_path: str | None = None) -> str:

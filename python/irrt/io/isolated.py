@@ -136,7 +136,7 @@ def _cap_memory(memory_bytes: int) -> None:
 
 def _read_all(fd: int, deadline: float) -> bytes | None:
     """Everything written to ``fd`` until the writer closes it; None at the deadline."""
-    chunks = []
+    chunks: list[bytes] = []
     while True:
         left = deadline - time.monotonic()
         if left <= 0 or not select.select([fd], [], [], left)[0]:
