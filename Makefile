@@ -25,8 +25,11 @@ $(STAMP): pyproject.toml
 	$(PIP) install -q -r $(VENV)/requirements.txt
 	touch $@
 
+# The tests inject faults into the planner thread (irrt-py's feature fault-injection,
+# crates/irrt-py/Cargo.toml): this development build has it, a wheel does not. Features
+# given here replace pyproject.toml's, hence pyo3/extension-module again.
 $(EXT_STAMP): $(STAMP) $(RUST_SOURCES)
-	$(VENV)/bin/maturin develop --release -q
+	$(VENV)/bin/maturin develop --release -q --features pyo3/extension-module,fault-injection
 	touch $@
 
 # The paper's Fig. 1 loop, live: I-RRT on the labyrinth guided by a simulated user; open the printed URL.

@@ -176,9 +176,8 @@ def test_a_recorded_user_trace_guides_the_irrt_runs(tmp_path, capsys):
         alone = irrt.plan(
             slot, irrt.IRRT(sampler="mag", sigma=0.5), seed=5 + r, max_iterations=result.iterations
         )
-        assert (
-            not alone.solved or alone.iterations != result.iterations
-        )  # the runs did follow the user
+        # The runs did follow the user: without it, the same seed does not solve on the same budget.
+        assert not alone.solved
     # By seconds, as it happened: the same trace replayed on the wall clock.
     assert main(["bench", "slot", "--planners", "irrt:sampler=mag,sigma=0.5", "--user-trace", str(trace),
                  "--user-clock", "seconds", "--runs", "1", "--time-limit", "20", "--log", str(log)]) == 0  # fmt: skip

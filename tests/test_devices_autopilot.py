@@ -20,11 +20,9 @@ def test_autopilot_walks_its_path_at_its_speed_and_stops_at_the_end(labyrinth):
     path = labyrinth.user_paths["success"]
     dev = AutopilotDevice(labyrinth, path, speed=2.0, path_name="success")
     np.testing.assert_allclose(dev.tick(10.0)[0], path[0])
+    assert dev.length > 2.0  # so that one second at 2 units/s ends inside the path
     q = dev.tick(11.0)[0]  # one second at 2 units/s
-    assert (
-        labyrinth.native.distance(path[0], q) == pytest.approx(2.0, rel=1e-6, abs=1e-6)
-        or dev.length < 2.0
-    )
+    assert labyrinth.native.distance(path[0], q) == pytest.approx(2.0, rel=1e-6, abs=1e-6)
     dev.speed = 0.0
     np.testing.assert_allclose(dev.tick(12.0)[0], q)
     dev.speed = 1e6

@@ -70,7 +70,8 @@ def test_each_chamber_barely_fits_the_turning_block(problem):
             )
             free = problem.is_valid(s)
             reach.append(r[np.argmin(free)] if not free.all() else r[-1])
-        assert min(reach) > 0.02 and np.median(reach) < 0.05
+        assert min(reach) > 0.02  # the block turns on the centre with room to spare
+        assert np.median(reach) < 0.05  # and not much more: the chamber is tight
 
 
 def test_corridors_leave_0_03_each_side_and_no_room_to_turn(problem):
@@ -105,10 +106,13 @@ def test_sigmas_span_tight_tracking_to_almost_uniform_and_only_tracking_lands_on
         centred[sigma] = np.mean(d < ana.CHAMBER_CLEARANCE)  # where the block can turn
         if sigma == 5.0:  # almost uniform: the free region gets a fair share
             assert np.mean(s[:, 0] < ana.ENTRY_X) > 0.2
-    assert far[0] < 0.001 and far[-1] > 0.8
-    assert far == sorted(far) and len(set(far)) == 4  # tracking loosens steadily with sigma
+    assert far[0] < 0.001  # sigma 0.1 stays within the block's length
+    assert far[-1] > 0.8  # sigma 5.0 mostly lands further
+    assert far == sorted(far) and len(set(far)) == 4  # tracking loosens strictly with sigma
     uniform = np.pi * ana.CHAMBER_CLEARANCE**2 / ana.SIZE**2
-    assert centred[0.1] > 0.03 and uniform < 1e-5 and centred[5.0] < 1e-3
+    assert centred[0.1] > 0.03  # tracking lands on the turn
+    assert uniform < 1e-5  # uniform sampling almost never does
+    assert centred[5.0] < 1e-3  # nor does a wide Gaussian
 
 
 def passes_every_chamber_turning(problem, path) -> bool:
@@ -138,8 +142,9 @@ def test_a_simulated_user_guides_i_rrt_through(scene, problem, sampler, sigma, n
     result = irrt.plan(
         problem, irrt.IRRT(sampler=sampler, sigma=sigma), user=user, seed=1, max_iterations=BUDGET
     )
+    assert result.solved
     assert (
-        result.solved and result.iterations < n
-    )  # the goal bias connects once the tree is in the room
+        result.iterations < n
+    )  # before the user arrives: the goal bias connects once the tree is in the room
     assert FclChecker(problem).path_is_valid(problem, result.path)
     assert passes_every_chamber_turning(problem, result.path)

@@ -6,6 +6,8 @@ use std::path::PathBuf;
 use std::time::Duration;
 
 use irrt_core::interactive::Session;
+#[cfg(not(feature = "fault-injection"))]
+use irrt_core::IrrtError;
 use numpy::{IntoPyArray, PyReadonlyArray1};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -42,7 +44,18 @@ impl NativeSession {
         let p = problem.problem.clone();
         let sim = user_model(user, &p, config.config.seed)?;
         let cfg = config.config.clone();
+        // Fault injection exists only in builds with the `fault-injection` feature (the tests').
+        #[cfg(feature = "fault-injection")]
         let session = py.detach(|| Session::start_with_fault(p, cfg, sim, ptc, _panic_at_iteration)).py_err()?;
+        #[cfg(not(feature = "fault-injection"))]
+        let session = match _panic_at_iteration {
+            Some(_) => Err(IrrtError::input(
+                "_panic_at_iteration",
+                "this irrt._core was built without the fault-injection feature",
+            )),
+            None => py.detach(|| Session::start(p, cfg, sim, ptc)),
+        }
+        .py_err()?;
         Ok(NativeSession { session })
     }
 

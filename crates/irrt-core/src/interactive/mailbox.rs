@@ -29,6 +29,12 @@ pub(super) struct Mailbox {
 }
 
 impl Mailbox {
+    /// Whether a caller waits for a snapshot.
+    #[inline]
+    pub fn is_wanted(&self) -> bool {
+        self.wanted.load(Ordering::Relaxed)
+    }
+
     /// Planner thread, between iterations: answers a pending request.
     #[inline]
     pub fn serve(&self, planner: &IrrtPlanner, source: &UserSource) {

@@ -11,7 +11,9 @@
 //! - `force`: `Fa`, `Fr` in one unit (§V-A, §VIII's normalisation);
 //! - `adaptive`: σ, the uniform share and α set from the measured user (§VII's conclusion);
 //! - `planner`: one I-RRT iteration and the loop (Algorithm 2);
-//! - `session`: the planner in its own thread, the two loops at once (§III, Fig. 1);
+//! - `session`: the planner in its own thread, the two loops at once (§III, Fig. 1):
+//!   the handle; `session_thread` the thread's loop of commands (iterate, save,
+//!   pause, stop), `progress` what it has done (to wait on), `pace` its rate cap;
 //! - `snapshot`, `mailbox`, `session_file`: save and resume a session exactly
 //!   (docs/session-format.md).
 
@@ -22,11 +24,14 @@ pub mod force;
 pub mod labels;
 mod mailbox;
 pub mod metric;
+mod pace;
 pub mod planner;
+mod progress;
 pub mod publish;
 pub mod sampler;
 pub mod session;
 pub mod session_file;
+mod session_thread;
 pub mod simulated_user;
 pub mod snapshot;
 pub mod trace_user;
@@ -40,7 +45,8 @@ mod tests;
 pub use config::{IrrtConfig, SamplerKind};
 pub use extend::ExtensionClass;
 pub use planner::IrrtPlanner;
-pub use session::Session;
+pub use progress::ThreadState;
+pub use session::{Session, SessionResult};
 pub use session_file::SavedSession;
 pub use simulated_user::{SimulatedUser, UserClock};
 pub use snapshot::{PlannerState, SessionSnapshot, UserModelState};

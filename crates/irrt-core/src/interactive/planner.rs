@@ -21,8 +21,6 @@
 //! `adaptive`, σ, the uniform-shot period and α come from the measured
 //! user (`adaptive`) at every user update.
 
-use std::time::Instant;
-
 use super::adaptive::{Adapted, UserMeter};
 use super::config::{IrrtConfig, Resolved};
 use super::extend::{Extender, ExtensionClass};
@@ -34,12 +32,15 @@ use super::user::{UserInput, UserSlot};
 use super::UserModel;
 use crate::error::Result;
 use crate::motion::MotionValidator;
-use crate::planner::{PlannerResult, Status, Termination, Tree, NO_PARENT};
+use crate::planner::{PlannerResult, Termination, Tree, NO_PARENT};
 use crate::problem::Problem;
 use crate::rng::Rng;
 use crate::space::StateSpace;
 
+mod run;
 mod user_input;
+
+pub use run::SolveRun;
 
 /// Where the planner reads the user from at each iteration.
 pub enum UserSource {
@@ -274,42 +275,15 @@ impl IrrtPlanner {
         self.forces.update_fa(space, &self.scale, &u.q, neighbours, self.config.fa_gain, self.res.fa_saturation);
     }
 
-    /// Runs iterations until solved or `ptc` says stop; `on_step` sees each
-    /// outcome (and the user source, e.g. to snapshot the whole state).
-    pub fn solve_with(
-        &mut self,
-        ptc: &Termination,
-        source: &mut UserSource,
-        mut on_step: impl FnMut(&mut IrrtPlanner, &UserSource, &StepOutcome) -> bool,
-    ) -> PlannerResult {
-        let t0 = Instant::now();
-        let (iter0, checks0) = (self.iterations, self.checks);
-        let mut seen = 0;
+    /// Runs iterations until solved or `ptc` says stop (OMPL's `solve`).
+    pub fn solve(&mut self, ptc: &Termination, source: &mut UserSource) -> PlannerResult {
+        let mut run = self.begin(ptc);
         let status = loop {
-            if self.goal_node.is_some() {
-                break Status::ExactSolution;
-            }
-            if let Some(reason) = ptc.reason(self.iterations - iter0, self.tree.len()) {
-                break reason;
-            }
-            self.read_user(source, &mut seen, t0);
-            let outcome = self.step();
-            if !on_step(self, source, &outcome) {
-                break Status::Stopped;
+            if let Some(status) = run.iterate(self, source) {
+                break status;
             }
         };
-        PlannerResult {
-            status,
-            path: self.solution_path(),
-            iterations: self.iterations - iter0,
-            nodes: self.tree.len(),
-            checks: self.checks - checks0,
-            elapsed: t0.elapsed(),
-        }
-    }
-
-    pub fn solve(&mut self, ptc: &Termination, source: &mut UserSource) -> PlannerResult {
-        self.solve_with(ptc, source, |_, _, _| true)
+        run.finish(self, status)
     }
 
     pub fn solution_path(&self) -> Vec<f64> {

@@ -20,6 +20,10 @@ use crate::problem::Problem;
 use crate::space::Space;
 use crate::validity::{SpaceInformation, StateValidityChecker};
 
+/// A failure guard only: the waits end on the planner's own progress (its
+/// published iteration or state), long before this.
+const GUARD: Duration = Duration::from_secs(30);
+
 /// A wall `x ∈ [4, 5]` with a gap `|y| < gap`; it describes itself, so
 /// walls with different gaps are different problems.
 struct Wall {
@@ -176,7 +180,7 @@ fn a_replayed_trace_resumes_exactly() {
 fn a_session_saved_to_a_file_and_resumed_equals_the_uninterrupted_session() {
     let (n, m) = (1500, 1300);
     let finish = |s: &Session| {
-        assert!(s.wait(Duration::from_secs(60)));
+        assert!(s.wait(GUARD));
         s.result().unwrap().unwrap();
         s.snapshot().unwrap()
     };
@@ -221,11 +225,10 @@ fn saving_while_running_and_paused_does_not_stop_the_planner() {
         Session::start(p.clone(), config(SamplerKind::Mag), None, Termination::new().with_max_iterations(50_000_000))
             .unwrap();
     s.set_user(&[-3.0, 4.0, 0.0], None).unwrap();
-    let mut tries = 0; // the planner reads the user at its next iteration (a safety-net wait)
-    while s.feedback().q_user.is_none() && tries < 2000 {
-        std::thread::sleep(Duration::from_millis(5));
-        tries += 1;
-    }
+    // The planner reads the user at the start of its next iteration (after
+    // the one under way, if any), and publishes it after that iteration.
+    assert!(s.wait_for_iteration(s.iterations() + 2, GUARD));
+    assert!(s.feedback().q_user.is_some());
     let file = temp_file("running.irrts");
     let mut last = 0;
     for _ in 0..3 {
@@ -237,18 +240,13 @@ fn saving_while_running_and_paused_does_not_stop_the_planner() {
         assert!(saved.snapshot.planner.user.is_some(), "the live user's last state is saved");
         assert!(saved.snapshot.user.is_none(), "a live user has no model to save");
     }
-    // The planner goes on after a save (a safety-net wait, not an assertion on time).
-    let mut tries = 0;
-    while s.feedback().iteration <= last + 100 && tries < 2000 {
-        std::thread::sleep(Duration::from_millis(5));
-        tries += 1;
-    }
-    assert!(s.feedback().iteration > last + 100);
+    // The planner goes on after a save.
+    assert!(s.wait_for_iteration(last + 101, GUARD));
     s.pause();
     let paused = s.snapshot().unwrap();
     let later = s.snapshot().unwrap();
     s.stop();
-    assert!(s.wait(Duration::from_secs(10)));
+    assert!(s.wait(GUARD));
     let end = s.snapshot().unwrap();
     // Nodes are only appended: every snapshot's tree is a prefix of the final one.
     let k = paused.planner.states.len();
@@ -266,7 +264,7 @@ fn a_failed_planner_cannot_be_saved() {
         Some(5),
     )
     .unwrap();
-    assert!(s.wait(Duration::from_secs(10)));
+    assert!(s.wait(GUARD));
     let e = s.save(&temp_file("failed.irrts"), "", "").unwrap_err();
     assert!(matches!(e, IrrtError::PlannerFailure(_)), "{e}");
 }

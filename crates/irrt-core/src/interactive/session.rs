@@ -1,19 +1,18 @@
 //! The two loops at once (§III, Fig. 1; DESIGN.md §1): the I-RRT planner
-//! runs in its own native thread and never waits for the interaction loop;
-//! the user state is written from any thread into a slot the planner reads
-//! at every iteration; the planner publishes nodes, labels and feedback
-//! with `try_lock` only. A panic in the planner thread is caught and
-//! reported as an error, never an abort.
+//! runs in its own native thread (`session_thread`) and never waits for the
+//! interaction loop; the user state is written from any thread into a slot
+//! the planner reads at every iteration; the planner publishes nodes,
+//! labels and feedback with `try_lock` only. This is the handle the
+//! interaction loop holds: every method returns at once, except the waits.
 //!
 //! `save` writes the session to a file while it runs: the planner copies
 //! its state between two iterations (`mailbox`) and goes on, and the file
 //! is encoded and written in the caller's thread; `start_from` starts a
 //! session from such a file's state, which then continues exactly.
 
-use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::Path;
 use std::sync::atomic::{AtomicBool, AtomicU64, AtomicU8, Ordering};
-use std::sync::{Arc, Condvar, Mutex, MutexGuard, OnceLock};
+use std::sync::{Arc, Condvar, Mutex, OnceLock};
 use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 
@@ -21,55 +20,23 @@ use super::config::IrrtConfig;
 use super::mailbox::Mailbox;
 use super::metric::{metric_log, problem_metric_scale};
 use super::planner::{IrrtPlanner, UserSource};
+use super::progress::{Progress, ThreadState};
 use super::publish::{Feedback, NodeBatch, Published};
 use super::session_file;
+use super::session_thread::{lock, run_planner, Faults, Shared, PAUSE, RUN, STOP};
 use super::snapshot::SessionSnapshot;
 use super::user::{UserInput, UserSlot};
 use super::UserModel;
 use crate::error::{IrrtError, Result};
-use crate::planner::{PlannerResult, Termination};
+use crate::planner::Termination;
 use crate::problem::Problem;
 use crate::space::StateSpace;
 
-const RUN: u8 = 0;
-const PAUSE: u8 = 1;
-const STOP: u8 = 2;
+pub use super::session_thread::SessionResult;
 
 /// `Fu` from positions only: the displacement over this horizon at the
 /// user's current velocity (seconds).
 pub const FU_HORIZON_SECONDS: f64 = 0.5;
-
-/// What a finished session returns.
-#[derive(Clone, Debug)]
-pub struct SessionResult {
-    pub result: PlannerResult,
-    /// Extension counts: Collision, Obstacle, Reached.
-    pub counts: [u64; 3],
-}
-
-struct Shared {
-    user: Arc<UserSlot>,
-    control: AtomicU8,
-    wake: (Mutex<()>, Condvar),
-    published: Mutex<Published>,
-    feedback: Mutex<Feedback>,
-    outcome: Mutex<Option<std::result::Result<SessionResult, String>>>,
-    finished: AtomicBool,
-    stop_flag: Arc<AtomicBool>,
-    /// Completed planner iterations, stored after each one.
-    iterations: AtomicU64,
-    /// Last position given without a force, to derive `Fu` from velocity.
-    last_position: Mutex<Option<(Vec<f64>, Instant)>>,
-    mailbox: Mailbox,
-    /// Iterations per second at most (`f64` bits; 0: as fast as it goes).
-    max_rate: AtomicU64,
-}
-
-fn lock<T>(m: &Mutex<T>) -> MutexGuard<'_, T> {
-    // Every value behind these locks is replaced or appended whole, so a
-    // poisoned lock (a panic elsewhere) leaves it consistent: keep going.
-    m.lock().unwrap_or_else(|e| e.into_inner())
-}
 
 pub struct Session {
     shared: Arc<Shared>,
@@ -95,11 +62,14 @@ impl Session {
         user: Option<Box<dyn UserModel>>,
         ptc: Termination,
     ) -> Result<Self> {
-        Self::start_with_fault(problem, config, user, ptc, None)
+        let planner = IrrtPlanner::new(problem.clone(), config)?;
+        Self::launch(problem, planner, user, ptc, Faults::default())
     }
 
-    /// As `start`; with `panic_at_iteration`, the planner thread panics at
-    /// that iteration (fault injection, for the tests of panic handling).
+    /// As `start`; with `panic_at_iteration`, the planner thread panics
+    /// after that iteration (fault injection, for the tests of panic
+    /// handling: the `fault-injection` feature, off by default).
+    #[cfg(any(test, feature = "fault-injection"))]
     pub fn start_with_fault(
         problem: Problem,
         config: IrrtConfig,
@@ -108,7 +78,7 @@ impl Session {
         panic_at_iteration: Option<u64>,
     ) -> Result<Self> {
         let planner = IrrtPlanner::new(problem.clone(), config)?;
-        Self::launch(problem, planner, user, ptc, panic_at_iteration)
+        Self::launch(problem, planner, user, ptc, Faults { panic_at_iteration })
     }
 
     /// A session continuing from `snapshot` (see `session_file::load`,
@@ -117,7 +87,7 @@ impl Session {
     pub fn start_from(problem: Problem, snapshot: SessionSnapshot, ptc: Termination) -> Result<Self> {
         let planner = IrrtPlanner::restore(problem.clone(), snapshot.planner)?;
         let user = snapshot.user.map(|u| u.restore(&problem.si.space)).transpose()?;
-        Self::launch(problem, planner, user, ptc, None)
+        Self::launch(problem, planner, user, ptc, Faults::default())
     }
 
     fn launch(
@@ -125,7 +95,7 @@ impl Session {
         planner: IrrtPlanner,
         user: Option<Box<dyn UserModel>>,
         ptc: Termination,
-        panic_at_iteration: Option<u64>,
+        faults: Faults,
     ) -> Result<Self> {
         let stop_flag = Arc::new(AtomicBool::new(false));
         let shared = Arc::new(Shared {
@@ -135,9 +105,8 @@ impl Session {
             published: Mutex::new(Published::default()),
             feedback: Mutex::new(Feedback::default()),
             outcome: Mutex::new(None),
-            finished: AtomicBool::new(false),
             stop_flag: stop_flag.clone(),
-            iterations: AtomicU64::new(planner.iterations()),
+            progress: Progress::new(planner.iterations()),
             last_position: Mutex::new(None),
             mailbox: Mailbox::default(),
             max_rate: AtomicU64::new(0),
@@ -155,7 +124,7 @@ impl Session {
         let thread_shared = shared.clone();
         let handle = std::thread::Builder::new()
             .name("irrt-planner".into())
-            .spawn(move || run_planner(thread_shared, planner, source, ptc, panic_at_iteration))
+            .spawn(move || run_planner(thread_shared, planner, source, ptc, faults))
             .map_err(|e| IrrtError::PlannerFailure(format!("cannot start the planner thread: {e}")))?;
         let scale = problem_metric_scale(&problem.si);
         Ok(Session { shared, handle: Some(handle), problem, scale, fingerprint: OnceLock::new() })
@@ -238,31 +207,57 @@ impl Session {
 
     pub fn resume(&self) {
         if self.shared.control.compare_exchange(PAUSE, RUN, Ordering::AcqRel, Ordering::Relaxed).is_ok() {
-            self.shared.wake.1.notify_all();
+            self.wake();
         }
     }
 
     pub fn stop(&self) {
         self.shared.control.store(STOP, Ordering::Release);
         self.shared.stop_flag.store(true, Ordering::Release);
+        self.wake();
+    }
+
+    /// Rouses a paused planner thread to read its next command.
+    fn wake(&self) {
+        // Under the lock the planner rechecks its command with: no wake-up is lost.
+        let _g = lock(&self.shared.wake.0);
         self.shared.wake.1.notify_all();
     }
 
     pub fn is_finished(&self) -> bool {
-        self.shared.finished.load(Ordering::Acquire)
+        self.shared.progress.state() == ThreadState::Finished
+    }
+
+    /// Iterations the planner has completed (published after each one,
+    /// with its nodes and feedback).
+    pub fn iterations(&self) -> u64 {
+        self.shared.progress.iterations()
+    }
+
+    /// The planner thread's state: running, paused (after `pause`, once it
+    /// has published everything) or finished.
+    pub fn state(&self) -> ThreadState {
+        self.shared.progress.state()
     }
 
     /// Waits up to `timeout` for the planner to finish; true when it has.
     pub fn wait(&self, timeout: Duration) -> bool {
-        let deadline = Instant::now() + timeout;
-        while !self.is_finished() {
-            let now = Instant::now();
-            if now >= deadline {
-                return false;
-            }
-            std::thread::sleep((deadline - now).min(Duration::from_millis(2)));
-        }
-        true
+        self.shared.progress.wait_until(timeout, |p| p.state() == ThreadState::Finished)
+    }
+
+    /// Waits up to `timeout` until the planner has completed `iterations`
+    /// iterations in all (or finished); true when it has completed them.
+    pub fn wait_for_iteration(&self, iterations: u64, timeout: Duration) -> bool {
+        let p = &self.shared.progress;
+        p.wait_until(timeout, |p| p.iterations() >= iterations || p.state() == ThreadState::Finished);
+        p.iterations() >= iterations
+    }
+
+    /// Waits up to `timeout` until the planner thread is paused (or
+    /// finished); true when it is paused.
+    pub fn wait_paused(&self, timeout: Duration) -> bool {
+        self.shared.progress.wait_until(timeout, |p| p.state() != ThreadState::Running);
+        self.state() == ThreadState::Paused
     }
 
     /// `None` while running; the result, or the planner thread's failure.
@@ -282,10 +277,9 @@ impl Session {
     /// The whole state now, running, paused or finished: the planner copies
     /// it between two iterations and goes on.
     pub fn snapshot(&self) -> Result<SessionSnapshot> {
-        let wake = || self.shared.wake.1.notify_all();
         self.shared
             .mailbox
-            .request(wake, || self.is_finished())
+            .request(|| self.wake(), || self.is_finished())
             .ok_or_else(|| IrrtError::PlannerFailure("cannot save the session: the planner thread failed".into()))
     }
 
@@ -304,100 +298,5 @@ impl Drop for Session {
         if let Some(h) = self.handle.take() {
             let _ = h.join();
         }
-    }
-}
-
-fn run_planner(
-    shared: Arc<Shared>,
-    mut planner: IrrtPlanner,
-    mut source: UserSource,
-    ptc: Termination,
-    panic_at_iteration: Option<u64>,
-) {
-    let t0 = Instant::now();
-    let inner = shared.clone();
-    let outcome = catch_unwind(AssertUnwindSafe(move || {
-        let shared = inner;
-        let mut dirty = Vec::new();
-        let mut pace = Pace::default();
-        let result = planner.solve_with(&ptc, &mut source, |p, src, _| {
-            if panic_at_iteration == Some(p.iterations()) {
-                panic!("injected fault at iteration {}", p.iterations());
-            }
-            shared.iterations.store(p.iterations(), Ordering::Release);
-            p.take_dirty(&mut dirty);
-            publish(&shared, p, &mut dirty, t0, false);
-            shared.mailbox.serve(p, src);
-            pace.wait(f64::from_bits(shared.max_rate.load(Ordering::Relaxed)));
-            loop {
-                match shared.control.load(Ordering::Acquire) {
-                    RUN => return true,
-                    STOP => return false,
-                    _ => {
-                        publish(&shared, p, &mut dirty, t0, true);
-                        shared.mailbox.serve(p, src);
-                        let g = lock(&shared.wake.0);
-                        let _ = shared.wake.1.wait_timeout(g, Duration::from_millis(50));
-                    }
-                }
-            }
-        });
-        planner.take_dirty(&mut dirty);
-        publish(&shared, &planner, &mut dirty, t0, true);
-        let counts = planner.counts();
-        shared.mailbox.park(planner, source);
-        SessionResult { result, counts }
-    }));
-    let outcome = outcome.map_err(|panic| {
-        let msg = panic
-            .downcast_ref::<&str>()
-            .map(|s| s.to_string())
-            .or_else(|| panic.downcast_ref::<String>().cloned())
-            .unwrap_or_else(|| "unknown panic".into());
-        format!("the planner thread panicked: {msg}")
-    });
-    *lock(&shared.outcome) = Some(outcome);
-    shared.finished.store(true, Ordering::Release);
-}
-
-/// The iteration-rate cap: each iteration is due `1 / rate` after the
-/// previous one; the thread sleeps once it is 2 ms ahead, and a cap set or
-/// changed (or a pause) restarts the schedule instead of catching up.
-#[derive(Default)]
-struct Pace {
-    due: Option<Instant>,
-    rate: f64,
-}
-
-impl Pace {
-    fn wait(&mut self, rate: f64) {
-        if rate.is_nan() || rate <= 0.0 {
-            self.due = None;
-            return;
-        }
-        let now = Instant::now();
-        let due = match self.due {
-            Some(d) if rate == self.rate && d + Duration::from_millis(100) > now => d,
-            _ => now,
-        };
-        self.rate = rate;
-        let next = due + Duration::from_secs_f64(1.0 / rate);
-        if next > now + Duration::from_millis(2) {
-            std::thread::sleep(next - now);
-        }
-        self.due = Some(next);
-    }
-}
-
-/// Publishes nodes and feedback; with `block` false it skips what is locked.
-fn publish(shared: &Shared, planner: &IrrtPlanner, dirty: &mut Vec<u32>, t0: Instant, block: bool) {
-    let elapsed = t0.elapsed().as_secs_f64();
-    let published = if block { Some(lock(&shared.published)) } else { shared.published.try_lock().ok() };
-    if let Some(mut p) = published {
-        p.sync(planner, dirty);
-    }
-    let feedback = if block { Some(lock(&shared.feedback)) } else { shared.feedback.try_lock().ok() };
-    if let Some(mut f) = feedback {
-        f.fill(planner, elapsed);
     }
 }

@@ -238,42 +238,49 @@ fn a_simulated_user_through_the_gap_solves_and_same_seed_same_tree() {
     assert!(crate::path::validate_path(&p.si, &a.path).is_ok());
 }
 
+/// A failure guard only: every wait below ends on the planner's own
+/// progress (its published iteration or state), long before this.
+const GUARD: std::time::Duration = std::time::Duration::from_secs(30);
+
 #[test]
 fn session_follows_the_user_and_survives_a_panic() {
     use super::session::Session;
-    use std::time::Duration;
     let cfg = IrrtConfig { sampler: SamplerKind::Mag, sigma: Some(0.3), seed: 3, ..IrrtConfig::default() };
     let s =
         Session::start(problem(0.0), cfg.clone(), None, Termination::new().with_max_iterations(50_000_000)).unwrap();
     // Paused, nothing grows: what grows after the user is set is due to the user.
     s.pause();
-    std::thread::sleep(Duration::from_millis(50));
+    assert!(s.wait_paused(GUARD));
     let k = s.nodes_since(0).parents.len();
     s.set_user(&[-2.0, 6.0, 0.0], None).unwrap();
     s.resume();
-    // Wait (as a safety net, not an assertion) for the tree to grow.
-    let mut tries = 0;
-    while s.feedback().nodes < k + 400 && tries < 2000 {
-        std::thread::sleep(Duration::from_millis(5));
-        tries += 1;
+    // Wait, a hundred iterations at a time, for the tree to grow by 400 nodes.
+    while s.feedback().nodes < k + 400 {
+        assert!(s.wait_for_iteration(s.iterations() + 100, GUARD), "the planner stalled");
     }
     s.pause();
-    std::thread::sleep(Duration::from_millis(100));
+    assert!(s.wait_paused(GUARD));
     let f = s.feedback();
-    assert!(f.paused && f.nodes >= k + 400);
+    assert!(f.paused);
+    assert!(f.nodes >= k + 400);
     let nodes = s.nodes_since(k);
     let near = nodes.states.chunks_exact(3).filter(|q| (q[0] + 2.0).hypot(q[1] - 6.0) < 1.5).count();
     assert!(near * 2 > nodes.parents.len(), "most new nodes near the user: {near} of {}", nodes.parents.len());
-    let frozen = s.feedback().iteration;
-    std::thread::sleep(Duration::from_millis(50));
-    assert_eq!(s.feedback().iteration, frozen, "paused means no growth");
+    // Paused means no growth: the thread answers a snapshot (it runs its
+    // loop) and still has not iterated.
+    let frozen = s.iterations();
+    assert_eq!(s.feedback().iteration, frozen);
+    let snapshot = s.snapshot().unwrap();
+    assert_eq!(snapshot.planner.iterations, frozen);
+    assert_eq!(s.iterations(), frozen, "paused means no growth");
     s.stop();
-    assert!(s.wait(Duration::from_secs(10)));
+    assert!(s.wait(GUARD));
     assert!(s.result().is_some_and(|r| r.is_ok()));
 
     let s = Session::start_with_fault(problem(0.0), cfg, None, Termination::new().with_max_iterations(1000), Some(5))
         .unwrap();
-    assert!(s.wait(Duration::from_secs(10)));
+    assert!(s.wait(GUARD));
+    assert_eq!(s.iterations(), 4, "it failed in the fifth iteration");
     match s.result() {
         Some(Err(e)) => assert!(e.to_string().contains("injected fault"), "{e}"),
         other => panic!("expected a reported panic, got {other:?}"),
@@ -336,24 +343,20 @@ fn a_sample_on_a_node_is_not_a_collision() {
 #[test]
 fn a_rate_cap_bounds_the_iterations_per_second() {
     use super::session::Session;
-    use std::time::{Duration, Instant};
+    use std::time::Instant;
     let cfg = IrrtConfig { seed: 2, ..IrrtConfig::default() };
     let s = Session::start(problem(0.0), cfg, None, Termination::new().with_max_iterations(50_000_000)).unwrap();
     assert!(s.set_max_rate(Some(-1.0)).is_err() && s.set_max_rate(Some(f64::NAN)).is_err());
     s.set_max_rate(Some(500.0)).unwrap();
-    std::thread::sleep(Duration::from_millis(20)); // the cap takes effect at the next iteration
-    let (t0, i0) = (Instant::now(), s.feedback().iteration);
-    std::thread::sleep(Duration::from_millis(300));
-    let (dt, di) = (t0.elapsed().as_secs_f64(), s.feedback().iteration - i0);
-    // An upper bound only (a loaded machine runs slower, never faster).
+    // The cap takes effect at the next iteration: time from the one after.
+    assert!(s.wait_for_iteration(s.iterations() + 1, GUARD));
+    let (t0, i0) = (Instant::now(), s.iterations());
+    assert!(s.wait_for_iteration(i0 + 150, GUARD));
+    let (dt, di) = (t0.elapsed().as_secs_f64(), s.iterations() - i0);
+    // A lower bound on the time only (a loaded machine runs slower, never faster).
     assert!(di as f64 <= 500.0 * dt + 10.0, "{di} iterations in {dt} s");
     s.set_max_rate(None).unwrap();
-    let i1 = s.feedback().iteration;
-    let mut tries = 0;
-    while s.feedback().iteration < i1 + 5000 && tries < 2000 {
-        std::thread::sleep(Duration::from_millis(5));
-        tries += 1;
-    }
-    assert!(s.feedback().iteration >= i1 + 5000, "uncapped again");
+    let i1 = s.iterations();
+    assert!(s.wait_for_iteration(i1 + 5000, GUARD), "uncapped again");
     s.stop();
 }
