@@ -4,8 +4,10 @@
 //! hashes and binary files (`rng`, `error`, `hash`, `binio`); configuration
 //! spaces (`space`); mesh collision checking (`collision`); nearest
 //! neighbours (`nn`); validity and motion checking (`validity`, `motion`,
-//! `path`); the query (`problem`); planners (`planner`, `interactive`).
+//! `path`, `batch`); the query (`problem`, built from meshes by
+//! `rigid_body`); planners (`planner`, `interactive`).
 
+pub mod batch;
 pub mod binio;
 pub mod collision;
 pub mod error;
@@ -16,6 +18,7 @@ pub mod nn;
 pub mod path;
 pub mod planner;
 pub mod problem;
+pub mod rigid_body;
 pub mod rng;
 pub mod space;
 pub mod validity;

@@ -1,21 +1,16 @@
 //! `NativeProblem`: a rigid-body problem (space, meshes, start, goal) owned
 //! by the core, with batched queries that release the GIL.
 
-use std::sync::Arc;
-
-use irrt_core::collision::{Bvh, TriMesh};
+use irrt_core::collision::TriMesh;
 use irrt_core::path::{path_length, validate_path, PathDefect};
+use irrt_core::rigid_body::{RigidBodySpace, DEFAULT_GOAL_THRESHOLD, DEFAULT_RESOLUTION};
 use irrt_core::rng::Rng;
-use irrt_core::space::{Bounds, Se2Space, Se3Space, Space, StateSpace, MIN_RESOLUTION};
-use irrt_core::validity::{RigidBodyChecker, SpaceInformation};
+use irrt_core::space::{Bounds, StateSpace};
 use irrt_core::{IrrtError, Problem};
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 
 use crate::errors::IntoPyResult;
-
-/// Below this many states a batched query stays on one thread.
-const PARALLEL_MIN_STATES: usize = 2048;
 
 #[pyclass(module = "irrt._core", frozen)]
 pub struct NativeProblem {
@@ -83,35 +78,12 @@ fn one_state(s: &PyReadonlyArray1<'_, f64>, state_len: usize, field: &str) -> Re
     Ok(v)
 }
 
-/// Applies `f` to each state of `flat`, on up to `threads` threads (default:
-/// the cores) for large batches.
-fn map_states(flat: &[f64], n: usize, threads: Option<usize>, f: impl Fn(&[f64]) -> bool + Sync) -> Vec<bool> {
-    let count = flat.len() / n;
-    let cores = std::thread::available_parallelism().map(|p| p.get()).unwrap_or(1);
-    let threads = threads.unwrap_or(cores).clamp(1, 64);
-    if count < PARALLEL_MIN_STATES || threads < 2 {
-        return flat.chunks_exact(n).map(&f).collect();
-    }
-    let per = count.div_ceil(threads);
-    let mut out = vec![false; count];
-    std::thread::scope(|scope| {
-        for (chunk, dst) in flat.chunks(per * n).zip(out.chunks_mut(per)) {
-            let f = &f;
-            scope.spawn(move || {
-                for (s, d) in chunk.chunks_exact(n).zip(dst.iter_mut()) {
-                    *d = f(s);
-                }
-            });
-        }
-    });
-    out
-}
-
 #[pymethods]
 impl NativeProblem {
     #[new]
     #[pyo3(signature = (space, bounds_low, bounds_high, robot_vertices, robot_triangles, env_vertices, env_triangles,
-                        start, goal, *, rotation_weight=None, resolution=0.01, goal_threshold=1e-6))]
+                        start, goal, *, rotation_weight=None, resolution=DEFAULT_RESOLUTION,
+                        goal_threshold=DEFAULT_GOAL_THRESHOLD))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         py: Python<'_>,
@@ -130,29 +102,18 @@ impl NativeProblem {
     ) -> PyResult<Self> {
         let robot = mesh_from(&robot_vertices, &robot_triangles, "robot").py_err()?;
         let env = mesh_from(&env_vertices, &env_triangles, "environment").py_err()?;
-        if !(resolution.is_finite() && (MIN_RESOLUTION..=1.0).contains(&resolution)) {
-            return Err(IrrtError::input(
-                "resolution",
-                format!("must be in [{MIN_RESOLUTION:e}, 1], got {resolution}"),
-            ))
-            .py_err();
-        }
-        let bounds = Bounds { low: bounds_low, high: bounds_high };
-        let (space, space_name, planar) = match space {
-            "se2" => (Space::Se2(Se2Space::new(bounds, rotation_weight.unwrap_or(0.5)).py_err()?), "se2", true),
-            "se3" => (Space::Se3(Se3Space::new(bounds, rotation_weight.unwrap_or(1.0)).py_err()?), "se3", false),
-            other => {
-                return Err(IrrtError::input("space", format!("unknown space '{other}' (known: se2, se3)"))).py_err()
-            }
-        };
+        let kind = RigidBodySpace::from_name(space).py_err()?;
         let (robot_triangles, env_triangles) = (robot.triangles.len(), env.triangles.len());
+        let bounds = Bounds { low: bounds_low, high: bounds_high };
+        let mut builder = Problem::rigid_body(kind, bounds, robot, env, start, goal)
+            .resolution(resolution)
+            .goal_threshold(goal_threshold);
+        if let Some(w) = rotation_weight {
+            builder = builder.rotation_weight(w);
+        }
         // Building the trees of a large CAD mesh takes a while: without the GIL.
-        let built = py.detach(|| -> Result<Problem, IrrtError> {
-            let checker = RigidBodyChecker::new(Bvh::build(&robot, "robot")?, Bvh::build(&env, "environment")?, planar);
-            let si = Arc::new(SpaceInformation::new(space, Arc::new(checker), resolution));
-            Problem::new(si, start, goal, goal_threshold)
-        });
-        Ok(NativeProblem { problem: built.py_err()?, space_name, robot_triangles, env_triangles })
+        let problem = py.detach(|| builder.build()).py_err()?;
+        Ok(NativeProblem { problem, space_name: kind.name(), robot_triangles, env_triangles })
     }
 
     #[getter]
@@ -242,7 +203,7 @@ impl NativeProblem {
         let n = self.problem.state_len();
         let flat = flat_states(&states, n, "states").py_err()?;
         let si = &self.problem.si;
-        let out = py.detach(|| map_states(&flat, n, threads, |s| si.is_valid(s)));
+        let out = py.detach(|| si.are_valid(&flat, threads));
         Ok(out.into_pyarray(py))
     }
 
@@ -257,7 +218,7 @@ impl NativeProblem {
         let n = self.problem.state_len();
         let flat = flat_states(&states, n, "states").py_err()?;
         let si = &self.problem.si;
-        let out = py.detach(|| map_states(&flat, n, threads, |s| si.is_collision_free(s)));
+        let out = py.detach(|| si.are_collision_free(&flat, threads));
         Ok(out.into_pyarray(py))
     }
 
