@@ -70,10 +70,10 @@ impl RigidBodySpace {
 pub struct RigidBodyProblem {
     space: RigidBodySpace,
     bounds: Bounds,
-    robot: TriMesh,
-    environment: TriMesh,
-    start: Vec<f64>,
-    goal: Vec<f64>,
+    /// The robot's, then the environment's.
+    meshes: [TriMesh; 2],
+    /// Start, then goal.
+    states: [Vec<f64>; 2],
     rotation_weight: Option<f64>,
     resolution: f64,
     goal_threshold: f64,
@@ -93,10 +93,8 @@ impl Problem {
         RigidBodyProblem {
             space,
             bounds,
-            robot,
-            environment,
-            start,
-            goal,
+            meshes: [robot, environment],
+            states: [start, goal],
             rotation_weight: None,
             resolution: DEFAULT_RESOLUTION,
             goal_threshold: DEFAULT_GOAL_THRESHOLD,
@@ -136,10 +134,57 @@ impl RigidBodyProblem {
             RigidBodySpace::Se2 => (Space::Se2(Se2Space::new(self.bounds, weight)?), true),
             RigidBodySpace::Se3 => (Space::Se3(Se3Space::new(self.bounds, weight)?), false),
         };
-        let robot = Bvh::build(&self.robot, "robot")?;
-        let environment = Bvh::build(&self.environment, "environment")?;
-        let checker = RigidBodyChecker::new(robot, environment, planar);
+        let [robot, environment] = &self.meshes;
+        let checker =
+            RigidBodyChecker::new(Bvh::build(robot, "robot")?, Bvh::build(environment, "environment")?, planar);
         let si = Arc::new(SpaceInformation::new(space, Arc::new(checker), resolution));
-        Problem::new(si, self.start, self.goal, self.goal_threshold)
+        let [start, goal] = self.states;
+        Problem::new(si, start, goal, self.goal_threshold)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::space::StateSpace;
+
+    fn triangle() -> TriMesh {
+        TriMesh::new(vec![[0.0, 0.0, 0.0], [0.1, 0.0, 0.0], [0.0, 0.1, 0.0]], vec![[0, 1, 2]])
+    }
+
+    fn se2(start: [f64; 3]) -> RigidBodyProblem {
+        let bounds = Bounds::new(vec![-1.0; 2], vec![1.0; 2]);
+        Problem::rigid_body(RigidBodySpace::Se2, bounds, triangle(), TriMesh::default(), start.to_vec(), vec![0.5; 3])
+    }
+
+    /// The defaults are OMPL.app's: the extent counts the rotation at its
+    /// default weight (SE(2): 0.5), motions are checked every 1 % of it.
+    #[test]
+    fn the_defaults_are_omplapps_and_each_can_be_changed() {
+        let p = se2([0.0; 3]).build().unwrap();
+        let diagonal = 8f64.sqrt();
+        assert!((p.si.space.maximum_extent() - (diagonal + 0.5 * std::f64::consts::PI)).abs() < 1e-12);
+        assert_eq!(p.si.resolution(), DEFAULT_RESOLUTION);
+        assert_eq!(p.goal_threshold, DEFAULT_GOAL_THRESHOLD);
+        let q = se2([0.0; 3]).rotation_weight(0.0).resolution(0.05).goal_threshold(0.1).build().unwrap();
+        assert!((q.si.space.maximum_extent() - diagonal).abs() < 1e-12);
+        assert_eq!(q.si.resolution(), 0.05);
+        assert_eq!(q.goal_threshold, 0.1);
+        assert_ne!(p.fingerprint(), q.fingerprint());
+    }
+
+    #[test]
+    fn bad_values_are_input_errors_naming_their_field() {
+        let field = |r: Result<Problem>| match r {
+            Err(IrrtError::InvalidInput { field, .. }) => field,
+            other => panic!("expected an input error, got {:?}", other.map(|p| p.start)),
+        };
+        assert_eq!(field(se2([0.0; 3]).resolution(0.0).build()), "resolution");
+        assert_eq!(field(se2([0.0; 3]).resolution(f64::NAN).build()), "resolution");
+        assert_eq!(field(se2([f64::NAN, 0.0, 0.0]).build()), "start");
+        assert!(
+            matches!(RigidBodySpace::from_name("se4"), Err(IrrtError::InvalidInput { field, .. }) if field == "space")
+        );
+        assert_eq!(RigidBodySpace::from_name("se3").unwrap().name(), "se3");
     }
 }
