@@ -210,67 +210,6 @@ proptest! {
     }
 }
 
-/// Throughput and memory on 100k SE(3) points; run with
-/// `cargo test --release -- --ignored --nocapture nn_throughput`.
-#[test]
-#[ignore]
-fn nn_throughput_se3_100k() {
-    use std::time::Instant;
-    let s = Space::se3([-10.0; 3], [10.0; 3]).unwrap();
-    let n = 100_000;
-    let mut rng = Rng::seed_from_u64(1);
-    let mut states = vec![0.0; n * 7];
-    for i in 0..n {
-        s.sample_uniform(&mut rng, &mut states[i * 7..(i + 1) * 7]);
-    }
-    let mut kd = KdForest::new(&s);
-    let mut lin = LinearNearest::new();
-    let t = Instant::now();
-    for i in 0..n as u32 {
-        kd.add(i, &states, &s);
-    }
-    let build = t.elapsed().as_secs_f64();
-    for i in 0..n as u32 {
-        lin.add(i, &states, &s);
-    }
-    let qs: Vec<Vec<f64>> = (0..20_000)
-        .map(|_| {
-            let mut q = vec![0.0; 7];
-            s.sample_uniform(&mut rng, &mut q);
-            q
-        })
-        .collect();
-    let time = |f: &mut dyn FnMut(&[f64]), m: usize| {
-        let t = Instant::now();
-        for q in qs.iter().take(m) {
-            f(q);
-        }
-        m as f64 / t.elapsed().as_secs_f64()
-    };
-    let mut sink = 0.0;
-    let kd1 = time(&mut |q| sink += kd.nearest(q, &states, &s).map_or(0.0, |r| r.1), 20_000);
-    let lin1 = time(&mut |q| sink += lin.nearest(q, &states, &s).map_or(0.0, |r| r.1), 200);
-    let mut out = Vec::new();
-    let kd10 = time(
-        &mut |q| {
-            kd.k_nearest(q, 10, &states, &s, &mut out);
-            sink += out[0].1
-        },
-        20_000,
-    );
-    let lin10 = time(
-        &mut |q| {
-            lin.k_nearest(q, 10, &states, &s, &mut out);
-            sink += out[0].1
-        },
-        200,
-    );
-    println!("SE(3) n={n}: insert {:.0} pts/s ({build:.3} s total)", n as f64 / build);
-    println!("nearest: kd {kd1:.0} q/s, linear {lin1:.0} q/s ({:.0}x)", kd1 / lin1);
-    println!("k=10:    kd {kd10:.0} q/s, linear {lin10:.0} q/s ({:.0}x)", kd10 / lin10);
-    println!("memory: {:.1} bytes/point (sink {sink})", kd.heap_bytes() as f64 / n as f64);
-}
-
 #[test]
 fn restoring_all_points_at_once_gives_the_incremental_layout() {
     let s = Space::se3([-1.0; 3], [1.0; 3]).unwrap();

@@ -81,13 +81,31 @@ fn rrt_edges_respect_the_range() {
     }
 }
 
+/// Grown node by node from a small capacity, an SE(3) tree and its
+/// nearest-neighbour index never hold more than `memory` budgets for them
+/// (a node at its peak: doubling vectors, index merges), which is what
+/// makes a memory limit a safe node budget.
 #[test]
-fn an_se3_node_costs_at_most_64_bytes() {
+fn an_se3_tree_with_its_index_stays_within_its_memory_budget_as_it_grows() {
+    use super::memory::{node_bytes, Storage, PEAK_FACTOR};
+    use crate::rng::Rng;
     let space = Space::se3([-1.0; 3], [1.0; 3]).unwrap();
-    let mut tree = Tree::new(&space, 1 << 16);
-    let s = [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0];
-    for _ in 0..(1 << 16) {
+    let initial = 16;
+    let mut tree = Tree::new(&space, initial);
+    // What the empty tree holds: room for `initial` nodes and the index's insertion buffer.
+    let fixed = tree.node_bytes() + tree.index_bytes();
+    assert!(fixed >= initial * (8 * space.state_len() + 4));
+    let per_node = PEAK_FACTOR * node_bytes(&space, Storage::Rrt);
+    let mut rng = Rng::seed_from_u64(1);
+    let mut s = vec![0.0; space.state_len()];
+    let mut worst = 0.0f64;
+    for n in 1..=(1usize << 16) {
+        space.sample_uniform(&mut rng, &mut s);
         tree.add(&s, 0, &space);
+        let held = tree.node_bytes() + tree.index_bytes();
+        assert!(held <= fixed + n * per_node, "{held} bytes for {n} nodes");
+        worst = worst.max(held.saturating_sub(fixed) as f64 / n as f64);
     }
-    assert!(tree.node_bytes() / tree.len() <= 64, "{} bytes a node", tree.node_bytes() / tree.len());
+    // The bound is not loose by more than the peak factor's slack.
+    assert!(worst > node_bytes(&space, Storage::Rrt) as f64, "at worst {worst:.1} bytes a node");
 }
