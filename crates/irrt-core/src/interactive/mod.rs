@@ -14,7 +14,7 @@
 //! - `session`: the planner in its own thread, the two loops at once (§III, Fig. 1):
 //!   the handle; `session_thread` the thread's loop of commands (iterate, save,
 //!   pause, stop), `progress` what it has done (to wait on), `pace` its rate cap;
-//! - `snapshot`, `mailbox`, `session_file`: save and resume a session exactly
+//! - `snapshot`, `mailbox`, `session_file` (+ `session_payload`): save and resume a session exactly
 //!   (docs/session-format.md).
 
 pub mod adaptive;
@@ -31,6 +31,7 @@ pub mod publish;
 pub mod sampler;
 pub mod session;
 pub mod session_file;
+mod session_payload;
 mod session_thread;
 pub mod simulated_user;
 pub mod snapshot;
