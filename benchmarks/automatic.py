@@ -70,7 +70,7 @@ def planner_label(tool: str, planner: str) -> str:
 
 
 def irrt_config_dict(cfg: irrt.IRRT) -> dict[str, Any]:
-    return {k: v for k, v in asdict(cfg).items() if v is not None}
+    return {k: v for k, v in cfg.to_dict().items() if v is not None}
 
 
 class RunStore:

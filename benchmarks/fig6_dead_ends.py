@@ -30,7 +30,6 @@ iteration clock without jitter makes them the same runs, which is checked).
 from __future__ import annotations
 
 import argparse
-import dataclasses
 import os
 import statistics
 import sys
@@ -65,7 +64,7 @@ def run(problem: irrt.Problem, config: irrt.IRRT, user: irrt.SimulatedUser | Non
         raise SystemExit(f"seed {seed}: the planner returned an invalid path")
     assert r.tree is not None
     fraction = dead_end_fraction(r.tree)
-    return Run(seed, r if keep_tree else dataclasses.replace(r, tree=None), fraction)
+    return Run(seed, r if keep_tree else r.replace(tree=None), fraction)
 
 
 def row(r: Run) -> str:
@@ -115,7 +114,7 @@ def main(argv: list[str] | None = None) -> int:
         f"{n} [{r.x0:g}, {r.x1:g}] x [{r.y0:g}, {r.y1:g}]" for n, r in labyrinth.ROOMS.items()
     )
     print(f"labyrinth: dead-end rooms {rooms}; user path 'success' walked in {args.traverse} iterations (jitter 0); "
-          f"I-RRT {config.sampler} sampler, σ {config.native(0).resolved(problem.native)[0]:.4g} "
+          f"I-RRT {config.sampler} sampler, σ {config.resolved(problem.native)[0]:.4g} "
           f"({'the default' if args.sigma is None else f'{args.sigma:g} x extent'}); "
           f"limits {args.max_iterations} iterations, {args.time_limit:g} s")  # fmt: skip
     head = f"{'solved':>22} {'iterations':>10} {'nodes':>9} {'time s':>8} {'in rooms':>10}"

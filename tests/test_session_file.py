@@ -126,6 +126,24 @@ def _refused(tmp_path, data: bytes, problem, kind: str, *words: str) -> None:
         assert w in str(e.value), str(e.value)
 
 
+def test_a_loaded_session_keeps_every_parameter_of_its_simulated_user(problem, tmp_path):
+    # The saved user's leash (and the rest) come back: Session.load's user is the one saved.
+    user = irrt.SimulatedUser(USER_PATH, speed=0.002, jitter=0.05, fu_horizon=40.0, leash=0.75)
+    s = _run(problem, 200, user=user)
+    s.save(tmp_path / "s.irrts")
+    back = irrt.Session.load(tmp_path / "s.irrts", problem)
+    assert isinstance(back.user, irrt.SimulatedUser)
+    assert (back.user.speed, back.user.jitter, back.user.fu_horizon, back.user.leash) == (
+        0.002,
+        0.05,
+        40.0,
+        0.75,
+    )
+    assert back.user.clock == "iterations"
+    np.testing.assert_array_equal(back.user.path, USER_PATH)
+    assert back.planner == CFG and back.seed == 3
+
+
 def test_a_file_from_another_problem_is_refused(problem, tmp_path):
     data = _saved(problem, tmp_path)
     assert (

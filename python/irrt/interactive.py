@@ -1,4 +1,4 @@
-"""I-RRT from Python: its parameters, simulated users, and the live :class:`Session`.
+"""I-RRT from Python: its parameters and the live :class:`Session` (simulated users: :mod:`irrt.users`).
 
 The paper's interactive planner (Taïx, Flavigné, Ferré, §V, Algorithm 2)
 runs natively; ``Session`` starts it in its own thread and every method
@@ -14,118 +14,24 @@ from __future__ import annotations
 
 import math
 import os
-from dataclasses import asdict, dataclass
 from typing import Any
 
 import numpy as np
 
-from irrt import _core
+from irrt import _core, session_file
 from irrt.errors import InputError
 from irrt.problem import Problem
+from irrt.users import CLOCKS, SimulatedUser, UserTrace
 
-SAMPLERS = ("irrt", "mag", "path", "path-live", "mag+cs", "path+cs", "uniform")
-CLOCKS = ("iterations", "seconds")
-#: The largest ``k`` of the choice of ``q_near`` (the core's ``MAX_K``).
-MAX_K = 64
+__all__ = ["CLOCKS", "IRRT", "MAX_K", "SAMPLERS", "Session", "SimulatedUser", "UserTrace"]
 
+#: The core's sampler names and the largest ``k`` of the choice of ``q_near``.
+SAMPLERS = _core.SAMPLERS
+MAX_K = _core.MAX_K
 
-@dataclass(frozen=True)
-class IRRT:
-    """I-RRT parameters, with the paper's defaults (α = 0.5, p = 10).
-
-    ``sigma`` is a displacement of the robot (a rotation counts as angle ×
-    :attr:`Problem.robot_radius`); by default the least of 2 % of the space's
-    maximum extent and 5 % of the robot's radius, one rule for every
-    problem. ``sigma_rotation`` (radians) overrides it for the rotation
-    coordinates. ``alpha`` is the user's share of ``Fr`` with both forces
-    in one unit (``Fu / fu_unit``, default σ; ``Fa / fa_saturation``,
-    default the range). ``q_near`` is the least ``d · (1 + collision_cost ·
-    Lc)`` among the ``k`` nearest nodes (``k = 1``: plain nearest).
-    ``adaptive`` sets σ, the uniform-shot period and α online from the
-    measured user (``crates/irrt-core/src/interactive/adaptive.rs``).
-    ``sampler="path"`` samples around the simulated user's predefined
-    path; ``"path-live"`` around the path walked so far. ``range`` (longest
-    extension) defaults to 20 % of the extent, as RRT's.
-    """
-
-    sampler: str = "irrt"
-    alpha: float = 0.5
-    p: int = 10
-    sigma: float | None = None
-    sigma_rotation: float | None = None
-    k: int = 1
-    collision_cost: float = 1.0
-    adaptive: bool = False
-    range: float | None = None
-    goal_bias: float = 0.05
-    uniform_period_min: int = 2
-    uniform_period_max: int = 20
-    fa_gain: float = 1.0
-    fa_saturation: float | None = None
-    fu_unit: float | None = None
-
-    def native(self, seed: int) -> _core.NativeIrrtConfig:
-        if self.sampler not in SAMPLERS:
-            raise InputError(
-                f"unknown sampler {self.sampler!r} (known: {', '.join(SAMPLERS)})", field="sampler"
-            )
-        return _core.NativeIrrtConfig(**asdict(self), seed=int(seed))
-
-
-@dataclass(frozen=True)
-class SimulatedUser:
-    """A user following ``path`` at ``speed`` C-space distance per iteration
-    (``clock="iterations"``, deterministic) or per second (``"seconds"``),
-    with Gaussian ``jitter`` (metric units); the user stops at the end.
-
-    ``leash`` (metric units): the user feels the planner's ``Fa`` and walks
-    back along the path while ``|Fa|`` exceeds it, then leads on — a person
-    pulled back by the haptic pseudo-force (paper §V-A) neither runs ahead
-    of a stuck tree nor waits for it forever. ``None``: ignores ``Fa``."""
-
-    path: np.ndarray
-    speed: float
-    clock: str = "iterations"
-    jitter: float = 0.0
-    fu_horizon: float | None = None
-    leash: float | None = None
-
-    def native(self, problem: Problem) -> _core.NativeUserPath:
-        if self.clock not in CLOCKS:
-            raise InputError(
-                f"unknown clock {self.clock!r} (known: {', '.join(CLOCKS)})", field="user_clock"
-            )
-        path = problem.as_states(self.path, "user_path")
-        return _core.NativeUserPath(
-            path,
-            speed=float(self.speed),
-            clock=self.clock,
-            jitter=float(self.jitter),
-            fu_horizon=self.fu_horizon,
-            leash=None if self.leash is None else float(self.leash),
-        )
-
-
-@dataclass(frozen=True)
-class UserTrace:
-    """A recorded user replayed: ``times`` (seconds, or planner iterations
-    with ``clock="iterations"``), ``states`` (n, state_len) and optionally
-    ``fu`` (n, dimension); interpolated between samples, still after the last."""
-
-    times: np.ndarray
-    states: np.ndarray
-    fu: np.ndarray | None = None
-    clock: str = "seconds"
-
-    def native(self, problem: Problem) -> _core.NativeUserTrace:
-        if self.clock not in CLOCKS:
-            raise InputError(
-                f"unknown clock {self.clock!r} (known: {', '.join(CLOCKS)})", field="user_clock"
-            )
-        states = problem.as_states(self.states, "user_trace")
-        times = np.ascontiguousarray(self.times, dtype=np.float64).reshape(-1)
-        fu = None if self.fu is None else np.ascontiguousarray(self.fu, dtype=np.float64)
-        return _core.NativeUserTrace(times, states, fu, clock=self.clock)
+#: I-RRT parameters with the core's defaults (α = 0.5, p = 10), checked when built: the native
+#: ``irrt._core.IrrtConfig`` (``replace(**changes)``, ``to_dict()``); the seed belongs to the run.
+IRRT = _core.IrrtConfig
 
 
 class Session:
@@ -187,19 +93,15 @@ class Session:
         :class:`irrt.SessionFileError` naming the file. The limits count from the saved iteration.
         ``live_user``: drop a saved simulated user; the user then comes from ``set_user`` (a device).
         """
-        from irrt import session_file
-
         saved = session_file.read(path)
         if problem is None:
             problem = session_file.problem_of(saved)
         saved.check_problem(problem.native)
-        config = saved.config()
-        seed = config.pop("seed")
         session = cls(
             problem,
-            IRRT(**config),
+            saved.config(),
             user=None if live_user else session_file.user_of(saved),
-            seed=seed,
+            seed=saved.seed,
             time_limit=time_limit,
             max_iterations=max_iterations,
             max_nodes=max_nodes,
@@ -212,10 +114,8 @@ class Session:
         """Writes the session to ``path`` (docs/session-format.md), running, paused or finished: the planner
         stops only to copy its state (milliseconds, even for a large tree) and the file is written in this
         thread without the GIL. Returns ``bytes``, ``nodes`` and ``iterations`` saved."""
-        from irrt import session_file
-
         meta = session_file.meta_text(
-            self.problem, {"seed": self.seed, "planner": asdict(self.planner)}
+            self.problem, {"seed": self.seed, "planner": self.planner.to_dict()}
         )
         return self.native.save(os.fspath(path), label=self.problem.name, meta=meta)
 
@@ -235,7 +135,8 @@ class Session:
             return self
         self._native = _core.NativeSession(
             self.problem.native,
-            self.planner.native(self.seed),
+            self.planner,
+            seed=int(self.seed),
             user=self.user.native(self.problem) if self.user else None,
             **self._limits,
             _panic_at_iteration=self._fault,
@@ -262,10 +163,12 @@ class Session:
     def clear_user(self) -> None:
         self.native.clear_user()
 
-    def feedback(self) -> dict[str, Any]:
+    def feedback(self) -> _core.Feedback:
+        """What the planner published last (:class:`irrt._core.Feedback`; also indexable by field name)."""
         return self.native.feedback()
 
-    def nodes(self, since: int = 0) -> dict[str, Any]:
+    def nodes(self, since: int = 0) -> _core.NodeBatch:
+        """Nodes ``since..`` (:class:`irrt._core.NodeBatch`; also indexable by field name)."""
         return self.native.nodes(since)
 
     def labels(self) -> dict[str, Any]:
@@ -288,12 +191,9 @@ class Session:
     def finished(self) -> bool:
         return self.native.finished
 
-    def result(self):
+    def result(self) -> _core.Result | None:
         """The :class:`irrt.Result` once finished, else None."""
-        from irrt.planning import Result
-
-        raw = self.native.result()
-        return None if raw is None else Result.from_raw(raw, self.problem, self.seed)
+        return self.native.result()
 
     def __enter__(self) -> Session:
         return self.start() if self._native is None else self

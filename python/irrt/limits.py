@@ -1,4 +1,5 @@
-"""The native core's numeric limits, mirrored for the readers' own checks (so their errors name the file and the key).
+"""The native core's numeric limits (exported by ``irrt._core``), for the readers' own checks (so their errors name
+the file and the key).
 
 - :data:`MIN_RESOLUTION` (``irrt_core::space::MIN_RESOLUTION``): the smallest
   motion-validation resolution, as a fraction of the extent; below it a
@@ -17,9 +18,9 @@ from __future__ import annotations
 
 import numpy as np
 
-MIN_RESOLUTION = 1e-6
-MAX_COORDINATE = 1e50
-MIN_COORDINATE = 1e-50
+from irrt._core import MAX_COORDINATE, MIN_COORDINATE, MIN_RESOLUTION
+
+__all__ = ["MAX_COORDINATE", "MIN_COORDINATE", "MIN_RESOLUTION", "coordinates_in_range"]
 
 
 def coordinates_in_range(vertices: np.ndarray) -> bool:

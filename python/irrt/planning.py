@@ -2,9 +2,7 @@
 
 from __future__ import annotations
 
-import dataclasses
 import math
-from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -12,69 +10,15 @@ import numpy as np
 from irrt import _core
 from irrt.errors import InputError
 from irrt.problem import Problem
-from irrt.tree import Tree
 
 #: Planner names: OMPL's two baselines and the paper's interactive planner.
 PLANNERS = ("rrt", "rrtconnect", "irrt")
 
 
-@dataclass(frozen=True)
-class Result:
-    """What a planner returns. ``path`` is (n, state_len), start first, goal last."""
-
-    planner: str
-    solved: bool
-    status: str
-    time_s: float
-    iterations: int
-    nodes: int
-    checks: int
-    path_length: float | None
-    path: np.ndarray
-    space: str
-    seed: int
-    #: I-RRT only: extension counts by class (collision, obstacle, reached).
-    extensions: dict[str, int] | None = None
-    #: Bytes the trees and their nearest-neighbour indexes held at the end (plan() only, not a Session).
-    tree_bytes: int | None = None
-    #: I-RRT with ``tree=True`` only: the final tree (:class:`irrt.Tree`; not in :meth:`to_json`).
-    tree: Tree | None = None
-
-    @classmethod
-    def from_raw(cls, raw: dict[str, Any], problem: Problem, seed: int) -> Result:
-        return cls(
-            planner=raw["planner"],
-            solved=raw["solved"],
-            status=raw["status"],
-            time_s=raw["time_s"],
-            iterations=raw["iterations"],
-            nodes=raw["nodes"],
-            checks=raw["checks"],
-            path_length=raw["path_length"],
-            path=raw["path"],
-            space=problem.space,
-            seed=int(seed),
-            extensions=raw.get("extensions"),
-            tree_bytes=raw.get("tree_bytes"),
-            tree=Tree.from_raw(raw["tree"]) if raw.get("tree") is not None else None,
-        )
-
-    def to_json(self) -> dict[str, Any]:
-        return {
-            "planner": self.planner,
-            "solved": self.solved,
-            "status": self.status,
-            "time_s": self.time_s,
-            "iterations": self.iterations,
-            "nodes": self.nodes,
-            "checks": self.checks,
-            "path_length": self.path_length,
-            "space": self.space,
-            "seed": self.seed,
-            **({"extensions": self.extensions} if self.extensions is not None else {}),
-            **({"tree_bytes": self.tree_bytes} if self.tree_bytes is not None else {}),
-            "path": self.path.tolist(),
-        }
+#: What a planner returns (the native ``irrt._core.Result``): ``path`` is (n, state_len), start first,
+#: goal last; ``extensions`` (I-RRT), ``tree_bytes`` (``plan`` only) and ``tree`` (I-RRT with
+#: ``tree=True``, a :class:`irrt._core.NodeBatch`) are None otherwise. ``replace(**changes)``, ``to_json()``.
+Result = _core.Result
 
 
 def _positive(name: str, value: float | None) -> float | None:
@@ -130,14 +74,12 @@ def plan(
     ``"memory_limit"`` instead of exhausting the machine.
 
     ``tree``: I-RRT only; the result's ``tree`` is then the final tree
-    (:class:`irrt.Tree`: states, parents, labels, classes), copied out of the
+    (a :class:`irrt._core.NodeBatch`: states, parents, labels, classes), copied out of the
     planner before it is dropped.
     """
-    from irrt.interactive import IRRT
-
     if planner == "irrt":
-        planner = IRRT()
-    if not isinstance(planner, IRRT) and planner not in PLANNERS:
+        planner = _core.IrrtConfig()
+    if not isinstance(planner, _core.IrrtConfig) and planner not in PLANNERS:
         raise InputError(
             f"unknown planner {planner!r} (known: {', '.join(PLANNERS)})", field="planner"
         )
@@ -147,16 +89,16 @@ def plan(
     if seed < 0:
         raise InputError("must be non-negative", field="seed")
     max_memory_mb = _positive("max_memory_mb", max_memory_mb)
-    if isinstance(planner, IRRT):
+    if isinstance(planner, _core.IrrtConfig):
         if range is not None or goal_bias is not None:
-            planner = dataclasses.replace(
-                planner,
+            planner = planner.replace(
                 range=_positive("range", range) if range is not None else planner.range,
                 goal_bias=float(goal_bias) if goal_bias is not None else planner.goal_bias,
             )
-        raw = _core.plan_irrt(
+        return _core.plan_irrt(
             problem.native,
-            planner.native(seed),
+            planner,
+            seed=int(seed),
             user=user.native(problem) if user is not None else None,
             time_limit=time_limit,
             max_iterations=max_iterations,
@@ -166,7 +108,6 @@ def plan(
             max_memory_mb=max_memory_mb,
             tree=bool(tree),
         )
-        return Result.from_raw(raw, problem, seed)
     if user is not None:
         raise InputError("a simulated user needs the irrt planner", field="user")
     if tree:
@@ -174,7 +115,7 @@ def plan(
     range = _positive("range", range if range is not None else _option(problem, planner, "range"))
     if goal_bias is not None and not (0.0 <= float(goal_bias) <= 1.0):
         raise InputError(f"must be in [0, 1], got {goal_bias}", field="goal_bias")
-    raw = _core.plan(
+    return _core.plan(
         problem.native,
         planner,
         seed=int(seed),
@@ -187,7 +128,6 @@ def plan(
         stop=stop,
         max_memory_mb=max_memory_mb,
     )
-    return Result.from_raw(raw, problem, seed)
 
 
 def memory_node_budget(problem: Problem, planner: str, max_memory_mb: float) -> tuple[int, int]:

@@ -19,25 +19,10 @@ from irrt.errors import InputError, in_file
 from irrt.limits import MIN_RESOLUTION
 
 
-@dataclass(frozen=True)
-class PathCheck:
-    """Outcome of validating a path: ``valid``, else the first bad ``index`` and its ``kind``.
-
-    ``kind`` is ``"out_of_bounds"`` or ``"collision"`` for state ``index``, or
-    ``"motion"`` for the motion from state ``index`` to ``index + 1``.
-    """
-
-    valid: bool
-    index: int | None = None
-    kind: str | None = None
-
-    def describe(self) -> str:
-        if self.valid:
-            return "valid"
-        if self.kind == "motion":
-            return f"motion {self.index} -> {self.index + 1} collides"  # type: ignore[operator]
-        what = "is out of bounds" if self.kind == "out_of_bounds" else "is in collision"
-        return f"state {self.index} {what}"
+#: Outcome of validating a path (the native ``irrt._core.PathCheck``): ``valid``, else the first bad
+#: ``index`` and its ``kind`` (``"out_of_bounds"``, ``"collision"``, or ``"motion"`` from ``index`` to
+#: ``index + 1``); ``describe()`` says it in one line.
+PathCheck = _core.PathCheck
 
 
 @dataclass
@@ -233,8 +218,7 @@ class Problem:
 
     def validate_path(self, path: Any) -> PathCheck:
         """Every state and every motion at the validation resolution."""
-        index, kind = self.native.validate_path(self.as_states(path, "path"))
-        return PathCheck(valid=index is None, index=index, kind=kind)
+        return self.native.validate_path(self.as_states(path, "path"))
 
     def path_length(self, path: Any) -> float:
         return float(self.native.path_length(self.as_states(path, "path")))

@@ -17,6 +17,7 @@ from typing import Any
 from irrt import _core
 from irrt.errors import SessionFileError
 from irrt.problem import Problem
+from irrt.users import SimulatedUser, UserTrace
 
 #: The file extension irrt uses for saved sessions.
 SUFFIX = ".irrts"
@@ -64,19 +65,18 @@ def problem_of(saved: _core.NativeSavedSession) -> Problem:
     )
 
 
-def user_of(saved: _core.NativeSavedSession) -> Any:
+def user_of(saved: _core.NativeSavedSession) -> SimulatedUser | UserTrace | None:
     """The saved simulated user as an :class:`irrt.SimulatedUser` / :class:`irrt.UserTrace`, or None (a live user)."""
-    from irrt.interactive import SimulatedUser, UserTrace
-
     u = saved.user()
     if u is None:
         return None
-    if u["kind"] == "path":
+    if isinstance(u, _core.NativeUserPath):
         return SimulatedUser(
-            u["path"],
-            speed=u["speed"],
-            clock=u["clock"],
-            jitter=u["jitter"],
-            fu_horizon=u["fu_horizon"],
+            u.path,
+            speed=u.speed,
+            clock=u.clock,
+            jitter=u.jitter,
+            fu_horizon=u.fu_horizon,
+            leash=u.leash,
         )
-    return UserTrace(u["times"], u["states"], fu=u["fu"], clock=u["clock"])
+    return UserTrace(u.times, u.states, fu=u.fu, clock=u.clock)

@@ -67,7 +67,7 @@ class Trace:
 
     def user(self, clock: str = "iterations"):
         """The :class:`irrt.UserTrace` that replays this trace by ``clock``."""
-        from irrt.interactive import CLOCKS, UserTrace
+        from irrt.users import CLOCKS, UserTrace
 
         if clock not in CLOCKS:
             raise InputError(

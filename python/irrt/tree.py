@@ -43,9 +43,9 @@ class Tree:
     classes: np.ndarray
 
     @classmethod
-    def from_raw(cls, raw: dict[str, Any]) -> Tree:
-        """From the native dict (``plan_irrt(tree=True)["tree"]`` or ``Session.nodes(0)``)."""
-        return cls(**{k: np.asarray(raw[k]) for k in ARRAYS})
+    def from_batch(cls, batch: Any) -> Tree:
+        """From a native :class:`irrt._core.NodeBatch` (``plan(..., tree=True).tree`` or ``Session.nodes(0)``)."""
+        return cls(**{k: np.asarray(getattr(batch, k)) for k in ARRAYS})
 
     def __len__(self) -> int:
         return len(self.parents)

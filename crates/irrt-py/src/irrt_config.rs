@@ -1,48 +1,67 @@
-//! `NativeIrrtConfig` and `NativeUserPath`: the I-RRT parameters and a
-//! simulated user, built once from Python keywords and shared by
-//! `plan_irrt` and `NativeSession`.
+//! `IrrtConfig` (`irrt.IRRT`): the I-RRT parameters with the core's
+//! defaults (`irrt_core::interactive::IrrtConfig::default()`, the paper's
+//! α = 0.5, p = 10), checked when built. The seed is not a parameter of the
+//! planner but of the run: `plan_irrt` and `NativeSession` take it.
 
-use irrt_core::interactive::{IrrtConfig, SamplerKind, SimulatedUser, TraceUser, UserClock, UserModel};
-use irrt_core::Problem;
-use numpy::{PyReadonlyArray1, PyReadonlyArray2};
+use irrt_core::interactive::{IrrtConfig as CoreConfig, SamplerKind};
 use pyo3::prelude::*;
 
+use crate::args::{arg, name};
 use crate::errors::IntoPyResult;
-use crate::problem::flat_states;
+use crate::mapping::pymethods_with_value;
 
-#[pyclass(module = "irrt._core", frozen)]
-#[derive(Clone)]
-pub struct NativeIrrtConfig {
-    pub(crate) config: IrrtConfig,
+const FIELDS: &[&str] = name::IRRT_CONFIG;
+
+fn d() -> CoreConfig {
+    CoreConfig::default()
 }
 
-#[pymethods]
-impl NativeIrrtConfig {
+/// I-RRT parameters, with the paper's defaults (α = 0.5, p = 10).
+///
+/// `sigma` is a displacement of the robot (a rotation counts as angle × the
+/// problem's robot radius); by default the least of 2 % of the space's
+/// maximum extent and 5 % of the robot's radius. `sigma_rotation` (radians)
+/// overrides it for the rotation coordinates. `alpha` is the user's share of
+/// `Fr` with both forces in one unit (`Fu / fu_unit`, default σ;
+/// `Fa / fa_saturation`, default the range). `q_near` is the least
+/// `d · (1 + collision_cost · Lc)` among the `k` nearest nodes (`k = 1`:
+/// plain nearest). `adaptive` sets σ, the uniform-shot period and α online
+/// from the measured user. `sampler="path"` samples around the simulated
+/// user's predefined path; `"path-live"` around the path walked so far.
+/// `range` (longest extension) defaults to 20 % of the extent, as RRT's.
+#[pyclass(module = "irrt._core", frozen, eq)]
+#[derive(Clone, PartialEq)]
+pub struct IrrtConfig {
+    pub(crate) config: CoreConfig,
+}
+
+pymethods_with_value!(IrrtConfig, "IrrtConfig", FIELDS, {
     #[new]
-    #[pyo3(signature = (*, sampler="irrt", alpha=0.5, p=10, sigma=None, sigma_rotation=None, k=1, collision_cost=1.0,
-                        adaptive=false, range=None, goal_bias=0.05, uniform_period_min=2, uniform_period_max=20,
-                        fa_gain=1.0, fa_saturation=None, fu_unit=None, seed=0))]
+    #[pyo3(signature = (*, sampler=d().sampler.name().to_string(), alpha=d().alpha, p=d().p, sigma=d().sigma,
+                        sigma_rotation=d().sigma_rotation, k=d().k, collision_cost=d().collision_cost,
+                        adaptive=d().adaptive, range=d().range, goal_bias=d().goal_bias,
+                        uniform_period_min=d().uniform_period_min, uniform_period_max=d().uniform_period_max,
+                        fa_gain=d().fa_gain, fa_saturation=d().fa_saturation, fu_unit=d().fu_unit))]
     #[allow(clippy::too_many_arguments)]
     fn new(
-        sampler: &str,
-        alpha: f64,
-        p: usize,
-        sigma: Option<f64>,
-        sigma_rotation: Option<f64>,
-        k: usize,
-        collision_cost: f64,
-        adaptive: bool,
-        range: Option<f64>,
-        goal_bias: f64,
-        uniform_period_min: u32,
-        uniform_period_max: u32,
-        fa_gain: f64,
-        fa_saturation: Option<f64>,
-        fu_unit: Option<f64>,
-        seed: u64,
+        #[pyo3(from_py_with = arg::<name::sampler, _>)] sampler: String,
+        #[pyo3(from_py_with = arg::<name::alpha, _>)] alpha: f64,
+        #[pyo3(from_py_with = arg::<name::p, _>)] p: usize,
+        #[pyo3(from_py_with = arg::<name::sigma, _>)] sigma: Option<f64>,
+        #[pyo3(from_py_with = arg::<name::sigma_rotation, _>)] sigma_rotation: Option<f64>,
+        #[pyo3(from_py_with = arg::<name::k, _>)] k: usize,
+        #[pyo3(from_py_with = arg::<name::collision_cost, _>)] collision_cost: f64,
+        #[pyo3(from_py_with = arg::<name::adaptive, _>)] adaptive: bool,
+        #[pyo3(from_py_with = arg::<name::range, _>)] range: Option<f64>,
+        #[pyo3(from_py_with = arg::<name::goal_bias, _>)] goal_bias: f64,
+        #[pyo3(from_py_with = arg::<name::uniform_period_min, _>)] uniform_period_min: u32,
+        #[pyo3(from_py_with = arg::<name::uniform_period_max, _>)] uniform_period_max: u32,
+        #[pyo3(from_py_with = arg::<name::fa_gain, _>)] fa_gain: f64,
+        #[pyo3(from_py_with = arg::<name::fa_saturation, _>)] fa_saturation: Option<f64>,
+        #[pyo3(from_py_with = arg::<name::fu_unit, _>)] fu_unit: Option<f64>,
     ) -> PyResult<Self> {
-        let config = IrrtConfig {
-            sampler: SamplerKind::from_name(sampler).py_err()?,
+        let config = CoreConfig {
+            sampler: SamplerKind::from_name(&sampler).py_err()?,
             alpha,
             p,
             sigma,
@@ -57,10 +76,10 @@ impl NativeIrrtConfig {
             fa_gain,
             fa_saturation,
             fu_unit,
-            seed,
+            seed: 0,
         };
         config.validate().py_err()?;
-        Ok(NativeIrrtConfig { config })
+        Ok(IrrtConfig { config })
     }
 
     #[getter]
@@ -68,124 +87,89 @@ impl NativeIrrtConfig {
         self.config.sampler.name()
     }
     #[getter]
-    fn seed(&self) -> u64 {
-        self.config.seed
+    fn alpha(&self) -> f64 {
+        self.config.alpha
     }
+    #[getter]
+    fn p(&self) -> usize {
+        self.config.p
+    }
+    #[getter]
+    fn sigma(&self) -> Option<f64> {
+        self.config.sigma
+    }
+    #[getter]
+    fn sigma_rotation(&self) -> Option<f64> {
+        self.config.sigma_rotation
+    }
+    #[getter]
+    fn k(&self) -> usize {
+        self.config.k
+    }
+    #[getter]
+    fn collision_cost(&self) -> f64 {
+        self.config.collision_cost
+    }
+    #[getter]
+    fn adaptive(&self) -> bool {
+        self.config.adaptive
+    }
+    #[getter]
+    fn range(&self) -> Option<f64> {
+        self.config.range
+    }
+    #[getter]
+    fn goal_bias(&self) -> f64 {
+        self.config.goal_bias
+    }
+    #[getter]
+    fn uniform_period_min(&self) -> u32 {
+        self.config.uniform_period_min
+    }
+    #[getter]
+    fn uniform_period_max(&self) -> u32 {
+        self.config.uniform_period_max
+    }
+    #[getter]
+    fn fa_gain(&self) -> f64 {
+        self.config.fa_gain
+    }
+    #[getter]
+    fn fa_saturation(&self) -> Option<f64> {
+        self.config.fa_saturation
+    }
+    #[getter]
+    fn fu_unit(&self) -> Option<f64> {
+        self.config.fu_unit
+    }
+
     /// σ, range and Fa saturation with the defaults resolved for `problem`.
     fn resolved(&self, problem: &crate::problem::NativeProblem) -> (f64, f64, f64) {
         let si = &problem.problem.si;
         let r = self.config.resolve(&si.space, si.robot_radius());
         (r.sigma, r.range, r.fa_saturation)
     }
-}
 
-/// A simulated user: a polyline followed at a speed per iteration or second.
-#[pyclass(module = "irrt._core", frozen)]
-pub struct NativeUserPath {
-    pub(crate) path: Vec<f64>,
-    pub(crate) speed: f64,
-    pub(crate) clock: UserClock,
-    pub(crate) jitter: f64,
-    pub(crate) fu_horizon: Option<f64>,
-    pub(crate) leash: Option<f64>,
-}
-
-#[pymethods]
-impl NativeUserPath {
-    #[new]
-    #[pyo3(signature = (path, *, speed, clock="iterations", jitter=0.0, fu_horizon=None, leash=None))]
-    fn new(
-        path: PyReadonlyArray2<'_, f64>,
-        speed: f64,
-        clock: &str,
-        jitter: f64,
-        fu_horizon: Option<f64>,
-        leash: Option<f64>,
-    ) -> PyResult<Self> {
-        let width = path.as_array().ncols();
-        let flat = flat_states(&path, width, "user_path").py_err()?;
-        Ok(NativeUserPath {
-            path: flat,
-            speed,
-            clock: UserClock::from_name(clock).py_err()?,
-            jitter,
-            fu_horizon,
-            leash,
-        })
+    /// This config: it is the native one already (kept for callers of the
+    /// former Python `IRRT.native(seed)`; the seed is given to the run).
+    #[pyo3(signature = (seed=0))]
+    fn native(slf: Bound<'_, Self>, seed: u64) -> Bound<'_, Self> {
+        let _ = seed;
+        slf
     }
-}
 
-impl NativeUserPath {
-    pub(crate) fn build(&self, problem: &Problem, seed: u64) -> PyResult<SimulatedUser> {
-        let n = problem.state_len();
-        if !self.path.len().is_multiple_of(n) {
-            return Err(irrt_core::IrrtError::input("user_path", format!("needs rows of {n} values"))).py_err();
-        }
-        SimulatedUser::new(
-            &problem.si.space,
-            self.path.clone(),
-            self.speed,
-            self.clock,
-            self.jitter,
-            self.fu_horizon,
-            seed,
-        )
-        .and_then(|u| u.with_leash(self.leash))
-        .py_err()
+    fn __hash__(slf: &Bound<'_, Self>) -> PyResult<isize> {
+        slf.repr()?.hash()
     }
-}
+});
 
-/// A recorded user trace to replay: time stamps (seconds or planner
-/// iterations, per `clock`), states, and optionally Fu per sample.
-#[pyclass(module = "irrt._core", frozen)]
-pub struct NativeUserTrace {
-    times: Vec<f64>,
-    states: Vec<f64>,
-    fu: Vec<f64>,
-    clock: UserClock,
-}
+impl IrrtConfig {
+    /// The core config for a run with `seed`.
+    pub(crate) fn seeded(&self, seed: u64) -> CoreConfig {
+        CoreConfig { seed, ..self.config.clone() }
+    }
 
-#[pymethods]
-impl NativeUserTrace {
-    #[new]
-    #[pyo3(signature = (times, states, fu=None, *, clock="seconds"))]
-    fn new(
-        times: PyReadonlyArray1<'_, f64>,
-        states: PyReadonlyArray2<'_, f64>,
-        fu: Option<PyReadonlyArray2<'_, f64>>,
-        clock: &str,
-    ) -> PyResult<Self> {
-        let width = states.as_array().ncols();
-        Ok(NativeUserTrace {
-            times: times.as_array().to_vec(),
-            states: flat_states(&states, width, "user_trace").py_err()?,
-            fu: match fu {
-                Some(f) => {
-                    let w = f.as_array().ncols();
-                    flat_states(&f, w, "user_trace").py_err()?
-                }
-                None => Vec::new(),
-            },
-            clock: UserClock::from_name(clock).py_err()?,
-        })
+    pub(crate) fn from_core(config: &CoreConfig) -> Self {
+        IrrtConfig { config: CoreConfig { seed: 0, ..config.clone() } }
     }
-}
-
-/// The user model a Python `user=` argument describes (a path or a trace).
-pub(crate) fn user_model(
-    user: Option<&Bound<'_, PyAny>>,
-    problem: &Problem,
-    seed: u64,
-) -> PyResult<Option<Box<dyn UserModel>>> {
-    let Some(obj) = user else { return Ok(None) };
-    if let Ok(path) = obj.cast::<NativeUserPath>() {
-        return Ok(Some(Box::new(path.get().build(problem, seed)?)));
-    }
-    if let Ok(trace) = obj.cast::<NativeUserTrace>() {
-        let t = trace.get();
-        let model =
-            TraceUser::new(&problem.si.space, t.clock, t.times.clone(), t.states.clone(), t.fu.clone()).py_err()?;
-        return Ok(Some(Box::new(model)));
-    }
-    Err(irrt_core::IrrtError::input("user", "expected a NativeUserPath or a NativeUserTrace")).py_err()
 }

@@ -4,55 +4,53 @@ use std::time::Duration;
 
 use irrt_core::interactive::planner::UserSource;
 use irrt_core::interactive::IrrtPlanner;
-use irrt_core::path::path_length;
 use irrt_core::planner::memory::PEAK_FACTOR;
-use irrt_core::planner::{
-    node_bytes, nodes_within, solve_measured, PlannerChoice, PlannerResult, Storage, Termination,
-};
+use irrt_core::planner::{node_bytes, nodes_within, solve_measured, PlannerChoice, Storage, Termination};
 use irrt_core::space::StateSpace;
 use irrt_core::IrrtError;
-use numpy::IntoPyArray;
 use pyo3::prelude::*;
-use pyo3::types::PyDict;
 
+use crate::args::{arg, name};
 use crate::errors::IntoPyResult;
-use crate::irrt_config::{user_model, NativeIrrtConfig};
+use crate::irrt_config::IrrtConfig;
+use crate::planner_config::choice;
 use crate::problem::NativeProblem;
+use crate::result::{plan_result, PlanResult};
 use crate::stop::StopFlag;
-use crate::tree::{copy_tree, nodes_dict};
+use crate::tree::{copy_tree, NodeBatch};
+use crate::user::user_model;
 
-/// Returns a dict: solved, status, time_s, iterations, nodes, checks,
-/// path_length, path ((n, state_len) array), tree_bytes (held by the trees
-/// and their nearest-neighbour indexes at the end). `stop`: a `StopFlag` that ends
+/// RRT or RRT-Connect (`planner`: a name or an `RrtConfig` /
+/// `RrtConnectConfig`, default RRT-Connect; `range` and `goal_bias` override it). The `Result`
+/// has `tree_bytes` (held by the trees and their nearest-neighbour indexes
+/// at the end). `stop`: a `StopFlag` that ends
 /// the run (status "stopped") when set from another thread or a signal
 /// handler; `max_memory_mb`: a budget for the planner's own storage
 /// (status "memory_limit", see `irrt_core::planner::memory`).
 #[pyfunction]
-#[pyo3(signature = (problem, planner="rrtconnect", *, seed=0, time_limit=None, max_iterations=None, max_nodes=None,
+#[pyo3(signature = (problem, planner=None, *, seed=0, time_limit=None, max_iterations=None, max_nodes=None,
                     range=None, goal_bias=None, simplify=false, stop=None, max_memory_mb=None))]
 #[allow(clippy::too_many_arguments)]
-pub fn plan<'py>(
-    py: Python<'py>,
+pub fn plan(
+    py: Python<'_>,
     problem: &NativeProblem,
-    planner: &str,
-    seed: u64,
-    time_limit: Option<f64>,
-    max_iterations: Option<u64>,
-    max_nodes: Option<usize>,
-    range: Option<f64>,
-    goal_bias: Option<f64>,
-    simplify: bool,
+    planner: Option<&Bound<'_, PyAny>>,
+    #[pyo3(from_py_with = arg::<name::seed, _>)] seed: u64,
+    #[pyo3(from_py_with = arg::<name::time_limit, _>)] time_limit: Option<f64>,
+    #[pyo3(from_py_with = arg::<name::max_iterations, _>)] max_iterations: Option<u64>,
+    #[pyo3(from_py_with = arg::<name::max_nodes, _>)] max_nodes: Option<usize>,
+    #[pyo3(from_py_with = arg::<name::range, _>)] range: Option<f64>,
+    #[pyo3(from_py_with = arg::<name::goal_bias, _>)] goal_bias: Option<f64>,
+    #[pyo3(from_py_with = arg::<name::simplify, _>)] simplify: bool,
     stop: Option<&StopFlag>,
-    max_memory_mb: Option<f64>,
-) -> PyResult<Bound<'py, PyDict>> {
-    let choice = PlannerChoice::from_name(planner, range, goal_bias, seed).py_err()?;
+    #[pyo3(from_py_with = arg::<name::max_memory_mb, _>)] max_memory_mb: Option<f64>,
+) -> PyResult<PlanResult> {
+    let choice = choice(planner, range, goal_bias, seed)?;
     let p = &problem.problem;
     let storage = if matches!(choice, PlannerChoice::RrtConnect(_)) { Storage::RrtConnect } else { Storage::Rrt };
     let ptc = bounded(p, storage, (time_limit, max_iterations, max_nodes), stop, max_memory_mb)?;
     let (result, tree_bytes) = py.detach(|| solve_measured(p, &choice, &ptc, simplify)).py_err()?;
-    let d = result_dict(py, p, result, choice.name(), None)?;
-    d.set_item("tree_bytes", tree_bytes)?;
-    Ok(d)
+    Ok(plan_result(py, problem, result, (choice.name(), seed), None)?.with_tree(tree_bytes, None))
 }
 
 /// `termination(limits)` with the stop flag and the memory limit (a node
@@ -134,75 +132,35 @@ pub(crate) fn termination(
     Ok(ptc)
 }
 
-/// The result as a dict; `counts`: I-RRT's extension classes.
-pub(crate) fn result_dict<'py>(
-    py: Python<'py>,
-    p: &irrt_core::Problem,
-    result: PlannerResult,
-    planner: &str,
-    counts: Option<[u64; 3]>,
-) -> PyResult<Bound<'py, PyDict>> {
-    let n = p.si.space.state_len();
-    let rows = result.path.len() / n;
-    let length = path_length(&p.si, &result.path);
-    let solved = result.solved();
-    let path = numpy::ndarray::Array2::from_shape_vec((rows, n), result.path)
-        .map_err(|e| IrrtError::PlannerFailure(e.to_string()))
-        .py_err()?;
-    let d = PyDict::new(py);
-    d.set_item("planner", planner)?;
-    d.set_item("solved", solved)?;
-    d.set_item("status", result.status.as_str())?;
-    d.set_item("time_s", result.elapsed.as_secs_f64())?;
-    d.set_item("iterations", result.iterations)?;
-    d.set_item("nodes", result.nodes)?;
-    d.set_item("checks", result.checks)?;
-    d.set_item("path_length", if rows > 0 { Some(length) } else { None })?;
-    d.set_item("path", path.into_pyarray(py))?;
-    if let Some(c) = counts {
-        d.set_item("extensions", counts_dict(py, c)?)?;
-    }
-    Ok(d)
-}
-
-/// Extension counts by class name.
-pub(crate) fn counts_dict<'py>(py: Python<'py>, c: [u64; 3]) -> PyResult<Bound<'py, PyDict>> {
-    let e = PyDict::new(py);
-    e.set_item("collision", c[0])?;
-    e.set_item("obstacle", c[1])?;
-    e.set_item("reached", c[2])?;
-    Ok(e)
-}
-
 /// I-RRT in the calling thread (GIL released), with an optional simulated
-/// user stepped inside the loop; same dict as `plan` plus `extensions`, and
-/// with `tree` the final tree (`tree::nodes_dict`, copied before the GIL is
+/// user stepped inside the loop; a `Result` as `plan`'s plus `extensions`,
+/// and with `tree` the final tree (a `NodeBatch`, copied before the GIL is
 /// taken back).
 #[pyfunction]
-#[pyo3(signature = (problem, config, *, user=None, time_limit=None, max_iterations=None, max_nodes=None, simplify=false,
+#[pyo3(signature = (problem, config, *, seed=0, user=None, time_limit=None, max_iterations=None, max_nodes=None, simplify=false,
                     stop=None, max_memory_mb=None, tree=false))]
 #[allow(clippy::too_many_arguments)]
-pub fn plan_irrt<'py>(
-    py: Python<'py>,
+pub fn plan_irrt(
+    py: Python<'_>,
     problem: &NativeProblem,
-    config: &NativeIrrtConfig,
-    user: Option<&Bound<'py, PyAny>>,
-    time_limit: Option<f64>,
-    max_iterations: Option<u64>,
-    max_nodes: Option<usize>,
-    simplify: bool,
+    config: &IrrtConfig,
+    #[pyo3(from_py_with = arg::<name::seed, _>)] seed: u64,
+    user: Option<&Bound<'_, PyAny>>,
+    #[pyo3(from_py_with = arg::<name::time_limit, _>)] time_limit: Option<f64>,
+    #[pyo3(from_py_with = arg::<name::max_iterations, _>)] max_iterations: Option<u64>,
+    #[pyo3(from_py_with = arg::<name::max_nodes, _>)] max_nodes: Option<usize>,
+    #[pyo3(from_py_with = arg::<name::simplify, _>)] simplify: bool,
     stop: Option<&StopFlag>,
-    max_memory_mb: Option<f64>,
-    tree: bool,
-) -> PyResult<Bound<'py, PyDict>> {
+    #[pyo3(from_py_with = arg::<name::max_memory_mb, _>)] max_memory_mb: Option<f64>,
+    #[pyo3(from_py_with = arg::<name::tree, _>)] tree: bool,
+) -> PyResult<PlanResult> {
     let p = &problem.problem;
     let ptc = bounded(p, Storage::Irrt, (time_limit, max_iterations, max_nodes), stop, max_memory_mb)?;
-    let cfg = config.config.clone();
+    let cfg = config.seeded(seed);
     let mut source = match user_model(user, p, cfg.seed)? {
         Some(u) => UserSource::Simulated(u),
         None => UserSource::None,
     };
-    let seed = cfg.seed;
     let (mut result, counts, tree_bytes, nodes) = py
         .detach(|| -> irrt_core::Result<_> {
             let mut planner = IrrtPlanner::new(p.clone(), cfg)?;
@@ -216,10 +174,9 @@ pub fn plan_irrt<'py>(
     if simplify && result.solved() {
         result.path = py.detach(|| irrt_core::planner::simplify::simplify(&p.si, &result.path, seed));
     }
-    let d = result_dict(py, p, result, "irrt", Some(counts))?;
-    d.set_item("tree_bytes", tree_bytes)?;
-    if let Some(b) = nodes {
-        d.set_item("tree", nodes_dict(py, b, p.si.space.state_len())?)?;
-    }
-    Ok(d)
+    let tree = match nodes {
+        Some(b) => Some(Py::new(py, NodeBatch::new(py, b, p.si.space.state_len())?)?),
+        None => None,
+    };
+    Ok(plan_result(py, problem, result, ("irrt", seed), Some(counts))?.with_tree(tree_bytes, tree))
 }

@@ -4,6 +4,7 @@
 use std::sync::Arc;
 
 use irrt_core::collision::{Bvh, TriMesh};
+use irrt_core::interactive::metric::{metric_log, metric_retract, problem_metric_scale};
 use irrt_core::path::{path_length, validate_path, PathDefect};
 use irrt_core::rng::Rng;
 use irrt_core::space::{Bounds, Se2Space, Se3Space, Space, StateSpace, MIN_RESOLUTION};
@@ -13,6 +14,7 @@ use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2,
 use pyo3::prelude::*;
 
 use crate::errors::IntoPyResult;
+use crate::path_check::PathCheck;
 
 /// Below this many states a batched query stays on one thread.
 const PARALLEL_MIN_STATES: usize = 2048;
@@ -20,7 +22,7 @@ const PARALLEL_MIN_STATES: usize = 2048;
 #[pyclass(module = "irrt._core", frozen)]
 pub struct NativeProblem {
     pub(crate) problem: Problem,
-    space_name: &'static str,
+    pub(crate) space_name: &'static str,
     robot_triangles: usize,
     env_triangles: usize,
 }
@@ -274,24 +276,13 @@ impl NativeProblem {
         Ok(py.detach(|| si.is_valid(&a) && irrt_core::motion::MotionValidator::new(si).check_motion(si, &a, &b)))
     }
 
-    /// `(None, None)` when every state and motion is valid, else
-    /// `(index, kind)` of the first defect: kind is "out_of_bounds",
-    /// "collision" (state `index`) or "motion" (from `index` to `index + 1`).
-    fn validate_path(
-        &self,
-        py: Python<'_>,
-        path: PyReadonlyArray2<'_, f64>,
-    ) -> PyResult<(Option<usize>, Option<&'static str>)> {
+    /// Valid when every state and motion is, else the first defect
+    /// (`PathCheck`: index and kind "out_of_bounds", "collision" or "motion").
+    fn validate_path(&self, py: Python<'_>, path: PyReadonlyArray2<'_, f64>) -> PyResult<PathCheck> {
         let n = self.problem.state_len();
         let flat = flat_states(&path, n, "path").py_err()?;
         let si = &self.problem.si;
-        Ok(match py.detach(|| validate_path(si, &flat)) {
-            Ok(()) => (None, None),
-            Err(d) => {
-                let (index, kind) = defect(&d);
-                (Some(index), Some(kind))
-            }
-        })
+        Ok(PathCheck::of(py.detach(|| validate_path(si, &flat)).err().as_ref().map(defect)))
     }
 
     fn path_length(&self, path: PyReadonlyArray2<'_, f64>) -> PyResult<f64> {
@@ -316,6 +307,45 @@ impl NativeProblem {
         let (a, b) = (one_state(&a, n, "a").py_err()?, one_state(&b, n, "b").py_err()?);
         let mut out = vec![0.0; n];
         self.problem.si.space.interpolate(&a, &b, t, &mut out);
+        Ok(out.into_pyarray(py))
+    }
+
+    /// The factors from the space's `log` coordinates to metric tangent ones
+    /// (`irrt_core::interactive::metric`): 1 for translation, the robot's
+    /// radius (without a robot, the distance's weight) for rotation.
+    #[getter]
+    fn metric_scale(&self) -> Vec<f64> {
+        problem_metric_scale(&self.problem.si)
+    }
+
+    /// The metric tangent vector at `a` that `metric_retract` takes to `b`
+    /// (translation, then rotation × radius; SE(3): in `a`'s body frame).
+    fn metric_log<'py>(
+        &self,
+        py: Python<'py>,
+        a: PyReadonlyArray1<'py, f64>,
+        b: PyReadonlyArray1<'py, f64>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let n = self.problem.state_len();
+        let (a, b) = (one_state(&a, n, "a").py_err()?, one_state(&b, n, "b").py_err()?);
+        let space = &self.problem.si.space;
+        let mut out = vec![0.0; space.dimension()];
+        metric_log(space, &problem_metric_scale(&self.problem.si), &a, &b, &mut out);
+        Ok(out.into_pyarray(py))
+    }
+
+    /// `a` moved by the metric tangent vector `v` (the exponential map).
+    fn metric_retract<'py>(
+        &self,
+        py: Python<'py>,
+        a: PyReadonlyArray1<'py, f64>,
+        v: PyReadonlyArray1<'py, f64>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let space = &self.problem.si.space;
+        let a = one_state(&a, self.problem.state_len(), "a").py_err()?;
+        let v = one_state(&v, space.dimension(), "v").py_err()?;
+        let (mut tmp, mut out) = (vec![0.0; space.dimension()], vec![0.0; a.len()]);
+        metric_retract(space, &problem_metric_scale(&self.problem.si), &a, &v, &mut tmp, &mut out);
         Ok(out.into_pyarray(py))
     }
 

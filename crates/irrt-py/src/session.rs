@@ -11,27 +11,34 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 use crate::errors::IntoPyResult;
-use crate::irrt_config::{user_model, NativeIrrtConfig};
-use crate::plan::{counts_dict, result_dict, termination};
+use crate::feedback::Feedback;
+use crate::irrt_config::IrrtConfig;
+use crate::plan::termination;
 use crate::problem::NativeProblem;
-use crate::tree::nodes_dict;
+use crate::result::{plan_result, PlanResult};
+use crate::tree::NodeBatch;
+use crate::user::user_model;
 
 #[pyclass(module = "irrt._core", frozen)]
 pub struct NativeSession {
     session: Session,
+    /// The problem as Python built it (the space's name for results).
+    problem: Py<NativeProblem>,
+    seed: u64,
 }
 
 #[pymethods]
 impl NativeSession {
     /// Builds the planner and starts its thread.
     #[new]
-    #[pyo3(signature = (problem, config, *, user=None, time_limit=None, max_iterations=None, max_nodes=None,
+    #[pyo3(signature = (problem, config, *, seed=0, user=None, time_limit=None, max_iterations=None, max_nodes=None,
                         _panic_at_iteration=None))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         py: Python<'_>,
-        problem: &NativeProblem,
-        config: &NativeIrrtConfig,
+        problem: Bound<'_, NativeProblem>,
+        config: &IrrtConfig,
+        seed: u64,
         user: Option<&Bound<'_, PyAny>>,
         time_limit: Option<f64>,
         max_iterations: Option<u64>,
@@ -39,11 +46,11 @@ impl NativeSession {
         _panic_at_iteration: Option<u64>,
     ) -> PyResult<Self> {
         let ptc = termination(time_limit, max_iterations, max_nodes)?;
-        let p = problem.problem.clone();
-        let sim = user_model(user, &p, config.config.seed)?;
-        let cfg = config.config.clone();
+        let p = problem.get().problem.clone();
+        let sim = user_model(user, &p, seed)?;
+        let cfg = config.seeded(seed);
         let session = py.detach(|| Session::start_with_fault(p, cfg, sim, ptc, _panic_at_iteration)).py_err()?;
-        Ok(NativeSession { session })
+        Ok(NativeSession { session, problem: problem.unbind(), seed })
     }
 
     /// The user's state: `q` a state; `fu` a metric tangent vector or None
@@ -64,44 +71,18 @@ impl NativeSession {
         py.detach(|| self.session.clear_user());
     }
 
-    /// Fa, Fr, COM, q_user, iteration, nodes, solved, counts, ... as a dict.
-    fn feedback<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+    /// What the planner published last: forces, counters, flags (`Feedback`).
+    fn feedback(&self, py: Python<'_>) -> PyResult<Feedback> {
         self.raise_if_failed()?;
         let f = py.detach(|| self.session.feedback());
-        let d = PyDict::new(py);
-        d.set_item("iteration", f.iteration)?;
-        d.set_item("nodes", f.nodes)?;
-        d.set_item("solved", f.solved)?;
-        d.set_item("solved_at_iteration", f.solved_at.map(|s| s.0))?;
-        d.set_item("solved_at_s", f.solved_at.map(|s| s.1))?;
-        d.set_item("fa", f.fa.into_pyarray(py))?;
-        d.set_item("fr", f.fr.into_pyarray(py))?;
-        d.set_item("com", f.com.map(|c| c.into_pyarray(py)))?;
-        d.set_item("q_user", f.q_user.map(|q| q.into_pyarray(py)))?;
-        d.set_item("extensions", counts_dict(py, f.counts)?)?;
-        d.set_item("checks", f.checks)?;
-        d.set_item("elapsed_s", f.elapsed_s)?;
-        d.set_item("paused", f.paused)?;
-        d.set_item("finished", f.finished)?;
-        d.set_item("user_latency_iterations", f.user_latency_iterations)?;
-        let adapted = PyDict::new(py);
-        adapted.set_item("sigma", f.sigma)?;
-        adapted.set_item("uniform_period_max", f.uniform_period_max)?;
-        adapted.set_item("alpha", f.alpha)?;
-        adapted.set_item("precision", f.user_precision)?;
-        adapted.set_item("user_speed", f.user_speed)?;
-        adapted.set_item("user_wobble", f.user_wobble)?;
-        adapted.set_item("user_penetration", f.user_penetration)?;
-        adapted.set_item("user_lead", f.user_lead)?;
-        d.set_item("adapted", adapted)?;
-        Ok(d)
+        Feedback::new(py, f)
     }
 
-    /// Nodes `since..`: start, states, parents, classes, collision_labels, distance_labels.
+    /// Nodes `since..` (`NodeBatch`).
     #[pyo3(signature = (since=0))]
-    fn nodes<'py>(&self, py: Python<'py>, since: usize) -> PyResult<Bound<'py, PyDict>> {
+    fn nodes(&self, py: Python<'_>, since: usize) -> PyResult<NodeBatch> {
         let b = py.detach(|| self.session.nodes_since(since));
-        nodes_dict(py, b, self.session.problem().state_len())
+        NodeBatch::new(py, b, self.session.problem().state_len())
     }
 
     /// The current labels of every published node, without the states:
@@ -153,27 +134,25 @@ impl NativeSession {
         py.detach(|| self.session.wait(t))
     }
 
-    /// None while running; the result dict when finished; raises
+    /// None while running; the `Result` when finished; raises
     /// PlannerError if the planner thread failed.
-    fn result<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyDict>>> {
+    fn result(&self, py: Python<'_>) -> PyResult<Option<PlanResult>> {
         match self.session.result() {
             None => Ok(None),
             Some(Err(e)) => Err(e).py_err(),
             Some(Ok(r)) => {
-                let d = result_dict(py, &self.session.problem().clone(), r.result, "irrt", Some(r.counts))?;
-                Ok(Some(d))
+                let problem = self.problem.bind(py).get();
+                Ok(Some(plan_result(py, problem, r.result, ("irrt", self.seed), Some(r.counts))?))
             }
         }
     }
 }
 
-impl From<Session> for NativeSession {
-    fn from(session: Session) -> Self {
-        NativeSession { session }
-    }
-}
-
 impl NativeSession {
+    pub(crate) fn resumed(session: Session, problem: Py<NativeProblem>, seed: u64) -> Self {
+        NativeSession { session, problem, seed }
+    }
+
     fn raise_if_failed(&self) -> PyResult<()> {
         match self.session.result() {
             Some(Err(e)) => Err(e).py_err(),

@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from irrt import _core
 from irrt.cli.args import number
 
 
@@ -60,15 +61,11 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         default=None,
         help="iteration budget per run",
     )
-    p.add_argument(
-        "--alpha", type=number(float, unit=True), default=0.5, help="user share of Fr (default 0.5)"
-    )
-    p.add_argument(
-        "--p",
-        type=number(int, positive=True),
-        default=10,
-        help="nodes in Fa's centre of mass (default 10)",
-    )
+    defaults = _core.IrrtConfig()
+    p.add_argument("--alpha", type=number(float, unit=True), default=defaults.alpha,
+                   help=f"user share of Fr (default {defaults.alpha:g})")  # fmt: skip
+    p.add_argument("--p", type=number(int, positive=True), default=defaults.p,
+                   help=f"nodes in Fa's centre of mass (default {defaults.p})")  # fmt: skip
     p.add_argument(
         "--seed",
         type=number(int),

@@ -6,6 +6,7 @@ import argparse
 import json
 import sys
 
+from irrt import _core
 from irrt.cli.args import number
 
 
@@ -39,9 +40,8 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         default=None,
         help="longest motion added at once",
     )
-    p.add_argument(
-        "--goal-bias", type=number(float, unit=True), default=None, help="RRT only (default 0.05)"
-    )
+    p.add_argument("--goal-bias", type=number(float, unit=True), default=None,
+                   help=f"RRT only (default {_core.RrtConfig().goal_bias:g})")  # fmt: skip
     p.add_argument("--simplify", action="store_true", help="shortcut the path (re-validated)")
     p.add_argument("--path-out", metavar="FILE", help="write the path in OMPL's .path layout")
     p.add_argument("--tree-out", metavar="FILE", help="irrt only: write the final tree as a numpy .npz (states, parents, "
@@ -58,11 +58,12 @@ def add_irrt_arguments(p: argparse.ArgumentParser, *, adaptive: bool = False) ->
     """I-RRT's options (also used by other commands that run I-RRT); ``adaptive``: the --adaptive default."""
     from irrt.interactive import CLOCKS, SAMPLERS
 
+    defaults = _core.IrrtConfig()  # the core's defaults, shown in --help
     g = p.add_argument_group("I-RRT (--planner irrt)")
     g.add_argument(
         "--sampler",
         choices=SAMPLERS,
-        default="irrt",
+        default=defaults.sampler,
         help="path: around the simulated user's predefined path; path-live: around the path walked so far",
     )
     g.add_argument(
@@ -79,14 +80,14 @@ def add_irrt_arguments(p: argparse.ArgumentParser, *, adaptive: bool = False) ->
     g.add_argument(
         "--k",
         type=number(int, positive=True),
-        default=1,
-        help="q_near: least distance x (1 + collision-cost x collision label) among the k nearest (default 1: nearest)",
+        default=defaults.k,
+        help=f"q_near: least distance x (1 + collision-cost x collision label) among the k nearest (default {defaults.k}: nearest)",
     )
     g.add_argument(
         "--collision-cost",
         type=number(float),
-        default=1.0,
-        help="weight of the collision label in that cost (default 1)",
+        default=defaults.collision_cost,
+        help=f"weight of the collision label in that cost (default {defaults.collision_cost:g})",
     )
     g.add_argument(
         "--adaptive",
@@ -94,15 +95,10 @@ def add_irrt_arguments(p: argparse.ArgumentParser, *, adaptive: bool = False) ->
         default=adaptive,
         help=f"set sigma, the uniform share and alpha from the measured user (default: {'on' if adaptive else 'off'})",
     )
-    g.add_argument(
-        "--alpha", type=number(float, unit=True), default=0.5, help="user share of Fr (default 0.5)"
-    )
-    g.add_argument(
-        "--p",
-        type=number(int, positive=True),
-        default=10,
-        help="nodes in Fa's centre of mass (default 10)",
-    )
+    g.add_argument("--alpha", type=number(float, unit=True), default=defaults.alpha,
+                   help=f"user share of Fr (default {defaults.alpha:g})")  # fmt: skip
+    g.add_argument("--p", type=number(int, positive=True), default=defaults.p,
+                   help=f"nodes in Fa's centre of mass (default {defaults.p})")  # fmt: skip
     g.add_argument(
         "--user-path", metavar="FILE|NAME", help="a .path file or a scene's named user path"
     )
@@ -287,9 +283,10 @@ def _check_tree_out(args: argparse.Namespace) -> None:
 def _write_tree(path: str, tree, problem) -> None:
     """The tree file, written atomically; a failed write is one line naming ``--tree-out``."""
     from irrt.errors import InputError
+    from irrt.tree import Tree
 
     try:
-        tree.save_npz(path, space=problem.space, problem=problem.name)
+        Tree.from_batch(tree).save_npz(path, space=problem.space, problem=problem.name)
     except OSError as e:
         raise InputError(
             f"cannot write the tree: {e.strerror or e}", file=path, field="--tree-out"

@@ -59,8 +59,6 @@ def plan_session(
 ):
     """``irrt plan`` through a session (to resume or save one); Ctrl-C stops it and still saves. Returns a Result
     (with ``tree``: holding the session's final tree)."""
-    import dataclasses
-
     from irrt import interrupt
     from irrt.interactive import Session
 
@@ -79,7 +77,7 @@ def plan_session(
             k: v for k, v in (("range", args.range), ("goal_bias", args.goal_bias)) if v is not None
         }
         session = Session(
-            problem, dataclasses.replace(planner, **overrides), user=user, seed=args.seed, **limits
+            problem, planner.replace(**overrides), user=user, seed=args.seed, **limits
         )
     session.start()
     while not session.wait(0.1):
@@ -87,9 +85,7 @@ def plan_session(
             session.stop()
     result = session.result()
     if tree:
-        from irrt.tree import Tree
-
-        result = dataclasses.replace(result, tree=Tree.from_raw(session.nodes(0)))
+        result = result.replace(tree=session.nodes(0))
     if args.save_session is not None:
         info = session.save(args.save_session)
         print(f"irrt: saved session {args.save_session} ({info['nodes']} nodes at iteration {info['iterations']}, "
@@ -98,5 +94,5 @@ def plan_session(
         from irrt.planning import simplify
 
         path = simplify(problem, result.path, seed=session.seed)
-        result = dataclasses.replace(result, path=path, path_length=problem.path_length(path))
+        result = result.replace(path=path, path_length=problem.path_length(path))
     return result

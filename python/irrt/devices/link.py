@@ -145,7 +145,7 @@ class UserLink:
             if recorder is not None and self.failure is None:
                 recorder.append(t, iteration, q, fu_used)
                 if fb is not None and self.record_adapted:
-                    recorder.adapted(t, iteration, fb["adapted"])
+                    recorder.adapted(t, iteration, fb.adapted.to_dict())
             self.latest = LinkSample(
                 t=t,
                 iteration=iteration,

@@ -1,14 +1,14 @@
-"""The C-space arithmetic the interaction loop needs, in Python.
+"""The C-space arithmetic the interaction loop needs, from the native core.
 
 Devices work in poses (position + rotation); the planner in states and in
 *metric tangent vectors* (``crates/irrt-core/src/interactive/metric.rs``):
 translation, then the rotation scaled by the robot's radius ``r`` so a
 vector's length is how far it moves the robot's points — SE(2)
 ``(dx, dy, r·dθ)``, SE(3) ``(dx, dy, dz, r·ω)`` with ω the rotation vector in
-the body frame of the first state. ``Fu`` goes to the
-planner and ``Fa`` comes back in these coordinates, so the devices need the
-same ``log``/``retract`` as the native core; they are a few lines here, so
-the loop does not cross into native code for every device sample.
+the body frame of the first state. ``Fu`` goes to the planner and ``Fa``
+comes back in these coordinates, so ``log`` and ``retract`` here are the
+core's own (``NativeProblem.metric_log`` / ``metric_retract``): one
+implementation, bit for bit the planner's.
 """
 
 from __future__ import annotations
@@ -17,41 +17,18 @@ import math
 from collections import deque
 
 import numpy as np
+from scipy.spatial.transform import Rotation
 
+from irrt import _core
 from irrt.problem import Problem
 
 #: ``Fu`` from positions: the displacement over this horizon at the user's
 #: velocity (seconds) — the native core's ``FU_HORIZON_SECONDS``.
-FU_HORIZON_SECONDS = 0.5
+FU_HORIZON_SECONDS = _core.FU_HORIZON_SECONDS
 
 
-def quat_mul(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Hamilton product of (x, y, z, w) quaternions."""
-    ax, ay, az, aw = a
-    bx, by, bz, bw = b
-    return np.array(
-        [
-            aw * bx + ax * bw + ay * bz - az * by,
-            aw * by - ax * bz + ay * bw + az * bx,
-            aw * bz + ax * by - ay * bx + az * bw,
-            aw * bw - ax * bx - ay * by - az * bz,
-        ]
-    )
-
-
-def quat_exp(w: np.ndarray) -> np.ndarray:
-    """(x, y, z, w) quaternion of the rotation vector ``w``."""
-    theta = float(np.linalg.norm(w))
-    k = math.sin(0.5 * theta) / theta if theta > 1e-8 else 0.5 - theta * theta / 48.0
-    return np.array([k * w[0], k * w[1], k * w[2], math.cos(0.5 * theta)])
-
-
-def quat_log(q: np.ndarray) -> np.ndarray:
-    """Rotation vector of the (x, y, z, w) quaternion ``q``, on the shorter side."""
-    v, w = (-q[:3], -q[3]) if q[3] < 0 else (q[:3], q[3])
-    s = float(np.linalg.norm(v))
-    k = 2.0 * math.atan2(s, w) / s if s > 1e-8 else 2.0 / w
-    return k * v
+def _f64(x: np.ndarray) -> np.ndarray:
+    return np.ascontiguousarray(x, dtype=np.float64).reshape(-1)
 
 
 def wrap_angle(a: float) -> float:
@@ -62,62 +39,34 @@ def wrap_angle(a: float) -> float:
 class Metric:
     """``log``/``retract`` in metric tangent coordinates and pose conversions for one problem.
 
-    The rotation scale is the robot's radius (:attr:`Problem.robot_radius`),
-    as the native core's metric: a rotation counts as the displacement of the
-    robot's points. Without a robot it is read off the native distance
-    (``w`` for SE(2), ``w/2`` for SE(3)), so there is no second source of truth.
+    The rotation scale is the core's (``NativeProblem.metric_scale``): the
+    robot's radius (:attr:`Problem.robot_radius`), so a rotation counts as
+    the displacement of the robot's points; without a robot, the distance's
+    weight (``w`` for SE(2), ``w/2`` for SE(3)).
     """
 
     def __init__(self, problem: Problem) -> None:
+        self.native = problem.native
         self.space = problem.space
         self.state_len = problem.state_len
         self.dimension = 3 if self.space == "se2" else 6
-        radius = problem.robot_radius
-        if radius is not None and radius > 0:
-            rot = float(radius)
-        elif self.space == "se2":
-            rot = problem.native.distance(np.zeros(3), np.array([0.0, 0.0, 1.0]))
-        else:
-            a = np.array([0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0])
-            b = np.array(
-                [0.0, 0.0, 0.0, 0.0, 0.0, math.sin(0.25), math.cos(0.25)]
-            )  # 0.5 rad about z
-            rot = problem.native.distance(a, b) / 0.5
-        self.rotation_scale = (
-            rot if rot > 0 else 1.0
-        )  # as metric.rs: keep a zero weight at unit scale
+        self.rotation_scale = float(self.native.metric_scale[-1])
 
     # -------------------------------------------------------------- tangent
     def log(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
         """The metric tangent vector at ``a`` that ``retract`` takes to ``b``."""
-        if self.space == "se2":
-            return np.array(
-                [b[0] - a[0], b[1] - a[1], self.rotation_scale * wrap_angle(b[2] - a[2])]
-            )
-        qa_conj = np.array([-a[3], -a[4], -a[5], a[6]])
-        rel = quat_mul(qa_conj, np.asarray(b[3:7], dtype=np.float64))
-        return np.concatenate([np.asarray(b[:3]) - a[:3], self.rotation_scale * quat_log(rel)])
+        return self.native.metric_log(_f64(a), _f64(b))
 
     def retract(self, a: np.ndarray, v: np.ndarray) -> np.ndarray:
         """``a`` moved by the metric tangent vector ``v`` (rotation in ``a``'s body frame)."""
-        if self.space == "se2":
-            return np.array(
-                [a[0] + v[0], a[1] + v[1], wrap_angle(a[2] + v[2] / self.rotation_scale)]
-            )
-        q = quat_mul(
-            np.asarray(a[3:7], dtype=np.float64), quat_exp(np.asarray(v[3:6]) / self.rotation_scale)
-        )
-        return np.concatenate([np.asarray(a[:3]) + v[:3], q / np.linalg.norm(q)])
+        return self.native.metric_retract(_f64(a), _f64(v))
 
     def rotate_world(self, a: np.ndarray, omega_world: np.ndarray) -> np.ndarray:
         """``a`` rotated by the world-frame rotation vector ``omega_world`` (radians) about its own origin."""
         if self.space == "se2":
             return np.array([a[0], a[1], wrap_angle(a[2] + float(omega_world[2]))])
-        q = quat_mul(
-            quat_exp(np.asarray(omega_world, dtype=np.float64)),
-            np.asarray(a[3:7], dtype=np.float64),
-        )
-        return np.concatenate([np.asarray(a[:3], dtype=np.float64), q / np.linalg.norm(q)])
+        turned = Rotation.from_rotvec(_f64(omega_world)) * Rotation.from_quat(_f64(a[3:7]))
+        return np.concatenate([np.asarray(a[:3], dtype=np.float64), turned.as_quat()])
 
     # ---------------------------------------------------------------- poses
     def pose(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

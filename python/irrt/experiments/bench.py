@@ -168,15 +168,9 @@ def build(problem: Any, task: BenchTask) -> tuple[Any, Any, dict[str, Any]]:
     )  # Ctrl-C stops an in-process run at once (its row is then dropped)
     if task.planner.kind != "irrt":
         return task.planner.kind, None, kwargs
+    given = ("sampler", "sigma", "alpha", "p", "sigma_rotation", "k", "collision_cost")
     config = IRRT(
-        sampler=o.get("sampler", "irrt"),
-        sigma=o.get("sigma"),
-        alpha=o.get("alpha", 0.5),
-        p=o.get("p", 10),
-        sigma_rotation=o.get("sigma_rotation"),
-        k=o.get("k", 1),
-        collision_cost=o.get("collision_cost", 1.0),
-        adaptive=bool(o.get("adaptive", 0)),
+        **{k: o[k] for k in given if k in o}, adaptive=bool(o.get("adaptive", IRRT().adaptive))
     )
     user = None
     if task.user_path is not None:

@@ -20,7 +20,7 @@ import errno
 import socket
 import threading
 import time
-from dataclasses import asdict, dataclass, field, replace
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 import viser
@@ -105,7 +105,7 @@ class InteractiveApp:
             self.config = c = replace(c, planner=self._resumed.planner, seed=self._resumed.seed)
         self.metric = Metric(p)
         self.planner = c.planner
-        sigma, _, _ = c.planner.native(c.seed).resolved(p.native)
+        sigma, _, _ = c.planner.resolved(p.native)
         check_host(c.host, c.allow_remote, "--host")
         check_port(c.host, c.port)
         self.out = OutputFolder(c.record_dir) if c.record_dir is not None else None
@@ -168,7 +168,7 @@ class InteractiveApp:
     # ------------------------------------------------------------ planner runs
     def _start_run(self, planner: IRRT) -> None:
         c = self.config
-        sigma = planner.native(c.seed).resolved(self.problem.native)[0]
+        sigma = planner.resolved(self.problem.native)[0]
         resumed, self._resumed = self._resumed, None
         session = (
             resumed
@@ -187,7 +187,7 @@ class InteractiveApp:
                 source=self.problem.source,
                 space=self.problem.space,
                 seed=c.seed,
-                planner=asdict(planner),
+                planner=planner.to_dict(),
                 device=c.device,
                 rate_hz=self.device.rate_hz,
                 fu_source="device" if self.device.gives_force else "velocity",
@@ -240,9 +240,9 @@ class InteractiveApp:
         Parameters the native planner rejects leave the current run going
         and say why in the panel.
         """
-        planner = self.panel.planner()
         try:
-            planner.native(self.config.seed).resolved(self.problem.native)
+            planner = self.panel.planner()
+            planner.resolved(self.problem.native)
         except IrrtError as e:
             self.panel.pending.content = f"**not applied:** {e}"
             return

@@ -118,7 +118,7 @@ def main() -> None:
         raise SystemExit(f"cannot measure with a browser: {why}")
     problem = irrt.Problem.load(args.problem)
     planner = irrt.IRRT(sampler=args.sampler)
-    sigma = planner.native(args.seed).resolved(problem.native)[0]
+    sigma = planner.resolved(problem.native)[0]
     low, high = int(0.8 * args.nodes), args.nodes
     say = lambda *a: print(f"[{time.strftime('%H:%M:%S')}]", *a, flush=True)  # noqa: E731
     say(f"headless: growing to {high:,} nodes")

@@ -10,12 +10,12 @@ few times a second, shows the values the running planner uses.
 from __future__ import annotations
 
 import math
-from dataclasses import replace
 from typing import Any, Protocol
 
 import viser
 
-from irrt.interactive import SAMPLERS, IRRT
+from irrt.errors import IrrtError
+from irrt.interactive import IRRT, SAMPLERS
 from irrt.viewer.tree import MODES
 
 APPLIES = "_Changes apply on **Reset tree**._"
@@ -186,7 +186,12 @@ class Panel:
             cmd.on_trigger(lambda e, axis=axis, sign=sign: a.nudge(axis, sign))
 
     def _mark_pending(self) -> None:
-        changes = _changes(self._planner, self._sigma, self.planner())
+        try:
+            shown = self.planner()
+        except IrrtError as e:  # a value the core refuses (the config is checked when built)
+            self.pending.content = f"**not applied:** {e}"
+            return
+        changes = _changes(self._planner, self._sigma, shown)
         self.pending.content = (
             f"**pending:** {', '.join(changes)} — press **Reset tree** to apply"
             if changes
@@ -195,8 +200,7 @@ class Panel:
 
     def planner(self) -> IRRT:
         """The I-RRT parameters the panel shows (what the next run uses)."""
-        return replace(
-            self._planner,
+        return self._planner.replace(
             sampler=str(self.sampler.value),
             alpha=float(self.alpha.value),
             sigma=float(self.sigma.value),

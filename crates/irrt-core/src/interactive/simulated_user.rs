@@ -36,6 +36,15 @@ pub enum UserClock {
 }
 
 impl UserClock {
+    pub const NAMES: [&'static str; 2] = ["iterations", "seconds"];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            UserClock::Iterations => "iterations",
+            UserClock::Seconds => "seconds",
+        }
+    }
+
     pub fn from_name(name: &str) -> Result<Self> {
         match name {
             "iterations" => Ok(UserClock::Iterations),
