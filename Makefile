@@ -13,7 +13,7 @@ STAMP := $(VENV)/.deps-stamp
 EXT_STAMP := $(VENV)/.ext-stamp
 RUST_SOURCES := $(shell find crates -name '*.rs' -o -name Cargo.toml) Cargo.toml Cargo.lock
 
-.PHONY: setup demo test test-rust test-python bench peer fuzz clean
+.PHONY: setup demo test test-rust test-python bench peer fuzz clean stubs stubs-check
 
 setup: $(EXT_STAMP)
 
@@ -44,6 +44,16 @@ test-rust:
 
 test-python: setup
 	$(PY) -m pytest
+
+# python/irrt/_core.pyi is generated from crates/irrt-py (pyo3-stub-gen): `make stubs` writes it,
+# `make stubs-check` fails when the committed one is not the generated one.
+STUB_GEN := PYO3_PYTHON=$(abspath $(PY)) LD_LIBRARY_PATH=$$($(PY) -c 'import sysconfig; print(sysconfig.get_config_var("LIBDIR"))') \
+	cargo run --release -q -p irrt-py --features stub-gen --bin stub_gen --
+stubs: setup
+	$(STUB_GEN)
+
+stubs-check: setup
+	$(STUB_GEN) --check
 
 bench: setup
 	$(PY) benchmarks/collision_throughput.py

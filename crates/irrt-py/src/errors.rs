@@ -45,6 +45,7 @@ static CLASSES: PyOnceLock<Classes> = PyOnceLock::new();
 /// `text` with control characters escaped (`\n`, `\x00`, `\x1b`), as
 /// Python's `repr` escapes them: an error stays one line, and a crafted
 /// file name cannot send terminal escapes.
+#[cfg_attr(feature = "stub-gen", pyo3_stub_gen::derive::gen_stub_pyfunction)]
 #[pyfunction]
 pub fn printable(text: &Bound<'_, PyString>) -> PyResult<String> {
     let s = text.to_str()?;
@@ -91,7 +92,7 @@ fn init_input(
 }
 
 #[pyfunction]
-#[pyo3(signature = (slf, message, *, file=None, field=None))]
+#[pyo3(signature = (slf, /, message, *, file=None, field=None), text_signature = "(self, /, message, *, file=None, field=None)")]
 fn input_error_init(
     slf: &Bound<'_, PyAny>,
     message: &Bound<'_, PyAny>,
@@ -102,7 +103,10 @@ fn input_error_init(
 }
 
 #[pyfunction]
-#[pyo3(signature = (slf, message, *, file=None, field=None, kind="corrupt"))]
+#[pyo3(
+    signature = (slf, /, message, *, file=None, field=None, kind="corrupt"),
+    text_signature = "(self, /, message, *, file=None, field=None, kind='corrupt')"
+)]
 fn session_file_error_init(
     slf: &Bound<'_, PyAny>,
     message: &Bound<'_, PyAny>,
@@ -114,20 +118,27 @@ fn session_file_error_init(
     slf.setattr("kind", kind)
 }
 
+/// An `__init__` and the attributes it sets, with their class-level defaults.
+type Init<'a, 'py> = Option<(Bound<'py, PyAny>, &'a [(&'a str, Option<&'a str>)])>;
+
 /// `type(name, bases, {...})` in `irrt.errors`, with `__init__` bound as a
-/// method (`functools.partialmethod`: a native function does not bind).
+/// method (`functools.partialmethod`: a native function does not bind) and
+/// the attributes it sets declared on the class (`attrs`, their defaults).
 fn class<'py>(
     py: Python<'py>,
     name: &str,
     bases: Bound<'py, PyTuple>,
     doc: &str,
-    init: Option<Bound<'py, PyAny>>,
+    init: Init<'_, 'py>,
 ) -> PyResult<Py<PyType>> {
     let ns = PyDict::new(py);
     ns.set_item("__module__", "irrt.errors")?;
     ns.set_item("__doc__", doc)?;
-    if let Some(f) = init {
+    if let Some((f, attrs)) = init {
         ns.set_item("__init__", py.import("functools")?.getattr("partialmethod")?.call1((f,))?)?;
+        for (attr, default) in attrs {
+            ns.set_item(attr, default)?;
+        }
     }
     let t = py.get_type::<PyType>().call1((name, bases, ns))?;
     Ok(t.cast_into::<PyType>()?.unbind())
@@ -142,16 +153,20 @@ fn classes(py: Python<'_>) -> PyResult<&Classes> {
             "InputError",
             PyTuple::new(py, [base.clone(), py.get_type::<PyValueError>()])?,
             INPUT_DOC,
-            Some(input_init),
+            Some((input_init, &[("file", None), ("field", None), ("message", Some(""))])),
         )?;
-        let sub = |name: &str, doc: &str, init: Option<Bound<'_, PyAny>>| {
+        let sub = |name: &str, doc: &str, init: Init<'_, '_>| {
             class(py, name, PyTuple::new(py, [input.bind(py).clone()])?, doc, init)
         };
         let session_init = wrap_pyfunction!(session_file_error_init, py)?.into_any();
         Ok(Classes {
             mesh: sub("MeshError", "A mesh file that cannot be read or used.", None)?,
             invalid_state: sub("InvalidStateError", "A start or goal state outside the bounds or in collision.", None)?,
-            session_file: sub("SessionFileError", SESSION_FILE_DOC, Some(session_init))?,
+            session_file: sub(
+                "SessionFileError",
+                SESSION_FILE_DOC,
+                Some((session_init, &[("kind", Some("corrupt"))])),
+            )?,
             planner: class(
                 py,
                 "PlannerError",

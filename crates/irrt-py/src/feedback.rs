@@ -31,6 +31,7 @@ const FEEDBACK_FIELDS: &[&str] = &[
 
 /// The planner's published state: forces (metric tangent vectors at
 /// `q_user`), the centre of mass of `Fa`, counters and flags.
+#[cfg_attr(feature = "stub-gen", pyo3_stub_gen::derive::gen_stub_pyclass)]
 #[pyclass(module = "irrt._core", frozen)]
 pub struct Feedback {
     #[pyo3(get)]
@@ -87,6 +88,7 @@ const ADAPTED_FIELDS: &[&str] = &[
 
 /// σ, the uniform-shot period bound and α in force, and the user's measured
 /// speed (per iteration), wobble, penetration share, lead and precision.
+#[cfg_attr(feature = "stub-gen", pyo3_stub_gen::derive::gen_stub_pyclass)]
 #[pyclass(module = "irrt._core", frozen)]
 pub struct Adapted {
     #[pyo3(get)]

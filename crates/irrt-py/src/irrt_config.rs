@@ -29,6 +29,7 @@ fn d() -> CoreConfig {
 /// from the measured user. `sampler="path"` samples around the simulated
 /// user's predefined path; `"path-live"` around the path walked so far.
 /// `range` (longest extension) defaults to 20 % of the extent, as RRT's.
+#[cfg_attr(feature = "stub-gen", pyo3_stub_gen::derive::gen_stub_pyclass)]
 #[pyclass(module = "irrt._core", frozen, eq)]
 #[derive(Clone, PartialEq)]
 pub struct IrrtConfig {

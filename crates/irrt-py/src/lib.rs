@@ -15,6 +15,8 @@ mod session;
 mod session_file;
 mod simplify;
 mod stop;
+#[cfg(feature = "stub-gen")]
+mod stubs;
 mod tree;
 mod user;
 
@@ -37,6 +39,13 @@ fn constants(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("MAX_COORDINATE", irrt_core::collision::MAX_COORDINATE)?;
     m.add("MIN_COORDINATE", irrt_core::collision::MIN_COORDINATE)?;
     Ok(())
+}
+
+/// What `irrt._core` declares, for the stub generator (`src/bin/stub_gen.rs`).
+#[cfg(feature = "stub-gen")]
+pub fn stub_info() -> pyo3_stub_gen::Result<pyo3_stub_gen::StubInfo> {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    pyo3_stub_gen::StubInfo::from_pyproject_toml(root.join("pyproject.toml"))
 }
 
 #[pymodule]

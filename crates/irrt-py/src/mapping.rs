@@ -62,6 +62,7 @@ pub(crate) fn repr(obj: &Bound<'_, PyAny>, name: &str, fields: &[&str]) -> PyRes
 /// the mapping methods are added to it here).
 macro_rules! pymethods_with_mapping {
     ($ty:ty, $fields:expr, { $($body:tt)* }) => {
+        #[cfg_attr(feature = "stub-gen", pyo3_stub_gen::derive::gen_stub_pymethods)]
         #[pymethods]
         impl $ty {
             $($body)*
@@ -111,6 +112,7 @@ pub(crate) use pymethods_with_mapping;
 /// repr, for the fields `$fields`.
 macro_rules! pymethods_with_value {
     ($ty:ty, $name:literal, $fields:expr, { $($body:tt)* }) => {
+        #[cfg_attr(feature = "stub-gen", pyo3_stub_gen::derive::gen_stub_pymethods)]
         #[pymethods]
         impl $ty {
             $($body)*

@@ -5,6 +5,7 @@ use pyo3::prelude::*;
 /// `valid`, else the first bad `index` and its `kind`: `"out_of_bounds"`
 /// or `"collision"` for state `index`, or `"motion"` for the motion from
 /// state `index` to `index + 1`.
+#[cfg_attr(feature = "stub-gen", pyo3_stub_gen::derive::gen_stub_pyclass)]
 #[pyclass(module = "irrt._core", frozen, eq)]
 #[derive(Clone, PartialEq)]
 pub struct PathCheck {
@@ -16,6 +17,7 @@ pub struct PathCheck {
     kind: Option<String>,
 }
 
+#[cfg_attr(feature = "stub-gen", pyo3_stub_gen::derive::gen_stub_pymethods)]
 #[pymethods]
 impl PathCheck {
     #[new]

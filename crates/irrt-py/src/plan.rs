@@ -27,6 +27,7 @@ use crate::user::user_model;
 /// the run (status "stopped") when set from another thread or a signal
 /// handler; `max_memory_mb`: a budget for the planner's own storage
 /// (status "memory_limit", see `irrt_core::planner::memory`).
+#[cfg_attr(feature = "stub-gen", pyo3_stub_gen::derive::gen_stub_pyfunction)]
 #[pyfunction]
 #[pyo3(signature = (problem, planner=None, *, seed=0, time_limit=None, max_iterations=None, max_nodes=None,
                     range=None, goal_bias=None, simplify=false, stop=None, max_memory_mb=None))]
@@ -88,6 +89,7 @@ pub(crate) fn memory_budget(p: &irrt_core::Problem, storage: Storage, mb: f64) -
 /// The node budget `max_memory_mb` gives `planner` ("rrt", "rrtconnect",
 /// "irrt" or "session") on `problem`, and the peak bytes per node it assumes
 /// (after the trees' fixed initial capacity, `planner::memory::fixed_bytes`).
+#[cfg_attr(feature = "stub-gen", pyo3_stub_gen::derive::gen_stub_pyfunction)]
 #[pyfunction]
 pub fn memory_node_budget(problem: &NativeProblem, planner: &str, max_memory_mb: f64) -> PyResult<(usize, usize)> {
     let storage = match planner {
@@ -136,6 +138,7 @@ pub(crate) fn termination(
 /// user stepped inside the loop; a `Result` as `plan`'s plus `extensions`,
 /// and with `tree` the final tree (a `NodeBatch`, copied before the GIL is
 /// taken back).
+#[cfg_attr(feature = "stub-gen", pyo3_stub_gen::derive::gen_stub_pyfunction)]
 #[pyfunction]
 #[pyo3(signature = (problem, config, *, seed=0, user=None, time_limit=None, max_iterations=None, max_nodes=None, simplify=false,
                     stop=None, max_memory_mb=None, tree=false))]

@@ -18,6 +18,7 @@ fn rrt() -> CoreRrt {
 
 /// RRT: `range` the longest motion added at once (None: 20 % of the space's
 /// maximum extent), `goal_bias` the probability of sampling the goal.
+#[cfg_attr(feature = "stub-gen", pyo3_stub_gen::derive::gen_stub_pyclass)]
 #[pyclass(module = "irrt._core", frozen, eq)]
 #[derive(Clone, PartialEq)]
 pub struct RrtConfig {
@@ -45,6 +46,7 @@ pymethods_with_value!(RrtConfig, "RrtConfig", RRT_FIELDS, {
 
 /// RRT-Connect: `range` the longest motion added at once (None: 20 % of the
 /// space's maximum extent).
+#[cfg_attr(feature = "stub-gen", pyo3_stub_gen::derive::gen_stub_pyclass)]
 #[pyclass(module = "irrt._core", frozen, eq)]
 #[derive(Clone, PartialEq)]
 pub struct RrtConnectConfig {

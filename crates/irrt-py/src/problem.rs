@@ -16,9 +16,35 @@ use pyo3::prelude::*;
 use crate::errors::IntoPyResult;
 use crate::path_check::PathCheck;
 
+/// One flag per state, as a numpy bool array (a type of its own only so the
+/// stub generator, which has no numpy bool, can name it).
+pub struct BoolArray<'py>(Bound<'py, PyArray1<bool>>);
+
+impl<'py> IntoPyObject<'py> for BoolArray<'py> {
+    type Target = PyArray1<bool>;
+    type Output = Bound<'py, PyArray1<bool>>;
+    type Error = std::convert::Infallible;
+    fn into_pyobject(self, _py: Python<'py>) -> Result<Self::Output, Self::Error> {
+        Ok(self.0)
+    }
+}
+
+#[cfg(feature = "stub-gen")]
+impl pyo3_stub_gen::PyStubType for BoolArray<'_> {
+    fn type_output() -> pyo3_stub_gen::TypeInfo {
+        pyo3_stub_gen::TypeInfo {
+            name: "numpy.typing.NDArray[numpy.bool_]".into(),
+            source_module: None,
+            import: ["numpy".into(), "numpy.typing".into()].into_iter().collect(),
+            type_refs: Default::default(),
+        }
+    }
+}
+
 /// Below this many states a batched query stays on one thread.
 const PARALLEL_MIN_STATES: usize = 2048;
 
+#[cfg_attr(feature = "stub-gen", pyo3_stub_gen::derive::gen_stub_pyclass)]
 #[pyclass(module = "irrt._core", frozen)]
 pub struct NativeProblem {
     pub(crate) problem: Problem,
@@ -109,6 +135,7 @@ fn map_states(flat: &[f64], n: usize, threads: Option<usize>, f: impl Fn(&[f64])
     out
 }
 
+#[cfg_attr(feature = "stub-gen", pyo3_stub_gen::derive::gen_stub_pymethods)]
 #[pymethods]
 impl NativeProblem {
     #[new]
@@ -240,12 +267,12 @@ impl NativeProblem {
         py: Python<'py>,
         states: PyReadonlyArray2<'py, f64>,
         threads: Option<usize>,
-    ) -> PyResult<Bound<'py, PyArray1<bool>>> {
+    ) -> PyResult<BoolArray<'py>> {
         let n = self.problem.state_len();
         let flat = flat_states(&states, n, "states").py_err()?;
         let si = &self.problem.si;
         let out = py.detach(|| map_states(&flat, n, threads, |s| si.is_valid(s)));
-        Ok(out.into_pyarray(py))
+        Ok(BoolArray(out.into_pyarray(py)))
     }
 
     /// Collision-free (bounds ignored, not counted), for each row.
@@ -255,12 +282,12 @@ impl NativeProblem {
         py: Python<'py>,
         states: PyReadonlyArray2<'py, f64>,
         threads: Option<usize>,
-    ) -> PyResult<Bound<'py, PyArray1<bool>>> {
+    ) -> PyResult<BoolArray<'py>> {
         let n = self.problem.state_len();
         let flat = flat_states(&states, n, "states").py_err()?;
         let si = &self.problem.si;
         let out = py.detach(|| map_states(&flat, n, threads, |s| si.is_collision_free(s)));
-        Ok(out.into_pyarray(py))
+        Ok(BoolArray(out.into_pyarray(py)))
     }
 
     /// Whether the motion a→b is valid at the validation resolution.

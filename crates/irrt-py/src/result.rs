@@ -47,6 +47,7 @@ pub(crate) fn counts_dict(py: Python<'_>, c: [u64; 3]) -> PyResult<Bound<'_, PyD
 /// `tree_bytes`: what the trees and their nearest-neighbour indexes held at
 /// the end (`plan` only, not a session); `tree`: I-RRT with `tree=True` only,
 /// the final tree (not in `to_json`).
+#[cfg_attr(feature = "stub-gen", pyo3_stub_gen::derive::gen_stub_pyclass)]
 #[pyclass(module = "irrt._core", name = "Result", frozen)]
 pub struct PlanResult {
     #[pyo3(get)]

@@ -19,6 +19,7 @@ use crate::result::{plan_result, PlanResult};
 use crate::tree::NodeBatch;
 use crate::user::user_model;
 
+#[cfg_attr(feature = "stub-gen", pyo3_stub_gen::derive::gen_stub_pyclass)]
 #[pyclass(module = "irrt._core", frozen)]
 pub struct NativeSession {
     session: Session,
@@ -27,6 +28,7 @@ pub struct NativeSession {
     seed: u64,
 }
 
+#[cfg_attr(feature = "stub-gen", pyo3_stub_gen::derive::gen_stub_pymethods)]
 #[pymethods]
 impl NativeSession {
     /// Builds the planner and starts its thread.

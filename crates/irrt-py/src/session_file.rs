@@ -15,11 +15,13 @@ use crate::problem::NativeProblem;
 use crate::session::NativeSession;
 use crate::user::{NativeUserPath, NativeUserTrace};
 
+#[cfg_attr(feature = "stub-gen", pyo3_stub_gen::derive::gen_stub_pyclass)]
 #[pyclass(module = "irrt._core", frozen)]
 pub struct NativeSavedSession {
     saved: SavedSession,
 }
 
+#[cfg_attr(feature = "stub-gen", pyo3_stub_gen::derive::gen_stub_pymethods)]
 #[pymethods]
 impl NativeSavedSession {
     /// Reads and decodes `path`; raises SessionFileError (naming the file)

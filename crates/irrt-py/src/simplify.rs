@@ -26,6 +26,7 @@ fn path_states(path: &Bound<'_, PyAny>, state_len: usize) -> Result<Vec<f64>, Ir
 /// re-validated as a whole; the input itself when nothing shorter is valid.
 /// A path that is not valid to begin with raises InputError naming its
 /// first defect.
+#[cfg_attr(feature = "stub-gen", pyo3_stub_gen::derive::gen_stub_pyfunction)]
 #[pyfunction]
 #[pyo3(signature = (problem, path, seed=0))]
 pub fn simplify<'py>(

@@ -8,12 +8,14 @@ use std::sync::Arc;
 
 use pyo3::prelude::*;
 
+#[cfg_attr(feature = "stub-gen", pyo3_stub_gen::derive::gen_stub_pyclass)]
 #[pyclass(module = "irrt._core", frozen)]
 #[derive(Default)]
 pub struct StopFlag {
     pub(crate) flag: Arc<AtomicBool>,
 }
 
+#[cfg_attr(feature = "stub-gen", pyo3_stub_gen::derive::gen_stub_pymethods)]
 #[pymethods]
 impl StopFlag {
     #[new]

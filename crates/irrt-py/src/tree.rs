@@ -33,6 +33,7 @@ const FIELDS: &[&str] = &["start", "states", "parents", "classes", "collision_la
 /// Nodes `start..start + len`: `states` ((rows, state_len) float64),
 /// `parents` (int64, -1 for the root), `classes` (uint8: 0 collision,
 /// 1 obstacle, 2 reached), `collision_labels`, `distance_labels` (float32).
+#[cfg_attr(feature = "stub-gen", pyo3_stub_gen::derive::gen_stub_pyclass)]
 #[pyclass(module = "irrt._core", frozen)]
 pub struct NodeBatch {
     #[pyo3(get)]

@@ -12,6 +12,7 @@ use crate::errors::IntoPyResult;
 use crate::problem::flat_states;
 
 /// A simulated user: a polyline followed at a speed per iteration or second.
+#[cfg_attr(feature = "stub-gen", pyo3_stub_gen::derive::gen_stub_pyclass)]
 #[pyclass(module = "irrt._core", frozen)]
 pub struct NativeUserPath {
     pub(crate) path: Vec<f64>,
@@ -23,6 +24,7 @@ pub struct NativeUserPath {
     width: usize,
 }
 
+#[cfg_attr(feature = "stub-gen", pyo3_stub_gen::derive::gen_stub_pymethods)]
 #[pymethods]
 impl NativeUserPath {
     #[new]
@@ -119,6 +121,7 @@ impl NativeUserPath {
 
 /// A recorded user trace to replay: time stamps (seconds or planner
 /// iterations, per `clock`), states, and optionally Fu per sample.
+#[cfg_attr(feature = "stub-gen", pyo3_stub_gen::derive::gen_stub_pyclass)]
 #[pyclass(module = "irrt._core", frozen)]
 pub struct NativeUserTrace {
     times: Vec<f64>,
@@ -128,6 +131,7 @@ pub struct NativeUserTrace {
     widths: (usize, usize),
 }
 
+#[cfg_attr(feature = "stub-gen", pyo3_stub_gen::derive::gen_stub_pymethods)]
 #[pymethods]
 impl NativeUserTrace {
     #[new]
