@@ -182,3 +182,28 @@ def test_sessions_planning_and_users_import_one_way():
     assert not _imports("irrt.session_file") & {"irrt.interactive", "irrt.planning"}
     assert not _imports("irrt.planning") & {"irrt.interactive", "irrt.session_file"}
     assert "irrt.session_file" in _imports("irrt.interactive")
+
+
+def test_quaternions_are_scalar_last_through_scipy():
+    from scipy.spatial.transform import Rotation
+
+    from irrt.devices.metric import Metric
+    from irrt.geometry import matrix_from_quaternion, quaternion_from_matrix
+
+    q = np.array([0.1, -0.2, 0.3, -0.9]) / np.linalg.norm([0.1, -0.2, 0.3, -0.9])
+    np.testing.assert_allclose(
+        matrix_from_quaternion(q), Rotation.from_quat(q).as_matrix(), atol=1e-15
+    )
+    back = quaternion_from_matrix(matrix_from_quaternion(q))
+    assert back[3] >= 0 and np.allclose(
+        back, -q
+    )  # the same rotation, scalar part made non-negative
+    se3 = Metric(irrt.Problem.load("silencer"))
+    state = np.concatenate([[1.0, 2.0, 3.0], q])
+    position, wxyz = se3.pose(state)  # viser's scalar-first order at the viewer's edge only
+    np.testing.assert_allclose(wxyz, np.roll(Rotation.from_quat(q).as_quat(), 1), atol=1e-15)
+    np.testing.assert_allclose(se3.state(position, wxyz), state, atol=1e-15)
+    se2 = Metric(irrt.Problem.load("slot"))
+    np.testing.assert_allclose(
+        se2.state(*se2.pose(np.array([1.0, 2.0, 2.5]))), [1.0, 2.0, 2.5], atol=1e-12
+    )

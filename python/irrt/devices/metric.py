@@ -31,6 +31,13 @@ def _f64(x: np.ndarray) -> np.ndarray:
     return np.ascontiguousarray(x, dtype=np.float64).reshape(-1)
 
 
+def _rotation(q: np.ndarray, *, scalar_first: bool = False) -> Rotation:
+    """scipy's rotation of a quaternion, normalised; a zero one (a device's "no rotation") is the identity."""
+    return (
+        Rotation.identity() if not np.any(q) else Rotation.from_quat(q, scalar_first=scalar_first)
+    )
+
+
 def wrap_angle(a: float) -> float:
     """``a`` in [-π, π)."""
     return (a + math.pi) % (2.0 * math.pi) - math.pi
@@ -72,22 +79,18 @@ class Metric:
     def pose(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(position xyz, rotation wxyz) of state ``q``, as viser wants them (SE(2) at z = 0)."""
         if self.space == "se2":
-            h = 0.5 * float(q[2])
-            return np.array([q[0], q[1], 0.0]), np.array([math.cos(h), 0.0, 0.0, math.sin(h)])
-        return np.array(q[:3], dtype=np.float64), np.array(
-            [q[6], q[3], q[4], q[5]], dtype=np.float64
-        )
+            turn = Rotation.from_rotvec([0.0, 0.0, float(q[2])])
+            return np.array([q[0], q[1], 0.0]), turn.as_quat(scalar_first=True)
+        return np.array(q[:3], dtype=np.float64), _rotation(_f64(q[3:7])).as_quat(scalar_first=True)
 
     def state(self, position: np.ndarray, wxyz: np.ndarray) -> np.ndarray:
         """The state of a pose; SE(2) keeps x, y and the yaw of the rotated x axis."""
-        w, x, y, z = (float(c) for c in wxyz)
+        r = _rotation(_f64(wxyz), scalar_first=True)
         if self.space == "se2":
-            yaw = math.atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
+            x_axis = r.as_matrix()[:, 0]
+            yaw = math.atan2(x_axis[1], x_axis[0])
             return np.array([float(position[0]), float(position[1]), wrap_angle(yaw)])
-        n = math.sqrt(w * w + x * x + y * y + z * z) or 1.0
-        return np.array(
-            [position[0], position[1], position[2], x / n, y / n, z / n, w / n], dtype=np.float64
-        )
+        return np.concatenate([_f64(position)[:3], r.as_quat()])
 
     def translation(self, v: np.ndarray) -> np.ndarray:
         """The translation part of a tangent vector as xyz (SE(2): z = 0)."""

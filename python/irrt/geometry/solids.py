@@ -11,6 +11,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from scipy.spatial.transform import Rotation
 
 from irrt.geometry.polygon import as_polygon, signed_area, triangulate
 from irrt.geometry.primitives import TriangleMesh
@@ -85,32 +86,10 @@ def rotation_about(axis: object, angle: float) -> np.ndarray:
 
 
 def quaternion_from_matrix(r: np.ndarray) -> np.ndarray:
-    """Unit quaternion (qx, qy, qz, qw), qw >= 0, of a rotation matrix (Shepperd's method)."""
-    m = np.asarray(r, dtype=np.float64)
-    tr = m[0, 0] + m[1, 1] + m[2, 2]
-    if tr > 0:
-        s = 2.0 * math.sqrt(tr + 1.0)
-        q = [(m[2, 1] - m[1, 2]) / s, (m[0, 2] - m[2, 0]) / s, (m[1, 0] - m[0, 1]) / s, 0.25 * s]
-    elif m[0, 0] > m[1, 1] and m[0, 0] > m[2, 2]:
-        s = 2.0 * math.sqrt(1.0 + m[0, 0] - m[1, 1] - m[2, 2])
-        q = [0.25 * s, (m[0, 1] + m[1, 0]) / s, (m[0, 2] + m[2, 0]) / s, (m[2, 1] - m[1, 2]) / s]
-    elif m[1, 1] > m[2, 2]:
-        s = 2.0 * math.sqrt(1.0 + m[1, 1] - m[0, 0] - m[2, 2])
-        q = [(m[0, 1] + m[1, 0]) / s, 0.25 * s, (m[1, 2] + m[2, 1]) / s, (m[0, 2] - m[2, 0]) / s]
-    else:
-        s = 2.0 * math.sqrt(1.0 + m[2, 2] - m[0, 0] - m[1, 1])
-        q = [(m[0, 2] + m[2, 0]) / s, (m[1, 2] + m[2, 1]) / s, 0.25 * s, (m[1, 0] - m[0, 1]) / s]
-    out = np.array(q) / np.linalg.norm(q)
-    return -out if out[3] < 0 else out
+    """Unit quaternion (qx, qy, qz, qw), qw >= 0, of a rotation matrix (scipy's ``Rotation``)."""
+    return Rotation.from_matrix(np.asarray(r, dtype=np.float64)).as_quat(canonical=True)
 
 
 def matrix_from_quaternion(q: object) -> np.ndarray:
-    """Rotation matrix of a (qx, qy, qz, qw) quaternion (normalised first)."""
-    x, y, z, w = np.asarray(q, dtype=np.float64) / np.linalg.norm(np.asarray(q, dtype=np.float64))
-    return np.array(
-        [
-            [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
-            [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
-            [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
-        ]
-    )
+    """Rotation matrix of a (qx, qy, qz, qw) quaternion (normalised first; scipy's ``Rotation``)."""
+    return Rotation.from_quat(np.asarray(q, dtype=np.float64)).as_matrix()

@@ -16,6 +16,7 @@ from contextlib import contextmanager
 from typing import Any
 
 import numpy as np
+from scipy.spatial.transform import Rotation
 
 CHROMIUM = os.environ.get("IRRT_CHROMIUM", "/usr/bin/chromium")
 ARGS = ["--no-sandbox", "--disable-gpu", "--disable-background-networking"]
@@ -77,14 +78,8 @@ def open_viewer(
 
 
 def rotation(wxyz: np.ndarray) -> np.ndarray:
-    w, x, y, z = (float(v) for v in wxyz)
-    return np.array(
-        [
-            [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
-            [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
-            [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
-        ]
-    )
+    """The rotation matrix of viser's (w, x, y, z) quaternion."""
+    return Rotation.from_quat(np.asarray(wxyz, dtype=np.float64), scalar_first=True).as_matrix()
 
 
 def screen_point(client: Any, point: np.ndarray, canvas: dict[str, float]) -> tuple[float, float]:
