@@ -63,7 +63,7 @@ class Session:
         self.planner = planner or IRRT()
         self.user = user
         self.seed = seed
-        self._limits = dict(
+        self._limits: dict[str, Any] = dict(
             time_limit=time_limit, max_iterations=max_iterations, max_nodes=max_nodes
         )
         if all(v is None for v in self._limits.values()):
