@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
+from scipy.spatial.transform import Rotation, Slerp
 
 from irrt.scene.parts import Part, box_part
 
@@ -68,27 +69,15 @@ def densify_se3(waypoints: np.ndarray, step: float, angle_step: float) -> np.nda
     w = np.asarray(waypoints, dtype=np.float64)
     out = [w[0]]
     for a, b in zip(w[:-1], w[1:]):
-        qa, qb = a[3:] / np.linalg.norm(a[3:]), b[3:] / np.linalg.norm(b[3:])
-        if np.dot(qa, qb) < 0:
-            qb = -qb
-        angle = 2.0 * np.arccos(min(1.0, abs(float(np.dot(qa, qb)))))
+        ends = Rotation.from_quat([a[3:], b[3:]])  # normalised; slerp takes the shorter arc
+        angle = (ends[0].inv() * ends[1]).magnitude()
         n = max(1, int(np.ceil(max(np.linalg.norm(b[:3] - a[:3]) / step, angle / angle_step))))
+        turn = Slerp([0.0, 1.0], ends)
         for i in range(1, n):
             t = i / n
-            out.append(np.concatenate([a[:3] + t * (b[:3] - a[:3]), slerp(qa, qb, t)]))
+            out.append(np.concatenate([a[:3] + t * (b[:3] - a[:3]), turn(t).as_quat()]))
         out.append(b)  # the waypoint itself, exactly
     return np.array(out)
-
-
-def slerp(qa: np.ndarray, qb: np.ndarray, t: float) -> np.ndarray:
-    """Shortest-arc interpolation of unit quaternions (callers flip ``qb`` to ``qa``'s hemisphere)."""
-    d = float(np.clip(np.dot(qa, qb), -1.0, 1.0))
-    if d > 0.9995:
-        q = qa + t * (qb - qa)
-        return q / np.linalg.norm(q)
-    omega = np.arccos(d)
-    q = (np.sin((1 - t) * omega) * qa + np.sin(t * omega) * qb) / np.sin(omega)
-    return q / np.linalg.norm(q)
 
 
 def assimp_centre(parts: list[Part], planar: bool) -> np.ndarray:
