@@ -22,7 +22,7 @@ PACKAGE = Path(__file__).resolve().parent.parent / "python" / "irrt"
 LAYERS = (
     ("data types", "irrt._core irrt.errors irrt.limits irrt.geometry irrt.io irrt.tree"),
     ("problem", "irrt.problem"),
-    ("planning", "irrt.planning irrt.interactive irrt.session_file irrt.trace irrt.interrupt"),
+    ("planning", "irrt.planning irrt.users irrt.interactive irrt.session_file irrt.trace irrt.interrupt"),
     ("scene", "irrt.scene"),
     ("built-in scenes", "irrt.scenes"),
     ("resolver and façade", "irrt.resolve irrt"),
@@ -31,9 +31,8 @@ LAYERS = (
     ("command line", "irrt.cli irrt.__main__"),
 )
 
-#: Known until the typed-results change lands (it breaks this cycle): delete the entry after merging
-#: it (the test fails once a listed cycle is gone).
-KNOWN_CYCLES = (frozenset({"irrt.interactive", "irrt.planning", "irrt.session_file"}),)
+#: Cycles tolerated for now (none): the test fails on any other, and on a listed one that is gone.
+KNOWN_CYCLES: tuple[frozenset[str], ...] = ()
 
 
 def modules(root: Path) -> dict[str, Path]:

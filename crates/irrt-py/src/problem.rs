@@ -2,6 +2,7 @@
 //! by the core, with batched queries that release the GIL.
 
 use irrt_core::collision::TriMesh;
+use irrt_core::interactive::metric::{metric_log, metric_retract, problem_metric_scale};
 use irrt_core::path::{path_length, validate_path, PathDefect};
 use irrt_core::rigid_body::{RigidBodySpace, DEFAULT_GOAL_THRESHOLD, DEFAULT_RESOLUTION};
 use irrt_core::rng::Rng;
@@ -11,11 +12,39 @@ use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2,
 use pyo3::prelude::*;
 
 use crate::errors::IntoPyResult;
+use crate::path_check::PathCheck;
 
+/// One flag per state, as a numpy bool array (a type of its own only so the
+/// stub generator, which has no numpy bool, can name it).
+pub struct BoolArray<'py>(Bound<'py, PyArray1<bool>>);
+
+impl<'py> IntoPyObject<'py> for BoolArray<'py> {
+    type Target = PyArray1<bool>;
+    type Output = Bound<'py, PyArray1<bool>>;
+    type Error = std::convert::Infallible;
+    fn into_pyobject(self, _py: Python<'py>) -> Result<Self::Output, Self::Error> {
+        Ok(self.0)
+    }
+}
+
+#[cfg(feature = "stub-gen")]
+impl pyo3_stub_gen::PyStubType for BoolArray<'_> {
+    fn type_output() -> pyo3_stub_gen::TypeInfo {
+        pyo3_stub_gen::TypeInfo {
+            name: "numpy.typing.NDArray[numpy.bool_]".into(),
+            source_module: None,
+            import: ["numpy".into(), "numpy.typing".into()].into_iter().collect(),
+            type_refs: Default::default(),
+        }
+    }
+}
+
+
+#[cfg_attr(feature = "stub-gen", pyo3_stub_gen::derive::gen_stub_pyclass)]
 #[pyclass(module = "irrt._core", frozen)]
 pub struct NativeProblem {
     pub(crate) problem: Problem,
-    space_name: &'static str,
+    pub(crate) space_name: &'static str,
     robot_triangles: usize,
     env_triangles: usize,
 }
@@ -78,6 +107,7 @@ fn one_state(s: &PyReadonlyArray1<'_, f64>, state_len: usize, field: &str) -> Re
     Ok(v)
 }
 
+#[cfg_attr(feature = "stub-gen", pyo3_stub_gen::derive::gen_stub_pymethods)]
 #[pymethods]
 impl NativeProblem {
     #[new]
@@ -199,12 +229,12 @@ impl NativeProblem {
         py: Python<'py>,
         states: PyReadonlyArray2<'py, f64>,
         threads: Option<usize>,
-    ) -> PyResult<Bound<'py, PyArray1<bool>>> {
+    ) -> PyResult<BoolArray<'py>> {
         let n = self.problem.state_len();
         let flat = flat_states(&states, n, "states").py_err()?;
         let si = &self.problem.si;
         let out = py.detach(|| si.are_valid(&flat, threads));
-        Ok(out.into_pyarray(py))
+        Ok(BoolArray(out.into_pyarray(py)))
     }
 
     /// Collision-free (bounds ignored, not counted), for each row.
@@ -214,12 +244,12 @@ impl NativeProblem {
         py: Python<'py>,
         states: PyReadonlyArray2<'py, f64>,
         threads: Option<usize>,
-    ) -> PyResult<Bound<'py, PyArray1<bool>>> {
+    ) -> PyResult<BoolArray<'py>> {
         let n = self.problem.state_len();
         let flat = flat_states(&states, n, "states").py_err()?;
         let si = &self.problem.si;
         let out = py.detach(|| si.are_collision_free(&flat, threads));
-        Ok(out.into_pyarray(py))
+        Ok(BoolArray(out.into_pyarray(py)))
     }
 
     /// Whether the motion a→b is valid at the validation resolution.
@@ -235,24 +265,13 @@ impl NativeProblem {
         Ok(py.detach(|| si.is_valid(&a) && irrt_core::motion::MotionValidator::new(si).check_motion(si, &a, &b)))
     }
 
-    /// `(None, None)` when every state and motion is valid, else
-    /// `(index, kind)` of the first defect: kind is "out_of_bounds",
-    /// "collision" (state `index`) or "motion" (from `index` to `index + 1`).
-    fn validate_path(
-        &self,
-        py: Python<'_>,
-        path: PyReadonlyArray2<'_, f64>,
-    ) -> PyResult<(Option<usize>, Option<&'static str>)> {
+    /// Valid when every state and motion is, else the first defect
+    /// (`PathCheck`: index and kind "out_of_bounds", "collision" or "motion").
+    fn validate_path(&self, py: Python<'_>, path: PyReadonlyArray2<'_, f64>) -> PyResult<PathCheck> {
         let n = self.problem.state_len();
         let flat = flat_states(&path, n, "path").py_err()?;
         let si = &self.problem.si;
-        Ok(match py.detach(|| validate_path(si, &flat)) {
-            Ok(()) => (None, None),
-            Err(d) => {
-                let (index, kind) = defect(&d);
-                (Some(index), Some(kind))
-            }
-        })
+        Ok(PathCheck::of(py.detach(|| validate_path(si, &flat)).err().as_ref().map(defect)))
     }
 
     fn path_length(&self, path: PyReadonlyArray2<'_, f64>) -> PyResult<f64> {
@@ -277,6 +296,45 @@ impl NativeProblem {
         let (a, b) = (one_state(&a, n, "a").py_err()?, one_state(&b, n, "b").py_err()?);
         let mut out = vec![0.0; n];
         self.problem.si.space.interpolate(&a, &b, t, &mut out);
+        Ok(out.into_pyarray(py))
+    }
+
+    /// The factors from the space's `log` coordinates to metric tangent ones
+    /// (`irrt_core::interactive::metric`): 1 for translation, the robot's
+    /// radius (without a robot, the distance's weight) for rotation.
+    #[getter]
+    fn metric_scale(&self) -> Vec<f64> {
+        problem_metric_scale(&self.problem.si)
+    }
+
+    /// The metric tangent vector at `a` that `metric_retract` takes to `b`
+    /// (translation, then rotation × radius; SE(3): in `a`'s body frame).
+    fn metric_log<'py>(
+        &self,
+        py: Python<'py>,
+        a: PyReadonlyArray1<'py, f64>,
+        b: PyReadonlyArray1<'py, f64>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let n = self.problem.state_len();
+        let (a, b) = (one_state(&a, n, "a").py_err()?, one_state(&b, n, "b").py_err()?);
+        let space = &self.problem.si.space;
+        let mut out = vec![0.0; space.dimension()];
+        metric_log(space, &problem_metric_scale(&self.problem.si), &a, &b, &mut out);
+        Ok(out.into_pyarray(py))
+    }
+
+    /// `a` moved by the metric tangent vector `v` (the exponential map).
+    fn metric_retract<'py>(
+        &self,
+        py: Python<'py>,
+        a: PyReadonlyArray1<'py, f64>,
+        v: PyReadonlyArray1<'py, f64>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let space = &self.problem.si.space;
+        let a = one_state(&a, self.problem.state_len(), "a").py_err()?;
+        let v = one_state(&v, space.dimension(), "v").py_err()?;
+        let (mut tmp, mut out) = (vec![0.0; space.dimension()], vec![0.0; a.len()]);
+        metric_retract(space, &problem_metric_scale(&self.problem.si), &a, &v, &mut tmp, &mut out);
         Ok(out.into_pyarray(py))
     }
 
