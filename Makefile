@@ -1,6 +1,7 @@
 # irrt — every target sets itself up on a fresh machine (Debian, Rust, Python 3.11).
 #   make demo    set up, then the interactive session on the labyrinth (prints the viewer's URL)
-#   make test    set up, then cargo test + pytest
+#   make test    set up, then the gates (make check), cargo test + pytest
+#   make check   set up, then rustfmt, clippy, ruff, mypy, the stub check and a smoke run of the examples
 #   make bench   set up, then the benchmarks against OMPL + FCL (when built)
 #   make peer    build the OMPL + FCL peer (Debian packages; scripts/build_peer.sh) to /tmp/ompl_fcl
 #   make fuzz    set up, then coverage-guided fuzzing of every parser (fuzz/README.md; not part of make test)
@@ -12,18 +13,30 @@ PIP := $(VENV)/bin/pip
 STAMP := $(VENV)/.deps-stamp
 EXT_STAMP := $(VENV)/.ext-stamp
 RUST_SOURCES := $(shell find crates -name '*.rs' -o -name Cargo.toml) Cargo.toml Cargo.lock
+# Every Python package of `make setup` (the test extra and maturin, all transitive) at one pinned
+# version, so CI installs the same tree on every run. After changing the dependencies in
+# pyproject.toml or requirements/build.in, refresh it with `make lock` and commit the result.
+LOCK := requirements/test.lock
+PY_DIRS := python tests benchmarks examples scripts fuzz
 
-.PHONY: setup demo test test-rust test-python bench peer fuzz clean
+.PHONY: setup lock demo check test test-rust test-python bench peer fuzz clean
 
 setup: $(EXT_STAMP)
 
-$(STAMP): pyproject.toml
+$(STAMP): pyproject.toml $(LOCK)
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
 	$(PIP) install -q --upgrade pip
-	$(PIP) install -q "maturin>=1.5,<2"
-	$(PY) scripts/deps.py test > $(VENV)/requirements.txt
-	$(PIP) install -q -r $(VENV)/requirements.txt
+	$(PIP) install -q -r $(LOCK)
 	touch $@
+
+# Re-resolves the newest versions the declared ranges allow, for Python 3.11 on x86-64 Linux (uv,
+# unpinned, is only the resolver here: the lock it writes is what gets installed).
+lock:
+	test -x $(PY) || $(PYTHON) -m venv $(VENV)
+	$(PIP) install -q uv
+	$(VENV)/bin/uv pip compile pyproject.toml requirements/build.in --extra test \
+		--python-version 3.11 --python-platform x86_64-unknown-linux-gnu \
+		--no-header --annotation-style line -o $(LOCK)
 
 $(EXT_STAMP): $(STAMP) $(RUST_SOURCES)
 	$(VENV)/bin/maturin develop --release -q
@@ -37,7 +50,18 @@ DEMO_PORT ?= 8080
 demo: setup
 	$(VENV)/bin/irrt interact labyrinth --device autopilot --autopilot-speed 4.7 --planner-rate 1000 --port $(DEMO_PORT)
 
-test: setup test-rust test-python
+test: setup check test-rust test-python
+
+# The gates: formatting, lints, types, the native module's stub against the built module, and every
+# example run end to end on a small budget (IRRT_EXAMPLE_BUDGET=smoke; tests/test_examples.py).
+check: setup
+	cargo fmt --all --check
+	cargo clippy --workspace --all-targets -q -- -D warnings
+	$(VENV)/bin/ruff check $(PY_DIRS)
+	$(VENV)/bin/ruff format --check $(PY_DIRS)
+	$(PY) -m mypy
+	$(PY) -m mypy.stubtest irrt._core --allowlist stubtest-allowlist.txt
+	$(PY) -m pytest tests/test_examples.py
 
 test-rust:
 	cargo test --release --workspace --exclude irrt-py -q

@@ -6,6 +6,7 @@ UserLink (which gives Fu from the velocity and records the trace) and prints
 what the planner sends back (run: python examples/02_session.py).
 """
 
+import os
 import time
 
 import numpy as np
@@ -15,16 +16,21 @@ from irrt.devices import UserLink
 from irrt.devices.metric import PathCursor
 from irrt.trace import TraceWriter, read_trace
 
+SMOKE = os.environ.get("IRRT_EXAMPLE_BUDGET") == "smoke"  # tests/test_examples.py: small budgets
+SECONDS = 10 if SMOKE else 60
+
 problem = irrt.Problem.load("labyrinth")
 cursor = PathCursor(problem, problem.user_paths["success"])
 link = UserLink(problem)
 recorder = TraceWriter(
     "example.trace", {"problem": problem.name, "space": problem.space, "seed": 0}
 )
-with irrt.Session(problem, irrt.IRRT(sampler="irrt"), seed=0, time_limit=60).start() as session:
+with irrt.Session(
+    problem, irrt.IRRT(sampler="irrt"), seed=0, time_limit=SECONDS
+).start() as session:
     link.attach(session, recorder)
     t0 = time.monotonic()
-    while not session.finished and time.monotonic() - t0 < 60:
+    while not session.finished and time.monotonic() - t0 < SECONDS:
         s = 2.0 * (time.monotonic() - t0)  # 2 C-space units per second along the path
         fa = link.submit(cursor.state_at(s))
         fb = session.feedback()

@@ -1,5 +1,7 @@
 """Regenerates the viewer screenshots in docs/ with headless Chromium (python examples/05_screenshots.py).
 
+`python examples/05_screenshots.py DIR` writes them to DIR instead.
+
 Needs Debian's chromium and the playwright package (the test extra).
 """
 
@@ -11,7 +13,7 @@ import irrt
 from irrt.viewer import AppConfig, InteractiveApp
 from irrt.viewer import browser as B
 
-DOCS = Path(__file__).resolve().parents[1] / "docs"
+DOCS = Path(sys.argv[1]) if len(sys.argv) > 1 else Path(__file__).resolve().parents[1] / "docs"
 
 
 def shot(name: str, config: AppConfig, ready, settle: float = 2.0) -> None:

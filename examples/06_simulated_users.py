@@ -12,9 +12,15 @@ and the same planner with no user — the baseline a user must beat — with
 every path checked (run: python examples/06_simulated_users.py).
 """
 
+import os
+
 import numpy as np
 
 import irrt
+
+SMOKE = os.environ.get("IRRT_EXAMPLE_BUDGET") == "smoke"  # tests/test_examples.py: small budgets
+SEEDS = range(1, 2) if SMOKE else range(1, 6)
+PACES = (1000,) if SMOKE else (5000, 2000, 1000)
 
 problem = irrt.Problem.load("labyrinth")
 path, size = problem.user_paths["success"], problem.robot_radius
@@ -26,20 +32,17 @@ def report(label: str, runs: list) -> None:
     solved = [r for r in runs if r.solved]
     its = np.median([r.iterations for r in solved]) if solved else float("nan")
     secs = np.median([r.time_s for r in solved]) if solved else float("nan")
-    print(f"{label:>18} {len(solved):>5}/5 {its:>10.0f} {secs:>9.3f}")
+    print(f"{label:>18} {len(solved):>5}/{len(runs)} {its:>10.0f} {secs:>9.3f}")
 
 
 print(f"{'user':>18} {'solved':>7} {'median it':>10} {'median s':>9}")
-report(
-    "no user", [irrt.plan(problem, planner, seed=s, max_iterations=200_000) for s in range(1, 6)]
-)
-for iterations in (5000, 2000, 1000):
+report("no user", [irrt.plan(problem, planner, seed=s, max_iterations=200_000) for s in SEEDS])
+for iterations in PACES:
     for leash in (None, 1.0 * size):
         user = irrt.SimulatedUser(
             path, speed=problem.path_length(path) / iterations, jitter=0.01 * size, leash=leash
         )
         runs = [
-            irrt.plan(problem, planner, user=user, seed=s, max_iterations=200_000)
-            for s in range(1, 6)
+            irrt.plan(problem, planner, user=user, seed=s, max_iterations=200_000) for s in SEEDS
         ]
         report(f"{iterations} it, {'no leash' if leash is None else 'leash'}", runs)

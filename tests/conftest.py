@@ -1,4 +1,5 @@
-"""Shared fixtures: the OMPL.app benchmark folder (tests skip cleanly without it).
+"""Shared fixtures: the OMPL.app benchmark folder (tests skip cleanly without it, or fail with
+IRRT_REQUIRE_SHARED=1, as CI sets, so a missing ../shared cannot pass as skips).
 
 Hypothesis runs derandomized by default, so the suite that gates a merge
 gives the same verdict on every run; `HYPOTHESIS_PROFILE=explore` draws new
@@ -24,10 +25,17 @@ OMPLAPP = Path(
 )
 
 
+REQUIRE_SHARED = os.environ.get("IRRT_REQUIRE_SHARED") == "1"
+
+
 def omplapp_cfg(rel: str) -> Path:
+    """The shared OMPL.app file `rel`; the one place that decides to skip or fail without it."""
     path = OMPLAPP / rel
     if not path.exists():
-        pytest.skip(f"OMPL.app benchmark problems not found at {OMPLAPP}")
+        why = f"OMPL.app benchmark file not found: {path}"
+        if REQUIRE_SHARED:
+            pytest.fail(f"{why} (IRRT_REQUIRE_SHARED=1)", pytrace=False)
+        pytest.skip(why)
     return path
 
 

@@ -15,7 +15,7 @@ from __future__ import annotations
 import math
 import os
 from dataclasses import asdict, dataclass
-from typing import Any
+from typing import Any, TypedDict
 
 import numpy as np
 
@@ -128,6 +128,14 @@ class UserTrace:
         return _core.NativeUserTrace(times, states, fu, clock=self.clock)
 
 
+class _Limits(TypedDict):
+    """A session's stopping rules, passed on to the native session as keywords."""
+
+    time_limit: float | None
+    max_iterations: int | None
+    max_nodes: int | None
+
+
 class Session:
     """The two loops at once: ``start()`` runs I-RRT in a native thread.
 
@@ -157,7 +165,7 @@ class Session:
         self.planner = planner or IRRT()
         self.user = user
         self.seed = seed
-        self._limits = dict(
+        self._limits = _Limits(
             time_limit=time_limit, max_iterations=max_iterations, max_nodes=max_nodes
         )
         if all(v is None for v in self._limits.values()):

@@ -141,7 +141,7 @@ def run(args: argparse.Namespace) -> int:
     interrupt.run(collect)
     wall = time.monotonic() - started
     if args.log is not None:
-        for n, path in log_paths(args.log, names).items():
+        for n, log_path in log_paths(args.log, names).items():
             problem = problems[n]
             setup = "\n".join(f"{k}: {v}" for k, v in problem.describe().items())
             setup += "\n\nProperties of benchmarked planners:\n" + "\n".join(
@@ -156,8 +156,8 @@ def run(args: argparse.Namespace) -> int:
                 total_time=spent[n] if len(names) > 1 else wall, setup=setup,
                 parameters={"max_iterations INTEGER": args.max_iterations or 0},
             )  # fmt: skip
-            omplog.write_log(path, exp)
-            print(f"wrote {path}")
+            omplog.write_log(log_path, exp)
+            print(f"wrote {log_path}")
     labels = {
         s: s.label + (f" + trace {Path(args.user_trace).name} ({clock})" if s in traced else "")
         for s in planners

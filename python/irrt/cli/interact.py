@@ -186,8 +186,8 @@ def run(args: argparse.Namespace) -> int:
             f"irrt interact: {problem.name} ({problem.space}) with the {args.device} device",
             flush=True,
         )
-        if args.resume is not None:
-            saved = app.session.saved
+        saved = app.session.saved if app.session is not None else None
+        if saved is not None:  # --resume: the session continues a saved one
             print(
                 f"continuing {args.resume} (saved at iteration {saved.iterations}, {saved.nodes} nodes)",
                 flush=True,

@@ -17,6 +17,7 @@ import math
 import threading
 import time
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -131,7 +132,8 @@ class UserLink:
             ):  # a jump too far for the velocity (finite poses can overflow it)
                 self._velocity.reset()
                 raise InputError("the velocity to this state is not finite", field="q_user")
-            iteration, fa, fb = 0, np.zeros(d), None
+            iteration, fa = 0, np.zeros(d)
+            fb: dict[str, Any] | None = None  # the planner's feedback, once there is one
             if session is not None and self.failure is None:
                 try:
                     session.set_user(q, fu_used)

@@ -118,7 +118,7 @@ def run_sweep(
         todo = store.missing(grid.runs_list())
         skipped = grid.size - len(todo)
         sessions = json.loads(store.meta().get("sessions", "[]"))
-        session = {
+        session: dict[str, Any] = {
             "started": time.strftime("%Y-%m-%dT%H:%M:%S"),
             "host": socket.gethostname(),
             "executor": executor.describe(),
@@ -147,17 +147,20 @@ def run_sweep(
         csv_path = store.export_csv()
         rows = store.rows()
     cells = aggregate(rows)
-    axes = {"samplers": grid.samplers, "sigmas": grid.sigmas, "speeds": grid.speeds}
     figure = plot_fig9(
         cells,
-        **axes,
+        samplers=grid.samplers,
+        sigmas=grid.sigmas,
+        speeds=grid.speeds,
         limit=grid.time_limit,
         out=out / FIGURE_NAME,
         title=f"I-RRT on '{grid.scene}': computing time vs user speed ({grid.runs} runs per point)",
     )
     plot_fig9(
         cells,
-        **axes,
+        samplers=grid.samplers,
+        sigmas=grid.sigmas,
+        speeds=grid.speeds,
         limit=grid.max_iterations,
         out=out / ITERATIONS_FIGURE_NAME,
         metric="iterations",

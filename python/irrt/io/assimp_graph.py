@@ -61,7 +61,9 @@ def optimize_graph(scene: AiScene, locked: set[str]) -> AiScene:
             out.append(nd)
         else:
             out.append(nd)
-            master, inv, joined, rest = None, None, [], []
+            master, inv = None, None
+            joined: list[AiNode] = []
+            rest: list[AiNode] = []
             for c in kids:
                 if not c.children and c.name not in locked and all(refs[m] <= 1 for m in c.meshes):
                     if master is not None:

@@ -40,8 +40,8 @@ def triangulate(mesh: AiMesh) -> None:
         else:
             poly = flat[starts[f] : starts[f] + n]
             last = -1
-            for tri in _ear_clip(mesh.positions[poly]):
-                tri = [int(poly[i]) for i in tri]
+            for ear in _ear_clip(mesh.positions[poly]):
+                tri = [int(poly[i]) for i in ear]
                 if tri[0] == last:  # assimp's n-gon encoding rotates such triangles
                     tri = [tri[2], tri[0], tri[1]]
                 last = tri[0]
@@ -68,7 +68,7 @@ def _quad_start(p: np.ndarray, q: np.ndarray) -> np.ndarray:
     return start
 
 
-def _ear_clip(p: np.ndarray) -> list[tuple[int, int, int]]:
+def _ear_clip(p: np.ndarray) -> list[tuple[int, ...]]:
     """assimp's ear cutting of one polygon (local indices), in its projection and precision."""
     num = len(p)
     ext = np.concatenate([p, p[:2]])
@@ -88,7 +88,7 @@ def _ear_clip(p: np.ndarray) -> list[tuple[int, int, int]]:
         ac, bc = bc, ac
     pts = [(p[t, ac], p[t, bc]) for t in range(num)]
     done = [False] * num
-    out: list[tuple[int, int, int]] = []
+    out: list[tuple[int, ...]] = []
     prev, nxt, remaining = num - 1, 0, num
     while remaining > 3:
         found, ear = 0, nxt

@@ -107,8 +107,8 @@ def read_cfg(path: str | os.PathLike[str]) -> CfgProblem:
         if planar:
             return np.array([num(f"{prefix}.x"), num(f"{prefix}.y"), num(f"{prefix}.theta")])
         xyz = [num(f"{prefix}.{a}") for a in _AXES]
-        axis = [num(f"{prefix}.axis.{a}") for a in _AXES]
-        return np.array(xyz + _axis_angle_quaternion(*axis, num(f"{prefix}.theta")))
+        ax, ay, az = (num(f"{prefix}.axis.{a}") for a in _AXES)
+        return np.array(xyz + _axis_angle_quaternion(ax, ay, az, num(f"{prefix}.theta")))
 
     start, goal = state("start"), state("goal")
     threshold = num("threshold") if "threshold" in problem else 1e-6
@@ -131,8 +131,8 @@ def read_cfg(path: str | os.PathLike[str]) -> CfgProblem:
         low, high = env.min(axis=0), env.max(axis=0)
     low = np.minimum(low, np.minimum(start[:dim], goal[:dim]))  # grown, never shrunk
     high = np.maximum(high, np.maximum(start[:dim], goal[:dim]))
-    for a in (start, goal, low, high):
-        a.setflags(write=False)
+    for array in (start, goal, low, high):
+        array.setflags(write=False)
     return CfgProblem(
         path=name,
         name=problem.get("name") or os.path.splitext(os.path.basename(name))[0],

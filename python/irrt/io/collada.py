@@ -218,7 +218,8 @@ class _Document:
     # ------------------------------------------------------------ scene
     def build_scene(self) -> tuple[AiScene, set[str]]:
         """ColladaLoader: the node hierarchy, one aiMesh per used submesh, root transform."""
-        if self.scene is None:
+        scene = self.scene
+        if scene is None:
             raise ColladaFormatError(
                 "no <scene> with an <instance_visual_scene>: the file came out empty"
             )
@@ -248,7 +249,7 @@ class _Document:
             if not name:
                 name, counter[0] = f"$ColladaAutoName$_{counter[0]}", counter[0] + 1
             node = AiNode(name, _node_transform(n.transforms))
-            inst = [self.nodes.get(k) or find(self.scene, k) for k in n.instances]
+            inst = [self.nodes.get(k) or find(scene, k) for k in n.instances]
             node.children = [build(c) for c in n.children] + [
                 build(c) for c in inst if c is not None
             ]
@@ -258,7 +259,7 @@ class _Document:
             active.discard(id(n))
             return node
 
-        root = build(self.scene)
+        root = build(scene)
         root.transform = mat_mul(root.transform, np.diag(np.array([self.unit] * 3 + [1], F32)))
         if self.up in _UP:
             root.transform = mat_mul(root.transform, np.array(_UP[self.up], F32))

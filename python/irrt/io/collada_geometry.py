@@ -284,6 +284,7 @@ class GeometryReader:
             if inp.kind == "vertex":
                 continue
             acc = inp.resolved
+            assert acc is not None and acc.data is not None  # read_primitive resolved every input
             if len(ids) and ids.max() >= acc.count:
                 raise ColladaFormatError(
                     f"index {ids.max()} out of range of source {inp.accessor!r}"
@@ -321,6 +322,7 @@ class GeometryReader:
 def create_mesh(geo: Geometry, vs: int, fs: int, nf: int) -> AiMesh:
     """ColladaLoader::CreateMesh plus ScenePreprocessor's texture-coordinate clean-up."""
     arr = geo.arrays
+    assert arr is not None  # the caller packs the streams into arrays once per geometry
     pos = arr.get("position", np.zeros((0, 3), F32))
     if not len(pos):
         raise ColladaFormatError("a mesh has faces but no vertex positions")

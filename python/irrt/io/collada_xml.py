@@ -65,9 +65,17 @@ _NUMBER = re.compile(
 )
 
 
+def _skip_blanks(s: str, pos: int) -> int:
+    """The position after the blanks at ``pos`` (``_SKIP`` matches the empty string too)."""
+    m = _SKIP.match(s, pos)
+    assert m is not None
+    return m.end()
+
+
 def atof_at(s: str, pos: int) -> tuple[np.float32, int]:
     """One number at ``pos`` exactly as ``fast_atoreal_move<float>``; (value, end)."""
     m = _NUMBER.match(s, pos)
+    assert m is not None  # every part is optional: the pattern matches the empty string
     sign, nan, inf, ip, frac, _dot, esign, edigits = m.groups()
     if nan:
         return F32(np.nan), m.end()
@@ -122,7 +130,7 @@ def parse_floats(text: str, count: int) -> np.ndarray:
         if pos >= len(s):
             raise ColladaFormatError(f"expected {count} values, found {i}")
         out[i], pos = atof_at(s, pos)
-        pos = _SKIP.match(s, pos).end()
+        pos = _skip_blanks(s, pos)
     return out
 
 

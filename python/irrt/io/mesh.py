@@ -176,10 +176,10 @@ def _load_trimesh(name: str, kind: str) -> tuple[np.ndarray, np.ndarray]:
         logging.NullHandler()
     )  # its parsers log tracebacks; the MeshError says it
     try:
-        loaded = trimesh.load(name, file_type=kind, process=False)
+        loaded: trimesh.parent.Geometry | None = trimesh.load(name, file_type=kind, process=False)
         if isinstance(loaded, trimesh.Scene):
             loaded = loaded.to_geometry() if loaded.geometry else None
-        if loaded is None or not hasattr(loaded, "faces"):
+        if not isinstance(loaded, trimesh.Trimesh):  # nothing, or no faces (points, paths)
             return np.zeros((0, 3)), np.zeros((0, 3), np.int64)
         vertices = np.array(loaded.vertices, dtype=np.float64).reshape(-1, 3)
         tris = np.array(loaded.faces, dtype=np.int64).reshape(-1, 3)

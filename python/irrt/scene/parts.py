@@ -60,6 +60,11 @@ def _vector(key: str, value: Any, n: int, *, positive: bool = False) -> tuple[fl
     return tuple(out)
 
 
+def _vector3(key: str, value: Any) -> tuple[float, float, float]:
+    x, y, z = _vector(key, value, 3)
+    return x, y, z
+
+
 def _positive(key: str, value: Any) -> float:
     if (
         isinstance(value, bool)
@@ -107,8 +112,8 @@ class Part:
         name = table.get("name", "")
         if not isinstance(name, str):
             raise PartError("name", f"must be a string, got {name!r}")
-        position = _vector("position", table.get("position", (0.0, 0.0, 0.0)), 3)
-        axis = _vector("axis", table.get("axis", (0.0, 0.0, 1.0)), 3)
+        position = _vector3("position", table.get("position", (0.0, 0.0, 0.0)))
+        axis = _vector3("axis", table.get("axis", (0.0, 0.0, 1.0)))
         if not any(axis):
             raise PartError("axis", "must not be the zero vector")
         angle = table.get("angle_deg", 0.0)
@@ -307,7 +312,9 @@ def sized_box(size: tuple[float, float, float], name: str = "", **pose: Any) -> 
 def cylinder_part(radius: float | tuple[float, float], length: float, name: str = "", segments: int = 32,
                   **pose: Any) -> Part:  # fmt: skip
     """A circular (``radius``) or oval (``(rx, ry)``) cylinder along the part's z axis."""
-    key = {"radii": list(radius)} if isinstance(radius, tuple) else {"radius": radius}
+    key: dict[str, Any] = (
+        {"radii": list(radius)} if isinstance(radius, tuple) else {"radius": radius}
+    )
     return Part.make(
         {"type": "cylinder", **key, "length": length, "segments": segments, "name": name, **pose}
     )

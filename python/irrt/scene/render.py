@@ -104,14 +104,14 @@ def _top_view(plt: Any, scene: Scene, names: list[str], ghosts: int) -> Any:
         ax.plot(path[:, 0], path[:, 1], color=colour, lw=2.4 - 0.5 * (k % 3), ls=style, zorder=3)
         ax.plot(path[-1, 0], path[-1, 1], marker="o", ms=4, color=colour, zorder=5)
         for i in _ghost_indices(len(path), ghosts):
-            ax.add_collection(PolyCollection(posed(robot, path[i], "se2")[:, :, :2], facecolors=colour, alpha=0.25,
+            ax.add_collection(PolyCollection(list(posed(robot, path[i], "se2")[:, :, :2]), facecolors=colour, alpha=0.25,
                                              edgecolors="none", zorder=2))  # fmt: skip
         handles.append(Patch(color=colour, label=f"user path '{name}' ({len(path)} states)"))
     for state, colour, label in (
         (scene.start, START_COLOUR, "start"),
         (scene.goal, GOAL_COLOUR, "goal"),
     ):
-        ax.add_collection(PolyCollection(posed(robot, state, "se2")[:, :, :2], facecolors=colour,
+        ax.add_collection(PolyCollection(list(posed(robot, state, "se2")[:, :, :2]), facecolors=colour,
                                          edgecolors=colour, linewidths=0.3, zorder=4))  # fmt: skip
         handles.append(Patch(color=colour, label=label))
     pad = 0.03 * span.max()

@@ -94,8 +94,8 @@ def read_scene(path: str | os.PathLike[str]) -> Scene:
         user_paths=user_paths,
         description=_string(doc.get("description", ""), "description", fail),
         rotation_weight=_optional_number(doc, "rotation_weight", fail),
-        resolution=_optional_number(doc, "resolution", fail, DEFAULT_RESOLUTION),
-        goal_threshold=_optional_number(doc, "goal_threshold", fail, DEFAULT_GOAL_THRESHOLD),
+        resolution=_number(doc, "resolution", fail, DEFAULT_RESOLUTION),
+        goal_threshold=_number(doc, "goal_threshold", fail, DEFAULT_GOAL_THRESHOLD),
         source=name,
     )
     scene._cache["robot"] = _meshes(robot, "robot", fail)
@@ -124,11 +124,14 @@ def _string(value: Any, field: str, fail: Any) -> str:
     return value
 
 
-def _optional_number(
-    doc: dict[str, Any], key: str, fail: Any, default: float | None = None
-) -> float | None:
+def _number(doc: dict[str, Any], key: str, fail: Any, default: float) -> float:
+    v = _optional_number(doc, key, fail)
+    return default if v is None else v
+
+
+def _optional_number(doc: dict[str, Any], key: str, fail: Any) -> float | None:
     if key not in doc:
-        return default
+        return None
     v = doc[key]
     if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
         raise fail(key, f"must be a finite number, got {v!r}")

@@ -166,10 +166,10 @@ def walls(corridor_clearance: float = CORRIDOR_CLEARANCE, chamber_clearance: flo
 
 
 def room(
-    chambers: tuple[tuple[float, float], ...] = CHAMBERS,
+    chambers: tuple[tuple[float, float], ...] | np.ndarray = CHAMBERS,
 ) -> tuple[tuple[float, float], tuple[float, float]]:
     """The goal room (lower-left, upper-right corners), centred above the last chamber."""
-    x = chambers[-1][0]
+    x = float(chambers[-1][0])
     return (x - 0.5 * ROOM[0], ROOM_Y), (x + 0.5 * ROOM[0], ROOM_Y + ROOM[1])
 
 

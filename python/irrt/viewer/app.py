@@ -135,14 +135,14 @@ class InteractiveApp:
         self.panel = Panel(self.server, self, c.planner, sigma, space=p.space, device=c.device, autopilot_speed=autopilot, extent=p.maximum_extent,
                            out_dir=None if self.out is None else str(self.out))  # fmt: skip
         self.readout = Readout()
-        if isinstance(self.device, ViewerDevice):
-            self.scene.on_pose(self.device.set_pose)
+        if isinstance(viewer_device := self.device, ViewerDevice):
+            self.scene.on_pose(viewer_device.set_pose)
             # the browser is this device: a closed last tab is a lost device, a new tab reconnects it
             self.server.on_client_connect(
-                lambda client: self.device.browser_joined(client.client_id)
+                lambda client: viewer_device.browser_joined(client.client_id)
             )
             self.server.on_client_disconnect(
-                lambda client: self.device.browser_left(client.client_id)
+                lambda client: viewer_device.browser_left(client.client_id)
             )
         self.link = UserLink(p, self.metric)
         self.session: Session | None = None
@@ -180,6 +180,7 @@ class InteractiveApp:
             session.set_max_rate(c.planner_rate)
         self.runs += 1
         recorder = None
+        saved = resumed.saved if resumed else None  # a resumed session was loaded from a file
         if self.out is not None and c.record:
             path = self.out.file(self._run_name(), ".trace")
             header = TraceHeader(
@@ -196,8 +197,8 @@ class InteractiveApp:
                     "max_nodes": c.max_nodes,
                     "run": self.runs,
                     **(
-                        {"resumed_from": c.resume, "from_iteration": resumed.saved.iterations}
-                        if resumed
+                        {"resumed_from": c.resume, "from_iteration": saved.iterations}
+                        if saved
                         else {}
                     ),
                 },  # fmt: skip
@@ -332,11 +333,13 @@ class InteractiveApp:
     # ------------------------------------------------------------ panel actions
     def toggle_pause(self) -> bool:
         with self._lock:
-            fb = self.session.feedback()
-            if fb["paused"]:
-                self.session.resume()
+            session = self.session
+            if session is None:
                 return False
-            self.session.pause()
+            if session.feedback()["paused"]:
+                session.resume()
+                return False
+            session.pause()
             return True
 
     def set_color_mode(self, mode: str) -> None:

@@ -78,18 +78,20 @@ def latency(app: InteractiveApp, repeats: int, sigma: float, timeout: float) -> 
     a loaded machine rendering WebGL in software it dominates and says
     nothing about irrt.
     """
+    session, device = app.session, app.device
+    assert session is not None and isinstance(device, ViewerDevice)  # main's app: started, viewer
     out = []
     for r in range(repeats):
-        start = app.device.pose
+        start = device.pose
         target = start.copy()
         target[0] += 4.0 if r % 2 == 0 else -4.0
-        k = app.session.feedback()["nodes"]
-        app.session.resume()
+        k = session.feedback()["nodes"]
+        session.resume()
         t_move = time.monotonic()
-        app.device.set_pose(target)  # what SceneLayer._gizmo_event does on a drag
+        device.set_pose(target)  # what SceneLayer._gizmo_event does on a drag
 
         def first_near() -> float | None:
-            new = app.session.nodes(since=k)["states"]
+            new = session.nodes(since=k)["states"]
             if len(new) and np.any(
                 np.hypot(new[:, 0] - target[0], new[:, 1] - target[1]) < 2.0 * sigma
             ):
@@ -97,7 +99,7 @@ def latency(app: InteractiveApp, repeats: int, sigma: float, timeout: float) -> 
             return None
 
         t_node = B.wait_for(first_near, timeout, "a node near the new position", poll=0.0005)
-        app.session.pause()
+        session.pause()
         out.append(t_node - t_move)
         time.sleep(0.3)
     return out
@@ -128,7 +130,9 @@ def main() -> None:
     app = InteractiveApp(
         AppConfig(problem=problem, planner=planner, seed=args.seed, port=0, record_dir=None)
     )
-    app.session.pause()  # the page loads on a small tree, as a user would have it
+    session = app.session
+    assert session is not None  # the app starts its first run
+    session.pause()  # the page loads on a small tree, as a user would have it
     try:
         with B.chromium() as browser:
             page = browser.new_page(viewport={"width": 1000, "height": 700})
@@ -146,10 +150,10 @@ def main() -> None:
             u0 = updates()  # read while the page is idle (an evaluate waits for a busy page)
             t0 = time.monotonic()
             f0, fs0 = app.frames, app.frame_seconds
-            app.session.resume()
+            session.resume()
             say("browser connected; growing")
-            viewer_rate, _ = rate_between(app.session, low, high, args.timeout)
-            app.session.pause()  # keep the tree at ~N nodes for the latency runs
+            viewer_rate, _ = rate_between(session, low, high, args.timeout)
+            session.pause()  # keep the tree at ~N nodes for the latency runs
             t1, u1 = time.monotonic(), updates()
             frame_ms = 1000 * (app.frame_seconds - fs0) / max(app.frames - f0, 1)
             frame_share = (app.frame_seconds - fs0) / (t1 - t0)
@@ -162,7 +166,7 @@ def main() -> None:
             )  # the planner paused: the viewer catching up
             say(f"with viewer: {viewer_rate:,.0f} iterations/s; latency runs")
             from_server = latency(app, args.repeats, sigma, args.timeout)
-            nodes = app.session.feedback()["nodes"]
+            nodes = session.feedback()["nodes"]
             shown = app.tree.count
     finally:
         app.close()

@@ -33,7 +33,8 @@ def _changes(old: IRRT, old_sigma: float, new: IRRT) -> list[str]:
     for name, a, b in (("sampler", old.sampler, new.sampler), ("p", old.p, new.p)):
         if a != b:
             out.append(f"{name} {a} → {b}")
-    for name, x, y in (("α", old.alpha, new.alpha), ("σ", old_sigma, new.sigma)):
+    new_sigma = old_sigma if new.sigma is None else new.sigma  # None: the scene's default again
+    for name, x, y in (("α", old.alpha, new.alpha), ("σ", old_sigma, new_sigma)):
         if not math.isclose(float(x), float(y), rel_tol=1e-9):
             out.append(f"{name} {x:.4g} → {y:.4g}")
     return out
@@ -113,7 +114,7 @@ class Panel:
             self.device = gui.add_markdown(device)
             self.speed = None
             if autopilot_speed is not None:
-                self.speed = gui.add_slider(
+                self.speed = speed = gui.add_slider(
                     "autopilot speed (/s)",
                     0.0,
                     round(0.2 * extent, 3),
@@ -123,7 +124,7 @@ class Panel:
                 self.restart = gui.add_button(
                     "Restart autopilot", icon=viser.Icon.PLAYER_TRACK_PREV
                 )
-                self.speed.on_update(lambda e: actions.set_autopilot_speed(float(self.speed.value)))
+                self.speed.on_update(lambda e: actions.set_autopilot_speed(float(speed.value)))
                 self.restart.on_click(lambda e: actions.restart_autopilot())
             if device == "viewer":
                 keys = "arrows x/y" + (
@@ -183,7 +184,11 @@ class Panel:
             ]
         for key, axis, sign in keys:
             cmd = gui.add_command(f"Move the object: {'+' if sign > 0 else '−'}{axis}", hotkey=key)  # type: ignore[arg-type]
-            cmd.on_trigger(lambda e, axis=axis, sign=sign: a.nudge(axis, sign))
+
+            def nudge(_event: object, axis: str = axis, sign: float = sign) -> None:
+                a.nudge(axis, sign)
+
+            cmd.on_trigger(nudge)
 
     def _mark_pending(self) -> None:
         changes = _changes(self._planner, self._sigma, self.planner())

@@ -18,7 +18,7 @@ import viser
 from irrt.devices.metric import Metric, PathCursor
 from irrt.planning import simplify
 from irrt.problem import Problem
-from irrt.viewer.scene import MESH
+from irrt.viewer.scene import MESH, problem_meshes
 
 PATH_COLOR = (150, 60, 220)
 
@@ -56,7 +56,7 @@ class PathLayer:
         self._last: float | None = None
         self.simplified = False
         self.line: viser.LineSegmentsHandle | None = None
-        rv, rt = problem.robot_mesh
+        (rv, rt), _ = problem_meshes(problem)
         self.ghost = server.scene.add_mesh_simple(
             "/path/ghost", rv, rt, color=PATH_COLOR, opacity=0.75, visible=False, **MESH
         )

@@ -11,11 +11,13 @@ the device's pose and cannot be dragged.
 from __future__ import annotations
 
 from collections.abc import Callable
+from typing import Literal, TypedDict
 
 import numpy as np
 import viser
 
 from irrt.devices.metric import Metric
+from irrt.errors import InputError
 from irrt.problem import Problem
 
 OBSTACLE = (170, 176, 186)
@@ -23,9 +25,34 @@ FREE = (255, 153, 0)
 PENETRATING = (230, 30, 30)
 GOAL = (40, 190, 90)
 START = (70, 130, 230)
+
+
 #: Mesh look: a toon material without shadows renders an order of magnitude
 #: faster than the standard (PBR) one in software WebGL, at no loss of meaning.
-MESH = dict(material="toon3", cast_shadow=False, receive_shadow=False, side="front")
+class MeshLook(TypedDict):
+    """The keywords of ``add_mesh_simple`` that :data:`MESH` sets."""
+
+    material: Literal["standard", "toon3", "toon5"]
+    cast_shadow: bool
+    receive_shadow: bool
+    side: Literal["front", "back", "double"]
+
+
+MESH: MeshLook = {
+    "material": "toon3",
+    "cast_shadow": False,
+    "receive_shadow": False,
+    "side": "front",
+}
+
+Mesh = tuple[np.ndarray, np.ndarray]  # vertices (n, 3), triangles (m, 3)
+
+
+def problem_meshes(problem: Problem) -> tuple[Mesh, Mesh]:
+    """The robot's and the environment's meshes (a problem loaded from a file has both)."""
+    if problem.robot_mesh is None or problem.env_mesh is None:
+        raise InputError("the problem has no meshes to show", field=problem.name)
+    return problem.robot_mesh, problem.env_mesh
 
 
 def scene_extent(problem: Problem) -> tuple[np.ndarray, float]:
@@ -46,8 +73,7 @@ class SceneLayer:
         self.problem = problem
         self.metric = metric
         self.centre, self.size = scene_extent(problem)
-        rv, rt = problem.robot_mesh
-        ev, et = problem.env_mesh
+        (rv, rt), (ev, et) = problem_meshes(problem)
         #: The height at which SE(2) overlays (tree, forces) are drawn: just above the obstacles.
         self.overlay_z = (
             float(ev[:, 2].max()) + 0.02 * self.size if problem.space == "se2" and len(ev) else 0.0
@@ -76,7 +102,7 @@ class SceneLayer:
         self._set_camera()
 
     def _ghost(self, name: str, q: np.ndarray, color: tuple[int, int, int]) -> None:
-        rv, rt = self.problem.robot_mesh
+        (rv, rt), _ = problem_meshes(self.problem)
         pos, wxyz = self.metric.pose(q)
         self.server.scene.add_mesh_simple(
             name, rv, rt, color=color, opacity=0.45, position=pos, wxyz=wxyz, **MESH
@@ -89,11 +115,11 @@ class SceneLayer:
         c, s = self.centre, self.size
         cam = self.server.initial_camera
         if self.problem.space == "se2":  # from above, slightly tilted so the extrusions read as 3D
-            cam.position = (c[0], c[1] - 0.35 * s, c[2] + 1.05 * s)
+            cam.position = np.array((c[0], c[1] - 0.35 * s, c[2] + 1.05 * s))
         else:
-            cam.position = (c[0] + 1.1 * s, c[1] - 1.3 * s, c[2] + 0.9 * s)
-        cam.look_at = tuple(c)
-        cam.up = (0.0, 0.0, 1.0)
+            cam.position = np.array((c[0] + 1.1 * s, c[1] - 1.3 * s, c[2] + 0.9 * s))
+        cam.look_at = c.copy()
+        cam.up = np.array((0.0, 0.0, 1.0))
 
     # ------------------------------------------------------------- input
     def on_pose(self, callback: Callable[[np.ndarray], None]) -> None:
@@ -107,10 +133,8 @@ class SceneLayer:
             return
         q = self.metric.state(self.gizmo.position, self.gizmo.wxyz)
         if self.problem.space == "se2" and abs(float(self.gizmo.position[2])) > 1e-9:
-            self.gizmo.position = (
-                float(q[0]),
-                float(q[1]),
-                0.0,
+            self.gizmo.position = np.array(
+                (float(q[0]), float(q[1]), 0.0)
             )  # keep the plane (an SE(2) object has no z)
         self._on_pose(q)
 

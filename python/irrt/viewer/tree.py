@@ -59,7 +59,9 @@ class _Growing:
     """An append-only array with amortised doubling (no per-frame reallocation)."""
 
     def __init__(self, width: int, dtype: type) -> None:
-        self.data = np.zeros((1024, width), dtype=dtype) if width else np.zeros(1024, dtype=dtype)
+        self.data: np.ndarray = (
+            np.zeros((1024, width), dtype=dtype) if width else np.zeros(1024, dtype=dtype)
+        )
         self.n = 0
 
     def extend(self, rows: np.ndarray) -> None:
@@ -104,8 +106,8 @@ class TreeLayer:
         """Removes every node (a new planner run)."""
         for c in getattr(self, "_sealed", []) + getattr(self, "_big", []):
             self._remove(c)
-        if getattr(self, "_fresh", None) is not None:
-            self._remove(self._fresh)
+        if (fresh := getattr(self, "_fresh", None)) is not None:
+            self._remove(fresh)
         self._pos = _Growing(3, np.float32)
         self._parent_pos = _Growing(3, np.float32)
         self._labels = {m: _Growing(0, np.float32) for m in MODES}
