@@ -60,14 +60,14 @@ check: setup
 	$(VENV)/bin/ruff check $(PY_DIRS)
 	$(VENV)/bin/ruff format --check $(PY_DIRS)
 	$(PY) -m mypy
-	$(PY) -m mypy.stubtest irrt._core --allowlist stubtest-allowlist.txt
+	$(PY) -m mypy.stubtest irrt._core
 	$(PY) -m pytest tests/test_examples.py
 
 test-rust:
 	cargo test --release --workspace --exclude irrt-py -q
 
 test-python: setup
-	$(PY) -m pytest
+	$(PY) -m pytest --ignore=tests/test_examples.py  # make check runs that one
 
 bench: setup
 	$(PY) benchmarks/collision_throughput.py

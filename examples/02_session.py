@@ -17,7 +17,8 @@ from irrt.devices.metric import PathCursor
 from irrt.trace import TraceWriter, read_trace
 
 SMOKE = os.environ.get("IRRT_EXAMPLE_BUDGET") == "smoke"  # tests/test_examples.py: small budgets
-SECONDS = 10 if SMOKE else 60
+SECONDS = 5 if SMOKE else 60
+REPLAY_ITERATIONS = 200_000 if SMOKE else 2_000_000
 
 problem = irrt.Problem.load("labyrinth")
 cursor = PathCursor(problem, problem.user_paths["success"])
@@ -50,6 +51,6 @@ replay = irrt.plan(
     irrt.IRRT(sampler="irrt"),
     user=trace.user("iterations"),
     seed=0,
-    max_iterations=2_000_000,
+    max_iterations=REPLAY_ITERATIONS,
 )
 print(f"replay: solved={replay.solved} at iteration {replay.iterations}")

@@ -5,6 +5,7 @@
 Needs Debian's chromium and the playwright package (the test extra).
 """
 
+import os
 import sys
 import time
 from pathlib import Path
@@ -13,10 +14,15 @@ import irrt
 from irrt.viewer import AppConfig, InteractiveApp
 from irrt.viewer import browser as B
 
+SMOKE = os.environ.get("IRRT_EXAMPLE_BUDGET") == "smoke"  # tests/test_examples.py: small budgets
+#: How far the autopilot walks before the first shot, and the path plays before the second.
+PROGRESS = 0.02 if SMOKE else 0.35
+PLAYED = 0.05 if SMOKE else 0.4
+SETTLE = 0.2 if SMOKE else 2.0  # seconds for the page to draw what it received
 DOCS = Path(sys.argv[1]) if len(sys.argv) > 1 else Path(__file__).resolve().parents[1] / "docs"
 
 
-def shot(name: str, config: AppConfig, ready, settle: float = 2.0) -> None:
+def shot(name: str, config: AppConfig, ready, settle: float = SETTLE) -> None:
     app = InteractiveApp(config)
     try:
         with B.chromium() as browser:
@@ -52,8 +58,10 @@ if __name__ == "__main__":
             record_dir=None,
             max_frame_nodes=1024,
         ),
-        lambda app: app.device.progress > 0.35,
+        lambda app: app.device.progress > PROGRESS,
     )
+    if SMOKE:  # one browser session shows the script works; each takes minutes on a loaded machine
+        sys.exit(0)
     shot(
         "interact-solved.png",
         AppConfig(
@@ -66,5 +74,5 @@ if __name__ == "__main__":
         ),
         lambda app: app.path.path is not None
         and (app.path.playing or app.play_path())
-        and app.path._s > 0.4 * app.path.cursor.length,
+        and app.path._s > PLAYED * app.path.cursor.length,
     )

@@ -1,15 +1,31 @@
 """Type stubs of the native module ``irrt._core`` (crates/irrt-py)."""
 
-from typing import Any
+from typing import Any, final
 
 import numpy as np
 import numpy.typing as npt
 
+__all__ = [
+    "__version__",
+    "NativeProblem",
+    "NativeIrrtConfig",
+    "NativeUserPath",
+    "NativeUserTrace",
+    "NativeSession",
+    "NativeSavedSession",
+    "StopFlag",
+    "plan",
+    "plan_irrt",
+    "memory_node_budget",
+    "simplify",
+]
+
 __version__: str
 
+@final
 class NativeProblem:
-    def __init__(
-        self,
+    def __new__(
+        cls,
         space: str,
         bounds_low: list[float],
         bounds_high: list[float],
@@ -23,7 +39,7 @@ class NativeProblem:
         rotation_weight: float | None = None,
         resolution: float = 0.01,
         goal_threshold: float = 1e-6,
-    ) -> None: ...
+    ) -> NativeProblem: ...
     @property
     def space(self) -> str: ...
     @property
@@ -89,9 +105,9 @@ def plan(
 def memory_node_budget(
     problem: NativeProblem, planner: str, max_memory_mb: float
 ) -> tuple[int, int]: ...
-
+@final
 class StopFlag:
-    def __init__(self) -> None: ...
+    def __new__(cls) -> StopFlag: ...
     def set(self) -> None: ...
     def clear(self) -> None: ...
     @property
@@ -100,10 +116,10 @@ class StopFlag:
 def simplify(
     problem: NativeProblem, path: npt.NDArray[np.float64], seed: int = 0
 ) -> npt.NDArray[np.float64]: ...
-
+@final
 class NativeIrrtConfig:
-    def __init__(
-        self,
+    def __new__(
+        cls,
         *,
         sampler: str = "irrt",
         alpha: float = 0.5,
@@ -121,16 +137,17 @@ class NativeIrrtConfig:
         fa_saturation: float | None = None,
         fu_unit: float | None = None,
         seed: int = 0,
-    ) -> None: ...
+    ) -> NativeIrrtConfig: ...
     @property
     def sampler(self) -> str: ...
     @property
     def seed(self) -> int: ...
     def resolved(self, problem: NativeProblem) -> tuple[float, float, float]: ...
 
+@final
 class NativeUserPath:
-    def __init__(
-        self,
+    def __new__(
+        cls,
         path: npt.NDArray[np.float64],
         *,
         speed: float,
@@ -138,17 +155,18 @@ class NativeUserPath:
         jitter: float = 0.0,
         fu_horizon: float | None = None,
         leash: float | None = None,
-    ) -> None: ...
+    ) -> NativeUserPath: ...
 
+@final
 class NativeUserTrace:
-    def __init__(
-        self,
+    def __new__(
+        cls,
         times: npt.NDArray[np.float64],
         states: npt.NDArray[np.float64],
         fu: npt.NDArray[np.float64] | None = None,
         *,
         clock: str = "seconds",
-    ) -> None: ...
+    ) -> NativeUserTrace: ...
 
 def plan_irrt(
     problem: NativeProblem,
@@ -163,10 +181,10 @@ def plan_irrt(
     max_memory_mb: float | None = None,
     tree: bool = False,
 ) -> dict[str, Any]: ...
-
+@final
 class NativeSession:
-    def __init__(
-        self,
+    def __new__(
+        cls,
         problem: NativeProblem,
         config: NativeIrrtConfig,
         *,
@@ -175,7 +193,7 @@ class NativeSession:
         max_iterations: int | None = None,
         max_nodes: int | None = None,
         _panic_at_iteration: int | None = None,
-    ) -> None: ...
+    ) -> NativeSession: ...
     def set_user(
         self, q: npt.NDArray[np.float64], fu: npt.NDArray[np.float64] | None = None
     ) -> None: ...
@@ -193,6 +211,7 @@ class NativeSession:
     def result(self) -> dict[str, Any] | None: ...
     def save(self, path: str, *, label: str = "", meta: str = "") -> dict[str, int]: ...
 
+@final
 class NativeSavedSession:
     @staticmethod
     def read(path: str) -> NativeSavedSession: ...
