@@ -69,8 +69,8 @@ fn main() {
                 if clustered {
                     // Near the diagonal, within 2 % of the extent.
                     let t = rng.uniform01() * extent;
-                    for k in 0..3 {
-                        s[k] = (t + rng.normal() * 0.02 * extent).clamp(0.0, extent);
+                    for x in &mut s[..3] {
+                        *x = (t + rng.normal() * 0.02 * extent).clamp(0.0, extent);
                     }
                 }
             }

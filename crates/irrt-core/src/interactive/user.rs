@@ -110,7 +110,9 @@ mod tests {
         assert_eq!(stamp, 17);
         assert_eq!(view.as_ref().map(|u| u.q.clone()), Some(vec![1.0, 2.0, 3.0]));
         // No new write: nothing copied, same version.
-        view.as_mut().map(|u| u.q[0] = 9.0);
+        if let Some(u) = view.as_mut() {
+            u.q[0] = 9.0;
+        }
         assert_eq!(slot.read_if_newer(v1, &mut view).0, v1);
         assert_eq!(view.as_ref().map(|u| u.q[0]), Some(9.0));
         slot.clear();
