@@ -31,10 +31,10 @@ $(STAMP): pyproject.toml $(LOCK)
 
 # Re-resolves the newest versions the declared ranges allow, for Python 3.11 on x86-64 Linux (uv,
 # unpinned, is only the resolver here: the lock it writes is what gets installed).
+LOCK_TOOL := $(VENV)/lock-tool
 lock:
-	test -x $(PY) || $(PYTHON) -m venv $(VENV)
-	$(PIP) install -q uv
-	$(VENV)/bin/uv pip compile pyproject.toml requirements/build.in --extra test \
+	test -x $(LOCK_TOOL)/bin/uv || { $(PYTHON) -m venv $(LOCK_TOOL) && $(LOCK_TOOL)/bin/pip install -q uv; }
+	$(LOCK_TOOL)/bin/uv pip compile pyproject.toml requirements/build.in --extra test \
 		--python-version 3.11 --python-platform x86_64-unknown-linux-gnu \
 		--no-header --annotation-style line -o $(LOCK)
 
@@ -53,7 +53,8 @@ demo: setup
 test: setup check test-rust test-python
 
 # The gates: formatting, lints, types, the native module's stub against the built module, and every
-# example run end to end on a small budget (IRRT_EXAMPLE_BUDGET=smoke; tests/test_examples.py).
+# example run end to end on a small budget (IRRT_EXAMPLE_BUDGET=smoke; tests/test_examples.py; the
+# screenshots, which need minutes of browser, run with the browser tests in test-python).
 check: setup
 	cargo fmt --all --check
 	cargo clippy --workspace --all-targets -q -- -D warnings

@@ -1,8 +1,9 @@
 """Every script in examples/ runs to the end on a small budget (IRRT_EXAMPLE_BUDGET=smoke).
 
 Each runs as its reader would run it, in a fresh folder (they write traces there), and fails
-the test on a non-zero exit. The UDP driver talks to a real `irrt interact --device udp`; the
-screenshots need a browser and skip, like the browser tests, without one.
+the test on a non-zero exit. The UDP driver talks to a real `irrt interact --device udp`. The
+screenshots drive a browser for minutes on a loaded machine: tests/test_examples_browser.py runs
+them with the browser tests, so `make check` stays quick.
 """
 
 from __future__ import annotations
@@ -15,18 +16,16 @@ from pathlib import Path
 
 import pytest
 
-from irrt.viewer import browser as B
-
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
 SAFETY = 120  # seconds: a hung example fails instead of stalling the suite
 NEEDS_PEER = {"04_udp_driver.py"}  # talks to a running `irrt interact --device udp`
-NEEDS_BROWSER = {"05_screenshots.py"}
+NEEDS_BROWSER = {"05_screenshots.py"}  # tests/test_examples_browser.py
 
 
-def run_example(name: str, cwd: Path, *args: str) -> None:
+def run_example(name: str, cwd: Path, *args: str, timeout: float = SAFETY) -> None:
     env = {**os.environ, "IRRT_EXAMPLE_BUDGET": "smoke"}
     done = subprocess.run([sys.executable, str(EXAMPLES / name), *args], cwd=cwd, env=env,
-                          capture_output=True, text=True, timeout=SAFETY)  # fmt: skip
+                          capture_output=True, text=True, timeout=timeout)  # fmt: skip
     assert done.returncode == 0, f"{name} exited {done.returncode}:\n{done.stdout}\n{done.stderr}"
 
 
@@ -67,9 +66,3 @@ def test_udp_driver_example_talks_to_irrt_interact(tmp_path):
     finally:
         server.terminate()
         server.wait(SAFETY)
-
-
-@pytest.mark.skipif(B.unavailable() is not None, reason=B.unavailable() or "")
-def test_screenshots_example_writes_its_first_image(tmp_path):
-    run_example("05_screenshots.py", tmp_path, str(tmp_path))  # smoke: the first of its two shots
-    assert [p.name for p in tmp_path.glob("*.png")] == ["interact-labyrinth.png"]
