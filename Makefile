@@ -38,8 +38,11 @@ lock:
 		--python-version 3.11 --python-platform x86_64-unknown-linux-gnu \
 		--no-header --annotation-style line -o $(LOCK)
 
+# The tests inject faults into the planner thread (irrt-py's feature fault-injection,
+# crates/irrt-py/Cargo.toml): this development build has it, a wheel does not. Features
+# given here replace pyproject.toml's, hence pyo3/extension-module again.
 $(EXT_STAMP): $(STAMP) $(RUST_SOURCES)
-	$(VENV)/bin/maturin develop --release -q
+	$(VENV)/bin/maturin develop --release -q --features pyo3/extension-module,fault-injection
 	touch $@
 
 # The paper's Fig. 1 loop, live: I-RRT on the labyrinth guided by a simulated user; open the printed URL.

@@ -61,7 +61,6 @@ from automatic import (
     RunStore,
     check_solution,
     irrt_config_dict,
-    planner_label,
     print_automatic_head,
     print_automatic_row,
     run_automatic,
@@ -117,10 +116,10 @@ def load_case(
         problem = irrt.Problem.from_cfg(cfg)
         path, origin = user_path(cfg, problem, make_paths, budget) if with_path else (None, "-")
         return Case(rel, cfg.stem, problem, cfg, path, origin)
-    scene = irrt.Scene.load(rel)
+    scene = irrt.load_scene(rel)
     problem = scene.problem()
     name = "success" if "success" in problem.user_paths else "user"
-    cfg = Path(scene.export_ompl(Path(tmp) / rel).cfg)
+    cfg = Path(irrt.scene.export_ompl(scene, Path(tmp) / rel).cfg)
     return Case(rel, rel, problem, cfg, problem.user_paths[name], f"scene's '{name}' path")
 
 
@@ -353,7 +352,7 @@ def main() -> None:
             print_automatic_row(case.name, auto, cols)
             continue
         best = auto.best()
-        best_cell = f"{planner_label(*best)} {auto.cell(best)}" if best else "-"
+        best_cell = f"{auto.best_label()} {auto.cell(best)}" if best else "-"
         origin = f"{case.origin}; robot size {robot_size(case.problem):.3g}"
         for leash_name in args.leash:
             leash = None if leash_name == "none" else float(leash_name)

@@ -8,7 +8,7 @@ import sys
 
 import irrt
 
-problem = irrt.Problem.load("slot")
+problem = irrt.load("slot")
 result = irrt.plan(problem, "rrtconnect", seed=1, time_limit=30, simplify=True)
 if not result.solved:
     sys.exit(f"not solved in {result.time_s:.1f} s ({result.iterations} iterations)")

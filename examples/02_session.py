@@ -20,7 +20,7 @@ SMOKE = os.environ.get("IRRT_EXAMPLE_BUDGET") == "smoke"  # tests/test_examples.
 SECONDS = 5 if SMOKE else 60
 REPLAY_ITERATIONS = 200_000 if SMOKE else 2_000_000
 
-problem = irrt.Problem.load("labyrinth")
+problem = irrt.load("labyrinth")
 cursor = PathCursor(problem, problem.user_paths["success"])
 link = UserLink(problem)
 recorder = TraceWriter(

@@ -12,7 +12,7 @@ from irrt.viewer import AppConfig, InteractiveApp
 
 SMOKE = os.environ.get("IRRT_EXAMPLE_BUDGET") == "smoke"  # tests/test_examples.py: small budgets
 
-problem = irrt.Problem.load("labyrinth")
+problem = irrt.load("labyrinth")
 config = AppConfig(
     problem=problem,
     planner=irrt.IRRT(sampler="irrt"),

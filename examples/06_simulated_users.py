@@ -22,7 +22,7 @@ SMOKE = os.environ.get("IRRT_EXAMPLE_BUDGET") == "smoke"  # tests/test_examples.
 SEEDS = range(1, 2) if SMOKE else range(1, 6)
 PACES = (1000,) if SMOKE else (5000, 2000, 1000)
 
-problem = irrt.Problem.load("labyrinth")
+problem = irrt.load("labyrinth")
 path, size = problem.user_paths["success"], problem.robot_radius
 planner = irrt.IRRT()  # the irrt sampler, default σ
 

@@ -1,8 +1,9 @@
-"""Mesh loading: formats, COLLADA with assimp's semantics, errors, and the OMPL.app robot centres.
+"""Mesh loading through assimp: formats, COLLADA's up axis and transforms, errors, and the OMPL.app robot centres.
 
-Values marked "assimp 5.2.5" were printed by assimp itself (Debian bookworm's
-libassimp5, the library of the peer tool) for the very files these tests
-write; the OMPL.app table was printed by the peer tool ``ompl_fcl_bench``.
+The OMPL.app table was printed by the peer tool ``ompl_fcl_bench`` (assimp
+5.2.5); the loader (assimp 6.0.5) must reproduce it bit for bit. Where the two
+assimp versions differ (on files of no shared problem) is
+tests/test_assimp_versions.py.
 """
 
 from __future__ import annotations
@@ -13,8 +14,8 @@ import trimesh
 
 from conftest import omplapp_cfg
 from irrt.errors import MeshError
-from irrt.io.collada import parse_floats
 from irrt.io.mesh import assimp_vertex_mean, load_mesh
+from mesh_files import dae, export, write
 
 F32 = np.float32
 
@@ -24,63 +25,6 @@ CUBE_V = np.array(
 )
 CUBE_T = np.array([[0, 2, 1], [0, 3, 2], [4, 5, 6], [4, 6, 7], [0, 1, 5], [0, 5, 4],
                    [1, 2, 6], [1, 6, 5], [2, 3, 7], [2, 7, 6], [3, 0, 4], [3, 4, 7]])  # fmt: skip
-
-
-def dae(
-    positions,
-    triangles=None,
-    *,
-    up="Y_UP",
-    node="",
-    normals=None,
-    lines=None,
-    polylist=None,
-    unit=None,
-) -> str:
-    """A minimal COLLADA document (triangles, optional per-vertex normals, lines or polylist)."""
-    pos = " ".join(str(v) for p in positions for v in p)
-    vin = '<input semantic="POSITION" source="#p"/>'
-    src = f'<source id="p"><float_array id="pa" count="{3 * len(positions)}">{pos}</float_array>'
-    src += f'<technique_common><accessor source="#pa" count="{len(positions)}" stride="3">'
-    src += (
-        '<param name="X" type="float"/><param name="Y" type="float"/><param name="Z" type="float"/>'
-    )
-    src += "</accessor></technique_common></source>"
-    if normals is not None:
-        nrm = " ".join(str(v) for p in normals for v in p)
-        src += f'<source id="n"><float_array id="na" count="{3 * len(normals)}">{nrm}</float_array>'
-        src += f'<technique_common><accessor source="#na" count="{len(normals)}" stride="3">'
-        src += '<param name="X" type="float"/><param name="Y" type="float"/><param name="Z" type="float"/>'
-        src += "</accessor></technique_common></source>"
-        vin += '<input semantic="NORMAL" source="#n"/>'
-    prims = ""
-    vert = '<input semantic="VERTEX" source="#v" offset="0"/>'
-    if triangles is not None:
-        p = " ".join(str(i) for t in triangles for i in t)
-        prims += f'<triangles count="{len(triangles)}">{vert}<p>{p}</p></triangles>'
-    if lines is not None:
-        p = " ".join(str(i) for t in lines for i in t)
-        prims += f'<lines count="{len(lines)}">{vert}<p>{p}</p></lines>'
-    if polylist is not None:
-        vc = " ".join(str(len(f)) for f in polylist)
-        p = " ".join(str(i) for f in polylist for i in f)
-        prims += (
-            f'<polylist count="{len(polylist)}">{vert}<vcount>{vc}</vcount><p>{p}</p></polylist>'
-        )
-    asset = (f'<unit meter="{unit}"/>' if unit else "") + f"<up_axis>{up}</up_axis>"
-    return (
-        '<?xml version="1.0"?><COLLADA xmlns="http://www.collada.org/2005/11/COLLADASchema" version="1.4.1">'
-        f'<asset>{asset}</asset><library_geometries><geometry id="g"><mesh>{src}'
-        f'<vertices id="v">{vin}</vertices>{prims}</mesh></geometry></library_geometries>'
-        f'<library_visual_scenes><visual_scene id="s"><node id="n">{node}<instance_geometry url="#g"/></node>'
-        '</visual_scene></library_visual_scenes><scene><instance_visual_scene url="#s"/></scene></COLLADA>'
-    )
-
-
-def write(tmp_path, name: str, text: str):
-    path = tmp_path / name
-    path.write_text(text)
-    return path
 
 
 def same_triangles(v1, t1, v2, t2, tol: float = 1e-5) -> bool:
@@ -106,7 +50,7 @@ def test_each_format_gives_back_the_same_triangles(tmp_path, ext, shape):
     }[shape]()
     source.apply_translation((10.0, -3.0, 0.25))
     path = tmp_path / f"mesh.{ext}"
-    source.export(path)
+    export(source, path)
     mesh = load_mesh(path)
     assert mesh.vertices.dtype == np.float64 and mesh.triangles.dtype == np.int64
     assert mesh.vertices.shape[1] == 3 and mesh.triangles.shape == (len(source.faces), 3)
@@ -167,24 +111,14 @@ def test_collada_node_transforms_are_applied(tmp_path):
     )  # node first, then (x, z, -y)
 
 
-def test_collada_numbers_are_parsed_like_assimp():
-    # assimp 5.2.5's fast_atof: float(int part) + float(fraction), not the correctly rounded float
-    text = "216.5915909 59.9625416 -43.6580601 3.7799002 1e-3 .5 2,5 -0"
-    got = parse_floats(text, 8)  # general parser (".5" and the comma are unusual)
-    assert got.tolist() == [
-        F32(216.59158),
-        F32(59.96254),
-        F32(-43.65806),
-        F32(3.7799),
-        F32(0.001),
-        0.5,
-        2.5,
-        0.0,
-    ]
-    assert got[0] != F32(216.5915909) and np.signbit(got[7])
-    assert np.array_equal(parse_floats(text, 5), got[:5])  # vectorised common case, same arithmetic
-    with pytest.raises(ValueError):
-        parse_floats("1 2", 3)
+def test_collada_numbers_are_parsed_like_assimp(tmp_path):
+    # assimp's fast_atof: float(int part) + float(fraction), not the correctly rounded float
+    text = "216.5915909 59.9625416 -43.6580601 3.7799002 1e-3 .5 2,5 -0 1"
+    doc = dae([[0, 0, 0]] * 3, [[0, 1, 2]]).replace(" ".join(["0"] * 9), text)
+    got = load_mesh(write(tmp_path, "numbers.dae", doc)).vertices.astype(F32).ravel()
+    assert got.tolist() == [F32(216.59158), F32(59.96254), F32(-43.65806), F32(3.7799), F32(0.001),
+                            0.5, 2.5, 0.0, 1.0]  # fmt: skip
+    assert got[0] != F32(216.5915909)  # ".5" and the decimal comma are read too
 
 
 def test_collada_quads_fan_from_their_concave_corner(tmp_path):
@@ -196,34 +130,15 @@ def test_collada_quads_fan_from_their_concave_corner(tmp_path):
         quad[2],
         quad[3],
         quad[0],
-    ]  # assimp 5.2.5's corner order
+    ]  # assimp's corner order
     pentagon = [[0.0, 0.0, 0.0], [2.0, 0.0, 0.0], [2.0, 2.0, 0.0], [1.0, 0.5, 0.0], [0.0, 2.0, 0.0]]
     mesh = load_mesh(write(tmp_path, "p.dae", dae(pentagon, polylist=[[0, 1, 2, 3, 4]])))
     area = sum(
         0.5 * abs(np.cross(t[1] - t[0], t[2] - t[0])[2]) for t in mesh.vertices[mesh.triangles]
     )
-    assert area == pytest.approx(2.5)  # ear cutting: the triangles tile the concave polygon
-    assert mesh.vertices.tolist() == [
-        pentagon[i] for i in (1, 2, 3, 3, 4, 0, 0, 1, 3)
-    ]  # assimp 5.2.5
-
-
-def test_joined_vertices_need_a_shared_hash_bucket(tmp_path):
-    # assimp 5.2.5 merges positions closer than 1e-5 only when libstdc++ puts them in one bucket
-    # (6 if near positions never merged, 3 if they always did)
-    base = [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]]
-    near = [[0.0, 0.0, 1e-06], [1.0, 2e-06, 0.0], [0.0, 1.0, 1e-06]]
-    mesh = load_mesh(
-        write(
-            tmp_path, "near.dae", dae(base + near, [[0, 1, 2], [3, 4, 5]], normals=[[0, 0, 1]] * 6)
-        )
-    )
-    assert len(mesh.assimp_vertices) == 5  # assimp 5.2.5
-    assert mesh.vertices[3].tolist() == [
-        0.0,
-        0.0,
-        0.0,
-    ]  # the merged corner takes the kept vertex's position
+    assert len(mesh.triangles) == 3 and area == pytest.approx(
+        2.5
+    )  # the triangles tile the concave polygon
 
 
 def test_assimp_vertex_mean_is_a_float32_running_sum():
@@ -250,7 +165,7 @@ def test_assimp_vertex_mean_is_a_float32_running_sum():
 @pytest.mark.parametrize("kind", ["missing", "empty", "truncated", "garbage"])
 def test_unreadable_files_raise_one_line_mesh_errors(tmp_path, ext, kind):
     good = tmp_path / f"good.{ext}"
-    trimesh.creation.box().export(good)
+    export(trimesh.creation.box(), good)
     path = tmp_path / f"bad_{kind}.{ext}"
     data = good.read_bytes()
     contents = {"empty": b"", "truncated": data[: len(data) // 2], "garbage": bytes(range(256)) * 3}
@@ -281,10 +196,15 @@ def test_files_without_triangles_raise_mesh_errors(tmp_path):
     only_lines = write(tmp_path, "lines.dae", dae(CUBE_V, lines=[[0, 1], [2, 3]]))
     with pytest.raises(MeshError, match="no triangles"):
         load_mesh(only_lines)
+    no_geometry = write(
+        tmp_path, "nodes.dae", dae(CUBE_V, CUBE_T).replace('<instance_geometry url="#g"/>', "")
+    )
+    with pytest.raises(MeshError, match="no geometry"):  # not the skeleton mesh assimp stands in
+        load_mesh(no_geometry)
     with pytest.raises(MeshError, match="unsupported mesh format"):
         load_mesh(write(tmp_path, "mesh.xyz", "1 2 3\n"))
     broken = dae(CUBE_V, CUBE_T).replace('<triangles count="12">', '<triangles count="13">')
-    with pytest.raises(MeshError, match="indices"):
+    with pytest.raises(MeshError, match="index count"):
         load_mesh(write(tmp_path, "count.dae", broken))
 
 

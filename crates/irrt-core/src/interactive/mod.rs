@@ -5,14 +5,16 @@
 //! - `metric`: the weighted tangent coordinates all pseudo-forces live in;
 //! - `user`: the user state slot written from any thread (§V-A, `Fu`);
 //! - `simulated_user`: a user following a path (§VII); `trace_user`: a recorded user replayed;
-//! - `sampler`: the paper's samplers (§V-B and §VII);
+//! - `sampler`: the paper's samplers (§V-B and §VII); `polyline`: a path and its arc length;
 //! - `extend`: extension by ε steps classified Collision/Obstacle/Reached (§V-D);
 //! - `labels`: node labels and the centre-of-mass weights (§V-C, §V-E);
 //! - `force`: `Fa`, `Fr` in one unit (§V-A, §VIII's normalisation);
 //! - `adaptive`: σ, the uniform share and α set from the measured user (§VII's conclusion);
 //! - `planner`: one I-RRT iteration and the loop (Algorithm 2);
-//! - `session`: the planner in its own thread, the two loops at once (§III, Fig. 1);
-//! - `snapshot`, `mailbox`, `session_file`: save and resume a session exactly
+//! - `session`: the planner in its own thread, the two loops at once (§III, Fig. 1):
+//!   the handle; `session_thread` the thread's loop of commands (iterate, save,
+//!   pause, stop), `progress` what it has done (to wait on), `pace` its rate cap;
+//! - `snapshot`, `mailbox`, `session_file` (+ `session_payload`): save and resume a session exactly
 //!   (docs/session-format.md).
 
 pub mod adaptive;
@@ -22,11 +24,16 @@ pub mod force;
 pub mod labels;
 mod mailbox;
 pub mod metric;
+mod pace;
 pub mod planner;
+pub mod polyline;
+mod progress;
 pub mod publish;
 pub mod sampler;
 pub mod session;
 pub mod session_file;
+mod session_payload;
+mod session_thread;
 pub mod simulated_user;
 pub mod snapshot;
 pub mod trace_user;
@@ -40,7 +47,8 @@ mod tests;
 pub use config::{IrrtConfig, SamplerKind};
 pub use extend::ExtensionClass;
 pub use planner::IrrtPlanner;
-pub use session::Session;
+pub use progress::ThreadState;
+pub use session::{Session, SessionResult};
 pub use session_file::SavedSession;
 pub use simulated_user::{SimulatedUser, UserClock};
 pub use snapshot::{PlannerState, SessionSnapshot, UserModelState};
