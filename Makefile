@@ -65,6 +65,7 @@ check: setup
 	$(VENV)/bin/ruff format --check $(PY_DIRS)
 	$(PY) -m mypy
 	$(PY) -m mypy.stubtest irrt._core
+	$(MAKE) -s stubs-check
 	$(PY) -m pytest tests/test_examples.py
 
 test-rust:

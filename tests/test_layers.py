@@ -22,7 +22,10 @@ PACKAGE = Path(__file__).resolve().parent.parent / "python" / "irrt"
 LAYERS = (
     ("data types", "irrt._core irrt.errors irrt.limits irrt.geometry irrt.io irrt.tree"),
     ("problem", "irrt.problem"),
-    ("planning", "irrt.planning irrt.users irrt.interactive irrt.session_file irrt.trace irrt.interrupt"),
+    (
+        "planning",
+        "irrt.planning irrt.users irrt.interactive irrt.session_file irrt.trace irrt.interrupt",
+    ),
     ("scene", "irrt.scene"),
     ("built-in scenes", "irrt.scenes"),
     ("resolver and façade", "irrt.resolve irrt"),

@@ -14,7 +14,7 @@ from irrt import _core, errors
 
 @pytest.fixture(scope="module")
 def slot():
-    return irrt.Problem.load("slot")
+    return irrt.load("slot")
 
 
 def test_the_irrt_config_is_the_native_one_with_the_core_defaults():
@@ -146,7 +146,7 @@ def test_the_core_constants_are_exported_and_used():
 def test_the_device_metric_is_the_native_one_bit_for_bit(name):
     from irrt.devices.metric import Metric
 
-    problem = irrt.Problem.load(name)
+    problem = irrt.load(name)
     m = Metric(problem)
     states = problem.native.sample_uniform(20, 7)
     assert m.rotation_scale == problem.native.metric_scale[-1] == problem.robot_radius
@@ -198,12 +198,12 @@ def test_quaternions_are_scalar_last_through_scipy():
     assert back[3] >= 0 and np.allclose(
         back, -q
     )  # the same rotation, scalar part made non-negative
-    se3 = Metric(irrt.Problem.load("silencer"))
+    se3 = Metric(irrt.load("silencer"))
     state = np.concatenate([[1.0, 2.0, 3.0], q])
     position, wxyz = se3.pose(state)  # viser's scalar-first order at the viewer's edge only
     np.testing.assert_allclose(wxyz, np.roll(Rotation.from_quat(q).as_quat(), 1), atol=1e-15)
     np.testing.assert_allclose(se3.state(position, wxyz), state, atol=1e-15)
-    se2 = Metric(irrt.Problem.load("slot"))
+    se2 = Metric(irrt.load("slot"))
     np.testing.assert_allclose(
         se2.state(*se2.pose(np.array([1.0, 2.0, 2.5]))), [1.0, 2.0, 2.5], atol=1e-12
     )

@@ -39,7 +39,6 @@ impl pyo3_stub_gen::PyStubType for BoolArray<'_> {
     }
 }
 
-
 #[cfg_attr(feature = "stub-gen", pyo3_stub_gen::derive::gen_stub_pyclass)]
 #[pyclass(module = "irrt._core", frozen)]
 pub struct NativeProblem {

@@ -11,7 +11,8 @@ import argparse
 import sys
 
 from irrt.cli.args import given as args_given
-from irrt.errors import InputError
+from irrt._core import Result
+from irrt.errors import InputError, IrrtError
 
 #: Options whose values a resumed session takes from the file (dest names).
 FROM_FILE = ("seed", "sampler", "sigma", "sigma_rotation", "alpha", "p", "k", "collision_cost", "adaptive",
@@ -77,7 +78,10 @@ def plan_session(
     while not session.wait(0.1):
         if interrupt.requested():
             session.stop()
-    result = session.result()
+    done = session.result()
+    if done is None:  # a finished session always has one; say so rather than crash on None
+        raise IrrtError("the session finished without a result")
+    result: Result = done
     if tree:
         result = result.replace(tree=session.nodes(0))
     if args.save_session is not None:

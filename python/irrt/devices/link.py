@@ -17,10 +17,10 @@ import math
 import threading
 import time
 from dataclasses import dataclass
-from typing import Any
 
 import numpy as np
 
+from irrt._core import Feedback
 from irrt.devices.metric import Metric, VelocityForce, wrap_angle
 from irrt.errors import InputError, IrrtError
 from irrt.problem import Problem
@@ -133,7 +133,7 @@ class UserLink:
                 self._velocity.reset()
                 raise InputError("the velocity to this state is not finite", field="q_user")
             iteration, fa = 0, np.zeros(d)
-            fb: dict[str, Any] | None = None  # the planner's feedback, once there is one
+            fb: Feedback | None = None  # the planner's feedback, once there is one
             if session is not None and self.failure is None:
                 try:
                     session.set_user(q, fu_used)

@@ -25,6 +25,7 @@ from typing import Any
 
 import viser
 
+from irrt._core import Feedback
 from irrt.devices import DeviceOptions, Metric, UserLink, make_device
 from irrt.devices.autopilot import AutopilotDevice
 from irrt.devices.viewer import ViewerDevice
@@ -227,7 +228,8 @@ class InteractiveApp:
         session.stop()
         session.wait(5.0)
         if recorder is not None:
-            fb = self._safe_feedback(session) or {}
+            last = self._safe_feedback(session)
+            fb: dict[str, Any] = last.to_dict() if last is not None else {}
             recorder.close(
                 {
                     k: fb.get(k)
@@ -255,7 +257,7 @@ class InteractiveApp:
             self._start_run(planner)
 
     @staticmethod
-    def _safe_feedback(session: Session) -> dict[str, Any] | None:
+    def _safe_feedback(session: Session) -> Feedback | None:
         try:
             return session.feedback()
         except IrrtError:
@@ -324,7 +326,7 @@ class InteractiveApp:
         count, cap = self.tree.count, self.config.max_frame_nodes
         p = self._pending
         if p is None or p["start"] != count or len(p["parents"]) == 0:
-            p = session.nodes(since=count)
+            p = session.nodes(since=count).to_dict()
         take = {k: (v if k == "start" else v[:cap]) for k, v in p.items()}
         rest = {k: (v + len(take["parents"]) if k == "start" else v[cap:]) for k, v in p.items()}
         self._pending = rest if len(rest["parents"]) else None

@@ -19,6 +19,7 @@ import time
 import numpy as np
 import viser
 
+from irrt._core import Feedback
 from irrt.devices.metric import Metric
 
 FA_COLOR = (220, 40, 160)
@@ -113,7 +114,9 @@ class ForcesLayer:
             p[2] = self.overlay_z
         return p
 
-    def update(self, q_user: np.ndarray | None, fb: dict, sigma: float, sampler: str) -> None:
+    def update(
+        self, q_user: np.ndarray | None, fb: Feedback, sigma: float, sampler: str
+    ) -> None:
         """Redraws from the latest feedback; ``q_user``: the device's pose (None: no user yet)."""
         if q_user is None:
             for h in (self.fa, self.com, self.ellipse):

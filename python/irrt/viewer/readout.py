@@ -11,6 +11,8 @@ import time
 from collections import deque
 from typing import Any
 
+from irrt._core import Feedback
+
 
 def adapted_line(a: dict[str, Any]) -> str:
     """The adaptive mode's line: what it set (σ, uniform every ≤ x, α) from what it measured."""
@@ -40,7 +42,7 @@ class Readout:
         self.nodes_per_s = 0.0
         self.failure = None
 
-    def _rates(self, now: float, fb: dict[str, Any]) -> None:
+    def _rates(self, now: float, fb: Feedback) -> None:
         h = self._history
         h.append((now, int(fb["iteration"]), int(fb["nodes"])))
         while len(h) > 2 and now - h[1][0] >= 1.0:
@@ -51,7 +53,7 @@ class Readout:
             self.nodes_per_s = (h[-1][2] - n0) / (now - t0)
 
     def update(
-        self, fb: dict[str, Any], *, link: Any, tree: Any, penetrating: bool, frames: int
+        self, fb: Feedback, *, link: Any, tree: Any, penetrating: bool, frames: int
     ) -> str | None:
         now = time.monotonic()
         self._rates(now, fb)
