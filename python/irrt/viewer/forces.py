@@ -114,9 +114,7 @@ class ForcesLayer:
             p[2] = self.overlay_z
         return p
 
-    def update(
-        self, q_user: np.ndarray | None, fb: Feedback, sigma: float, sampler: str
-    ) -> None:
+    def update(self, q_user: np.ndarray | None, fb: Feedback, sigma: float, sampler: str) -> None:
         """Redraws from the latest feedback; ``q_user``: the device's pose (None: no user yet)."""
         if q_user is None:
             for h in (self.fa, self.com, self.ellipse):
