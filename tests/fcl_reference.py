@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import fcl
 import numpy as np
+from scipy.spatial.transform import Rotation
 
 
 def _model(vertices: np.ndarray, triangles: np.ndarray) -> fcl.BVHModel:
@@ -20,14 +21,8 @@ def rotation_of(state: np.ndarray, space: str) -> tuple[np.ndarray, np.ndarray]:
         return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]]), np.array(
             [state[0], state[1], 0.0]
         )
-    x, y, z, w = state[3:7] / np.linalg.norm(state[3:7])
-    r = np.array(
-        [
-            [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
-            [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
-            [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
-        ]
-    )
+    # OMPL's (x, y, z, w), scalar last, as scipy's (normalised by scipy).
+    r = Rotation.from_quat(np.asarray(state[3:7], dtype=np.float64)).as_matrix()
     return r, np.asarray(state[:3], dtype=np.float64)
 
 
