@@ -40,9 +40,10 @@ lock:
 
 # The tests inject faults into the planner thread (irrt-py's feature fault-injection,
 # crates/irrt-py/Cargo.toml): this development build has it, a wheel does not. Features
-# given here replace pyproject.toml's, hence pyo3/extension-module again.
+# given here replace pyproject.toml's, hence pyo3/extension-module again. VIRTUAL_ENV is set
+# because maturin installs into an activated venv first: another checkout's must not get this one.
 $(EXT_STAMP): $(STAMP) $(RUST_SOURCES)
-	$(VENV)/bin/maturin develop --release -q --features pyo3/extension-module,fault-injection
+	VIRTUAL_ENV=$(abspath $(VENV)) $(VENV)/bin/maturin develop --release -q --features pyo3/extension-module,fault-injection
 	touch $@
 
 # The paper's Fig. 1 loop, live: I-RRT on the labyrinth guided by a simulated user; open the printed URL.
