@@ -57,6 +57,8 @@ if __name__ == "__main__":
             port=0,
             record_dir=None,
             max_frame_nodes=1024,
+            # smoke: a small tree, so software WebGL draws the shot in seconds, not minutes
+            planner_rate=2000.0 if SMOKE else None,
         ),
         lambda app: app.device.progress > PROGRESS,
     )
