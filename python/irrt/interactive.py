@@ -93,7 +93,28 @@ class Session:
         :class:`irrt.SessionFileError` naming the file. The limits count from the saved iteration.
         ``live_user``: drop a saved simulated user; the user then comes from ``set_user`` (a device).
         """
-        saved = session_file.read(path)
+        return cls.from_saved(
+            session_file.read(path),
+            problem,
+            time_limit=time_limit,
+            max_iterations=max_iterations,
+            max_nodes=max_nodes,
+            live_user=live_user,
+        )
+
+    @classmethod
+    def from_saved(
+        cls,
+        saved: _core.NativeSavedSession,
+        problem: Problem,
+        *,
+        time_limit: float | None = None,
+        max_iterations: int | None = None,
+        max_nodes: int | None = None,
+        live_user: bool = False,
+    ) -> Session:
+        """:meth:`load` on a file already read (:func:`irrt.session_file.read`), so a caller that
+        read it to find its problem does not read and check it twice."""
         saved.check_problem(problem.native)
         session = cls(
             problem,

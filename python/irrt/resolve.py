@@ -89,10 +89,11 @@ def load_session(
 ) -> Session:
     """:meth:`irrt.Session.load`, on the problem the file names (its built-in scene or problem file)
     unless ``problem`` is given; a file whose problem cannot be found raises SessionFileError."""
+    saved = read_session(path)  # once: it names the problem, and it is the session
     if problem is None:
-        problem = load(problem_source(read_session(path)))
-    return Session.load(
-        path,
+        problem = load(problem_source(saved))
+    return Session.from_saved(
+        saved,
         problem,
         time_limit=time_limit,
         max_iterations=max_iterations,
