@@ -25,17 +25,18 @@ def test_the_budget_is_the_limit_over_the_peak_bytes_of_a_node(labyrinth):
         3 * 8 + 4 + 4 * 8 + 4
     )  # SE(2): state and parent, index entry; twice, for the peak
     assert budget == ((1 << 20) - fixed) // per_node
+    # RRT-Connect's two trees share one two-sided tree: a side byte more per node.
     assert memory_node_budget(labyrinth, "rrtconnect", 1.0) == (
-        ((1 << 20) - 2 * fixed) // per_node,
-        per_node,
+        ((1 << 20) - fixed - 4096) // (per_node + 2),
+        per_node + 2,
     )
     irrt_budget, irrt_node = memory_node_budget(labyrinth, "irrt", 1.0)
     session_budget, session_node = memory_node_budget(labyrinth, "session", 1.0)
     assert per_node < irrt_node < session_node and budget > irrt_budget > session_budget
     keyhole = irrt.load("keyhole")
     assert memory_node_budget(keyhole, "rrtconnect", 1.0)[1] == 2 * (
-        60 + 60
-    )  # SE(3): 60 bytes a node, 60 its index
+        60 + 1 + 60
+    )  # SE(3): 60 bytes a node, its side, 60 its index
     with pytest.raises(irrt.InputError, match="unknown planner"):
         memory_node_budget(labyrinth, "prm", 1.0)
 

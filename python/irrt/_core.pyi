@@ -581,16 +581,22 @@ class Result:
 class RrtConfig:
     r"""
     RRT: `range` the longest motion added at once (None: 20 % of the space's
-    maximum extent), `goal_bias` the probability of sampling the goal.
+    maximum extent), `goal_bias` the probability of sampling the goal,
+    `extend` "to-obstacle" (keep the free part of a blocked motion, when it
+    covers at least `min_valid_fraction` of it) or "ompl" (all or nothing).
     """
     @property
     def range(self) -> typing.Optional[builtins.float]: ...
     @property
     def goal_bias(self) -> builtins.float: ...
     @property
+    def extend(self) -> builtins.str: ...
+    @property
+    def min_valid_fraction(self) -> builtins.float: ...
+    @property
     def name(self) -> builtins.str: ...
     def __eq__(self, other: builtins.object, /) -> builtins.bool: ...
-    def __new__(cls, *, range: typing.Optional[builtins.float] = None, goal_bias: builtins.float = 0.05) -> RrtConfig: ...
+    def __new__(cls, *, range: typing.Optional[builtins.float] = None, goal_bias: builtins.float = 0.05, extend: builtins.str = 'to-obstacle', min_valid_fraction: builtins.float = 0.0) -> RrtConfig: ...
     def replace(self, **changes: typing.Any) -> typing.Any:
         r"""
         A copy with some fields changed (checked as a new value is).
@@ -606,14 +612,18 @@ class RrtConfig:
 class RrtConnectConfig:
     r"""
     RRT-Connect: `range` the longest motion added at once (None: 20 % of the
-    space's maximum extent).
+    space's maximum extent), `extend` and `min_valid_fraction` as RRT's.
     """
     @property
     def range(self) -> typing.Optional[builtins.float]: ...
     @property
+    def extend(self) -> builtins.str: ...
+    @property
+    def min_valid_fraction(self) -> builtins.float: ...
+    @property
     def name(self) -> builtins.str: ...
     def __eq__(self, other: builtins.object, /) -> builtins.bool: ...
-    def __new__(cls, *, range: typing.Optional[builtins.float] = None) -> RrtConnectConfig: ...
+    def __new__(cls, *, range: typing.Optional[builtins.float] = None, extend: builtins.str = 'to-obstacle', min_valid_fraction: builtins.float = 0.0) -> RrtConnectConfig: ...
     def replace(self, **changes: typing.Any) -> typing.Any:
         r"""
         A copy with some fields changed (checked as a new value is).
@@ -652,10 +662,11 @@ def memory_node_budget(problem: NativeProblem, planner: builtins.str, max_memory
     (after the trees' fixed initial capacity, `planner::memory::fixed_bytes`).
     """
 
-def plan(problem: NativeProblem, planner: typing.Optional[typing.Any] = None, *, seed: builtins.int = 0, time_limit: typing.Optional[builtins.float] = None, max_iterations: typing.Optional[builtins.int] = None, max_nodes: typing.Optional[builtins.int] = None, range: typing.Optional[builtins.float] = None, goal_bias: typing.Optional[builtins.float] = None, simplify: builtins.bool = False, stop: typing.Optional[StopFlag] = None, max_memory_mb: typing.Optional[builtins.float] = None) -> Result:
+def plan(problem: NativeProblem, planner: typing.Optional[typing.Any] = None, *, seed: builtins.int = 0, time_limit: typing.Optional[builtins.float] = None, max_iterations: typing.Optional[builtins.int] = None, max_nodes: typing.Optional[builtins.int] = None, range: typing.Optional[builtins.float] = None, goal_bias: typing.Optional[builtins.float] = None, extend: typing.Optional[builtins.str] = None, simplify: builtins.bool = False, stop: typing.Optional[StopFlag] = None, max_memory_mb: typing.Optional[builtins.float] = None) -> Result:
     r"""
     RRT or RRT-Connect (`planner`: a name or an `RrtConfig` /
-    `RrtConnectConfig`, default RRT-Connect; `range` and `goal_bias` override it). The `Result`
+    `RrtConnectConfig`, default RRT-Connect; `range`, `goal_bias` and
+    `extend` ("to-obstacle" or "ompl") override it). The `Result`
     has `tree_bytes` (held by the trees and their nearest-neighbour indexes
     at the end). `stop`: a `StopFlag` that ends
     the run (status "stopped") when set from another thread or a signal

@@ -53,6 +53,7 @@ def plan(
     max_nodes: int | None = None,
     range: float | None = None,
     goal_bias: float | None = None,
+    extend: str | None = None,
     simplify: bool = False,
     user: Any | None = None,
     stop: _core.StopFlag | None = None,
@@ -64,7 +65,9 @@ def plan(
     ``planner``: ``"rrt"``, ``"rrtconnect"``, ``"irrt"`` or an
     :class:`irrt.IRRT` (with ``user``, an optional :class:`irrt.SimulatedUser`).
     ``range`` defaults to the problem file's option for this planner, else
-    OMPL's 20 % of the space's maximum extent. At least one of ``time_limit``,
+    OMPL's 20 % of the space's maximum extent. ``extend`` (RRT, RRT-Connect):
+    ``"to-obstacle"`` (the default: a blocked motion keeps its free part) or
+    ``"ompl"`` (all or nothing, as OMPL). At least one of ``time_limit``,
     ``max_iterations``, ``max_nodes``, ``max_memory_mb`` must be given.
 
     ``stop``: an :class:`irrt.StopFlag`; setting it (from another thread or a
@@ -90,6 +93,8 @@ def plan(
         raise InputError("must be non-negative", field="seed")
     max_memory_mb = _positive("max_memory_mb", max_memory_mb)
     if isinstance(planner, _core.IrrtConfig):
+        if extend is not None:
+            raise InputError("the interactive planners always extend to the obstacle", field="extend")
         if range is not None or goal_bias is not None:
             planner = planner.replace(
                 range=_positive("range", range) if range is not None else planner.range,
@@ -124,6 +129,7 @@ def plan(
         max_nodes=max_nodes,
         range=range,
         goal_bias=goal_bias,
+        extend=extend,
         simplify=simplify,
         stop=stop,
         max_memory_mb=max_memory_mb,

@@ -13,7 +13,7 @@ use pyo3::prelude::*;
 use crate::args::{arg, name};
 use crate::errors::IntoPyResult;
 use crate::irrt_config::IrrtConfig;
-use crate::planner_config::choice;
+use crate::planner_config::{choice, Overrides};
 use crate::problem::NativeProblem;
 use crate::result::{plan_result, PlanResult};
 use crate::stop::StopFlag;
@@ -21,7 +21,8 @@ use crate::tree::{copy_tree, NodeBatch};
 use crate::user::user_model;
 
 /// RRT or RRT-Connect (`planner`: a name or an `RrtConfig` /
-/// `RrtConnectConfig`, default RRT-Connect; `range` and `goal_bias` override it). The `Result`
+/// `RrtConnectConfig`, default RRT-Connect; `range`, `goal_bias` and
+/// `extend` ("to-obstacle" or "ompl") override it). The `Result`
 /// has `tree_bytes` (held by the trees and their nearest-neighbour indexes
 /// at the end). `stop`: a `StopFlag` that ends
 /// the run (status "stopped") when set from another thread or a signal
@@ -30,7 +31,7 @@ use crate::user::user_model;
 #[cfg_attr(feature = "stub-gen", pyo3_stub_gen::derive::gen_stub_pyfunction)]
 #[pyfunction]
 #[pyo3(signature = (problem, planner=None, *, seed=0, time_limit=None, max_iterations=None, max_nodes=None,
-                    range=None, goal_bias=None, simplify=false, stop=None, max_memory_mb=None))]
+                    range=None, goal_bias=None, extend=None, simplify=false, stop=None, max_memory_mb=None))]
 #[allow(clippy::too_many_arguments)]
 pub fn plan(
     py: Python<'_>,
@@ -42,11 +43,12 @@ pub fn plan(
     #[pyo3(from_py_with = arg::<name::max_nodes, _>)] max_nodes: Option<usize>,
     #[pyo3(from_py_with = arg::<name::range, _>)] range: Option<f64>,
     #[pyo3(from_py_with = arg::<name::goal_bias, _>)] goal_bias: Option<f64>,
+    #[pyo3(from_py_with = arg::<name::extend, _>)] extend: Option<String>,
     #[pyo3(from_py_with = arg::<name::simplify, _>)] simplify: bool,
     stop: Option<&StopFlag>,
     #[pyo3(from_py_with = arg::<name::max_memory_mb, _>)] max_memory_mb: Option<f64>,
 ) -> PyResult<PlanResult> {
-    let choice = choice(planner, range, goal_bias, seed)?;
+    let choice = choice(planner, &Overrides { range, goal_bias, extend: extend.as_deref() }, seed)?;
     let p = &problem.problem;
     let storage = if matches!(choice, PlannerChoice::RrtConnect(_)) { Storage::RrtConnect } else { Storage::Rrt };
     let ptc = bounded(p, storage, (time_limit, max_iterations, max_nodes), stop, max_memory_mb)?;

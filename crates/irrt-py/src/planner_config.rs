@@ -2,22 +2,35 @@
 //! the core's defaults (`irrt_core::planner::{RrtConfig, RrtConnectConfig}`),
 //! checked when built; `plan` takes one or a planner's name.
 
-use irrt_core::planner::{PlannerChoice, RrtConfig as CoreRrt, RrtConnectConfig as CoreRrtConnect};
+use irrt_core::planner::{
+    ExtendMode, PlannerChoice, PlannerOptions, RrtConfig as CoreRrt, RrtConnectConfig as CoreRrtConnect,
+};
 use pyo3::prelude::*;
 
 use crate::args::{arg, name};
 use crate::errors::{input_error, IntoPyResult};
 use crate::mapping::pymethods_with_value;
 
-const RRT_FIELDS: &[&str] = &["range", "goal_bias"];
-const RRT_CONNECT_FIELDS: &[&str] = &["range"];
+const RRT_FIELDS: &[&str] = &["range", "goal_bias", "extend", "min_valid_fraction"];
+const RRT_CONNECT_FIELDS: &[&str] = &["range", "extend", "min_valid_fraction"];
 
 fn rrt() -> CoreRrt {
     CoreRrt::default()
 }
 
+fn rrt_connect() -> CoreRrtConnect {
+    CoreRrtConnect::default()
+}
+
+/// An extension mode by name (`ExtendMode::NAMES`).
+fn mode(extend: &str) -> PyResult<ExtendMode> {
+    ExtendMode::from_name(extend).py_err()
+}
+
 /// RRT: `range` the longest motion added at once (None: 20 % of the space's
-/// maximum extent), `goal_bias` the probability of sampling the goal.
+/// maximum extent), `goal_bias` the probability of sampling the goal,
+/// `extend` "to-obstacle" (keep the free part of a blocked motion, when it
+/// covers at least `min_valid_fraction` of it) or "ompl" (all or nothing).
 #[cfg_attr(feature = "stub-gen", pyo3_stub_gen::derive::gen_stub_pyclass)]
 #[pyclass(module = "irrt._core", frozen, eq)]
 #[derive(Clone, PartialEq)]
@@ -26,17 +39,25 @@ pub struct RrtConfig {
     range: Option<f64>,
     #[pyo3(get)]
     goal_bias: f64,
+    #[pyo3(get)]
+    extend: String,
+    #[pyo3(get)]
+    min_valid_fraction: f64,
 }
 
 pymethods_with_value!(RrtConfig, "RrtConfig", RRT_FIELDS, {
     #[new]
-    #[pyo3(signature = (*, range=rrt().range, goal_bias=rrt().goal_bias))]
+    #[pyo3(signature = (*, range=rrt().range, goal_bias=rrt().goal_bias, extend=rrt().extend.name().to_string(),
+                        min_valid_fraction=rrt().min_valid_fraction))]
     fn new(
         #[pyo3(from_py_with = arg::<name::range, _>)] range: Option<f64>,
         #[pyo3(from_py_with = arg::<name::goal_bias, _>)] goal_bias: f64,
+        #[pyo3(from_py_with = arg::<name::extend, _>)] extend: String,
+        #[pyo3(from_py_with = arg::<name::min_valid_fraction, _>)] min_valid_fraction: f64,
     ) -> PyResult<Self> {
-        PlannerChoice::from_name("rrt", range, Some(goal_bias), 0).py_err()?;
-        Ok(RrtConfig { range, goal_bias })
+        let c = RrtConfig { range, goal_bias, extend, min_valid_fraction };
+        c.options(0).and_then(|o| PlannerChoice::from_name("rrt", &o).py_err())?;
+        Ok(c)
     }
     #[getter]
     fn name(&self) -> &'static str {
@@ -44,22 +65,44 @@ pymethods_with_value!(RrtConfig, "RrtConfig", RRT_FIELDS, {
     }
 });
 
+impl RrtConfig {
+    fn options(&self, seed: u64) -> PyResult<PlannerOptions> {
+        Ok(PlannerOptions {
+            range: self.range,
+            goal_bias: Some(self.goal_bias),
+            extend: Some(mode(&self.extend)?),
+            min_valid_fraction: Some(self.min_valid_fraction),
+            seed,
+        })
+    }
+}
+
 /// RRT-Connect: `range` the longest motion added at once (None: 20 % of the
-/// space's maximum extent).
+/// space's maximum extent), `extend` and `min_valid_fraction` as RRT's.
 #[cfg_attr(feature = "stub-gen", pyo3_stub_gen::derive::gen_stub_pyclass)]
 #[pyclass(module = "irrt._core", frozen, eq)]
 #[derive(Clone, PartialEq)]
 pub struct RrtConnectConfig {
     #[pyo3(get)]
     range: Option<f64>,
+    #[pyo3(get)]
+    extend: String,
+    #[pyo3(get)]
+    min_valid_fraction: f64,
 }
 
 pymethods_with_value!(RrtConnectConfig, "RrtConnectConfig", RRT_CONNECT_FIELDS, {
     #[new]
-    #[pyo3(signature = (*, range=CoreRrtConnect::default().range))]
-    fn new(#[pyo3(from_py_with = arg::<name::range, _>)] range: Option<f64>) -> PyResult<Self> {
-        PlannerChoice::from_name("rrtconnect", range, None, 0).py_err()?;
-        Ok(RrtConnectConfig { range })
+    #[pyo3(signature = (*, range=rrt_connect().range, extend=rrt_connect().extend.name().to_string(),
+                        min_valid_fraction=rrt_connect().min_valid_fraction))]
+    fn new(
+        #[pyo3(from_py_with = arg::<name::range, _>)] range: Option<f64>,
+        #[pyo3(from_py_with = arg::<name::extend, _>)] extend: String,
+        #[pyo3(from_py_with = arg::<name::min_valid_fraction, _>)] min_valid_fraction: f64,
+    ) -> PyResult<Self> {
+        let c = RrtConnectConfig { range, extend, min_valid_fraction };
+        c.options(0).and_then(|o| PlannerChoice::from_name("rrtconnect", &o).py_err())?;
+        Ok(c)
     }
     #[getter]
     fn name(&self) -> &'static str {
@@ -67,27 +110,48 @@ pymethods_with_value!(RrtConnectConfig, "RrtConnectConfig", RRT_CONNECT_FIELDS, 
     }
 });
 
-/// The planner `plan` runs: a name (with `range` and `goal_bias` from the
-/// keywords) or a config (the keywords, when given, override it).
-pub(crate) fn choice(
-    planner: Option<&Bound<'_, PyAny>>,
-    range: Option<f64>,
-    goal_bias: Option<f64>,
-    seed: u64,
-) -> PyResult<PlannerChoice> {
-    let Some(planner) = planner else {
-        return PlannerChoice::from_name("rrtconnect", range, goal_bias, seed).py_err();
-    };
-    if let Ok(c) = planner.cast::<RrtConfig>() {
-        let c = c.get();
-        return PlannerChoice::from_name("rrt", range.or(c.range), Some(goal_bias.unwrap_or(c.goal_bias)), seed)
-            .py_err();
+impl RrtConnectConfig {
+    fn options(&self, seed: u64) -> PyResult<PlannerOptions> {
+        Ok(PlannerOptions {
+            range: self.range,
+            goal_bias: None,
+            extend: Some(mode(&self.extend)?),
+            min_valid_fraction: Some(self.min_valid_fraction),
+            seed,
+        })
     }
-    if let Ok(c) = planner.cast::<RrtConnectConfig>() {
-        return PlannerChoice::from_name("rrtconnect", range.or(c.get().range), goal_bias, seed).py_err();
-    }
-    let Ok(name) = planner.extract::<String>() else {
-        return Err(input_error("planner", "expected 'rrt', 'rrtconnect', an RrtConfig or an RrtConnectConfig"));
+}
+
+/// The keywords of `plan` that override a planner's options.
+pub(crate) struct Overrides<'a> {
+    pub range: Option<f64>,
+    pub goal_bias: Option<f64>,
+    pub extend: Option<&'a str>,
+}
+
+/// The planner `plan` runs: a name (with the options from the keywords)
+/// or a config (the keywords, when given, override it).
+pub(crate) fn choice(planner: Option<&Bound<'_, PyAny>>, o: &Overrides<'_>, seed: u64) -> PyResult<PlannerChoice> {
+    let extend = o.extend.map(mode).transpose()?;
+    let (name, mut options) = match planner {
+        None => ("rrtconnect".to_string(), PlannerOptions { seed, ..PlannerOptions::default() }),
+        Some(p) => {
+            if let Ok(c) = p.cast::<RrtConfig>() {
+                ("rrt".to_string(), c.get().options(seed)?)
+            } else if let Ok(c) = p.cast::<RrtConnectConfig>() {
+                ("rrtconnect".to_string(), c.get().options(seed)?)
+            } else if let Ok(name) = p.extract::<String>() {
+                (name, PlannerOptions { seed, ..PlannerOptions::default() })
+            } else {
+                return Err(input_error(
+                    "planner",
+                    "expected 'rrt', 'rrtconnect', an RrtConfig or an RrtConnectConfig",
+                ));
+            }
+        }
     };
-    PlannerChoice::from_name(&name, range, goal_bias, seed).py_err()
+    options.range = o.range.or(options.range);
+    options.goal_bias = o.goal_bias.or(options.goal_bias);
+    options.extend = extend.or(options.extend);
+    PlannerChoice::from_name(&name, &options).py_err()
 }

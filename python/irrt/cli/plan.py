@@ -43,6 +43,9 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     )
     p.add_argument("--goal-bias", type=number(float, unit=True), default=None,
                    help=f"RRT only (default {_core.RrtConfig().goal_bias:g})")  # fmt: skip
+    p.add_argument("--extend", choices=("to-obstacle", "ompl"), default=None,
+                   help="rrt/rrtconnect: keep a blocked motion's free part (to-obstacle, the default) "
+                   "or all or nothing as OMPL (ompl)")  # fmt: skip
     p.add_argument("--simplify", action="store_true", help="shortcut the path (re-validated)")
     p.add_argument("--path-out", metavar="FILE", help="write the path in OMPL's .path layout")
     p.add_argument("--tree-out", metavar="FILE", help="irrt only: write the final tree as a numpy .npz (states, parents, "
@@ -226,6 +229,7 @@ def run(args: argparse.Namespace) -> int:
             max_iterations=args.max_iterations,
             range=args.range,
             goal_bias=args.goal_bias,
+            extend=args.extend,
             simplify=args.simplify,
             stop=interrupt.STOP,
             max_memory_mb=args.max_memory,

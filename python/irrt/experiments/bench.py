@@ -6,7 +6,8 @@ are themselves comma-separated, an item with ``=`` and no ``:`` continues
 the previous spec's options. irrt's options: ``sampler``, ``sigma``,
 ``sigma_rotation``, ``alpha``, ``p``, ``k``, ``collision_cost``, ``adaptive``
 (0 or 1), ``range``, ``goal_bias``, and its simulated user's ``speed``,
-``path``, ``jitter``, ``leash``. Run ``r`` of every planner uses seed
+``path``, ``jitter``, ``leash``. ``rrt`` and ``rrtconnect`` take ``range``
+and ``extend`` (``to-obstacle`` or ``ompl``), ``rrt`` also ``goal_bias``. Run ``r`` of every planner uses seed
 ``base seed + r`` (OMPL reseeds per run too), so ``irrt plan --seed``
 reproduces any run. Runs go one at a time by default, as in OMPL's
 Benchmark: timings of concurrent runs on a shared machine are not
@@ -24,8 +25,8 @@ from irrt.errors import InputError
 BASE_PLANNERS = {"rrt": "RRT", "rrtconnect": "RRTConnect", "irrt": "IRRT"}
 #: Options each planner accepts, with their parser.
 OPTIONS: dict[str, dict[str, type]] = {
-    "rrt": {"range": float, "goal_bias": float},
-    "rrtconnect": {"range": float},
+    "rrt": {"range": float, "goal_bias": float, "extend": str},
+    "rrtconnect": {"range": float, "extend": str},
     "irrt": {"sampler": str, "sigma": float, "alpha": float, "p": int, "range": float, "goal_bias": float,
              "sigma_rotation": float, "k": int, "collision_cost": float, "adaptive": int,
              "speed": float, "path": str, "jitter": float, "leash": float},
@@ -162,7 +163,7 @@ def build(problem: Any, task: BenchTask) -> tuple[Any, Any, dict[str, Any]]:
     from irrt.resolve import user_path
 
     o = task.planner.opts
-    kwargs: dict[str, Any] = {k: o[k] for k in ("range", "goal_bias") if k in o}
+    kwargs: dict[str, Any] = {k: o[k] for k in ("range", "goal_bias", "extend") if k in o}
     kwargs["stop"] = (
         interrupt.STOP
     )  # Ctrl-C stops an in-process run at once (its row is then dropped)
@@ -203,6 +204,7 @@ def common_properties(
     problem: Any, planner: PlannerSpec, user_path: str | None, user_speed: float | None
 ) -> dict[str, str]:
     """The block's ``name = value`` lines: the settings the planner actually ran with."""
+    from irrt import _core
     from irrt.planning import _option
 
     o = planner.opts
@@ -210,6 +212,8 @@ def common_properties(
     from_file = _option(problem, planner.kind, "range") if planner.kind != "irrt" else None
     rng = o.get("range") or from_file or 0.2 * problem.maximum_extent
     common = {"range": f"{rng:g}"}
+    if planner.kind in ("rrt", "rrtconnect"):
+        common["extend"] = str(o.get("extend", _core.RrtConnectConfig().extend))
     if planner.kind in ("rrt", "irrt"):
         common["goal_bias"] = f"{o.get('goal_bias', 0.05):g}"
     if planner.kind == "irrt":

@@ -6,7 +6,8 @@
 //! - `user`: the user state slot written from any thread (§V-A, `Fu`);
 //! - `simulated_user`: a user following a path (§VII); `trace_user`: a recorded user replayed;
 //! - `sampler`: the paper's samplers (§V-B and §VII); `polyline`: a path and its arc length;
-//! - `extend`: extension by ε steps classified Collision/Obstacle/Reached (§V-D);
+//! - `extend` (in `planner`, shared with RRT's `to-obstacle` mode): extension by ε steps
+//!   classified Collision/Obstacle/Reached (§V-D);
 //! - `labels`: node labels and the centre-of-mass weights (§V-C, §V-E);
 //! - `force`: `Fa`, `Fr` in one unit (§V-A, §VIII's normalisation);
 //! - `adaptive`: σ, the uniform share and α set from the measured user (§VII's conclusion);
@@ -19,7 +20,7 @@
 
 pub mod adaptive;
 pub mod config;
-pub mod extend;
+pub use crate::planner::extend;
 pub mod force;
 pub mod labels;
 mod mailbox;

@@ -25,7 +25,7 @@ pub const PEAK_FACTOR: usize = 2;
 pub enum Storage {
     /// RRT: one tree.
     Rrt,
-    /// RRT-Connect: two trees, the same cost per node.
+    /// RRT-Connect: two trees in one two-sided tree (a side byte per node).
     RrtConnect,
     /// I-RRT run in the calling thread (`plan_irrt`): the tree plus node labels.
     Irrt,
@@ -41,16 +41,18 @@ pub fn node_bytes(space: &Space, storage: Storage) -> usize {
     let labels = std::mem::size_of::<NodeStats>() + 1 + 4; // stats, extension class, distance to the goal (f32)
     let published = 8 * n + 4 + 1 + 4 + 4; // state, parent, class, two f32 labels
     match storage {
-        Storage::Rrt | Storage::RrtConnect => tree + index,
+        Storage::Rrt => tree + index,
+        Storage::RrtConnect => tree + 1 + index,
         Storage::Irrt => tree + index + labels,
         Storage::IrrtSession => tree + index + labels + published,
     }
 }
 
-/// Bytes allocated before the first node: each tree's room for `INITIAL_CAPACITY` states and parents.
+/// Bytes allocated before the first node: the tree's room for
+/// `INITIAL_CAPACITY` states and parents (and sides, when two-sided).
 pub fn fixed_bytes(space: &Space, storage: Storage) -> usize {
-    let trees = if storage == Storage::RrtConnect { 2 } else { 1 };
-    trees * INITIAL_CAPACITY * (8 * space.state_len() + 4)
+    let side = usize::from(storage == Storage::RrtConnect);
+    INITIAL_CAPACITY * (8 * space.state_len() + 4 + side)
 }
 
 /// The node budget that keeps `storage` under `bytes` at its peak: what is
@@ -82,7 +84,7 @@ mod tests {
         let space = Space::se3([-1.0; 3], [1.0; 3]).unwrap();
         assert_eq!(node_bytes(&space, Storage::Rrt), 60 + 60);
         assert!(node_bytes(&space, Storage::IrrtSession) > node_bytes(&space, Storage::Irrt));
-        assert_eq!(fixed_bytes(&space, Storage::RrtConnect), 2 * fixed_bytes(&space, Storage::Rrt));
+        assert_eq!(fixed_bytes(&space, Storage::RrtConnect), fixed_bytes(&space, Storage::Rrt) + 4096);
         assert_eq!(nodes_within(1 << 20, &space, Storage::Rrt), ((1 << 20) - 4096 * 60) / 240);
         assert_eq!(nodes_within(0, &space, Storage::Rrt), 1);
     }

@@ -3,6 +3,8 @@
 //! machinery (trees in flat arrays, motion checks, termination) lives in
 //! the sibling modules.
 
+pub mod extend;
+pub mod grow;
 pub mod memory;
 pub mod request;
 pub mod rrt;
@@ -14,8 +16,9 @@ pub mod tree;
 #[cfg(test)]
 mod tests;
 
+pub use grow::ExtendMode;
 pub use memory::{fixed_bytes, node_bytes, nodes_within, Storage};
-pub use request::{solve, solve_measured, PlannerChoice};
+pub use request::{solve, solve_measured, PlannerChoice, PlannerOptions};
 pub use rrt::{Rrt, RrtConfig};
 pub use rrt_connect::{RrtConnect, RrtConnectConfig};
 pub use termination::Termination;

@@ -11,25 +11,49 @@ pub enum PlannerChoice {
     RrtConnect(RrtConnectConfig),
 }
 
+/// Options given by name (the CLI, the bindings); `None`: the planner's default.
+#[derive(Clone, Debug, Default)]
+pub struct PlannerOptions {
+    pub range: Option<f64>,
+    /// RRT only.
+    pub goal_bias: Option<f64>,
+    pub extend: Option<super::ExtendMode>,
+    pub min_valid_fraction: Option<f64>,
+    pub seed: u64,
+}
+
 impl PlannerChoice {
-    /// `name`: `rrt` or `rrtconnect` (OMPL's names).
-    pub fn from_name(name: &str, range: Option<f64>, goal_bias: Option<f64>, seed: u64) -> Result<Self> {
-        if let Some(r) = range {
-            if !(r.is_finite() && r > 0.0) {
-                return Err(IrrtError::input("range", "must be a positive number"));
-            }
-        }
-        match name {
+    /// `name`: `rrt` or `rrtconnect` (OMPL's names), checked with its options.
+    pub fn from_name(name: &str, o: &PlannerOptions) -> Result<Self> {
+        let choice = match name {
             "rrt" => {
-                let goal_bias = goal_bias.unwrap_or(0.05);
-                if !(0.0..=1.0).contains(&goal_bias) {
-                    return Err(IrrtError::input("goal_bias", "must be in [0, 1]"));
-                }
-                Ok(PlannerChoice::Rrt(RrtConfig { range, goal_bias, seed }))
+                let d = RrtConfig::default();
+                PlannerChoice::Rrt(RrtConfig {
+                    range: o.range,
+                    goal_bias: o.goal_bias.unwrap_or(d.goal_bias),
+                    extend: o.extend.unwrap_or(d.extend),
+                    min_valid_fraction: o.min_valid_fraction.unwrap_or(d.min_valid_fraction),
+                    seed: o.seed,
+                })
             }
-            "rrtconnect" => Ok(PlannerChoice::RrtConnect(RrtConnectConfig { range, seed })),
-            other => Err(IrrtError::input("planner", format!("unknown planner '{other}' (known: rrt, rrtconnect)"))),
+            "rrtconnect" => {
+                let d = RrtConnectConfig::default();
+                PlannerChoice::RrtConnect(RrtConnectConfig {
+                    range: o.range,
+                    extend: o.extend.unwrap_or(d.extend),
+                    min_valid_fraction: o.min_valid_fraction.unwrap_or(d.min_valid_fraction),
+                    seed: o.seed,
+                })
+            }
+            other => {
+                return Err(IrrtError::input("planner", format!("unknown planner '{other}' (known: rrt, rrtconnect)")))
+            }
+        };
+        match &choice {
+            PlannerChoice::Rrt(c) => c.validate()?,
+            PlannerChoice::RrtConnect(c) => c.validate()?,
         }
+        Ok(choice)
     }
 
     pub fn name(&self) -> &'static str {
@@ -67,8 +91,7 @@ pub fn solve_measured(
         PlannerChoice::RrtConnect(c) => {
             let mut rc = RrtConnect::new(problem.clone(), c.clone());
             let r = rc.solve(ptc)?;
-            let (a, b) = rc.trees();
-            (r, c.seed, bytes(a) + bytes(b))
+            (r, c.seed, bytes(rc.tree()))
         }
     };
     if simplify_path && result.solved() {

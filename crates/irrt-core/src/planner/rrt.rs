@@ -1,13 +1,14 @@
 //! RRT (LaValle 1998), as OMPL's `geometric::RRT`: sample (the goal with
 //! probability `goal_bias`, else uniformly), find the nearest node, steer
 //! by at most `range`, add the new state if the motion is valid; solved
-//! when a node lies within the goal threshold.
+//! when a node lies within the goal threshold. The extension is OMPL's
+//! all-or-nothing one or keeps the free part up to the obstacle (`grow`).
 
 use std::time::Instant;
 
-use super::{steer, PlannerResult, Status, Termination, Tree, DEFAULT_RANGE_FRACTION, INITIAL_CAPACITY, NO_PARENT};
-use crate::error::Result;
-use crate::motion::MotionValidator;
+use super::grow::{check_options, ExtendMode, Grow, Grower, PlainTree};
+use super::{PlannerResult, Status, Termination, Tree, DEFAULT_RANGE_FRACTION, INITIAL_CAPACITY, NO_PARENT};
+use crate::error::{IrrtError, Result};
 use crate::problem::Problem;
 use crate::rng::Rng;
 use crate::space::StateSpace;
@@ -18,12 +19,30 @@ pub struct RrtConfig {
     pub range: Option<f64>,
     /// Probability of sampling the goal (OMPL: 0.05).
     pub goal_bias: f64,
+    pub extend: ExtendMode,
+    /// `to-obstacle`: the least share of a motion kept (`grow`).
+    pub min_valid_fraction: f64,
     pub seed: u64,
 }
 
 impl Default for RrtConfig {
     fn default() -> Self {
-        RrtConfig { range: None, goal_bias: 0.05, seed: 0 }
+        RrtConfig {
+            range: None,
+            goal_bias: 0.05,
+            extend: ExtendMode::default(),
+            min_valid_fraction: super::grow::DEFAULT_MIN_VALID_FRACTION,
+            seed: 0,
+        }
+    }
+}
+
+impl RrtConfig {
+    pub fn validate(&self) -> Result<()> {
+        if !(0.0..=1.0).contains(&self.goal_bias) {
+            return Err(IrrtError::input("goal_bias", "must be in [0, 1]"));
+        }
+        check_options(self.range, self.min_valid_fraction)
     }
 }
 
@@ -44,6 +63,7 @@ impl Rrt {
     }
 
     pub fn solve(&mut self, ptc: &Termination) -> Result<PlannerResult> {
+        self.config.validate()?;
         self.problem.check_start_goal()?;
         let t0 = Instant::now();
         let checks0 = self.problem.si.checks();
@@ -52,17 +72,16 @@ impl Rrt {
         let goal = &self.problem.goal;
         let range = self.config.range.unwrap_or(DEFAULT_RANGE_FRACTION * space.maximum_extent());
         let mut rng = Rng::seed_from_u64(self.config.seed);
-        let mut motion = MotionValidator::new(si);
-        let n = space.state_len();
-        let (mut q_rand, mut q_new) = (vec![0.0; n], vec![0.0; n]);
-
+        let mut grower = Grower::new(si, self.config.extend, range, self.config.min_valid_fraction);
+        let mut q_rand = vec![0.0; space.state_len()];
         if self.tree.is_empty() {
             self.tree.add(&self.problem.start, NO_PARENT, space);
         }
+        let mut tree = PlainTree(&mut self.tree, space);
         let mut iterations = 0u64;
         let mut solution = None;
         let status = loop {
-            if let Some(reason) = ptc.reason(iterations, self.tree.len()) {
+            if let Some(reason) = ptc.reason(iterations, tree.0.len()) {
                 break reason;
             }
             iterations += 1;
@@ -71,13 +90,11 @@ impl Rrt {
             } else {
                 space.sample_uniform(&mut rng, &mut q_rand);
             }
-            let Some((near, d)) = self.tree.nearest(&q_rand, space) else { continue };
-            steer(space, self.tree.state(near), &q_rand, d, range, &mut q_new);
-            if !motion.check_motion(si, self.tree.state(near), &q_new) {
+            let (grow, id) = grower.grow(si, &mut tree, 0, &q_rand);
+            if grow == Grow::Trapped {
                 continue;
             }
-            let id = self.tree.add(&q_new, near, space);
-            if space.distance(&q_new, goal) <= self.problem.goal_threshold {
+            if space.distance(tree.0.state(id), goal) <= self.problem.goal_threshold {
                 solution = Some(id);
                 break Status::ExactSolution;
             }

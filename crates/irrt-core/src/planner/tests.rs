@@ -53,7 +53,9 @@ fn same_seed_same_result() {
     let (a, b, c) = (run(3), run(3), run(4));
     assert_eq!((a.iterations, &a.path), (b.iterations, &b.path));
     assert_ne!((a.iterations, &a.path), (c.iterations, &c.path));
-    let runc = |seed| RrtConnect::new(problem(), RrtConnectConfig { seed, range: None }).solve(&budget()).unwrap();
+    let runc = |seed| {
+        RrtConnect::new(problem(), RrtConnectConfig { seed, ..RrtConnectConfig::default() }).solve(&budget()).unwrap()
+    };
     assert_eq!(runc(3).path, runc(3).path);
 }
 
@@ -108,4 +110,54 @@ fn an_se3_tree_with_its_index_stays_within_its_memory_budget_as_it_grows() {
     }
     // The bound is not loose by more than the peak factor's slack.
     assert!(worst > node_bytes(&space, Storage::Rrt) as f64, "at worst {worst:.1} bytes a node");
+}
+
+/// A wall `x ∈ [-0.1, 0.1]` with a narrow gap `|y| < 0.3`.
+struct NarrowGap;
+
+impl StateValidityChecker for NarrowGap {
+    fn is_collision_free(&self, s: &[f64]) -> bool {
+        !(s[0].abs() <= 0.1 && s[1].abs() >= 0.3)
+    }
+}
+
+fn narrow_problem() -> Problem {
+    let space = Space::se2([-10.0, -10.0], [10.0, 10.0]).unwrap();
+    let si = Arc::new(SpaceInformation::new(space, Arc::new(NarrowGap), 0.01));
+    Problem::new(si, vec![-6.0, 4.0, 0.0], vec![6.0, -4.0, 1.0], 1e-6).unwrap()
+}
+
+#[test]
+fn both_extension_modes_solve_a_narrow_passage_deterministically() {
+    use super::ExtendMode;
+    for extend in [ExtendMode::Ompl, ExtendMode::ToObstacle] {
+        for choice in [
+            PlannerChoice::Rrt(RrtConfig { seed: 5, extend, ..RrtConfig::default() }),
+            PlannerChoice::RrtConnect(RrtConnectConfig { seed: 5, extend, ..RrtConnectConfig::default() }),
+        ] {
+            let p = narrow_problem();
+            let a = solve(&p, &choice, &budget(), false).unwrap();
+            assert_eq!(a.status, Status::ExactSolution, "{} {extend:?}", choice.name());
+            assert!(validate_path(&p.si, &a.path).is_ok(), "{} {extend:?}", choice.name());
+            let b = solve(&p, &choice, &budget(), false).unwrap();
+            assert_eq!((a.iterations, &a.path), (b.iterations, &b.path), "same seed, same run");
+        }
+    }
+}
+
+/// `to-obstacle` keeps the free part of a blocked motion: some edges stop
+/// short of the range at a wall (nodes within a step of it), which `ompl`
+/// never adds; with `min_valid_fraction = 1` it adds whole motions only.
+#[test]
+fn to_obstacle_keeps_the_free_part_and_min_valid_fraction_bounds_it() {
+    use super::ExtendMode;
+    let near_wall = |extend, min_valid_fraction| {
+        let config = RrtConfig { seed: 2, goal_bias: 0.0, extend, min_valid_fraction, ..RrtConfig::default() };
+        let mut rrt = Rrt::new(narrow_problem(), config);
+        rrt.solve(&Termination::new().with_max_iterations(3000)).unwrap();
+        let t = rrt.tree();
+        (1..t.len() as u32).filter(|&i| (t.state(i)[0].abs() - 0.1).abs() < 0.03 && t.state(i)[1].abs() >= 0.3).count()
+    };
+    assert!(near_wall(ExtendMode::ToObstacle, 0.0) > 20);
+    assert_eq!(near_wall(ExtendMode::ToObstacle, 1.0), near_wall(ExtendMode::Ompl, 0.0));
 }

@@ -2,6 +2,11 @@
 //! its parent `parents[i]` (the root's parent is `NO_PARENT`). No allocation
 //! per node once capacity is reserved; an SE(3) node costs 7 × 8 + 4 = 60
 //! bytes (the nearest-neighbour index is counted separately).
+//!
+//! A two-sided tree (`Tree::two_sided`, for the bidirectional planners)
+//! holds two trees in the same arrays, one from each root: node ids are
+//! shared, each node has a side (0: the start's, 1: the goal's), and each
+//! side has its own nearest-neighbour index, so a query sees one tree only.
 
 use crate::nn::{KdForest, NearestNeighbors};
 use crate::space::{Space, StateSpace};
@@ -13,6 +18,8 @@ pub struct Tree {
     states: Vec<f64>,
     parents: Vec<u32>,
     nn: KdForest,
+    /// The goal side's index, and every node's side (empty when one-sided).
+    two: Option<(KdForest, Vec<u8>)>,
 }
 
 impl Tree {
@@ -23,7 +30,44 @@ impl Tree {
             states: Vec::with_capacity(capacity * state_len),
             parents: Vec::with_capacity(capacity),
             nn: KdForest::new(space),
+            two: None,
         }
+    }
+
+    /// An empty tree of two sides (see the module doc).
+    pub fn two_sided(space: &Space, capacity: usize) -> Self {
+        let mut t = Tree::new(space, capacity);
+        t.two = Some((KdForest::new(space), Vec::with_capacity(capacity)));
+        t
+    }
+
+    /// A two-sided tree of the given nodes; the caller checks parents and sides.
+    pub fn two_sided_from_parts(space: &Space, states: Vec<f64>, parents: Vec<u32>, sides: Vec<u8>) -> Self {
+        let mut t = Tree::two_sided(space, parents.len());
+        for (i, &parent) in parents.iter().enumerate() {
+            let s = &states[i * t.state_len..(i + 1) * t.state_len];
+            if parent == NO_PARENT {
+                t.add_root(s, usize::from(sides[i]), space);
+            } else {
+                t.add(s, parent, space);
+            }
+        }
+        t
+    }
+
+    pub fn is_two_sided(&self) -> bool {
+        self.two.is_some()
+    }
+
+    /// Node `i`'s side: 0 in a one-sided tree.
+    #[inline]
+    pub fn side(&self, i: u32) -> usize {
+        self.two.as_ref().map_or(0, |(_, sides)| usize::from(sides[i as usize]))
+    }
+
+    /// Every node's side (empty when one-sided).
+    pub fn sides(&self) -> &[u8] {
+        self.two.as_ref().map_or(&[], |(_, sides)| sides)
     }
 
     /// A tree of the given nodes (flat states, parents), indexed in one
@@ -31,7 +75,7 @@ impl Tree {
     pub fn from_parts(space: &Space, states: Vec<f64>, parents: Vec<u32>) -> Self {
         let state_len = space.state_len();
         let nn = KdForest::with_points(space, &states, parents.len());
-        Tree { state_len, states, parents, nn }
+        Tree { state_len, states, parents, nn, two: None }
     }
 
     #[inline]
@@ -63,22 +107,62 @@ impl Tree {
         &self.parents
     }
 
-    /// Adds a node and indexes it; returns its id.
+    /// Adds a node on its parent's side (a root: on side 0) and indexes
+    /// it; returns its id.
     pub fn add(&mut self, state: &[f64], parent: u32, space: &Space) -> u32 {
+        let side = if parent == NO_PARENT { 0 } else { self.side(parent) };
+        self.push(state, parent, side, space)
+    }
+
+    /// Adds a root on `side` (1 only in a two-sided tree).
+    pub fn add_root(&mut self, state: &[f64], side: usize, space: &Space) -> u32 {
+        self.push(state, NO_PARENT, side, space)
+    }
+
+    fn push(&mut self, state: &[f64], parent: u32, side: usize, space: &Space) -> u32 {
         let id = self.parents.len() as u32;
         self.states.extend_from_slice(state);
         self.parents.push(parent);
-        self.nn.add(id, &self.states, space);
+        match (&mut self.two, side) {
+            (Some((_, sides)), 0) => {
+                sides.push(0);
+                self.nn.add(id, &self.states, space);
+            }
+            (Some((goal_nn, sides)), _) => {
+                sides.push(1);
+                goal_nn.add(id, &self.states, space);
+            }
+            (None, _) => self.nn.add(id, &self.states, space),
+        }
         id
     }
 
+    fn index(&self, side: usize) -> &KdForest {
+        match (&self.two, side) {
+            (Some((goal_nn, _)), 1) => goal_nn,
+            _ => &self.nn,
+        }
+    }
+
+    /// The nearest node of side 0 (of the whole tree when one-sided).
     #[inline]
     pub fn nearest(&self, q: &[f64], space: &Space) -> Option<(u32, f64)> {
         self.nn.nearest(q, &self.states, space)
     }
 
+    /// The nearest node of `side`.
+    #[inline]
+    pub fn nearest_on(&self, side: usize, q: &[f64], space: &Space) -> Option<(u32, f64)> {
+        self.index(side).nearest(q, &self.states, space)
+    }
+
     pub fn k_nearest(&self, q: &[f64], k: usize, space: &Space, out: &mut Vec<(u32, f64)>) {
         self.nn.k_nearest(q, k, &self.states, space, out)
+    }
+
+    /// The `k` nearest nodes of `side`, ascending.
+    pub fn k_nearest_on(&self, side: usize, q: &[f64], k: usize, space: &Space, out: &mut Vec<(u32, f64)>) {
+        self.index(side).k_nearest(q, k, &self.states, space, out)
     }
 
     /// States from the root to node `i`, flat.
@@ -98,11 +182,12 @@ impl Tree {
 
     /// Bytes held by the node arrays (not the nearest-neighbour index).
     pub fn node_bytes(&self) -> usize {
-        self.states.capacity() * 8 + self.parents.capacity() * 4
+        let sides = self.two.as_ref().map_or(0, |(_, s)| s.capacity());
+        self.states.capacity() * 8 + self.parents.capacity() * 4 + sides
     }
 
-    /// Bytes held by the nearest-neighbour index.
+    /// Bytes held by the nearest-neighbour index (both sides').
     pub fn index_bytes(&self) -> usize {
-        self.nn.heap_bytes()
+        self.nn.heap_bytes() + self.two.as_ref().map_or(0, |(nn, _)| nn.heap_bytes())
     }
 }
