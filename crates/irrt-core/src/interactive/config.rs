@@ -1,4 +1,5 @@
-//! I-RRT parameters, with the paper's defaults (§VI: α = 0.5, p = 10).
+//! I-RRT parameters, with the paper's defaults (§VI: α = 0.5, p = 10), and
+//! I-RRT-Connect's (`connect`, `authority`; `planner/connect.rs`).
 
 use crate::error::{IrrtError, Result};
 use crate::space::StateSpace;
@@ -121,8 +122,20 @@ pub struct IrrtConfig {
     /// The length of a full-strength `Fu` (`None`: σ): the normalised user
     /// force is `Fu / fu_unit`, its length clamped to 1.
     pub fu_unit: Option<f64>,
+    /// I-RRT-Connect: a goal tree too, grown by the computer's share
+    /// (RRT-Connect's iterations) and by the user's (I-RRT's iteration on
+    /// the tree nearest `q_user`); every new node tries to join the other tree.
+    pub connect: bool,
+    /// I-RRT-Connect: the computer's share of the iterations while the user
+    /// moves (a still user, or none, leaves every iteration to the computer).
+    pub authority: f64,
     pub seed: u64,
 }
+
+/// The default `authority` (README, "I-RRT-Connect", gives the benchmark
+/// behind it): the computer keeps most iterations, since a few user
+/// iterations already keep the tree at the pace of a hand.
+pub const DEFAULT_AUTHORITY: f64 = 0.5;
 
 impl Default for IrrtConfig {
     fn default() -> Self {
@@ -142,6 +155,8 @@ impl Default for IrrtConfig {
             fa_gain: 1.0,
             fa_saturation: None,
             fu_unit: None,
+            connect: false,
+            authority: DEFAULT_AUTHORITY,
             seed: 0,
         }
     }
@@ -186,6 +201,9 @@ impl IrrtConfig {
         }
         if self.uniform_period_min == 0 || self.uniform_period_max < self.uniform_period_min {
             return Err(IrrtError::input("uniform_period", "need 1 <= min <= max"));
+        }
+        if !(0.0..=1.0).contains(&self.authority) {
+            return Err(IrrtError::input("authority", "must be in [0, 1]"));
         }
         if !(self.fa_gain.is_finite() && self.fa_gain >= 0.0) {
             return Err(IrrtError::input("fa_gain", "must be a finite non-negative number"));

@@ -41,6 +41,8 @@ pub mod trace_user;
 pub mod user;
 
 #[cfg(test)]
+mod connect_tests;
+#[cfg(test)]
 mod resume_tests;
 #[cfg(test)]
 mod tests;

@@ -14,7 +14,10 @@
 //!     solved if q_new connects to the goal freely          (10)
 //! ```
 //!
-//! Reading the user (step 1) and the adaptive mode live in `planner/user_input.rs`.
+//! Reading the user (step 1) and the adaptive mode live in `planner/user_input.rs`;
+//! I-RRT-Connect's goal tree and computer share (`config.connect`) in `planner/connect.rs`:
+//! there this iteration is the user's share, on the tree nearest `q_user`, and step 10
+//! joins the other tree instead of the goal.
 //!
 //! `L_near` is kept exact incrementally: recomputed by a k-nearest query
 //! when the user moves, and updated with each new node otherwise. With
@@ -23,7 +26,6 @@
 
 use super::adaptive::{Adapted, UserMeter};
 use super::config::{IrrtConfig, Resolved};
-use super::extend::{Extender, ExtensionClass};
 use super::force::Forces;
 use super::labels::{com_weight, distance_label, extension_cost, relative, NodeStats};
 use super::metric::problem_metric_scale;
@@ -32,14 +34,17 @@ use super::user::{UserInput, UserSlot};
 use super::UserModel;
 use crate::error::Result;
 use crate::motion::MotionValidator;
+use crate::planner::extend::{Extender, ExtensionClass};
 use crate::planner::{PlannerResult, Termination, Tree, NO_PARENT};
 use crate::problem::Problem;
 use crate::rng::Rng;
 use crate::space::StateSpace;
 
+mod connect;
 mod run;
 mod user_input;
 
+pub use connect::{ConnectState, STILL_USER};
 pub use run::SolveRun;
 
 /// Where the planner reads the user from at each iteration.
@@ -95,6 +100,8 @@ pub struct IrrtPlanner {
     pub(super) meter: UserMeter,
     start_goal: f64,
     k_near: Vec<(u32, f64)>,
+    /// I-RRT-Connect's state (`config.connect`).
+    pub(super) bi: Option<connect::Bidirectional>,
 }
 
 impl IrrtPlanner {
@@ -113,9 +120,14 @@ impl IrrtPlanner {
             meter: UserMeter::default(),
             start_goal: space.distance(&problem.start, &problem.goal),
             k_near: Vec::with_capacity(config.k),
+            bi: config.connect.then(|| connect::Bidirectional::new(&problem.si, res.range)),
             res,
             scale,
-            tree: Tree::new(space, crate::planner::INITIAL_CAPACITY),
+            tree: if config.connect {
+                Tree::two_sided(space, crate::planner::INITIAL_CAPACITY)
+            } else {
+                Tree::new(space, crate::planner::INITIAL_CAPACITY)
+            },
             stats: Vec::new(),
             classes: Vec::new(),
             dist_goal: Vec::new(),
@@ -142,6 +154,11 @@ impl IrrtPlanner {
         planner.set_stds();
         let start = planner.problem.start.clone();
         planner.add_node(&start, NO_PARENT, ExtensionClass::Reached);
+        if planner.config.connect {
+            let goal = planner.problem.goal.clone();
+            let id = planner.tree.add_root(&goal, 1, &planner.problem.si.space);
+            planner.node_added(id, &goal, ExtensionClass::Reached);
+        }
         Ok(planner)
     }
 
@@ -154,16 +171,31 @@ impl IrrtPlanner {
     }
 
     fn add_node(&mut self, q: &[f64], parent: u32, class: ExtensionClass) -> u32 {
+        let id = self.tree.add(q, parent, &self.problem.si.space);
+        self.node_added(id, q, class);
+        id
+    }
+
+    /// The labels and the user's nearest nodes of node `id` just added.
+    fn node_added(&mut self, id: u32, q: &[f64], class: ExtensionClass) {
         let space = &self.problem.si.space;
-        let id = self.tree.add(q, parent, space);
         self.stats.push(NodeStats::new_node(class));
         self.classes.push(class as u8);
-        self.dist_goal.push(space.distance(q, &self.problem.goal) as f32);
+        let target = self.target_of(self.tree.side(id));
+        self.dist_goal.push(space.distance(q, target) as f32);
         if let Some(u) = &self.user {
             let d = space.distance(&u.q, q);
             insert_nearest(&mut self.l_near, self.config.p, (id, d));
         }
-        id
+    }
+
+    /// Where a side's tree goes: the goal from the start, the start from the goal.
+    pub(super) fn target_of(&self, side: usize) -> &[f64] {
+        if side == 0 {
+            &self.problem.goal
+        } else {
+            &self.problem.start
+        }
     }
 
     /// Replaces the user state (`None`: no user).
@@ -175,10 +207,19 @@ impl IrrtPlanner {
         }
     }
 
-    /// One I-RRT iteration.
+    /// One I-RRT iteration (I-RRT-Connect: the computer's or the user's).
     pub fn step(&mut self) -> StepOutcome {
         let checks0 = self.problem.si.checks();
         self.iterations += 1;
+        if self.bi.is_some() && self.computer_turn() {
+            let outcome = self.computer_step();
+            self.checks += self.problem.si.checks() - checks0;
+            return outcome;
+        }
+        if self.bi.is_some() && self.user_moved {
+            self.update_fa(); // the side nearest the user, before choosing on it
+        }
+        let side = self.bi.as_ref().map_or(0, |b| usize::from(b.user_side));
         let si = self.problem.si.clone();
         let space = &si.space;
         let fu: &[f64] = self.user.as_ref().map_or(&self.zero_fu, |u| &u.fu);
@@ -186,13 +227,13 @@ impl IrrtPlanner {
         let input = SampleInput {
             user: self.user.as_ref().map(|u| (&u.q[..], &self.forces.fu_n[..])),
             fr: &self.forces.fr,
-            goal: &self.problem.goal,
+            goal: if side == 0 { &self.problem.goal } else { &self.problem.start },
             sigma: self.live.sigma,
             stds: &self.stds,
             period: (self.config.uniform_period_min, self.live.period_max),
         };
         let shot = self.sampler.sample(&mut self.rng, space, &self.scale, &self.config, &input, &mut self.q_rand);
-        let (near, d_near) = self.choose_near();
+        let (near, d_near) = self.choose_near(side);
         if d_near == 0.0 {
             // A sample on a node (the goal drawn again, say) teaches nothing:
             // no extension, no label, not a collision.
@@ -209,7 +250,11 @@ impl IrrtPlanner {
             let q_new = std::mem::take(&mut self.q_new);
             let id = self.add_node(&q_new, near, ext.class);
             new_node = Some(id);
-            self.try_goal(id, &q_new);
+            if self.bi.is_some() {
+                self.join_from(id);
+            } else {
+                self.try_goal(id, &q_new);
+            }
             self.q_new = q_new;
         }
         self.update_fa();
@@ -223,13 +268,13 @@ impl IrrtPlanner {
         self.add_node(q, parent, ExtensionClass::Reached)
     }
 
-    /// Step 4: the node of least `extension_cost` among the k nearest to `q_rand`.
-    pub(super) fn choose_near(&mut self) -> (u32, f64) {
+    /// Step 4: the node of `side` of least `extension_cost` among the k nearest to `q_rand`.
+    pub(super) fn choose_near(&mut self, side: usize) -> (u32, f64) {
         let space = &self.problem.si.space;
         if self.config.k <= 1 {
-            return self.tree.nearest(&self.q_rand, space).unwrap_or((0, 0.0));
+            return self.tree.nearest_on(side, &self.q_rand, space).unwrap_or((0, 0.0));
         }
-        self.tree.k_nearest(&self.q_rand, self.config.k, space, &mut self.k_near);
+        self.tree.k_nearest_on(side, &self.q_rand, self.config.k, space, &mut self.k_near);
         let cost = |&(id, d): &(u32, f64)| {
             extension_cost(d, self.stats[id as usize].collision_label(), self.config.collision_cost)
         };
@@ -257,9 +302,20 @@ impl IrrtPlanner {
         };
         let space = &self.problem.si.space;
         if self.user_moved {
-            self.tree.k_nearest(&u.q, self.config.p, space, &mut self.l_near);
+            if let Some(bi) = &mut self.bi {
+                bi.near_user(&self.tree, &u.q, self.config.p, space, &mut self.l_near);
+            } else {
+                self.tree.k_nearest(&u.q, self.config.p, space, &mut self.l_near);
+            }
             self.user_moved = false;
         }
+        self.fa_from_near_user();
+    }
+
+    /// Steps 8, 9 from `L_near` as it is.
+    fn fa_from_near_user(&mut self) {
+        let Some(u) = &self.user else { return };
+        let space = &self.problem.si.space;
         let (tree, stats, dist) = (&self.tree, &self.stats, &self.dist_goal);
         let goal_d = |id: u32| f64::from(dist[id as usize]);
         let lo = self.l_near.iter().map(|&(id, _)| goal_d(id)).fold(f64::INFINITY, f64::min);
@@ -283,7 +339,16 @@ impl IrrtPlanner {
     }
 
     pub fn solution_path(&self) -> Vec<f64> {
-        self.goal_node.map(|g| self.tree.path_to(g)).unwrap_or_default()
+        match (self.goal_node, self.bi.as_ref().and_then(|b| b.bridge)) {
+            (Some(a), Some(b)) => crate::planner::grow::joined_path(&self.tree, a, b),
+            (Some(g), None) => self.tree.path_to(g),
+            _ => Vec::new(),
+        }
+    }
+
+    /// I-RRT-Connect, solved: (start tree's node, goal tree's node) where the trees met.
+    pub fn bridge(&self) -> Option<(u32, u32)> {
+        self.goal_node.zip(self.bi.as_ref().and_then(|b| b.bridge))
     }
 
     pub fn solved(&self) -> bool {

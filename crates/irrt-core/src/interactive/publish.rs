@@ -16,6 +16,8 @@ pub struct Published {
     pub classes: Vec<u8>,
     pub collision_labels: Vec<f32>,
     pub distance_labels: Vec<f32>,
+    /// Each node's tree: 0 the start's, 1 the goal's (I-RRT-Connect).
+    pub sides: Vec<u8>,
 }
 
 /// Nodes `start..start + parents.len()` of a `Published` tree.
@@ -27,6 +29,7 @@ pub struct NodeBatch {
     pub classes: Vec<u8>,
     pub collision_labels: Vec<f32>,
     pub distance_labels: Vec<f32>,
+    pub sides: Vec<u8>,
 }
 
 impl Published {
@@ -48,6 +51,7 @@ impl Published {
             classes: self.classes[s..].to_vec(),
             collision_labels: self.collision_labels[s..].to_vec(),
             distance_labels: self.distance_labels[s..].to_vec(),
+            sides: self.sides[s..].to_vec(),
         }
     }
 
@@ -63,6 +67,7 @@ impl Published {
             self.classes.push(planner.classes()[id]);
             self.collision_labels.push(planner.collision_label(i) as f32);
             self.distance_labels.push(planner.distance_label(i) as f32);
+            self.sides.push(tree.side(i) as u8);
         }
         for &i in dirty.iter() {
             if let Some(l) = self.collision_labels.get_mut(i as usize) {
@@ -81,6 +86,8 @@ pub struct Feedback {
     pub solved: bool,
     /// Iteration and seconds since the start at which it was solved.
     pub solved_at: Option<(u64, f64)>,
+    /// I-RRT-Connect, solved: the start tree's and the goal tree's nodes where they met.
+    pub bridge: Option<(u32, u32)>,
     /// Metric tangent vectors at `q_user` (zero without a user).
     pub fa: Vec<f64>,
     pub fr: Vec<f64>,
@@ -115,6 +122,7 @@ impl Feedback {
             self.solved_at = Some((planner.iterations(), elapsed_s));
         }
         self.solved = planner.solved();
+        self.bridge = planner.bridge();
         self.fa.clone_from(&planner.forces().fa);
         self.fr.clone_from(&planner.forces().fr);
         match (planner.forces().has_com, &mut self.com) {

@@ -50,6 +50,11 @@ fn problem() -> Problem {
     problem_with(0.0, [8.0, 0.0, 0.0])
 }
 
+/// The I-RRT config of these tests, with the `irrt` sampler.
+pub(super) fn config_irrt() -> IrrtConfig {
+    config(SamplerKind::Irrt)
+}
+
 fn config(sampler: SamplerKind) -> IrrtConfig {
     IrrtConfig { sampler, sigma: Some(0.5), seed: 11, ..IrrtConfig::default() }
 }
@@ -77,14 +82,14 @@ fn run(planner: &mut IrrtPlanner, source: &mut UserSource, iterations: u64) {
 
 /// An uninterrupted run of `n + m` iterations, and one saved after `n`,
 /// decoded and resumed for `m` more, each with a fresh user from `user`.
-struct Resumed {
-    saved: SessionSnapshot,
-    whole: (IrrtPlanner, UserSource),
-    resumed: (IrrtPlanner, UserSource),
+pub(super) struct Resumed {
+    pub saved: SessionSnapshot,
+    pub whole: (IrrtPlanner, UserSource),
+    pub resumed: (IrrtPlanner, UserSource),
 }
 
 impl Resumed {
-    fn run(cfg: IrrtConfig, user: impl Fn(&Problem) -> Box<dyn UserModel>, n: u64, m: u64) -> Self {
+    pub fn run(cfg: IrrtConfig, user: impl Fn(&Problem) -> Box<dyn UserModel>, n: u64, m: u64) -> Self {
         let p = problem();
         let mut whole = (IrrtPlanner::new(p.clone(), cfg.clone()).unwrap(), UserSource::Simulated(user(&p)));
         run(&mut whole.0, &mut whole.1, n + m);
@@ -100,7 +105,7 @@ impl Resumed {
     }
 
     /// Planner and user state, byte for byte, of the whole and the resumed run.
-    fn bits(&self) -> (Vec<u8>, Vec<u8>) {
+    pub fn bits(&self) -> (Vec<u8>, Vec<u8>) {
         (
             bits(&SessionSnapshot::of(&self.whole.0, &self.whole.1)),
             bits(&SessionSnapshot::of(&self.resumed.0, &self.resumed.1)),

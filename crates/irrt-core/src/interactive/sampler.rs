@@ -43,6 +43,9 @@ pub enum Shot {
     Uniform,
     /// Around the user (position, path point or ellipse).
     Guided,
+    /// Not a sample of this sampler: the computer's share of I-RRT-Connect
+    /// (an RRT-Connect iteration, with its own uniform sample).
+    Computer,
 }
 
 /// The uniform-shot period for a normalised user force of length `fu_n` ∈ [0, 1].

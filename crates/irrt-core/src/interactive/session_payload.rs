@@ -1,11 +1,13 @@
 //! The payload of a saved-session file (docs/session-format.md): label,
 //! meta, widths, config, counters, rng, forces, user, sampler, L_near, the
-//! tree's columns, the user model and the adaptive meter, in this order.
+//! tree's columns, the user model, the adaptive meter and I-RRT-Connect's
+//! state (version 3), in this order.
 //! `session_file` frames it (header, length, checksum); this file says
 //! which field goes where, and how older format versions differ.
 
 use super::config::{IrrtConfig, SamplerKind};
 use super::labels::NodeStats;
+use super::planner::ConnectState;
 use super::simulated_user::UserClock;
 use super::snapshot::{PlannerState, RngState, SessionSnapshot, UserModelState};
 use super::user::UserInput;
@@ -47,6 +49,40 @@ pub(super) fn put(w: &mut ByteWriter, s: &SessionSnapshot, label: &str, meta: &s
     w.f32s(&p.stats.iter().map(|s| s.blockage).collect::<Vec<_>>());
     put_user_model(w, s.user.as_ref());
     w.f64s(&p.meter);
+    put_connect(w, p.connect.as_ref());
+}
+
+/// Version 3: a presence flag, then the sides, the bridge, the user's share
+/// owed, the computer's next side, the user's side and its last sample.
+fn put_connect(w: &mut ByteWriter, c: Option<&ConnectState>) {
+    w.bool(c.is_some());
+    if let Some(c) = c {
+        w.u8s(&c.sides);
+        w.opt_u64(c.bridge.map(u64::from));
+        w.f64(c.turn);
+        w.u8(c.next_side);
+        w.u8(c.user_side);
+        w.f64s(&c.last_user_sample);
+    }
+}
+
+fn get_connect(r: &mut ByteReader<'_>) -> ReadResult<Option<ConnectState>> {
+    if !r.bool("goal tree present")? {
+        return Ok(None);
+    }
+    let sides = r.u8s("node sides")?;
+    let bridge = r
+        .opt_u64("bridge node")?
+        .map(|g| u32::try_from(g).map_err(|_| "bridge node out of range".to_string()))
+        .transpose()?;
+    Ok(Some(ConnectState {
+        sides,
+        bridge,
+        turn: r.f64("user share owed")?,
+        next_side: r.u8("computer's next side")?,
+        user_side: r.u8("user's side")?,
+        last_user_sample: r.f64s("user's last sample")?,
+    }))
 }
 
 /// Decodes a payload written in format `version`: label, meta, the snapshot.
@@ -89,6 +125,7 @@ pub(super) fn get(payload: &[u8], version: u32) -> ReadResult<(String, String, S
         (0..ext.len()).map(|i| NodeStats { extensions: ext[i], collisions: col[i], blockage: blk[i] }).collect();
     let user_model = get_user_model(&mut r)?;
     let meter = if version >= 2 { r.f64s("user meter")? } else { Vec::new() };
+    let connect = if version >= 3 { get_connect(&mut r)? } else { None };
     if r.remaining() != 0 {
         return Err(format!("{} bytes left over at offset {}", r.remaining(), r.position()));
     }
@@ -114,6 +151,7 @@ pub(super) fn get(payload: &[u8], version: u32) -> ReadResult<(String, String, S
         classes,
         stats,
         meter,
+        connect,
     };
     planner.check(n, d).map_err(|e| e.to_string())?;
     Ok((label, meta, SessionSnapshot { planner, user: user_model }))
@@ -136,6 +174,8 @@ fn put_config(w: &mut ByteWriter, c: &IrrtConfig) {
     w.f64(c.collision_cost);
     w.bool(c.adaptive);
     w.opt_f64(c.fu_unit);
+    w.bool(c.connect);
+    w.f64(c.authority);
 }
 
 fn get_config(r: &mut ByteReader<'_>, version: u32) -> ReadResult<IrrtConfig> {
@@ -163,6 +203,10 @@ fn get_config(r: &mut ByteReader<'_>, version: u32) -> ReadResult<IrrtConfig> {
         config.collision_cost = r.f64("collision cost")?;
         config.adaptive = r.bool("adaptive")?;
         config.fu_unit = r.opt_f64("Fu unit")?;
+    }
+    if version >= 3 {
+        config.connect = r.bool("connect")?;
+        config.authority = r.f64("authority")?;
     }
     config.validate().map_err(|e| e.to_string())?;
     Ok(config)

@@ -12,7 +12,7 @@
 
 use super::config::IrrtConfig;
 use super::labels::NodeStats;
-use super::planner::{IrrtPlanner, UserSource};
+use super::planner::{ConnectState, IrrtPlanner, UserSource};
 use super::sampler::Sampler;
 use super::simulated_user::{SimulatedUser, UserClock};
 use super::trace_user::TraceUser;
@@ -57,6 +57,8 @@ pub struct PlannerState {
     pub stats: Vec<NodeStats>,
     /// The adaptive mode's user meter (`UserMeter::save`; empty before version 2).
     pub meter: Vec<f64>,
+    /// I-RRT-Connect's state and the nodes' sides (`config.connect`; from version 3).
+    pub connect: Option<ConnectState>,
 }
 
 /// A user model the planner steps itself (`UserModel::save`).
@@ -140,7 +142,10 @@ impl PlannerState {
         if self.parents[0] != NO_PARENT {
             return Err(bad("node 0 is not the root".into()));
         }
-        if let Some(i) = (1..count).find(|&i| self.parents[i] as usize >= i) {
+        self.check_connect(count)?;
+        // I-RRT-Connect's goal root (node 1) has no parent either.
+        let goal_root = usize::from(self.connect.is_some());
+        if let Some(i) = (goal_root + 1..count).find(|&i| self.parents[i] as usize >= i) {
             return Err(bad(format!("node {i} has parent {}, not an earlier node", self.parents[i])));
         }
         if let Some(i) = self.classes.iter().position(|&c| c > 2) {
@@ -163,6 +168,32 @@ impl PlannerState {
             || !self.user_trace.len().is_multiple_of(n)
         {
             return Err(bad(format!("forces, user or user path do not fit a space of {n} values and {d} dimensions")));
+        }
+        Ok(())
+    }
+
+    /// I-RRT-Connect's state present exactly when configured, and its sides
+    /// those of a start tree rooted at node 0 and a goal tree at node 1.
+    fn check_connect(&self, count: usize) -> Result<()> {
+        let Some(c) = &self.connect else {
+            return if self.config.connect {
+                Err(bad("an I-RRT-Connect session without its goal tree".into()))
+            } else {
+                Ok(())
+            };
+        };
+        if !self.config.connect {
+            return Err(bad("an I-RRT session with a goal tree".into()));
+        }
+        if count < 2 || self.parents[1] != NO_PARENT || c.sides.len() != count || c.sides[..2] != [0, 1] {
+            return Err(bad("node 1 is not the goal tree's root, or the sides do not match the nodes".into()));
+        }
+        let parent_side = |i: usize| c.sides.get(self.parents[i] as usize).copied();
+        if let Some(i) = (2..count).find(|&i| parent_side(i) != Some(c.sides[i])) {
+            return Err(bad(format!("node {i} is not on its parent's side")));
+        }
+        if c.bridge.is_some_and(|b| b as usize >= count) || c.next_side > 1 || c.user_side > 1 || !c.turn.is_finite() {
+            return Err(bad("the goal tree's bridge, sides or share are out of range".into()));
         }
         Ok(())
     }
@@ -193,6 +224,7 @@ impl IrrtPlanner {
             classes: self.classes.clone(),
             stats: self.stats.clone(),
             meter: self.meter.save(),
+            connect: self.bi.as_ref().map(|b| b.state(&self.tree)),
         }
     }
 
@@ -201,11 +233,21 @@ impl IrrtPlanner {
     pub fn restore(problem: Problem, state: PlannerState) -> Result<Self> {
         let space = problem.si.space.clone();
         state.check(space.state_len(), space.dimension())?;
-        let n = space.state_len();
         let mut p = IrrtPlanner::new(problem, state.config.clone())?;
-        let goal = &p.problem().goal;
-        p.dist_goal = state.states.chunks_exact(n).map(|q| space.distance(q, goal) as f32).collect();
-        p.tree = Tree::from_parts(&space, state.states, state.parents);
+        p.tree = match &state.connect {
+            Some(c) => Tree::two_sided_from_parts(&space, state.states, state.parents, c.sides.clone()),
+            None => Tree::from_parts(&space, state.states, state.parents),
+        };
+        let (tree, sides) = (&p.tree, state.connect.as_ref().map(|c| &c.sides[..]));
+        p.dist_goal = (0..tree.len())
+            .map(|i| {
+                let side = sides.map_or(0, |s| usize::from(s[i]));
+                space.distance(tree.state(i as u32), p.target_of(side)) as f32
+            })
+            .collect();
+        if let (Some(bi), Some(c)) = (p.bi.as_mut(), &state.connect) {
+            bi.restore(c);
+        }
         p.stats = state.stats;
         p.classes = state.classes;
         p.rng = Rng::from_state(state.rng.0, state.rng.1);

@@ -305,7 +305,7 @@ fn with_k_nearest_a_node_with_a_high_collision_label_is_chosen_less_often() {
         for _ in 0..2000 {
             let q = [3.8 + 0.3 * rng.uniform01(), 0.15 + 0.3 * (rng.uniform01() - 0.5), 0.0];
             planner.q_rand.copy_from_slice(&q);
-            match planner.choose_near().0 {
+            match planner.choose_near(0).0 {
                 b if b == blocked => nb += 1,
                 f if f == free => nf += 1,
                 _ => {}
@@ -326,7 +326,7 @@ fn a_sample_on_a_node_is_not_a_collision() {
     let mut planner = IrrtPlanner::new(problem(0.0), IrrtConfig { seed: 3, ..IrrtConfig::default() }).unwrap();
     planner.q_rand.copy_from_slice(&[-8.0, 0.0, 0.0]);
     let before = planner.counts();
-    let (near, d) = planner.choose_near();
+    let (near, d) = planner.choose_near(0);
     assert_eq!((near, d), (0, 0.0));
     let mut out = vec![0.0; 3];
     let e = Extender::new(&planner.problem().si).extend(

@@ -38,8 +38,9 @@ pub fn node_bytes(space: &Space, storage: Storage) -> usize {
     let (n, m) = (space.state_len(), space.embedding_len());
     let tree = 8 * n + 4; // state, parent
     let index = 8 * m + 4; // the k-d forest's embedded copy and id
-    let labels = std::mem::size_of::<NodeStats>() + 1 + 4; // stats, extension class, distance to the goal (f32)
-    let published = 8 * n + 4 + 1 + 4 + 4; // state, parent, class, two f32 labels
+                           // Stats, extension class, distance to the goal (f32), the tree's side (I-RRT-Connect; counted for I-RRT too).
+    let labels = std::mem::size_of::<NodeStats>() + 1 + 4 + 1;
+    let published = 8 * n + 4 + 1 + 4 + 4 + 1; // state, parent, class, two f32 labels, side
     match storage {
         Storage::Rrt => tree + index,
         Storage::RrtConnect => tree + 1 + index,

@@ -1,0 +1,182 @@
+//! I-RRT-Connect's rules, by construction (`planner/connect.rs`): the
+//! computer's share is RRT-Connect's, a still user costs nothing, the
+//! authority's extremes, the user leading either tree, joins, and resume.
+
+use std::sync::Arc;
+use std::time::Duration;
+
+use super::config::IrrtConfig;
+use super::planner::{IrrtPlanner, UserSource};
+use super::sampler::Shot;
+use super::session::Session;
+use super::simulated_user::{SimulatedUser, UserClock};
+use super::user::UserInput;
+use crate::path::validate_path;
+use crate::planner::{RrtConnect, RrtConnectConfig, Termination};
+use crate::problem::Problem;
+use crate::space::Space;
+use crate::validity::{SpaceInformation, StateValidityChecker};
+
+/// A wall `x ∈ [-0.5, 0.5]` with a gap `|y| < 0.3`, and a box around the
+/// goal `(7, 0)` (`x ∈ [5, 9]`, `|y| ≤ 2`) whose only exit is a slot
+/// `|y| < 0.2` in its west wall `x ∈ [5, 5.2]`.
+struct GapAndTrap;
+
+impl StateValidityChecker for GapAndTrap {
+    fn is_collision_free(&self, s: &[f64]) -> bool {
+        let (x, y) = (s[0], s[1]);
+        let wall = x.abs() <= 0.5 && y.abs() >= 0.3;
+        let west = (5.0..=5.2).contains(&x) && y.abs() >= 0.2 && y.abs() <= 2.2;
+        let sides = (5.0..=9.2).contains(&x) && (2.0..=2.2).contains(&y.abs());
+        let east = (9.0..=9.2).contains(&x) && y.abs() <= 2.2;
+        !(wall || west || sides || east)
+    }
+}
+
+fn problem() -> Problem {
+    let space = Space::se2([-10.0, -10.0], [10.0, 10.0]).unwrap();
+    let si = Arc::new(SpaceInformation::new(space, Arc::new(GapAndTrap), 0.01));
+    Problem::new(si, vec![-7.0, 4.0, 0.0], vec![7.0, 0.0, 0.0], 1e-6).unwrap()
+}
+
+fn connect(authority: f64, seed: u64) -> IrrtConfig {
+    IrrtConfig { connect: true, authority, sigma: Some(0.3), seed, ..IrrtConfig::default() }
+}
+
+fn budget(n: u64) -> Termination {
+    Termination::new().with_max_iterations(n)
+}
+
+/// A user at `q` pushing along +x at full strength (`Fu'` of length 1), or still.
+fn user_at(q: [f64; 3], moving: bool) -> Option<UserInput> {
+    Some(UserInput { q: q.to_vec(), fu: vec![if moving { 1.0 } else { 0.0 }, 0.0, 0.0] })
+}
+
+#[test]
+fn without_a_user_or_with_a_still_one_it_takes_exactly_rrt_connects_steps() {
+    for seed in 0..6 {
+        let p = problem();
+        let rc = RrtConnect::new(p.clone(), RrtConnectConfig { seed, ..RrtConnectConfig::default() })
+            .solve(&budget(200_000))
+            .unwrap();
+        assert!(rc.solved(), "seed {seed}");
+        for still in [None, user_at([-3.0, -3.0, 0.0], false)] {
+            let mut ir = IrrtPlanner::new(p.clone(), connect(0.0, seed)).unwrap();
+            ir.set_user(still.clone());
+            let r = ir.solve(&budget(200_000), &mut UserSource::None);
+            assert_eq!((r.iterations, &r.path), (rc.iterations, &rc.path), "seed {seed}, user {still:?}");
+            assert!(validate_path(&p.si, &r.path).is_ok());
+        }
+    }
+}
+
+fn shots(planner: &mut IrrtPlanner, n: usize) -> Vec<Shot> {
+    (0..n).map(|_| planner.step().shot).collect()
+}
+
+#[test]
+fn authority_zero_gives_a_moving_user_every_iteration_and_one_only_its_moves() {
+    let p = problem();
+    let mut all_user = IrrtPlanner::new(p.clone(), connect(0.0, 3)).unwrap();
+    all_user.set_user(user_at([-6.0, 3.0, 0.0], true));
+    assert!(shots(&mut all_user, 200).iter().all(|s| *s != Shot::Computer));
+
+    let mut computer = IrrtPlanner::new(p.clone(), connect(1.0, 3)).unwrap();
+    computer.set_user(user_at([-6.0, 3.0, 0.0], true));
+    let s = shots(&mut computer, 200);
+    assert_ne!(s[0], Shot::Computer, "the user's first position is sampled");
+    assert!(s[1..].iter().all(|s| *s == Shot::Computer), "a user who has not moved σ since gets no more");
+    // Moved by 2σ: one user iteration more.
+    computer.set_user(user_at([-5.4, 3.0, 0.0], true));
+    let s = shots(&mut computer, 50);
+    assert_ne!(s[0], Shot::Computer);
+    assert!(s[1..].iter().all(|s| *s == Shot::Computer));
+
+    let mut shared = IrrtPlanner::new(p, connect(0.75, 3)).unwrap();
+    shared.set_user(user_at([-6.0, 3.0, 0.0], true));
+    let users = shots(&mut shared, 400).iter().filter(|s| **s != Shot::Computer).count();
+    assert_eq!(users, 1 + 99, "the first sample, then one in four of the 399 others, evenly");
+}
+
+#[test]
+fn the_user_leads_the_tree_nearest_it() {
+    let p = problem();
+    for (q, side) in [([-6.5, 3.5, 0.0], 0), ([6.5, 0.5, 0.0], 1)] {
+        let mut planner = IrrtPlanner::new(p.clone(), connect(0.0, 5)).unwrap();
+        planner.set_user(user_at(q, true));
+        let mut grown = 0;
+        for _ in 0..300 {
+            let o = planner.step();
+            if let (Shot::Guided, Some(id)) = (o.shot, o.new_node) {
+                assert_eq!(planner.tree().side(id), side, "a node the user led, near {q:?}");
+                grown += 1;
+            }
+        }
+        assert!(grown > 50, "{grown} nodes led by the user");
+    }
+}
+
+#[test]
+fn a_users_node_that_sees_the_other_tree_joins_it() {
+    // The gap of the wall at x = 0 and the trap's slot lie on y = 0 and the
+    // goal on y = 0: a node at (-3, 0) reaches the goal tree in a straight line.
+    let p = Problem::new(problem().si.clone(), vec![-3.0, 0.0, 0.0], vec![7.0, 0.0, 0.0], 1e-6).unwrap();
+    let mut planner = IrrtPlanner::new(p.clone(), IrrtConfig { goal_bias: 0.0, ..connect(0.0, 1) }).unwrap();
+    planner.set_user(user_at([-2.9, 0.0, 0.0], true));
+    let mut iterations = 0;
+    while !planner.solved() && iterations < 50 {
+        planner.step();
+        iterations += 1;
+    }
+    assert!(planner.solved(), "joined within {iterations} user iterations");
+    let (a, b) = planner.bridge().unwrap();
+    assert_eq!((planner.tree().side(a), planner.tree().side(b)), (0, 1));
+    assert_eq!(planner.tree().state(a), planner.tree().state(b));
+    let path = planner.solution_path();
+    assert_eq!(&path[..3], &p.start[..]);
+    assert_eq!(&path[path.len() - 3..], &p.goal[..]);
+    assert!(validate_path(&p.si, &path).is_ok());
+}
+
+/// A user walking from the goal out of its trap, through the slot and the
+/// wall's gap, on the planner's iteration clock.
+fn goal_leader(p: &Problem) -> Box<dyn super::UserModel> {
+    let path = vec![7.0, 0.0, 0.0, 4.5, 0.0, 0.0, 0.0, 0.0, 0.0, -3.0, 0.0, 0.0];
+    Box::new(SimulatedUser::new(&p.si.space, path, 0.01, UserClock::Iterations, 0.0, None, 0).unwrap())
+}
+
+#[test]
+fn in_a_session_a_user_leads_the_goal_tree_out_of_its_trap() {
+    let p = problem();
+    let s = Session::start(p.clone(), connect(0.5, 2), Some(goal_leader(&p)), budget(20_000)).unwrap();
+    assert!(s.wait(Duration::from_secs(60)));
+    let r = s.result().unwrap().unwrap().result;
+    assert!(r.solved(), "{:?} after {} iterations", r.status, r.iterations);
+    assert!(validate_path(&p.si, &r.path).is_ok());
+    let nodes = s.nodes_since(0);
+    let outside_the_trap = (0..nodes.parents.len()).filter(|&i| nodes.sides[i] == 1 && nodes.states[3 * i] < 5.0);
+    assert!(outside_the_trap.count() > 10, "the goal tree left the trap through its slot");
+    let (a, b) = s.feedback().bridge.unwrap();
+    assert_eq!((nodes.sides[a as usize], nodes.sides[b as usize]), (0, 1));
+}
+
+#[test]
+fn a_resumed_connect_session_continues_bit_for_bit() {
+    use super::resume_tests::Resumed;
+    let walker = |p: &Problem| -> Box<dyn super::UserModel> {
+        let path = vec![-8.0, 0.0, 0.0, 3.0, 2.0, 1.0, 3.5, -4.0, -1.0];
+        Box::new(SimulatedUser::new(&p.si.space, path, 0.01, UserClock::Iterations, 0.05, None, 4).unwrap())
+    };
+    for authority in [0.0, 0.5, 1.0] {
+        let r = Resumed::run(
+            IrrtConfig { connect: true, authority, ..super::resume_tests::config_irrt() },
+            walker,
+            600,
+            900,
+        );
+        let (a, b) = r.bits();
+        assert!(r.whole.0.tree().len() > 300);
+        assert!(r.whole.0.tree().sides().contains(&1));
+        assert!(a == b, "authority {authority}: the resumed state differs from the uninterrupted one");
+    }
+}

@@ -1,0 +1,205 @@
+//! I-RRT-Connect: the I-RRT loop on two trees, one from the start and one
+//! from the goal, with the computer and the user sharing the iterations
+//! (authority sharing, as in the LAAS follow-up I-RRT-C of Blin, Taïx,
+//! Fillatreau and Fourquet, IROS 2016, built on RRT-Connect).
+//!
+//! ```text
+//! each iteration:
+//!     computer's turn → an RRT-Connect iteration (`planner::grow`): extend the
+//!                       next side towards a uniform sample, keeping the free
+//!                       part up to the obstacle, then connect the other side
+//!     user's turn     → the I-RRT iteration (Algorithm 2) on the side nearest
+//!                       q_user (the user leads from either end, or bridges)
+//!     every new node tries to connect to the other side; they meet: solved
+//! ```
+//!
+//! Whose turn: no user, or a still one (|Fu'| < `STILL_USER`), leaves every
+//! iteration to the computer, so that a user who does not move costs
+//! nothing (the paper: "if the user does not move the 3D-mouse, the
+//! computation time is the RRT time"). A moving user gets an iteration each
+//! time it has moved σ since its last one, and beyond that a share
+//! `1 − authority` of the iterations, spread evenly by an accumulator (no
+//! random draw, so the computer's samples are those RRT-Connect draws).
+
+use super::{IrrtPlanner, StepOutcome};
+use crate::interactive::metric::{metric_log, norm};
+use crate::interactive::sampler::Shot;
+use crate::planner::extend::{Extension, ExtensionClass};
+use crate::planner::grow::{
+    connect_to, rrt_connect_iteration, ExtendMode, GrowTrees, Grower, DEFAULT_MIN_VALID_FRACTION,
+};
+use crate::planner::Tree;
+use crate::rng::Rng;
+use crate::space::{Space, StateSpace};
+use crate::validity::SpaceInformation;
+
+/// A user whose normalised force |Fu'| (`force`) is below this is still:
+/// a hand resting on a device drifts by less.
+pub const STILL_USER: f64 = 0.05;
+
+/// On the computer's turns, `Fa` (what the user feels) is refreshed this
+/// often, in iterations: a k-nearest query per iteration would cost the
+/// computer's share time that a hand cannot feel at 30,000 iterations/s.
+const FA_REFRESH: u64 = 8;
+
+/// I-RRT-Connect's part of the planner state.
+pub(in crate::interactive) struct Bidirectional {
+    /// The user's share owed, in iterations (`computer_turn`).
+    pub turn: f64,
+    /// The side the computer extends next (RRT-Connect alternates).
+    pub next_side: u8,
+    /// The side nearest `q_user` (its nearest node's), led by the user's iterations.
+    pub user_side: u8,
+    /// The goal side's node joined to `goal_node` (the same state).
+    pub bridge: Option<u32>,
+    /// `q_user` at the user's last iteration (empty: none yet).
+    pub last_user_sample: Vec<f64>,
+    /// The first extension tried this iteration (near node, class), for `StepOutcome`.
+    first_try: Option<(u32, ExtensionClass)>,
+    grower: Option<Grower>,
+    tangent: Vec<f64>,
+    scratch: Vec<(u32, f64)>,
+}
+
+/// `Bidirectional` in plain values, with the tree's sides: what a saved session holds.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ConnectState {
+    pub sides: Vec<u8>,
+    pub bridge: Option<u32>,
+    pub turn: f64,
+    pub next_side: u8,
+    pub user_side: u8,
+    pub last_user_sample: Vec<f64>,
+}
+
+impl Bidirectional {
+    pub fn new(si: &SpaceInformation, range: f64) -> Self {
+        Bidirectional {
+            turn: 0.0,
+            next_side: 0,
+            user_side: 0,
+            bridge: None,
+            last_user_sample: Vec::new(),
+            first_try: None,
+            grower: Some(Grower::new(si, ExtendMode::ToObstacle, range, DEFAULT_MIN_VALID_FRACTION)),
+            tangent: vec![0.0; si.space.dimension()],
+            scratch: Vec::new(),
+        }
+    }
+
+    /// `L_near` over both sides: the `p` nodes nearest to `q`, ascending
+    /// (ties by id); the user's side is its first node's.
+    pub fn near_user(&mut self, tree: &Tree, q: &[f64], p: usize, space: &Space, out: &mut Vec<(u32, f64)>) {
+        tree.k_nearest_on(0, q, p, space, out);
+        tree.k_nearest_on(1, q, p, space, &mut self.scratch);
+        out.append(&mut self.scratch);
+        out.sort_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)));
+        out.truncate(p);
+        self.user_side = out.first().map_or(0, |&(id, _)| tree.side(id) as u8);
+    }
+
+    pub fn state(&self, tree: &Tree) -> ConnectState {
+        ConnectState {
+            sides: tree.sides().to_vec(),
+            bridge: self.bridge,
+            turn: self.turn,
+            next_side: self.next_side,
+            user_side: self.user_side,
+            last_user_sample: self.last_user_sample.clone(),
+        }
+    }
+
+    pub fn restore(&mut self, s: &ConnectState) {
+        self.bridge = s.bridge;
+        self.turn = s.turn;
+        self.next_side = s.next_side;
+        self.user_side = s.user_side;
+        self.last_user_sample.clone_from(&s.last_user_sample);
+    }
+}
+
+impl IrrtPlanner {
+    /// Whether this iteration is the computer's (module doc).
+    pub(super) fn computer_turn(&mut self) -> bool {
+        let (Some(u), Some(bi)) = (&self.user, &mut self.bi) else { return true };
+        if norm(&u.fu) < STILL_USER * self.res.fu_unit {
+            return true;
+        }
+        let moved = bi.last_user_sample.is_empty() || {
+            metric_log(&self.problem.si.space, &self.scale, &bi.last_user_sample, &u.q, &mut bi.tangent);
+            norm(&bi.tangent) >= self.live.sigma
+        };
+        if !moved {
+            bi.turn += 1.0 - self.config.authority;
+            if bi.turn < 1.0 {
+                return true;
+            }
+            bi.turn -= 1.0;
+        }
+        bi.last_user_sample.clone_from(&u.q);
+        false
+    }
+
+    /// The computer's iteration: RRT-Connect's, on the planner's trees and labels.
+    pub(super) fn computer_step(&mut self) -> StepOutcome {
+        let si = self.problem.si.clone();
+        let nodes0 = self.tree.len();
+        let Some(bi) = self.bi.as_mut() else {
+            return StepOutcome { shot: Shot::Computer, class: ExtensionClass::Reached, near: 0, new_node: None };
+        };
+        let side = usize::from(bi.next_side);
+        bi.next_side ^= 1;
+        bi.first_try = None;
+        let mut grower = bi.grower.take();
+        let mut rng = std::mem::replace(&mut self.rng, Rng::seed_from_u64(0));
+        let mut q_rand = std::mem::take(&mut self.q_rand);
+        let joined = grower.as_mut().and_then(|g| rrt_connect_iteration(g, &si, self, &mut rng, side, &mut q_rand));
+        self.rng = rng;
+        self.q_rand = q_rand;
+        self.joined(joined, grower);
+        if self.iterations.is_multiple_of(FA_REFRESH) {
+            self.update_fa();
+        }
+        let (near, class) = self.bi.as_ref().and_then(|b| b.first_try).unwrap_or((0, ExtensionClass::Collision));
+        let new_node = (self.tree.len() > nodes0).then_some(nodes0 as u32);
+        StepOutcome { shot: Shot::Computer, class, near, new_node }
+    }
+
+    /// Step 10 of I-RRT-Connect: the user's new node tries to join the other side.
+    pub(super) fn join_from(&mut self, id: u32) {
+        let si = self.problem.si.clone();
+        let mut grower = self.bi.as_mut().and_then(|b| b.grower.take());
+        let joined = grower.as_mut().and_then(|g| connect_to(g, &si, self, id));
+        self.joined(joined, grower);
+    }
+
+    /// Puts the grower back; records the joined pair, if any.
+    fn joined(&mut self, joined: Option<(u32, u32)>, grower: Option<Grower>) {
+        let Some(bi) = self.bi.as_mut() else { return };
+        bi.grower = grower;
+        if let Some((a, b)) = joined {
+            self.goal_node = Some(a);
+            bi.bridge = Some(b);
+        }
+    }
+}
+
+impl GrowTrees for IrrtPlanner {
+    fn tree(&self) -> &Tree {
+        &self.tree
+    }
+
+    fn add(&mut self, q: &[f64], parent: u32, class: ExtensionClass) -> u32 {
+        self.add_node(q, parent, class)
+    }
+
+    /// The computer's extensions count in the labels as the user's do.
+    fn tried(&mut self, near: u32, ext: &Extension) {
+        self.counts[ext.class as usize] += 1;
+        self.stats[near as usize].record(ext.class, ext.covered);
+        self.dirty.push(near);
+        if let Some(bi) = self.bi.as_mut() {
+            bi.first_try.get_or_insert((near, ext.class));
+        }
+    }
+}
