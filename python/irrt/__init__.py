@@ -26,7 +26,7 @@ from irrt.errors import (
     PlannerError,
     SessionFileError,
 )
-from irrt.interactive import IRRT, Session, SimulatedUser, UserTrace
+from irrt.interactive import IRRT, IRRTConnect, Session, SimulatedUser, UserTrace
 from irrt.planning import PLANNERS, Result, plan, simplify
 from irrt.problem import PathCheck, Problem
 from irrt.resolve import load, load_scene, load_session
@@ -36,6 +36,7 @@ from irrt.tree import Tree
 __all__ = [
     "__version__",
     "IRRT",
+    "IRRTConnect",
     "InputError",
     "InvalidStateError",
     "IrrtError",

@@ -23,7 +23,16 @@ from irrt.errors import InputError
 from irrt.problem import Problem
 from irrt.users import CLOCKS, SimulatedUser, UserTrace
 
-__all__ = ["CLOCKS", "IRRT", "MAX_K", "SAMPLERS", "Session", "SimulatedUser", "UserTrace"]
+__all__ = [
+    "CLOCKS",
+    "IRRT",
+    "MAX_K",
+    "SAMPLERS",
+    "IRRTConnect",
+    "Session",
+    "SimulatedUser",
+    "UserTrace",
+]
 
 #: The core's sampler names and the largest ``k`` of the choice of ``q_near``.
 SAMPLERS = _core.SAMPLERS
@@ -32,6 +41,19 @@ MAX_K = _core.MAX_K
 #: I-RRT parameters with the core's defaults (α = 0.5, p = 10), checked when built: the native
 #: ``irrt._core.IrrtConfig`` (``replace(**changes)``, ``to_dict()``); the seed belongs to the run.
 IRRT = _core.IrrtConfig
+
+
+def IRRTConnect(*, authority: float = _core.IrrtConfig().authority, **options: Any) -> IRRT:
+    """I-RRT-Connect's parameters: an :data:`IRRT` config with ``connect=True``.
+
+    A start tree and a goal tree, grown by the computer (RRT-Connect's
+    iterations, extensions kept up to the obstacle) and by the user (the
+    I-RRT iteration on the tree nearest ``q_user``); every new node tries to
+    join the other tree. ``authority`` ∈ [0, 1] is the computer's share of
+    the iterations while the user moves; a still user, or none, leaves every
+    iteration to the computer. ``options``: any other :data:`IRRT` field.
+    """
+    return IRRT(connect=True, authority=authority, **options)
 
 
 class Session:

@@ -11,8 +11,10 @@ from irrt import _core
 from irrt.errors import InputError
 from irrt.problem import Problem
 
-#: Planner names: OMPL's two baselines and the paper's interactive planner.
-PLANNERS = ("rrt", "rrtconnect", "irrt")
+#: Planner names: OMPL's two baselines, the paper's interactive planner and its bidirectional form.
+PLANNERS = ("rrt", "rrtconnect", "irrt", "irrt-connect")
+#: The interactive planners (an :class:`irrt.IRRT` config; ``connect=True`` for I-RRT-Connect).
+INTERACTIVE = ("irrt", "irrt-connect")
 
 
 #: What a planner returns (the native ``irrt._core.Result``): ``path`` is (n, state_len), start first,
@@ -62,8 +64,9 @@ def plan(
 ) -> Result:
     """Plans from the problem's start to its goal; the GIL is released meanwhile.
 
-    ``planner``: ``"rrt"``, ``"rrtconnect"``, ``"irrt"`` or an
-    :class:`irrt.IRRT` (with ``user``, an optional :class:`irrt.SimulatedUser`).
+    ``planner``: ``"rrt"``, ``"rrtconnect"``, ``"irrt"``, ``"irrt-connect"`` or an
+    :class:`irrt.IRRT` / :func:`irrt.IRRTConnect` (with ``user``, an optional
+    :class:`irrt.SimulatedUser`).
     ``range`` defaults to the problem file's option for this planner, else
     OMPL's 20 % of the space's maximum extent. ``extend`` (RRT, RRT-Connect):
     ``"to-obstacle"`` (the default: a blocked motion keeps its free part) or
@@ -80,8 +83,8 @@ def plan(
     (a :class:`irrt._core.NodeBatch`: states, parents, labels, classes), copied out of the
     planner before it is dropped.
     """
-    if planner == "irrt":
-        planner = _core.IrrtConfig()
+    if planner in INTERACTIVE:
+        planner = _core.IrrtConfig(connect=planner == "irrt-connect")
     if not isinstance(planner, _core.IrrtConfig) and planner not in PLANNERS:
         raise InputError(
             f"unknown planner {planner!r} (known: {', '.join(PLANNERS)})", field="planner"
@@ -94,7 +97,9 @@ def plan(
     max_memory_mb = _positive("max_memory_mb", max_memory_mb)
     if isinstance(planner, _core.IrrtConfig):
         if extend is not None:
-            raise InputError("the interactive planners always extend to the obstacle", field="extend")
+            raise InputError(
+                "the interactive planners always extend to the obstacle", field="extend"
+            )
         if range is not None or goal_bias is not None:
             planner = planner.replace(
                 range=_positive("range", range) if range is not None else planner.range,

@@ -16,6 +16,7 @@ const FEEDBACK_FIELDS: &[&str] = &[
     "solved",
     "solved_at_iteration",
     "solved_at_s",
+    "bridge",
     "fa",
     "fr",
     "com",
@@ -44,6 +45,9 @@ pub struct Feedback {
     solved_at_iteration: Option<u64>,
     #[pyo3(get)]
     solved_at_s: Option<f64>,
+    /// I-RRT-Connect, solved: the start tree's and the goal tree's node where they met.
+    #[pyo3(get)]
+    bridge: Option<(u32, u32)>,
     #[pyo3(get)]
     fa: Py<PyArray1<f64>>,
     #[pyo3(get)]
@@ -129,6 +133,7 @@ impl Feedback {
             solved: f.solved,
             solved_at_iteration: f.solved_at.map(|s| s.0),
             solved_at_s: f.solved_at.map(|s| s.1),
+            bridge: f.bridge,
             fa: f.fa.into_pyarray(py).unbind(),
             fr: f.fr.into_pyarray(py).unbind(),
             com: f.com.map(|c| c.into_pyarray(py).unbind()),

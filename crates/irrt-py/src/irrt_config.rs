@@ -29,6 +29,9 @@ fn d() -> CoreConfig {
 /// from the measured user. `sampler="path"` samples around the simulated
 /// user's predefined path; `"path-live"` around the path walked so far.
 /// `range` (longest extension) defaults to 20 % of the extent, as RRT's.
+/// `connect` makes it I-RRT-Connect (`irrt.IRRTConnect`): a goal tree too,
+/// the computer taking the share `authority` of the iterations while the
+/// user moves, and all of them while the user is still or absent.
 #[cfg_attr(feature = "stub-gen", pyo3_stub_gen::derive::gen_stub_pyclass)]
 #[pyclass(module = "irrt._core", frozen, eq)]
 #[derive(Clone, PartialEq)]
@@ -42,7 +45,8 @@ pymethods_with_value!(IrrtConfig, "IrrtConfig", FIELDS, {
                         sigma_rotation=d().sigma_rotation, k=d().k, collision_cost=d().collision_cost,
                         adaptive=d().adaptive, range=d().range, goal_bias=d().goal_bias,
                         uniform_period_min=d().uniform_period_min, uniform_period_max=d().uniform_period_max,
-                        fa_gain=d().fa_gain, fa_saturation=d().fa_saturation, fu_unit=d().fu_unit))]
+                        fa_gain=d().fa_gain, fa_saturation=d().fa_saturation, fu_unit=d().fu_unit,
+                        connect=d().connect, authority=d().authority))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         #[pyo3(from_py_with = arg::<name::sampler, _>)] sampler: String,
@@ -60,6 +64,8 @@ pymethods_with_value!(IrrtConfig, "IrrtConfig", FIELDS, {
         #[pyo3(from_py_with = arg::<name::fa_gain, _>)] fa_gain: f64,
         #[pyo3(from_py_with = arg::<name::fa_saturation, _>)] fa_saturation: Option<f64>,
         #[pyo3(from_py_with = arg::<name::fu_unit, _>)] fu_unit: Option<f64>,
+        #[pyo3(from_py_with = arg::<name::connect, _>)] connect: bool,
+        #[pyo3(from_py_with = arg::<name::authority, _>)] authority: f64,
     ) -> PyResult<Self> {
         let config = CoreConfig {
             sampler: SamplerKind::from_name(&sampler).py_err()?,
@@ -77,6 +83,8 @@ pymethods_with_value!(IrrtConfig, "IrrtConfig", FIELDS, {
             fa_gain,
             fa_saturation,
             fu_unit,
+            connect,
+            authority,
             seed: 0,
         };
         config.validate().py_err()?;
@@ -130,6 +138,14 @@ pymethods_with_value!(IrrtConfig, "IrrtConfig", FIELDS, {
     #[getter]
     fn uniform_period_max(&self) -> u32 {
         self.config.uniform_period_max
+    }
+    #[getter]
+    fn connect(&self) -> bool {
+        self.config.connect
+    }
+    #[getter]
+    fn authority(&self) -> f64 {
+        self.config.authority
     }
     #[getter]
     fn fa_gain(&self) -> f64 {

@@ -162,6 +162,7 @@ pub fn plan_irrt(
     let p = &problem.problem;
     let ptc = bounded(p, Storage::Irrt, (time_limit, max_iterations, max_nodes), stop, max_memory_mb)?;
     let cfg = config.seeded(seed);
+    let planner_name = cfg.planner_name();
     let mut source = match user_model(user, p, cfg.seed)? {
         Some(u) => UserSource::Simulated(u),
         None => UserSource::None,
@@ -183,5 +184,5 @@ pub fn plan_irrt(
         Some(b) => Some(Py::new(py, NodeBatch::new(py, b, p.si.space.state_len())?)?),
         None => None,
     };
-    Ok(plan_result(py, problem, result, ("irrt", seed), Some(counts))?.with_tree(tree_bytes, tree))
+    Ok(plan_result(py, problem, result, (planner_name, seed), Some(counts))?.with_tree(tree_bytes, tree))
 }

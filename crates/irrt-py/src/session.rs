@@ -28,6 +28,8 @@ pub struct NativeSession {
     /// The problem as Python built it (the space's name for results).
     problem: Py<NativeProblem>,
     seed: u64,
+    /// `irrt` or `irrt-connect`, for results.
+    planner: &'static str,
 }
 
 #[cfg_attr(feature = "stub-gen", pyo3_stub_gen::derive::gen_stub_pymethods)]
@@ -53,6 +55,7 @@ impl NativeSession {
         let p = problem.get().problem.clone();
         let sim = user_model(user, &p, seed)?;
         let cfg = config.seeded(seed);
+        let planner = cfg.planner_name();
         // Fault injection exists only in builds with the `fault-injection` feature (the tests').
         #[cfg(feature = "fault-injection")]
         let session = py.detach(|| Session::start_with_fault(p, cfg, sim, ptc, _panic_at_iteration)).py_err()?;
@@ -65,7 +68,7 @@ impl NativeSession {
             None => py.detach(|| Session::start(p, cfg, sim, ptc)),
         }
         .py_err()?;
-        Ok(NativeSession { session, problem: problem.unbind(), seed })
+        Ok(NativeSession { session, problem: problem.unbind(), seed, planner })
     }
 
     /// The user's state: `q` a state; `fu` a metric tangent vector or None
@@ -157,15 +160,15 @@ impl NativeSession {
             Some(Err(e)) => Err(e).py_err(),
             Some(Ok(r)) => {
                 let problem = self.problem.bind(py).get();
-                Ok(Some(plan_result(py, problem, r.result, ("irrt", self.seed), Some(r.counts))?))
+                Ok(Some(plan_result(py, problem, r.result, (self.planner, self.seed), Some(r.counts))?))
             }
         }
     }
 }
 
 impl NativeSession {
-    pub(crate) fn resumed(session: Session, problem: Py<NativeProblem>, seed: u64) -> Self {
-        NativeSession { session, problem, seed }
+    pub(crate) fn resumed(session: Session, problem: Py<NativeProblem>, seed: u64, planner: &'static str) -> Self {
+        NativeSession { session, problem, seed, planner }
     }
 
     fn raise_if_failed(&self) -> PyResult<()> {

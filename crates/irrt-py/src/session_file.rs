@@ -123,6 +123,11 @@ impl NativeSavedSession {
                 Session::start_from(p, snapshot, ptc)
             })
             .py_err()?;
-        Ok(NativeSession::resumed(session, problem.unbind(), self.seed()))
+        Ok(NativeSession::resumed(
+            session,
+            problem.unbind(),
+            self.seed(),
+            self.saved.snapshot.planner.config.planner_name(),
+        ))
     }
 }

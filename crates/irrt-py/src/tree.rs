@@ -25,14 +25,16 @@ pub(crate) fn copy_tree(planner: &IrrtPlanner) -> CoreBatch {
         classes: t.classes,
         collision_labels: t.collision_labels,
         distance_labels: t.distance_labels,
+        sides: t.sides,
     }
 }
 
-const FIELDS: &[&str] = &["start", "states", "parents", "classes", "collision_labels", "distance_labels"];
+const FIELDS: &[&str] = &["start", "states", "parents", "classes", "collision_labels", "distance_labels", "sides"];
 
 /// Nodes `start..start + len`: `states` ((rows, state_len) float64),
 /// `parents` (int64, -1 for the root), `classes` (uint8: 0 collision,
-/// 1 obstacle, 2 reached), `collision_labels`, `distance_labels` (float32).
+/// 1 obstacle, 2 reached), `collision_labels`, `distance_labels` (float32),
+/// `sides` (uint8: 0 the start's tree, 1 the goal's, I-RRT-Connect).
 #[cfg_attr(feature = "stub-gen", pyo3_stub_gen::derive::gen_stub_pyclass)]
 #[pyclass(module = "irrt._core", frozen)]
 pub struct NodeBatch {
@@ -48,6 +50,8 @@ pub struct NodeBatch {
     collision_labels: Py<PyArray1<f32>>,
     #[pyo3(get)]
     distance_labels: Py<PyArray1<f32>>,
+    #[pyo3(get)]
+    sides: Py<PyArray1<u8>>,
     len: usize,
 }
 
@@ -71,6 +75,7 @@ impl NodeBatch {
             classes: b.classes.into_pyarray(py).unbind(),
             collision_labels: b.collision_labels.into_pyarray(py).unbind(),
             distance_labels: b.distance_labels.into_pyarray(py).unbind(),
+            sides: b.sides.into_pyarray(py).unbind(),
             len: rows,
         })
     }

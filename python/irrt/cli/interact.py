@@ -33,6 +33,9 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument(
         "--device", default="viewer", help=f"user input: {', '.join(DEVICES)} (default viewer)"
     )
+    p.add_argument("--planner", choices=("irrt-connect", "irrt"), default=None,
+                   help="irrt-connect (the default: start and goal trees, the computer's share set by --authority "
+                   "and the viewer's slider) or irrt (the paper's one tree)")  # fmt: skip
     p.add_argument("--seed", type=number(int), default=0)
     p.add_argument(
         "--time-limit",
@@ -143,6 +146,9 @@ def run(args: argparse.Namespace) -> int:
             field="--user-leash",
         )
     session_run.check_resume(args)
+    if args.resume is not None:
+        args.planner = session_run.resumed_planner(args)
+    args.planner = args.planner or "irrt-connect"
     hosts = [("--host", args.host)] + (
         [("--udp-host", args.udp_host)] if args.device == "udp" else []
     )
@@ -153,7 +159,7 @@ def run(args: argparse.Namespace) -> int:
             print(f"irrt: warning: {warning}", file=sys.stderr, flush=True)
     problem = load(args.problem)
     out = args.out or default_folder(problem.name)
-    planner, _ = irrt_from_args(args, problem)
+    planner, _ = irrt_from_args(args, problem, connect=args.planner == "irrt-connect")
     config = AppConfig(
         problem=problem,
         planner=planner,

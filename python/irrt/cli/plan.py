@@ -8,6 +8,7 @@ import sys
 
 from irrt import _core
 from irrt.cli.args import Flag, number
+from irrt.cli.args import given as args_given
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
@@ -26,7 +27,10 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         help="a built-in scene name (irrt scene list), a .toml scene file or an OMPL.app .cfg file",
     )
     p.add_argument(
-        "--planner", choices=PLANNERS, default=None, help="default rrtconnect (irrt with --resume)"
+        "--planner",
+        choices=PLANNERS,
+        default=None,
+        help="default rrtconnect (with --resume: the saved session's planner)",
     )
     p.add_argument("--seed", type=number(int), default=0)
     p.add_argument(
@@ -63,7 +67,7 @@ def add_irrt_arguments(p: argparse.ArgumentParser, *, adaptive: bool = False) ->
     from irrt.interactive import CLOCKS, SAMPLERS
 
     defaults = _core.IrrtConfig()  # the core's defaults, shown in --help
-    g = p.add_argument_group("I-RRT (--planner irrt)")
+    g = p.add_argument_group("I-RRT (--planner irrt or irrt-connect)")
     g.add_argument(
         "--sampler",
         choices=SAMPLERS,
@@ -103,6 +107,9 @@ def add_irrt_arguments(p: argparse.ArgumentParser, *, adaptive: bool = False) ->
                    help=f"user share of Fr (default {defaults.alpha:g})")  # fmt: skip
     g.add_argument("--p", type=number(int, positive=True), default=defaults.p,
                    help=f"nodes in Fa's centre of mass (default {defaults.p})")  # fmt: skip
+    g.add_argument("--authority", type=number(float, unit=True), default=defaults.authority,
+                   help="irrt-connect: the computer's share of the iterations while the user moves "
+                   f"(default {defaults.authority:g}; a still user leaves it all)")  # fmt: skip
     g.add_argument(
         "--user-path", metavar="FILE|NAME", help="a .path file or a scene's named user path"
     )
@@ -131,8 +138,9 @@ def add_irrt_arguments(p: argparse.ArgumentParser, *, adaptive: bool = False) ->
     )
 
 
-def irrt_from_args(args: argparse.Namespace, problem):
-    """The IRRT config and the simulated user (or None) the arguments describe."""
+def irrt_from_args(args: argparse.Namespace, problem, *, connect: bool):
+    """The IRRT config (I-RRT-Connect's with ``connect``) and the simulated user (or None) the arguments
+    describe."""
     from irrt.errors import InputError
     from irrt.interactive import IRRT, MAX_K, SimulatedUser
     from irrt.resolve import user_path
@@ -157,7 +165,12 @@ def irrt_from_args(args: argparse.Namespace, problem):
         k=args.k,
         collision_cost=args.collision_cost,
         adaptive=args.adaptive,
+        connect=connect,
+        authority=args.authority,
     )
+    if not connect and "authority" in args_given(args):
+        raise InputError("the computer's share is I-RRT-Connect's: add --planner irrt-connect",
+                         field="--authority")  # fmt: skip
     if getattr(args, "user_trace", None) is not None:
         from irrt.trace import load_user
 
@@ -187,11 +200,13 @@ def run(args: argparse.Namespace) -> int:
     from irrt import interrupt
     from irrt.cli import session_run
     from irrt.cli.args import EXIT_INTERRUPTED
-    from irrt.planning import plan
+    from irrt.planning import INTERACTIVE, plan
     from irrt.resolve import load
 
     session_run.check_resume(args)
-    args.planner = args.planner or ("irrt" if args.resume is not None else "rrtconnect")
+    if args.resume is not None:
+        args.planner = session_run.resumed_planner(args)
+    args.planner = args.planner or "rrtconnect"
     if args.tree_out is not None:  # before loading or planning anything
         _check_tree_out(args)
     problem = load(args.problem)
@@ -199,13 +214,13 @@ def run(args: argparse.Namespace) -> int:
     if time_limit is None and args.max_iterations is None:
         time_limit = 30.0
     planner, user = args.planner, None
-    if planner == "irrt" and args.resume is None:
-        planner, user = irrt_from_args(args, problem)
+    if planner in INTERACTIVE and args.resume is None:
+        planner, user = irrt_from_args(args, problem, connect=planner == "irrt-connect")
     elif args.user_path is not None or args.user_trace is not None:
         from irrt.errors import InputError
 
         field = "--user-path" if args.user_path is not None else "--user-trace"
-        raise InputError("a simulated user needs --planner irrt", field=field)
+        raise InputError("a simulated user needs --planner irrt or irrt-connect", field=field)
 
     def work():  # in a helper thread, the Ctrl-C handler installed (irrt.interrupt)
         if sys.stderr.isatty():
@@ -262,9 +277,9 @@ def _check_tree_out(args: argparse.Namespace) -> None:
     from irrt.errors import InputError
     from irrt.tree import check_writable
 
-    if args.planner != "irrt":
-        raise InputError(f"the final tree is written for the irrt planner only (add --planner irrt, not {args.planner})",
-                         field="--tree-out")  # fmt: skip
+    if args.planner not in ("irrt", "irrt-connect"):
+        raise InputError(f"the final tree is written for the interactive planners only (add --planner irrt or "
+                         f"irrt-connect, not {args.planner})", field="--tree-out")  # fmt: skip
     check_writable(args.tree_out, "--tree-out")
 
 

@@ -17,7 +17,7 @@ from irrt.errors import InputError, IrrtError
 #: Options whose values a resumed session takes from the file (dest names).
 FROM_FILE = ("seed", "sampler", "sigma", "sigma_rotation", "alpha", "p", "k", "collision_cost", "adaptive",
              "user_path", "user_trace", "user_speed", "user_clock", "user_jitter", "user_leash", "range",
-             "goal_bias")  # fmt: skip
+             "goal_bias", "authority")  # fmt: skip
 
 
 def add_arguments(p: argparse.ArgumentParser, *, save: bool) -> None:
@@ -43,6 +43,19 @@ def check_resume(args: argparse.Namespace) -> None:
         )
 
 
+def resumed_planner(args: argparse.Namespace) -> str:
+    """The planner of the session in ``--resume`` (``irrt`` or ``irrt-connect``); a ``--planner`` naming another
+    one is refused (InputError naming the file)."""
+    from irrt import session_file
+
+    saved = session_file.read(args.resume)
+    name = "irrt-connect" if saved.config().connect else "irrt"
+    if args.planner is not None and args.planner != name:
+        raise InputError(f"saved by {name}, not {args.planner}: drop --planner", file=args.resume,
+                         field="--planner")  # fmt: skip
+    return name
+
+
 def plan_session(
     args: argparse.Namespace,
     problem,
@@ -57,9 +70,9 @@ def plan_session(
     from irrt import interrupt
     from irrt.interactive import Session
 
-    if args.planner != "irrt":
+    if args.planner not in ("irrt", "irrt-connect"):
         raise InputError(
-            "saved sessions are I-RRT sessions: add --planner irrt",
+            "saved sessions are interactive sessions: add --planner irrt or irrt-connect",
             field="--resume" if args.resume else "--save-session",
         )
     if args.max_memory is not None:

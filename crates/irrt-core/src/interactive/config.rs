@@ -174,6 +174,15 @@ pub struct Resolved {
 }
 
 impl IrrtConfig {
+    /// The planner's name: `irrt`, or `irrt-connect` with `connect`.
+    pub fn planner_name(&self) -> &'static str {
+        if self.connect {
+            "irrt-connect"
+        } else {
+            "irrt"
+        }
+    }
+
     pub fn validate(&self) -> Result<()> {
         let finite_pos = |v: Option<f64>, f: &str| match v {
             Some(x) if !(x.is_finite() && x > 0.0) => Err(IrrtError::input(f, "must be a positive number")),

@@ -50,9 +50,10 @@ pub fn node_bytes(space: &Space, storage: Storage) -> usize {
 }
 
 /// Bytes allocated before the first node: the tree's room for
-/// `INITIAL_CAPACITY` states and parents (and sides, when two-sided).
+/// `INITIAL_CAPACITY` states and parents (and sides, when two-sided: RRT-Connect's,
+/// I-RRT-Connect's, counted for I-RRT too).
 pub fn fixed_bytes(space: &Space, storage: Storage) -> usize {
-    let side = usize::from(storage == Storage::RrtConnect);
+    let side = usize::from(storage != Storage::Rrt);
     INITIAL_CAPACITY * (8 * space.state_len() + 4 + side)
 }
 

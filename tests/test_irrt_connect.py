@@ -1,0 +1,123 @@
+"""I-RRT-Connect through the Python API and the CLI: valid paths (checked by FCL), determinism, the
+computer's share, saved sessions, and bad input."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+import irrt
+from conftest import omplapp_cfg
+from fcl_reference import FclChecker
+
+USER_PATH = np.array(
+    [[-6.0, -5.0, np.pi / 2], [-3.0, 0.0, 0.0], [3.0, 0.0, 0.0], [6.0, 5.0, np.pi / 2]]
+)
+
+
+def cli(*args: str) -> subprocess.CompletedProcess:
+    return subprocess.run(
+        [sys.executable, "-m", "irrt", *args], capture_output=True, text=True, timeout=300
+    )
+
+
+@pytest.mark.parametrize("authority", [0.0, 0.5, 1.0])
+def test_a_guided_irrt_connect_finds_valid_paths_deterministically(slot, authority):
+    user = irrt.SimulatedUser(USER_PATH, speed=0.002, jitter=0.05)
+    config = irrt.IRRTConnect(authority=authority, sigma=0.5)
+    a = irrt.plan(slot, config, user=user, seed=3, max_iterations=300_000, tree=True)
+    b = irrt.plan(slot, config, user=user, seed=3, max_iterations=300_000)
+    assert a.solved and a.planner == "irrt-connect", a.status
+    assert a.iterations == b.iterations and np.array_equal(a.path, b.path)
+    assert FclChecker(slot).path_is_valid(slot, a.path)
+    np.testing.assert_allclose(a.path[0], slot.start)
+    np.testing.assert_allclose(a.path[-1], slot.goal)
+    assert set(np.unique(a.tree.sides)) == {0, 1}
+
+
+def test_with_no_user_it_is_rrt_connect_extending_to_the_obstacle(slot):
+    for seed in range(3):
+        c = irrt.plan(slot, "irrt-connect", seed=seed, max_iterations=300_000)
+        r = irrt.plan(slot, "rrtconnect", extend="to-obstacle", seed=seed, max_iterations=300_000)
+        assert c.solved and c.iterations == r.iterations and np.array_equal(c.path, r.path)
+
+
+def test_on_an_ompl_app_problem_every_path_is_valid_for_fcl():
+    cfg = omplapp_cfg("3D/Twistycool.cfg")
+    problem = irrt.load(str(cfg))
+    checker = FclChecker(problem)
+    for seed in range(2):
+        r = irrt.plan(problem, irrt.IRRTConnect(), seed=seed, max_iterations=400_000)
+        assert r.solved, r.status
+        assert checker.path_is_valid(problem, r.path)
+
+
+def test_a_saved_irrt_connect_session_resumes_exactly(tmp_path, slot):
+    user = irrt.SimulatedUser(USER_PATH, speed=0.002)
+    config = irrt.IRRTConnect(authority=0.25, sigma=0.5)
+    whole = irrt.Session(slot, config, user=user, seed=5, max_iterations=3000)
+    whole.start()
+    assert whole.wait(60)
+    first = irrt.Session(slot, config, user=user, seed=5, max_iterations=1200)
+    first.start()
+    assert first.wait(60)
+    path = tmp_path / "s.irrts"
+    first.save(path)
+    resumed = irrt.load_session(str(path), slot, max_iterations=1800)
+    assert resumed.planner.connect and resumed.planner.authority == 0.25
+    resumed.start()
+    assert resumed.wait(60)
+    a, b = whole.result(), resumed.result()
+    assert a.planner == b.planner == "irrt-connect"
+    assert a.nodes == b.nodes and a.solved == b.solved and np.array_equal(a.path, b.path)
+    na, nb = whole.nodes(), resumed.nodes()
+    np.testing.assert_array_equal(na.states, nb.states)
+    np.testing.assert_array_equal(na.sides, nb.sides)
+
+
+def test_the_cli_plans_with_irrt_connect_and_reports_it(slot):
+    p = cli("plan", "slot", "--planner", "irrt-connect", "--authority", "0.3", "--seed", "1",
+            "--max-iterations", "300000", "--json")  # fmt: skip
+    assert p.returncode == 0, p.stderr
+    doc = json.loads(p.stdout)
+    assert doc["planner"] == "irrt-connect" and doc["solved"]
+
+
+@pytest.mark.parametrize(
+    "args, needle",
+    [
+        (["--planner", "irrt-connect", "--authority", "1.5"], "--authority"),
+        (["--planner", "irrt", "--authority", "0.5"], "--authority"),
+    ],
+)
+def test_bad_authority_is_one_line_and_exit_2(args, needle):
+    p = cli("plan", "slot", "--max-iterations", "10", *args)
+    assert p.returncode == 2, p.stderr
+    assert needle in p.stderr and len(p.stderr.strip().splitlines()) == 1, p.stderr
+
+
+def test_a_session_of_another_planner_is_not_resumed_as_this_one(tmp_path):
+    saved = tmp_path / "irrt.irrts"
+    p = cli(
+        "plan", "slot", "--planner", "irrt", "--max-iterations", "200", "--save-session", str(saved)
+    )
+    assert p.returncode == 0, p.stderr
+    before = saved.read_bytes()
+    p = cli(
+        "plan",
+        "slot",
+        "--planner",
+        "irrt-connect",
+        "--resume",
+        str(saved),
+        "--max-iterations",
+        "10",
+    )
+    assert p.returncode == 2 and str(saved) in p.stderr and "--planner" in p.stderr, p.stderr
+    assert len(p.stderr.strip().splitlines()) == 1 and saved.read_bytes() == before
+    p = cli("plan", "slot", "--resume", str(saved), "--max-iterations", "10", "--json")
+    assert p.returncode == 0 and json.loads(p.stdout)["planner"] == "irrt", p.stderr
