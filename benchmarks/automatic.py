@@ -27,6 +27,9 @@ from peer import PEER_PLANNERS, peer_benchmark
 from stats import censored_bound, fmt_bound, solved_count
 
 IRRT_AUTOMATIC = ["rrt", "rrtconnect", "irrt-nouser"]
+#: irrt's RRT and RRT-Connect run with their default extension (kept in each run's config, so runs of
+#: files written before the mode existed, OMPL's all-or-nothing extension, are not reused as these).
+EXTEND = irrt._core.RrtConnectConfig().extend
 NAMES = {
     "rrt": "RRT",
     "rrtconnect": "RRT-Connect",
@@ -195,7 +198,13 @@ def run_automatic(
         for tool, planner in planners:
             if (tool, planner) in screened:
                 continue
-            config = irrt_config_dict(cfg_irrt) if planner == "irrt-nouser" else {}
+            config = (
+                irrt_config_dict(cfg_irrt)
+                if planner == "irrt-nouser"
+                else {"extend": EXTEND}
+                if tool == "irrt"
+                else {}
+            )
             run = store.get(case.rel, tool, planner, seed, config)
             if run is None:
                 run = store.add(_execute(case, tool, planner, seed, limit, cfg_irrt, config))
@@ -230,6 +239,7 @@ def _execute(
         cfg_irrt if planner == "irrt-nouser" else planner,
         seed=seed,
         time_limit=limit,
+        extend=config.get("extend"),
     )
     check_solution(case, r, f"{planner} seed {seed}")
     return Run(tool, planner, case.rel, seed, r.solved, r.time_s, r.checks, config)

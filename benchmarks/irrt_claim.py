@@ -42,9 +42,14 @@ so only the guided runs are made when only the user changes.
 `--automatic-only` runs the automatic set alone (no user path needed);
 `--skip-irrt-nouser` leaves the no-user I-RRT out of it.
 
+`--planners irrt irrt-connect` guides I-RRT and/or I-RRT-Connect (`irrt.IRRTConnect`,
+`--authority`): one row each. With no user I-RRT-Connect is irrt's RRT-Connect
+(extensions to the obstacle) step for step, which the automatic set holds.
+
     .venv/bin/python benchmarks/irrt_claim.py [--runs 10] [--time-limit 30] [--screen 3] [--traverse 1000 2000 5000]
         [--walk-seconds 10] [--jitter 0.01] [--sigma F] [--leash none 0.03] [--problems 3D/alpha-1.5.cfg labyrinth ...]
         [--out runs.json] [--auto-from runs.json ...] [--automatic-only] [--skip-irrt-nouser] [--progress]
+        [--planners irrt irrt-connect] [--authority 0.5]
 """
 
 from __future__ import annotations
@@ -148,12 +153,16 @@ def user_path(cfg: Path, problem: irrt.Problem, make: bool, budget: float):
     return None, "no path found"
 
 
-def irrt_config(case: Case, sampler: str, sigma: float | None) -> irrt.IRRT:
-    """The I-RRT of the guided runs (and of the no-user automatic one): σ = `sigma` × robot size, or the default."""
-    return irrt.IRRT(
+def irrt_config(
+    case: Case, sampler: str, sigma: float | None, authority: float | None = None
+) -> irrt.IRRT:
+    """The I-RRT of the guided runs (and of the no-user automatic one): σ = `sigma` × robot size, or the
+    default; with `authority`, I-RRT-Connect's."""
+    config = irrt.IRRT(
         sampler=sampler,
         sigma=None if sigma is None else sigma * robot_size(case.problem),
     )
+    return config if authority is None else config.replace(connect=True, authority=authority)
 
 
 def simulated_user(
@@ -196,7 +205,7 @@ def guided_runs(
             store.add(
                 Run(
                     "irrt",
-                    "irrt-guided",
+                    "irrt-connect-guided" if cfg_irrt.connect else "irrt-guided",
                     case.rel,
                     seed,
                     r.solved,
@@ -300,6 +309,8 @@ def main() -> None:
         help="one line per new automatic run on stderr",
     )
     ap.add_argument("--no-peer", action="store_true")
+    ap.add_argument("--planners", nargs="+", default=["irrt"], choices=["irrt", "irrt-connect"])
+    ap.add_argument("--authority", type=float, default=irrt.IRRT().authority, help="irrt-connect's")
     args = ap.parse_args()
     require_omplapp()
     have_peer = use_peer(args.no_peer)
@@ -322,7 +333,8 @@ def main() -> None:
             f"leash {' / '.join(args.leash)} (x robot size)"
         )
         print(
-            f"{'problem':<12} {'walk':>8} {'leash':>6} {'I-RRT':>13} {'best automatic':>32} {'speed-up':>9}  user path"
+            f"{'problem':<12} {'walk':>8} {'leash':>6} {'planner':>13} {'guided':>13} {'best automatic':>32} "
+            f"{'speed-up':>9}  user path"
         )
     tmp = tempfile.TemporaryDirectory()
     table: list[tuple[str, object]] = []
@@ -333,7 +345,7 @@ def main() -> None:
         # Nothing to guide with: no row, and no automatic runs to compare with nothing.
         if case.path is None and not args.automatic_only:
             print(
-                f"{case.name:<12} {'-':>8} {'-':>6} {'-':>13} {'-':>32} {'-':>9}  {case.origin}",
+                f"{case.name:<12} {'-':>8} {'-':>6} {'-':>13} {'-':>13} {'-':>32} {'-':>9}  {case.origin}",
                 flush=True,
             )
             continue
@@ -358,14 +370,17 @@ def main() -> None:
             leash = None if leash_name == "none" else float(leash_name)
             for label, duration, clock in walks(args.traverse, args.walk_seconds):
                 user = simulated_user(case, duration, clock, args.jitter, leash)
-                guided = guided_runs(case, cfg_irrt, user, args.runs, L, store)
-                store.write(args.out)
-                speed = speedup(auto.bound(best) if best else None, censored_bound(guided, L))
-                print(
-                    f"{case.name:<12} {label:>8} {leash_name:>6} {run_cell(guided, L):>13} {best_cell:>32} "
-                    f"{speed:>9}  {origin}",
-                    flush=True,
-                )
+                for name in args.planners:
+                    authority = args.authority if name == "irrt-connect" else None
+                    cfg = irrt_config(case, args.sampler, args.sigma, authority)
+                    guided = guided_runs(case, cfg, user, args.runs, L, store)
+                    store.write(args.out)
+                    speed = speedup(auto.bound(best) if best else None, censored_bound(guided, L))
+                    print(
+                        f"{case.name:<12} {label:>8} {leash_name:>6} {name:>13} {run_cell(guided, L):>13} "
+                        f"{best_cell:>32} {speed:>9}  {origin}",
+                        flush=True,
+                    )
     store.write(args.out)
     if not args.automatic_only and table:
         print("\nevery automatic planner (solved/runs, censored median s)")
