@@ -34,7 +34,7 @@ use super::user::{UserInput, UserSlot};
 use super::UserModel;
 use crate::error::Result;
 use crate::motion::MotionValidator;
-use crate::planner::extend::{Extender, ExtensionClass};
+use crate::planner::extend::{Extender, Extension, ExtensionClass};
 use crate::planner::{PlannerResult, Termination, Tree, NO_PARENT};
 use crate::problem::Problem;
 use crate::rng::Rng;
@@ -216,12 +216,36 @@ impl IrrtPlanner {
             self.checks += self.problem.si.checks() - checks0;
             return outcome;
         }
+        let si = self.problem.si.clone();
+        let (shot, near, d_near) = self.prepare_user_step();
+        if d_near == 0.0 {
+            // A sample on a node (the goal drawn again, say) teaches nothing:
+            // no extension, no label, not a collision.
+            self.update_fa();
+            self.checks += si.checks() - checks0;
+            return StepOutcome { shot, class: ExtensionClass::Reached, near, new_node: None };
+        }
+        let ext = self.extender.extend(&si, self.tree.state(near), &self.q_rand, self.res.range, &mut self.q_new);
+        let q_new = std::mem::take(&mut self.q_new);
+        let outcome = self.finish_user_step(shot, near, ext, &q_new);
+        self.q_new = q_new;
+        if let (Some(id), true) = (outcome.new_node, self.bi.is_some()) {
+            self.join_from(id);
+        }
+        self.update_fa();
+        self.checks += si.checks() - checks0;
+        outcome
+    }
+
+    /// Steps 1–4 of the user's iteration (I-RRT's every one): `Fr`, `q_rand`
+    /// (in `self.q_rand`) and `q_near` on the side the user leads: the shot,
+    /// `q_near` and its distance (0: the sample is on a node).
+    pub(super) fn prepare_user_step(&mut self) -> (Shot, u32, f64) {
         if self.bi.is_some() && self.user_moved {
             self.update_fa(); // the side nearest the user, before choosing on it
         }
         let side = self.bi.as_ref().map_or(0, |b| usize::from(b.user_side));
-        let si = self.problem.si.clone();
-        let space = &si.space;
+        let space = &self.problem.si.space;
         let fu: &[f64] = self.user.as_ref().map_or(&self.zero_fu, |u| &u.fu);
         self.forces.update_fr(self.live.alpha, fu, self.res.fu_unit, self.res.fa_saturation);
         let input = SampleInput {
@@ -234,31 +258,23 @@ impl IrrtPlanner {
         };
         let shot = self.sampler.sample(&mut self.rng, space, &self.scale, &self.config, &input, &mut self.q_rand);
         let (near, d_near) = self.choose_near(side);
-        if d_near == 0.0 {
-            // A sample on a node (the goal drawn again, say) teaches nothing:
-            // no extension, no label, not a collision.
-            self.update_fa();
-            self.checks += si.checks() - checks0;
-            return StepOutcome { shot, class: ExtensionClass::Reached, near, new_node: None };
-        }
-        let ext = self.extender.extend(&si, self.tree.state(near), &self.q_rand, self.res.range, &mut self.q_new);
+        (shot, near, d_near)
+    }
+
+    /// Steps 6 (its outcome) and 7, and I-RRT's step 10: the labels of
+    /// `q_near`, the new node `q_new` unless the extension collided, the goal.
+    pub(super) fn finish_user_step(&mut self, shot: Shot, near: u32, ext: Extension, q_new: &[f64]) -> StepOutcome {
         self.counts[ext.class as usize] += 1;
         self.stats[near as usize].record(ext.class, ext.covered);
         self.dirty.push(near);
         let mut new_node = None;
         if ext.class != ExtensionClass::Collision {
-            let q_new = std::mem::take(&mut self.q_new);
-            let id = self.add_node(&q_new, near, ext.class);
+            let id = self.add_node(q_new, near, ext.class);
             new_node = Some(id);
-            if self.bi.is_some() {
-                self.join_from(id);
-            } else {
-                self.try_goal(id, &q_new);
+            if self.bi.is_none() {
+                self.try_goal(id, q_new);
             }
-            self.q_new = q_new;
         }
-        self.update_fa();
-        self.checks += si.checks() - checks0;
         StepOutcome { shot, class: ext.class, near, new_node }
     }
 

@@ -84,23 +84,33 @@ pub enum Grow {
 }
 
 /// The trees a `Grower` grows, and what their planner records besides.
+/// Every call is short (no collision check): a planner shared between
+/// threads takes its lock for each one, and the motions are walked outside it.
 pub trait GrowTrees {
-    fn tree(&self) -> &Tree;
-    /// Adds `q` below `parent` (on its side); returns the new id.
-    fn add(&mut self, q: &[f64], parent: u32, class: ExtensionClass) -> u32;
-    /// An extension from `near` was tried (I-RRT's labels count it).
-    fn tried(&mut self, _near: u32, _ext: &Extension) {}
+    /// The nearest node of `side` to `q`, its state copied into `out`.
+    fn nearest(&mut self, side: usize, q: &[f64], out: &mut [f64]) -> Option<(u32, f64)>;
+    /// Node `id`'s state into `out`; its side.
+    fn node(&mut self, id: u32, out: &mut [f64]) -> usize;
+    /// An extension from `near` was tried (I-RRT's labels count it); with
+    /// `q_new`, the node it reached is added below `near`: its id.
+    fn extended(&mut self, near: u32, ext: &Extension, q_new: Option<&[f64]>) -> Option<u32>;
 }
 
 /// A tree with nothing recorded besides its nodes (RRT, RRT-Connect).
 pub struct PlainTree<'a>(pub &'a mut Tree, pub &'a crate::space::Space);
 
 impl GrowTrees for PlainTree<'_> {
-    fn tree(&self) -> &Tree {
-        self.0
+    fn nearest(&mut self, side: usize, q: &[f64], out: &mut [f64]) -> Option<(u32, f64)> {
+        let (id, d) = self.0.nearest_on(side, q, self.1)?;
+        out.copy_from_slice(self.0.state(id));
+        Some((id, d))
     }
-    fn add(&mut self, q: &[f64], parent: u32, _class: ExtensionClass) -> u32 {
-        self.0.add(q, parent, self.1)
+    fn node(&mut self, id: u32, out: &mut [f64]) -> usize {
+        out.copy_from_slice(self.0.state(id));
+        self.0.side(id)
+    }
+    fn extended(&mut self, near: u32, _ext: &Extension, q_new: Option<&[f64]>) -> Option<u32> {
+        q_new.map(|q| self.0.add(q, near, self.1))
     }
 }
 
@@ -121,6 +131,7 @@ pub struct Grower {
     pub min_valid_fraction: f64,
     extender: Extender,
     motion: MotionValidator,
+    from: Vec<f64>,
     q_new: Vec<f64>,
     target: Vec<f64>,
 }
@@ -134,6 +145,7 @@ impl Grower {
             min_valid_fraction,
             extender: Extender::new(si),
             motion: MotionValidator::new(si),
+            from: vec![0.0; n],
             q_new: vec![0.0; n],
             target: vec![0.0; n],
         }
@@ -143,29 +155,25 @@ impl Grower {
     /// added (or, when `Reached` without adding, the node already there).
     pub fn grow<T: GrowTrees>(&mut self, si: &SpaceInformation, t: &mut T, side: usize, target: &[f64]) -> (Grow, u32) {
         let space = &si.space;
-        let Some((near, d)) = t.tree().nearest_on(side, target, space) else { return (Grow::Trapped, 0) };
+        let Some((near, d)) = t.nearest(side, target, &mut self.from) else { return (Grow::Trapped, 0) };
         if d == 0.0 {
             return (Grow::Reached, near);
         }
         let reach = d <= self.range;
         let ext = match self.mode {
-            ExtendMode::ToObstacle => {
-                self.extender.extend(si, t.tree().state(near), target, self.range, &mut self.q_new)
-            }
+            ExtendMode::ToObstacle => self.extender.extend(si, &self.from, target, self.range, &mut self.q_new),
             ExtendMode::Ompl => {
-                steer(space, t.tree().state(near), target, d, self.range, &mut self.q_new);
-                let from = t.tree().state(near);
+                steer(space, &self.from, target, d, self.range, &mut self.q_new);
                 // A motion check assumes its first state valid: the goal side's from the new state.
                 let valid = if side == 0 {
-                    self.motion.check_motion(si, from, &self.q_new)
+                    self.motion.check_motion(si, &self.from, &self.q_new)
                 } else {
-                    si.is_valid(&self.q_new) && self.motion.check_motion(si, &self.q_new, from)
+                    si.is_valid(&self.q_new) && self.motion.check_motion(si, &self.q_new, &self.from)
                 };
                 let class = if valid { ExtensionClass::Reached } else { ExtensionClass::Collision };
                 Extension { class, covered: if valid { 1.0 } else { 0.0 } }
             }
         };
-        t.tried(near, &ext);
         let grow = match ext.class {
             ExtensionClass::Collision => Grow::Trapped,
             ExtensionClass::Obstacle if ext.covered < self.min_valid_fraction => Grow::Trapped,
@@ -173,20 +181,18 @@ impl Grower {
             ExtensionClass::Reached if reach => Grow::Reached,
             ExtensionClass::Reached => Grow::Advanced,
         };
-        if grow == Grow::Trapped {
-            return (grow, 0);
+        let added = t.extended(near, &ext, (grow != Grow::Trapped).then_some(&self.q_new[..]));
+        match added {
+            Some(id) => (grow, id),
+            None => (Grow::Trapped, 0),
         }
-        let q_new = std::mem::take(&mut self.q_new);
-        let id = t.add(&q_new, near, ext.class);
-        self.q_new = q_new;
-        (grow, id)
     }
 
     /// CONNECT: `side` grows towards node `target` (of the other side) until
     /// it is trapped, stopped short, or reaches it: then the node reached.
     pub fn connect<T: GrowTrees>(&mut self, si: &SpaceInformation, t: &mut T, side: usize, target: u32) -> Option<u32> {
         let mut goal = std::mem::take(&mut self.target);
-        goal.copy_from_slice(t.tree().state(target));
+        t.node(target, &mut goal);
         let reached = loop {
             match self.grow(si, t, side, &goal) {
                 (Grow::Advanced, _) => continue,
@@ -221,7 +227,7 @@ pub fn rrt_connect_iteration<T: GrowTrees>(
 /// Every new node tries to connect to the other side: the joined pair
 /// (start side's, goal side's) when it does.
 pub fn connect_to<T: GrowTrees>(g: &mut Grower, si: &SpaceInformation, t: &mut T, node: u32) -> Option<(u32, u32)> {
-    let side = t.tree().side(node);
+    let side = t.node(node, &mut g.target);
     let reached = g.connect(si, t, 1 - side, node)?;
     Some(if side == 0 { (node, reached) } else { (reached, node) })
 }

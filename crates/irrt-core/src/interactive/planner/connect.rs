@@ -185,21 +185,25 @@ impl IrrtPlanner {
 }
 
 impl GrowTrees for IrrtPlanner {
-    fn tree(&self) -> &Tree {
-        &self.tree
+    fn nearest(&mut self, side: usize, q: &[f64], out: &mut [f64]) -> Option<(u32, f64)> {
+        let (id, d) = self.tree.nearest_on(side, q, &self.problem.si.space)?;
+        out.copy_from_slice(self.tree.state(id));
+        Some((id, d))
     }
 
-    fn add(&mut self, q: &[f64], parent: u32, class: ExtensionClass) -> u32 {
-        self.add_node(q, parent, class)
+    fn node(&mut self, id: u32, out: &mut [f64]) -> usize {
+        out.copy_from_slice(self.tree.state(id));
+        self.tree.side(id)
     }
 
     /// The computer's extensions count in the labels as the user's do.
-    fn tried(&mut self, near: u32, ext: &Extension) {
+    fn extended(&mut self, near: u32, ext: &Extension, q_new: Option<&[f64]>) -> Option<u32> {
         self.counts[ext.class as usize] += 1;
         self.stats[near as usize].record(ext.class, ext.covered);
         self.dirty.push(near);
         if let Some(bi) = self.bi.as_mut() {
             bi.first_try.get_or_insert((near, ext.class));
         }
+        q_new.map(|q| self.add_node(q, near, ext.class))
     }
 }
