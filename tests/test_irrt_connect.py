@@ -29,8 +29,8 @@ def cli(*args: str) -> subprocess.CompletedProcess:
 def test_a_guided_irrt_connect_finds_valid_paths_deterministically(slot, authority):
     user = irrt.SimulatedUser(USER_PATH, speed=0.002, jitter=0.05)
     config = irrt.IRRTConnect(authority=authority, sigma=0.5)
-    a = irrt.plan(slot, config, user=user, seed=3, max_iterations=300_000, tree=True)
-    b = irrt.plan(slot, config, user=user, seed=3, max_iterations=300_000)
+    a = irrt.plan(slot, config, user=user, seed=3, max_iterations=300_000, tree=True, threads=1)
+    b = irrt.plan(slot, config, user=user, seed=3, max_iterations=300_000, threads=1)
     assert a.solved and a.planner == "irrt-connect", a.status
     assert a.iterations == b.iterations and np.array_equal(a.path, b.path)
     assert FclChecker(slot).path_is_valid(slot, a.path)
@@ -41,7 +41,7 @@ def test_a_guided_irrt_connect_finds_valid_paths_deterministically(slot, authori
 
 def test_with_no_user_it_is_rrt_connect_extending_to_the_obstacle(slot):
     for seed in range(3):
-        c = irrt.plan(slot, "irrt-connect", seed=seed, max_iterations=300_000)
+        c = irrt.plan(slot, "irrt-connect", seed=seed, max_iterations=300_000, threads=1)
         r = irrt.plan(slot, "rrtconnect", extend="to-obstacle", seed=seed, max_iterations=300_000)
         assert c.solved and c.iterations == r.iterations and np.array_equal(c.path, r.path)
 
@@ -59,15 +59,15 @@ def test_on_an_ompl_app_problem_every_path_is_valid_for_fcl():
 def test_a_saved_irrt_connect_session_resumes_exactly(tmp_path, slot):
     user = irrt.SimulatedUser(USER_PATH, speed=0.002)
     config = irrt.IRRTConnect(authority=0.25, sigma=0.5)
-    whole = irrt.Session(slot, config, user=user, seed=5, max_iterations=3000)
+    whole = irrt.Session(slot, config, user=user, seed=5, max_iterations=3000, threads=1)
     whole.start()
     assert whole.wait(60)
-    first = irrt.Session(slot, config, user=user, seed=5, max_iterations=1200)
+    first = irrt.Session(slot, config, user=user, seed=5, max_iterations=1200, threads=1)
     first.start()
     assert first.wait(60)
     path = tmp_path / "s.irrts"
     first.save(path)
-    resumed = irrt.load_session(str(path), slot, max_iterations=1800)
+    resumed = irrt.load_session(str(path), slot, max_iterations=1800, threads=1)
     assert resumed.planner.connect and resumed.planner.authority == 0.25
     resumed.start()
     assert resumed.wait(60)
@@ -77,6 +77,19 @@ def test_a_saved_irrt_connect_session_resumes_exactly(tmp_path, slot):
     na, nb = whole.nodes(), resumed.nodes()
     np.testing.assert_array_equal(na.states, nb.states)
     np.testing.assert_array_equal(na.sides, nb.sides)
+
+
+@pytest.mark.parametrize("threads", [1, 2])
+def test_two_threads_find_valid_paths_on_both_trees(slot, threads):
+    user = irrt.SimulatedUser(USER_PATH, speed=0.002, jitter=0.05)
+    r = irrt.plan(slot, irrt.IRRTConnect(sigma=0.5), user=user, seed=2, max_iterations=300_000,
+                  tree=True, threads=threads)  # fmt: skip
+    assert r.solved and FclChecker(slot).path_is_valid(slot, r.path)
+    assert len(r.tree) == r.nodes and set(np.unique(r.tree.sides)) == {0, 1}
+    parents = r.tree.parents
+    children = np.nonzero(parents >= 0)[0]
+    assert np.all(parents[children] < children)
+    assert np.array_equal(r.tree.sides[parents[children]], r.tree.sides[children])
 
 
 def test_the_cli_plans_with_irrt_connect_and_reports_it(slot):
@@ -92,6 +105,8 @@ def test_the_cli_plans_with_irrt_connect_and_reports_it(slot):
     [
         (["--planner", "irrt-connect", "--authority", "1.5"], "--authority"),
         (["--planner", "irrt", "--authority", "0.5"], "--authority"),
+        (["--planner", "irrt-connect", "--threads", "0"], "--threads"),
+        (["--planner", "irrt", "--threads", "2"], "--threads"),
     ],
 )
 def test_bad_authority_is_one_line_and_exit_2(args, needle):

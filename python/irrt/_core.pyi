@@ -379,7 +379,7 @@ class NativeSavedSession:
         r"""
         Raises SessionFileError unless the file was saved for `problem`.
         """
-    def start(self, problem: NativeProblem, *, time_limit: typing.Optional[builtins.float] = None, max_iterations: typing.Optional[builtins.int] = None, max_nodes: typing.Optional[builtins.int] = None, live_user: builtins.bool = False) -> NativeSession:
+    def start(self, problem: NativeProblem, *, time_limit: typing.Optional[builtins.float] = None, max_iterations: typing.Optional[builtins.int] = None, max_nodes: typing.Optional[builtins.int] = None, live_user: builtins.bool = False, threads: typing.Optional[builtins.int] = None) -> NativeSession:
         r"""
         A new session continuing from the file on `problem` (checked first);
         the limits count from the saved iteration. `live_user`: drop a saved
@@ -390,7 +390,7 @@ class NativeSavedSession:
 class NativeSession:
     @property
     def finished(self) -> builtins.bool: ...
-    def __new__(cls, problem: NativeProblem, config: IrrtConfig, *, seed: builtins.int = 0, user: typing.Optional[typing.Any] = None, time_limit: typing.Optional[builtins.float] = None, max_iterations: typing.Optional[builtins.int] = None, max_nodes: typing.Optional[builtins.int] = None, _panic_at_iteration: typing.Optional[builtins.int] = None) -> NativeSession:
+    def __new__(cls, problem: NativeProblem, config: IrrtConfig, *, seed: builtins.int = 0, user: typing.Optional[typing.Any] = None, time_limit: typing.Optional[builtins.float] = None, max_iterations: typing.Optional[builtins.int] = None, max_nodes: typing.Optional[builtins.int] = None, threads: typing.Optional[builtins.int] = None, _panic_at_iteration: typing.Optional[builtins.int] = None) -> NativeSession:
         r"""
         Builds the planner and starts its thread.
         """
@@ -689,7 +689,7 @@ def plan(problem: NativeProblem, planner: typing.Optional[typing.Any] = None, *,
     (status "memory_limit", see `irrt_core::planner::memory`).
     """
 
-def plan_irrt(problem: NativeProblem, config: IrrtConfig, *, seed: builtins.int = 0, user: typing.Optional[typing.Any] = None, time_limit: typing.Optional[builtins.float] = None, max_iterations: typing.Optional[builtins.int] = None, max_nodes: typing.Optional[builtins.int] = None, simplify: builtins.bool = False, stop: typing.Optional[StopFlag] = None, max_memory_mb: typing.Optional[builtins.float] = None, tree: builtins.bool = False) -> Result:
+def plan_irrt(problem: NativeProblem, config: IrrtConfig, *, seed: builtins.int = 0, user: typing.Optional[typing.Any] = None, time_limit: typing.Optional[builtins.float] = None, max_iterations: typing.Optional[builtins.int] = None, max_nodes: typing.Optional[builtins.int] = None, simplify: builtins.bool = False, stop: typing.Optional[StopFlag] = None, max_memory_mb: typing.Optional[builtins.float] = None, tree: builtins.bool = False, threads: typing.Optional[builtins.int] = None) -> Result:
     r"""
     I-RRT in the calling thread (GIL released), with an optional simulated
     user stepped inside the loop; a `Result` as `plan`'s plus `extensions`,

@@ -79,9 +79,12 @@ class Session:
         time_limit: float | None = None,
         max_iterations: int | None = None,
         max_nodes: int | None = None,
+        threads: int | None = None,
         _panic_at_iteration: int | None = None,
     ) -> None:
         self.problem = problem
+        #: I-RRT-Connect's threads (None: the cores this process may use, at most 2); 1 is deterministic.
+        self.threads = threads
         self.planner = planner or IRRT()
         self.user = user
         self.seed = seed
@@ -106,6 +109,7 @@ class Session:
         max_iterations: int | None = None,
         max_nodes: int | None = None,
         live_user: bool = False,
+        threads: int | None = None,
     ) -> Session:
         """The session saved in ``path``, ready to ``start()`` where it was saved (the same tree, user, random
         stream and counters: it continues exactly as if never interrupted).
@@ -122,6 +126,7 @@ class Session:
             max_iterations=max_iterations,
             max_nodes=max_nodes,
             live_user=live_user,
+            threads=threads,
         )
 
     @classmethod
@@ -134,6 +139,7 @@ class Session:
         max_iterations: int | None = None,
         max_nodes: int | None = None,
         live_user: bool = False,
+        threads: int | None = None,
     ) -> Session:
         """:meth:`load` on a file already read (:func:`irrt.session_file.read`), so a caller that
         read it to find its problem does not read and check it twice."""
@@ -146,6 +152,7 @@ class Session:
             time_limit=time_limit,
             max_iterations=max_iterations,
             max_nodes=max_nodes,
+            threads=threads,
         )
         session.saved = saved
         session._live_user = live_user
@@ -171,7 +178,7 @@ class Session:
             raise InputError("the session is already running", field="session")
         if self.saved is not None:
             self._native = self.saved.start(
-                self.problem.native, **self._limits, live_user=self._live_user
+                self.problem.native, **self._limits, live_user=self._live_user, threads=self.threads
             )
             return self
         self._native = _core.NativeSession(
@@ -180,6 +187,7 @@ class Session:
             seed=int(self.seed),
             user=self.user.native(self.problem) if self.user else None,
             **self._limits,
+            threads=self.threads,
             _panic_at_iteration=self._fault,
         )
         return self

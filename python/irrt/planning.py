@@ -61,6 +61,7 @@ def plan(
     stop: _core.StopFlag | None = None,
     max_memory_mb: float | None = None,
     tree: bool = False,
+    threads: int | None = None,
 ) -> Result:
     """Plans from the problem's start to its goal; the GIL is released meanwhile.
 
@@ -78,6 +79,10 @@ def plan(
     a budget in MiB for the planner's own storage, turned into a node budget
     (:func:`memory_node_budget`); reaching it ends the run with status
     ``"memory_limit"`` instead of exhausting the machine.
+
+    ``threads``: I-RRT-Connect grows its computer's share on a thread of its
+    own with 2 (default: the cores this process may use, at most 2); a seed
+    gives the same run only with 1.
 
     ``tree``: I-RRT only; the result's ``tree`` is then the final tree
     (a :class:`irrt._core.NodeBatch`: states, parents, labels, classes), copied out of the
@@ -117,9 +122,12 @@ def plan(
             stop=stop,
             max_memory_mb=max_memory_mb,
             tree=bool(tree),
+            threads=threads,
         )
     if user is not None:
         raise InputError("a simulated user needs the irrt planner", field="user")
+    if threads is not None and threads != 1:
+        raise InputError("RRT and RRT-Connect run on one thread", field="threads")
     if tree:
         raise InputError("the final tree needs the irrt planner", field="tree")
     range = _positive("range", range if range is not None else _option(problem, planner, "range"))

@@ -86,6 +86,7 @@ def load_session(
     max_iterations: int | None = None,
     max_nodes: int | None = None,
     live_user: bool = False,
+    threads: int | None = None,
 ) -> Session:
     """:meth:`irrt.Session.load`, on the problem the file names (its built-in scene or problem file)
     unless ``problem`` is given; a file whose problem cannot be found raises SessionFileError."""
@@ -99,6 +100,7 @@ def load_session(
         max_iterations=max_iterations,
         max_nodes=max_nodes,
         live_user=live_user,
+        threads=threads,
     )
 
 

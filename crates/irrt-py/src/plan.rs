@@ -2,6 +2,7 @@
 
 use std::time::Duration;
 
+use irrt_core::interactive::planner::parallel::threads_for;
 use irrt_core::interactive::planner::UserSource;
 use irrt_core::interactive::IrrtPlanner;
 use irrt_core::planner::memory::PEAK_FACTOR;
@@ -143,7 +144,7 @@ pub(crate) fn termination(
 #[cfg_attr(feature = "stub-gen", pyo3_stub_gen::derive::gen_stub_pyfunction)]
 #[pyfunction]
 #[pyo3(signature = (problem, config, *, seed=0, user=None, time_limit=None, max_iterations=None, max_nodes=None, simplify=false,
-                    stop=None, max_memory_mb=None, tree=false))]
+                    stop=None, max_memory_mb=None, tree=false, threads=None))]
 #[allow(clippy::too_many_arguments)]
 pub fn plan_irrt(
     py: Python<'_>,
@@ -158,8 +159,10 @@ pub fn plan_irrt(
     stop: Option<&StopFlag>,
     #[pyo3(from_py_with = arg::<name::max_memory_mb, _>)] max_memory_mb: Option<f64>,
     #[pyo3(from_py_with = arg::<name::tree, _>)] tree: bool,
+    #[pyo3(from_py_with = arg::<name::threads, _>)] threads: Option<usize>,
 ) -> PyResult<PlanResult> {
     let p = &problem.problem;
+    let threads = threads_for(config.config.connect, threads).py_err()?;
     let ptc = bounded(p, Storage::Irrt, (time_limit, max_iterations, max_nodes), stop, max_memory_mb)?;
     let cfg = config.seeded(seed);
     let planner_name = cfg.planner_name();
@@ -171,7 +174,7 @@ pub fn plan_irrt(
         .detach(|| -> irrt_core::Result<_> {
             let mut planner = IrrtPlanner::new(p.clone(), cfg)?;
             planner.attach_user(&source)?;
-            let r = planner.solve(&ptc, &mut source);
+            let (r, planner) = planner.solve_threaded(&ptc, &mut source, threads);
             let t = planner.tree();
             let nodes = tree.then(|| copy_tree(&planner));
             Ok((r, planner.counts(), t.node_bytes() + t.index_bytes(), nodes))

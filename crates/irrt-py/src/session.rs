@@ -5,6 +5,7 @@
 use std::path::PathBuf;
 use std::time::Duration;
 
+use irrt_core::interactive::planner::parallel::threads_for;
 use irrt_core::interactive::Session;
 #[cfg(not(feature = "fault-injection"))]
 use irrt_core::IrrtError;
@@ -38,7 +39,7 @@ impl NativeSession {
     /// Builds the planner and starts its thread.
     #[new]
     #[pyo3(signature = (problem, config, *, seed=0, user=None, time_limit=None, max_iterations=None, max_nodes=None,
-                        _panic_at_iteration=None))]
+                        threads=None, _panic_at_iteration=None))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         py: Python<'_>,
@@ -49,6 +50,7 @@ impl NativeSession {
         time_limit: Option<f64>,
         max_iterations: Option<u64>,
         max_nodes: Option<usize>,
+        threads: Option<usize>,
         _panic_at_iteration: Option<u64>,
     ) -> PyResult<Self> {
         let ptc = termination(time_limit, max_iterations, max_nodes)?;
@@ -56,16 +58,18 @@ impl NativeSession {
         let sim = user_model(user, &p, seed)?;
         let cfg = config.seeded(seed);
         let planner = cfg.planner_name();
+        let threads = threads_for(cfg.connect, threads).py_err()?;
         // Fault injection exists only in builds with the `fault-injection` feature (the tests').
         #[cfg(feature = "fault-injection")]
-        let session = py.detach(|| Session::start_with_fault(p, cfg, sim, ptc, _panic_at_iteration)).py_err()?;
+        let session =
+            py.detach(|| Session::start_with_fault(p, cfg, sim, ptc, _panic_at_iteration, threads)).py_err()?;
         #[cfg(not(feature = "fault-injection"))]
         let session = match _panic_at_iteration {
             Some(_) => Err(IrrtError::input(
                 "_panic_at_iteration",
                 "this irrt._core was built without the fault-injection feature",
             )),
-            None => py.detach(|| Session::start(p, cfg, sim, ptc)),
+            None => py.detach(|| Session::start_threaded(p, cfg, sim, ptc, threads)),
         }
         .py_err()?;
         Ok(NativeSession { session, problem: problem.unbind(), seed, planner })

@@ -5,6 +5,7 @@
 
 use std::path::PathBuf;
 
+use irrt_core::interactive::planner::parallel::threads_for;
 use irrt_core::interactive::{SavedSession, Session, UserModelState};
 use pyo3::prelude::*;
 
@@ -101,7 +102,8 @@ impl NativeSavedSession {
     /// A new session continuing from the file on `problem` (checked first);
     /// the limits count from the saved iteration. `live_user`: drop a saved
     /// simulated user, the session takes its user from `set_user` (a device).
-    #[pyo3(signature = (problem, *, time_limit=None, max_iterations=None, max_nodes=None, live_user=false))]
+    #[pyo3(signature = (problem, *, time_limit=None, max_iterations=None, max_nodes=None, live_user=false, threads=None))]
+    #[allow(clippy::too_many_arguments)] // the keywords of a Python call
     fn start(
         &self,
         py: Python<'_>,
@@ -110,8 +112,10 @@ impl NativeSavedSession {
         max_iterations: Option<u64>,
         max_nodes: Option<usize>,
         live_user: bool,
+        threads: Option<usize>,
     ) -> PyResult<NativeSession> {
         let ptc = termination(time_limit, max_iterations, max_nodes)?;
+        let threads = threads_for(self.saved.snapshot.planner.config.connect, threads).py_err()?;
         let p = problem.get().problem.clone();
         let session = py
             .detach(|| {
@@ -120,7 +124,7 @@ impl NativeSavedSession {
                 if live_user {
                     snapshot.user = None;
                 }
-                Session::start_from(p, snapshot, ptc)
+                Session::start_from_threaded(p, snapshot, ptc, threads)
             })
             .py_err()?;
         Ok(NativeSession::resumed(

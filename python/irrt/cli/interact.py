@@ -184,6 +184,7 @@ def run(args: argparse.Namespace) -> int:
         time_limit=args.time_limit,
         max_nodes=args.max_nodes,
         planner_rate=args.planner_rate,
+        threads=args.threads,
         resume=args.resume,
     )
     app = InteractiveApp(config)

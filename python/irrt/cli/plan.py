@@ -107,6 +107,9 @@ def add_irrt_arguments(p: argparse.ArgumentParser, *, adaptive: bool = False) ->
                    help=f"user share of Fr (default {defaults.alpha:g})")  # fmt: skip
     g.add_argument("--p", type=number(int, positive=True), default=defaults.p,
                    help=f"nodes in Fa's centre of mass (default {defaults.p})")  # fmt: skip
+    g.add_argument("--threads", type=number(int, positive=True), default=None,
+                   help="irrt-connect: 2 grows the computer's share on a thread of its own (default: the cores "
+                   "this process may use, at most 2); runs repeat exactly only with 1")  # fmt: skip
     g.add_argument("--authority", type=number(float, unit=True), default=defaults.authority,
                    help="irrt-connect: the computer's share of the iterations while the user moves "
                    f"(default {defaults.authority:g}; a still user leaves it all)")  # fmt: skip
@@ -168,9 +171,10 @@ def irrt_from_args(args: argparse.Namespace, problem, *, connect: bool):
         connect=connect,
         authority=args.authority,
     )
-    if not connect and "authority" in args_given(args):
-        raise InputError("the computer's share is I-RRT-Connect's: add --planner irrt-connect",
-                         field="--authority")  # fmt: skip
+    for option in ("authority", "threads"):
+        if not connect and option in args_given(args):
+            raise InputError(f"--{option} is I-RRT-Connect's: add --planner irrt-connect",
+                             field=f"--{option}")  # fmt: skip
     if getattr(args, "user_trace", None) is not None:
         from irrt.trace import load_user
 
@@ -249,6 +253,7 @@ def run(args: argparse.Namespace) -> int:
             stop=interrupt.STOP,
             max_memory_mb=args.max_memory,
             tree=args.tree_out is not None,
+            **({"threads": args.threads} if args.threads is not None else {}),
         )
 
     result = interrupt.run(work)

@@ -78,14 +78,15 @@ def plan_session(
     if args.max_memory is not None:
         raise InputError("not available with --resume / --save-session", field="--max-memory")
     limits = {"time_limit": time_limit, "max_iterations": args.max_iterations}
+    threads = {"threads": args.threads} if getattr(args, "threads", None) is not None else {}
     if args.resume is not None:
-        session = Session.load(args.resume, problem, **limits)
+        session = Session.load(args.resume, problem, **limits, **threads)
     else:
         overrides = {
             k: v for k, v in (("range", args.range), ("goal_bias", args.goal_bias)) if v is not None
         }
         session = Session(
-            problem, planner.replace(**overrides), user=user, seed=args.seed, **limits
+            problem, planner.replace(**overrides), user=user, seed=args.seed, **limits, **threads
         )
     session.start()
     while not session.wait(0.1):

@@ -69,6 +69,8 @@ class AppConfig:
     max_nodes: int | None = None
     #: At most this many planner iterations per second (``--planner-rate``; None: no cap).
     planner_rate: float | None = None
+    #: I-RRT-Connect's threads (``--threads``; None: the cores this process may use, at most 2).
+    threads: int | None = None
     update_hz: float = 10.0
     #: At most this many new nodes go to the browser per frame.
     max_frame_nodes: int = 1024
@@ -100,9 +102,8 @@ class InteractiveApp:
         self.problem = p = c.problem
         self._resumed: Session | None = None
         if c.resume is not None:  # a bad file: SessionFileError before any server
-            self._resumed = Session.load(
-                c.resume, p, time_limit=c.time_limit, max_nodes=c.max_nodes, live_user=True
-            )
+            self._resumed = Session.load(c.resume, p, time_limit=c.time_limit, max_nodes=c.max_nodes,
+                                         live_user=True, threads=c.threads)  # fmt: skip
             self.config = c = replace(c, planner=self._resumed.planner, seed=self._resumed.seed)
         self.metric = Metric(p)
         self.planner = c.planner
@@ -174,8 +175,13 @@ class InteractiveApp:
         session = (
             resumed
             or Session(
-                self.problem, planner, seed=c.seed, time_limit=c.time_limit, max_nodes=c.max_nodes
-            )
+                self.problem,
+                planner,
+                seed=c.seed,
+                time_limit=c.time_limit,
+                max_nodes=c.max_nodes,
+                threads=c.threads,
+            )  # fmt: skip
         ).start()
         if c.planner_rate is not None:
             session.set_max_rate(c.planner_rate)
@@ -285,6 +291,7 @@ class InteractiveApp:
             return
         fb = session.feedback()
         self.tree.add(self._next_nodes(session))
+        self.tree.mark_bridge(fb["bridge"])
         now = time.monotonic()
         if now - self._last_labels >= self.config.label_refresh_s and self.tree.count:
             self._last_labels = now

@@ -24,6 +24,8 @@ APPLIES = "_Changes apply on **Reset tree**._"
 def describe(planner: IRRT, sigma: float) -> str:
     """The parameters a run uses, one line (``sigma`` resolved to scene units)."""
     mode = " · adaptive" if planner.adaptive else ""
+    if planner.connect:
+        mode += f" · I-RRT-Connect, authority {planner.authority:g}"
     return f"sampler {planner.sampler} · α {planner.alpha:g} · σ {sigma:.4g} · p {planner.p} · k {planner.k}{mode}"
 
 
@@ -34,7 +36,12 @@ def _changes(old: IRRT, old_sigma: float, new: IRRT) -> list[str]:
         if a != b:
             out.append(f"{name} {a} → {b}")
     new_sigma = old_sigma if new.sigma is None else new.sigma  # None: the scene's default again
-    for name, x, y in (("α", old.alpha, new.alpha), ("σ", old_sigma, new_sigma)):
+    pairs = (
+        ("α", old.alpha, new.alpha),
+        ("σ", old_sigma, new_sigma),
+        ("authority", old.authority, new.authority),
+    )
+    for name, x, y in pairs:
         if not math.isclose(float(x), float(y), rel_tol=1e-9):
             out.append(f"{name} {x:.4g} → {y:.4g}")
     return out
@@ -68,8 +75,11 @@ class Panel:
         self._planner, self._sigma = planner, float(sigma)
         gui.configure_theme(control_width="medium", dark_mode=False, show_logo=False)
         gui.set_panel_label("irrt interact")
-        with gui.add_folder("Planner (I-RRT)"):
+        with gui.add_folder("Planner (I-RRT-Connect)" if planner.connect else "Planner (I-RRT)"):
             self.sampler = gui.add_dropdown("sampler", SAMPLERS, initial_value=planner.sampler)
+            # I-RRT-Connect's share of the computer while the user moves (a still user leaves it all).
+            self.authority = gui.add_slider("authority (computer share)", 0.0, 1.0, 0.05,
+                                            float(planner.authority), visible=planner.connect)  # fmt: skip
             self.alpha = gui.add_slider("α (user share)", 0.0, 1.0, 0.05, float(planner.alpha))
             self.sigma = gui.add_number(
                 "σ", float(sigma), min=1e-6, step=round(sigma / 10, 6) or 1e-6
@@ -106,7 +116,7 @@ class Panel:
             self.color = gui.add_dropdown(
                 "colour nodes by",
                 tuple(f"{m} label" for m in MODES),
-                initial_value="collision label",
+                initial_value="tree label" if planner.connect else "collision label",
             )
             self.edges = gui.add_checkbox("edges", True)
             self.ellipse = gui.add_checkbox("sampling ellipse", True)
@@ -142,7 +152,7 @@ class Panel:
 
     def _wire(self, space: str, device: str) -> None:
         a = self.actions
-        for h in (self.sampler, self.alpha, self.sigma, self.p):
+        for h in (self.sampler, self.alpha, self.sigma, self.p, self.authority):
             h.on_update(lambda e: self._mark_pending())
 
         self.pause.on_click(lambda e: self.set_paused(a.toggle_pause()))
@@ -210,6 +220,7 @@ class Panel:
             alpha=float(self.alpha.value),
             sigma=float(self.sigma.value),
             p=int(self.p.value),
+            authority=float(self.authority.value),
         )
 
     def applied(self, planner: IRRT, sigma: float) -> None:

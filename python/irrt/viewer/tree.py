@@ -16,8 +16,9 @@ render at under 1 frame/s in software WebGL (the headless tests, a laptop
 without a GPU) against ~35 frames/s for the wireframe.
 
 Colours: the collision label (green 0 → yellow → red 1, the paper's visual
-hint of where extensions fail) or the distance label (bright near the goal,
-dark far from it).
+hint of where extensions fail), the distance label (bright near the goal,
+dark far from it), or the tree (I-RRT-Connect: the start's blue, the goal's
+orange). :meth:`TreeLayer.mark_bridge` highlights where the two trees met.
 """
 
 from __future__ import annotations
@@ -30,12 +31,17 @@ import viser
 FRESH = 1024
 MERGE = 16
 EDGE = (120, 130, 150)
-MODES = ("collision", "distance")
+MODES = ("collision", "distance", "tree")
+#: The start tree's and the goal tree's colours (mode "tree"), and the bridge's.
+TREE_COLORS = np.array([[40, 110, 230], [240, 140, 30]], dtype=np.uint8)
+BRIDGE = (250, 30, 200)
 
 
 def _lut(mode: str) -> np.ndarray:
-    """A 256-entry uint8 RGB table for a label in [0, 1]."""
+    """A 256-entry uint8 RGB table for a label in [0, 1] (mode "tree": the side, 0 or 1)."""
     x = np.linspace(0.0, 1.0, 256)
+    if mode == "tree":
+        return TREE_COLORS[(x >= 0.5).astype(np.int64)]
     if mode == "collision":
         r = np.clip(2.0 * x, 0, 1) * 225 + 30
         g = np.clip(2.0 * (1.0 - x), 0, 1) * 170 + 30
@@ -114,6 +120,9 @@ class TreeLayer:
         self._sealed: list[_Chunk] = []
         self._big: list[_Chunk] = []
         self._fresh: _Chunk | None = None
+        if (bridge := getattr(self, "_bridge", None)) is not None:
+            bridge.remove()
+        self._bridge: viser.PointCloudHandle | None = None
         self._generation += 1
         self.sent_nodes = 0
 
@@ -150,6 +159,8 @@ class TreeLayer:
         self._parent_pos.extend(ppos)
         self._labels["collision"].extend(batch["collision_labels"])
         self._labels["distance"].extend(batch["distance_labels"])
+        sides = batch["sides"] if "sides" in batch else np.zeros(m, dtype=np.uint8)
+        self._labels["tree"].extend(np.asarray(sides, dtype=np.float32))
         self._flush_fresh()
         return m
 
@@ -229,6 +240,17 @@ class TreeLayer:
             self._remove(c)
         self._sealed = []
         self._big.append(big)
+
+    def mark_bridge(self, bridge: tuple[int, int] | None) -> bool:
+        """Highlights the path's join of the two trees (``Feedback.bridge``), once; true when drawn."""
+        if bridge is None or self._bridge is not None or max(bridge) >= self._pos.n:
+            return False
+        at = self._pos.view()[list(bridge)]
+        self._bridge = self.server.scene.add_point_cloud(
+            f"/tree/g{self._generation}/bridge", at, np.array([BRIDGE, BRIDGE], dtype=np.uint8),
+            point_size=4.0 * self.point_size, point_shape="circle", precision="float32",
+        )  # fmt: skip
+        return True
 
     # ------------------------------------------------------------ colours
     def chunks(self) -> list[_Chunk]:

@@ -14,7 +14,7 @@ use super::user::UserInput;
 use crate::path::validate_path;
 use crate::planner::{RrtConnect, RrtConnectConfig, Termination};
 use crate::problem::Problem;
-use crate::space::Space;
+use crate::space::{Space, StateSpace};
 use crate::validity::{SpaceInformation, StateValidityChecker};
 
 /// A wall `x ∈ [-0.5, 0.5]` with a gap `|y| < 0.3`, and a box around the
@@ -179,4 +179,43 @@ fn a_resumed_connect_session_continues_bit_for_bit() {
         assert!(r.whole.0.tree().sides().contains(&1));
         assert!(a == b, "authority {authority}: the resumed state differs from the uninterrupted one");
     }
+}
+
+/// Every node below its parent on the parent's side, within a range of it, over a free motion.
+fn consistent(planner: &IrrtPlanner) {
+    let (t, si) = (planner.tree(), &planner.problem().si);
+    let mut motion = crate::motion::MotionValidator::new(si);
+    for i in 2..t.len() as u32 {
+        let parent = t.parent(i);
+        assert!(parent < i && t.side(parent) == t.side(i), "node {i}");
+        assert!(si.space.distance(t.state(parent), t.state(i)) <= planner.resolved().range + 1e-9);
+        assert!(motion.check_motion(si, t.state(parent), t.state(i)), "edge {parent} → {i}");
+    }
+}
+
+#[test]
+fn on_two_threads_the_trees_stay_consistent_and_the_path_valid() {
+    let p = problem();
+    for (seed, user) in [(1, None), (2, Some(goal_leader(&p)))] {
+        let planner = IrrtPlanner::new(p.clone(), connect(0.5, seed)).unwrap();
+        let mut source = user.map_or(UserSource::None, UserSource::Simulated);
+        let (r, planner) = planner.solve_threaded(&budget(400_000), &mut source, 2);
+        assert!(r.solved(), "seed {seed}: {:?}", r.status);
+        assert!(validate_path(&p.si, &r.path).is_ok());
+        assert_eq!(r.nodes, planner.tree().len());
+        assert!(r.checks > 0 && r.iterations > 0);
+        consistent(&planner);
+    }
+}
+
+#[test]
+fn a_two_thread_session_solves_and_publishes_both_trees() {
+    let p = problem();
+    let s = Session::start_threaded(p.clone(), connect(0.5, 4), Some(goal_leader(&p)), budget(100_000), 2).unwrap();
+    assert!(s.wait(Duration::from_secs(60)));
+    let r = s.result().unwrap().unwrap().result;
+    assert!(r.solved() && validate_path(&p.si, &r.path).is_ok(), "{:?}", r.status);
+    let nodes = s.nodes_since(0);
+    assert_eq!(nodes.parents.len(), r.nodes);
+    assert!(nodes.sides.contains(&0) && nodes.sides.contains(&1));
 }

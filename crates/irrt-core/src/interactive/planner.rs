@@ -41,6 +41,7 @@ use crate::rng::Rng;
 use crate::space::StateSpace;
 
 mod connect;
+pub mod parallel;
 mod run;
 mod user_input;
 

@@ -267,6 +267,7 @@ fn a_failed_planner_cannot_be_saved() {
         None,
         Termination::new().with_max_iterations(1000),
         Some(5),
+        1,
     )
     .unwrap();
     assert!(s.wait(GUARD));

@@ -62,8 +62,20 @@ impl Session {
         user: Option<Box<dyn UserModel>>,
         ptc: Termination,
     ) -> Result<Self> {
+        Self::start_threaded(problem, config, user, ptc, 1)
+    }
+
+    /// As `start`, on `threads` threads (I-RRT-Connect: at most
+    /// `parallel::MAX_THREADS`; runs are deterministic only with 1).
+    pub fn start_threaded(
+        problem: Problem,
+        config: IrrtConfig,
+        user: Option<Box<dyn UserModel>>,
+        ptc: Termination,
+        threads: usize,
+    ) -> Result<Self> {
         let planner = IrrtPlanner::new(problem.clone(), config)?;
-        Self::launch(problem, planner, user, ptc, Faults::default())
+        Self::launch(problem, planner, user, ptc, Faults::default(), threads)
     }
 
     /// As `start`; with `panic_at_iteration`, the planner thread panics
@@ -76,18 +88,29 @@ impl Session {
         user: Option<Box<dyn UserModel>>,
         ptc: Termination,
         panic_at_iteration: Option<u64>,
+        threads: usize,
     ) -> Result<Self> {
         let planner = IrrtPlanner::new(problem.clone(), config)?;
-        Self::launch(problem, planner, user, ptc, Faults { panic_at_iteration })
+        Self::launch(problem, planner, user, ptc, Faults { panic_at_iteration }, threads)
     }
 
     /// A session continuing from `snapshot` (see `session_file::load`,
     /// which checks that it was saved for `problem`); `ptc` limits this run
     /// (its iteration budget counts from the resumed iteration).
     pub fn start_from(problem: Problem, snapshot: SessionSnapshot, ptc: Termination) -> Result<Self> {
+        Self::start_from_threaded(problem, snapshot, ptc, 1)
+    }
+
+    /// As `start_from`, on `threads` threads.
+    pub fn start_from_threaded(
+        problem: Problem,
+        snapshot: SessionSnapshot,
+        ptc: Termination,
+        threads: usize,
+    ) -> Result<Self> {
         let planner = IrrtPlanner::restore(problem.clone(), snapshot.planner)?;
         let user = snapshot.user.map(|u| u.restore(&problem.si.space)).transpose()?;
-        Self::launch(problem, planner, user, ptc, Faults::default())
+        Self::launch(problem, planner, user, ptc, Faults::default(), threads)
     }
 
     fn launch(
@@ -96,6 +119,7 @@ impl Session {
         user: Option<Box<dyn UserModel>>,
         ptc: Termination,
         faults: Faults,
+        threads: usize,
     ) -> Result<Self> {
         let stop_flag = Arc::new(AtomicBool::new(false));
         let shared = Arc::new(Shared {
@@ -124,7 +148,7 @@ impl Session {
         let thread_shared = shared.clone();
         let handle = std::thread::Builder::new()
             .name("irrt-planner".into())
-            .spawn(move || run_planner(thread_shared, planner, source, ptc, faults))
+            .spawn(move || run_planner(thread_shared, planner, source, ptc, faults, threads))
             .map_err(|e| IrrtError::PlannerFailure(format!("cannot start the planner thread: {e}")))?;
         let scale = problem_metric_scale(&problem.si);
         Ok(Session { shared, handle: Some(handle), problem, scale, fingerprint: OnceLock::new() })

@@ -22,6 +22,7 @@ use std::time::{Duration, Instant};
 
 use super::mailbox::Mailbox;
 use super::pace::Pace;
+use super::planner::parallel::{computer_thread, lock as plock, Worker};
 use super::planner::{IrrtPlanner, UserSource};
 use super::progress::{Progress, ThreadState};
 use super::publish::{Feedback, Published};
@@ -115,16 +116,18 @@ impl Faults {
     }
 }
 
-/// The planner thread's body.
+/// The planner thread's body; with `threads = 2`, it starts I-RRT-Connect's
+/// computer thread beside it (`planner::parallel`) for the run.
 pub(super) fn run_planner(
     shared: Arc<Shared>,
     planner: IrrtPlanner,
     source: UserSource,
     ptc: Termination,
     faults: Faults,
+    threads: usize,
 ) {
     let inner = shared.clone();
-    let outcome = catch_unwind(AssertUnwindSafe(move || session_loop(&inner, planner, source, &ptc, faults)));
+    let outcome = catch_unwind(AssertUnwindSafe(move || session_loop(&inner, planner, source, &ptc, faults, threads)));
     let outcome = outcome.map_err(|panic| {
         let msg = panic
             .downcast_ref::<&str>()
@@ -139,48 +142,77 @@ pub(super) fn run_planner(
 
 fn session_loop(
     shared: &Shared,
-    mut planner: IrrtPlanner,
+    planner: IrrtPlanner,
     mut source: UserSource,
     ptc: &Termination,
     faults: Faults,
+    threads: usize,
 ) -> SessionResult {
     let t0 = Instant::now();
     let mut dirty = Vec::new();
     let mut pace = Pace::default();
     let mut paused = false;
     let mut run = planner.begin(ptc);
-    let status = loop {
-        match next_command(shared) {
-            Command::Stop => break Status::Stopped,
-            Command::Save => shared.mailbox.serve(&planner, &source),
-            Command::Pause => {
-                // Every time, so that the feedback's clock goes on while paused.
-                publish(shared, &mut planner, &mut dirty, t0, Wait::Yes);
-                if !paused {
-                    paused = true;
-                    shared.progress.set_state(ThreadState::Paused);
-                }
-                let g = lock(&shared.wake.0);
-                // Wakers notify under this lock: a command posted before it was taken is seen here.
-                if next_command(shared) == Command::Pause {
-                    let _ = shared.wake.1.wait_timeout(g, PAUSED_POLL);
-                }
-            }
-            Command::Iterate => {
-                if paused {
-                    paused = false;
-                    shared.progress.set_state(ThreadState::Running);
-                }
-                if let Some(status) = run.iterate(&mut planner, &mut source) {
-                    break status;
-                }
-                faults.after_iteration(planner.iterations());
-                publish(shared, &mut planner, &mut dirty, t0, Wait::No);
-                shared.progress.set_iterations(planner.iterations());
-                pace.wait(f64::from_bits(shared.max_rate.load(Ordering::Relaxed)));
-            }
+    let si = planner.problem().si.clone();
+    let si_checks0 = si.checks();
+    let two = threads > 1 && planner.config().connect;
+    let (mut mine, theirs) = (Worker::new(&planner, 1), Worker::new(&planner, 2));
+    let iterations0 = planner.iterations();
+    let m = Mutex::new(planner);
+    let (stop, computer_paused) = (AtomicBool::new(false), AtomicBool::new(false));
+    let status = std::thread::scope(|scope| {
+        if two {
+            scope.spawn(|| computer_thread(&m, theirs, ptc, iterations0, &stop, &computer_paused));
         }
-    };
+        let status = loop {
+            match next_command(shared) {
+                Command::Stop => break Status::Stopped,
+                Command::Save => shared.mailbox.serve(&plock(&m), &source),
+                Command::Pause => {
+                    computer_paused.store(true, Ordering::Release);
+                    // Every time, so that the feedback's clock goes on while paused.
+                    publish(shared, &mut plock(&m), &mut dirty, t0, Wait::Yes);
+                    if !paused {
+                        paused = true;
+                        shared.progress.set_state(ThreadState::Paused);
+                    }
+                    let g = lock(&shared.wake.0);
+                    // Wakers notify under this lock: a command posted before it was taken is seen here.
+                    if next_command(shared) == Command::Pause {
+                        let _ = shared.wake.1.wait_timeout(g, PAUSED_POLL);
+                    }
+                }
+                Command::Iterate => {
+                    if paused {
+                        paused = false;
+                        computer_paused.store(false, Ordering::Release);
+                        shared.progress.set_state(ThreadState::Running);
+                    }
+                    let ended = if two {
+                        run.iterate_shared(&m, &mut source, &mut mine)
+                    } else {
+                        run.iterate(&mut plock(&m), &mut source)
+                    };
+                    if let Some(status) = ended {
+                        break status;
+                    }
+                    let mut p = plock(&m);
+                    faults.after_iteration(p.iterations());
+                    publish(shared, &mut p, &mut dirty, t0, Wait::No);
+                    shared.progress.set_iterations(p.iterations());
+                    drop(p);
+                    pace.wait(f64::from_bits(shared.max_rate.load(Ordering::Relaxed)));
+                }
+            }
+        };
+        stop.store(true, Ordering::Release);
+        status
+    });
+    let mut planner = m.into_inner().unwrap_or_else(|e| e.into_inner());
+    if two {
+        planner.add_checks(si.checks() - si_checks0);
+    }
+    let status = if planner.solved() { Status::ExactSolution } else { status };
     let result = run.finish(&planner, status);
     publish(shared, &mut planner, &mut dirty, t0, Wait::Yes);
     let counts = planner.counts();

@@ -277,8 +277,9 @@ fn session_follows_the_user_and_survives_a_panic() {
     assert!(s.wait(GUARD));
     assert!(s.result().is_some_and(|r| r.is_ok()));
 
-    let s = Session::start_with_fault(problem(0.0), cfg, None, Termination::new().with_max_iterations(1000), Some(5))
-        .unwrap();
+    let s =
+        Session::start_with_fault(problem(0.0), cfg, None, Termination::new().with_max_iterations(1000), Some(5), 1)
+            .unwrap();
     assert!(s.wait(GUARD));
     assert_eq!(s.iterations(), 4, "it failed in the fifth iteration");
     match s.result() {

@@ -175,9 +175,17 @@ impl IrrtPlanner {
 
     /// Puts the grower back; records the joined pair, if any.
     fn joined(&mut self, joined: Option<(u32, u32)>, grower: Option<Grower>) {
-        let Some(bi) = self.bi.as_mut() else { return };
-        bi.grower = grower;
-        if let Some((a, b)) = joined {
+        if let Some(bi) = self.bi.as_mut() {
+            bi.grower = grower;
+        }
+        if let Some(j) = joined {
+            self.set_joined(j);
+        }
+    }
+
+    /// The trees met at (start side's node, goal side's node): solved (the first meeting counts).
+    pub(super) fn set_joined(&mut self, (a, b): (u32, u32)) {
+        if let (None, Some(bi)) = (self.goal_node, self.bi.as_mut()) {
             self.goal_node = Some(a);
             bi.bridge = Some(b);
         }
