@@ -132,10 +132,14 @@ pub struct IrrtConfig {
     pub seed: u64,
 }
 
-/// The default `authority` (README, "I-RRT-Connect", gives the benchmark
-/// behind it): the computer keeps most iterations, since a few user
-/// iterations already keep the tree at the pace of a hand.
-pub const DEFAULT_AUTHORITY: f64 = 0.5;
+/// The default `authority`: the computer takes every iteration but the
+/// one a moving user earns each time it has moved σ (`planner/connect.rs`).
+/// At a person's pace that already keeps the tree with the hand through a
+/// narrow passage (bugtrap, analysis: as fast as I-RRT), while a steady user
+/// share costs the computer's own search its share where it would have
+/// solved alone (Twistycool, 10 seeds, one thread: 1.02 s at 1.0, 1.39 s at
+/// 0.9, 2.87 s at 0.5, RRT-Connect alone 0.99 s; docs/irrt-connect.md).
+pub const DEFAULT_AUTHORITY: f64 = 1.0;
 
 impl Default for IrrtConfig {
     fn default() -> Self {

@@ -118,11 +118,11 @@ fn the_user_leads_the_tree_nearest_it() {
 
 #[test]
 fn a_users_node_that_sees_the_other_tree_joins_it() {
-    // The gap of the wall at x = 0 and the trap's slot lie on y = 0 and the
-    // goal on y = 0: a node at (-3, 0) reaches the goal tree in a straight line.
+    // The trap's slot lies on y = 0 and so does the goal: a node near (2, 0),
+    // within a range of the goal, reaches the goal tree in a straight line.
     let p = Problem::new(problem().si.clone(), vec![-3.0, 0.0, 0.0], vec![7.0, 0.0, 0.0], 1e-6).unwrap();
     let mut planner = IrrtPlanner::new(p.clone(), IrrtConfig { goal_bias: 0.0, ..connect(0.0, 1) }).unwrap();
-    planner.set_user(user_at([-2.9, 0.0, 0.0], true));
+    planner.set_user(user_at([2.0, 0.0, 0.0], true));
     let mut iterations = 0;
     while !planner.solved() && iterations < 50 {
         planner.step();

@@ -232,6 +232,27 @@ pub fn connect_to<T: GrowTrees>(g: &mut Grower, si: &SpaceInformation, t: &mut T
     Some(if side == 0 { (node, reached) } else { (reached, node) })
 }
 
+/// The other side joins node `node` when its nearest node is within a
+/// range of it and the motion between them is free (I-RRT's step 10 with
+/// the other tree for the goal): the joined pair (start side's, goal side's).
+pub fn join_within_range<T: GrowTrees>(
+    g: &mut Grower,
+    si: &SpaceInformation,
+    t: &mut T,
+    node: u32,
+) -> Option<(u32, u32)> {
+    let side = t.node(node, &mut g.target);
+    let other = 1 - side;
+    let (_, d) = t.nearest(other, &g.target, &mut g.from)?;
+    if d > g.range {
+        return None;
+    }
+    let target = std::mem::take(&mut g.target);
+    let (grow, reached) = g.grow(si, t, other, &target);
+    g.target = target;
+    (grow == Grow::Reached).then_some(if side == 0 { (node, reached) } else { (reached, node) })
+}
+
 /// The path of a two-sided tree through a joined pair: start → `a` on the
 /// start side, then from `b`'s parent to the goal on the goal side (`a`
 /// and `b` are the same state, kept once).

@@ -10,7 +10,9 @@
 //!                       part up to the obstacle, then connect the other side
 //!     user's turn     → the I-RRT iteration (Algorithm 2) on the side nearest
 //!                       q_user (the user leads from either end, or bridges)
-//!     every new node tries to connect to the other side; they meet: solved
+//!     every new node tries to join the other side: the computer's by
+//!     RRT-Connect's CONNECT, the user's when the other side is within a
+//!     range of it; they meet: solved
 //! ```
 //!
 //! Whose turn: no user, or a still one (|Fu'| < `STILL_USER`), leaves every
@@ -26,7 +28,7 @@ use crate::interactive::metric::{metric_log, norm};
 use crate::interactive::sampler::Shot;
 use crate::planner::extend::{Extension, ExtensionClass};
 use crate::planner::grow::{
-    connect_to, rrt_connect_iteration, ExtendMode, GrowTrees, Grower, DEFAULT_MIN_VALID_FRACTION,
+    join_within_range, rrt_connect_iteration, ExtendMode, GrowTrees, Grower, DEFAULT_MIN_VALID_FRACTION,
 };
 use crate::planner::Tree;
 use crate::rng::Rng;
@@ -165,11 +167,14 @@ impl IrrtPlanner {
         StepOutcome { shot: Shot::Computer, class, near, new_node }
     }
 
-    /// Step 10 of I-RRT-Connect: the user's new node tries to join the other side.
+    /// Step 10 of I-RRT-Connect: the user's new node tries to join the
+    /// other side (`join_within_range`: the user's nodes do not pull the
+    /// other tree towards them, which would spend the computer's share
+    /// where the user already is).
     pub(super) fn join_from(&mut self, id: u32) {
         let si = self.problem.si.clone();
         let mut grower = self.bi.as_mut().and_then(|b| b.grower.take());
-        let joined = grower.as_mut().and_then(|g| connect_to(g, &si, self, id));
+        let joined = grower.as_mut().and_then(|g| join_within_range(g, &si, self, id));
         self.joined(joined, grower);
     }
 

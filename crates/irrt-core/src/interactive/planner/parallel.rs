@@ -18,7 +18,7 @@ use std::time::Duration;
 use super::IrrtPlanner;
 use crate::planner::extend::{Extender, Extension};
 use crate::planner::grow::{
-    connect_to, rrt_connect_iteration, ExtendMode, GrowTrees, Grower, DEFAULT_MIN_VALID_FRACTION,
+    join_within_range, rrt_connect_iteration, ExtendMode, GrowTrees, Grower, DEFAULT_MIN_VALID_FRACTION,
 };
 use crate::planner::Termination;
 use crate::rng::Rng;
@@ -112,7 +112,7 @@ impl Worker {
         let ext = self.extender.extend(&self.si, &self.from, &self.q_rand, range, &mut self.q_new);
         let outcome = lock(m).finish_user_step(shot, near, ext, &self.q_new);
         if let Some(id) = outcome.new_node {
-            if let Some(j) = connect_to(&mut self.grower, &self.si, &mut Locked(m), id) {
+            if let Some(j) = join_within_range(&mut self.grower, &self.si, &mut Locked(m), id) {
                 lock(m).set_joined(j);
             }
         }
