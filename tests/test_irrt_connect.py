@@ -136,3 +136,17 @@ def test_a_session_of_another_planner_is_not_resumed_as_this_one(tmp_path):
     assert len(p.stderr.strip().splitlines()) == 1 and saved.read_bytes() == before
     p = cli("plan", "slot", "--resume", str(saved), "--max-iterations", "10", "--json")
     assert p.returncode == 0 and json.loads(p.stdout)["planner"] == "irrt", p.stderr
+
+
+def test_bench_and_analysis_take_irrt_connect(tmp_path):
+    log = tmp_path / "bench.log"
+    p = cli("bench", "slot", "--planners", "rrtconnect,irrt-connect:authority=0.5", "--runs", "2",
+            "--max-iterations", "200000", "--log", str(log))  # fmt: skip
+    assert p.returncode == 0, p.stderr
+    text = log.read_text()
+    assert "geometric_IRRTConnect[authority=0.5]" in text and "authority = 0.5" in text
+    out = tmp_path / "an"
+    p = cli("analysis", "--planner", "irrt-connect", "--quick", "--samplers", "mag", "--sigmas", "0.1",
+            "--speeds", "0.001", "--runs", "1", "--workers", "1", "--out", str(out), "--no-progress")  # fmt: skip
+    assert p.returncode == 0, p.stderr
+    assert (out / "results.sqlite").exists()

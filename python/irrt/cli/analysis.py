@@ -90,6 +90,9 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--quick", action="store_true",
                    help=f"preset: {g.QUICK_RUNS} runs, {g.QUICK_TIME_LIMIT:g} s limit (< 10 min on 2 cores)")  # fmt: skip
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p.add_argument("--planner", choices=("irrt", "irrt-connect"), default="irrt",
+                   help="irrt (the paper's Fig. 9) or irrt-connect (the same user and samplers on two trees, "
+                   "one thread)")  # fmt: skip
     p.set_defaults(run=run)
 
 
@@ -117,6 +120,7 @@ def grid_from_args(args: argparse.Namespace):
         alpha=args.alpha,
         p=args.p,
         seed=args.seed,
+        planner=args.planner,
     )
 
 

@@ -188,7 +188,7 @@ def _traced_specs(args: argparse.Namespace, planners, users) -> set:
             "--user-trace replays a recorded user: drop --user-path/--user-speed",
             field="--user-trace",
         )
-    traced = {s for s in planners if s.kind == "irrt" and users[s][0] is None}
+    traced = {s for s in planners if s.kind in ("irrt", "irrt-connect") and users[s][0] is None}
     if not traced:
         raise InputError(
             "--user-trace needs an irrt planner without a path= of its own", field="--user-trace"

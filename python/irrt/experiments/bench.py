@@ -1,13 +1,15 @@
 """``irrt bench``: planners × problems × runs, as OMPL's Benchmark runs them, into OMPL's log format.
 
-Planner specs are ``rrt``, ``rrtconnect`` or ``irrt`` with options after a
+Planner specs are ``rrt``, ``rrtconnect``, ``irrt`` or ``irrt-connect`` with options after a
 colon: ``irrt:sampler=mag,sigma=0.5,speed=0.001,path=user``. Since specs
 are themselves comma-separated, an item with ``=`` and no ``:`` continues
 the previous spec's options. irrt's options: ``sampler``, ``sigma``,
 ``sigma_rotation``, ``alpha``, ``p``, ``k``, ``collision_cost``, ``adaptive``
 (0 or 1), ``range``, ``goal_bias``, and its simulated user's ``speed``,
 ``path``, ``jitter``, ``leash``. ``rrt`` and ``rrtconnect`` take ``range``
-and ``extend`` (``to-obstacle`` or ``ompl``), ``rrt`` also ``goal_bias``. Run ``r`` of every planner uses seed
+and ``extend`` (``to-obstacle`` or ``ompl``), ``rrt`` also ``goal_bias``.
+``irrt-connect`` takes irrt's and ``authority`` and ``threads`` (runs repeat
+exactly with ``threads=1``, its default here). Run ``r`` of every planner uses seed
 ``base seed + r`` (OMPL reseeds per run too), so ``irrt plan --seed``
 reproduces any run. Runs go one at a time by default, as in OMPL's
 Benchmark: timings of concurrent runs on a shared machine are not
@@ -22,7 +24,14 @@ from typing import Any
 
 from irrt.errors import InputError
 
-BASE_PLANNERS = {"rrt": "RRT", "rrtconnect": "RRTConnect", "irrt": "IRRT"}
+BASE_PLANNERS = {
+    "rrt": "RRT",
+    "rrtconnect": "RRTConnect",
+    "irrt": "IRRT",
+    "irrt-connect": "IRRTConnect",
+}
+#: The interactive kinds (an irrt.IRRT config and, optionally, a simulated user).
+INTERACTIVE = ("irrt", "irrt-connect")
 #: Options each planner accepts, with their parser.
 OPTIONS: dict[str, dict[str, type]] = {
     "rrt": {"range": float, "goal_bias": float, "extend": str},
@@ -31,6 +40,7 @@ OPTIONS: dict[str, dict[str, type]] = {
              "sigma_rotation": float, "k": int, "collision_cost": float, "adaptive": int,
              "speed": float, "path": str, "jitter": float, "leash": float},
 }  # fmt: skip
+OPTIONS["irrt-connect"] = {**OPTIONS["irrt"], "authority": float, "threads": int}
 
 
 @dataclass(frozen=True)
@@ -141,7 +151,7 @@ def user_of(
     planner: PlannerSpec, default_path: str | None, default_speed: float | None
 ) -> tuple[str | None, float | None]:
     """The user path and speed an I-RRT spec runs with (its own options first); none for RRT."""
-    if planner.kind != "irrt":
+    if planner.kind not in INTERACTIVE:
         return None, None
     o = planner.opts
     path = o.get("path", default_path)
@@ -167,12 +177,15 @@ def build(problem: Any, task: BenchTask) -> tuple[Any, Any, dict[str, Any]]:
     kwargs["stop"] = (
         interrupt.STOP
     )  # Ctrl-C stops an in-process run at once (its row is then dropped)
-    if task.planner.kind != "irrt":
+    if task.planner.kind not in INTERACTIVE:
         return task.planner.kind, None, kwargs
-    given = ("sampler", "sigma", "alpha", "p", "sigma_rotation", "k", "collision_cost")
+    given = ("sampler", "sigma", "alpha", "p", "sigma_rotation", "k", "collision_cost", "authority")
     config = IRRT(
-        **{k: o[k] for k in given if k in o}, adaptive=bool(o.get("adaptive", IRRT().adaptive))
-    )
+        **{k: o[k] for k in given if k in o}, adaptive=bool(o.get("adaptive", IRRT().adaptive)),
+        connect=task.planner.kind == "irrt-connect",
+    )  # fmt: skip
+    if task.planner.kind == "irrt-connect":
+        kwargs["threads"] = int(o.get("threads", 1))
     user = None
     if task.user_path is not None:
         user = SimulatedUser(user_path(problem, task.user_path), speed=float(task.user_speed or 0), clock="iterations",
@@ -209,14 +222,17 @@ def common_properties(
 
     o = planner.opts
     # plan() reads the problem file's range for RRT and RRT-Connect only; I-RRT has its own default.
-    from_file = _option(problem, planner.kind, "range") if planner.kind != "irrt" else None
+    from_file = _option(problem, planner.kind, "range") if planner.kind not in INTERACTIVE else None
     rng = o.get("range") or from_file or 0.2 * problem.maximum_extent
     common = {"range": f"{rng:g}"}
     if planner.kind in ("rrt", "rrtconnect"):
         common["extend"] = str(o.get("extend", _core.RrtConnectConfig().extend))
-    if planner.kind in ("rrt", "irrt"):
+    if planner.kind in ("rrt", *INTERACTIVE):
         common["goal_bias"] = f"{o.get('goal_bias', 0.05):g}"
-    if planner.kind == "irrt":
+    if planner.kind == "irrt-connect":
+        common["authority"] = f"{o.get('authority', _core.IrrtConfig().authority):g}"
+        common["threads"] = str(o.get("threads", 1))
+    if planner.kind in INTERACTIVE:
         sigma = o.get("sigma") or 0.02 * problem.maximum_extent
         common |= {"sampler": str(o.get("sampler", "irrt")), "sigma": f"{sigma:g}", "alpha": f"{o.get('alpha', 0.5):g}",
                    "p": str(o.get("p", 10)), "user_path": user_path or "none",

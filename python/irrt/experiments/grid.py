@@ -59,6 +59,8 @@ class RunSpec:
     max_iterations: int | None
     alpha: float
     p: int
+    #: ``irrt`` or ``irrt-connect`` (one thread: the run repeats exactly).
+    planner: str = "irrt"
 
     @property
     def key(self) -> str:
@@ -93,6 +95,8 @@ class Grid:
     alpha: float = 0.5
     p: int = 10
     seed: int = 0
+    #: ``irrt`` (the paper's) or ``irrt-connect`` (the same user and samplers on two trees).
+    planner: str = "irrt"
     #: Fingerprint of the scene and its user path (see :func:`scene_fingerprint`);
     #: part of the identity so results of an edited scene are not resumed.
     scene_hash: str = field(default="")
@@ -130,6 +134,10 @@ class Grid:
             raise InputError("must be positive", field="--max-iterations")
         if not 0.0 <= self.alpha <= 1.0:
             raise InputError(f"must be in [0, 1], got {self.alpha}", field="--alpha")
+        if self.planner not in ("irrt", "irrt-connect"):
+            raise InputError(
+                f"unknown planner {self.planner!r} (known: irrt, irrt-connect)", field="--planner"
+            )
         if self.p <= 0 or self.seed < 0:
             raise InputError("must be positive", field="--p" if self.p <= 0 else "--seed")
 
@@ -156,6 +164,7 @@ class Grid:
                 max_iterations=self.max_iterations,
                 alpha=self.alpha,
                 p=self.p,
+                planner=self.planner,
             )
             for r in range(self.runs)
             for (s, g, v) in self.points()
@@ -168,6 +177,10 @@ class Grid:
         d["sigmas"] = sorted(self.sigmas)
         d["speeds"] = sorted(self.speeds)
         d["clock"] = "iterations"
+        if self.planner == "irrt":
+            del d[
+                "planner"
+            ]  # the paper's, as stores written before the field existed say by saying nothing
         return d
 
     def to_json(self) -> str:
@@ -178,7 +191,7 @@ class Grid:
         d = json.loads(text)
         for k in ("samplers", "sigmas", "speeds"):
             d[k] = tuple(d[k])
-        return cls(**d)
+        return cls(**d)  # a store written before `planner` existed: the default, irrt
 
     def with_scene_hash(self, value: str) -> Grid:
         return replace(self, scene_hash=value)

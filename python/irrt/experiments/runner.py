@@ -60,8 +60,15 @@ def execute(spec: RunSpec) -> dict[str, Any]:
     problem, path = load_scene(spec.scene, spec.user_path)
     result = plan(
         problem,
-        IRRT(sampler=spec.sampler, sigma=spec.sigma, alpha=spec.alpha, p=spec.p),
+        IRRT(
+            sampler=spec.sampler,
+            sigma=spec.sigma,
+            alpha=spec.alpha,
+            p=spec.p,
+            connect=spec.planner == "irrt-connect",
+        ),
         seed=spec.seed,
+        threads=1 if spec.planner == "irrt-connect" else None,
         time_limit=spec.time_limit,
         max_iterations=spec.max_iterations,
         user=SimulatedUser(path, speed=spec.speed, clock="iterations"),
