@@ -677,11 +677,12 @@ def memory_node_budget(problem: NativeProblem, planner: builtins.str, max_memory
     (after the trees' fixed initial capacity, `planner::memory::fixed_bytes`).
     """
 
-def plan(problem: NativeProblem, planner: typing.Optional[typing.Any] = None, *, seed: builtins.int = 0, time_limit: typing.Optional[builtins.float] = None, max_iterations: typing.Optional[builtins.int] = None, max_nodes: typing.Optional[builtins.int] = None, range: typing.Optional[builtins.float] = None, goal_bias: typing.Optional[builtins.float] = None, extend: typing.Optional[builtins.str] = None, simplify: builtins.bool = False, stop: typing.Optional[StopFlag] = None, max_memory_mb: typing.Optional[builtins.float] = None) -> Result:
+def plan(problem: NativeProblem, planner: typing.Optional[typing.Any] = None, *, seed: builtins.int = 0, time_limit: typing.Optional[builtins.float] = None, max_iterations: typing.Optional[builtins.int] = None, max_nodes: typing.Optional[builtins.int] = None, range: typing.Optional[builtins.float] = None, goal_bias: typing.Optional[builtins.float] = None, extend: typing.Optional[builtins.str] = None, simplify: builtins.bool = False, stop: typing.Optional[StopFlag] = None, max_memory_mb: typing.Optional[builtins.float] = None, threads: typing.Optional[builtins.int] = None) -> Result:
     r"""
     RRT or RRT-Connect (`planner`: a name or an `RrtConfig` /
     `RrtConnectConfig`, default RRT-Connect; `range`, `goal_bias` and
-    `extend` ("to-obstacle" or "ompl") override it). The `Result`
+    `extend` ("to-obstacle" or "ompl") override it; `threads`: RRT-Connect
+    grows its trees on this many threads, 1 or 2). The `Result`
     has `tree_bytes` (held by the trees and their nearest-neighbour indexes
     at the end). `stop`: a `StopFlag` that ends
     the run (status "stopped") when set from another thread or a signal

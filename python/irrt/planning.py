@@ -81,8 +81,9 @@ def plan(
     ``"memory_limit"`` instead of exhausting the machine.
 
     ``threads``: I-RRT-Connect grows its computer's share on a thread of its
-    own with 2 (default: the cores this process may use, at most 2); a seed
-    gives the same run only with 1.
+    own with 2 (default: the cores this process may use, at most 2);
+    RRT-Connect grows its trees on 1 (the default) or 2; a seed gives the
+    same run only with 1.
 
     ``tree``: I-RRT only; the result's ``tree`` is then the final tree
     (a :class:`irrt._core.NodeBatch`: states, parents, labels, classes), copied out of the
@@ -126,8 +127,6 @@ def plan(
         )
     if user is not None:
         raise InputError("a simulated user needs the irrt planner", field="user")
-    if threads is not None and threads != 1:
-        raise InputError("RRT and RRT-Connect run on one thread", field="threads")
     if tree:
         raise InputError("the final tree needs the irrt planner", field="tree")
     range = _positive("range", range if range is not None else _option(problem, planner, "range"))
@@ -146,6 +145,7 @@ def plan(
         simplify=simplify,
         stop=stop,
         max_memory_mb=max_memory_mb,
+        threads=threads,
     )
 
 

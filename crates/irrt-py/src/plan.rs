@@ -23,7 +23,8 @@ use crate::user::user_model;
 
 /// RRT or RRT-Connect (`planner`: a name or an `RrtConfig` /
 /// `RrtConnectConfig`, default RRT-Connect; `range`, `goal_bias` and
-/// `extend` ("to-obstacle" or "ompl") override it). The `Result`
+/// `extend` ("to-obstacle" or "ompl") override it; `threads`: RRT-Connect
+/// grows its trees on this many threads, 1 or 2). The `Result`
 /// has `tree_bytes` (held by the trees and their nearest-neighbour indexes
 /// at the end). `stop`: a `StopFlag` that ends
 /// the run (status "stopped") when set from another thread or a signal
@@ -32,7 +33,7 @@ use crate::user::user_model;
 #[cfg_attr(feature = "stub-gen", pyo3_stub_gen::derive::gen_stub_pyfunction)]
 #[pyfunction]
 #[pyo3(signature = (problem, planner=None, *, seed=0, time_limit=None, max_iterations=None, max_nodes=None,
-                    range=None, goal_bias=None, extend=None, simplify=false, stop=None, max_memory_mb=None))]
+                    range=None, goal_bias=None, extend=None, simplify=false, stop=None, max_memory_mb=None, threads=None))]
 #[allow(clippy::too_many_arguments)]
 pub fn plan(
     py: Python<'_>,
@@ -48,8 +49,9 @@ pub fn plan(
     #[pyo3(from_py_with = arg::<name::simplify, _>)] simplify: bool,
     stop: Option<&StopFlag>,
     #[pyo3(from_py_with = arg::<name::max_memory_mb, _>)] max_memory_mb: Option<f64>,
+    #[pyo3(from_py_with = arg::<name::threads, _>)] threads: Option<usize>,
 ) -> PyResult<PlanResult> {
-    let choice = choice(planner, &Overrides { range, goal_bias, extend: extend.as_deref() }, seed)?;
+    let choice = choice(planner, &Overrides { range, goal_bias, extend: extend.as_deref(), threads }, seed)?;
     let p = &problem.problem;
     let storage = if matches!(choice, PlannerChoice::RrtConnect(_)) { Storage::RrtConnect } else { Storage::Rrt };
     let ptc = bounded(p, storage, (time_limit, max_iterations, max_nodes), stop, max_memory_mb)?;

@@ -72,6 +72,7 @@ impl RrtConfig {
             goal_bias: Some(self.goal_bias),
             extend: Some(mode(&self.extend)?),
             min_valid_fraction: Some(self.min_valid_fraction),
+            threads: None,
             seed,
         })
     }
@@ -117,6 +118,7 @@ impl RrtConnectConfig {
             goal_bias: None,
             extend: Some(mode(&self.extend)?),
             min_valid_fraction: Some(self.min_valid_fraction),
+            threads: None,
             seed,
         })
     }
@@ -127,6 +129,7 @@ pub(crate) struct Overrides<'a> {
     pub range: Option<f64>,
     pub goal_bias: Option<f64>,
     pub extend: Option<&'a str>,
+    pub threads: Option<usize>,
 }
 
 /// The planner `plan` runs: a name (with the options from the keywords)
@@ -153,5 +156,6 @@ pub(crate) fn choice(planner: Option<&Bound<'_, PyAny>>, o: &Overrides<'_>, seed
     options.range = o.range.or(options.range);
     options.goal_bias = o.goal_bias.or(options.goal_bias);
     options.extend = extend.or(options.extend);
+    options.threads = o.threads;
     PlannerChoice::from_name(&name, &options).py_err()
 }

@@ -109,7 +109,8 @@ def add_irrt_arguments(p: argparse.ArgumentParser, *, adaptive: bool = False) ->
                    help=f"nodes in Fa's centre of mass (default {defaults.p})")  # fmt: skip
     g.add_argument("--threads", type=number(int, positive=True), default=None,
                    help="irrt-connect: 2 grows the computer's share on a thread of its own (default: the cores "
-                   "this process may use, at most 2); runs repeat exactly only with 1")  # fmt: skip
+                   "this process may use, at most 2); rrtconnect: 2 grows both trees on two threads (default 1); "
+                   "runs repeat exactly only with 1")  # fmt: skip
     g.add_argument("--authority", type=number(float, unit=True), default=defaults.authority,
                    help="irrt-connect: the computer's share of the iterations while the user moves "
                    f"(default {defaults.authority:g}; a still user leaves it all)")  # fmt: skip

@@ -19,6 +19,8 @@ pub struct PlannerOptions {
     pub goal_bias: Option<f64>,
     pub extend: Option<super::ExtendMode>,
     pub min_valid_fraction: Option<f64>,
+    /// RRT-Connect only.
+    pub threads: Option<usize>,
     pub seed: u64,
 }
 
@@ -27,6 +29,9 @@ impl PlannerChoice {
     pub fn from_name(name: &str, o: &PlannerOptions) -> Result<Self> {
         let choice = match name {
             "rrt" => {
+                if o.threads.is_some_and(|t| t != 1) {
+                    return Err(IrrtError::input("threads", "RRT grows one tree from one thread: use rrtconnect"));
+                }
                 let d = RrtConfig::default();
                 PlannerChoice::Rrt(RrtConfig {
                     range: o.range,
@@ -42,6 +47,7 @@ impl PlannerChoice {
                     range: o.range,
                     extend: o.extend.unwrap_or(d.extend),
                     min_valid_fraction: o.min_valid_fraction.unwrap_or(d.min_valid_fraction),
+                    threads: o.threads.unwrap_or(d.threads),
                     seed: o.seed,
                 })
             }

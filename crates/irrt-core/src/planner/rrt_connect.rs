@@ -7,7 +7,7 @@
 
 use std::time::Instant;
 
-use super::grow::{check_options, joined_path, rrt_connect_iteration, ExtendMode, Grower, PlainTree};
+use super::grow::{check_options, joined_path, rrt_connect_iteration, ExtendMode, Grower, Locked, PlainTree};
 use super::{PlannerResult, Status, Termination, Tree, DEFAULT_RANGE_FRACTION, INITIAL_CAPACITY};
 use crate::error::Result;
 use crate::problem::Problem;
@@ -21,6 +21,8 @@ pub struct RrtConnectConfig {
     pub extend: ExtendMode,
     /// `to-obstacle`: the least share of a motion kept (`grow`).
     pub min_valid_fraction: f64,
+    /// Threads growing the two trees together (`solve`); a seed gives the same run only with 1.
+    pub threads: usize,
     pub seed: u64,
 }
 
@@ -30,6 +32,7 @@ impl Default for RrtConnectConfig {
             range: None,
             extend: ExtendMode::default(),
             min_valid_fraction: super::grow::DEFAULT_MIN_VALID_FRACTION,
+            threads: 1,
             seed: 0,
         }
     }
@@ -37,6 +40,9 @@ impl Default for RrtConnectConfig {
 
 impl RrtConnectConfig {
     pub fn validate(&self) -> Result<()> {
+        if !(1..=MAX_THREADS).contains(&self.threads) {
+            return Err(crate::error::IrrtError::input("threads", format!("must be in [1, {MAX_THREADS}]")));
+        }
         check_options(self.range, self.min_valid_fraction)
     }
 }
@@ -73,6 +79,23 @@ impl RrtConnect {
             self.tree.add_root(&self.problem.start, 0, space);
             self.tree.add_root(&self.problem.goal, 1, space);
         }
+        if self.config.threads > 1 {
+            let tree = std::mem::replace(&mut self.tree, Tree::two_sided(space, 0));
+            let (status, iterations, tree) = solve_on_threads(si, tree, &self.config, range, ptc);
+            self.tree = tree;
+            let path = match status {
+                Ok((a, b)) => joined_path(&self.tree, a, b),
+                Err(_) => Vec::new(),
+            };
+            return Ok(PlannerResult {
+                status: status.map_or_else(|s| s, |_| Status::ExactSolution),
+                path,
+                iterations,
+                nodes: self.tree.len(),
+                checks: si.checks() - checks0,
+                elapsed: t0.elapsed(),
+            });
+        }
         let mut trees = PlainTree(&mut self.tree, space);
         let mut side = 0;
         let mut iterations = 0u64;
@@ -98,4 +121,77 @@ impl RrtConnect {
             elapsed: t0.elapsed(),
         })
     }
+}
+
+/// The most threads RRT-Connect uses.
+pub const MAX_THREADS: usize = 2;
+
+/// The trees and the run's counters, shared by the threads.
+struct Shared {
+    tree: Tree,
+    space: crate::space::Space,
+    iterations: u64,
+    end: Option<std::result::Result<(u32, u32), Status>>,
+}
+
+impl super::grow::GrowTrees for Shared {
+    fn nearest(&mut self, side: usize, q: &[f64], out: &mut [f64]) -> Option<(u32, f64)> {
+        PlainTree(&mut self.tree, &self.space).nearest(side, q, out)
+    }
+    fn node(&mut self, id: u32, out: &mut [f64]) -> usize {
+        PlainTree(&mut self.tree, &self.space).node(id, out)
+    }
+    fn extended(&mut self, near: u32, ext: &super::extend::Extension, q_new: Option<&[f64]>) -> Option<u32> {
+        PlainTree(&mut self.tree, &self.space).extended(near, ext, q_new)
+    }
+}
+
+/// RRT-Connect's iterations on `config.threads` threads at once, on the
+/// same two trees: one lock per short step (`grow::Locked`), the motions
+/// walked outside it. The joined pair or why the run ended, the
+/// iterations (all threads'), and the trees.
+fn solve_on_threads(
+    si: &crate::validity::SpaceInformation,
+    tree: Tree,
+    config: &RrtConnectConfig,
+    range: f64,
+    ptc: &Termination,
+) -> (std::result::Result<(u32, u32), Status>, u64, Tree) {
+    use std::sync::Mutex;
+    let shared = Mutex::new(Shared { tree, space: si.space.clone(), iterations: 0, end: None });
+    let lock = || shared.lock().unwrap_or_else(|e| e.into_inner());
+    let worker = |k: usize| {
+        let mut grower = Grower::new(si, config.extend, range, config.min_valid_fraction);
+        let mut rng = Rng::seed_from_u64(config.seed ^ (k as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15));
+        let mut q_rand = vec![0.0; si.space.state_len()];
+        let mut side = k % 2;
+        loop {
+            {
+                let mut s = lock();
+                if s.end.is_some() {
+                    return;
+                }
+                if let Some(reason) = ptc.reason(s.iterations, s.tree.len()) {
+                    s.end = Some(Err(reason));
+                    return;
+                }
+                s.iterations += 1;
+            }
+            let joined = rrt_connect_iteration(&mut grower, si, &mut Locked(&shared), &mut rng, side, &mut q_rand);
+            side = 1 - side;
+            if let Some(j) = joined {
+                lock().end.get_or_insert(Ok(j));
+                return;
+            }
+        }
+    };
+    std::thread::scope(|scope| {
+        for k in 1..config.threads {
+            let w = &worker;
+            scope.spawn(move || w(k));
+        }
+        worker(0);
+    });
+    let s = shared.into_inner().unwrap_or_else(|e| e.into_inner());
+    (s.end.unwrap_or(Err(Status::Stopped)), s.iterations, s.tree)
 }

@@ -161,3 +161,27 @@ fn to_obstacle_keeps_the_free_part_and_min_valid_fraction_bounds_it() {
     assert!(near_wall(ExtendMode::ToObstacle, 0.0) > 20);
     assert_eq!(near_wall(ExtendMode::ToObstacle, 1.0), near_wall(ExtendMode::Ompl, 0.0));
 }
+
+#[test]
+fn rrt_connect_on_two_threads_keeps_both_trees_consistent() {
+    use super::ExtendMode;
+    for extend in [ExtendMode::Ompl, ExtendMode::ToObstacle] {
+        let p = narrow_problem();
+        let mut rc =
+            RrtConnect::new(p.clone(), RrtConnectConfig { seed: 3, threads: 2, extend, ..RrtConnectConfig::default() });
+        let r = rc.solve(&budget()).unwrap();
+        assert_eq!(r.status, Status::ExactSolution, "{extend:?}");
+        assert!(validate_path(&p.si, &r.path).is_ok());
+        let t = rc.tree();
+        assert_eq!(r.nodes, t.len());
+        let mut motion = crate::motion::MotionValidator::new(&p.si);
+        for i in 2..t.len() as u32 {
+            let parent = t.parent(i);
+            assert!(parent < i && t.side(parent) == t.side(i));
+            assert!(motion.check_motion(&p.si, t.state(parent), t.state(i)), "edge {parent} → {i}");
+        }
+    }
+    let bad = RrtConnect::new(narrow_problem(), RrtConnectConfig { threads: 3, ..RrtConnectConfig::default() })
+        .solve(&budget());
+    assert!(bad.is_err());
+}

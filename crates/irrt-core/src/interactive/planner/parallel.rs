@@ -16,9 +16,9 @@ use std::sync::{Arc, Mutex, MutexGuard};
 use std::time::Duration;
 
 use super::IrrtPlanner;
-use crate::planner::extend::{Extender, Extension};
+use crate::planner::extend::Extender;
 use crate::planner::grow::{
-    join_within_range, rrt_connect_iteration, ExtendMode, GrowTrees, Grower, DEFAULT_MIN_VALID_FRACTION,
+    join_within_range, rrt_connect_iteration, ExtendMode, Grower, Locked, DEFAULT_MIN_VALID_FRACTION,
 };
 use crate::planner::Termination;
 use crate::rng::Rng;
@@ -35,21 +35,6 @@ pub(in crate::interactive) fn lock(m: &Mutex<IrrtPlanner>) -> MutexGuard<'_, Irr
     // A panic in the other thread is reported by the session; the planner's
     // arrays are appended whole, so its state is consistent: keep going.
     m.lock().unwrap_or_else(|e| e.into_inner())
-}
-
-/// The planner's trees as `grow` sees them from a thread: one lock per call.
-struct Locked<'a>(&'a Mutex<IrrtPlanner>);
-
-impl GrowTrees for Locked<'_> {
-    fn nearest(&mut self, side: usize, q: &[f64], out: &mut [f64]) -> Option<(u32, f64)> {
-        lock(self.0).nearest(side, q, out)
-    }
-    fn node(&mut self, id: u32, out: &mut [f64]) -> usize {
-        lock(self.0).node(id, out)
-    }
-    fn extended(&mut self, near: u32, ext: &Extension, q_new: Option<&[f64]>) -> Option<u32> {
-        lock(self.0).extended(near, ext, q_new)
-    }
 }
 
 /// One thread's scratch and random stream.
