@@ -186,10 +186,14 @@ def guided_runs(
     runs: int,
     limit: float,
     store: RunStore | None = None,
+    threads: int = 1,
 ) -> list[float | None]:
-    """I-RRT guided by `user`, seeds 1..runs: times (None = unsolved); each run added to `store`."""
+    """I-RRT guided by `user`, seeds 1..runs: times (None = unsolved); each run added to `store`.
+    `threads`: I-RRT-Connect's."""
+    threads = threads if cfg_irrt.connect else 1
     config = {
         **irrt_config_dict(cfg_irrt),
+        **({"threads": threads} if cfg_irrt.connect else {}),
         "user": {
             "speed": user.speed,
             "clock": user.clock,
@@ -199,7 +203,9 @@ def guided_runs(
     }
     times: list[float | None] = []
     for seed in range(1, runs + 1):
-        r = irrt.plan(case.problem, cfg_irrt, user=user, seed=seed, time_limit=limit)
+        r = irrt.plan(
+            case.problem, cfg_irrt, user=user, seed=seed, time_limit=limit, threads=threads
+        )
         check_solution(case, r, f"guided I-RRT seed {seed}")
         if store is not None:
             store.add(
@@ -311,6 +317,8 @@ def main() -> None:
     ap.add_argument("--no-peer", action="store_true")
     ap.add_argument("--planners", nargs="+", default=["irrt"], choices=["irrt", "irrt-connect"])
     ap.add_argument("--authority", type=float, default=irrt.IRRT().authority, help="irrt-connect's")
+    ap.add_argument("--threads", type=int, nargs="+", default=[1],
+                    help="irrt-connect's threads: one row per value")  # fmt: skip
     args = ap.parse_args()
     require_omplapp()
     have_peer = use_peer(args.no_peer)
@@ -333,7 +341,7 @@ def main() -> None:
             f"leash {' / '.join(args.leash)} (x robot size)"
         )
         print(
-            f"{'problem':<12} {'walk':>8} {'leash':>6} {'planner':>13} {'guided':>13} {'best automatic':>32} "
+            f"{'problem':<12} {'walk':>8} {'leash':>6} {'planner':>15} {'guided':>13} {'best automatic':>32} "
             f"{'speed-up':>9}  user path"
         )
     tmp = tempfile.TemporaryDirectory()
@@ -345,7 +353,7 @@ def main() -> None:
         # Nothing to guide with: no row, and no automatic runs to compare with nothing.
         if case.path is None and not args.automatic_only:
             print(
-                f"{case.name:<12} {'-':>8} {'-':>6} {'-':>13} {'-':>13} {'-':>32} {'-':>9}  {case.origin}",
+                f"{case.name:<12} {'-':>8} {'-':>6} {'-':>15} {'-':>13} {'-':>32} {'-':>9}  {case.origin}",
                 flush=True,
             )
             continue
@@ -370,14 +378,20 @@ def main() -> None:
             leash = None if leash_name == "none" else float(leash_name)
             for label, duration, clock in walks(args.traverse, args.walk_seconds):
                 user = simulated_user(case, duration, clock, args.jitter, leash)
-                for name in args.planners:
+                rows = [
+                    (n, t)
+                    for n in args.planners
+                    for t in (args.threads if n == "irrt-connect" else [1])
+                ]
+                for name, threads in rows:
                     authority = args.authority if name == "irrt-connect" else None
                     cfg = irrt_config(case, args.sampler, args.sigma, authority)
-                    guided = guided_runs(case, cfg, user, args.runs, L, store)
+                    guided = guided_runs(case, cfg, user, args.runs, L, store, threads)
                     store.write(args.out)
                     speed = speedup(auto.bound(best) if best else None, censored_bound(guided, L))
+                    shown = f"{name}/{threads}t" if name == "irrt-connect" else name
                     print(
-                        f"{case.name:<12} {label:>8} {leash_name:>6} {name:>13} {run_cell(guided, L):>13} "
+                        f"{case.name:<12} {label:>8} {leash_name:>6} {shown:>15} {run_cell(guided, L):>13} "
                         f"{best_cell:>32} {speed:>9}  {origin}",
                         flush=True,
                     )

@@ -150,3 +150,20 @@ def test_bench_and_analysis_take_irrt_connect(tmp_path):
             "--speeds", "0.001", "--runs", "1", "--workers", "1", "--out", str(out), "--no-progress")  # fmt: skip
     assert p.returncode == 0, p.stderr
     assert (out / "results.sqlite").exists()
+
+
+def test_a_recorded_trace_replays_under_irrt_connect_repeatably():
+    from pathlib import Path
+
+    trace = Path(__file__).resolve().parent / "fixtures" / "pre-seams" / "labyrinth-v1.trace"
+    args = ("plan", "labyrinth", "--planner", "irrt-connect", "--user-trace", str(trace),
+            "--threads", "1", "--max-iterations", "100000", "--seed", "3", "--json")  # fmt: skip
+    a, b = cli(*args), cli(*args)
+    assert a.returncode == 0 and b.returncode == 0, a.stderr
+    ra, rb = json.loads(a.stdout), json.loads(b.stdout)
+    assert ra["planner"] == "irrt-connect" and ra["solved"]
+    assert (ra["iterations"], ra["nodes"], ra["path_length"]) == (
+        rb["iterations"],
+        rb["nodes"],
+        rb["path_length"],
+    )
