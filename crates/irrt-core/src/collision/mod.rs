@@ -28,6 +28,7 @@
 //! ```
 
 mod bvh;
+pub mod distance;
 mod fit;
 mod obb;
 mod pose;

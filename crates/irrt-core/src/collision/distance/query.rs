@@ -1,0 +1,185 @@
+//! Tree-against-tree distance queries: the minimum separation with its
+//! witness points, and the tolerance query "closer than d?".
+//!
+//! A depth-first branch and bound over pairs of nodes (PQP's and FCL's
+//! `distanceRecurse`): a pair whose RSS lower bound is not below the best
+//! distance found so far is pruned; otherwise the larger node is split and
+//! the child pair with the smaller bound is searched first, so the first
+//! leaves reached are close ones and the bound prunes early. Differences:
+//! an explicit stack (pairs carry their bound, re-checked when popped, as
+//! the best distance shrinks meanwhile), no initial triangle pair, and the
+//! search stops at distance 0 (touching: nothing can be closer).
+//!
+//! RSSs are compared in the environment frame (robot ones moved there once
+//! per query and cached), triangles in the robot frame with the environment
+//! triangle moved there, as FCL does, so both see the same numbers.
+
+use std::cell::RefCell;
+
+use nalgebra::{Matrix3, Vector3};
+
+use super::super::pose::Pose;
+use super::rss::{lower_bound, Rss};
+use super::tree::DistanceTree;
+use super::tri_distance::{triangle_distance, Closest};
+
+/// The minimum distance between robot and environment at a pose and where
+/// it is attained, in the environment frame. When they touch, `distance`
+/// is 0 and the points are those of the touching triangles' closest-point
+/// computation (not an intersection point).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Separation {
+    pub distance: f64,
+    pub robot_point: Vector3<f64>,
+    pub env_point: Vector3<f64>,
+}
+
+/// Per-thread buffers: moved robot RSSs (stamped with their query) and the stack.
+struct Scratch {
+    generation: u32,
+    moved: Vec<(u32, Rss)>,
+    stack: Vec<(u32, u32, f64)>,
+}
+
+thread_local! {
+    static SCRATCH: RefCell<Scratch> = const { RefCell::new(Scratch { generation: 0, moved: Vec::new(), stack: Vec::new() }) };
+}
+
+struct Query<'a> {
+    robot: &'a DistanceTree,
+    env: &'a DistanceTree,
+    pose: Pose,
+    generation: u32,
+    moved: &'a mut Vec<(u32, Rss)>,
+}
+
+impl Query<'_> {
+    #[inline(always)]
+    fn robot_rss(&mut self, r: u32) -> Rss {
+        let slot = &mut self.moved[r as usize];
+        if slot.0 != self.generation {
+            *slot = (self.generation, self.robot.nodes[r as usize].rss.moved(&self.pose.rot, &self.pose.trans));
+        }
+        slot.1
+    }
+
+    #[inline(always)]
+    fn bound(&mut self, r: u32, e: u32) -> f64 {
+        let a = self.robot_rss(r);
+        lower_bound(&a, &self.env.nodes[e as usize].rss)
+    }
+
+    /// Squared distance and closest points (robot frame) of two leaves.
+    #[inline(always)]
+    fn leaves(&self, r: u32, e: u32) -> Closest {
+        let p = &self.robot.tris[self.robot.nodes[r as usize].tri as usize];
+        let q = self.pose.env_tri_to_robot(&self.env.tris[self.env.nodes[e as usize].tri as usize]);
+        triangle_distance(p, &q)
+    }
+
+    /// Branch and bound from `limit`: the closest leaf pair strictly closer
+    /// than `limit`, if any. With `first`, the first one found.
+    fn search(&mut self, stack: &mut Vec<(u32, u32, f64)>, limit: f64, first: bool) -> Option<Closest> {
+        let mut best: Option<Closest> = None;
+        let mut best_d = limit;
+        stack.clear();
+        let b = self.bound(0, 0);
+        stack.push((0, 0, b));
+        while let Some((r, e, b)) = stack.pop() {
+            if b >= best_d {
+                continue;
+            }
+            let (rn, en) = (self.robot.nodes[r as usize], self.env.nodes[e as usize]);
+            if rn.is_leaf() && en.is_leaf() {
+                let c = self.leaves(r, e);
+                let d = c.dd.sqrt();
+                if d < best_d {
+                    best_d = d;
+                    best = Some(c);
+                    if first || d == 0.0 {
+                        return best;
+                    }
+                }
+                continue;
+            }
+            let split_robot = en.is_leaf() || (!rn.is_leaf() && rn.rss.size() > en.rss.size());
+            let (p, q) =
+                if split_robot { ((rn.child, e), (rn.child + 1, e)) } else { ((r, en.child), (r, en.child + 1)) };
+            let (bp, bq) = (self.bound(p.0, p.1), self.bound(q.0, q.1));
+            let ((near, bn), (far, bf)) = if bq < bp { ((q, bq), (p, bp)) } else { ((p, bp), (q, bq)) };
+            if bf < best_d {
+                stack.push((far.0, far.1, bf));
+            }
+            if bn < best_d {
+                stack.push((near.0, near.1, bn));
+            }
+        }
+        best
+    }
+}
+
+fn with_query<R>(
+    robot: &DistanceTree,
+    rotation: &Matrix3<f64>,
+    translation: &Vector3<f64>,
+    env: &DistanceTree,
+    f: impl FnOnce(&mut Query<'_>, &mut Vec<(u32, u32, f64)>) -> R,
+) -> R {
+    let run = |s: &mut Scratch| {
+        s.generation = s.generation.wrapping_add(1);
+        if s.generation == 0 {
+            s.moved.iter_mut().for_each(|m| m.0 = 0);
+            s.generation = 1;
+        }
+        if s.moved.len() < robot.nodes.len() {
+            s.moved.resize(robot.nodes.len(), (0, robot.nodes[0].rss));
+        }
+        let mut q =
+            Query { robot, env, pose: Pose::new(rotation, translation), generation: s.generation, moved: &mut s.moved };
+        f(&mut q, &mut s.stack)
+    };
+    SCRATCH.with(|cell| match cell.try_borrow_mut() {
+        Ok(mut s) => run(&mut s),
+        Err(_) => run(&mut Scratch { generation: 0, moved: Vec::new(), stack: Vec::new() }),
+    })
+}
+
+/// The minimum distance between `robot` at (`rotation`, `translation`)
+/// (`x_env = rotation·x_robot + translation`) and `env`, with its witness
+/// points; `None` when a mesh is empty or the pose is not finite.
+pub fn distance(
+    robot: &DistanceTree,
+    rotation: &Matrix3<f64>,
+    translation: &Vector3<f64>,
+    env: &DistanceTree,
+) -> Option<Separation> {
+    if robot.is_empty() || env.is_empty() || !rotation.iter().chain(translation.iter()).all(|v| v.is_finite()) {
+        return None;
+    }
+    let c = with_query(robot, rotation, translation, env, |q, stack| q.search(stack, f64::INFINITY, false))?;
+    Some(Separation {
+        distance: c.dd.sqrt(),
+        robot_point: rotation * c.p + translation,
+        env_point: rotation * c.q + translation,
+    })
+}
+
+/// Is some robot triangle closer than `tolerance` to some environment
+/// triangle (touching included)? Stops at the first such pair. Empty
+/// meshes are never close; a non-finite pose always is (as in `collide`).
+/// A tolerance of 0 asks nothing (use `collide` for contact).
+pub fn closer_than(
+    robot: &DistanceTree,
+    rotation: &Matrix3<f64>,
+    translation: &Vector3<f64>,
+    env: &DistanceTree,
+    tolerance: f64,
+) -> bool {
+    if robot.is_empty() || env.is_empty() {
+        return false;
+    }
+    if !rotation.iter().chain(translation.iter()).all(|v| v.is_finite()) {
+        return true;
+    }
+    with_query(robot, rotation, translation, env, |q, stack| q.search(stack, tolerance, true)).is_some()
+}
