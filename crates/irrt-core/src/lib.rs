@@ -9,6 +9,7 @@
 
 pub mod batch;
 pub mod binio;
+pub mod clearance;
 pub mod collision;
 pub mod error;
 pub mod hash;

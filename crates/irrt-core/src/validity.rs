@@ -6,10 +6,11 @@
 //! Every validity query is counted, as OMPL's benchmark counts them.
 
 use std::sync::atomic::{AtomicU64, Ordering};
-use std::sync::Arc;
+use std::sync::{Arc, OnceLock};
 
 use nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector3};
 
+use crate::collision::distance::DistanceTree;
 use crate::collision::{collide, Bvh};
 use crate::hash::Fingerprint;
 use crate::space::{Space, StateSpace};
@@ -29,6 +30,12 @@ pub trait StateValidityChecker: Send + Sync {
     /// (SE(2): from its z axis). `None` for a checker without a robot.
     /// I-RRT measures rotations by it (`interactive::metric`).
     fn robot_radius(&self) -> Option<f64> {
+        None
+    }
+
+    /// The rigid-body checker behind this one, for proximity queries
+    /// (`clearance.rs`); `None` for other checkers.
+    fn as_rigid_body(&self) -> Option<&RigidBodyChecker> {
         None
     }
 }
@@ -52,13 +59,18 @@ pub struct RigidBodyChecker {
     robot: Bvh,
     env: Bvh,
     planar: bool,
+    /// States closer than this to the environment are invalid (0: only
+    /// intersection is; `clearance.rs`).
+    pub(crate) min_clearance: f64,
+    /// Robot and environment RSS trees, built at the first proximity query.
+    pub(crate) distance_trees: Arc<OnceLock<[DistanceTree; 2]>>,
 }
 
 impl RigidBodyChecker {
     /// `planar`: states are SE(2) `x y theta` (rotation about z, z = 0);
     /// otherwise SE(3) `x y z qx qy qz qw`.
     pub fn new(robot: Bvh, env: Bvh, planar: bool) -> Self {
-        RigidBodyChecker { robot, env, planar }
+        RigidBodyChecker { robot, env, planar, min_clearance: 0.0, distance_trees: Arc::default() }
     }
 
     pub fn robot(&self) -> &Bvh {
@@ -72,6 +84,11 @@ impl RigidBodyChecker {
     /// The robot's pose for a state: rotation and translation in the environment frame.
     pub fn pose(&self, s: &[f64]) -> (Matrix3<f64>, Vector3<f64>) {
         pose_of_state(s, self.planar)
+    }
+
+    /// SE(2) states (the robot moves in its plane).
+    pub fn planar(&self) -> bool {
+        self.planar
     }
 }
 
@@ -95,7 +112,14 @@ impl StateValidityChecker for RigidBodyChecker {
             return true;
         }
         let (r, t) = self.pose(s);
+        if self.min_clearance > 0.0 {
+            return !self.closer_than(s, self.min_clearance);
+        }
         !collide(&self.robot, &r, &t, &self.env)
+    }
+
+    fn as_rigid_body(&self) -> Option<&RigidBodyChecker> {
+        Some(self)
     }
 
     fn robot_radius(&self) -> Option<f64> {
@@ -114,6 +138,11 @@ impl StateValidityChecker for RigidBodyChecker {
         f.str(if self.planar { "rigid body se2" } else { "rigid body se3" });
         describe_mesh(f, &self.robot);
         describe_mesh(f, &self.env);
+        // Only when set, so fingerprints of plain problems are unchanged.
+        if self.min_clearance > 0.0 {
+            f.str("min clearance");
+            f.f64(self.min_clearance);
+        }
     }
 }
 
@@ -156,6 +185,10 @@ impl SpaceInformation {
     /// The robot's radius about its frame's origin (`StateValidityChecker::robot_radius`).
     pub fn robot_radius(&self) -> Option<f64> {
         self.checker.robot_radius()
+    }
+
+    pub fn checker(&self) -> &Arc<dyn StateValidityChecker> {
+        &self.checker
     }
 
     pub fn checks(&self) -> u64 {
