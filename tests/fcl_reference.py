@@ -42,6 +42,14 @@ class FclChecker:
         self.robot.setTransform(fcl.Transform(r, t))
         return fcl.collide(self.robot, self.env, fcl.CollisionRequest(), fcl.CollisionResult()) > 0
 
+    def distance(self, state: np.ndarray) -> float:
+        """FCL's minimum distance (default request: exact, OBBRSS); non-positive when colliding."""
+        r, t = rotation_of(state, self.space)
+        self.robot.setTransform(fcl.Transform(r, t))
+        return float(
+            fcl.distance(self.robot, self.env, fcl.DistanceRequest(), fcl.DistanceResult())
+        )
+
     def in_bounds(self, state: np.ndarray) -> bool:
         k = len(self.low)
         p = state[:k]

@@ -286,6 +286,11 @@ class NativeProblem:
         (`irrt_core::interactive::metric`): 1 for translation, the robot's
         radius (without a robot, the distance's weight) for rotation.
         """
+    @property
+    def min_clearance(self) -> builtins.float:
+        r"""
+        The minimum clearance valid states keep (0 unless `with_min_clearance`).
+        """
     def __new__(cls, space: builtins.str, bounds_low: typing.Sequence[builtins.float], bounds_high: typing.Sequence[builtins.float], robot_vertices: numpy.typing.NDArray[numpy.float64], robot_triangles: numpy.typing.NDArray[numpy.int64], env_vertices: numpy.typing.NDArray[numpy.float64], env_triangles: numpy.typing.NDArray[numpy.int64], start: typing.Sequence[builtins.float], goal: typing.Sequence[builtins.float], *, rotation_weight: typing.Optional[builtins.float] = None, resolution: builtins.float = 0.01, goal_threshold: builtins.float = 1e-06) -> NativeProblem: ...
     def segment_count(self, a: numpy.typing.NDArray[numpy.float64], b: numpy.typing.NDArray[numpy.float64]) -> builtins.int:
         r"""
@@ -319,6 +324,25 @@ class NativeProblem:
     def metric_retract(self, a: numpy.typing.NDArray[numpy.float64], v: numpy.typing.NDArray[numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
         r"""
         `a` moved by the metric tangent vector `v` (the exponential map).
+        """
+    def separation(self, states: numpy.typing.NDArray[numpy.float64], threads: typing.Optional[builtins.int] = None) -> tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.float64]]:
+        r"""
+        Minimum robot–environment distance per row, with the witness points
+        (environment frame): `(d, p_robot, p_env)`; touching or intersecting
+        rows have d = 0 and NaN points (see `penetration`).
+        """
+    def clearance_ok(self, states: numpy.typing.NDArray[numpy.float64], d: builtins.float, threads: typing.Optional[builtins.int] = None) -> numpy.typing.NDArray[numpy.bool_]:
+        r"""
+        Per row: free and no closer than `d` to the environment (early exit).
+        """
+    def penetration(self, states: numpy.typing.NDArray[numpy.float64], threads: typing.Optional[builtins.int] = None) -> tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.float64]]:
+        r"""
+        Penetration estimate per row: `(depth, direction)`, NaN for free rows
+        (the sampled translational depth of `irrt_core::collision::distance`).
+        """
+    def with_min_clearance(self, d: builtins.float) -> NativeProblem:
+        r"""
+        This problem with states valid only at clearance ≥ `d` (0: plain).
         """
     def sample_uniform(self, count: builtins.int, seed: builtins.int) -> numpy.typing.NDArray[numpy.float64]:
         r"""

@@ -10,7 +10,7 @@ nothing of scenes, which build theirs from arrays (:meth:`irrt.Scene.problem`).
 from __future__ import annotations
 
 import os
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 import numpy as np
@@ -195,6 +195,34 @@ class Problem:
     def is_collision_free(self, states: Any, threads: int | None = None) -> np.ndarray:
         """Collision-free ignoring bounds, per row."""
         return self.native.is_collision_free(self.as_states(states), threads=threads)
+
+    def distance(
+        self, states: Any, threads: int | None = None
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Minimum robot-environment distance per row and its witness points, in the
+        environment frame: ``(d, p_robot, p_env)``, shapes (n,), (n, 3), (n, 3). Exact (RSS trees,
+        exact triangle distances; FCL's ``distance()`` to rounding); a touching or intersecting
+        row has ``d = 0`` and NaN points (see :meth:`penetration`). Batched, GIL released."""
+        return self.native.separation(self.as_states(states), threads=threads)
+
+    def clearance_ok(self, states: Any, d: float, threads: int | None = None) -> np.ndarray:
+        """Per row: free and no closer than ``d`` to the environment (the tolerance query,
+        which stops at the first pair closer than ``d``). ``d`` must be finite and >= 0."""
+        return self.native.clearance_ok(self.as_states(states), float(d), threads=threads)
+
+    def penetration(self, states: Any, threads: int | None = None) -> tuple[np.ndarray, np.ndarray]:
+        """Per row: ``(depth, direction)``, the shortest sampled translation that frees an
+        intersecting robot (docs/clearance.md); NaN for a free row."""
+        return self.native.penetration(self.as_states(states), threads=threads)
+
+    def with_min_clearance(self, d: float) -> Problem:
+        """This problem with states valid only at clearance >= ``d`` (0: the plain problem);
+        its fingerprint differs unless ``d`` is 0."""
+        return replace(self, native=self.native.with_min_clearance(float(d)))
+
+    @property
+    def min_clearance(self) -> float:
+        return self.native.min_clearance
 
     def validate_path(self, path: Any) -> PathCheck:
         """Every state and every motion at the validation resolution."""

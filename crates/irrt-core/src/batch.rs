@@ -54,12 +54,12 @@ impl SpaceInformation {
 
 /// `f(scratch, i)` for `i` in `0..count`, on up to `threads` threads
 /// (default: the cores) for large batches; `scratch` made once per thread.
-fn map_indices<S>(
+pub(crate) fn map_indices<S, T: Clone + Default + Send>(
     count: usize,
     threads: Option<usize>,
     scratch: impl Fn() -> S + Sync,
-    f: impl Fn(&mut S, usize) -> bool + Sync,
-) -> Vec<bool> {
+    f: impl Fn(&mut S, usize) -> T + Sync,
+) -> Vec<T> {
     let cores = std::thread::available_parallelism().map(|p| p.get()).unwrap_or(1);
     let threads = threads.unwrap_or(cores).clamp(1, MAX_THREADS);
     if count < PARALLEL_MIN_QUERIES || threads < 2 {
@@ -67,7 +67,7 @@ fn map_indices<S>(
         return (0..count).map(|i| f(&mut s, i)).collect();
     }
     let per = count.div_ceil(threads);
-    let mut out = vec![false; count];
+    let mut out = vec![T::default(); count];
     std::thread::scope(|scope| {
         for (k, dst) in out.chunks_mut(per).enumerate() {
             let (f, scratch) = (&f, &scratch);

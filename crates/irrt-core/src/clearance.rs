@@ -11,6 +11,7 @@
 
 use std::sync::Arc;
 
+use crate::batch::map_indices;
 use crate::collision::distance::{self, DistanceTree, Penetration, Separation};
 use crate::error::{IrrtError, Result};
 use crate::problem::Problem;
@@ -58,6 +59,47 @@ impl RigidBodyChecker {
 
     pub fn min_clearance(&self) -> f64 {
         self.min_clearance
+    }
+}
+
+/// Batched queries over flat states (`state_len` values each), on up to
+/// `threads` threads (default: the cores) for large batches, each answer
+/// exactly the single query's.
+impl RigidBodyChecker {
+    /// `separation` of each state (`None` entries as there).
+    pub fn separations(&self, states: &[f64], state_len: usize, threads: Option<usize>) -> Vec<Option<Separation>> {
+        self.prepare_distance();
+        let n = state_len;
+        map_indices(states.len() / n, threads, || (), |_, i| self.separation(&states[i * n..(i + 1) * n]))
+    }
+
+    /// For each state: clearance at least `d` — free, and (for `d > 0`) no
+    /// robot triangle closer than `d` to the environment.
+    pub fn clearances_ok(&self, states: &[f64], state_len: usize, d: f64, threads: Option<usize>) -> Vec<bool> {
+        let n = state_len;
+        if d > 0.0 {
+            self.prepare_distance();
+        }
+        map_indices(
+            states.len() / n,
+            threads,
+            || (),
+            |_, i| {
+                let s = &states[i * n..(i + 1) * n];
+                if d > 0.0 {
+                    !self.closer_than(s, d)
+                } else {
+                    let (r, t) = self.pose(s);
+                    !crate::collision::collide(self.robot(), &r, &t, self.env())
+                }
+            },
+        )
+    }
+
+    /// `penetration` of each state.
+    pub fn penetrations(&self, states: &[f64], state_len: usize, threads: Option<usize>) -> Vec<Option<Penetration>> {
+        let n = state_len;
+        map_indices(states.len() / n, threads, || (), |_, i| self.penetration(&states[i * n..(i + 1) * n]))
     }
 }
 

@@ -337,6 +337,59 @@ impl NativeProblem {
         Ok(out.into_pyarray(py))
     }
 
+    /// Minimum robot–environment distance per row, with the witness points
+    /// (environment frame): `(d, p_robot, p_env)`; touching or intersecting
+    /// rows have d = 0 and NaN points (see `penetration`).
+    #[pyo3(signature = (states, threads=None))]
+    fn separation<'py>(
+        &self,
+        py: Python<'py>,
+        states: PyReadonlyArray2<'py, f64>,
+        threads: Option<usize>,
+    ) -> PyResult<crate::clearance::SeparationArrays<'py>> {
+        let flat = flat_states(&states, self.problem.state_len(), "states").py_err()?;
+        crate::clearance::separations(py, &self.problem, &flat, threads)
+    }
+
+    /// Per row: free and no closer than `d` to the environment (early exit).
+    #[pyo3(signature = (states, d, threads=None))]
+    fn clearance_ok<'py>(
+        &self,
+        py: Python<'py>,
+        states: PyReadonlyArray2<'py, f64>,
+        d: f64,
+        threads: Option<usize>,
+    ) -> PyResult<BoolArray<'py>> {
+        let flat = flat_states(&states, self.problem.state_len(), "states").py_err()?;
+        let out = crate::clearance::clearances_ok(py, &self.problem, &flat, d, threads)?;
+        Ok(BoolArray(out.into_pyarray(py)))
+    }
+
+    /// Penetration estimate per row: `(depth, direction)`, NaN for free rows
+    /// (the sampled translational depth of `irrt_core::collision::distance`).
+    #[pyo3(signature = (states, threads=None))]
+    fn penetration<'py>(
+        &self,
+        py: Python<'py>,
+        states: PyReadonlyArray2<'py, f64>,
+        threads: Option<usize>,
+    ) -> PyResult<crate::clearance::PenetrationArrays<'py>> {
+        let flat = flat_states(&states, self.problem.state_len(), "states").py_err()?;
+        crate::clearance::penetrations(py, &self.problem, &flat, threads)
+    }
+
+    /// This problem with states valid only at clearance ≥ `d` (0: plain).
+    fn with_min_clearance(&self, d: f64) -> PyResult<NativeProblem> {
+        let problem = crate::clearance::with_clearance(&self.problem, d)?;
+        Ok(NativeProblem { problem, ..*self })
+    }
+
+    /// The minimum clearance valid states keep (0 unless `with_min_clearance`).
+    #[getter]
+    fn min_clearance(&self) -> f64 {
+        crate::clearance::min_clearance(&self.problem)
+    }
+
     /// `count` uniform states in the bounds (deterministic for a seed).
     fn sample_uniform<'py>(&self, py: Python<'py>, count: usize, seed: u64) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let n = self.problem.state_len();
