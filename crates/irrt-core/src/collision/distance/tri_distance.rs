@@ -9,8 +9,9 @@
 //! test decides (the same verdict as `collide`). A zero-area triangle is the
 //! union of its edges: its face candidates are skipped, its edges suffice.
 //!
-//! Unlike FCL's version this one takes every candidate instead of stopping
-//! at the first edge pair whose slab test passes; the minimum is the same.
+//! An edge pair is accepted at once when the slab between its closest
+//! points separates the triangles (the test of PQP / FCL), which settles
+//! most pairs after a few edge pairs; otherwise every candidate is taken.
 
 use nalgebra::Vector3;
 
@@ -68,6 +69,14 @@ pub(crate) fn triangle_distance(a: &Tri, b: &Tri) -> Closest {
             let (dd, p, q) = segment::closest_points(&a[i], &a[(i + 1) % 3], &b[j], &b[(j + 1) % 3]);
             if dd < best.dd {
                 best = Closest { dd, p, q };
+                // The slab between the planes through p and q normal to
+                // q − p holds neither triangle's interior when both third
+                // corners are outside it (the edges' points are, since p
+                // and q are their closest points): then p, q are optimal.
+                let v = q - p;
+                if (a[(i + 2) % 3] - p).dot(&v) <= 0.0 && (b[(j + 2) % 3] - q).dot(&v) >= 0.0 {
+                    return best;
+                }
             }
         }
     }
