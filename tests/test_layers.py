@@ -21,7 +21,7 @@ PACKAGE = Path(__file__).resolve().parent.parent / "python" / "irrt"
 #: definition of the layering (ARCHITECTURE.md draws it).
 LAYERS = (
     ("data types", "irrt._core irrt.errors irrt.limits irrt.geometry irrt.io irrt.tree"),
-    ("problem", "irrt.problem"),
+    ("problem", "irrt.problem irrt.clearance"),
     (
         "planning",
         "irrt.planning irrt.users irrt.interactive irrt.session_file irrt.trace irrt.interrupt",

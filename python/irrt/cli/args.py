@@ -60,8 +60,9 @@ def given(args: argparse.Namespace) -> set[str]:
     return set(getattr(args, _GIVEN, ()))
 
 
-def number(kind: type, *, positive: bool = False, unit: bool = False):
-    """An argparse type that rejects NaN/inf and, optionally, non-positive or non-[0, 1] values."""
+def number(kind: type, *, positive: bool = False, unit: bool = False, nonnegative: bool = False):
+    """An argparse type that rejects NaN/inf and, optionally, non-positive, negative or non-[0, 1]
+    values."""
 
     def parse(text: str):
         try:
@@ -74,7 +75,7 @@ def number(kind: type, *, positive: bool = False, unit: bool = False):
             raise argparse.ArgumentTypeError(f"must be positive, got {text}")
         if unit and not 0 <= value <= 1:
             raise argparse.ArgumentTypeError(f"must be in [0, 1], got {text}")
-        if kind is int and value < 0:
+        if (kind is int or nonnegative) and value < 0:
             raise argparse.ArgumentTypeError(f"must be non-negative, got {text}")
         return value
 

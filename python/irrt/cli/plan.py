@@ -48,6 +48,9 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--tree-out", metavar="FILE", help="irrt only: write the final tree as a numpy .npz (states, parents, "
                    "collision_labels, distance_labels, classes, space, problem; irrt.Tree.load_npz reads it)")  # fmt: skip
     p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.add_argument("--min-clearance", type=number(float, nonnegative=True), default=None, metavar="D",
+                   help="states and motions valid only at clearance >= D from the environment; "
+                        "--json then holds the path's clearance profile")  # fmt: skip
     add_irrt_arguments(p)
     from irrt.cli import session_run
 
@@ -192,6 +195,8 @@ def run(args: argparse.Namespace) -> int:
     if args.tree_out is not None:  # before loading or planning anything
         _check_tree_out(args)
     problem = load(args.problem)
+    if args.min_clearance is not None:
+        problem = _with_min_clearance(problem, args.min_clearance)
     time_limit = args.time_limit
     if time_limit is None and args.max_iterations is None:
         time_limit = 30.0
@@ -238,7 +243,12 @@ def run(args: argparse.Namespace) -> int:
 
         write_path(args.path_out, result.path)
     if args.json:
-        print(json.dumps(result.to_json()))
+        out = result.to_json()
+        if args.min_clearance is not None and result.solved:
+            from irrt.clearance import path_clearance
+
+            out["clearance"] = path_clearance(problem, result.path).to_json(args.min_clearance)
+        print(json.dumps(out))
     else:
         _print_result(problem.name, result)
     if args.tree_out is not None and result.tree is not None:
@@ -251,6 +261,18 @@ def run(args: argparse.Namespace) -> int:
         )
         return EXIT_INTERRUPTED
     return 0
+
+
+def _with_min_clearance(problem, d: float):
+    """The problem valid only at clearance >= d; start and goal must have it."""
+    from irrt.errors import InputError
+
+    for which, state in (("start", problem.start), ("goal", problem.goal)):
+        if not problem.clearance_ok(state, d)[0]:
+            have = problem.distance(state)[0][0]
+            raise InputError(f"the {which} state's clearance is {have:.6g}, below {d:g}",
+                             field="--min-clearance")  # fmt: skip
+    return problem.with_min_clearance(d)
 
 
 def _check_tree_out(args: argparse.Namespace) -> None:

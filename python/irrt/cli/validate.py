@@ -5,6 +5,8 @@ from __future__ import annotations
 import argparse
 import json
 
+from irrt.cli.args import number
+
 EXIT_INVALID = 1
 
 
@@ -17,6 +19,9 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("problem")
     p.add_argument("path", metavar="PATHFILE")
     p.add_argument("--json", action="store_true")
+    p.add_argument("--clearance", type=number(float, nonnegative=True), default=None, metavar="D",
+                   help="also report the path's minimum clearance (states and motions) and the first "
+                        "state closer than D to the environment; exit 1 if any is")  # fmt: skip
     p.set_defaults(run=run)
 
 
@@ -27,17 +32,31 @@ def run(args: argparse.Namespace) -> int:
     problem = load(args.problem)
     path = read_path(args.path, problem.space)
     check = problem.validate_path(path)
+    out = {"valid": check.valid, "index": check.index, "kind": check.kind, "states": len(path)}
+    close = False
+    if args.clearance is not None:
+        from irrt.clearance import path_clearance
+
+        profile = path_clearance(problem, path)
+        out["clearance"] = profile.to_json(args.clearance)
+        close = profile.first_state_closer(args.clearance) is not None
+        close = close or profile.first_motion_closer(args.clearance) is not None
     if args.json:
-        print(
-            json.dumps(
-                {
-                    "valid": check.valid,
-                    "index": check.index,
-                    "kind": check.kind,
-                    "states": len(path),
-                }
-            )
-        )
+        print(json.dumps(out))
     else:
         print(f"{args.path}: {len(path)} states, {check.describe()}")
-    return 0 if check.valid else EXIT_INVALID
+        if args.clearance is not None:
+            print(_describe_clearance(profile, args.clearance))
+    return 0 if check.valid and not close else EXIT_INVALID
+
+
+def _describe_clearance(profile, d: float) -> str:
+    state, motion = profile.first_state_closer(d), profile.first_motion_closer(d)
+    line = f"minimum clearance {profile.minimum:.6g}"
+    if state is not None:
+        line += f"; state {state} is closer than {d:g} ({profile.states[state]:.6g})"
+    elif motion is not None:
+        line += f"; motion {motion} -> {motion + 1} comes closer than {d:g}"
+    else:
+        line += f" >= {d:g}"
+    return line
