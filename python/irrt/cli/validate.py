@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import json
+from typing import Any
 
 from irrt.cli.args import number
 
@@ -32,7 +33,12 @@ def run(args: argparse.Namespace) -> int:
     problem = load(args.problem)
     path = read_path(args.path, problem.space)
     check = problem.validate_path(path)
-    out = {"valid": check.valid, "index": check.index, "kind": check.kind, "states": len(path)}
+    out: dict[str, Any] = {
+        "valid": check.valid,
+        "index": check.index,
+        "kind": check.kind,
+        "states": len(path),
+    }
     close = False
     if args.clearance is not None:
         from irrt.clearance import path_clearance
