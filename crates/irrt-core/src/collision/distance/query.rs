@@ -70,19 +70,15 @@ struct Query<'a> {
 }
 
 impl Query<'_> {
+    /// The RSS lower bound of a pair, the robot's RSS moved to the
+    /// environment frame once per query.
     #[inline(always)]
-    fn robot_rss(&mut self, r: u32) -> Rss {
+    fn bound(&mut self, r: u32, e: u32) -> f64 {
         let slot = &mut self.moved[r as usize];
         if slot.0 != self.generation {
             *slot = (self.generation, self.robot.nodes[r as usize].rss.moved(&self.pose.rot, &self.pose.trans));
         }
-        slot.1
-    }
-
-    #[inline(always)]
-    fn bound(&mut self, r: u32, e: u32) -> f64 {
-        let a = self.robot_rss(r);
-        lower_bound(&a, &self.env.nodes[e as usize].rss)
+        lower_bound(&slot.1, &self.env.nodes[e as usize].rss)
     }
 
     /// Squared distance and closest points (robot frame) of two leaves.

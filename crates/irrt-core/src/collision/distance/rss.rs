@@ -6,9 +6,9 @@
 //! Fit: the rectangle lies in the plane of the two longest axes of a frame
 //! (the node's OBB axes, as FCL's OBBRSS shares them), the radius is half
 //! the thickness along the third, and the rectangle is shrunk as far as
-//! the rounded rim still covers every point (each point may stick out of it
-//! by `sqrt(r² − z²)/√2` along each in-plane axis, so by at most
-//! `sqrt(r² − z²)` in all: conservative and simple).
+//! the rounded rim still covers every point: a point at height z may lie
+//! up to `sqrt(r² − z²)` outside the rectangle (each side first set from
+//! its own axis, then grown where a point beyond a corner is out of reach).
 //!
 //! Distance: a lower bound on the distance between two RSS, not the exact
 //! rectangle distance PQP computes: the largest gap between the two
@@ -55,19 +55,43 @@ impl Rss {
         let (i, j) = ((k + 1) % 3, (k + 2) % 3);
         let radius = 0.5 * extent[k];
         let zc = 0.5 * (lo[k] + hi[k]);
-        let (mut x_hi, mut x_lo, mut y_hi, mut y_lo) =
-            (f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY);
-        for s in &local {
-            let dz = s[k] - zc;
-            let slack = (radius * radius - dz * dz).max(0.0).sqrt() * std::f64::consts::FRAC_1_SQRT_2;
-            x_hi = x_hi.max(s[i] - slack);
-            x_lo = x_lo.min(s[i] + slack);
-            y_hi = y_hi.max(s[j] - slack);
-            y_lo = y_lo.min(s[j] + slack);
+        let slack: Vec<f64> = local.iter().map(|s| (radius * radius - (s[k] - zc).powi(2)).max(0.0).sqrt()).collect();
+        // Each axis alone: the rectangle's side may stop `slack` short of a point.
+        let range = |axis: usize| {
+            let hi = local.iter().zip(&slack).map(|(s, r)| s[axis] - r).fold(f64::NEG_INFINITY, f64::max);
+            let lo = local.iter().zip(&slack).map(|(s, r)| s[axis] + r).fold(f64::INFINITY, f64::min);
+            // An empty range means any value in it serves: a zero-width side.
+            if lo <= hi {
+                [lo, hi]
+            } else {
+                [0.5 * (lo + hi); 2]
+            }
+        };
+        let (mut xr, mut yr) = (range(i), range(j));
+        // A point beyond a corner may still be out of reach: grow the side
+        // that needs less (growing never uncovers a point covered before).
+        for (s, r) in local.iter().zip(&slack) {
+            let out = |v: f64, [lo, hi]: [f64; 2]| (lo - v).max(v - hi).max(0.0);
+            let (dx, dy) = (out(s[i], xr), out(s[j], yr));
+            if dx * dx + dy * dy <= r * r {
+                continue;
+            }
+            let gx = dx - (r * r - dy * dy).max(0.0).sqrt();
+            let gy = dy - (r * r - dx * dx).max(0.0).sqrt();
+            let grow = |v: f64, range: &mut [f64; 2], g: f64| {
+                if v > range[1] {
+                    range[1] += g;
+                } else {
+                    range[0] -= g;
+                }
+            };
+            if gx <= gy {
+                grow(s[i], &mut xr, gx);
+            } else {
+                grow(s[j], &mut yr, gy);
+            }
         }
-        // An empty range means any value in it serves: a zero-width rectangle.
-        let (xa, xb) = (x_lo.min(x_hi), x_lo.max(x_hi));
-        let (ya, yb) = (y_lo.min(y_hi), y_lo.max(y_hi));
+        let ([xa, xb], [ya, yb]) = (xr, yr);
         let mut mid = Vector3::zeros();
         mid[i] = 0.5 * (xa + xb);
         mid[j] = 0.5 * (ya + yb);
