@@ -13,7 +13,7 @@
 //! Distance: a lower bound on the distance between two RSS, not the exact
 //! rectangle distance PQP computes: the largest gap between the two
 //! volumes' projections on a few directions — both face normals and the
-//! direction between the rectangles' near points, found by two steps of
+//! direction between the rectangles' near points, found by three rounds of
 //! alternating projection. Any direction gives a lower bound (the distance
 //! is the largest such gap, over all directions); these are close to the
 //! best one, so the bound is nearly tight for the pairs a query looks at.
@@ -152,8 +152,11 @@ pub(crate) fn lower_bound(a: &Rss, b: &Rss) -> f64 {
     let g_a = d.dot(&a.axes[2]).abs() - b.reach(&a.axes[2]);
     let g_b = d.dot(&b.axes[2]).abs() - a.reach(&b.axes[2]);
     let mut gap = g_a.max(g_b);
-    // Along the line between near points (two alternating projections).
+    // Along the line between near points (alternating projections, three
+    // rounds: fewer measured looser bounds and slower queries near contact).
     let p = a.nearest(&b.center);
+    let q = b.nearest(&p);
+    let p = a.nearest(&q);
     let q = b.nearest(&p);
     let p = a.nearest(&q);
     let w = q - p;
