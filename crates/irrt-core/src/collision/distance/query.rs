@@ -112,11 +112,16 @@ impl Query<'_> {
         let mut best: Option<Closest> = None;
         let mut best_d = f64::INFINITY;
         heap.clear();
-        heap.push(Reverse(Entry::new(self.bound(0, 0), 0, 0)));
-        while let Some(Reverse(entry)) = heap.pop() {
+        let mut next = Some(Entry::new(self.bound(0, 0), 0, 0));
+        // `next`: the pair to expand, taken from the queue or, when a child's
+        // bound is still the least, straight from its expansion (no queue
+        // round trip on the way down).
+        while let Some(entry) = next.take().or_else(|| heap.pop().map(|Reverse(e)| e)) {
             let (b, r, e) = entry.get();
             if b >= best_d {
-                break; // every other pair's bound is at least this one's
+                // From the queue (a kept child is always below `best_d`):
+                // every other queued pair's bound is at least this one's.
+                break;
             }
             if self.both_leaves(r, e) {
                 let c = self.leaves(r, e);
@@ -130,10 +135,18 @@ impl Query<'_> {
                 }
                 continue;
             }
-            for (p, q) in self.children(r, e) {
-                let bound = self.bound(p, q);
-                if bound < best_d {
-                    heap.push(Reverse(Entry::new(bound, p, q)));
+            let [p, q] = self.children(r, e);
+            let (bp, bq) = (self.bound(p.0, p.1), self.bound(q.0, q.1));
+            let ((near, bn), (far, bf)) = if bq < bp { ((q, bq), (p, bp)) } else { ((p, bp), (q, bq)) };
+            if bf < best_d {
+                heap.push(Reverse(Entry::new(bf, far.0, far.1)));
+            }
+            if bn < best_d {
+                let least = heap.peek().is_none_or(|Reverse(top)| bn <= top.get().0);
+                if least {
+                    next = Some(Entry::new(bn, near.0, near.1));
+                } else {
+                    heap.push(Reverse(Entry::new(bn, near.0, near.1)));
                 }
             }
         }
