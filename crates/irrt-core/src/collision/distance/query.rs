@@ -73,12 +73,12 @@ impl Query<'_> {
     /// The RSS lower bound of a pair, the robot's RSS moved to the
     /// environment frame once per query.
     #[inline(always)]
-    fn bound(&mut self, r: u32, e: u32) -> f64 {
+    fn bound(&mut self, r: u32, e: u32, limit: f64) -> f64 {
         let slot = &mut self.moved[r as usize];
         if slot.0 != self.generation {
             *slot = (self.generation, self.robot.nodes[r as usize].rss.moved(&self.pose.rot, &self.pose.trans));
         }
-        lower_bound(&slot.1, &self.env.nodes[e as usize].rss)
+        lower_bound(&slot.1, &self.env.nodes[e as usize].rss, limit)
     }
 
     /// Squared distance and closest points (robot frame) of two leaves.
@@ -112,7 +112,7 @@ impl Query<'_> {
         let mut best: Option<Closest> = None;
         let mut best_d = f64::INFINITY;
         heap.clear();
-        let mut next = Some(Entry::new(self.bound(0, 0), 0, 0));
+        let mut next = Some(Entry::new(self.bound(0, 0, best_d), 0, 0));
         // `next`: the pair to expand, taken from the queue or, when a child's
         // bound is still the least, straight from its expansion (no queue
         // round trip on the way down).
@@ -136,7 +136,7 @@ impl Query<'_> {
                 continue;
             }
             let [p, q] = self.children(r, e);
-            let (bp, bq) = (self.bound(p.0, p.1), self.bound(q.0, q.1));
+            let (bp, bq) = (self.bound(p.0, p.1, best_d), self.bound(q.0, q.1, best_d));
             let ((near, bn), (far, bf)) = if bq < bp { ((q, bq), (p, bp)) } else { ((p, bp), (q, bq)) };
             if bf < best_d {
                 heap.push(Reverse(Entry::new(bf, far.0, far.1)));
@@ -157,7 +157,7 @@ impl Query<'_> {
     /// of smaller bound first, stopping at the first one found.
     fn any_closer(&mut self, stack: &mut Vec<(u32, u32, f64)>, limit: f64) -> Option<Closest> {
         stack.clear();
-        stack.push((0, 0, self.bound(0, 0)));
+        stack.push((0, 0, self.bound(0, 0, limit)));
         while let Some((r, e, b)) = stack.pop() {
             if b >= limit {
                 continue;
@@ -170,7 +170,7 @@ impl Query<'_> {
                 continue;
             }
             let [p, q] = self.children(r, e);
-            let (bp, bq) = (self.bound(p.0, p.1), self.bound(q.0, q.1));
+            let (bp, bq) = (self.bound(p.0, p.1, limit), self.bound(q.0, q.1, limit));
             let ((near, bn), (far, bf)) = if bq < bp { ((q, bq), (p, bp)) } else { ((p, bp), (q, bq)) };
             if bf < limit {
                 stack.push((far.0, far.1, bf));

@@ -143,15 +143,19 @@ impl Rss {
 }
 
 /// A lower bound on the distance between `a` and `b` (same frame), 0 when
-/// they may touch.
+/// they may touch. Once the cheap directions (the normals) show it is at
+/// least `limit`, that is returned without the others.
 #[inline(always)]
-pub(crate) fn lower_bound(a: &Rss, b: &Rss) -> f64 {
+pub(crate) fn lower_bound(a: &Rss, b: &Rss, limit: f64) -> f64 {
     let d = b.center - a.center;
     let radii = a.radius + b.radius;
     // Along a's normal (a's rectangle projects to a point).
     let g_a = d.dot(&a.axes[2]).abs() - b.reach(&a.axes[2]);
     let g_b = d.dot(&b.axes[2]).abs() - a.reach(&b.axes[2]);
     let mut gap = g_a.max(g_b);
+    if gap - radii >= limit {
+        return gap - radii;
+    }
     // Along the line between near points (alternating projections, three
     // rounds: fewer measured looser bounds and slower queries near contact).
     let p = a.nearest(&b.center);
@@ -214,7 +218,8 @@ mod tests {
         for _ in 0..2000 {
             let (pa, pb) = (cloud(&mut rng, 20), cloud(&mut rng, 20));
             let (ra, rb) = (Rss::fit(&rotation(&mut rng), &pa), Rss::fit(&rotation(&mut rng), &pb));
-            let lb = lower_bound(&ra, &rb);
+            let lb = lower_bound(&ra, &rb, f64::INFINITY);
+            assert!(lower_bound(&ra, &rb, 0.0) <= lb);
             let exact = pa.iter().flat_map(|p| pb.iter().map(move |q| (p - q).norm())).fold(f64::INFINITY, f64::min);
             assert!(lb <= exact + 1e-12, "{lb} > {exact}");
             positive += (lb > 0.0) as usize;
@@ -223,7 +228,7 @@ mod tests {
             let rb2 = rb.moved(&Matrix3::identity(), &far);
             let exact2 =
                 pa.iter().flat_map(|p| pb.iter().map(move |q| (p - (q + far)).norm())).fold(f64::INFINITY, f64::min);
-            let lb2 = lower_bound(&ra, &rb2);
+            let lb2 = lower_bound(&ra, &rb2, f64::INFINITY);
             assert!(lb2 <= exact2 + 1e-12 && lb2 > 0.8 * exact2, "{lb2} vs {exact2}");
         }
         assert!(positive > 200, "{positive}");
