@@ -135,18 +135,45 @@ impl Query<'_> {
                 }
                 continue;
             }
-            let [p, q] = self.children(r, e);
-            let (bp, bq) = (self.bound(p.0, p.1, best_d), self.bound(q.0, q.1, best_d));
-            let ((near, bn), (far, bf)) = if bq < bp { ((q, bq), (p, bp)) } else { ((p, bp), (q, bq)) };
-            if bf < best_d {
-                heap.push(Reverse(Entry::new(bf, far.0, far.1)));
+            let (rn, en) = (&self.robot.nodes[r as usize], &self.env.nodes[e as usize]);
+            let mut kids = [(0u32, 0u32, f64::INFINITY); 4];
+            // Two inner nodes within 8x of each other across (`size` is
+            // squared) are split together: four child pairs at once, fewer
+            // pairs and queue entries on the way down (alpha-1.5 up to twice
+            // as fast); a node far smaller than the other is left whole
+            // (splitting it too made cubicles, a 40-triangle robot, 3x slower;
+            // within 2x only lost alpha's gain).
+            let (rs, es) = (rn.rss.size(), en.rss.size());
+            let count = if !rn.is_leaf() && !en.is_leaf() && rs <= 64.0 * es && es <= 64.0 * rs {
+                let (rc, ec) = (rn.child, en.child);
+                kids[0] = (rc, ec, 0.0);
+                kids[1] = (rc, ec + 1, 0.0);
+                kids[2] = (rc + 1, ec, 0.0);
+                kids[3] = (rc + 1, ec + 1, 0.0);
+                4
+            } else {
+                let [p, q] = self.children(r, e);
+                kids[0] = (p.0, p.1, 0.0);
+                kids[1] = (q.0, q.1, 0.0);
+                2
+            };
+            for k in kids.iter_mut().take(count) {
+                k.2 = self.bound(k.0, k.1, best_d);
             }
+            let kids = &mut kids[..count];
+            kids.sort_unstable_by(|x, y| x.2.total_cmp(&y.2));
+            for &(p, q, b) in kids.iter().skip(1) {
+                if b < best_d {
+                    heap.push(Reverse(Entry::new(b, p, q)));
+                }
+            }
+            let (p, q, bn) = kids[0];
             if bn < best_d {
                 let least = heap.peek().is_none_or(|Reverse(top)| bn <= top.get().0);
                 if least {
-                    next = Some(Entry::new(bn, near.0, near.1));
+                    next = Some(Entry::new(bn, p, q));
                 } else {
-                    heap.push(Reverse(Entry::new(bn, near.0, near.1)));
+                    heap.push(Reverse(Entry::new(bn, p, q)));
                 }
             }
         }
