@@ -18,7 +18,7 @@ use crate::problem::Problem;
 use crate::validity::{RigidBodyChecker, SpaceInformation};
 
 impl RigidBodyChecker {
-    fn trees(&self) -> &[DistanceTree; 2] {
+    pub(crate) fn trees(&self) -> &[DistanceTree; 2] {
         self.distance_trees.get_or_init(|| [DistanceTree::from_bvh(self.robot()), DistanceTree::from_bvh(self.env())])
     }
 

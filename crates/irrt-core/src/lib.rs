@@ -11,6 +11,7 @@ pub mod batch;
 pub mod binio;
 pub mod clearance;
 pub mod collision;
+pub mod contact;
 pub mod error;
 pub mod hash;
 pub mod interactive;

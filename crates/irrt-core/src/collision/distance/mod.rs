@@ -27,5 +27,5 @@ mod tri_distance;
 mod tests;
 
 pub use penetration::{penetration, Penetration};
-pub use query::{closer_than, distance, Separation};
+pub use query::{closer_than, distance, distance_below, Separation};
 pub use tree::DistanceTree;

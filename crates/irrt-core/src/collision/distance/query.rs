@@ -108,9 +108,9 @@ impl Query<'_> {
     /// The closest leaf pair: best first (the pair of least bound is
     /// expanded next, so only pairs whose bound is below the final distance
     /// are ever expanded).
-    fn nearest(&mut self, heap: &mut BinaryHeap<Reverse<Entry>>) -> Option<Closest> {
+    fn nearest(&mut self, heap: &mut BinaryHeap<Reverse<Entry>>, limit: f64) -> Option<Closest> {
         let mut best: Option<Closest> = None;
-        let mut best_d = f64::INFINITY;
+        let mut best_d = limit;
         heap.clear();
         let mut next = Some(Entry::new(self.bound(0, 0, best_d), 0, 0));
         // `next`: the pair to expand, taken from the queue or, when a child's
@@ -261,10 +261,23 @@ pub fn distance(
     translation: &Vector3<f64>,
     env: &DistanceTree,
 ) -> Option<Separation> {
+    distance_below(robot, rotation, translation, env, f64::INFINITY)
+}
+
+/// [`distance`] when it is below `limit`, else `None`: the search starts
+/// from `limit` and prunes every pair whose bound reaches it, so far poses
+/// cost little (the contact force's band query).
+pub fn distance_below(
+    robot: &DistanceTree,
+    rotation: &Matrix3<f64>,
+    translation: &Vector3<f64>,
+    env: &DistanceTree,
+    limit: f64,
+) -> Option<Separation> {
     if robot.is_empty() || env.is_empty() || !rotation.iter().chain(translation.iter()).all(|v| v.is_finite()) {
         return None;
     }
-    let c = with_query(robot, rotation, translation, env, |q, b| q.nearest(&mut b.heap))?;
+    let c = with_query(robot, rotation, translation, env, |q, b| q.nearest(&mut b.heap, limit))?;
     Some(Separation {
         distance: c.dd.sqrt(),
         robot_point: rotation * c.p + translation,
