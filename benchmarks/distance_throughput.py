@@ -11,7 +11,15 @@ difference over the separated states (FCL reports no depth for colliding ones: i
 checked against FCL's non-positive value). `tol/s` is `Problem.clearance_ok(states, d)` at d =
 the median distance (the early-exit query).
 
+`--contact`: time per contact-force evaluation (`Problem.contact_force`, one state per call, so
+the figures include Python's call overhead) on near-contact free states of alpha-1.5 and the
+built-in silencer: the band is the 2nd percentile of uniform free states' distances, the states
+those within it; p50 / p99 / max of the calling thread's CPU time in microseconds (target p99 <
+200 us, a 1 kHz haptic loop), and the wall-clock p99, which on a loaded machine also counts the
+time the thread was preempted.
+
     .venv/bin/python benchmarks/distance_throughput.py [--states N] [--problems 3D/alpha-1.5.cfg ...]
+    .venv/bin/python benchmarks/distance_throughput.py --contact
 """
 
 from __future__ import annotations
@@ -61,14 +69,39 @@ def state_sets(problem: irrt.Problem, count: int, seed: int) -> dict[str, np.nda
     return {"uniform": uniform, "near": near}
 
 
+def contact_latency(problem: irrt.Problem, count: int, seed: int) -> str:
+    pool = problem.sample_uniform(50 * count, seed)
+    d = problem.distance(pool, threads=1)[0]
+    band = float(np.percentile(d[d > 0], 2))
+    near = pool[(d > 0) & (d < band)][:count]
+    gain, saturation = 1.0 / band, 1.0  # full force at contact
+    cpu, wall = [], []
+    for s in near:
+        t0, w0 = time.thread_time_ns(), time.perf_counter_ns()
+        problem.contact_force(s, band, gain, saturation)
+        cpu.append((time.thread_time_ns() - t0) / 1000.0)
+        wall.append((time.perf_counter_ns() - w0) / 1000.0)
+    t, w = np.array(cpu[10:]), np.array(wall[10:])  # the first calls warm the caches
+    return (f"{problem.name:<12} {len(near):>6} {band:>10.4g} {np.percentile(t, 50):>8.1f} "
+            f"{np.percentile(t, 99):>8.1f} {t.max():>8.1f} {np.percentile(w, 99):>12.1f}")  # fmt: skip
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--states", type=int, default=2000)
     ap.add_argument("--problems", nargs="*", default=DEFAULT)
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--repeats", type=int, default=3, help="timing: best of N passes (each tool)")
+    ap.add_argument("--contact", action="store_true", help="contact-force latency instead")
     args = ap.parse_args()
     require_omplapp()
+    if args.contact:
+        print(
+            f"{'problem':<12} {'states':>6} {'band':>10} {'p50 us':>8} {'p99 us':>8} {'max us':>8}"
+        )
+        for problem in (irrt.Problem.from_cfg(OMPLAPP / "3D/alpha-1.5.cfg"), irrt.load("silencer")):
+            print(contact_latency(problem, args.states, args.seed), flush=True)
+        return
     have_peer = use_peer()
     print(f"{'problem':<12} {'states':<8} {'n':>6} {'free':>5} {'FCL dist/s':>11} {'irrt dist/s':>12} "
           f"{'ratio':>6} {'max rel diff':>12} {'irrt tol/s':>11}")  # fmt: skip

@@ -93,3 +93,26 @@ def test_bad_clearance_is_an_input_error(keyhole, bad):
         keyhole.clearance_ok(keyhole.start, bad)
     with pytest.raises(InputError, match="min_clearance"):
         keyhole.with_min_clearance(bad)
+
+
+def test_contact_force_is_a_saturated_spring_along_the_normal(keyhole):
+    states = _keyhole_poses(keyhole, 3000, seed=8)
+    d, p_robot, p_env = keyhole.distance(states)
+    band, gain, cap = float(np.percentile(d[d > 0], 20)), 10.0, 1.0
+    signed, force = keyhole.contact_force(states, band, gain, cap)
+    near = (d > 0) & (d < band)
+    far = d >= band
+    assert near.sum() > 50 and np.all(force[far] == 0.0) and np.all(np.isinf(signed[far]))
+    np.testing.assert_allclose(signed[near], d[near], rtol=1e-12)
+    normal = (p_robot[near] - p_env[near]) / d[near, None]
+    want = np.minimum(gain * (band - d[near]), cap)[:, None] * normal
+    np.testing.assert_allclose(force[near], want, rtol=1e-9, atol=1e-12)
+    # Penetrating: pushed out along the penetration estimate, saturated or growing with depth.
+    hit = np.flatnonzero(d == 0)[:5]
+    depth, direction = keyhole.penetration(states[hit])
+    np.testing.assert_allclose(signed[hit], -depth)
+    mag = np.minimum(gain * (band + depth), cap)
+    np.testing.assert_allclose(force[hit], mag[:, None] * direction, rtol=1e-12)
+    for bad in [(0.0, 1.0, 1.0), (1.0, -1.0, 1.0), (1.0, 1.0, float("nan"))]:
+        with pytest.raises(InputError):
+            keyhole.contact_force(states[:1], *bad)

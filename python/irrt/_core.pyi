@@ -340,6 +340,11 @@ class NativeProblem:
         Penetration estimate per row: `(depth, direction)`, NaN for free rows
         (the sampled translational depth of `irrt_core::collision::distance`).
         """
+    def contact_force(self, states: numpy.typing.NDArray[numpy.float64], band: builtins.float, gain: builtins.float, saturation: builtins.float) -> tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.float64]]:
+        r"""
+        The contact force per row (`irrt_core::contact`): `(signed_distance,
+        force)`, (n,) and (n, 3); a spring of `gain` within `band`, saturated.
+        """
     def with_min_clearance(self, d: builtins.float) -> NativeProblem:
         r"""
         This problem with states valid only at clearance ≥ `d` (0: plain).

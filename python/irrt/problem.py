@@ -215,6 +215,16 @@ class Problem:
         intersecting robot (docs/clearance.md); NaN for a free row."""
         return self.native.penetration(self.as_states(states), threads=threads)
 
+    def contact_force(
+        self, states: Any, band: float, gain: float, saturation: float
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """Per row: ``(signed_distance, force)``, a spring along the contact normal of ``gain``
+        (force per length) on the proximity ``band - d`` within ``band``, or on ``band + depth``
+        when penetrating, capped at ``saturation`` (docs/clearance.md); zero beyond the band."""
+        return self.native.contact_force(
+            self.as_states(states), float(band), float(gain), float(saturation)
+        )
+
     def with_min_clearance(self, d: float) -> Problem:
         """This problem with states valid only at clearance >= ``d`` (0: the plain problem);
         its fingerprint differs unless ``d`` is 0."""

@@ -3,6 +3,7 @@
 //! declares the methods.
 
 use irrt_core::clearance::{check_clearance, rigid_body, with_min_clearance};
+use irrt_core::contact::ContactModel;
 use irrt_core::{IrrtError, Problem};
 use numpy::{IntoPyArray, PyArray1, PyArray2};
 use pyo3::prelude::*;
@@ -90,6 +91,23 @@ pub fn penetrations<'py>(
         }
     }
     Ok((depth.into_pyarray(py), rows(py, dir, "directions")?))
+}
+
+/// (n, 3) forces and (n,) signed distances (infinity beyond the band).
+pub fn contact_forces<'py>(
+    py: Python<'py>,
+    problem: &Problem,
+    flat: &[f64],
+    model: [f64; 3],
+) -> PyResult<PenetrationArrays<'py>> {
+    let model = ContactModel::new(model[0], model[1], model[2]).py_err()?;
+    let checker = rigid_body(problem).py_err()?;
+    let n = problem.state_len();
+    checker.prepare_distance();
+    let out: Vec<_> = py.detach(|| flat.chunks_exact(n).map(|s| model.force(checker, s)).collect());
+    let signed: Vec<f64> = out.iter().map(|f| f.signed_distance).collect();
+    let force: Vec<f64> = out.iter().flat_map(|f| f.force.iter().copied()).collect();
+    Ok((signed.into_pyarray(py), rows(py, force, "forces")?))
 }
 
 /// The problem with states valid only at clearance ≥ `d`.

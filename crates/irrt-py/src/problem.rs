@@ -378,6 +378,21 @@ impl NativeProblem {
         crate::clearance::penetrations(py, &self.problem, &flat, threads)
     }
 
+    /// The contact force per row (`irrt_core::contact`): `(signed_distance,
+    /// force)`, (n,) and (n, 3); a spring of `gain` within `band`, saturated.
+    #[pyo3(signature = (states, band, gain, saturation))]
+    fn contact_force<'py>(
+        &self,
+        py: Python<'py>,
+        states: PyReadonlyArray2<'py, f64>,
+        band: f64,
+        gain: f64,
+        saturation: f64,
+    ) -> PyResult<crate::clearance::PenetrationArrays<'py>> {
+        let flat = flat_states(&states, self.problem.state_len(), "states").py_err()?;
+        crate::clearance::contact_forces(py, &self.problem, &flat, [band, gain, saturation])
+    }
+
     /// This problem with states valid only at clearance ≥ `d` (0: plain).
     fn with_min_clearance(&self, d: f64) -> PyResult<NativeProblem> {
         let problem = crate::clearance::with_clearance(&self.problem, d)?;
