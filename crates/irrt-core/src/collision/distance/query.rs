@@ -158,7 +158,22 @@ impl Query<'_> {
                 2
             };
             for k in kids.iter_mut().take(count) {
-                k.2 = self.bound(k.0, k.1, best_d);
+                if self.both_leaves(k.0, k.1) {
+                    // Two triangles: their distance at once, no bound and no
+                    // queue entry.
+                    let c = self.leaves(k.0, k.1);
+                    let d = c.dd.sqrt();
+                    if d < best_d {
+                        best_d = d;
+                        best = Some(c);
+                        if d == 0.0 {
+                            return best;
+                        }
+                    }
+                    k.2 = f64::INFINITY;
+                } else {
+                    k.2 = self.bound(k.0, k.1, best_d);
+                }
             }
             let kids = &mut kids[..count];
             kids.sort_unstable_by(|x, y| x.2.total_cmp(&y.2));
