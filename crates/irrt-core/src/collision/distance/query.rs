@@ -8,7 +8,9 @@
 //! searched best first instead (a priority queue on the bound: only pairs
 //! whose bound is below the final distance are expanded — on alpha-1.5 40 %
 //! fewer bounds and 60 % fewer triangle pairs than depth first), and it
-//! stops at distance 0 (touching: nothing can be closer). The tolerance
+//! stops at distance 0 (touching: nothing can be closer). Two inner nodes
+//! of similar size are split together, and a child pair of two triangles
+//! gets its distance at once instead of a bound. The tolerance
 //! query wants any pair closer than d, not the closest: depth first, closer
 //! child first, stopping at the first.
 //!
