@@ -12,7 +12,7 @@
 //! - `penetration`: the sampled translational penetration depth.
 //!
 //! Distances agree with FCL's `distance()` on `BVHModel<OBBRSS>` for
-//! separated poses (tests/test_distance.py, to 1e-9 relative); for
+//! separated poses (tests/test_distance_fcl.py, to 1e-9 relative); for
 //! intersecting ones FCL reports no depth, this module reports 0 and
 //! `penetration` estimates one.
 
