@@ -9,7 +9,9 @@
 
 pub mod batch;
 pub mod binio;
+pub mod clearance;
 pub mod collision;
+pub mod contact;
 pub mod error;
 pub mod hash;
 pub mod interactive;
