@@ -183,11 +183,12 @@ pub(crate) fn overlap(
     let row = |xi: &Vector3<f64>| (xi.dot(&y[0]), xi.dot(&y[1]), xi.dot(&y[2]));
     let eps = |c: f64| c.abs() + ROTATION_EPS;
 
-    // A's face normals.
-    let t0 = x[0].dot(d);
-    let (c00, c01, c02) = row(&x[0]);
-    let (f00, f01, f02) = (eps(c00), eps(c01), eps(c02));
-    if t0.abs() > a0 + b0 * f00 + b1 * f01 + b2 * f02 {
+    // A's face normals, the last first: boxes are fitted with their
+    // thinnest extent on the last axis, the likeliest to separate.
+    let t2 = x[2].dot(d);
+    let (c20, c21, c22) = row(&x[2]);
+    let (f20, f21, f22) = (eps(c20), eps(c21), eps(c22));
+    if t2.abs() > a2 + b0 * f20 + b1 * f21 + b2 * f22 {
         return false;
     }
     let t1 = x[1].dot(d);
@@ -196,10 +197,10 @@ pub(crate) fn overlap(
     if t1.abs() > a1 + b0 * f10 + b1 * f11 + b2 * f12 {
         return false;
     }
-    let t2 = x[2].dot(d);
-    let (c20, c21, c22) = row(&x[2]);
-    let (f20, f21, f22) = (eps(c20), eps(c21), eps(c22));
-    if t2.abs() > a2 + b0 * f20 + b1 * f21 + b2 * f22 {
+    let t0 = x[0].dot(d);
+    let (c00, c01, c02) = row(&x[0]);
+    let (f00, f01, f02) = (eps(c00), eps(c01), eps(c02));
+    if t0.abs() > a0 + b0 * f00 + b1 * f01 + b2 * f02 {
         return false;
     }
     // B's face normals.
