@@ -17,7 +17,10 @@
 //! `Space::distance`. SE(3) queries are embedded with both quaternion signs.
 
 use super::kd_tree::KdTree;
-use super::{pruning_slack, state_of, Best1, BestK, Collector, NearestNeighbors, Query};
+use super::{
+    embedding_scale, pruning_slack, push_embedded, rounding_slack, state_of, Best1, BestK, Collector, NearestNeighbors,
+    Query,
+};
 use crate::space::{Space, StateSpace};
 
 /// Points kept unindexed; also the size of the smallest tree.
@@ -37,8 +40,14 @@ pub struct KdForest {
     nsign: usize,
     state_len: usize,
     slack: f64,
+    /// The stored embeddings' factor (`embedding_scale`).
+    scale: f64,
+    /// Largest magnitude of a stored (unscaled) embedding coordinate, for `rounding_slack`.
+    max_abs: f64,
+    /// Room for one embedding in `f64` (`add`).
+    scratch: Vec<f64>,
     buf_ids: Vec<u32>,
-    buf_emb: Vec<f64>,
+    buf_emb: Vec<f32>,
     /// Slot `j`: fewer than `BUFFER · RADIX^(j+1)` points (possibly none).
     trees: Vec<KdTree>,
     len: usize,
@@ -54,6 +63,9 @@ impl KdForest {
             nsign: if space.embedding_has_sign() { 2 } else { 1 },
             state_len: space.state_len(),
             slack: pruning_slack(space),
+            scale: embedding_scale(space),
+            max_abs: 0.0,
+            scratch: vec![0.0; m],
             buf_ids: Vec::with_capacity(BUFFER),
             buf_emb: Vec::with_capacity(BUFFER * m),
             trees: Vec::new(),
@@ -68,10 +80,11 @@ impl KdForest {
     /// exact with ties broken by id, so they answer the same either way.
     pub fn with_points(space: &Space, states: &[f64], count: usize) -> Self {
         let mut f = KdForest::new(space);
-        let embed = |f: &KdForest, from: usize, to: usize| {
-            let mut emb = vec![0.0; (to - from) * f.m];
-            for (i, e) in (from..to).zip(emb.chunks_exact_mut(f.m)) {
-                space.embed(state_of(states, i as u32, f.state_len), 1.0, e);
+        let embed = |f: &mut KdForest, from: usize, to: usize| {
+            let mut emb = Vec::with_capacity((to - from) * f.m);
+            for i in from..to {
+                let s = state_of(states, i as u32, f.state_len);
+                f.max_abs = f.max_abs.max(push_embedded(space, s, f.scale, &mut f.scratch, &mut emb));
             }
             ((from as u32..to as u32).collect::<Vec<u32>>(), emb)
         };
@@ -87,12 +100,12 @@ impl KdForest {
         for j in (0..unit.len()).rev() {
             let size = (full * BUFFER / unit[j]) % RADIX * unit[j];
             if size > 0 {
-                let (ids, emb) = embed(&f, start, start + size);
+                let (ids, emb) = embed(&mut f, start, start + size);
                 f.trees[j] = KdTree::build(&ids, &emb, f.m);
                 start += size;
             }
         }
-        (f.buf_ids, f.buf_emb) = embed(&f, start, count);
+        (f.buf_ids, f.buf_emb) = embed(&mut f, start, count);
         f.buf_ids.reserve(BUFFER);
         f.buf_emb.reserve(BUFFER * f.m);
         f.len = count;
@@ -105,11 +118,12 @@ impl KdForest {
         self.trees.iter().map(KdTree::len).collect()
     }
 
-    /// Bytes of heap memory held, for reporting (per point: `8 m + 4` plus
+    /// Bytes of heap memory held, for reporting (per point: `4 m + 4` plus
     /// a fraction of a byte for inner nodes, plus capacity slack).
     pub fn heap_bytes(&self) -> usize {
         self.buf_ids.capacity() * 4
-            + self.buf_emb.capacity() * 8
+            + self.buf_emb.capacity() * 4
+            + self.scratch.capacity() * 8
             + self.trees.iter().map(KdTree::heap_bytes).sum::<usize>()
     }
 
@@ -162,7 +176,11 @@ impl KdForest {
         let (qe, off) = scratch.split_at_mut(2 * m);
         for s in 0..ns {
             let sign = if s == 0 { 1.0 } else { -1.0 };
-            space.embed(q, sign, &mut qe[s * m..(s + 1) * m]);
+            let row = &mut qe[s * m..(s + 1) * m];
+            space.embed(q, sign, row);
+            if self.scale != 1.0 {
+                row.iter_mut().for_each(|v| *v *= self.scale);
+            }
         }
         let qy = Query {
             space,
@@ -173,7 +191,9 @@ impl KdForest {
             m,
             split: self.split,
             nsign: ns,
-            slack: self.slack,
+            slack: self.slack + rounding_slack(m, self.max_abs, self.scale),
+            scale: self.scale,
+            unscale: 1.0 / self.scale,
         };
         for t in self.trees.iter().rev() {
             t.search(&qy, off, col);
@@ -185,9 +205,8 @@ impl KdForest {
 impl NearestNeighbors for KdForest {
     fn add(&mut self, id: u32, states: &[f64], space: &Space) {
         let s = state_of(states, id, self.state_len);
-        let at = self.buf_emb.len();
-        self.buf_emb.resize(at + self.m, 0.0);
-        space.embed(s, 1.0, &mut self.buf_emb[at..]);
+        let e = push_embedded(space, s, self.scale, &mut self.scratch, &mut self.buf_emb);
+        self.max_abs = self.max_abs.max(e);
         self.buf_ids.push(id);
         self.len += 1;
         if self.buf_ids.len() >= BUFFER {
@@ -219,6 +238,7 @@ impl NearestNeighbors for KdForest {
         self.buf_ids.clear();
         self.buf_emb.clear();
         self.trees.clear();
+        self.max_abs = 0.0;
         self.len = 0;
     }
 }

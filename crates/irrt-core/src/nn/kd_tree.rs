@@ -6,8 +6,8 @@
 //! at or below the node's cut and rows `[mid, hi)` at or above it (the cut
 //! is the median's coordinate, kept per node because deeper partitions move
 //! the median row). Ranges of at most `LEAF` rows are scanned linearly. No
-//! pointers, no per-node allocation: ids, embedded rows, and a dimension and
-//! a cut per inner node.
+//! pointers, no per-node allocation: ids, embedded rows (in `f32`, see
+//! `mod.rs`), and a dimension and a cut per inner node.
 //!
 //! Search is the usual branch and bound with per-dimension offsets to the
 //! node's region (Arya & Mount's incremental distance), except the bound
@@ -16,16 +16,19 @@
 
 use super::{Collector, Query};
 
-/// Rows per leaf: small enough to prune well, large enough to amortise the descent.
-pub(crate) const LEAF: usize = 16;
+/// Rows per leaf: small enough to prune well, large enough to amortise the
+/// descent. Measured on RRT trees of 10k to 1M SE(3) nodes: 32 rows beat 16
+/// by a fifth at 1M (a row's bound, in `f32`, is cheaper than a node's
+/// visit); bounding boxes per leaf, to skip leaves, cost more than they saved.
+pub(crate) const LEAF: usize = 32;
 
 #[derive(Clone, Debug, Default)]
 pub(crate) struct KdTree {
     pub ids: Vec<u32>,
     /// Row `i` (embedding length `m`) belongs to `ids[i]`.
-    pub emb: Vec<f64>,
+    pub emb: Vec<f32>,
     dims: Vec<u16>,
-    cuts: Vec<f64>,
+    cuts: Vec<f32>,
 }
 
 impl KdTree {
@@ -34,7 +37,7 @@ impl KdTree {
     }
 
     /// Builds from rows `emb` (`ids.len() * m` values) belonging to `ids`.
-    pub fn build(ids: &[u32], emb: &[f64], m: usize) -> KdTree {
+    pub fn build(ids: &[u32], emb: &[f32], m: usize) -> KdTree {
         let n = ids.len();
         let mut inner = 1usize;
         let mut size = n;
@@ -58,7 +61,7 @@ impl KdTree {
 
     /// Bytes held (excluding the struct itself).
     pub fn heap_bytes(&self) -> usize {
-        self.ids.capacity() * 4 + self.emb.capacity() * 8 + self.dims.capacity() * 2 + self.cuts.capacity() * 8
+        self.ids.capacity() * 4 + self.emb.capacity() * 4 + self.dims.capacity() * 2 + self.cuts.capacity() * 4
     }
 
     /// Offers every point that may beat the collector's bound.
@@ -82,7 +85,7 @@ impl KdTree {
         off: &mut [f64],
         col: &mut C,
     ) {
-        let lb = st.sqrt() + sr[0].min(sr[1]).sqrt();
+        let lb = (st.sqrt() + sr[0].min(sr[1]).sqrt()) * qy.unscale;
         if lb > col.bound() + qy.slack {
             return;
         }
@@ -93,7 +96,7 @@ impl KdTree {
         }
         let mid = lo + (hi - lo) / 2;
         let d = self.dims[node] as usize;
-        let cut = self.cuts[node];
+        let cut = f64::from(self.cuts[node]);
         // Offsets of the two children along d, per sign; only the child on
         // the far side of the cut (for that sign) moves away from the query.
         let mut left = [0.0; 2];
@@ -165,17 +168,17 @@ fn split(
     node: usize,
     lo: usize,
     hi: usize,
-    emb: &[f64],
+    emb: &[f32],
     m: usize,
     dims: &mut [u16],
-    cuts: &mut [f64],
+    cuts: &mut [f32],
 ) {
     if hi - lo <= LEAF {
         return;
     }
-    let mut best = (0usize, f64::NEG_INFINITY);
+    let mut best = (0usize, f32::NEG_INFINITY);
     for d in 0..m {
-        let (mut mn, mut mx) = (f64::INFINITY, f64::NEG_INFINITY);
+        let (mut mn, mut mx) = (f32::INFINITY, f32::NEG_INFINITY);
         for &p in &perm[lo..hi] {
             let v = emb[p as usize * m + d];
             mn = mn.min(v);

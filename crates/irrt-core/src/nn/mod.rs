@@ -167,8 +167,14 @@ pub(crate) struct Query<'a> {
     pub m: usize,
     pub split: usize,
     pub nsign: usize,
-    /// Pruning margin: the space's `embedding_slack` plus floating-point room.
+    /// Pruning margin: the space's `embedding_slack` plus floating-point
+    /// room, plus the stored points' rounding (`rounding_slack`).
     pub slack: f64,
+    /// `qe` and the stored points are the embeddings times `scale` (a power
+    /// of two, 1 unless the space's coordinates would leave `f32`'s range):
+    /// bounds computed on them are multiplied by `unscale = 1 / scale`.
+    pub scale: f64,
+    pub unscale: f64,
 }
 
 impl Query<'_> {
@@ -177,31 +183,34 @@ impl Query<'_> {
     /// Returns early (with the translation part alone, already a lower
     /// bound) once that part exceeds `limit`: the common rejection.
     #[inline]
-    pub fn point_lb(&self, e: &[f64], limit: f64) -> f64 {
+    pub fn point_lb(&self, e: &[f32], limit: f64) -> f64 {
         let (m, split) = (self.m, self.split);
         let mut st = 0.0;
-        for (a, b) in self.qe[..split].iter().zip(&e[..split]) {
+        for (a, &b) in self.qe[..split].iter().zip(&e[..split]) {
+            let b = f64::from(b);
             st += (a - b) * (a - b);
         }
-        if st > limit * limit {
-            return st.sqrt();
+        let scaled = limit * self.scale;
+        if st > scaled * scaled {
+            return st.sqrt() * self.unscale;
         }
         let mut sr = f64::INFINITY;
         for s in 0..self.nsign {
             let qs = &self.qe[s * m + split..(s + 1) * m];
             let mut acc = 0.0;
-            for (a, b) in qs.iter().zip(&e[split..m]) {
+            for (a, &b) in qs.iter().zip(&e[split..m]) {
+                let b = f64::from(b);
                 acc += (a - b) * (a - b);
             }
             sr = sr.min(acc);
         }
-        st.sqrt() + sr.sqrt()
+        (st.sqrt() + sr.sqrt()) * self.unscale
     }
 
     /// Offers the points `ids` (embedded as consecutive rows of `emb`) whose
     /// lower bound does not rule them out.
     #[inline]
-    pub fn scan<C: Collector>(&self, ids: &[u32], emb: &[f64], col: &mut C) {
+    pub fn scan<C: Collector>(&self, ids: &[u32], emb: &[f32], col: &mut C) {
         for (i, &id) in ids.iter().enumerate() {
             let e = &emb[i * self.m..(i + 1) * self.m];
             let limit = col.bound() + self.slack;
@@ -218,4 +227,38 @@ impl Query<'_> {
 pub(crate) fn pruning_slack(space: &Space) -> f64 {
     let scale = 1.0 + space.bounds().max_abs() + space.maximum_extent();
     space.embedding_slack() + 1e-10 * scale
+}
+
+/// The stored embeddings are rounded to `f32` (half the memory and memory
+/// traffic of `f64`, which at a million nodes is most of a query's time).
+/// Bounds are then computed to the rounded points, exactly; each lies within
+/// `|e - round(e)| <= sqrt(m) · max|e| · 2^-24` of the one to the true
+/// point (both parts of the bound are Euclidean norms), so pruning adds this
+/// (doubled) to its slack and stays exact; survivors are re-ranked with
+/// `Space::distance` on the planner's `f64` states.
+/// (The second term covers subnormal results, whose rounding is absolute.)
+pub(crate) fn rounding_slack(m: usize, max_abs: f64, scale: f64) -> f64 {
+    2.0 * (m as f64).sqrt() * (max_abs * f64::from(f32::EPSILON) + 1.5e-45 / scale)
+}
+
+/// The power of two the embeddings of `space` are scaled by before rounding
+/// to `f32`: 1, unless its coordinates (bounded by the bounds' magnitude plus
+/// the maximum extent, which covers weighted rotations) reach beyond 2^100
+/// or stay below 2^-100, where `f32` would overflow or lose precision.
+pub(crate) fn embedding_scale(space: &Space) -> f64 {
+    let reach = space.bounds().max_abs() + space.maximum_extent();
+    let exponent = reach.log2().ceil();
+    if (-100.0..=100.0).contains(&exponent) || !exponent.is_finite() {
+        1.0
+    } else {
+        2f64.powi(100 - exponent as i32)
+    }
+}
+
+/// Embeds `s` (sign +1) into `scratch`, appends it times `scale` rounded to
+/// `f32` to `emb`, and returns the largest magnitude of its (unscaled) coordinates.
+pub(crate) fn push_embedded(space: &Space, s: &[f64], scale: f64, scratch: &mut [f64], emb: &mut Vec<f32>) -> f64 {
+    space.embed(s, 1.0, scratch);
+    emb.extend(scratch.iter().map(|&v| (v * scale) as f32));
+    scratch.iter().fold(0.0, |a: f64, v| a.max(v.abs()))
 }

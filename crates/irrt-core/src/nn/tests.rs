@@ -233,3 +233,23 @@ fn restoring_all_points_at_once_gives_the_incremental_layout() {
         }
     }
 }
+
+/// Spaces whose coordinates leave `f32`'s range (huge bounds) or its
+/// normal numbers (tiny bounds): the stored embeddings are scaled before
+/// rounding, and the answers stay brute force's.
+#[test]
+fn matches_brute_force_beyond_f32_range() {
+    let huge = 1e150;
+    let tiny = 1e-150;
+    for s in [
+        Space::real_vector(vec![-huge, 0.0], vec![huge, 3.0 * huge]).unwrap(),
+        Space::real_vector(vec![-tiny, 0.0], vec![tiny, 3.0 * tiny]).unwrap(),
+        Space::se3([-1e60; 3], [1e60; 3]).unwrap(),
+    ] {
+        assert_ne!(super::embedding_scale(&s), 1.0, "{s:?}");
+        for (seed, data) in [Data::Uniform, Data::Clustered(6), Data::Duplicates].into_iter().enumerate() {
+            run(&s, data, 300 + seed as u64, 1200, &[100, 500, 1200], 40).unwrap();
+        }
+    }
+    assert_eq!(super::embedding_scale(&spaces()[2]), 1.0);
+}
