@@ -128,7 +128,10 @@ def state_sets(
         if stored is not None:
             path = read_path(stored, problem.space)
             sets.append(
-                ("near-path", near_path_states(problem, path, args.states, args.near_path, args.seed))
+                (
+                    "near-path",
+                    near_path_states(problem, path, args.states, args.near_path, args.seed),
+                )
             )
     return sets
 

@@ -299,6 +299,11 @@ class NativeProblem:
         r"""
         Collision-free (bounds ignored, not counted), for each row.
         """
+    def check_motions(self, from_states: numpy.typing.NDArray[numpy.float64], to_states: numpy.typing.NDArray[numpy.float64], threads: typing.Optional[builtins.int] = None) -> numpy.typing.NDArray[numpy.bool_]:
+        r"""
+        For each row pair: `from[i]` valid and the motion to `to[i]` valid at
+        the validation resolution (batched over `threads`, default all cores).
+        """
     def check_motion(self, a: numpy.typing.NDArray[numpy.float64], b: numpy.typing.NDArray[numpy.float64]) -> builtins.bool:
         r"""
         Whether the motion a→b is valid at the validation resolution.

@@ -192,6 +192,19 @@ class Problem:
         """In bounds and collision-free, per row (batched over ``threads``, default all cores; GIL released)."""
         return self.native.is_valid(self.as_states(states), threads=threads)
 
+    def check_motions(
+        self, from_states: Any, to_states: Any, threads: int | None = None
+    ) -> np.ndarray:
+        """Per row pair: ``from_states[i]`` valid and the motion to ``to_states[i]`` valid at the
+        validation resolution (batched over ``threads``, default all cores; GIL released)."""
+        a = self.as_states(from_states, "from_states")
+        b = self.as_states(to_states, "to_states")
+        if len(a) != len(b):
+            raise InputError(
+                f"expected as many rows as from_states ({len(a)}), got {len(b)}", field="to_states"
+            )
+        return self.native.check_motions(a, b, threads=threads)
+
     def is_collision_free(self, states: Any, threads: int | None = None) -> np.ndarray:
         """Collision-free ignoring bounds, per row."""
         return self.native.is_collision_free(self.as_states(states), threads=threads)

@@ -2,6 +2,14 @@
 //! vectorised queries, benchmarks, checking a whole scene's samples):
 //! large batches are split over threads, each answer computed exactly as
 //! one query would be, so a batch's verdicts never depend on the threads.
+//!
+//! Threads take chunks of `CHUNK` queries from a shared counter until none
+//! is left (queries differ in cost — a free state near obstacles costs many
+//! times a colliding one — so equal halves would leave a core idle);
+//! `are_valid` adds its checks to the shared counter once, not per query
+//! (its cache line would bounce between the cores).
+
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 use crate::error::{IrrtError, Result};
 use crate::motion::MotionValidator;
@@ -15,12 +23,18 @@ pub const PARALLEL_MIN_QUERIES: usize = 2048;
 /// At most this many threads (a batch asked for more gets this many).
 pub const MAX_THREADS: usize = 64;
 
+/// Queries a thread takes at a time.
+const CHUNK: usize = 256;
+
 impl SpaceInformation {
     /// `is_valid` for each state of `states` (flat, `state_len` values
     /// each); `threads` `None`: one per core. Counted as single queries are.
     pub fn are_valid(&self, states: &[f64], threads: Option<usize>) -> Vec<bool> {
         let n = self.space.state_len();
-        map_indices(states.len() / n, threads, || (), |_, i| self.is_valid(&states[i * n..(i + 1) * n]))
+        let count = states.len() / n;
+        let out = map_indices(count, threads, || (), |_, i| self.is_valid_uncounted(&states[i * n..(i + 1) * n]));
+        self.count_checks(count as u64);
+        out
     }
 
     /// `is_collision_free` for each state (bounds ignored, not counted).
@@ -61,22 +75,34 @@ fn map_indices<S>(
     f: impl Fn(&mut S, usize) -> bool + Sync,
 ) -> Vec<bool> {
     let cores = std::thread::available_parallelism().map(|p| p.get()).unwrap_or(1);
-    let threads = threads.unwrap_or(cores).clamp(1, MAX_THREADS);
+    let threads = threads.unwrap_or(cores).clamp(1, MAX_THREADS).min(count.div_ceil(CHUNK));
     if count < PARALLEL_MIN_QUERIES || threads < 2 {
         let mut s = scratch();
         return (0..count).map(|i| f(&mut s, i)).collect();
     }
-    let per = count.div_ceil(threads);
+    let next = AtomicUsize::new(0);
+    let work = || {
+        let mut s = scratch();
+        let mut done: Vec<(usize, Vec<bool>)> = Vec::new();
+        loop {
+            let k = next.fetch_add(1, Ordering::Relaxed);
+            let first = k * CHUNK;
+            if first >= count {
+                return done;
+            }
+            done.push((first, (first..(first + CHUNK).min(count)).map(|i| f(&mut s, i)).collect()));
+        }
+    };
     let mut out = vec![false; count];
     std::thread::scope(|scope| {
-        for (k, dst) in out.chunks_mut(per).enumerate() {
-            let (f, scratch) = (&f, &scratch);
-            scope.spawn(move || {
-                let mut s = scratch();
-                for (j, d) in dst.iter_mut().enumerate() {
-                    *d = f(&mut s, k * per + j);
-                }
-            });
+        let helpers: Vec<_> = (1..threads).map(|_| scope.spawn(work)).collect();
+        // The calling thread works too; a helper that panicked re-raises here.
+        let mine = work();
+        for part in helpers.into_iter().map(|h| h.join().unwrap_or_else(|e| std::panic::resume_unwind(e))).chain([mine])
+        {
+            for (first, verdicts) in part {
+                out[first..first + verdicts.len()].copy_from_slice(&verdicts);
+            }
         }
     });
     out

@@ -144,7 +144,19 @@ impl SpaceInformation {
     #[inline]
     pub fn is_valid(&self, s: &[f64]) -> bool {
         self.checks.fetch_add(1, Ordering::Relaxed);
+        self.is_valid_uncounted(s)
+    }
+
+    /// `is_valid` without the count, for batches that count once per chunk
+    /// ([`SpaceInformation::count_checks`]).
+    #[inline]
+    pub(crate) fn is_valid_uncounted(&self, s: &[f64]) -> bool {
         self.space.satisfies_bounds(s) && self.checker.is_collision_free(s)
+    }
+
+    /// Adds `n` validity queries to the count.
+    pub(crate) fn count_checks(&self, n: u64) {
+        self.checks.fetch_add(n, Ordering::Relaxed);
     }
 
     /// Collision query only (no bounds, not counted): for showing a user's

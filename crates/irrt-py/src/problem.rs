@@ -251,6 +251,24 @@ impl NativeProblem {
         Ok(BoolArray(out.into_pyarray(py)))
     }
 
+    /// For each row pair: `from[i]` valid and the motion to `to[i]` valid at
+    /// the validation resolution (batched over `threads`, default all cores).
+    #[pyo3(signature = (from_states, to_states, threads=None))]
+    fn check_motions<'py>(
+        &self,
+        py: Python<'py>,
+        from_states: PyReadonlyArray2<'py, f64>,
+        to_states: PyReadonlyArray2<'py, f64>,
+        threads: Option<usize>,
+    ) -> PyResult<BoolArray<'py>> {
+        let n = self.problem.state_len();
+        let from = flat_states(&from_states, n, "from_states").py_err()?;
+        let to = flat_states(&to_states, n, "to_states").py_err()?;
+        let si = &self.problem.si;
+        let out = py.detach(|| si.check_motions(&from, &to, threads)).py_err()?;
+        Ok(BoolArray(out.into_pyarray(py)))
+    }
+
     /// Whether the motion a→b is valid at the validation resolution.
     fn check_motion(
         &self,
