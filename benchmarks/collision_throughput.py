@@ -11,7 +11,8 @@ Every shared problem (default: all 13), two state sets each:
 Both sets are written in .path layout and read back, so both tools check the
 very same numbers; the peer checks them with `--states` (checks/s timed inside
 the tool, after a warm-up), irrt on one thread (timed around the native batch
-call, after a warm-up); each figure is the best of `--repeats` passes. Validity =
+call, after a warm-up); each figure is the best of `--repeats` passes, the
+tools alternating pass by pass. Validity =
 in bounds and collision-free for both; `agree` is the share of identical verdicts.
 The ratio is irrt's rate over the peer's, measured in the same run; the last
 line is the worst ratio. `--near-path SIGMA` adds the older third set: states
@@ -98,16 +99,12 @@ def near_contact_states(problem: irrt.Problem, count: int, seed: int) -> np.ndar
     return out
 
 
-def irrt_checks_per_s(
-    problem: irrt.Problem, states: np.ndarray, repeats: int
-) -> tuple[float, np.ndarray]:
-    problem.is_valid(states[:200], threads=1)  # warm-up, as the peer does
-    best = float("inf")
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        verdicts = problem.is_valid(states, threads=1)
-        best = min(best, time.perf_counter() - t0)
-    return len(states) / best, verdicts
+def irrt_checks_per_s(problem: irrt.Problem, states: np.ndarray) -> tuple[float, np.ndarray]:
+    """One timed pass (after a warm-up, as the peer does): checks/s and the verdicts."""
+    problem.is_valid(states[:200], threads=1)
+    t0 = time.perf_counter()
+    verdicts = problem.is_valid(states, threads=1)
+    return len(states) / (time.perf_counter() - t0), verdicts
 
 
 def stored_path(cfg: Path) -> Path | None:
@@ -166,11 +163,16 @@ def main() -> None:
             for label, states in state_sets(problem, cfg, args):
                 write_path(sf, states)
                 states = read_path(sf, problem.space)  # both tools see the file's numbers
-                ours_rate, ours = irrt_checks_per_s(problem, states, args.repeats)
+                # best of `--repeats` passes each, the tools alternating pass by pass so that
+                # background load falls on both alike
+                ours_rate, runs = 0.0, []
+                for _ in range(args.repeats):
+                    rate, ours = irrt_checks_per_s(problem, states)
+                    ours_rate = max(ours_rate, rate)
+                    if have_peer:
+                        runs.append(peer_states(cfg, sf, of))
                 line = f"{cfg.stem:<22} {label:<12} {len(states):>6} {1 - ours.mean():>9.3f}"
                 if have_peer:
-                    # best of `--repeats` runs for the peer as for irrt: under load one timing is noisy
-                    runs = [peer_states(cfg, sf, of) for _ in range(args.repeats)]
                     peer = max(runs, key=lambda r: r.checks_per_s)
                     agree = np.mean(np.asarray(peer.valid) == ours)
                     ratio = ours_rate / peer.checks_per_s
