@@ -6,7 +6,11 @@ Every shared problem (default: all 13), two state sets each:
 - **near-contact**: as many states within about 1e-6 of the extent of contact, half
   free and half colliding: from pairs of uniform states (one free, one colliding)
   the position is bisected, the first state's rotation kept, until the two sides
-  are that close — where bounding-volume traversals go deepest.
+  are that close — where bounding-volume traversals go deepest;
+- **motions**: as many states along short motions, checked in order as a
+  planner checks a motion: 20 states each from a uniform state a tenth of
+  the way towards the next one (position interpolated, rotation kept) —
+  consecutive queries near one another.
 
 Both sets are written in .path layout and read back, so both tools check the
 very same numbers; the peer checks them with `--states` (checks/s timed inside
@@ -99,6 +103,18 @@ def near_contact_states(problem: irrt.Problem, count: int, seed: int) -> np.ndar
     return out
 
 
+def motion_states(problem: irrt.Problem, count: int, seed: int) -> np.ndarray:
+    """`count` states along short motions (see the module doc), in checking order."""
+    per = 20
+    ends = problem.sample_uniform(count // per + 2, seed)
+    dims = 2 if problem.space == "se2" else 3
+    t = np.linspace(0.0, 0.1, per)
+    out = np.repeat(ends[:-1], per, axis=0)
+    step = (ends[1:, :dims] - ends[:-1, :dims])[:, None, :] * t[None, :, None]
+    out[:, :dims] += step.reshape(-1, dims)
+    return out[:count]
+
+
 def irrt_checks_per_s(problem: irrt.Problem, states: np.ndarray) -> tuple[float, np.ndarray]:
     """One timed pass (after a warm-up, as the peer does): checks/s and the verdicts."""
     problem.is_valid(states[:200], threads=1)
@@ -119,6 +135,7 @@ def state_sets(
     sets = [
         ("uniform", problem.sample_uniform(args.states, args.seed)),
         ("near-contact", near_contact_states(problem, args.states, args.seed)),
+        ("motions", motion_states(problem, args.states, args.seed)),
     ]
     if args.near_path is not None:
         stored = stored_path(cfg)

@@ -23,12 +23,16 @@ impl MovedBox {
 
 /// The moved robot boxes — a robot node meets many environment nodes, and
 /// moving its box once per query rather than once per test measured a few
-/// per cent faster — and the stack for trees too deep for the inline one.
+/// per cent faster — the stack for trees too deep for the inline one, and
+/// the last touching triangle pair found on this thread.
 pub(crate) struct Scratch {
     /// Stamp of the current query; 0 is never current.
     pub generation: u32,
     pub moved: Vec<MovedBox>,
     pub stack: Vec<Pair>,
+    /// (robot, environment) indices into the trees' `tris` of the last pair
+    /// found touching, whatever the trees were: see `traversal::collide`.
+    pub last_hit: Option<(u32, u32)>,
 }
 
 impl Scratch {
@@ -52,7 +56,7 @@ impl Scratch {
     /// A fresh buffer, for the (unreachable) case of a query running inside
     /// another on the same thread.
     pub fn new_for(nodes: usize, stack: usize) -> Scratch {
-        let mut s = Scratch { generation: 0, moved: Vec::new(), stack: Vec::new() };
+        let mut s = Scratch { generation: 0, moved: Vec::new(), stack: Vec::new(), last_hit: None };
         s.begin(nodes, stack);
         s
     }
@@ -60,7 +64,8 @@ impl Scratch {
     /// Runs `f` with this thread's buffers.
     pub fn with<R>(nodes: usize, stack: usize, f: impl FnOnce(&mut Scratch) -> R) -> R {
         thread_local! {
-            static SCRATCH: RefCell<Scratch> = const { RefCell::new(Scratch { generation: 0, moved: Vec::new(), stack: Vec::new() }) };
+            static SCRATCH: RefCell<Scratch> =
+                const { RefCell::new(Scratch { generation: 0, moved: Vec::new(), stack: Vec::new(), last_hit: None }) };
         }
         SCRATCH.with(|cell| match cell.try_borrow_mut() {
             Ok(mut scratch) => {

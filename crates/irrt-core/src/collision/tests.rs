@@ -128,3 +128,30 @@ fn shared_across_threads() {
         assert_eq!(h.join().unwrap_or_else(|_| panic!("thread panicked")), serial);
     }
 }
+
+/// The last touching pair is remembered per thread across queries, whatever
+/// the meshes: queries that alternate between two problems, and runs of
+/// nearby poses (where the remembered pair often still touches), answer as
+/// brute force does.
+#[test]
+fn remembered_pair_never_changes_a_verdict() {
+    let problems = [
+        (testmesh::key(2.5, 0.2, 6, 4), testmesh::ring(1.0, 3.0, 0.4, 40, 10, 24, 7)),
+        (testmesh::soup(40, 11), testmesh::soup(300, 10)),
+    ];
+    let trees: Vec<(Bvh, Bvh)> = problems.iter().map(|(r, e)| (build(r), build(e))).collect();
+    let mut rng = Rng::seed_from_u64(23);
+    let (mut hits, n) = (0, 3000);
+    for i in 0..n {
+        let k = (i / 7) % 2; // runs of 7 queries on one problem
+        let r = rotation(rng.unit_quaternion());
+        let t = Vector3::new(rng.uniform(-4.5, 4.5), rng.uniform(-4.5, 4.5), rng.uniform(-1.5, 1.5));
+        for step in 0..3 {
+            let t = t + Vector3::new(0.01 * step as f64, 0.0, 0.0);
+            let expected = collide_brute_force(&problems[k].0, &r, &t, &problems[k].1);
+            assert_eq!(collide(&trees[k].0, &r, &t, &trees[k].1), expected, "query {i}.{step} on problem {k}");
+            hits += expected as usize;
+        }
+    }
+    assert!(hits > n / 5 && hits < 3 * n - n / 5, "{hits} of {}", 3 * n);
+}

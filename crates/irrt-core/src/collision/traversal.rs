@@ -15,6 +15,14 @@
 //! - two leaves go straight to the triangle test, which rejects about as
 //!   fast as a box test would.
 //!
+//! - the last touching pair found on the thread is tested first: a planner's
+//!   consecutive queries are near one another (along a motion, or a
+//!   connect step), so a colliding one often touches by the same pair. The
+//!   verdict cannot change: any pair of the two meshes touching is a
+//!   collision, and the traversal would find one (maybe another). The
+//!   indices are only checked to be in range, so a pair from other meshes
+//!   costs one triangle test and nothing else.
+//!
 //! Boxes are compared in the environment frame (robot boxes moved there,
 //! each once per query), triangles in the robot frame (environment
 //! triangles moved there, as FCL does).
@@ -63,20 +71,29 @@ pub(crate) fn collide_with_inline_stack(
     let need = robot.depth + env.depth + 1;
     let inline = need <= inline.min(INLINE_STACK);
     Scratch::with(robot.nodes.len(), if inline { 0 } else { need }, |scratch| {
+        let pose = Pose::new(rotation, translation);
+        if let Some((r, e)) = scratch.last_hit {
+            if let (Some(p), Some(q)) = (robot.tris.get(r as usize), env.tris.get(e as usize)) {
+                if triangle::intersect(p, &pose.env_tri_to_robot(q)) {
+                    return true;
+                }
+            }
+        }
         let mut query = Query {
             robot: &robot.nodes,
             env: &env.nodes,
             robot_tris: &robot.tris,
             env_tris: &env.tris,
-            pose: Pose::new(rotation, translation),
+            pose,
             moved: &mut scratch.moved,
             generation: scratch.generation,
+            hit: None,
         };
-        if inline {
-            query.run(&mut [(0, 0); INLINE_STACK])
-        } else {
-            query.run(&mut scratch.stack)
+        let hit = if inline { query.run(&mut [(0, 0); INLINE_STACK]) } else { query.run(&mut scratch.stack) };
+        if let Some((r, e)) = query.hit {
+            scratch.last_hit = Some((robot.nodes[r as usize].tri, env.nodes[e as usize].tri));
         }
+        hit
     })
 }
 
@@ -89,6 +106,8 @@ struct Query<'a> {
     pose: Pose,
     moved: &'a mut [MovedBox],
     generation: u32,
+    /// The touching pair of leaves, once found.
+    hit: Option<Pair>,
 }
 
 impl Query<'_> {
@@ -184,9 +203,13 @@ impl Query<'_> {
     }
 
     #[inline(always)]
-    fn triangles_hit(&self, (r, e): Pair) -> bool {
+    fn triangles_hit(&mut self, (r, e): Pair) -> bool {
         let p = &self.robot_tris[self.robot[r as usize].tri as usize];
         let q = self.pose.env_tri_to_robot(&self.env_tris[self.env[e as usize].tri as usize]);
-        triangle::intersect(p, &q)
+        let hit = triangle::intersect(p, &q);
+        if hit {
+            self.hit = Some((r, e));
+        }
+        hit
     }
 }
