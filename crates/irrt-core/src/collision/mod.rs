@@ -10,7 +10,8 @@
 //! - `obb`: oriented boxes, their fit and the 15-axis overlap test;
 //! - `fit`, `bvh`: one flat OBB tree per mesh, one triangle per leaf;
 //! - `traversal` (with `scratch`, `pose`): the simultaneous descent of both
-//!   trees, stopping at the first touching triangle pair;
+//!   trees, stopping at the first touching triangle pair (the thread's last
+//!   touching pair is tried before it);
 //! - `triangle`: the separating-axis triangle test of RAPID / FCL, with the
 //!   same arithmetic, completed for zero-area triangles.
 //!
