@@ -37,7 +37,7 @@ pub enum Storage {
 pub fn node_bytes(space: &Space, storage: Storage) -> usize {
     let (n, m) = (space.state_len(), space.embedding_len());
     let tree = 8 * n + 4; // state, parent
-    let index = 8 * m + 4; // the k-d forest's embedded copy and id
+    let index = 4 * m + 4; // the k-d forest's embedded copy (f32) and id
                            // Stats, extension class, distance to the goal (f32), the tree's side (I-RRT-Connect; counted for I-RRT too).
     let labels = std::mem::size_of::<NodeStats>() + 1 + 4 + 1;
     let published = 8 * n + 4 + 1 + 4 + 4 + 1; // state, parent, class, two f32 labels, side
@@ -84,10 +84,10 @@ mod tests {
     #[test]
     fn an_se3_node_is_counted_with_its_index() {
         let space = Space::se3([-1.0; 3], [1.0; 3]).unwrap();
-        assert_eq!(node_bytes(&space, Storage::Rrt), 60 + 60);
+        assert_eq!(node_bytes(&space, Storage::Rrt), 60 + 32); // the index: 7 f32 and an id
         assert!(node_bytes(&space, Storage::IrrtSession) > node_bytes(&space, Storage::Irrt));
         assert_eq!(fixed_bytes(&space, Storage::RrtConnect), fixed_bytes(&space, Storage::Rrt) + 4096);
-        assert_eq!(nodes_within(1 << 20, &space, Storage::Rrt), ((1 << 20) - 4096 * 60) / 240);
+        assert_eq!(nodes_within(1 << 20, &space, Storage::Rrt), ((1 << 20) - 4096 * 60) / 184);
         assert_eq!(nodes_within(0, &space, Storage::Rrt), 1);
     }
 
