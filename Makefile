@@ -13,7 +13,7 @@ PIP := $(VENV)/bin/pip
 STAMP := $(VENV)/.deps-stamp
 EXT_STAMP := $(VENV)/.ext-stamp
 RUST_SOURCES := $(shell find crates -name '*.rs' -o -name Cargo.toml) Cargo.toml Cargo.lock
-# Every Python package of `make setup` (the test extra and maturin, all transitive) at one pinned
+# Every Python package of `make setup` (the test and cad extras and maturin, all transitive) at one pinned
 # version, so CI installs the same tree on every run. After changing the dependencies in
 # pyproject.toml or requirements/build.in, refresh it with `make lock` and commit the result.
 LOCK := requirements/test.lock
@@ -34,7 +34,7 @@ $(STAMP): pyproject.toml $(LOCK)
 LOCK_TOOL := $(VENV)/lock-tool
 lock:
 	test -x $(LOCK_TOOL)/bin/uv || { $(PYTHON) -m venv $(LOCK_TOOL) && $(LOCK_TOOL)/bin/pip install -q uv; }
-	$(LOCK_TOOL)/bin/uv pip compile pyproject.toml requirements/build.in --extra test \
+	$(LOCK_TOOL)/bin/uv pip compile pyproject.toml requirements/build.in --extra test --extra cad \
 		--python-version 3.11 --python-platform x86_64-unknown-linux-gnu \
 		--no-header --annotation-style line -o $(LOCK)
 

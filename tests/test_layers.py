@@ -26,7 +26,7 @@ LAYERS = (
         "planning",
         "irrt.planning irrt.users irrt.interactive irrt.session_file irrt.trace irrt.interrupt",
     ),
-    ("scene", "irrt.scene"),
+    ("scene", "irrt.scene irrt.cad"),
     ("built-in scenes", "irrt.scenes"),
     ("resolver and façade", "irrt.resolve irrt"),
     ("devices", "irrt.devices irrt.listen"),
