@@ -19,7 +19,7 @@ import re
 import sys
 from collections.abc import Iterator
 
-__all__ = ["GEARBOX_PARTS", "write_gearbox", "write_gearbox_row"]
+__all__ = ["GEARBOX_PARTS", "location", "write_assembly", "write_gearbox", "write_gearbox_row"]
 
 #: The STEP header's time stamp in every file written here (reproducible output).
 TIME_STAMP = "2026-01-01T00:00:00"
@@ -27,9 +27,9 @@ TIME_STAMP = "2026-01-01T00:00:00"
 GEARBOX_PARTS = ("housing", "shaft", "bearing_cover")
 
 # Dimensions in mm (the file's unit). The bore's and the cover hole's clearance around the shaft
-# is 1 mm in radius; the cover rests on the housing's top face (a contact, as in CAD).
+# is 3 mm in radius; the cover rests on the housing's top face (a contact, as in CAD).
 HOUSING = (80.0, 60.0, 50.0)
-BORE_R, SHAFT_R, COLLAR_R = 12.0, 11.0, 20.0
+BORE_R, SHAFT_R, COLLAR_R = 14.0, 11.0, 20.0
 SEAT_R, SEAT_DEPTH = 26.0, 4.0
 COVER_R, COVER_T = 36.0, 6.0
 SHAFT_LEN, COLLAR_T = 110.0, 8.0
@@ -67,10 +67,10 @@ def _cover():
     from OCP.gp import gp_Ax2, gp_Dir, gp_Pnt
 
     up = gp_Dir(0, 0, 1)
-    # a flange on the housing's top and a spigot into the bearing seat (0.5 mm radial clearance)
+    # a flange on the housing's top and a spigot into the bearing seat (1 mm radial clearance)
     flange = BRepPrimAPI_MakeCylinder(gp_Ax2(gp_Pnt(0, 0, 0), up), COVER_R, COVER_T).Shape()
     spigot = BRepPrimAPI_MakeCylinder(
-        gp_Ax2(gp_Pnt(0, 0, -SEAT_DEPTH), up), SEAT_R - 0.5, SEAT_DEPTH
+        gp_Ax2(gp_Pnt(0, 0, -SEAT_DEPTH), up), SEAT_R - 1.0, SEAT_DEPTH
     ).Shape()
     hole = BRepPrimAPI_MakeCylinder(
         gp_Ax2(gp_Pnt(0, 0, -SEAT_DEPTH - 1), up), BORE_R, COVER_T + SEAT_DEPTH + 2
@@ -78,7 +78,7 @@ def _cover():
     return BRepAlgoAPI_Cut(BRepAlgoAPI_Fuse(flange, spigot).Shape(), hole).Shape()
 
 
-def _location(x: float, y: float, z: float, angle_deg: float = 0.0):
+def location(x: float, y: float, z: float, angle_deg: float = 0.0):
     import math
 
     from OCP.gp import gp_Ax1, gp_Dir, gp_Pnt, gp_Trsf, gp_Vec
@@ -104,7 +104,9 @@ def _quiet_stdout() -> Iterator[None]:
         os.close(devnull)
 
 
-def _write(path: str, name: str, products: list[tuple[str, object]], instances: list) -> None:
+def write_assembly(
+    path: str, name: str, products: list[tuple[str, object]], instances: list
+) -> None:
     """An XCAF document with ``products`` (name, shape) placed by ``instances`` (index, location)."""
     from OCP.IFSelect import IFSelect_RetDone
     from OCP.Interface import Interface_Static
@@ -115,6 +117,9 @@ def _write(path: str, name: str, products: list[tuple[str, object]], instances: 
     from OCP.TDocStd import TDocStd_Document
     from OCP.XCAFDoc import XCAFDoc_DocumentTool
 
+    if path.lower().endswith((".igs", ".iges")):
+        _write_iges(path, products, instances)
+        return
     doc = TDocStd_Document(TCollection_ExtendedString("XmlXCAF"))
     tool = XCAFDoc_DocumentTool.ShapeTool_s(doc.Main())
     XCAFDoc_DocumentTool.SetLengthUnit_s(doc, 0.001)  # the document is in mm
@@ -144,16 +149,35 @@ def _write(path: str, name: str, products: list[tuple[str, object]], instances: 
         fh.write(re.sub(r"'\d{4}-\d\d-\d\dT\d\d:\d\d:\d\d'", f"'{TIME_STAMP}'", text, count=1))
 
 
+def _write_iges(path: str, products: list[tuple[str, object]], instances: list) -> None:
+    """The assembly as IGES (mm): one entity per instance, placed. IGES has no product tree, so
+    the reader sees unnamed top-level shapes (shape1, shape2, ...) of faces, not solids."""
+    from OCP.IGESControl import IGESControl_Controller, IGESControl_Writer
+
+    IGESControl_Controller.Init_s()
+    writer = IGESControl_Writer("MM", 0)  # 0: faces (IGES 5.3 solids are rarely read back)
+    for index, location in instances:
+        writer.AddShape(products[index][1].Located(location))
+    writer.ComputeModel()
+    with _quiet_stdout():
+        if not writer.Write(path):
+            raise OSError(f"OCCT could not write {path}")
+    with open(path, encoding="ascii") as fh:  # the global section's dates, for reproducible bytes
+        text = fh.read()
+    with open(path, "w", encoding="ascii") as fh:
+        fh.write(re.sub(r"15H\d{8}\.\d{6}", "15H20260101.000000", text))
+
+
 def write_gearbox(path: str | os.PathLike[str]) -> None:
-    """The housing, shaft and bearing cover assembly as a STEP file (mm)."""
+    """The housing, shaft and bearing cover assembly as a STEP file (mm); IGES for .igs/.iges."""
     top = HOUSING[2]
     products = [("housing", _housing()), ("shaft", _shaft()), ("bearing_cover", _cover())]
     instances = [
-        (0, _location(0.0, 0.0, 0.0)),
-        (1, _location(0.0, 0.0, -COLLAR_T - 2.0)),  # the collar 2 mm below the housing
-        (2, _location(0.0, 0.0, top, 30.0)),  # resting on the top face, turned (a placement)
+        (0, location(0.0, 0.0, 0.0)),
+        (1, location(0.0, 0.0, -COLLAR_T - 2.0)),  # the collar 2 mm below the housing
+        (2, location(0.0, 0.0, top, 30.0)),  # resting on the top face, turned (a placement)
     ]
-    _write(os.fspath(path), "gearbox", products, instances)
+    write_assembly(os.fspath(path), "gearbox", products, instances)
 
 
 def write_gearbox_row(path: str | os.PathLike[str], n: int) -> None:
@@ -163,11 +187,11 @@ def write_gearbox_row(path: str | os.PathLike[str], n: int) -> None:
     for i in range(n):
         x = 100.0 * i
         instances += [
-            (0, _location(x, 0.0, 0.0)),
-            (1, _location(x, 0.0, -COLLAR_T - 2.0)),
-            (2, _location(x, 0.0, HOUSING[2], 30.0)),
+            (0, location(x, 0.0, 0.0)),
+            (1, location(x, 0.0, -COLLAR_T - 2.0)),
+            (2, location(x, 0.0, HOUSING[2], 30.0)),
         ]
-    _write(os.fspath(path), f"gearbox_row_{n}", products, instances)
+    write_assembly(os.fspath(path), f"gearbox_row_{n}", products, instances)
 
 
 def main(argv: list[str]) -> int:

@@ -90,6 +90,12 @@ def read_raw(path: str, fmt: str, linear: float, angular_rad: float) -> RawAssem
     reader.SetNameMode(True)
     if reader.ReadFile(path) != IFSelect_RetDone:
         raise CadReadError(f"not a readable {fmt} file (OCCT's reader refused it)")
+    if (
+        reader.Reader().NbRootsForTransfer() == 0
+        if fmt == "STEP"
+        else reader.NbRootsForTransfer() == 0
+    ):
+        return RawAssembly(fmt=fmt, unit=_file_unit(reader, fmt))  # an empty assembly
     if not reader.Transfer(doc):
         raise CadReadError(f"OCCT could not transfer the {fmt} file's shapes")
     out = RawAssembly(fmt=fmt, unit=_file_unit(reader, fmt))
@@ -107,7 +113,7 @@ def _file_unit(reader: object, fmt: str) -> str:
         reader.Reader().FileUnits(*names)  # type: ignore[attr-defined]
         units = {names[0].Value(i).ToCString().lower() for i in range(1, names[0].Length() + 1)}
         return units.pop() if len(units) == 1 else "millimetre"
-    model = reader.Reader().IGESModel()  # type: ignore[attr-defined]
+    model = reader.IGESModel()  # type: ignore[attr-defined]
     return {1: "inch", 2: "millimetre", 4: "foot", 6: "metre", 7: "kilometre", 8: "mil",
             9: "micrometre", 10: "centimetre"}.get(model.GlobalSection().UnitFlag(), "millimetre")  # fmt: skip
 
@@ -125,9 +131,10 @@ class _Walk:
 
         free = c.Sequence_TDF_Label()
         self.tool.GetFreeShapes(free)  # type: ignore[attr-defined]
+        used: set[str] = set()
         for i in range(1, free.Length() + 1):
             label = free.Value(i)
-            name = _name(label) or f"shape{i}"
+            name = _unique(_name(label) or f"shape{i}", used)
             self._visit(label, name, name, np.eye(4), 0)
 
     def _visit(
@@ -142,11 +149,12 @@ class _Walk:
             self.out.tree.append(RawNode(depth, instance, "assembly", product))
             components = c.Sequence_TDF_Label()
             XCAFDoc_ShapeTool.GetComponents_s(label, components, False)
+            used: set[str] = set()
             for i in range(1, components.Length() + 1):
                 comp = components.Value(i)
                 ref = TDF_Label()
                 XCAFDoc_ShapeTool.GetReferredShape_s(comp, ref)
-                child = _name(comp) or _name(ref) or f"{product}.{i}"
+                child = _unique(_name(comp) or _name(ref) or f"{product}.{i}", used)
                 placed = world @ _matrix(XCAFDoc_ShapeTool.GetLocation_s(comp))
                 self._visit(ref, child, f"{path}/{child}", placed, depth + 1)
             return
@@ -170,6 +178,16 @@ class _Walk:
             )
             self.out.tessellation_s += time.perf_counter() - t0
         return self.meshes[key]
+
+
+def _unique(name: str, used: set[str]) -> str:
+    """``name``, or ``name#2``, ``name#3``, ... if a sibling has it already (paths stay unique)."""
+    out, k = name, 1
+    while out in used:
+        k += 1
+        out = f"{name}#{k}"
+    used.add(out)
+    return out
 
 
 def _name(label: object) -> str:

@@ -45,6 +45,9 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
                    help=f"RRT only (default {_core.RrtConfig().goal_bias:g})")  # fmt: skip
     p.add_argument("--simplify", action="store_true", help="shortcut the path (re-validated)")
     p.add_argument("--path-out", metavar="FILE", help="write the path in OMPL's .path layout")
+    p.add_argument("--cad-path-out", metavar="FILE.csv|FILE.path",
+                   help="a scene made by irrt scene from-cad: the path as the parts' displacement, "
+                   "in the assembly's unit and frame (docs/cad.md)")  # fmt: skip
     p.add_argument("--tree-out", metavar="FILE", help="irrt only: write the final tree as a numpy .npz (states, parents, "
                    "collision_labels, distance_labels, classes, space, problem; irrt.Tree.load_npz reads it)")  # fmt: skip
     p.add_argument("--json", action="store_true", help="print one JSON object")
@@ -192,6 +195,11 @@ def run(args: argparse.Namespace) -> int:
     if args.tree_out is not None:  # before loading or planning anything
         _check_tree_out(args)
     problem = load(args.problem)
+    cad_frame = None
+    if args.cad_path_out:  # checked before planning: a scene made from CAD
+        from irrt.cad.pathout import cad_frame_of
+
+        cad_frame = cad_frame_of(args.problem)
     time_limit = args.time_limit
     if time_limit is None and args.max_iterations is None:
         time_limit = 30.0
@@ -237,6 +245,11 @@ def run(args: argparse.Namespace) -> int:
         from irrt.io.pathfile import write_path
 
         write_path(args.path_out, result.path)
+    if args.cad_path_out and result.solved:
+        from irrt.cad.pathout import write_cad_path
+
+        assert cad_frame is not None
+        write_cad_path(args.cad_path_out, cad_frame, result.path)
     if args.json:
         print(json.dumps(result.to_json()))
     else:

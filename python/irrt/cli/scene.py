@@ -43,6 +43,10 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     )
     sv.set_defaults(run=run_save)
 
+    from irrt.cli import cad
+
+    cad.add_parser(ss)
+
 
 def run_list(args: argparse.Namespace) -> int:
     from rich.console import Console

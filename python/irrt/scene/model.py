@@ -22,6 +22,7 @@ from irrt.errors import InputError, InvalidStateError, in_file
 from irrt.geometry import merge
 from irrt.geometry.primitives import TriangleMesh
 from irrt.limits import MIN_RESOLUTION
+from irrt.scene.cadframe import CadFrame
 from irrt.scene.parts import Part
 
 if TYPE_CHECKING:
@@ -51,7 +52,8 @@ class Scene:
     ``rotation_weight`` None means OMPL's default (SE(2) 0.5, SE(3) 1.0);
     ``resolution`` is the motion-validation step as a fraction of the space's
     maximum extent (OMPL's ``longest_valid_segment_fraction``, default 1 %).
-    ``source`` is the scene file (or ``builtin:NAME``) that errors name.
+    ``source`` is the scene file (or ``builtin:NAME``) that errors name; ``cad`` is set for a
+    scene made from a CAD assembly (:class:`~irrt.scene.cadframe.CadFrame`: its unit and frame).
     :func:`irrt.load_scene` resolves a name or a file to one.
     """
 
@@ -69,6 +71,7 @@ class Scene:
     resolution: float = 0.01
     goal_threshold: float = 1e-6
     source: str = "<scene>"
+    cad: CadFrame | None = None
     _cache: dict[str, Any] = field(default_factory=dict, init=False, repr=False, compare=False)
 
     # ------------------------------------------------------------------ from a cfg

@@ -23,11 +23,12 @@ import numpy as np
 from irrt.errors import InputError, MeshError
 from irrt.geometry import merge
 from irrt.limits import MAX_COORDINATE, MIN_COORDINATE, coordinates_in_range
+from irrt.scene.cadframe import CadFrame
 from irrt.scene.model import LAYOUT, STATE_LEN, Scene
 from irrt.scene.parts import Part, PartError
 
 TOP_KEYS = ("name", "description", "space", "start", "goal", "rotation_weight", "resolution", "goal_threshold",
-            "bounds", "robot", "obstacles", "user_paths")  # fmt: skip
+            "bounds", "robot", "obstacles", "user_paths", "cad")  # fmt: skip
 DEFAULT_RESOLUTION = 0.01
 DEFAULT_GOAL_THRESHOLD = 1e-6
 
@@ -82,6 +83,12 @@ def read_scene(path: str | os.PathLike[str]) -> Scene:
     robot = _parts(doc.get("robot"), "robot", base, fail, required=True)
     obstacles = _parts(doc.get("obstacles", []), "obstacles", base, fail, required=False)
     user_paths = _user_paths(doc.get("user_paths", {}), space, base, fail)
+    cad = None
+    if "cad" in doc:
+        try:
+            cad = CadFrame.from_table(doc["cad"])
+        except ValueError as e:
+            raise fail(e.args[1], e.args[0]) from None
     scene = Scene(
         name=_string(doc.get("name", os.path.splitext(os.path.basename(name))[0]), "name", fail),
         space=space,
@@ -97,6 +104,7 @@ def read_scene(path: str | os.PathLike[str]) -> Scene:
         resolution=_number(doc, "resolution", fail, DEFAULT_RESOLUTION),
         goal_threshold=_number(doc, "goal_threshold", fail, DEFAULT_GOAL_THRESHOLD),
         source=name,
+        cad=cad,
     )
     scene._cache["robot"] = _meshes(robot, "robot", fail)
     scene._cache["env"] = _meshes(obstacles, "obstacles", fail)
@@ -238,6 +246,8 @@ def write_scene(
             if part.kind == "mesh":
                 table["file"] = os.path.relpath(part.mesh_path(), folder)
             lines += [f"{k} = {_value(v)}" for k, v in table.items()]
+    if scene.cad is not None:
+        lines += ["", "[cad]"] + [f"{k} = {_value(v)}" for k, v in scene.cad.to_table().items()]
     if scene.user_paths:
         lines += ["", "[user_paths]"]
         for key, states in scene.user_paths.items():
