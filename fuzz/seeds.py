@@ -15,6 +15,7 @@ from __future__ import annotations
 import io
 import os
 import struct
+import tempfile
 
 import numpy as np
 
@@ -288,13 +289,29 @@ def udp_seeds() -> list[bytes]:
     ]
 
 
+# ------------------------------------------------------------------ CAD
+_STEP_SEEDS: list[bytes] = []
+
+
+def step_seeds() -> list[bytes]:
+    """The gearbox STEP (irrt.cad.demo), built once with OCP."""
+    if not _STEP_SEEDS:
+        from irrt.cad.demo import write_gearbox
+
+        with tempfile.TemporaryDirectory() as d:
+            path = os.path.join(d, "gearbox.step")
+            write_gearbox(path)
+            with open(path, "rb") as fh:
+                _STEP_SEEDS.append(fh.read())
+    return list(_STEP_SEEDS)
+
+
 def seeds(target: str) -> list[bytes]:
     """The seed inputs of ``target`` (a key of :data:`fuzz.targets.TARGETS`)."""
     if target.startswith("mesh_"):
         return mesh_seeds(target[5:])
-    return {"cfg": cfg_seeds, "scene": scene_seeds, "pathfile": path_seeds, "udp": udp_seeds}[
-        target
-    ]()
+    return {"cfg": cfg_seeds, "scene": scene_seeds, "pathfile": path_seeds, "udp": udp_seeds,
+            "step": step_seeds}[target]()  # fmt: skip
 
 
 def write_corpus(target: str, folder: str) -> list[str]:
@@ -322,6 +339,9 @@ _WORDS = {
               "angle_deg", "[user_paths]", "resolution", "rotation_weight", "goal_threshold", '"robot.stl"', '"user.path"',
               "[]", "[[", "]]", " = ", "true"],
     "pathfile": ["\n", " ", "\t", "0x1p3", "1_0", "+.5", "1e", "."],
+    "step": ["#1", "=", "(", ")", ",", ";", "'", "$", "*", ".T.", ".F.", "PRODUCT", "NEXT_ASSEMBLY_USAGE_OCCURRENCE",
+             "AXIS2_PLACEMENT_3D", "CARTESIAN_POINT", "DIRECTION", "ITEM_DEFINED_TRANSFORMATION", "MANIFOLD_SOLID_BREP",
+             "SI_UNIT(.MILLI.,.METRE.)", "SI_UNIT($,.METRE.)", "CONVERSION_BASED_UNIT('INCH',#1)", "ENDSEC;", "DATA;"],
     "mesh_stl": ["solid", "facet normal", "outer loop", "vertex", "endloop", "endfacet", "endsolid"],
     "mesh_obj": ["v ", "f ", "vn ", "vt ", "o ", "g ", "usemtl ", "mtllib ", "/", "//", "l "],
     "mesh_ply": ["ply", "format ascii 1.0", "format binary_little_endian 1.0", "element vertex ", "element face ",

@@ -158,12 +158,26 @@ def udp(ws: Workspace, data: bytes) -> object:
     return reply
 
 
+def step(ws: Workspace, data: bytes) -> object:
+    """A STEP assembly read (OCCT in a child), its product tree walked and listed, and its first
+    part made the robot of a scene whose problem is built (``irrt scene from-cad``'s path)."""
+    from irrt.cad import read_cad
+    from irrt.cad.goal import parse_goal
+    from irrt.cad.toscene import scene_from_cad
+
+    asm = read_cad(ws.write("fuzz.step", data))
+    asm.describe_tree()
+    made = scene_from_cad(asm, [asm.parts[0].path], parse_goal("out:+z"))
+    return check_problem(made.scene.problem())
+
+
 TARGETS: dict[str, Callable[[Workspace, bytes], object]] = {
     "cfg": cfg,
     "scene": scene,
     "pathfile": pathfile,
     **{f"mesh_{ext}": mesh(ext) for ext in MESH_EXTS},
     "udp": udp,
+    "step": step,
 }
 
 

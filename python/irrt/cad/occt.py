@@ -64,6 +64,21 @@ class RawAssembly:
     read_s: float = 0.0
 
 
+#: The OCP modules the reader uses.
+MODULES = ("BRep", "BRepMesh", "IFSelect", "IGESCAFControl", "STEPCAFControl", "TCollection", "TDF",
+           "TDataStd", "TDocStd", "TopAbs", "TopExp", "TopLoc", "TopoDS", "XCAFDoc", "collections")  # fmt: skip
+
+
+def preload() -> None:
+    """Import OCP's modules here, in the parent: each forked child then starts with them loaded
+    (0.2 s a small file instead of 2 s). Importing reads no file, so it cannot crash on one; a
+    missing OCP is an ImportError here, not a failed child."""
+    import importlib
+
+    for name in MODULES:
+        importlib.import_module(f"OCP.{name}")
+
+
 class CadReadError(Exception):
     """The file could not be read as ``fmt``: the message says what OCCT reported."""
 

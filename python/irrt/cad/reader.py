@@ -162,7 +162,7 @@ def sniff(path: str) -> str:
 
 def read_cad(path: str | os.PathLike[str], deflection: Deflection = Deflection()) -> Assembly:
     """Read and tessellate the assembly in ``path``: InputError naming the file for bad input."""
-    from irrt.cad.occt import CadReadError, read_raw
+    from irrt.cad.occt import CadReadError, preload, read_raw
     from irrt.io import isolated
 
     name = os.fspath(path)
@@ -171,6 +171,12 @@ def read_cad(path: str | os.PathLike[str], deflection: Deflection = Deflection()
         deflection.checked()
     except ValueError as e:
         raise InputError(str(e), file=name, field="--deflection") from None
+    try:
+        preload()
+    except ImportError as e:
+        raise InputError(
+            f"reading CAD files needs Open CASCADE: pip install 'irrt[cad]' ({e})", file=name
+        ) from None
     memory = CHILD_MEMORY_BASE + CHILD_MEMORY_PER_BYTE * os.path.getsize(name)
     angular = math.radians(deflection.angular_deg)
     try:
