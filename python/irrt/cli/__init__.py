@@ -11,13 +11,13 @@ import argparse
 import sys
 from collections.abc import Sequence
 
-from irrt.cli import analysis, bench, interact, plan, scene, validate
+from irrt.cli import analysis, bench, gltf, interact, plan, scene, validate
 from irrt.cli.args import EXIT_BAD_INPUT, EXIT_FAILURE, EXIT_INTERRUPTED, Parser
 from irrt.errors import InputError, IrrtError
 
 __all__ = ["EXIT_BAD_INPUT", "EXIT_FAILURE", "EXIT_INTERRUPTED", "build_parser", "main"]
 
-COMMANDS = (plan, validate, scene, bench, analysis, interact)
+COMMANDS = (plan, validate, scene, bench, analysis, interact, gltf)
 
 
 def build_parser() -> argparse.ArgumentParser:
