@@ -79,7 +79,7 @@ def write_gltf(
         accessors.append(acc)
         return len(accessors) - 1
 
-    meshes = []
+    meshes: list[g.Mesh] = []
     for name, (v, tri), colour in (("environment", scene.environment_mesh(), ENV_COLOUR),
                                     ("robot", scene.robot_mesh(), ROBOT_COLOUR)):  # fmt: skip
         pos = add(np.asarray(v, dtype=np.float32), g.VEC3, g.ARRAY_BUFFER, bounds=True)
