@@ -1,0 +1,116 @@
+"""CAD import: read and tessellation time and triangles against the deflection; the checker on it.
+
+The assemblies are generated here (irrt.cad.demo): the gearbox (housing, shaft, bearing cover),
+the same housing instanced ``--row`` times (default 50, each with its shaft and cover), and the
+silencer underbody (irrt.cad.fromscene on the built-in scene). For each linear and angular deflection (the file's unit,
+mm; degrees) the table gives the whole read (wall clock: the forked OCCT child's read, walk and
+tessellation, and the pickling back), OCCT's tessellation alone, and the triangles. Then, on the
+default deflection's scene (the bearing cover taken out along +z; the silencer's muffler up by
+out:+z, a goal it reaches only through the slot): the
+collision checker's build time (irrt: Problem.from_arrays; the peer: inside the tool) and
+checks/s on the same uniform states, irrt against the OMPL + FCL peer on the exported .cfg, with
+their agreement. Disassembly planning: RRT (goal bias 0.05) on ``--seeds`` seeds, automatic.
+
+    .venv/bin/python benchmarks/cad_import.py [--row 50] [--states 20000] [--seeds 10]
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+import irrt
+from irrt.cad import Deflection, read_cad
+from irrt import scenes
+from irrt.cad.demo import write_gearbox, write_gearbox_row
+from irrt.cad.fromscene import write_scene_step
+from irrt.cad.goal import parse_goal
+from irrt.cad.toscene import scene_from_cad
+from irrt.io.pathfile import write_path
+from irrt.scene import export_ompl
+from peer import peer_states, use_peer
+
+DEFLECTIONS = ((1.0, 30.0), (0.3, 20.0), (0.1, 10.0), (0.03, 5.0))
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--row", type=int, default=50, help="housings in the large assembly")
+    ap.add_argument("--states", type=int, default=20_000)
+    ap.add_argument("--seeds", type=int, default=10)
+    ap.add_argument("--repeats", type=int, default=3)
+    args = ap.parse_args()
+    have_peer = use_peer()
+    print(f"load: {os.getloadavg()[0]:.2f} (1 min)")
+    with tempfile.TemporaryDirectory() as tmp:
+        d = Path(tmp)
+        row = f"gearbox x{args.row}"
+        files = {"gearbox": (d / "gearbox.step", "bearing_cover"),
+                 row: (d / "row.step", f"gearbox_row_{args.row}/bearing_cover:3")}  # fmt: skip
+        write_gearbox(files["gearbox"][0])
+        write_gearbox_row(files[row][0], args.row)
+        write_scene_step(scenes.scene("silencer"), d / "silencer.step", robot_name="muffler")
+        files["silencer"] = (d / "silencer.step", "muffler")
+        read_cad(files["gearbox"][0])  # OCP loaded once, outside the timings
+        print(
+            f"\n{'assembly':<14} {'deflection':>14} {'parts':>5} {'triangles':>10} {'read s':>8} {'tessellate s':>12}"
+        )
+        for name, (path, _) in files.items():
+            for lin, ang in DEFLECTIONS:
+                t0 = time.perf_counter()
+                asm = read_cad(path, Deflection(lin, ang))
+                wall = time.perf_counter() - t0
+                print(f"{name:<14} {lin:>5g} mm {ang:>3g}° {len(asm.parts):>5} {asm.triangle_count:>10,} {wall:>8.3f} {asm.tessellation_s:>12.3f}",
+                      flush=True)  # fmt: skip
+        print(f"\n{'assembly':<14} {'part':<16} {'build s':>8} {'peer build s':>12} {'irrt checks/s':>14} "
+              f"{'peer checks/s':>14} {'ratio':>6} {'agree':>7} {'solved':>7} {'plan s (mean)':>13}")  # fmt: skip
+        for name, (path, part) in files.items():
+            asm = read_cad(path)
+            made = scene_from_cad(asm, [part], parse_goal("out:+z"))
+            t0 = time.perf_counter()
+            problem = made.scene.problem()
+            build = time.perf_counter() - t0
+            states = problem.sample_uniform(args.states, 1)
+            problem.is_valid(states[:200], threads=1)
+            best = min(_timed(problem, states) for _ in range(args.repeats))
+            ours = problem.is_valid(states, threads=1)
+            line = f"{name:<14} {part.split('/')[-1]:<16} {build:>8.3f}"
+            if have_peer:
+                out = export_ompl(made.scene, d / f"ompl_{name.replace(' ', '_')}")
+                sf, vf = d / "states.path", d / "verdicts.txt"
+                write_path(sf, out.to_ompl(states[:1]))
+                t0 = time.perf_counter()
+                peer_states(Path(out.cfg), sf, vf)  # one state: the run is the load and the build
+                peer_wall = time.perf_counter() - t0
+                write_path(sf, out.to_ompl(states))
+                runs = [peer_states(Path(out.cfg), sf, vf) for _ in range(args.repeats)]
+                peer = max(runs, key=lambda r: r.checks_per_s)
+                agree = float(np.mean(np.asarray(peer.valid) == ours))
+                line += (f" {peer_wall:>12.3f} {len(states) / best:>14,.0f} {peer.checks_per_s:>14,.0f} "
+                         f"{len(states) / best / peer.checks_per_s:>6.2f} {100 * agree:>6.2f}%")  # fmt: skip
+            else:
+                line += f" {'-':>12} {len(states) / best:>14,.0f} {'-':>14} {'-':>6} {'-':>7}"
+            times, solved = [], 0
+            for seed in range(args.seeds):
+                r = irrt.plan(problem, planner="rrt", seed=seed, max_iterations=50_000)
+                solved += r.solved
+                times.append(r.time_s)
+            print(f"{line} {solved:>4}/{args.seeds:<2} {np.mean(times):>13.4f}", flush=True)
+    print(
+        "\n(peer build s: the peer's whole run on one state: process start, STL loading, BVH build)"
+    )
+
+
+def _timed(problem: irrt.Problem, states: np.ndarray) -> float:
+    t0 = time.perf_counter()
+    problem.is_valid(states, threads=1)
+    return time.perf_counter() - t0
+
+
+if __name__ == "__main__":
+    main()
