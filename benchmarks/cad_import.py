@@ -8,8 +8,8 @@ tessellation, and the pickling back), OCCT's tessellation alone, and the triangl
 default deflection's scene (the bearing cover taken out along +z; the silencer's muffler up by
 out:+z, a goal it reaches only through the slot): the
 collision checker's build time (irrt: Problem.from_arrays; the peer: inside the tool) and
-checks/s on the same uniform states, irrt against the OMPL + FCL peer on the exported .cfg, with
-their agreement. Disassembly planning: RRT (goal bias 0.05) on ``--seeds`` seeds, automatic.
+checks/s on the same uniform states: irrt on the imported scene, and irrt against the OMPL + FCL
+peer on the exported .cfg (ratio and agreement of those two). Disassembly planning: RRT (goal bias 0.05) on ``--seeds`` seeds, automatic.
 
     .venv/bin/python benchmarks/cad_import.py [--row 50] [--states 20000] [--seeds 10]
 """
@@ -68,7 +68,7 @@ def main() -> None:
                 print(f"{name:<14} {lin:>5g} mm {ang:>3g}° {len(asm.parts):>5} {asm.triangle_count:>10,} {wall:>8.3f} {asm.tessellation_s:>12.3f}",
                       flush=True)  # fmt: skip
         print(f"\n{'assembly':<14} {'part':<16} {'build s':>8} {'peer build s':>12} {'irrt checks/s':>14} "
-              f"{'peer checks/s':>14} {'ratio':>6} {'agree':>7} {'solved':>7} {'plan s (mean)':>13}")  # fmt: skip
+              f"{'irrt on .cfg':>14} {'peer checks/s':>14} {'ratio':>6} {'agree':>7} {'solved':>7} {'plan s (mean)':>13}")  # fmt: skip
         for name, (path, part) in files.items():
             asm = read_cad(path)
             made = scene_from_cad(asm, [part], parse_goal("out:+z"))
@@ -78,23 +78,30 @@ def main() -> None:
             states = problem.sample_uniform(args.states, 1)
             problem.is_valid(states[:200], threads=1)
             best = min(_timed(problem, states) for _ in range(args.repeats))
-            ours = problem.is_valid(states, threads=1)
             line = f"{name:<14} {part.split('/')[-1]:<16} {build:>8.3f}"
             if have_peer:
+                # the same states in the exported problem's frame; irrt on that .cfg too, since the
+                # frame shift moves states near the bounds in or out of them (the only difference)
                 out = export_ompl(made.scene, d / f"ompl_{name.replace(' ', '_')}")
+                cfg = irrt.Problem.from_cfg(out.cfg)
+                shifted = out.to_ompl(states)
                 sf, vf = d / "states.path", d / "verdicts.txt"
-                write_path(sf, out.to_ompl(states[:1]))
+                write_path(sf, shifted[:1])
                 t0 = time.perf_counter()
                 peer_states(Path(out.cfg), sf, vf)  # one state: the run is the load and the build
                 peer_wall = time.perf_counter() - t0
-                write_path(sf, out.to_ompl(states))
+                write_path(sf, shifted)
                 runs = [peer_states(Path(out.cfg), sf, vf) for _ in range(args.repeats)]
                 peer = max(runs, key=lambda r: r.checks_per_s)
-                agree = float(np.mean(np.asarray(peer.valid) == ours))
-                line += (f" {peer_wall:>12.3f} {len(states) / best:>14,.0f} {peer.checks_per_s:>14,.0f} "
-                         f"{len(states) / best / peer.checks_per_s:>6.2f} {100 * agree:>6.2f}%")  # fmt: skip
+                cfg_best = min(_timed(cfg, shifted) for _ in range(args.repeats))
+                agree = float(np.mean(np.asarray(peer.valid) == cfg.is_valid(shifted, threads=1)))
+                line += (f" {peer_wall:>12.3f} {len(states) / best:>14,.0f} {len(states) / cfg_best:>14,.0f} "
+                         f"{peer.checks_per_s:>14,.0f} {len(states) / cfg_best / peer.checks_per_s:>6.2f} "
+                         f"{100 * agree:>6.2f}%")  # fmt: skip
             else:
-                line += f" {'-':>12} {len(states) / best:>14,.0f} {'-':>14} {'-':>6} {'-':>7}"
+                line += (
+                    f" {'-':>12} {len(states) / best:>14,.0f} {'-':>14} {'-':>14} {'-':>6} {'-':>7}"
+                )
             times, solved = [], 0
             for seed in range(args.seeds):
                 r = irrt.plan(problem, planner="rrt", seed=seed, max_iterations=50_000)
