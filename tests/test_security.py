@@ -43,15 +43,22 @@ def test_loopback_addresses_are_local(host):
     assert is_loopback(host) and check_host(host, False, "--host") is None
 
 
-@pytest.mark.parametrize(
-    "host", ["0.0.0.0", "::", "", "192.168.1.10", "8.8.8.8", "no-such-host.invalid"]
-)
+@pytest.mark.parametrize("host", ["0.0.0.0", "::", "", "192.168.1.10", "8.8.8.8"])
 def test_other_addresses_need_allow_remote_and_then_warn(host):
     assert not is_loopback(host)
     with pytest.raises(InputError, match="--allow-remote") as e:
         check_host(host, False, "--udp-host")
     assert e.value.field == "--udp-host"
     assert "no authentication" in check_host(host, True, "--udp-host")
+    assert "token" in check_host(host, True, "--host")  # the viewer asks for its token
+
+
+@pytest.mark.parametrize("allow", [False, True])
+def test_a_name_that_resolves_to_no_address_is_refused(allow):
+    assert not is_loopback("no-such-host.invalid")
+    with pytest.raises(InputError, match="no address has that name") as e:
+        check_host("no-such-host.invalid", allow, "--udp-host")
+    assert e.value.field == "--udp-host"
 
 
 @pytest.mark.parametrize(
@@ -70,12 +77,10 @@ def test_interact_listens_remotely_with_allow_remote_and_warns(capsys, tmp_path)
     assert code == 0
     captured = capsys.readouterr()
     warnings = [line for line in captured.err.splitlines() if line.startswith("irrt: warning:")]
-    assert (
-        len(warnings) == 1
-        and "--host 0.0.0.0" in warnings[0]
-        and "no authentication" in warnings[0]
-    )
+    assert len(warnings) == 1 and "--host 0.0.0.0" in warnings[0] and "token" in warnings[0]
     assert f"files go to {tmp_path / 'out'}/" in captured.out
+    urls = [w for w in captured.out.split() if w.startswith("http://")]
+    assert len(urls) == 1 and "/?token=" in urls[0]  # the token, printed once
 
 
 def test_the_library_refuses_remote_addresses_too(slot):

@@ -79,3 +79,14 @@ def number(kind: type, *, positive: bool = False, unit: bool = False):
         return value
 
     return parse
+
+
+def port(text: str) -> int:
+    """An argparse type: a TCP/UDP port, 0 (any free one) to 65535."""
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a port number: {text!r}") from None
+    if not 0 <= value <= 65535:
+        raise argparse.ArgumentTypeError(f"must be a port from 0 to 65535, got {text}")
+    return value

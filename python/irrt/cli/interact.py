@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from irrt.cli.args import number
+from irrt.cli.args import number, port
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
@@ -23,10 +23,13 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--host", default="127.0.0.1", help="address to listen on (default 127.0.0.1: this machine only; "
                    "another needs --allow-remote)")  # fmt: skip
     p.add_argument("--allow-remote", action="store_true", help="let --host and --udp-host be addresses other machines "
-                   "reach (there is no authentication: anyone who reaches them can drive the session)")  # fmt: skip
+                   "reach: the viewer then asks for a random access token (in the URL it prints once); the UDP "
+                   "device has no authentication")  # fmt: skip
+    p.add_argument("--token", metavar="TOKEN", help="with --allow-remote and a remote --host: the viewer's access "
+                   "token (16-128 of A-Z a-z 0-9 _ -; default a random one, printed once in the URL)")  # fmt: skip
     p.add_argument(
         "--port",
-        type=number(int),
+        type=port,
         default=8080,
         help="HTTP port of the viewer (default 8080; 0: any free port)",
     )
@@ -90,7 +93,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         help="udp: address to listen on (default 127.0.0.1; another needs --allow-remote)",
     )
     d.add_argument(
-        "--udp-port", type=number(int), default=5005, help="udp: port to listen on (default 5005)"
+        "--udp-port", type=port, default=5005, help="udp: port to listen on (default 5005)"
     )
     d.add_argument(
         "--force-gain",
@@ -143,6 +146,15 @@ def run(args: argparse.Namespace) -> int:
             field="--user-leash",
         )
     session_run.check_resume(args)
+    if args.token is not None:
+        from irrt.viewer.remote import TOKEN_PATTERN
+
+        if not TOKEN_PATTERN.fullmatch(args.token):
+            raise InputError("must be 16 to 128 of A-Z a-z 0-9 _ -", field="--token")
+        if not args.allow_remote:
+            raise InputError(
+                "a token is for a remote viewer: add --allow-remote and a --host", field="--token"
+            )
     hosts = [("--host", args.host)] + (
         [("--udp-host", args.udp_host)] if args.device == "udp" else []
     )
@@ -175,6 +187,7 @@ def run(args: argparse.Namespace) -> int:
         record_dir=out,
         record=not args.no_record,
         allow_remote=args.allow_remote,
+        token=args.token,
         time_limit=args.time_limit,
         max_nodes=args.max_nodes,
         planner_rate=args.planner_rate,

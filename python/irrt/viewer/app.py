@@ -16,7 +16,9 @@ Three loops, each in its own thread, none waiting for another:
 
 from __future__ import annotations
 
+import contextlib
 import errno
+import io
 import socket
 import threading
 import time
@@ -31,7 +33,7 @@ from irrt.devices.autopilot import AutopilotDevice
 from irrt.devices.viewer import ViewerDevice
 from irrt.errors import InputError, IrrtError
 from irrt.interactive import IRRT, Session
-from irrt.listen import check_host
+from irrt.listen import check_host, is_loopback
 from irrt.problem import Problem
 from irrt.session_file import SUFFIX as SESSION_SUFFIX
 from irrt.trace import TraceHeader, TraceWriter
@@ -40,6 +42,7 @@ from irrt.viewer.outdir import OutputFolder, safe_name, stamp
 from irrt.viewer.panel import Panel, describe
 from irrt.viewer.playback import PathLayer, path_text
 from irrt.viewer.readout import Readout
+from irrt.viewer.remote import TokenGate, new_token
 from irrt.viewer.scene import SceneLayer
 from irrt.viewer.tree import TreeLayer
 
@@ -62,6 +65,8 @@ class AppConfig:
     record: bool = True
     #: Let ``host`` be an address other machines reach (``--allow-remote``; see :mod:`irrt.listen`).
     allow_remote: bool = False
+    #: The access token of a remote viewer (``--token``; None: a random one, irrt.viewer.remote).
+    token: str | None = None
     #: A saved session (docs/session-format.md) the first run continues; its
     #: parameters and seed replace ``planner`` and ``seed``, the device is its user.
     resume: str | None = None
@@ -79,6 +84,8 @@ def check_port(host: str, port: int) -> None:
     """One clear InputError when ``host:port`` cannot be listened on (viser would silently take the next port)."""
     if port == 0:
         return
+    if not 0 < port <= 65535:  # socket's bind raises OverflowError, which is no input error
+        raise InputError(f"must be a port from 0 to 65535, got {port}", field="--port")
     s = socket.socket(socket.AF_INET6 if ":" in host else socket.AF_INET, socket.SOCK_STREAM)
     try:
         s.bind((host, port))
@@ -113,14 +120,33 @@ class InteractiveApp:
         self.device = make_device(
             c.device, p, self.metric, c.device_options
         )  # bad device: InputError before any server
+        # beyond this machine viser stays on loopback behind the token gate (irrt.viewer.remote)
+        remote = c.allow_remote and not is_loopback(c.host)
+        self.token = (c.token or new_token()) if remote else None
         try:
-            self.server = viser.ViserServer(host=c.host, port=c.port, verbose=False)
+            # remote: viser's banner would print its inner loopback address, not the one to open
+            with contextlib.redirect_stdout(io.StringIO()) if remote else contextlib.nullcontext():
+                self.server = viser.ViserServer(
+                    host="127.0.0.1" if remote else c.host,
+                    port=0 if remote else c.port,
+                    verbose=False,
+                )
         except OSError as e:
             self.device.stop()
             raise InputError(
                 f"cannot start the viewer on {c.host}:{c.port}: {e}", field="--port"
             ) from None
-        if c.port and self.server.get_port() != c.port:  # lost a race for the port
+        self.gate: TokenGate | None = None
+        if self.token is not None:
+            try:
+                self.gate = TokenGate(c.host, c.port, self.server.get_port(), self.token)
+            except OSError as e:
+                self.server.stop()
+                self.device.stop()
+                raise InputError(
+                    f"cannot listen on {c.host}:{c.port}: {e.strerror or e}", field="--port"
+                ) from None
+        elif c.port and self.server.get_port() != c.port:  # lost a race for the port
             self.server.stop()
             self.device.stop()
             raise InputError(
@@ -162,8 +188,11 @@ class InteractiveApp:
 
     @property
     def url(self) -> str:
-        host = self.server.get_host()
+        """The viewer's address; beyond loopback with ``?token=`` (print it once: it is the key)."""
+        host = self.config.host if self.gate is not None else self.server.get_host()
         host = f"[{host}]" if ":" in host else host
+        if self.gate is not None:
+            return f"http://{host}:{self.gate.port}/?token={self.token}"
         return f"http://{host}:{self.server.get_port()}"
 
     # ------------------------------------------------------------ planner runs
@@ -430,6 +459,8 @@ class InteractiveApp:
         with self._lock:
             self._end_run()
         self.server.stop()
+        if self.gate is not None:
+            self.gate.stop()
 
     def __enter__(self) -> InteractiveApp:
         return self
