@@ -67,18 +67,21 @@ def main() -> None:
                 wall = time.perf_counter() - t0
                 print(f"{name:<14} {lin:>5g} mm {ang:>3g}° {len(asm.parts):>5} {asm.triangle_count:>10,} {wall:>8.3f} {asm.tessellation_s:>12.3f}",
                       flush=True)  # fmt: skip
-        print(f"\n{'assembly':<14} {'part':<16} {'build s':>8} {'peer build s':>12} {'irrt checks/s':>14} "
+        print(f"\n{'assembly':<14} {'part':<16} {'scene s':>8} {'build s':>8} {'peer build s':>12} {'irrt checks/s':>14} "
               f"{'irrt on .cfg':>14} {'peer checks/s':>14} {'ratio':>6} {'agree':>7} {'solved':>7} {'plan s (mean)':>13}")  # fmt: skip
         for name, (path, part) in files.items():
             asm = read_cad(path)
-            made = scene_from_cad(asm, [part], parse_goal("out:+z"))
             t0 = time.perf_counter()
-            problem = made.scene.problem()
+            made = scene_from_cad(asm, [part], parse_goal("out:+z"))
+            made.scene.robot_mesh(), made.scene.environment_mesh()  # the parts' triangles merged
+            to_scene = time.perf_counter() - t0
+            t0 = time.perf_counter()
+            problem = made.scene.problem()  # the native checker: OBB trees of robot and world
             build = time.perf_counter() - t0
             states = problem.sample_uniform(args.states, 1)
             problem.is_valid(states[:200], threads=1)
             best = min(_timed(problem, states) for _ in range(args.repeats))
-            line = f"{name:<14} {part.split('/')[-1]:<16} {build:>8.3f}"
+            line = f"{name:<14} {part.split('/')[-1]:<16} {to_scene:>8.3f} {build:>8.3f}"
             if have_peer:
                 # the same states in the exported problem's frame; irrt on that .cfg too, since the
                 # frame shift moves states near the bounds in or out of them (the only difference)
