@@ -5,11 +5,12 @@ the same housing instanced ``--row`` times (default 50, each with its shaft and 
 silencer underbody (irrt.cad.fromscene on the built-in scene). For each linear and angular deflection (the file's unit,
 mm; degrees) the table gives the whole read (wall clock: the forked OCCT child's read, walk and
 tessellation, and the pickling back), OCCT's tessellation alone, and the triangles. Then, on the
-default deflection's scene (the bearing cover taken out along +z; the silencer's muffler up by
-out:+z, a goal it reaches only through the slot): the
-collision checker's build time (irrt: Problem.from_arrays; the peer: inside the tool) and
-checks/s on the same uniform states: irrt on the imported scene, and irrt against the OMPL + FCL
-peer on the exported .cfg (ratio and agreement of those two). Disassembly planning: RRT (goal bias 0.05) on ``--seeds`` seeds, automatic.
+default deflection's scene (the bearing cover, or the silencer's muffler, taken out along +z):
+the time to make the scene, the collision checker's build time (irrt: the native problem from
+the merged triangles; the peer: its whole run on one state) and checks/s on the same uniform
+states: irrt on the imported scene, and irrt against the OMPL + FCL peer on the exported .cfg
+(ratio and agreement of those two). Disassembly planning on ``--seeds`` seeds: automatic (RRT,
+goal bias 0.05) and I-RRT with a simulated user pulling the part straight out.
 
     .venv/bin/python benchmarks/cad_import.py [--row 50] [--states 20000] [--seeds 10]
 """
@@ -68,7 +69,7 @@ def main() -> None:
                 print(f"{name:<14} {lin:>5g} mm {ang:>3g}° {len(asm.parts):>5} {asm.triangle_count:>10,} {wall:>8.3f} {asm.tessellation_s:>12.3f}",
                       flush=True)  # fmt: skip
         print(f"\n{'assembly':<14} {'part':<16} {'scene s':>8} {'build s':>8} {'peer build s':>12} {'irrt checks/s':>14} "
-              f"{'irrt on .cfg':>14} {'peer checks/s':>14} {'ratio':>6} {'agree':>7} {'solved':>7} {'plan s (mean)':>13}")  # fmt: skip
+              f"{'irrt on .cfg':>14} {'peer checks/s':>14} {'ratio':>6} {'agree':>7} {'rrt: solved, mean s':>19} {'irrt+user: solved, mean s':>25}")  # fmt: skip
         for name, (path, part) in files.items():
             asm = read_cad(path)
             t0 = time.perf_counter()
@@ -105,15 +106,35 @@ def main() -> None:
                 line += (
                     f" {'-':>12} {len(states) / best:>14,.0f} {'-':>14} {'-':>14} {'-':>6} {'-':>7}"
                 )
-            times, solved = [], 0
-            for seed in range(args.seeds):
-                r = irrt.plan(problem, planner="rrt", seed=seed, max_iterations=50_000)
-                solved += r.solved
-                times.append(r.time_s)
-            print(f"{line} {solved:>4}/{args.seeds:<2} {np.mean(times):>13.4f}", flush=True)
-    print(
-        "\n(peer build s: the peer's whole run on one state: process start, STL loading, BVH build)"
-    )
+            auto = _plans(problem, args.seeds, None)
+            user = _plans(problem, args.seeds, _user_path(problem))
+            print(f"{line} {auto} {user}", flush=True)
+    print("\n(scene s: scene_from_cad, the goal and leave-contact checks included; build s: irrt's native "
+          "checker from the merged triangles; peer build s: the peer's whole run on one state: process "
+          "start, STL loading, BVH build; rrt: automatic, goal bias 0.05; irrt+user: I-RRT with a simulated "
+          "user pulling the part straight out, start to goal, in about 3000 iterations; both at most "
+          "50,000 iterations a seed)")  # fmt: skip
+
+
+def _user_path(problem: irrt.Problem) -> np.ndarray:
+    """The engineer's gesture: the part pulled straight from its start to the out: goal (same
+    orientation), 50 states; where it collides the user penetrates, as I-RRT allows."""
+    return np.linspace(problem.start, problem.goal, 50)
+
+
+def _plans(problem: irrt.Problem, seeds: int, user_path: np.ndarray | None) -> str:
+    times, solved = [], 0
+    for seed in range(seeds):
+        if user_path is None:
+            r = irrt.plan(problem, planner="rrt", seed=seed, max_iterations=50_000)
+        else:
+            size = problem.robot_radius
+            user = irrt.SimulatedUser(user_path, speed=problem.path_length(user_path) / 3000,
+                                      jitter=0.01 * size, leash=size)  # fmt: skip
+            r = irrt.plan(problem, irrt.IRRT(), user=user, seed=seed, max_iterations=50_000)
+        solved += r.solved
+        times.append(r.time_s)
+    return f"{solved:>4}/{seeds:<2} {np.mean(times):>9.4f}"
 
 
 def _timed(problem: irrt.Problem, states: np.ndarray) -> float:
