@@ -25,7 +25,7 @@ OPTION_TEXT = st.lists(PIECES, max_size=12).map("".join)
 
 @CAD_FUZZ
 @given(data=mutated("step"))
-def test_mutated_step_files_give_a_problem_or_an_irrt_error(ws, data):
+def test_mutated_step_files_give_a_problem_or_an_irrt_error(ws, data):  # noqa: F811 - the fixture
     run("step", ws, data)
 
 
