@@ -30,7 +30,7 @@ pub enum ExtendMode {
     /// All or nothing, as OMPL's RRT and RRT-Connect (the peer comparison).
     Ompl,
     /// Keep the free part up to the obstacle (the benchmarked default:
-    /// README, "Automatic planners").
+    /// README, "Planners").
     #[default]
     ToObstacle,
 }
