@@ -83,9 +83,12 @@ def test_no_path_through_the_deadlock_bend_but_one_with_a_turning_pocket():
 
 
 def test_automatic_rrtconnect_does_not_get_through_on_a_budget_that_solves_slot(problem):
+    # OMPL's all-or-nothing RRT-Connect; irrt's default, which keeps a blocked motion's free part,
+    # solves the labyrinth (README, "Planners").
     budget = 100_000
-    assert irrt.plan(irrt.load("slot"), "rrtconnect", seed=0, max_iterations=budget).solved
-    assert not irrt.plan(problem, "rrtconnect", seed=0, max_iterations=budget).solved
+    slot = irrt.load("slot")
+    assert irrt.plan(slot, "rrtconnect", extend="ompl", seed=0, max_iterations=budget).solved
+    assert not irrt.plan(problem, "rrtconnect", extend="ompl", seed=0, max_iterations=budget).solved
 
 
 def test_layout_is_what_the_docs_say(scene):

@@ -319,8 +319,8 @@ def _check_tree_out(args: argparse.Namespace) -> None:
     from irrt.tree import check_writable
 
     if args.planner not in ("irrt", "irrt-connect"):
-        raise InputError(f"the final tree is written for the interactive planners only (add --planner irrt or "
-                         f"irrt-connect, not {args.planner})", field="--tree-out")  # fmt: skip
+        raise InputError(f"the final tree is written for the irrt planner and irrt-connect only (add --planner "
+                         f"irrt or irrt-connect, not {args.planner})", field="--tree-out")  # fmt: skip
     check_writable(args.tree_out, "--tree-out")
 
 
