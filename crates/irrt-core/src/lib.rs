@@ -23,6 +23,7 @@ pub mod problem;
 pub mod rigid_body;
 pub mod rng;
 pub mod space;
+mod sync;
 pub mod validity;
 
 pub use error::{IrrtError, Result};

@@ -6,16 +6,12 @@
 //! here, so a session can be saved after it stopped too.
 
 use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::{Condvar, Mutex, MutexGuard};
+use std::sync::{Condvar, Mutex};
 use std::time::Duration;
 
 use super::planner::{IrrtPlanner, UserSource};
 use super::snapshot::SessionSnapshot;
-
-fn lock<T>(m: &Mutex<T>) -> MutexGuard<'_, T> {
-    // Values here are replaced whole: a poisoned lock is still consistent.
-    m.lock().unwrap_or_else(|e| e.into_inner())
-}
+use crate::sync::lock;
 
 #[derive(Default)]
 pub(super) struct Mailbox {

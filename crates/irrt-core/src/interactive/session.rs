@@ -23,7 +23,7 @@ use super::planner::{IrrtPlanner, UserSource};
 use super::progress::{Progress, ThreadState};
 use super::publish::{Feedback, NodeBatch, Published};
 use super::session_file;
-use super::session_thread::{lock, run_planner, Faults, Shared, PAUSE, RUN, STOP};
+use super::session_thread::{run_planner, Faults, Shared, PAUSE, RUN, STOP};
 use super::snapshot::SessionSnapshot;
 use super::user::{UserInput, UserSlot};
 use super::UserModel;
@@ -31,6 +31,7 @@ use crate::error::{IrrtError, Result};
 use crate::planner::Termination;
 use crate::problem::Problem;
 use crate::space::StateSpace;
+use crate::sync::lock;
 
 pub use super::session_thread::SessionResult;
 

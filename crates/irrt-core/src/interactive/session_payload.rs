@@ -71,10 +71,7 @@ fn get_connect(r: &mut ByteReader<'_>) -> ReadResult<Option<ConnectState>> {
         return Ok(None);
     }
     let sides = r.u8s("node sides")?;
-    let bridge = r
-        .opt_u64("bridge node")?
-        .map(|g| u32::try_from(g).map_err(|_| "bridge node out of range".to_string()))
-        .transpose()?;
+    let bridge = get_node_id(r, "bridge node")?;
     Ok(Some(ConnectState {
         sides,
         bridge,
@@ -96,10 +93,7 @@ pub(super) fn get(payload: &[u8], version: u32) -> ReadResult<(String, String, S
     let iterations = r.u64("iterations")?;
     let checks = r.u64("checks")?;
     let counts = [r.u64("counts")?, r.u64("counts")?, r.u64("counts")?];
-    let goal_node = r
-        .opt_u64("goal node")?
-        .map(|g| u32::try_from(g).map_err(|_| "goal node out of range".to_string()))
-        .transpose()?;
+    let goal_node = get_node_id(&mut r, "goal node")?;
     let user_latency = r.opt_u64("user latency")?;
     let user_moved = r.bool("user moved")?;
     let rng = get_rng(&mut r)?;
@@ -210,6 +204,11 @@ fn get_config(r: &mut ByteReader<'_>, version: u32) -> ReadResult<IrrtConfig> {
     }
     config.validate().map_err(|e| e.to_string())?;
     Ok(config)
+}
+
+/// An optional node id (`opt<u64>` holding a `u32`).
+fn get_node_id(r: &mut ByteReader<'_>, what: &str) -> ReadResult<Option<u32>> {
+    r.opt_u64(what)?.map(|g| u32::try_from(g).map_err(|_| format!("{what} out of range"))).transpose()
 }
 
 fn put_rng(w: &mut ByteWriter, (s, spare): &RngState) {

@@ -17,17 +17,18 @@
 
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::sync::atomic::{AtomicBool, AtomicU64, AtomicU8, Ordering};
-use std::sync::{Arc, Condvar, Mutex, MutexGuard};
+use std::sync::{Arc, Condvar, Mutex};
 use std::time::{Duration, Instant};
 
 use super::mailbox::Mailbox;
 use super::pace::Pace;
-use super::planner::parallel::{computer_thread, lock as plock, Worker};
+use super::planner::parallel::{computer_thread, Worker};
 use super::planner::{IrrtPlanner, UserSource};
 use super::progress::{Progress, ThreadState};
 use super::publish::{Feedback, Published};
 use super::user::UserSlot;
 use crate::planner::{PlannerResult, Status, Termination};
+use crate::sync::lock;
 
 /// What the interaction loop asks of the planner thread (`Shared::control`).
 pub(super) const RUN: u8 = 0;
@@ -63,12 +64,6 @@ pub(super) struct Shared {
     pub mailbox: Mailbox,
     /// Iterations per second at most (`f64` bits; 0: as fast as it goes).
     pub max_rate: AtomicU64,
-}
-
-pub(super) fn lock<T>(m: &Mutex<T>) -> MutexGuard<'_, T> {
-    // Every value behind these locks is replaced or appended whole, so a
-    // poisoned lock (a panic elsewhere) leaves it consistent: keep going.
-    m.lock().unwrap_or_else(|e| e.into_inner())
 }
 
 /// The commands the planner thread's loop handles, between two iterations.
@@ -167,11 +162,11 @@ fn session_loop(
         let status = loop {
             match next_command(shared) {
                 Command::Stop => break Status::Stopped,
-                Command::Save => shared.mailbox.serve(&plock(&m), &source),
+                Command::Save => shared.mailbox.serve(&lock(&m), &source),
                 Command::Pause => {
                     computer_paused.store(true, Ordering::Release);
                     // Every time, so that the feedback's clock goes on while paused.
-                    publish(shared, &mut plock(&m), &mut dirty, t0, Wait::Yes);
+                    publish(shared, &mut lock(&m), &mut dirty, t0, Wait::Yes);
                     if !paused {
                         paused = true;
                         shared.progress.set_state(ThreadState::Paused);
@@ -191,12 +186,12 @@ fn session_loop(
                     let ended = if two {
                         run.iterate_shared(&m, &mut source, &mut mine)
                     } else {
-                        run.iterate(&mut plock(&m), &mut source)
+                        run.iterate(&mut lock(&m), &mut source)
                     };
                     if let Some(status) = ended {
                         break status;
                     }
-                    let mut p = plock(&m);
+                    let mut p = lock(&m);
                     faults.after_iteration(p.iterations());
                     publish(shared, &mut p, &mut dirty, t0, Wait::No);
                     shared.progress.set_iterations(p.iterations());

@@ -114,19 +114,18 @@ impl GrowTrees for PlainTree<'_> {
     }
 }
 
-/// Trees shared between threads: one lock per call (a poisoned lock is
-/// taken over: every array behind it is appended whole).
+/// Trees shared between threads: one lock per call (`sync::lock`).
 pub struct Locked<'a, T>(pub &'a std::sync::Mutex<T>);
 
 impl<T: GrowTrees> GrowTrees for Locked<'_, T> {
     fn nearest(&mut self, side: usize, q: &[f64], out: &mut [f64]) -> Option<(u32, f64)> {
-        self.0.lock().unwrap_or_else(|e| e.into_inner()).nearest(side, q, out)
+        crate::sync::lock(self.0).nearest(side, q, out)
     }
     fn node(&mut self, id: u32, out: &mut [f64]) -> usize {
-        self.0.lock().unwrap_or_else(|e| e.into_inner()).node(id, out)
+        crate::sync::lock(self.0).node(id, out)
     }
     fn extended(&mut self, near: u32, ext: &Extension, q_new: Option<&[f64]>) -> Option<u32> {
-        self.0.lock().unwrap_or_else(|e| e.into_inner()).extended(near, ext, q_new)
+        crate::sync::lock(self.0).extended(near, ext, q_new)
     }
 }
 

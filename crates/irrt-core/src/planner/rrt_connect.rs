@@ -159,7 +159,7 @@ fn solve_on_threads(
 ) -> (std::result::Result<(u32, u32), Status>, u64, Tree) {
     use std::sync::Mutex;
     let shared = Mutex::new(Shared { tree, space: si.space.clone(), iterations: 0, end: None });
-    let lock = || shared.lock().unwrap_or_else(|e| e.into_inner());
+    let lock = || crate::sync::lock(&shared);
     let worker = |k: usize| {
         let mut grower = Grower::new(si, config.extend, range, config.min_valid_fraction);
         let mut rng = Rng::seed_from_u64(config.seed ^ (k as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15));

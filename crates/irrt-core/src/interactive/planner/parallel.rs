@@ -12,7 +12,7 @@
 //! with one (`IrrtPlanner::solve`) it is.
 
 use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::{Arc, Mutex, MutexGuard};
+use std::sync::{Arc, Mutex};
 use std::time::Duration;
 
 use super::IrrtPlanner;
@@ -23,19 +23,14 @@ use crate::planner::grow::{
 use crate::planner::Termination;
 use crate::rng::Rng;
 use crate::space::StateSpace;
+use crate::sync::lock;
 use crate::validity::SpaceInformation;
 
-/// The most threads a planner uses (its two trees' worth of work).
-pub const MAX_THREADS: usize = 2;
+/// The most threads a planner uses (its two trees' worth of work): RRT-Connect's.
+pub use crate::planner::rrt_connect::MAX_THREADS;
 
 /// A paused computer thread looks for its next command this often.
 const PAUSED_POLL: Duration = Duration::from_millis(5);
-
-pub(in crate::interactive) fn lock(m: &Mutex<IrrtPlanner>) -> MutexGuard<'_, IrrtPlanner> {
-    // A panic in the other thread is reported by the session; the planner's
-    // arrays are appended whole, so its state is consistent: keep going.
-    m.lock().unwrap_or_else(|e| e.into_inner())
-}
 
 /// One thread's scratch and random stream.
 pub struct Worker {

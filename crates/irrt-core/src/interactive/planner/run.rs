@@ -6,9 +6,10 @@ use std::sync::atomic::AtomicBool;
 use std::sync::Mutex;
 use std::time::Instant;
 
-use super::parallel::{computer_thread, lock, Worker};
+use super::parallel::{computer_thread, Worker};
 use super::{IrrtPlanner, UserSource};
 use crate::planner::{PlannerResult, Status, Termination};
+use crate::sync::lock;
 
 /// Where a run started: its budget counts from there, and a simulated
 /// user's seconds clock from `t0`.
