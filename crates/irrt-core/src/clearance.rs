@@ -129,7 +129,7 @@ pub fn rigid_body(problem: &Problem) -> Result<&RigidBodyChecker> {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
     use crate::collision::TriMesh;
     use crate::rigid_body::RigidBodySpace;
@@ -145,7 +145,8 @@ mod tests {
         TriMesh::new(v, vec![[0, 1, 2], [0, 2, 3]])
     }
 
-    fn problem() -> Problem {
+    /// A square robot of side 1 and a square obstacle of side 2 centred at (3, 0), in SE(2).
+    pub(crate) fn problem() -> Problem {
         let bounds = Bounds::new(vec![-10.0; 2], vec![10.0; 2]);
         Problem::rigid_body(
             RigidBodySpace::Se2,

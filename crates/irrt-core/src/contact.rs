@@ -86,34 +86,11 @@ impl ContactModel {
 mod tests {
     use super::*;
     use crate::clearance::rigid_body;
-    use crate::collision::TriMesh;
-    use crate::rigid_body::RigidBodySpace;
-    use crate::space::Bounds;
-    use crate::Problem;
-
-    fn square(c: [f64; 2], h: f64) -> TriMesh {
-        let v = vec![
-            [c[0] - h, c[1] - h, 0.0],
-            [c[0] + h, c[1] - h, 0.0],
-            [c[0] + h, c[1] + h, 0.0],
-            [c[0] - h, c[1] + h, 0.0],
-        ];
-        TriMesh::new(v, vec![[0, 1, 2], [0, 2, 3]])
-    }
+    use crate::clearance::tests::problem;
 
     #[test]
     fn spring_in_the_band_saturates_and_pushes_out_of_penetration() {
-        let bounds = Bounds::new(vec![-10.0; 2], vec![10.0; 2]);
-        let p = Problem::rigid_body(
-            RigidBodySpace::Se2,
-            bounds,
-            square([0.0, 0.0], 0.5),
-            square([3.0, 0.0], 1.0),
-            vec![-5.0, 0.0, 0.0],
-            vec![-4.0, 0.0, 0.0],
-        )
-        .build()
-        .unwrap_or_else(|e| panic!("{e}"));
+        let p = problem();
         let c = rigid_body(&p).unwrap_or_else(|e| panic!("{e}"));
         let m = ContactModel::new(0.5, 10.0, 4.0).unwrap_or_else(|e| panic!("{e}"));
         // Clearance 1 (robot's right edge at 1, obstacle from 2): beyond the band.
