@@ -99,13 +99,20 @@ def canvas_box(page: Any) -> dict[str, float]:
 
 
 def drag(page: Any, a: tuple[float, float], b: tuple[float, float], steps: int = 20) -> None:
-    """A left-button drag from page pixel ``a`` to ``b``."""
+    """A left-button drag from page pixel ``a`` to ``b``.
+
+    Hovers first and moves slowly: with WebGL in software a frame takes tens
+    of milliseconds, and the gizmo only takes the press once a frame has
+    ray-cast the pointer onto its handle (a 10 ms-per-step drag was missed).
+    """
     page.mouse.move(*a)
+    time.sleep(0.5)
     page.mouse.down()
+    time.sleep(0.3)
     for i in range(1, steps + 1):
         t = i / steps
         page.mouse.move(a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]))
-        time.sleep(0.01)
+        time.sleep(0.1)
     page.mouse.up()
 
 
