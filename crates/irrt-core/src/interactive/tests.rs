@@ -238,6 +238,27 @@ fn a_simulated_user_through_the_gap_solves_and_same_seed_same_tree() {
     assert!(crate::path::validate_path(&p.si, &a.path).is_ok());
 }
 
+#[test]
+fn a_seconds_clock_user_reports_at_a_device_rate_not_every_iteration() {
+    let p = problem(0.6);
+    let path = vec![-8.0, 0.0, 0.0, 8.0, 0.0, 0.0];
+    let sim = SimulatedUser::new(&p.si.space, path, 1.0, UserClock::Seconds, 0.5, None, 3).unwrap();
+    let mut planner = IrrtPlanner::new(p, IrrtConfig::default()).unwrap();
+    let mut source = UserSource::Simulated(Box::new(sim));
+    let (mut seen, t0) = (0, std::time::Instant::now());
+    let mut poses: Vec<Vec<f64>> = Vec::new();
+    // 200 reads take well under a device period (1/60 s): every pose is jittered
+    // afresh, so each new report is a distinct pose, and at most a tick or two pass.
+    for _ in 0..200 {
+        planner.read_user(&mut source, &mut seen, t0);
+        let q = planner.user.as_ref().map(|u| u.q.clone()).unwrap_or_default();
+        if poses.last() != Some(&q) {
+            poses.push(q);
+        }
+    }
+    assert!((1..=3).contains(&poses.len()), "{} poses in 200 reads", poses.len());
+}
+
 /// A failure guard only: every wait below ends on the planner's own
 /// progress (its published iteration or state), long before this.
 const GUARD: std::time::Duration = std::time::Duration::from_secs(30);

@@ -11,6 +11,11 @@ use crate::interactive::adaptive::UserMeter;
 use crate::interactive::simulated_user::UserClock;
 use crate::interactive::user::UserInput;
 
+/// The rate, per second of wall time, at which a simulated user on the
+/// seconds clock reports a pose: the viewer's and a 3D mouse's rate (the
+/// iterations clock reports every iteration, for determinism).
+pub const SIMULATED_DEVICE_HZ: f64 = 60.0;
+
 impl IrrtPlanner {
     /// Takes what the sampler needs from the user model the planner will
     /// be stepped with (`path` samples around its predefined path); an
@@ -64,7 +69,18 @@ impl IrrtPlanner {
             UserSource::Simulated(sim) => {
                 let t = match sim.clock() {
                     UserClock::Iterations => self.iterations as f64,
-                    UserClock::Seconds => t0.elapsed().as_secs_f64(),
+                    UserClock::Seconds => {
+                        // A device reports at its rate, not once per iteration: a new
+                        // jittered pose every iteration (30,000 a second) made the
+                        // hand's noise alone earn I-RRT-Connect's user iterations.
+                        let t = t0.elapsed().as_secs_f64();
+                        let tick = (t * SIMULATED_DEVICE_HZ) as u64 + 1;
+                        if tick == *seen && self.user.is_some() {
+                            return;
+                        }
+                        *seen = tick;
+                        t
+                    }
                 };
                 let user = self.user.get_or_insert_with(|| UserInput { q: vec![], fu: vec![] });
                 sim.update(space, &self.scale, t, &self.forces.fa, user);
