@@ -30,6 +30,8 @@ IRRT_AUTOMATIC = ["rrt", "rrtconnect", "irrt-nouser"]
 #: irrt's RRT and RRT-Connect run with their default extension (kept in each run's config, so runs of
 #: files written before the mode existed, OMPL's all-or-nothing extension, are not reused as these).
 EXTEND = irrt._core.RrtConnectConfig().extend
+#: ... and RRT-Connect with its default tree balance (runs stored before it existed alternated).
+BALANCE = irrt._core.RrtConnectConfig().balance
 NAMES = {
     "rrt": "RRT",
     "rrtconnect": "RRT-Connect",
@@ -201,6 +203,8 @@ def run_automatic(
             config = (
                 irrt_config_dict(cfg_irrt)
                 if planner == "irrt-nouser"
+                else {"extend": EXTEND, "balance": BALANCE}
+                if (tool, planner) == ("irrt", "rrtconnect")
                 else {"extend": EXTEND}
                 if tool == "irrt"
                 else {}
@@ -240,6 +244,7 @@ def _execute(
         seed=seed,
         time_limit=limit,
         extend=config.get("extend"),
+        **({"balance": config["balance"]} if "balance" in config else {}),
     )
     check_solution(case, r, f"{planner} seed {seed}")
     return Run(tool, planner, case.rel, seed, r.solved, r.time_s, r.checks, config)

@@ -661,7 +661,10 @@ class RrtConfig:
 class RrtConnectConfig:
     r"""
     RRT-Connect: `range` the longest motion added at once (None: 20 % of the
-    space's maximum extent), `extend` and `min_valid_fraction` as RRT's.
+    space's maximum extent), `extend` and `min_valid_fraction` as RRT's,
+    `balance` which tree an iteration extends: "balanced" (the turns
+    alternate, but a tree with fewer than half the other's nodes is
+    extended until it has not) or "alternate" (OMPL's turns).
     """
     @property
     def range(self) -> typing.Optional[builtins.float]: ...
@@ -670,9 +673,11 @@ class RrtConnectConfig:
     @property
     def min_valid_fraction(self) -> builtins.float: ...
     @property
+    def balance(self) -> builtins.str: ...
+    @property
     def name(self) -> builtins.str: ...
     def __eq__(self, other: builtins.object, /) -> builtins.bool: ...
-    def __new__(cls, *, range: typing.Optional[builtins.float] = None, extend: builtins.str = 'to-obstacle', min_valid_fraction: builtins.float = 0.0) -> RrtConnectConfig: ...
+    def __new__(cls, *, range: typing.Optional[builtins.float] = None, extend: builtins.str = 'to-obstacle', min_valid_fraction: builtins.float = 0.0, balance: builtins.str = 'balanced') -> RrtConnectConfig: ...
     def replace(self, **changes: typing.Any) -> typing.Any:
         r"""
         A copy with some fields changed (checked as a new value is).
@@ -711,11 +716,11 @@ def memory_node_budget(problem: NativeProblem, planner: builtins.str, max_memory
     (after the trees' fixed initial capacity, `planner::memory::fixed_bytes`).
     """
 
-def plan(problem: NativeProblem, planner: typing.Optional[typing.Any] = None, *, seed: builtins.int = 0, time_limit: typing.Optional[builtins.float] = None, max_iterations: typing.Optional[builtins.int] = None, max_nodes: typing.Optional[builtins.int] = None, range: typing.Optional[builtins.float] = None, goal_bias: typing.Optional[builtins.float] = None, extend: typing.Optional[builtins.str] = None, simplify: builtins.bool = False, stop: typing.Optional[StopFlag] = None, max_memory_mb: typing.Optional[builtins.float] = None, threads: typing.Optional[builtins.int] = None) -> Result:
+def plan(problem: NativeProblem, planner: typing.Optional[typing.Any] = None, *, seed: builtins.int = 0, time_limit: typing.Optional[builtins.float] = None, max_iterations: typing.Optional[builtins.int] = None, max_nodes: typing.Optional[builtins.int] = None, range: typing.Optional[builtins.float] = None, goal_bias: typing.Optional[builtins.float] = None, extend: typing.Optional[builtins.str] = None, balance: typing.Optional[builtins.str] = None, simplify: builtins.bool = False, stop: typing.Optional[StopFlag] = None, max_memory_mb: typing.Optional[builtins.float] = None, threads: typing.Optional[builtins.int] = None) -> Result:
     r"""
     RRT or RRT-Connect (`planner`: a name or an `RrtConfig` /
     `RrtConnectConfig`, default RRT-Connect; `range`, `goal_bias` and
-    `extend` ("to-obstacle" or "ompl") override it; `threads`: RRT-Connect
+    `extend` ("to-obstacle" or "ompl") and `balance` (RRT-Connect: "balanced" or "alternate") override it; `threads`: RRT-Connect
     grows its trees on this many threads, 1 or 2). The `Result`
     has `tree_bytes` (held by the trees and their nearest-neighbour indexes
     at the end). `stop`: a `StopFlag` that ends

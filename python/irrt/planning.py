@@ -56,6 +56,7 @@ def plan(
     range: float | None = None,
     goal_bias: float | None = None,
     extend: str | None = None,
+    balance: str | None = None,
     simplify: bool = False,
     user: Any | None = None,
     stop: _core.StopFlag | None = None,
@@ -71,7 +72,10 @@ def plan(
     ``range`` defaults to the problem file's option for this planner, else
     OMPL's 20 % of the space's maximum extent. ``extend`` (RRT, RRT-Connect):
     ``"to-obstacle"`` (the default: a blocked motion keeps its free part) or
-    ``"ompl"`` (all or nothing, as OMPL). At least one of ``time_limit``,
+    ``"ompl"`` (all or nothing, as OMPL). ``balance`` (RRT-Connect): which tree
+    an iteration extends, ``"balanced"`` (the default: the turns alternate, but a
+    tree with fewer than half the other's nodes is extended until it has not)
+    or ``"alternate"`` (OMPL's turns). At least one of ``time_limit``,
     ``max_iterations``, ``max_nodes``, ``max_memory_mb`` must be given.
 
     ``stop``: an :class:`irrt.StopFlag`; setting it (from another thread or a
@@ -105,6 +109,11 @@ def plan(
         if extend is not None:
             raise InputError(
                 "the interactive planners always extend to the obstacle", field="extend"
+            )
+        if balance is not None:
+            raise InputError(
+                "I-RRT-Connect's computer share keeps RRT-Connect's default balance",
+                field="balance",
             )
         if range is not None or goal_bias is not None:
             planner = planner.replace(
@@ -142,6 +151,7 @@ def plan(
         range=range,
         goal_bias=goal_bias,
         extend=extend,
+        balance=balance,
         simplify=simplify,
         stop=stop,
         max_memory_mb=max_memory_mb,

@@ -23,7 +23,7 @@ use crate::user::user_model;
 
 /// RRT or RRT-Connect (`planner`: a name or an `RrtConfig` /
 /// `RrtConnectConfig`, default RRT-Connect; `range`, `goal_bias` and
-/// `extend` ("to-obstacle" or "ompl") override it; `threads`: RRT-Connect
+/// `extend` ("to-obstacle" or "ompl") and `balance` (RRT-Connect: "balanced" or "alternate") override it; `threads`: RRT-Connect
 /// grows its trees on this many threads, 1 or 2). The `Result`
 /// has `tree_bytes` (held by the trees and their nearest-neighbour indexes
 /// at the end). `stop`: a `StopFlag` that ends
@@ -33,7 +33,7 @@ use crate::user::user_model;
 #[cfg_attr(feature = "stub-gen", pyo3_stub_gen::derive::gen_stub_pyfunction)]
 #[pyfunction]
 #[pyo3(signature = (problem, planner=None, *, seed=0, time_limit=None, max_iterations=None, max_nodes=None,
-                    range=None, goal_bias=None, extend=None, simplify=false, stop=None, max_memory_mb=None, threads=None))]
+                    range=None, goal_bias=None, extend=None, balance=None, simplify=false, stop=None, max_memory_mb=None, threads=None))]
 #[allow(clippy::too_many_arguments)]
 pub fn plan(
     py: Python<'_>,
@@ -46,12 +46,17 @@ pub fn plan(
     #[pyo3(from_py_with = arg::<name::range, _>)] range: Option<f64>,
     #[pyo3(from_py_with = arg::<name::goal_bias, _>)] goal_bias: Option<f64>,
     #[pyo3(from_py_with = arg::<name::extend, _>)] extend: Option<String>,
+    #[pyo3(from_py_with = arg::<name::balance, _>)] balance: Option<String>,
     #[pyo3(from_py_with = arg::<name::simplify, _>)] simplify: bool,
     stop: Option<&StopFlag>,
     #[pyo3(from_py_with = arg::<name::max_memory_mb, _>)] max_memory_mb: Option<f64>,
     #[pyo3(from_py_with = arg::<name::threads, _>)] threads: Option<usize>,
 ) -> PyResult<PlanResult> {
-    let choice = choice(planner, &Overrides { range, goal_bias, extend: extend.as_deref(), threads }, seed)?;
+    let choice = choice(
+        planner,
+        &Overrides { range, goal_bias, extend: extend.as_deref(), balance: balance.as_deref(), threads },
+        seed,
+    )?;
     let p = &problem.problem;
     let storage = if matches!(choice, PlannerChoice::RrtConnect(_)) { Storage::RrtConnect } else { Storage::Rrt };
     let ptc = bounded(p, storage, (time_limit, max_iterations, max_nodes), stop, max_memory_mb)?;

@@ -3,7 +3,7 @@
 //! checked when built; `plan` takes one or a planner's name.
 
 use irrt_core::planner::{
-    ExtendMode, PlannerChoice, PlannerOptions, RrtConfig as CoreRrt, RrtConnectConfig as CoreRrtConnect,
+    Balance, ExtendMode, PlannerChoice, PlannerOptions, RrtConfig as CoreRrt, RrtConnectConfig as CoreRrtConnect,
 };
 use pyo3::prelude::*;
 
@@ -12,7 +12,7 @@ use crate::errors::{input_error, IntoPyResult};
 use crate::mapping::pymethods_with_value;
 
 const RRT_FIELDS: &[&str] = &["range", "goal_bias", "extend", "min_valid_fraction"];
-const RRT_CONNECT_FIELDS: &[&str] = &["range", "extend", "min_valid_fraction"];
+const RRT_CONNECT_FIELDS: &[&str] = &["range", "extend", "min_valid_fraction", "balance"];
 
 fn rrt() -> CoreRrt {
     CoreRrt::default()
@@ -25,6 +25,11 @@ fn rrt_connect() -> CoreRrtConnect {
 /// An extension mode by name (`ExtendMode::NAMES`).
 fn mode(extend: &str) -> PyResult<ExtendMode> {
     ExtendMode::from_name(extend).py_err()
+}
+
+/// A tree balance by name (`Balance::NAMES`).
+fn balance(name: &str) -> PyResult<Balance> {
+    Balance::from_name(name).py_err()
 }
 
 /// RRT: `range` the longest motion added at once (None: 20 % of the space's
@@ -72,6 +77,7 @@ impl RrtConfig {
             goal_bias: Some(self.goal_bias),
             extend: Some(mode(&self.extend)?),
             min_valid_fraction: Some(self.min_valid_fraction),
+            balance: None,
             threads: None,
             seed,
         })
@@ -79,7 +85,10 @@ impl RrtConfig {
 }
 
 /// RRT-Connect: `range` the longest motion added at once (None: 20 % of the
-/// space's maximum extent), `extend` and `min_valid_fraction` as RRT's.
+/// space's maximum extent), `extend` and `min_valid_fraction` as RRT's,
+/// `balance` which tree an iteration extends: "balanced" (the turns
+/// alternate, but a tree with fewer than half the other's nodes is
+/// extended until it has not) or "alternate" (OMPL's turns).
 #[cfg_attr(feature = "stub-gen", pyo3_stub_gen::derive::gen_stub_pyclass)]
 #[pyclass(module = "irrt._core", frozen, eq)]
 #[derive(Clone, PartialEq)]
@@ -90,18 +99,22 @@ pub struct RrtConnectConfig {
     extend: String,
     #[pyo3(get)]
     min_valid_fraction: f64,
+    #[pyo3(get)]
+    balance: String,
 }
 
 pymethods_with_value!(RrtConnectConfig, "RrtConnectConfig", RRT_CONNECT_FIELDS, {
     #[new]
     #[pyo3(signature = (*, range=rrt_connect().range, extend=rrt_connect().extend.name().to_string(),
-                        min_valid_fraction=rrt_connect().min_valid_fraction))]
+                        min_valid_fraction=rrt_connect().min_valid_fraction,
+                        balance=rrt_connect().balance.name().to_string()))]
     fn new(
         #[pyo3(from_py_with = arg::<name::range, _>)] range: Option<f64>,
         #[pyo3(from_py_with = arg::<name::extend, _>)] extend: String,
         #[pyo3(from_py_with = arg::<name::min_valid_fraction, _>)] min_valid_fraction: f64,
+        #[pyo3(from_py_with = arg::<name::balance, _>)] balance: String,
     ) -> PyResult<Self> {
-        let c = RrtConnectConfig { range, extend, min_valid_fraction };
+        let c = RrtConnectConfig { range, extend, min_valid_fraction, balance };
         c.options(0).and_then(|o| PlannerChoice::from_name("rrtconnect", &o).py_err())?;
         Ok(c)
     }
@@ -118,6 +131,7 @@ impl RrtConnectConfig {
             goal_bias: None,
             extend: Some(mode(&self.extend)?),
             min_valid_fraction: Some(self.min_valid_fraction),
+            balance: Some(balance(&self.balance)?),
             threads: None,
             seed,
         })
@@ -129,6 +143,7 @@ pub(crate) struct Overrides<'a> {
     pub range: Option<f64>,
     pub goal_bias: Option<f64>,
     pub extend: Option<&'a str>,
+    pub balance: Option<&'a str>,
     pub threads: Option<usize>,
 }
 
@@ -136,6 +151,7 @@ pub(crate) struct Overrides<'a> {
 /// or a config (the keywords, when given, override it).
 pub(crate) fn choice(planner: Option<&Bound<'_, PyAny>>, o: &Overrides<'_>, seed: u64) -> PyResult<PlannerChoice> {
     let extend = o.extend.map(mode).transpose()?;
+    let balance = o.balance.map(self::balance).transpose()?;
     let (name, mut options) = match planner {
         None => ("rrtconnect".to_string(), PlannerOptions { seed, ..PlannerOptions::default() }),
         Some(p) => {
@@ -156,6 +172,7 @@ pub(crate) fn choice(planner: Option<&Bound<'_, PyAny>>, o: &Overrides<'_>, seed
     options.range = o.range.or(options.range);
     options.goal_bias = o.goal_bias.or(options.goal_bias);
     options.extend = extend.or(options.extend);
+    options.balance = balance.or(options.balance);
     options.threads = o.threads;
     PlannerChoice::from_name(&name, &options).py_err()
 }

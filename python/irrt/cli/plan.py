@@ -50,6 +50,9 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--extend", choices=("to-obstacle", "ompl"), default=None,
                    help="rrt/rrtconnect: keep a blocked motion's free part (to-obstacle, the default) "
                    "or all or nothing as OMPL (ompl)")  # fmt: skip
+    p.add_argument("--balance", choices=("balanced", "alternate"), default=None,
+                   help="rrtconnect: which tree an iteration extends: the turns alternate, but a tree with fewer than "
+                   "half the other's nodes is extended until it has not (balanced, the default), or OMPL's turns (alternate)")  # fmt: skip
     p.add_argument("--simplify", action="store_true", help="shortcut the path (re-validated)")
     p.add_argument("--path-out", metavar="FILE", help="write the path in OMPL's .path layout")
     p.add_argument("--cad-path-out", metavar="FILE.csv|FILE.path",
@@ -263,6 +266,7 @@ def run(args: argparse.Namespace) -> int:
             range=args.range,
             goal_bias=args.goal_bias,
             extend=args.extend,
+            **({"balance": args.balance} if args.balance is not None else {}),
             simplify=args.simplify,
             stop=interrupt.STOP,
             max_memory_mb=args.max_memory,

@@ -7,7 +7,8 @@ the previous spec's options. irrt's options: ``sampler``, ``sigma``,
 ``sigma_rotation``, ``alpha``, ``p``, ``k``, ``collision_cost``, ``adaptive``
 (0 or 1), ``range``, ``goal_bias``, and its simulated user's ``speed``,
 ``path``, ``jitter``, ``leash``. ``rrt`` and ``rrtconnect`` take ``range``
-and ``extend`` (``to-obstacle`` or ``ompl``), ``rrt`` also ``goal_bias``.
+and ``extend`` (``to-obstacle`` or ``ompl``), ``rrt`` also ``goal_bias``, ``rrtconnect`` also
+``balance`` (``balanced`` or ``alternate``).
 ``irrt-connect`` takes irrt's and ``authority`` and ``threads`` (runs repeat
 exactly with ``threads=1``, its default here). Run ``r`` of every planner uses seed
 ``base seed + r`` (OMPL reseeds per run too), so ``irrt plan --seed``
@@ -35,7 +36,7 @@ INTERACTIVE = ("irrt", "irrt-connect")
 #: Options each planner accepts, with their parser.
 OPTIONS: dict[str, dict[str, type]] = {
     "rrt": {"range": float, "goal_bias": float, "extend": str},
-    "rrtconnect": {"range": float, "extend": str},
+    "rrtconnect": {"range": float, "extend": str, "balance": str},
     "irrt": {"sampler": str, "sigma": float, "alpha": float, "p": int, "range": float, "goal_bias": float,
              "sigma_rotation": float, "k": int, "collision_cost": float, "adaptive": int,
              "speed": float, "path": str, "jitter": float, "leash": float},
@@ -173,7 +174,9 @@ def build(problem: Any, task: BenchTask) -> tuple[Any, Any, dict[str, Any]]:
     from irrt.resolve import user_path
 
     o = task.planner.opts
-    kwargs: dict[str, Any] = {k: o[k] for k in ("range", "goal_bias", "extend") if k in o}
+    kwargs: dict[str, Any] = {
+        k: o[k] for k in ("range", "goal_bias", "extend", "balance") if k in o
+    }
     kwargs["stop"] = (
         interrupt.STOP
     )  # Ctrl-C stops an in-process run at once (its row is then dropped)
@@ -227,6 +230,8 @@ def common_properties(
     common = {"range": f"{rng:g}"}
     if planner.kind in ("rrt", "rrtconnect"):
         common["extend"] = str(o.get("extend", _core.RrtConnectConfig().extend))
+    if planner.kind == "rrtconnect":
+        common["balance"] = str(o.get("balance", _core.RrtConnectConfig().balance))
     if planner.kind in ("rrt", *INTERACTIVE):
         common["goal_bias"] = f"{o.get('goal_bias', 0.05):g}"
     if planner.kind == "irrt-connect":

@@ -57,6 +57,56 @@ impl ExtendMode {
     }
 }
 
+/// Which tree an RRT-Connect iteration extends.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Balance {
+    /// The trees take turns, as OMPL's RRT-Connect (the peer comparison).
+    Alternate,
+    /// The trees take turns, except that a tree with fewer than
+    /// 1/`BALANCE_RATIO` of the other's nodes is extended until it has not:
+    /// a tree that is stuck (alpha-1.5's start, Abstract's) gets the samples
+    /// instead of a tree that grows freely. Keeping the trees balanced is
+    /// LaValle's advice for bidirectional RRTs (Planning Algorithms, 2006,
+    /// §5.5.4); growing the smaller tree at every turn (ratio 1) lost 1.7×
+    /// on Twistycool, where both trees fill open rooms (README, "Planners").
+    #[default]
+    Balanced,
+}
+
+/// The node ratio beyond which `Balance::Balanced` extends the smaller tree.
+pub const BALANCE_RATIO: usize = 2;
+
+impl Balance {
+    pub const NAMES: [&'static str; 2] = ["balanced", "alternate"];
+
+    pub fn from_name(name: &str) -> Result<Self> {
+        match name {
+            "balanced" => Ok(Balance::Balanced),
+            "alternate" => Ok(Balance::Alternate),
+            other => Err(IrrtError::input(
+                "balance",
+                format!("unknown tree balance '{other}' (known: {})", Self::NAMES.join(", ")),
+            )),
+        }
+    }
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Balance::Balanced => "balanced",
+            Balance::Alternate => "alternate",
+        }
+    }
+
+    /// The side to extend, of trees with `sizes` nodes, when the turn is `turn`'s.
+    pub fn side(self, sizes: [usize; 2], turn: usize) -> usize {
+        match self {
+            Balance::Balanced if sizes[0] * BALANCE_RATIO < sizes[1] => 0,
+            Balance::Balanced if sizes[1] * BALANCE_RATIO < sizes[0] => 1,
+            _ => turn,
+        }
+    }
+}
+
 /// A partial extension is kept when it covers at least this fraction of
 /// the attempted motion (any free step at 0; KPIECE's default is 0.2).
 pub const DEFAULT_MIN_VALID_FRACTION: f64 = 0.0;
@@ -94,6 +144,8 @@ pub trait GrowTrees {
     /// An extension from `near` was tried (I-RRT's labels count it); with
     /// `q_new`, the node it reached is added below `near`: its id.
     fn extended(&mut self, near: u32, ext: &Extension, q_new: Option<&[f64]>) -> Option<u32>;
+    /// The number of nodes of each side (`Balance`).
+    fn sizes(&mut self) -> [usize; 2];
 }
 
 /// A tree with nothing recorded besides its nodes (RRT, RRT-Connect).
@@ -112,6 +164,9 @@ impl GrowTrees for PlainTree<'_> {
     fn extended(&mut self, near: u32, _ext: &Extension, q_new: Option<&[f64]>) -> Option<u32> {
         q_new.map(|q| self.0.add(q, near, self.1))
     }
+    fn sizes(&mut self) -> [usize; 2] {
+        self.0.sizes()
+    }
 }
 
 /// Trees shared between threads: one lock per call (`sync::lock`).
@@ -126,6 +181,9 @@ impl<T: GrowTrees> GrowTrees for Locked<'_, T> {
     }
     fn extended(&mut self, near: u32, ext: &Extension, q_new: Option<&[f64]>) -> Option<u32> {
         crate::sync::lock(self.0).extended(near, ext, q_new)
+    }
+    fn sizes(&mut self) -> [usize; 2] {
+        crate::sync::lock(self.0).sizes()
     }
 }
 

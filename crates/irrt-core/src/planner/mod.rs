@@ -16,7 +16,7 @@ pub mod tree;
 #[cfg(test)]
 mod tests;
 
-pub use grow::ExtendMode;
+pub use grow::{Balance, ExtendMode};
 pub use memory::{fixed_bytes, node_bytes, nodes_within, Storage};
 pub use request::{solve, solve_measured, PlannerChoice, PlannerOptions};
 pub use rrt::{Rrt, RrtConfig};

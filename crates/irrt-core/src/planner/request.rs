@@ -20,6 +20,8 @@ pub struct PlannerOptions {
     pub extend: Option<super::ExtendMode>,
     pub min_valid_fraction: Option<f64>,
     /// RRT-Connect only.
+    pub balance: Option<super::Balance>,
+    /// RRT-Connect only.
     pub threads: Option<usize>,
     pub seed: u64,
 }
@@ -31,6 +33,9 @@ impl PlannerChoice {
             "rrt" => {
                 if o.threads.is_some_and(|t| t != 1) {
                     return Err(IrrtError::input("threads", "RRT grows one tree from one thread: use rrtconnect"));
+                }
+                if o.balance.is_some() {
+                    return Err(IrrtError::input("balance", "RRT grows one tree: use rrtconnect"));
                 }
                 let d = RrtConfig::default();
                 PlannerChoice::Rrt(RrtConfig {
@@ -47,6 +52,7 @@ impl PlannerChoice {
                     range: o.range,
                     extend: o.extend.unwrap_or(d.extend),
                     min_valid_fraction: o.min_valid_fraction.unwrap_or(d.min_valid_fraction),
+                    balance: o.balance.unwrap_or(d.balance),
                     threads: o.threads.unwrap_or(d.threads),
                     seed: o.seed,
                 })

@@ -7,7 +7,7 @@
 
 use std::time::Instant;
 
-use super::grow::{check_options, joined_path, rrt_connect_iteration, ExtendMode, Grower, Locked, PlainTree};
+use super::grow::{check_options, joined_path, rrt_connect_iteration, Balance, ExtendMode, Grower, Locked, PlainTree};
 use super::{PlannerResult, Status, Termination, Tree, DEFAULT_RANGE_FRACTION, INITIAL_CAPACITY};
 use crate::error::Result;
 use crate::problem::Problem;
@@ -21,6 +21,8 @@ pub struct RrtConnectConfig {
     pub extend: ExtendMode,
     /// `to-obstacle`: the least share of a motion kept (`grow`).
     pub min_valid_fraction: f64,
+    /// Which tree each iteration extends (`grow::Balance`).
+    pub balance: Balance,
     /// Threads growing the two trees together (`solve`); a seed gives the same run only with 1.
     pub threads: usize,
     pub seed: u64,
@@ -32,6 +34,7 @@ impl Default for RrtConnectConfig {
             range: None,
             extend: ExtendMode::default(),
             min_valid_fraction: super::grow::DEFAULT_MIN_VALID_FRACTION,
+            balance: Balance::default(),
             threads: 1,
             seed: 0,
         }
@@ -105,8 +108,9 @@ impl RrtConnect {
                 break reason;
             }
             iterations += 1;
-            let joined = rrt_connect_iteration(&mut grower, si, &mut trees, &mut rng, side, &mut q_rand);
-            side = 1 - side;
+            let extended = self.config.balance.side(trees.0.sizes(), side);
+            let joined = rrt_connect_iteration(&mut grower, si, &mut trees, &mut rng, extended, &mut q_rand);
+            side = 1 - extended;
             if let Some((a, b)) = joined {
                 path = joined_path(trees.0, a, b);
                 break Status::ExactSolution;
@@ -144,6 +148,9 @@ impl super::grow::GrowTrees for Shared {
     fn extended(&mut self, near: u32, ext: &super::extend::Extension, q_new: Option<&[f64]>) -> Option<u32> {
         PlainTree(&mut self.tree, &self.space).extended(near, ext, q_new)
     }
+    fn sizes(&mut self) -> [usize; 2] {
+        self.tree.sizes()
+    }
 }
 
 /// RRT-Connect's iterations on `config.threads` threads at once, on the
@@ -166,7 +173,7 @@ fn solve_on_threads(
         let mut q_rand = vec![0.0; si.space.state_len()];
         let mut side = k % 2;
         loop {
-            {
+            let extended = {
                 let mut s = lock();
                 if s.end.is_some() {
                     return;
@@ -176,9 +183,10 @@ fn solve_on_threads(
                     return;
                 }
                 s.iterations += 1;
-            }
-            let joined = rrt_connect_iteration(&mut grower, si, &mut Locked(&shared), &mut rng, side, &mut q_rand);
-            side = 1 - side;
+                config.balance.side(s.tree.sizes(), side)
+            };
+            let joined = rrt_connect_iteration(&mut grower, si, &mut Locked(&shared), &mut rng, extended, &mut q_rand);
+            side = 1 - extended;
             if let Some(j) = joined {
                 lock().end.get_or_insert(Ok(j));
                 return;

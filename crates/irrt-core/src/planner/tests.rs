@@ -185,3 +185,33 @@ fn rrt_connect_on_two_threads_keeps_both_trees_consistent() {
         .solve(&budget());
     assert!(bad.is_err());
 }
+
+/// The start closed in a small box: its extensions mostly stop at the walls.
+struct Boxed;
+
+impl StateValidityChecker for Boxed {
+    fn is_collision_free(&self, s: &[f64]) -> bool {
+        let (dx, dy) = ((s[0] + 6.0).abs(), s[1].abs());
+        !(dx.max(dy) >= 0.5 && dx.max(dy) <= 1.5)
+    }
+}
+
+/// `balanced` extends the tree that is stuck until it has half the other's
+/// nodes; `alternate` (OMPL's turns) lets the free tree outgrow it.
+#[test]
+fn balanced_trees_extend_the_stuck_tree_and_alternate_ones_do_not() {
+    use super::Balance;
+    let sizes = |balance| {
+        let space = Space::se2([-10.0, -10.0], [10.0, 10.0]).unwrap();
+        let si = Arc::new(SpaceInformation::new(space, Arc::new(Boxed), 0.01));
+        let p = Problem::new(si, vec![-6.0, 0.0, 0.0], vec![6.0, 0.0, 0.0], 1e-6).unwrap();
+        let mut rc = RrtConnect::new(p, RrtConnectConfig { seed: 4, balance, ..RrtConnectConfig::default() });
+        let r = rc.solve(&Termination::new().with_max_iterations(2000)).unwrap();
+        assert_eq!(r.status, Status::IterationLimit, "the box is closed");
+        rc.tree().sizes()
+    };
+    let [start, goal] = sizes(Balance::Balanced);
+    assert!(goal <= super::grow::BALANCE_RATIO * start + 50, "balanced: {start} and {goal} nodes");
+    let [start, goal] = sizes(Balance::Alternate);
+    assert!(goal > super::grow::BALANCE_RATIO * start + 50, "alternate: {start} and {goal} nodes");
+}

@@ -144,6 +144,16 @@ impl Tree {
         }
     }
 
+    /// The number of nodes of `side` (of the whole tree when one-sided).
+    pub fn side_len(&self, side: usize) -> usize {
+        self.index(side).len()
+    }
+
+    /// The number of nodes of each side (one-sided: all, and none).
+    pub fn sizes(&self) -> [usize; 2] {
+        [self.nn.len(), self.two.as_ref().map_or(0, |(goal_nn, _)| goal_nn.len())]
+    }
+
     /// The nearest node of side 0 (of the whole tree when one-sided).
     #[inline]
     pub fn nearest(&self, q: &[f64], space: &Space) -> Option<(u32, f64)> {

@@ -28,7 +28,7 @@ use crate::interactive::metric::{metric_log, norm};
 use crate::interactive::sampler::Shot;
 use crate::planner::extend::{Extension, ExtensionClass};
 use crate::planner::grow::{
-    join_within_range, rrt_connect_iteration, ExtendMode, GrowTrees, Grower, DEFAULT_MIN_VALID_FRACTION,
+    join_within_range, rrt_connect_iteration, Balance, ExtendMode, GrowTrees, Grower, DEFAULT_MIN_VALID_FRACTION,
 };
 use crate::planner::Tree;
 use crate::rng::Rng;
@@ -48,7 +48,7 @@ const FA_REFRESH: u64 = 8;
 pub(in crate::interactive) struct Bidirectional {
     /// The user's share owed, in iterations (`computer_turn`).
     pub turn: f64,
-    /// The side the computer extends next (RRT-Connect alternates).
+    /// The side whose turn it is next (RRT-Connect's alternation, before `Balance`).
     pub next_side: u8,
     /// The side nearest `q_user` (its nearest node's), led by the user's iterations.
     pub user_side: u8,
@@ -149,8 +149,9 @@ impl IrrtPlanner {
         let Some(bi) = self.bi.as_mut() else {
             return StepOutcome { shot: Shot::Computer, class: ExtensionClass::Reached, near: 0, new_node: None };
         };
-        let side = usize::from(bi.next_side);
-        bi.next_side ^= 1;
+        // RRT-Connect's default rule, on both trees with the user's nodes.
+        let side = Balance::default().side(self.tree.sizes(), usize::from(bi.next_side));
+        bi.next_side = (1 - side) as u8;
         bi.first_try = None;
         let mut grower = bi.grower.take();
         let mut rng = std::mem::replace(&mut self.rng, Rng::seed_from_u64(0));
@@ -218,5 +219,9 @@ impl GrowTrees for IrrtPlanner {
             bi.first_try.get_or_insert((near, ext.class));
         }
         q_new.map(|q| self.add_node(q, near, ext.class))
+    }
+
+    fn sizes(&mut self) -> [usize; 2] {
+        self.tree.sizes()
     }
 }

@@ -18,7 +18,7 @@ use std::time::Duration;
 use super::IrrtPlanner;
 use crate::planner::extend::Extender;
 use crate::planner::grow::{
-    join_within_range, rrt_connect_iteration, ExtendMode, Grower, Locked, DEFAULT_MIN_VALID_FRACTION,
+    join_within_range, rrt_connect_iteration, Balance, ExtendMode, Grower, Locked, DEFAULT_MIN_VALID_FRACTION,
 };
 use crate::planner::Termination;
 use crate::rng::Rng;
@@ -61,10 +61,11 @@ impl Worker {
         }
     }
 
-    /// A computer iteration (RRT-Connect's) on the shared planner; the iteration is counted by the caller.
-    pub fn computer_iteration(&mut self, m: &Mutex<IrrtPlanner>) {
-        let side = self.side;
-        self.side ^= 1;
+    /// A computer iteration (RRT-Connect's) on the shared planner, whose
+    /// trees have `sizes` nodes; the iteration is counted by the caller.
+    pub fn computer_iteration(&mut self, m: &Mutex<IrrtPlanner>, sizes: [usize; 2]) {
+        let side = Balance::default().side(sizes, self.side);
+        self.side = 1 - side;
         let joined =
             rrt_connect_iteration(&mut self.grower, &self.si, &mut Locked(m), &mut self.rng, side, &mut self.q_rand);
         if let Some(j) = joined {
@@ -77,8 +78,9 @@ impl Worker {
         let mut p = lock(m);
         p.iterations += 1;
         if p.computer_turn() {
+            let sizes = p.tree.sizes();
             drop(p);
-            return self.computer_iteration(m);
+            return self.computer_iteration(m, sizes);
         }
         let (shot, near, d_near) = p.prepare_user_step();
         if d_near == 0.0 {
@@ -118,14 +120,15 @@ pub fn computer_thread(
             std::thread::sleep(PAUSED_POLL);
             continue;
         }
-        {
+        let sizes = {
             let mut p = lock(m);
             if p.solved() || ptc.reason(p.iterations - iterations0, p.tree.len()).is_some() {
                 return;
             }
             p.iterations += 1;
-        }
-        worker.computer_iteration(m);
+            p.tree.sizes()
+        };
+        worker.computer_iteration(m, sizes);
     }
 }
 
