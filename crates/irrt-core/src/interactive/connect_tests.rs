@@ -219,3 +219,34 @@ fn a_two_thread_session_solves_and_publishes_both_trees() {
     assert_eq!(nodes.parents.len(), r.nodes);
     assert!(nodes.sides.contains(&0) && nodes.sides.contains(&1));
 }
+
+/// A version-3 session (one random stream for the computer and the user)
+/// still resumes: its tree and state are kept, its stream goes on as the
+/// user's and the computer's starts from the seed. Made from a version-4 file by taking the computer's
+/// stream off the end (the last field) and writing the old header.
+#[test]
+fn a_version_3_connect_session_resumes_with_its_tree() {
+    use super::session_file::{decode, encode, HEADER_LEN};
+    use super::snapshot::SessionSnapshot;
+    let p = problem();
+    let mut planner = IrrtPlanner::new(p.clone(), connect(1.0, 3)).unwrap();
+    planner.solve(&budget(200), &mut UserSource::None);
+    let mut bytes = encode(&SessionSnapshot::of(&planner, &UserSource::None), 1, "wall", "");
+    let (state, _) = planner.bi.as_ref().map(|b| b.rng.state()).unwrap();
+    let rng_len = 4 * 8 + 1 + 8; // four u64 and an optional f64 (a flag and its 8 bytes)
+    assert_eq!(bytes[bytes.len() - rng_len..bytes.len() - rng_len + 8], state[0].to_le_bytes(), "the stream is last");
+    bytes.truncate(bytes.len() - rng_len);
+    let payload_len = (bytes.len() - HEADER_LEN) as u64;
+    let checksum = crate::hash::xxh64(&bytes[HEADER_LEN..], 0);
+    bytes[8..12].copy_from_slice(&3u32.to_le_bytes());
+    bytes[24..32].copy_from_slice(&payload_len.to_le_bytes());
+    bytes[32..40].copy_from_slice(&checksum.to_le_bytes());
+    let saved = decode("v3", &bytes).unwrap();
+    assert_eq!(saved.version, 3);
+    let mut resumed = IrrtPlanner::restore(p.clone(), saved.snapshot.planner).unwrap();
+    assert_eq!(resumed.tree().states(), planner.tree().states());
+    assert_eq!(resumed.tree().sides(), planner.tree().sides());
+    let r = resumed.solve(&budget(200_000), &mut UserSource::None);
+    assert!(r.solved(), "{:?}", r.status);
+    assert!(crate::path::validate_path(&p.si, &r.path).is_ok());
+}

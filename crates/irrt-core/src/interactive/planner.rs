@@ -122,7 +122,7 @@ impl IrrtPlanner {
             meter: UserMeter::default(),
             start_goal: space.distance(&problem.start, &problem.goal),
             k_near: Vec::with_capacity(config.k),
-            bi: config.connect.then(|| connect::Bidirectional::new(&problem.si, res.range)),
+            bi: config.connect.then(|| connect::Bidirectional::new(&problem.si, res.range, config.seed)),
             res,
             scale,
             tree: if config.connect {
@@ -133,7 +133,9 @@ impl IrrtPlanner {
             stats: Vec::new(),
             classes: Vec::new(),
             dist_goal: Vec::new(),
-            rng: Rng::seed_from_u64(config.seed),
+            // I-RRT-Connect's computer draws RRT-Connect's stream (`Bidirectional`);
+            // the user's iterations draw their own.
+            rng: Rng::seed_from_u64(if config.connect { config.seed ^ connect::USER_STREAM } else { config.seed }),
             sampler: Sampler::new(config.sampler, space),
             extender: Extender::new(&problem.si),
             motion: MotionValidator::new(&problem.si),

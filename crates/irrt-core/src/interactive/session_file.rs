@@ -29,7 +29,8 @@ pub const MAGIC: [u8; 8] = *b"IRRTSESS";
 /// payload ends with the adaptive mode's user meter. Version-1 files are
 /// read with those at their defaults; they continue with this irrt's
 /// algorithm (normalised forces, directional sampling), not bit for bit.
-pub const FORMAT_VERSION: u32 = 3;
+/// 3: I-RRT-Connect's state; 4: its computer's own random stream.
+pub const FORMAT_VERSION: u32 = 4;
 pub const HEADER_LEN: usize = 40;
 
 /// A session file read back (not yet checked against a problem).

@@ -53,7 +53,8 @@ pub(super) fn put(w: &mut ByteWriter, s: &SessionSnapshot, label: &str, meta: &s
 }
 
 /// Version 3: a presence flag, then the sides, the bridge, the user's share
-/// owed, the computer's next side, the user's side and its last sample.
+/// owed, the computer's next side, the user's side and its last sample;
+/// version 4 adds the computer's random stream.
 fn put_connect(w: &mut ByteWriter, c: Option<&ConnectState>) {
     w.bool(c.is_some());
     if let Some(c) = c {
@@ -63,10 +64,13 @@ fn put_connect(w: &mut ByteWriter, c: Option<&ConnectState>) {
         w.u8(c.next_side);
         w.u8(c.user_side);
         w.f64s(&c.last_user_sample);
+        if let Some(rng) = &c.rng {
+            put_rng(w, rng);
+        }
     }
 }
 
-fn get_connect(r: &mut ByteReader<'_>) -> ReadResult<Option<ConnectState>> {
+fn get_connect(r: &mut ByteReader<'_>, version: u32) -> ReadResult<Option<ConnectState>> {
     if !r.bool("goal tree present")? {
         return Ok(None);
     }
@@ -79,6 +83,7 @@ fn get_connect(r: &mut ByteReader<'_>) -> ReadResult<Option<ConnectState>> {
         next_side: r.u8("computer's next side")?,
         user_side: r.u8("user's side")?,
         last_user_sample: r.f64s("user's last sample")?,
+        rng: if version >= 4 { Some(get_rng(r)?) } else { None },
     }))
 }
 
@@ -119,7 +124,7 @@ pub(super) fn get(payload: &[u8], version: u32) -> ReadResult<(String, String, S
         (0..ext.len()).map(|i| NodeStats { extensions: ext[i], collisions: col[i], blockage: blk[i] }).collect();
     let user_model = get_user_model(&mut r)?;
     let meter = if version >= 2 { r.f64s("user meter")? } else { Vec::new() };
-    let connect = if version >= 3 { get_connect(&mut r)? } else { None };
+    let connect = if version >= 3 { get_connect(&mut r, version)? } else { None };
     if r.remaining() != 0 {
         return Err(format!("{} bytes left over at offset {}", r.remaining(), r.position()));
     }

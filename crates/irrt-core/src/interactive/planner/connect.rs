@@ -44,6 +44,12 @@ pub const STILL_USER: f64 = 0.05;
 /// computer's share time that a hand cannot feel at 30,000 iterations/s.
 const FA_REFRESH: u64 = 8;
 
+/// Tells the user's random stream apart from the computer's, which is
+/// RRT-Connect's for the same seed: a user's iterations do not shift the
+/// computer's samples, so a guided run takes the automatic run's steps
+/// until a user's node is the nearest to one of them.
+pub const USER_STREAM: u64 = 0x05E2_0F1E_55ED_5EED;
+
 /// I-RRT-Connect's part of the planner state.
 pub(in crate::interactive) struct Bidirectional {
     /// The user's share owed, in iterations (`computer_turn`).
@@ -56,6 +62,8 @@ pub(in crate::interactive) struct Bidirectional {
     pub bridge: Option<u32>,
     /// `q_user` at the user's last iteration (empty: none yet).
     pub last_user_sample: Vec<f64>,
+    /// The computer's random stream (RRT-Connect's for the seed).
+    pub rng: Rng,
     /// The first extension tried this iteration (near node, class), for `StepOutcome`.
     first_try: Option<(u32, ExtensionClass)>,
     grower: Option<Grower>,
@@ -72,11 +80,15 @@ pub struct ConnectState {
     pub next_side: u8,
     pub user_side: u8,
     pub last_user_sample: Vec<f64>,
+    /// The computer's random stream (from format version 4; `None`: a version-3 session, whose
+    /// computer starts from the seed's stream).
+    pub rng: Option<crate::interactive::snapshot::RngState>,
 }
 
 impl Bidirectional {
-    pub fn new(si: &SpaceInformation, range: f64) -> Self {
+    pub fn new(si: &SpaceInformation, range: f64, seed: u64) -> Self {
         Bidirectional {
+            rng: Rng::seed_from_u64(seed),
             turn: 0.0,
             next_side: 0,
             user_side: 0,
@@ -108,6 +120,7 @@ impl Bidirectional {
             next_side: self.next_side,
             user_side: self.user_side,
             last_user_sample: self.last_user_sample.clone(),
+            rng: Some(self.rng.state()),
         }
     }
 
@@ -117,6 +130,9 @@ impl Bidirectional {
         self.next_side = s.next_side;
         self.user_side = s.user_side;
         self.last_user_sample.clone_from(&s.last_user_sample);
+        if let Some((state, spare)) = s.rng {
+            self.rng = Rng::from_state(state, spare);
+        }
     }
 }
 
@@ -154,10 +170,12 @@ impl IrrtPlanner {
         bi.next_side = (1 - side) as u8;
         bi.first_try = None;
         let mut grower = bi.grower.take();
-        let mut rng = std::mem::replace(&mut self.rng, Rng::seed_from_u64(0));
+        let mut rng = std::mem::replace(&mut bi.rng, Rng::seed_from_u64(0));
         let mut q_rand = std::mem::take(&mut self.q_rand);
         let joined = grower.as_mut().and_then(|g| rrt_connect_iteration(g, &si, self, &mut rng, side, &mut q_rand));
-        self.rng = rng;
+        if let Some(bi) = self.bi.as_mut() {
+            bi.rng = rng;
+        }
         self.q_rand = q_rand;
         self.joined(joined, grower);
         if self.iterations.is_multiple_of(FA_REFRESH) {
