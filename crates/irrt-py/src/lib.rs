@@ -2,6 +2,7 @@
 //! call that may take long (planning, batched validity) releases the GIL.
 
 mod args;
+mod arrays;
 mod clearance;
 mod errors;
 mod feedback;

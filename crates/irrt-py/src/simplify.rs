@@ -7,8 +7,9 @@ use irrt_core::IrrtError;
 use numpy::{IntoPyArray, PyArray2, PyReadonlyArray2};
 use pyo3::prelude::*;
 
+use crate::arrays::{defect, flat_states};
 use crate::errors::IntoPyResult;
-use crate::problem::{defect, flat_states, NativeProblem};
+use crate::problem::NativeProblem;
 
 /// A path (n, state_len) as one flat Vec: float64, the problem's width, finite.
 fn path_states(path: &Bound<'_, PyAny>, state_len: usize) -> Result<Vec<f64>, IrrtError> {

@@ -8,8 +8,8 @@ use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::prelude::*;
 
+use crate::arrays::flat_states;
 use crate::errors::IntoPyResult;
-use crate::problem::flat_states;
 
 /// A simulated user: a polyline followed at a speed per iteration or second.
 #[cfg_attr(feature = "stub-gen", pyo3_stub_gen::derive::gen_stub_pyclass)]

@@ -10,6 +10,7 @@ the viewer from headless Chromium, for the tests and :mod:`.measure`).
 
 from __future__ import annotations
 
-from irrt.viewer.app import AppConfig, InteractiveApp, check_port
+from irrt.viewer.app import InteractiveApp
+from irrt.viewer.config import AppConfig, check_port
 
 __all__ = ["AppConfig", "InteractiveApp", "check_port"]
