@@ -25,10 +25,14 @@ pub enum SamplerKind {
     PathCs,
     /// Uniform over the bounds (RRT's sampling).
     Uniform,
+    /// CONTACT: `mag+cs` with every other shot moved onto the obstacles'
+    /// surface; with no user, around the most blocked nodes (`contact_sampler`).
+    Contact,
 }
 
 impl SamplerKind {
-    pub const NAMES: [&'static str; 7] = ["irrt", "mag", "path", "path-live", "mag+cs", "path+cs", "uniform"];
+    pub const NAMES: [&'static str; 8] =
+        ["irrt", "mag", "path", "path-live", "mag+cs", "path+cs", "uniform", "contact"];
 
     pub fn from_name(name: &str) -> Result<Self> {
         Ok(match name {
@@ -39,6 +43,7 @@ impl SamplerKind {
             "mag+cs" => SamplerKind::MagCs,
             "path+cs" => SamplerKind::PathCs,
             "uniform" => SamplerKind::Uniform,
+            "contact" => SamplerKind::Contact,
             other => {
                 return Err(IrrtError::input(
                     "sampler",
@@ -62,6 +67,7 @@ impl SamplerKind {
             SamplerKind::MagCs => "mag+cs",
             SamplerKind::PathCs => "path+cs",
             SamplerKind::Uniform => "uniform",
+            SamplerKind::Contact => "contact",
         }
     }
 }

@@ -20,6 +20,7 @@
 
 pub mod adaptive;
 pub mod config;
+pub mod contact_sampler;
 pub use crate::planner::extend;
 pub mod force;
 pub mod labels;

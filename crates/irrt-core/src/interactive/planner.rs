@@ -25,7 +25,8 @@
 //! user (`adaptive`) at every user update.
 
 use super::adaptive::{Adapted, UserMeter};
-use super::config::{IrrtConfig, Resolved};
+use super::config::{IrrtConfig, Resolved, SamplerKind};
+use super::contact_sampler::ContactProjector;
 use super::force::Forces;
 use super::labels::{distance_label, NodeStats};
 use super::metric::problem_metric_scale;
@@ -104,6 +105,8 @@ pub struct IrrtPlanner {
     k_near: Vec<(u32, f64)>,
     /// I-RRT-Connect's state (`config.connect`).
     pub(super) bi: Option<connect::Bidirectional>,
+    /// The `contact` sampler's projection scratch (`config.sampler` is `contact`).
+    contact: Option<ContactProjector>,
 }
 
 impl IrrtPlanner {
@@ -122,6 +125,7 @@ impl IrrtPlanner {
             meter: UserMeter::default(),
             start_goal: space.distance(&problem.start, &problem.goal),
             k_near: Vec::with_capacity(config.k),
+            contact: (config.sampler == SamplerKind::Contact).then(|| ContactProjector::new(space)),
             bi: config.connect.then(|| connect::Bidirectional::new(&problem.si, res.range, config.seed)),
             res,
             scale,

@@ -163,6 +163,25 @@ impl Sampler {
         space.enforce_bounds(out);
     }
 
+    /// An isotropic Gaussian of standard deviations `stds` around `centre`
+    /// (the `contact` sampler's no-user shots, around a blocked node).
+    pub(super) fn gaussian_at(
+        &mut self,
+        rng: &mut Rng,
+        space: &Space,
+        scale: &[f64],
+        stds: &[f64],
+        centre: &[f64],
+        out: &mut [f64],
+    ) {
+        self.centre.copy_from_slice(centre);
+        for (z, s) in self.z.iter_mut().zip(stds) {
+            *z = s * rng.normal();
+        }
+        metric_retract(space, scale, &self.centre, &self.z, &mut self.tmp, out);
+        space.enforce_bounds(out);
+    }
+
     /// A point of the predefined path, uniform by arc length, into `self.centre`.
     fn predefined_point(&mut self, rng: &mut Rng, space: &Space) {
         let total = self.predefined.total_length();
@@ -197,7 +216,7 @@ impl Sampler {
         };
         let uniform = match self.kind {
             SamplerKind::Uniform => true,
-            SamplerKind::Irrt | SamplerKind::MagCs | SamplerKind::PathCs => {
+            SamplerKind::Irrt | SamplerKind::MagCs | SamplerKind::PathCs | SamplerKind::Contact => {
                 let x = uniform_period(norm(fu_n), input.period.0, input.period.1);
                 self.shots.is_multiple_of(u64::from(x))
             }

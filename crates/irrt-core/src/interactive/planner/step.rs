@@ -5,6 +5,7 @@
 //! (`parallel`) walks outside its lock; and `Fa` (steps 5, 8, 9).
 
 use super::{IrrtPlanner, StepOutcome};
+use crate::interactive::contact_sampler::{ContactProjector, CONTACT_EVERY};
 use crate::interactive::labels::{com_weight, extension_cost, relative};
 use crate::interactive::sampler::{SampleInput, Shot};
 use crate::planner::extend::{Extension, ExtensionClass};
@@ -44,7 +45,7 @@ impl IrrtPlanner {
     /// Steps 1–4 of the user's iteration (I-RRT's every one): `Fr`, `q_rand`
     /// (in `self.q_rand`) and `q_near` on the side the user leads: the shot,
     /// `q_near` and its distance (0: the sample is on a node).
-    pub(super) fn prepare_user_step(&mut self) -> (Shot, u32, f64) {
+    pub(in crate::interactive) fn prepare_user_step(&mut self) -> (Shot, u32, f64) {
         if self.bi.is_some() && self.user_moved {
             self.update_fa(); // the side nearest the user, before choosing on it
         }
@@ -61,8 +62,35 @@ impl IrrtPlanner {
             period: (self.config.uniform_period_min, self.live.period_max),
         };
         let shot = self.sampler.sample(&mut self.rng, space, &self.scale, &self.config, &input, &mut self.q_rand);
+        let shot = self.contact_shot(shot);
         let (near, d_near) = self.choose_near(side);
         (shot, near, d_near)
+    }
+
+    /// The `contact` sampler: every `CONTACT_EVERY`-th shot onto the
+    /// obstacles' surface, around the user or, with none, a blocked node.
+    fn contact_shot(&mut self, shot: Shot) -> Shot {
+        let Some(projector) = self.contact.as_mut() else { return shot };
+        if !self.sampler.shots().is_multiple_of(CONTACT_EVERY) {
+            return shot;
+        }
+        let si = &self.problem.si;
+        match (shot, &self.user) {
+            (Shot::Guided, Some(u)) => {
+                projector.project(si, &u.q, &mut self.q_rand);
+                shot
+            }
+            (Shot::Uniform, None) => {
+                let Some(id) = ContactProjector::blocked_node(&mut self.rng, &self.tree, &self.stats) else {
+                    return shot;
+                };
+                let centre = self.tree.state(id);
+                self.sampler.gaussian_at(&mut self.rng, &si.space, &self.scale, &self.stds, centre, &mut self.q_rand);
+                projector.project(si, centre, &mut self.q_rand);
+                Shot::Guided
+            }
+            _ => shot,
+        }
     }
 
     /// Steps 6 (its outcome) and 7, and I-RRT's step 10: the labels of

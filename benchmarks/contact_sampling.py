@@ -1,0 +1,81 @@
+"""Contact sampling against the sampler without it, with and without a user (issue: contact).
+
+For each problem, seeds 1..runs, one time limit: I-RRT with the `mag+cs`
+sampler and with `contact` (`mag+cs` with every other shot moved onto the
+obstacles' surface; with no user, around the most blocked nodes:
+crates/irrt-core/src/interactive/contact_sampler.rs), each with no user and
+with the simulated user of `irrt_claim.py` walking the problem's path in
+`--traverse` planner iterations (deterministic), jitter 1 % of the robot's
+size. It prints solved/runs and the censored median time (unsolved = the
+limit) per cell, and the median iterations. Every solved path is checked
+with `validate_path`.
+
+    .venv/bin/python benchmarks/contact_sampling.py [--runs 10] [--time-limit 10] [--traverse 2000]
+        [--problems 3D/bugtrap.cfg silencer peg]
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import tempfile
+
+import irrt
+from automatic import check_solution
+from irrt_claim import load_case, robot_size
+from peer import require_omplapp
+from stats import censored_bound, fmt_bound, solved_count
+
+SAMPLERS = ("mag+cs", "contact")
+
+
+def cell(case, sampler: str, user: bool, args) -> str:
+    """`solved/runs median s, median it` of one sampler with or without the user."""
+    times: list[float | None] = []
+    iterations: list[int] = []
+    size = robot_size(case.problem)
+    for seed in range(1, args.runs + 1):
+        sim = None
+        if user:
+            speed = case.problem.path_length(case.path) / args.traverse
+            sim = irrt.SimulatedUser(case.path, speed=speed, clock="iterations", jitter=0.01 * size)
+        r = irrt.plan(
+            case.problem,
+            irrt.IRRT(sampler=sampler),
+            user=sim,
+            seed=seed,
+            time_limit=args.time_limit,
+        )
+        check_solution(case, r, f"{sampler} seed {seed}")
+        times.append(r.time_s if r.solved else None)
+        iterations.append(r.iterations)
+    m = censored_bound(times, args.time_limit)
+    return f"{solved_count(times)}/{args.runs} {fmt_bound(m)} s, {statistics.median(iterations):.0f} it"
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--runs", type=int, default=10)
+    ap.add_argument("--time-limit", type=float, default=10.0)
+    ap.add_argument(
+        "--traverse", type=float, default=2000.0, help="iterations the user takes to walk the path"
+    )
+    ap.add_argument("--problems", nargs="*", default=["3D/bugtrap.cfg", "silencer", "peg"])
+    args = ap.parse_args()
+    if any(p.endswith(".cfg") for p in args.problems):
+        require_omplapp()
+    heads = [f"{s}, {who}" for who in ("no user", f"user {args.traverse:g} it") for s in SAMPLERS]
+    print(
+        f"# I-RRT, {args.runs} seeds, {args.time_limit:g} s limit; solved/runs, censored median, median iterations"
+    )
+    print("| problem | " + " | ".join(heads) + " |")
+    print("|---" * (len(heads) + 1) + "|")
+    with tempfile.TemporaryDirectory() as tmp:
+        for rel in args.problems:
+            case = load_case(rel, tmp)
+            cells = [cell(case, s, user, args) for user in (False, True) for s in SAMPLERS]
+            print(f"| {case.name} | " + " | ".join(cells) + " |", flush=True)
+
+
+if __name__ == "__main__":
+    main()
