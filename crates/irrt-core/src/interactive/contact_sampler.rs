@@ -165,7 +165,8 @@ mod tests {
     #[test]
     fn contact_samples_lie_on_the_face_the_user_presses() {
         let p = problem();
-        let config = IrrtConfig { sampler: SamplerKind::Contact, sigma: Some(0.5), goal_bias: 0.0, ..IrrtConfig::default() };
+        let config =
+            IrrtConfig { sampler: SamplerKind::Contact, sigma: Some(0.5), goal_bias: 0.0, ..IrrtConfig::default() };
         let mut planner = IrrtPlanner::new(p.clone(), config.clone()).unwrap();
         planner.user = Some(crate::interactive::user::UserInput { q: vec![3.8, 2.0, 0.0], fu: vec![1.0, 0.0, 0.0] });
         let step = p.si.longest_valid_segment();

@@ -107,6 +107,10 @@ pub struct IrrtPlanner {
     pub(super) bi: Option<connect::Bidirectional>,
     /// The `contact` sampler's projection scratch (`config.sampler` is `contact`).
     contact: Option<ContactProjector>,
+    /// Iterations of a computer thread (`parallel`), which a simulated user's
+    /// iterations clock does not count: it walks in the session loop's own
+    /// iterations (not saved: a resumed two-thread run is not exact anyway).
+    pub(super) thread_iterations: u64,
 }
 
 impl IrrtPlanner {
@@ -126,6 +130,7 @@ impl IrrtPlanner {
             start_goal: space.distance(&problem.start, &problem.goal),
             k_near: Vec::with_capacity(config.k),
             contact: (config.sampler == SamplerKind::Contact).then(|| ContactProjector::new(space)),
+            thread_iterations: 0,
             bi: config.connect.then(|| connect::Bidirectional::new(&problem.si, res.range, config.seed)),
             res,
             scale,

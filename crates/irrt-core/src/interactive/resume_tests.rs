@@ -116,9 +116,14 @@ impl Resumed {
 #[test]
 fn a_resumed_planner_continues_bit_for_bit_for_every_sampler() {
     let (n, m) = (700, 900);
-    for sampler in
-        [SamplerKind::Irrt, SamplerKind::Mag, SamplerKind::Path, SamplerKind::PathCs, SamplerKind::Uniform, SamplerKind::Contact]
-    {
+    for sampler in [
+        SamplerKind::Irrt,
+        SamplerKind::Mag,
+        SamplerKind::Path,
+        SamplerKind::PathCs,
+        SamplerKind::Uniform,
+        SamplerKind::Contact,
+    ] {
         let r = Resumed::run(config(sampler), walker, n, m);
         let (whole, resumed) = (&r.whole.0, &r.resumed.0);
         assert_eq!(resumed.iterations(), n + m);

@@ -259,6 +259,22 @@ fn a_seconds_clock_user_reports_at_a_device_rate_not_every_iteration() {
     assert!((1..=3).contains(&poses.len()), "{} poses in 200 reads", poses.len());
 }
 
+/// On two threads a user's iterations clock counts the session loop's own
+/// iterations, not the computer thread's (which would make it walk ahead of
+/// the tree it leads).
+#[test]
+fn an_iterations_clock_user_walks_in_the_session_loops_iterations() {
+    let p = problem(0.6);
+    let path = vec![-8.0, 0.0, 0.0, 8.0, 0.0, 0.0];
+    let sim = SimulatedUser::new(&p.si.space, path, 0.01, UserClock::Iterations, 0.0, None, 3).unwrap();
+    let mut planner = IrrtPlanner::new(p, IrrtConfig { connect: true, ..IrrtConfig::default() }).unwrap();
+    let mut source = UserSource::Simulated(Box::new(sim));
+    (planner.iterations, planner.thread_iterations) = (500, 300);
+    planner.read_user(&mut source, &mut 0, std::time::Instant::now());
+    let x = planner.user.as_ref().map(|u| u.q[0]).unwrap_or(f64::NAN);
+    assert!((x - (-8.0 + 0.01 * 200.0)).abs() < 1e-9, "at 200 of the session's iterations: x = {x}");
+}
+
 /// A failure guard only: every wait below ends on the planner's own
 /// progress (its published iteration or state), long before this.
 const GUARD: std::time::Duration = std::time::Duration::from_secs(30);

@@ -126,6 +126,7 @@ pub fn computer_thread(
                 return;
             }
             p.iterations += 1;
+            p.thread_iterations += 1;
             p.tree.sizes()
         };
         worker.computer_iteration(m, sizes);

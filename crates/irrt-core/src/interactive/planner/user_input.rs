@@ -68,7 +68,9 @@ impl IrrtPlanner {
             }
             UserSource::Simulated(sim) => {
                 let t = match sim.clock() {
-                    UserClock::Iterations => self.iterations as f64,
+                    // The session loop's own iterations: a second thread's would
+                    // make the user walk twice as fast as its tree can follow.
+                    UserClock::Iterations => (self.iterations - self.thread_iterations) as f64,
                     UserClock::Seconds => {
                         // A device reports at its rate, not once per iteration: a new
                         // jittered pose every iteration (30,000 a second) made the
