@@ -12,7 +12,7 @@ import irrt
 from irrt import scenes
 from irrt.cli import main
 
-BUILTIN = ["slot", "keyhole", "labyrinth", "silencer", "analysis"]
+BUILTIN = ["slot", "keyhole", "labyrinth", "silencer", "analysis", "peg", "peg-slide"]
 
 
 def test_list_names_every_builtin_with_space_dof_and_description(capsys):

@@ -53,7 +53,9 @@ def test_documented_example_loads_with_every_part_type(tmp_path):
     assert not problem.is_valid(np.array([1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0]))[0]
 
 
-@pytest.mark.parametrize("name", ["slot", "keyhole", "labyrinth", "silencer", "analysis"])
+@pytest.mark.parametrize(
+    "name", ["slot", "keyhole", "labyrinth", "silencer", "analysis", "peg", "peg-slide"]
+)
 def test_builtin_scenes_round_trip_through_toml(tmp_path, name):
     scene = irrt.load_scene(name)
     out = tmp_path / f"{name}.toml"

@@ -17,7 +17,7 @@ if TYPE_CHECKING:
 
 
 def _modules() -> dict[str, tuple[ModuleType, str]]:
-    from irrt.scenes import analysis, keyhole, labyrinth, silencer, slot
+    from irrt.scenes import analysis, keyhole, labyrinth, peg, peg_slide, silencer, slot
 
     return {
         "slot": (slot, "se2"),
@@ -25,6 +25,8 @@ def _modules() -> dict[str, tuple[ModuleType, str]]:
         "labyrinth": (labyrinth, "se2"),
         "silencer": (silencer, "se3"),
         "analysis": (analysis, "se2"),
+        "peg": (peg, "se3"),
+        "peg-slide": (peg_slide, "se3"),
     }
 
 
