@@ -286,6 +286,8 @@ def udp_seeds() -> list[bytes]:
     return [
         pack_pose(q, seq=1, t=0.5),
         pack_pose(q, np.array([0.1, 0, 0, 0, 0, 0.2]), seq=2, t=1.0),
+        pack_pose(q, seq=3, version=2, fa=True, contact=True),  # protocol 2: Fa and the contact
+        pack_pose(q, np.zeros(6), seq=4, version=2, fa=False, contact=True),
     ]
 
 
@@ -366,6 +368,7 @@ def dictionary(target: str) -> list[bytes]:
             b"IRRT",
             b"\x01",
             b"\x02",
+            b"\x04",  # version 2's "reply with the contact force"
             b"\x07",
             b"\x06",
             *(s.pack("<d", v) for v in values),

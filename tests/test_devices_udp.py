@@ -130,3 +130,121 @@ def test_a_busy_port_is_one_clear_input_error():
         assert e.value.field == "--udp-port"
     finally:
         first.stop()
+
+
+# ---------------------------------------------------------------- protocol version 2: contact force
+WANT_FA, WANT_CONTACT = 2, 4  # POSE flags of version 2, as documented
+HAS_FA, HAS_CONTACT = 8, 16  # FORCE flags of version 2
+
+
+def pose_packet_v2(q, want, fu=None, seq=0, t=0.0):
+    """A version-2 POSE from the documented layout: ``want`` holds the reply bits."""
+    body = struct.pack(f"<{len(q)}d", *q) + (struct.pack(f"<{len(fu)}d", *fu) if fu else b"")
+    return struct.pack(HEADER, b"IRRT", 2, 1, want | (1 if fu else 0), len(q), seq, t) + body
+
+
+def read_force_v2(data, dimension):
+    """(flags, Fa or None, contact force or None, signed distance or None) by the documented layout."""
+    magic, version, kind, flags, count, seq, t = struct.unpack_from(HEADER, data)
+    assert (magic, version, kind) == (b"IRRT", 2, 2) and len(data) == 36 + 8 * count
+    values = np.array(struct.unpack_from(f"<{count}d", data, 36))
+    n_fa = dimension if flags & HAS_FA else 0
+    assert count == n_fa + (4 if flags & HAS_CONTACT else 0)
+    fa = values[:n_fa] if flags & HAS_FA else None
+    contact = values[n_fa:] if flags & HAS_CONTACT else None
+    return flags, fa, None if contact is None else contact[:3], None if contact is None else contact[3]
+
+
+#: slot's bar (4 x 1) lying along x, at y = -5, left of the wall face x = -0.5: far, 0.2 from the
+#: wall (within the default band, 1 % of the extent: 0.30) and 0.2 into it.
+FAR, NEAR, INSIDE = [-6.0, -5.0, np.pi / 2], [-2.7, -5.0, 0.0], [-2.3, -5.0, 0.0]
+PEER = ("127.0.0.1", 9)
+
+
+@pytest.fixture()
+def offline(slot):
+    """A device and a link with no planner yet (Fa = 0): handle() answers without a socket."""
+    device = UdpDevice(3, 3, host="127.0.0.1", port=0, gain=2.0)
+    yield device, UserLink(slot)
+    device.stop()
+
+
+def test_a_version_1_driver_gets_exactly_the_version_1_reply(running):
+    device, link, session, client = running
+    q = [-6.0, -5.0, np.pi / 2]
+    for flags in (0, WANT_CONTACT, WANT_FA | WANT_CONTACT | 0xF0):  # v1 ignores bits beyond Fu
+        packet = bytearray(pose_packet(q, seq=11, t=0.25))
+        packet[6] = flags
+        client.sendto(bytes(packet), device.address)
+        reply = client.recv(4096)
+        s = link.latest
+        want = struct.pack(HEADER, b"IRRT", 1, 2, reply[6], 3, 11, 0.25) + struct.pack(
+            "<QQ", s.iteration, s.nodes
+        ) + struct.pack("<3d", *(2.0 * s.fa))
+        assert reply == want and reply[6] & ~7 == 0 and len(reply) == 36 + 24
+
+
+def test_a_version_2_driver_asking_for_contact_is_pushed_away_from_the_wall(offline, slot):
+    device, link = offline
+    band = 0.01 * slot.maximum_extent  # the documented defaults: k = gain = 2, F_max = 2 k band
+    replies = {}
+    for name, q in (("far", FAR), ("near", NEAR), ("inside", INSIDE)):
+        reply = device.handle(pose_packet_v2(q, WANT_CONTACT, seq=4), PEER, link)
+        flags, fa, force, signed = read_force_v2(reply, 3)
+        assert flags & HAS_CONTACT and not flags & HAS_FA and fa is None
+        replies[name] = (force, signed)
+    force, signed = replies["far"]
+    assert np.all(force == 0.0) and signed == np.inf
+    force, signed = replies["near"]
+    assert signed == pytest.approx(0.2, rel=1e-9) and 0.2 < band
+    np.testing.assert_allclose(force, [-2.0 * (band - 0.2), 0.0, 0.0], atol=1e-12)
+    force, signed = replies["inside"]  # penetrating by 0.2: pushed out along -x, harder
+    assert signed == pytest.approx(-0.2, rel=1e-6)
+    assert force[0] == pytest.approx(-2.0 * (band + 0.2), rel=1e-6) and abs(force[1]) < 1e-9
+    # The documented defaults are the spring's.
+    assert device.contact.parameters(slot, 2.0) == (band, 2.0, 4.0 * band)
+
+
+def test_a_version_2_driver_chooses_fa_contact_both_or_neither(running):
+    device, link, session, client = running
+    for want, count in ((WANT_FA, 3), (WANT_CONTACT, 4), (WANT_FA | WANT_CONTACT, 7), (0, 0)):
+        client.sendto(pose_packet_v2(NEAR, want, seq=want), device.address)
+        reply = client.recv(4096)
+        flags, fa, force, signed = read_force_v2(reply, 3)
+        assert struct.unpack_from("<I", reply, 8)[0] == want and reply[7] == count
+        assert (fa is not None) == bool(want & WANT_FA)
+        assert (force is not None) == bool(want & WANT_CONTACT)
+        if fa is not None:
+            np.testing.assert_allclose(fa, 2.0 * link.latest.fa)
+        if force is not None:
+            assert force[0] < 0 and signed == pytest.approx(0.2, rel=1e-9)
+        parsed = unpack_force(reply, 3)  # irrt's own parser reads the same fields
+        assert parsed["version"] == 2 and (parsed["fa"] is None) == (fa is None)
+        if force is not None:
+            np.testing.assert_array_equal(parsed["contact"], force)
+    np.testing.assert_allclose(link.latest.q, NEAR)
+    # pack_pose writes the same version-2 POSE.
+    assert pack_pose(np.array(NEAR), version=2, fa=True, contact=True, seq=6) == pose_packet_v2(
+        NEAR, WANT_FA | WANT_CONTACT, seq=6
+    )
+
+
+def test_a_version_2_pose_with_a_reserved_flag_is_dropped_and_counted(offline):
+    device, link = offline
+    for bit in (8, 16, 128):
+        assert device.handle(pose_packet_v2(NEAR, WANT_CONTACT | bit), PEER, link) is None
+    assert device.dropped == {"flags": 3} and device.received == 0
+    assert device.handle(pose_packet_v2(NEAR, WANT_CONTACT, fu=[0.1, 0, 0]), PEER, link) is not None
+
+
+@pytest.mark.parametrize(
+    "field, kwargs",
+    [("contact_band", {"band": 0.0}), ("contact_gain", {"gain": -1.0}),
+     ("contact_saturation", {"saturation": float("nan")})],
+)  # fmt: skip
+def test_a_bad_contact_spring_is_an_input_error_naming_it(field, kwargs):
+    from irrt.devices.contact import ContactSpring
+
+    with pytest.raises(irrt.InputError) as e:
+        ContactSpring(**kwargs)
+    assert e.value.field == field

@@ -12,7 +12,7 @@ from fuzz_inputs import FUZZ, mutated, no_hang, run, ws  # noqa: F401  (fixtures
 from hypothesis import given
 from hypothesis import strategies as st
 
-from irrt.devices.udp import HEADER, MAGIC, pack_pose
+from irrt.devices.udp import HEADER, MAGIC, pack_pose, unpack_force
 
 DOUBLES = st.one_of(st.floats(), st.sampled_from([1e300, -1e300, 5e-324, 0.0, -0.0, 1.0]))
 
@@ -21,8 +21,8 @@ DOUBLES = st.one_of(st.floats(), st.sampled_from([1e300, -1e300, 5e-324, 0.0, -0
 def packets(draw: st.DrawFn) -> bytes:
     """A header with each field right or wrong, a body of doubles (NaN, inf, huge included), maybe the wrong length."""
     count = draw(st.sampled_from([7, 7, 7, 3, 0, 255]))
-    flags = draw(st.sampled_from([0, 1, 2, 255]))
-    head = HEADER.pack(draw(st.sampled_from([MAGIC, MAGIC, MAGIC, b"IRR\0"])), draw(st.sampled_from([1, 1, 0, 255])),
+    flags = draw(st.sampled_from([0, 1, 2, 4, 6, 7, 8, 255]))  # version 2: 2 Fa, 4 contact, 8+ reserved
+    head = HEADER.pack(draw(st.sampled_from([MAGIC, MAGIC, MAGIC, b"IRR\0"])), draw(st.sampled_from([1, 1, 2, 2, 0, 3, 255])),
                        draw(st.sampled_from([1, 1, 2, 0])), flags, count, draw(st.integers(0, 2**32 - 1)), draw(DOUBLES))  # fmt: skip
     n = count + (6 if flags & 1 else 0) + draw(st.sampled_from([0, 0, 0, -1, 1]))
     body = b"".join(struct.pack("<d", draw(DOUBLES)) for _ in range(max(n, 0)))
@@ -58,6 +58,36 @@ def test_the_session_keeps_being_fed_after_any_packet(ws):
     np.testing.assert_allclose(
         link.latest.q[3:], [1.0, 0.0, 0.0, 0.0]
     )  # the huge quaternion is its rotation
+
+
+#: Poses of the fuzz problem's unit cube from far to deep in its slab (z in [-1, -0.8]), and any doubles.
+POSES = st.one_of(
+    st.tuples(st.floats(-4, 4), st.floats(-4, 4), st.floats(-2, 1.5)).map(lambda p: [*p, 0, 0, 0, 1]),
+    st.lists(DOUBLES, min_size=7, max_size=7),
+)
+
+
+@FUZZ
+@given(flags=st.integers(0, 255), q=POSES)
+def test_version_2_flags_choose_the_reply_or_drop_a_reserved_bit(ws, flags, q):
+    """Any flags byte on a version-2 POSE: reserved bits (3-7) drop it as "flags"; otherwise
+    the reply holds Fa (6 values) if bit 1 asks, then the contact (4) if bit 2 asks."""
+    device, link = ws.udp()
+    packet = bytearray(pack_pose(np.array(q), np.zeros(6) if flags & 1 else None, version=2, seq=3))
+    packet[6] = flags
+    before = device.dropped["flags"]
+    reply = device.handle(bytes(packet), ("127.0.0.1", 9), link)
+    if flags & 0xF8:
+        assert reply is None and device.dropped["flags"] == before + 1
+        return
+    if reply is None:  # a pose the link refuses (NaN, a zero quaternion, ...): dropped for that
+        assert device.dropped["flags"] == before
+        return
+    out = unpack_force(reply, 6)
+    assert out["version"] == 2 and out["flags"] & 0x18 == (flags & 6) << 2
+    assert len(out["force"]) == 6 * bool(flags & 2) + 4 * bool(flags & 4)
+    if flags & 4:
+        assert np.all(np.isfinite(out["contact"])) and not np.isnan(out["signed_distance"])
 
 
 @pytest.fixture()

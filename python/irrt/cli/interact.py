@@ -102,7 +102,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         "--force-gain",
         type=number(float),
         default=1.0,
-        help="udp: force sent = gain · Fa (default 1.0)",
+        help="udp: force sent = gain · Fa; also the contact spring's gain (default 1.0)",
     )
     d.add_argument(
         "--spacemouse-speed",

@@ -2,22 +2,40 @@
 
 The driver sends POSE packets (a state, optionally a force) at up to 1 kHz
 to irrt's UDP port; irrt answers each valid one, to the address it came
-from, with a FORCE packet holding ``gain · Fa``. docs/devices.md is the
-reference; in short, all little-endian::
+from, with a FORCE packet. docs/devices.md is the reference; in short, all
+little-endian::
 
-    header (20 bytes)  magic "IRRT" | version u8 = 1 | kind u8 | flags u8 | count u8 | seq u32 | t f64
+    header (20 bytes)  magic "IRRT" | version u8 (1 or 2) | kind u8 | flags u8 | count u8 | seq u32 | t f64
     POSE  (kind 1)     header, count = state_len; state: count f64;
-                       flags bit 0: Fu follows (dimension f64, metric tangent at the state)
-    FORCE (kind 2)     header, count = dimension, seq and t echo the pose;
+                       flags bit 0: Fu follows (dimension f64, metric tangent at the state);
+                       version 2 only: bit 1 reply with Fa, bit 2 reply with the contact force,
+                       bits 3-7 must be 0
+    FORCE (kind 2)     header (the pose's version), seq and t echo the pose;
                        flags bit 0 solved, bit 1 paused, bit 2 planner failed;
-                       iteration u64 | nodes u64 | force: count f64
+                       iteration u64 | nodes u64 | count f64:
+                       version 1: count = dimension, gain · Fa;
+                       version 2: flags bit 3 Fa follows (dimension f64, gain · Fa), then
+                       bit 4 contact follows (fx fy fz f64 in the environment frame and the
+                       signed distance f64); count = dimension·[bit 3] + 4·[bit 4]
+
+Protocol version 2 (issue 14) adds the contact force; a version-1 driver is
+served exactly as before (its flags' other bits are ignored, as they were).
+A version-2 driver chooses its reply in each POSE: Fa (bit 1), the contact
+force (bit 2), both (Fa first), or neither (status only, count 0). The
+contact force is :class:`irrt.devices.contact.ContactSpring`'s at the
+pose the planner received (the problem's ``contact_force``; its band, gain
+and saturation are the device's ``contact`` setting, scene-scaled by
+default). It is computed only when asked for: a pose within the band costs
+a band-limited distance query (~0.1 ms), a penetrating one the penetration
+estimate (milliseconds), during which this thread answers no other pose.
 
 A malformed packet (short, wrong magic/version/kind/width/length, NaN, a
-zero quaternion) is dropped and counted by reason; the first of each reason
-is reported once on stderr. If the driver goes quiet for ``quiet_s``, the
-user is held where it last was with ``Fu = 0``; quiet for ``lost_s``, the
-driver is reported lost (stderr and the panel's status) and the session goes
-on with that user state, until a valid pose arrives ("reconnected").
+zero quaternion, a version-2 reserved flag) is dropped and counted by
+reason; the first of each reason is reported once on stderr. If the driver
+goes quiet for ``quiet_s``, the user is held where it last was with ``Fu =
+0``; quiet for ``lost_s``, the driver is reported lost (stderr and the
+panel's status) and the session goes on with that user state, until a valid
+pose arrives ("reconnected").
 """
 
 from __future__ import annotations
@@ -34,59 +52,77 @@ from collections import Counter
 import numpy as np
 
 from irrt.devices.base import Device
+from irrt.devices.contact import ContactSpring
 from irrt.devices.link import UserLink
 from irrt.errors import InputError, IrrtError
 from irrt.listen import check_host
 
 MAGIC = b"IRRT"
-VERSION = 1
+VERSION = 2  #: the newest protocol version; every version in VERSIONS is served
+VERSIONS = (1, 2)
 KIND_POSE = 1
 KIND_FORCE = 2
 HEADER = struct.Struct("<4sBBBBId")
 FORCE_TAIL = struct.Struct("<QQ")
 FLAG_FU = 1
+#: POSE flags of version 2: what the FORCE reply holds.
+WANT_FA, WANT_CONTACT = 2, 4
+POSE_FLAGS_V2 = FLAG_FU | WANT_FA | WANT_CONTACT
 FLAG_SOLVED, FLAG_PAUSED, FLAG_FAILED = 1, 2, 4
+#: FORCE flags of version 2: what follows the tail (Fa first, then the contact).
+HAS_FA, HAS_CONTACT = 8, 16
+CONTACT_LEN = 4  #: fx fy fz, signed distance
 
 
-def pack_pose(
-    q: np.ndarray, fu: np.ndarray | None = None, *, seq: int = 0, t: float = 0.0
-) -> bytes:
-    """A POSE packet (what a driver sends)."""
+def pack_pose(q: np.ndarray, fu: np.ndarray | None = None, *, seq: int = 0, t: float = 0.0,
+              version: int = 1, fa: bool = True, contact: bool = False) -> bytes:  # fmt: skip
+    """A POSE packet (what a driver sends); version 2 asks for ``fa`` and/or ``contact``."""
     q = np.asarray(q, dtype="<f8").reshape(-1)
     flags = FLAG_FU if fu is not None else 0
+    if version >= 2:
+        flags |= (WANT_FA if fa else 0) | (WANT_CONTACT if contact else 0)
     body = q.tobytes() + (
         np.asarray(fu, dtype="<f8").reshape(-1).tobytes() if fu is not None else b""
     )
-    return HEADER.pack(MAGIC, VERSION, KIND_POSE, flags, len(q), seq & 0xFFFFFFFF, float(t)) + body
+    return HEADER.pack(MAGIC, version, KIND_POSE, flags, len(q), seq & 0xFFFFFFFF, float(t)) + body
 
 
-def pack_force(
-    force: np.ndarray, *, seq: int, t: float, iteration: int, nodes: int, flags: int
-) -> bytes:
-    """A FORCE packet (what irrt answers)."""
+def pack_force(force: np.ndarray, *, seq: int, t: float, iteration: int, nodes: int, flags: int,
+               version: int = 1) -> bytes:  # fmt: skip
+    """A FORCE packet (what irrt answers): ``force`` is the payload after the tail."""
     f = np.asarray(force, dtype="<f8").reshape(-1)
     return (
-        HEADER.pack(MAGIC, VERSION, KIND_FORCE, flags, len(f), seq & 0xFFFFFFFF, float(t))
+        HEADER.pack(MAGIC, version, KIND_FORCE, flags, len(f), seq & 0xFFFFFFFF, float(t))
         + FORCE_TAIL.pack(iteration, nodes)
         + f.tobytes()
     )
 
 
-def unpack_force(data: bytes) -> dict:
-    """A FORCE packet's fields (for drivers written in Python, and the tests)."""
+def unpack_force(data: bytes, dimension: int | None = None) -> dict:
+    """A FORCE packet's fields (for drivers written in Python, and the tests).
+
+    ``force`` is the whole payload (version 1: ``gain · Fa``). Version 2 also
+    gives ``fa`` (``dimension`` values; ``dimension`` defaults to the
+    payload's length less the contact's), ``contact`` (3) and
+    ``signed_distance``, each None when the reply does not hold it.
+    """
     magic, version, kind, flags, count, seq, t = HEADER.unpack_from(data)
-    if magic != MAGIC or version != VERSION or kind != KIND_FORCE:
+    if magic != MAGIC or version not in VERSIONS or kind != KIND_FORCE:
         raise ValueError("not an irrt FORCE packet")
     iteration, nodes = FORCE_TAIL.unpack_from(data, HEADER.size)
     force = np.frombuffer(data, dtype="<f8", count=count, offset=HEADER.size + FORCE_TAIL.size)
-    return {
-        "seq": seq,
-        "t": t,
-        "flags": flags,
-        "iteration": iteration,
-        "nodes": nodes,
-        "force": force.copy(),
-    }
+    out = {"version": version, "seq": seq, "t": t, "flags": flags, "iteration": iteration,
+           "nodes": nodes, "force": force.copy()}  # fmt: skip
+    if version >= 2:
+        n_contact = CONTACT_LEN if flags & HAS_CONTACT else 0
+        n_fa = (count - n_contact if dimension is None else dimension) if flags & HAS_FA else 0
+        if n_fa + n_contact != count:
+            raise ValueError(f"a FORCE payload of {count} values, expected {n_fa + n_contact}")
+        contact = force[n_fa:]
+        out["fa"] = force[:n_fa].copy() if flags & HAS_FA else None
+        out["contact"] = contact[:3].copy() if n_contact else None
+        out["signed_distance"] = float(contact[3]) if n_contact else None
+    return out
 
 
 class MalformedPacket(InputError):
@@ -100,7 +136,14 @@ class MalformedPacket(InputError):
 def unpack_pose(
     data: bytes, state_len: int, dimension: int
 ) -> tuple[int, float, np.ndarray, np.ndarray | None]:
-    """(seq, t, q, fu or None) of a POSE packet, or MalformedPacket."""
+    """(seq, t, q, fu or None) of a POSE packet, or MalformedPacket (see :func:`read_pose`)."""
+    return read_pose(data, state_len, dimension)[2:]
+
+
+def read_pose(
+    data: bytes, state_len: int, dimension: int
+) -> tuple[int, int, int, float, np.ndarray, np.ndarray | None]:
+    """(version, flags, seq, t, q, fu or None) of a POSE packet, or MalformedPacket."""
     if len(data) < HEADER.size:
         raise MalformedPacket(
             "short", f"{len(data)} bytes, shorter than the {HEADER.size}-byte header"
@@ -108,10 +151,13 @@ def unpack_pose(
     magic, version, kind, flags, count, seq, t = HEADER.unpack_from(data)
     if magic != MAGIC:
         raise MalformedPacket("magic", f"magic {magic!r}, expected {MAGIC!r}")
-    if version != VERSION:
-        raise MalformedPacket("version", f"protocol version {version}, this irrt speaks {VERSION}")
+    if version not in VERSIONS:
+        speaks = " and ".join(str(v) for v in VERSIONS)
+        raise MalformedPacket("version", f"protocol version {version}, this irrt speaks {speaks}")
     if kind != KIND_POSE:
         raise MalformedPacket("kind", f"packet kind {kind}, expected {KIND_POSE} (POSE)")
+    if version >= 2 and flags & ~POSE_FLAGS_V2:
+        raise MalformedPacket("flags", f"POSE flags {flags:#04x}: bits 3-7 are reserved in version 2")
     if count != state_len:
         raise MalformedPacket("width", f"a state of {count} values, this problem's has {state_len}")
     has_fu = bool(flags & FLAG_FU)
@@ -127,22 +173,26 @@ def unpack_pose(
     ):  # hypot: a huge quaternion's squares would overflow
         raise MalformedPacket("quaternion", "a zero quaternion")
     fu = values[state_len:].astype(np.float64) if has_fu else None
-    return seq, float(t), q, fu
+    return version, flags, seq, float(t), q, fu
 
 
 class UdpDevice(Device):
-    """Listens for POSE packets on ``host:port`` and answers with ``gain · Fa``."""
+    """Listens for POSE packets on ``host:port`` and answers with ``gain · Fa``, the contact
+    force (``contact``: its spring; the problem is the link's), or both."""
 
     name = "udp"
     gives_force = True
 
     def __init__(self, state_len: int, dimension: int, *, host: str = "127.0.0.1", port: int = 5005, gain: float = 1.0, quiet_s: float = 0.25, lost_s: float = 1.0,
-                 allow_remote: bool = False) -> None:  # fmt: skip
+                 allow_remote: bool = False, contact: ContactSpring = ContactSpring()) -> None:  # fmt: skip
         check_host(
             host, allow_remote, "--udp-host"
         )  # another machine's driver only when asked for (irrt.listen)
         self.state_len, self.dimension = state_len, dimension
         self.gain = float(gain)
+        if not math.isfinite(self.gain):  # it scales Fa and, by default, the contact spring
+            raise InputError(f"must be a finite number, got {gain}", field="--force-gain")
+        self.contact = contact
         self.quiet_s = quiet_s
         self.lost_s = max(lost_s, quiet_s)
         self.rate_hz = 1000.0
@@ -225,7 +275,7 @@ class UdpDevice(Device):
         link refuses (e.g. a state that is finite but unusable), is dropped.
         """
         try:
-            seq, t, q, fu = unpack_pose(data, self.state_len, self.dimension)
+            version, pose_flags, seq, t, q, fu = read_pose(data, self.state_len, self.dimension)
             fa = link.submit(q, fu, now=now)
         except MalformedPacket as e:
             self._drop(e, peer)
@@ -241,13 +291,24 @@ class UdpDevice(Device):
             | (FLAG_SOLVED if s and s.solved else 0)
             | (FLAG_PAUSED if s and s.paused else 0)
         )
+        payload = [self.gain * fa]
+        if version >= 2:
+            payload = []
+            if pose_flags & WANT_FA:
+                flags |= HAS_FA
+                payload.append(self.gain * fa)
+            if pose_flags & WANT_CONTACT and s is not None:
+                flags |= HAS_CONTACT
+                force, signed = self.contact.force(link.problem, s.q, self.gain)
+                payload.append(np.append(force, signed))
         return pack_force(
-            self.gain * fa,
+            np.concatenate(payload) if payload else np.zeros(0),
             seq=seq,
             t=t,
             iteration=s.iteration if s else 0,
             nodes=s.nodes if s else 0,
             flags=flags,
+            version=version,
         )
 
     def stop(self) -> None:
