@@ -248,3 +248,21 @@ def test_a_bad_contact_spring_is_an_input_error_naming_it(field, kwargs):
     with pytest.raises(irrt.InputError) as e:
         ContactSpring(**kwargs)
     assert e.value.field == field
+
+
+def test_a_contact_the_core_cannot_give_is_left_out_of_the_reply(offline, capsys):
+    from irrt.devices.contact import ContactSpring
+
+    class Failing(ContactSpring):
+        def force(self, problem, q, force_gain):
+            raise irrt.InputError("cannot", field="contact")
+
+    device, link = offline
+    device.contact = Failing()
+    for _ in range(2):
+        flags, fa, force, _ = read_force_v2(
+            device.handle(pose_packet_v2(NEAR, WANT_FA | WANT_CONTACT), PEER, link), 3
+        )
+        assert flags & HAS_FA and not flags & HAS_CONTACT and force is None
+    assert device.contact_failures == 2 and not device.dropped
+    assert capsys.readouterr().err.count("no contact force") == 1

@@ -24,6 +24,8 @@ SCENES = [
     "silencer",
     "analysis",
     "keyhole",
+    "peg",
+    "peg-slide",
 ]  # keyhole: a robot whose origin is not its centre
 
 

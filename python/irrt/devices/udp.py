@@ -198,6 +198,7 @@ class UdpDevice(Device):
         self.rate_hz = 1000.0
         self.dropped: Counter[str] = Counter()
         self.received = 0
+        self.contact_failures = 0  #: v2 poses answered without the contact they asked for
         self.replies = 0
         self.peer: tuple[str, int] | None = None
         self._reported: set[str] = set()
@@ -225,14 +226,12 @@ class UdpDevice(Device):
 
     def _drop(self, e: MalformedPacket, peer: tuple[str, int]) -> None:
         self.dropped[e.reason] += 1
-        if (
-            e.reason not in self._reported
-        ):  # one clear message per kind of defect, then only the counter
-            self._reported.add(e.reason)
-            print(
-                f"irrt: udp: dropped a malformed packet from {peer[0]}:{peer[1]}: {e} (further ones are counted)",
-                file=sys.stderr,
-            )
+        self._say_once(e.reason, f"dropped a malformed packet from {peer[0]}:{peer[1]}: {e} (further ones are counted)")
+
+    def _say_once(self, reason: str, message: str) -> None:
+        if reason not in self._reported:  # one clear message per kind of defect, then only the counter
+            self._reported.add(reason)
+            print(f"irrt: udp: {message}", file=sys.stderr)
 
     def _run(self, link: UserLink) -> None:
         last_valid = time.monotonic()
@@ -298,9 +297,14 @@ class UdpDevice(Device):
                 flags |= HAS_FA
                 payload.append(self.gain * fa)
             if pose_flags & WANT_CONTACT and s is not None:
-                flags |= HAS_CONTACT
-                force, signed = self.contact.force(link.problem, s.q, self.gain)
-                payload.append(np.append(force, signed))
+                try:
+                    force, signed = self.contact.force(link.problem, s.q, self.gain)
+                except IrrtError as e:  # the reply then lacks flag 16: the driver sees no contact
+                    self.contact_failures += 1
+                    self._say_once("contact", f"no contact force for a pose (further ones counted): {e}")
+                else:
+                    flags |= HAS_CONTACT
+                    payload.append(np.append(force, signed))
         return pack_force(
             np.concatenate(payload) if payload else np.zeros(0),
             seq=seq,
