@@ -290,9 +290,8 @@ class UdpDevice(Device):
             | (FLAG_SOLVED if s and s.solved else 0)
             | (FLAG_PAUSED if s and s.paused else 0)
         )
-        payload = [self.gain * fa]
+        payload = [self.gain * fa] if version == 1 else []  # version 2: what the pose asks for
         if version >= 2:
-            payload = []
             if pose_flags & WANT_FA:
                 flags |= HAS_FA
                 payload.append(self.gain * fa)
