@@ -52,12 +52,13 @@ def test_the_peg_has_half_a_percent_of_radial_clearance_in_the_hole():
     fcl = FclChecker(problem)
     np.testing.assert_allclose([fcl.distance(s) for s in inside], want, rtol=1e-9)
     # Spun by half a segment about its axis it still fits; off the axis by more than the
-    # clearance it does not, nor tilted by 0.01 rad at the goal.
+    # clearance it does not, nor tilted by 0.0025 rad at the goal (0.002 fits).
     spun = peg.state(0.0, 0.0, problem.goal[2], (0.0, 0.0, 1.0), 180.0 / peg.SEGMENTS)
     assert 0.037 < problem.distance(spun)[0][0] < want
     off = problem.goal + [0.06, 0, 0, 0, 0, 0, 0]
-    tilted = peg.state(0.0, 0.0, problem.goal[2], (1.0, 0.0, 0.0), np.degrees(0.01))
-    assert not problem.is_valid(np.array([off, tilted])).any()
+    tilted = peg.state(0.0, 0.0, problem.goal[2], (1.0, 0.0, 0.0), np.degrees(0.0025))
+    fits = peg.state(0.0, 0.0, problem.goal[2], (1.0, 0.0, 0.0), np.degrees(0.0019))
+    assert not problem.is_valid(np.array([off, tilted])).any() and problem.is_valid(fits)[0]
     assert fcl.collides(off) and fcl.collides(tilted)
 
 
@@ -72,6 +73,8 @@ def test_the_slide_has_half_a_percent_of_clearance_in_the_slot():
     for shift in ([0, 1.2 * gap, 0], [0, 0, 1.2 * gap], [0, 0, -1.2 * gap]):  # across, up, down
         moved = problem.goal + [*shift, 0, 0, 0, 0]
         assert not problem.is_valid(moved)[0] and fcl.collides(moved), shift
+    yawed = peg_slide.state(*problem.goal[:3], (0.0, 0.0, 1.0), np.degrees(0.007))
+    assert not problem.is_valid(yawed)[0] and fcl.collides(yawed)
     # In the slot it cannot lift out: the head rides on the top face, the foot is under the lips.
     assert not problem.is_valid(problem.goal + [0, 0, 1.0, 0, 0, 0, 0])[0]
 

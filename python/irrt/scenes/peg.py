@@ -8,7 +8,7 @@ of radius 10.05 and depth 30 at its centre: a radial clearance of 0.05,
 (trimesh's), so the meshes' clearance with the peg centred and upright is
 ``0.05 cos(pi/64)`` = 0.04994 (measured with ``Problem.distance`` in
 tests/test_scene_peg.py), and stays above 0.037 at any spin of the peg
-about its axis. Deep in the hole the peg may tilt by about 0.004 rad.
+about its axis. At the goal the peg may tilt by 0.002 rad about its centre.
 
 The goal is the peg upright with 25 of its 50 mm in the hole (5 mm above
 the bottom). The user path ``insert``: from the start (the peg lying on its

@@ -9,7 +9,7 @@ wide) through the opening and a head (like the foot) that rides on the rail's
 top face. Every gap, each side of the foot and of the neck, under the foot,
 over the foot (under the lips) and under the head, is 0.06: 0.5 % of the
 part's half-width (12). The part can only enter by a slot's end; in the slot
-it can yaw or pitch by about 0.006 rad at most.
+it can yaw or pitch by 0.006 rad at most, roll by 0.004.
 
 The user path ``slide``: from the start (turned a quarter about z, off the
 rail's end) approach the slot's entry at its height, align (turn square to
