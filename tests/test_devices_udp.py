@@ -152,7 +152,12 @@ def read_force_v2(data, dimension):
     assert count == n_fa + (4 if flags & HAS_CONTACT else 0)
     fa = values[:n_fa] if flags & HAS_FA else None
     contact = values[n_fa:] if flags & HAS_CONTACT else None
-    return flags, fa, None if contact is None else contact[:3], None if contact is None else contact[3]
+    return (
+        flags,
+        fa,
+        None if contact is None else contact[:3],
+        None if contact is None else contact[3],
+    )
 
 
 #: slot's bar (4 x 1) lying along x, at y = -5, left of the wall face x = -0.5: far, 0.2 from the
@@ -178,9 +183,11 @@ def test_a_version_1_driver_gets_exactly_the_version_1_reply(running):
         client.sendto(bytes(packet), device.address)
         reply = client.recv(4096)
         s = link.latest
-        want = struct.pack(HEADER, b"IRRT", 1, 2, reply[6], 3, 11, 0.25) + struct.pack(
-            "<QQ", s.iteration, s.nodes
-        ) + struct.pack("<3d", *(2.0 * s.fa))
+        want = (
+            struct.pack(HEADER, b"IRRT", 1, 2, reply[6], 3, 11, 0.25)
+            + struct.pack("<QQ", s.iteration, s.nodes)
+            + struct.pack("<3d", *(2.0 * s.fa))
+        )
         assert reply == want and reply[6] & ~7 == 0 and len(reply) == 36 + 24
 
 

@@ -21,7 +21,9 @@ DOUBLES = st.one_of(st.floats(), st.sampled_from([1e300, -1e300, 5e-324, 0.0, -0
 def packets(draw: st.DrawFn) -> bytes:
     """A header with each field right or wrong, a body of doubles (NaN, inf, huge included), maybe the wrong length."""
     count = draw(st.sampled_from([7, 7, 7, 3, 0, 255]))
-    flags = draw(st.sampled_from([0, 1, 2, 4, 6, 7, 8, 255]))  # version 2: 2 Fa, 4 contact, 8+ reserved
+    flags = draw(
+        st.sampled_from([0, 1, 2, 4, 6, 7, 8, 255])
+    )  # version 2: 2 Fa, 4 contact, 8+ reserved
     head = HEADER.pack(draw(st.sampled_from([MAGIC, MAGIC, MAGIC, b"IRR\0"])), draw(st.sampled_from([1, 1, 2, 2, 0, 3, 255])),
                        draw(st.sampled_from([1, 1, 2, 0])), flags, count, draw(st.integers(0, 2**32 - 1)), draw(DOUBLES))  # fmt: skip
     n = count + (6 if flags & 1 else 0) + draw(st.sampled_from([0, 0, 0, -1, 1]))
@@ -62,7 +64,9 @@ def test_the_session_keeps_being_fed_after_any_packet(ws):
 
 #: Poses of the fuzz problem's unit cube from far to deep in its slab (z in [-1, -0.8]), and any doubles.
 POSES = st.one_of(
-    st.tuples(st.floats(-4, 4), st.floats(-4, 4), st.floats(-2, 1.5)).map(lambda p: [*p, 0, 0, 0, 1]),
+    st.tuples(st.floats(-4, 4), st.floats(-4, 4), st.floats(-2, 1.5)).map(
+        lambda p: [*p, 0, 0, 0, 1]
+    ),
     st.lists(DOUBLES, min_size=7, max_size=7),
 )
 

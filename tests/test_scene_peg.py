@@ -106,7 +106,9 @@ def test_the_scene_resolution_refuses_a_motion_that_cuts_the_rim_at_1_percent():
     fcl = FclChecker(problem)
     assert fcl.is_valid(a) and fcl.is_valid(b)
     assert coarse.validate_path(motion).valid and fcl.path_is_valid(coarse, motion)
-    assert not all(fcl.is_valid(problem.native.interpolate(a, b, t)) for t in np.linspace(0, 1, 20001))
+    assert not all(
+        fcl.is_valid(problem.native.interpolate(a, b, t)) for t in np.linspace(0, 1, 20001)
+    )
     assert not problem.validate_path(motion).valid
 
 

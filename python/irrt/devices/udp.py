@@ -157,7 +157,9 @@ def read_pose(
     if kind != KIND_POSE:
         raise MalformedPacket("kind", f"packet kind {kind}, expected {KIND_POSE} (POSE)")
     if version >= 2 and flags & ~POSE_FLAGS_V2:
-        raise MalformedPacket("flags", f"POSE flags {flags:#04x}: bits 3-7 are reserved in version 2")
+        raise MalformedPacket(
+            "flags", f"POSE flags {flags:#04x}: bits 3-7 are reserved in version 2"
+        )
     if count != state_len:
         raise MalformedPacket("width", f"a state of {count} values, this problem's has {state_len}")
     has_fu = bool(flags & FLAG_FU)
@@ -226,10 +228,15 @@ class UdpDevice(Device):
 
     def _drop(self, e: MalformedPacket, peer: tuple[str, int]) -> None:
         self.dropped[e.reason] += 1
-        self._say_once(e.reason, f"dropped a malformed packet from {peer[0]}:{peer[1]}: {e} (further ones are counted)")
+        self._say_once(
+            e.reason,
+            f"dropped a malformed packet from {peer[0]}:{peer[1]}: {e} (further ones are counted)",
+        )
 
     def _say_once(self, reason: str, message: str) -> None:
-        if reason not in self._reported:  # one clear message per kind of defect, then only the counter
+        if (
+            reason not in self._reported
+        ):  # one clear message per kind of defect, then only the counter
             self._reported.add(reason)
             print(f"irrt: udp: {message}", file=sys.stderr)
 
@@ -300,7 +307,9 @@ class UdpDevice(Device):
                     force, signed = self.contact.force(link.problem, s.q, self.gain)
                 except IrrtError as e:  # the reply then lacks flag 16: the driver sees no contact
                     self.contact_failures += 1
-                    self._say_once("contact", f"no contact force for a pose (further ones counted): {e}")
+                    self._say_once(
+                        "contact", f"no contact force for a pose (further ones counted): {e}"
+                    )
                 else:
                     flags |= HAS_CONTACT
                     payload.append(np.append(force, signed))

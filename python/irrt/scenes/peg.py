@@ -44,7 +44,9 @@ from irrt.geometry import quaternion_from_matrix, rotation_about
 from irrt.scene.model import Scene
 from irrt.scene.parts import Part, triangles_part
 
-DESCRIPTION = "a peg into a blind hole with 0.5 % radial clearance: approach, align, insert (issue 14)"
+DESCRIPTION = (
+    "a peg into a blind hole with 0.5 % radial clearance: approach, align, insert (issue 14)"
+)
 
 PEG_RADIUS = 10.0
 PEG_LENGTH = 50.0
@@ -67,13 +69,20 @@ def mesh_part(mesh: trimesh.Trimesh, name: str) -> Part:
 def box(low: tuple[float, float, float], high: tuple[float, float, float], name: str) -> Part:
     """An axis-aligned box from its corners, as trimesh makes it."""
     lo, hi = np.asarray(low, dtype=np.float64), np.asarray(high, dtype=np.float64)
-    m = trimesh.creation.box(extents=hi - lo, transform=trimesh.transformations.translation_matrix((lo + hi) / 2))
+    m = trimesh.creation.box(
+        extents=hi - lo, transform=trimesh.transformations.translation_matrix((lo + hi) / 2)
+    )
     return mesh_part(m, name)
 
 
 def robot() -> list[Part]:
     """The peg, its axis along z, its origin at its centre (its vertex mean, OMPL.app's frame)."""
-    return [mesh_part(trimesh.creation.cylinder(radius=PEG_RADIUS, height=PEG_LENGTH, sections=SEGMENTS), "peg")]
+    return [
+        mesh_part(
+            trimesh.creation.cylinder(radius=PEG_RADIUS, height=PEG_LENGTH, sections=SEGMENTS),
+            "peg",
+        )
+    ]
 
 
 def environment() -> list[Part]:

@@ -30,7 +30,9 @@ from irrt.scene.model import Scene
 from irrt.scene.parts import Part
 from irrt.scenes.peg import box, state, task_scene
 
-DESCRIPTION = "a double-T part slid along a T-slot with 0.5 % clearance: approach, align, slide (issue 14)"
+DESCRIPTION = (
+    "a double-T part slid along a T-slot with 0.5 % clearance: approach, align, slide (issue 14)"
+)
 
 HALF_WIDTH = 12.0  #: the part's half-width (foot and head, y)
 GAP = 0.005 * HALF_WIDTH  #: every clearance of the part in the slot
@@ -44,11 +46,11 @@ BOUNDS = ((-100.0, -40.0, -30.0), (60.0, 40.0, 40.0))
 
 def robot() -> list[Part]:
     """The double T: foot, neck and head, centred on the origin."""
-    l, w, n = HALF_LENGTH, HALF_WIDTH, NECK_HALF
+    h, w, n = HALF_LENGTH, HALF_WIDTH, NECK_HALF
     return [
-        box((-l, -w, -FOOT[1]), (l, w, -FOOT[0]), "foot"),
-        box((-l, -n, -FOOT[0]), (l, n, FOOT[0]), "neck"),
-        box((-l, -w, FOOT[0]), (l, w, FOOT[1]), "head"),
+        box((-h, -w, -FOOT[1]), (h, w, -FOOT[0]), "foot"),
+        box((-h, -n, -FOOT[0]), (h, n, FOOT[0]), "neck"),
+        box((-h, -w, FOOT[0]), (h, w, FOOT[1]), "head"),
     ]
 
 
@@ -78,4 +80,6 @@ def waypoints() -> np.ndarray:
 
 
 def scene() -> Scene:
-    return task_scene("peg-slide", DESCRIPTION, BOUNDS, robot(), environment(), "slide", waypoints())
+    return task_scene(
+        "peg-slide", DESCRIPTION, BOUNDS, robot(), environment(), "slide", waypoints()
+    )
