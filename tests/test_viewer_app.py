@@ -219,3 +219,33 @@ def test_a_missing_spacemouse_is_one_line_and_exit_2(capsys, monkeypatch):
     assert main(["interact", "slot", "--device", "spacemouse", "--port", "0", "--no-record"]) == 2
     err = capsys.readouterr().err
     assert "no SpaceMouse found" in err and len(err.strip().splitlines()) == 1
+
+
+def test_the_contact_layer_shows_clearance_closest_points_and_the_contact_force(tmp_path):
+    problem = irrt.load("slot")  # the wall below the slot spans x in [-0.5, 0.5]
+    app = InteractiveApp(AppConfig(problem=problem, planner=irrt.IRRT(sampler="mag", sigma=0.5), port=0,
+                                   record_dir=str(tmp_path)))  # fmt: skip
+    try:
+        app.toggle_pause()
+        band = app.contact.band
+        near = np.array(
+            [-2.6 - 0.4 * band, -5.0, 0.0]
+        )  # the 4-long bar's tip 0.1 + 0.4 band from the wall
+        app.device.set_pose(near)
+        wait_for(lambda: app.contact.clearance is not None and app.contact.clearance < band, 10,
+                 "the clearance of the pose near the wall")  # fmt: skip
+        d = app.contact.clearance
+        assert abs(d - (0.1 + 0.4 * band)) < 1e-6, (d, band)
+        assert app.contact.in_band() and app.contact.segment.visible and app.contact.arrow.visible
+        (a, b), = app.contact.segment.points  # fmt: skip
+        assert abs(float(np.linalg.norm(a - b)) - d) < 1e-5 and abs(b[0] + 0.5) < 1e-6
+        assert app.contact.force[0] < 0 and abs(app.contact.force[1]) < 1e-9  # away from the wall
+        assert app.scene.user_mesh.color == (240, 210, 0)  # the contact-band colour
+        assert "in contact band" in app.contact.readout()
+        app.device.set_pose(np.array([-5.0, 3.0, np.pi / 2]))  # upright, 4 from every wall
+        wait_for(lambda: app.contact.clearance is not None and app.contact.clearance > 3.5, 10,
+                 "the clearance of the far pose")  # fmt: skip
+        assert not app.contact.arrow.visible and not app.contact.segment.visible
+        assert not app.contact.in_band() and float(np.linalg.norm(app.contact.force)) == 0.0
+    finally:
+        app.close()

@@ -35,6 +35,7 @@ from irrt.listen import check_host, is_loopback
 from irrt.session_file import SUFFIX as SESSION_SUFFIX
 from irrt.trace import TraceHeader, TraceWriter
 from irrt.viewer.config import AppConfig, check_port
+from irrt.viewer.contact import ContactLayer
 from irrt.viewer.forces import ForcesLayer
 from irrt.viewer.outdir import OutputFolder, safe_name, stamp
 from irrt.viewer.panel import Panel, describe
@@ -102,6 +103,9 @@ class InteractiveApp:
         size, z = self.scene.size, self.scene.overlay_z
         self.tree = TreeLayer(self.server, size=size, overlay_z=z, space=p.space)
         self.forces = ForcesLayer(self.server, self.metric, size=size, overlay_z=z)
+        self.contact = ContactLayer(
+            self.server, p, self.metric, size=size, force_gain=c.device_options.force_gain
+        )
         self.path = PathLayer(self.server, p, self.metric, size=size, overlay_z=z)
         autopilot = self.device.speed if isinstance(self.device, AutopilotDevice) else None
         self.panel = Panel(self.server, self, c.planner, sigma, space=p.space, device=c.device, autopilot_speed=autopilot, extent=p.maximum_extent,
@@ -271,7 +275,8 @@ class InteractiveApp:
             self.tree.recolor(session.labels())
         sample = self.link.latest
         q = sample.q if sample is not None else None
-        penetrating = self.scene.show_user(q) if q is not None else False
+        self.contact.update(q)
+        penetrating = self.scene.show_user(q, self.contact.in_band()) if q is not None else False
         self.forces.update(q, fb, self._sigma, self.planner.sampler)
         if fb["solved"] and fb["finished"] and not self._path_shown:
             result = session.result()
@@ -287,8 +292,9 @@ class InteractiveApp:
             self._shown_paused = fb["paused"]
             self.panel.set_paused(fb["paused"])
         text = self.readout.update(
-            fb, link=self.link, tree=self.tree, penetrating=penetrating, frames=self.frames
-        )
+            fb, link=self.link, tree=self.tree, penetrating=penetrating, frames=self.frames,
+            contact=self.contact.readout(),
+        )  # fmt: skip
         if text is not None and text != self._shown_text:
             self._shown_text = text
             self.panel.readout.content = text

@@ -53,7 +53,14 @@ class Readout:
             self.nodes_per_s = (h[-1][2] - n0) / (now - t0)
 
     def update(
-        self, fb: Feedback, *, link: Any, tree: Any, penetrating: bool, frames: int
+        self,
+        fb: Feedback,
+        *,
+        link: Any,
+        tree: Any,
+        penetrating: bool,
+        frames: int,
+        contact: str = "",
     ) -> str | None:
         now = time.monotonic()
         self._rates(now, fb)
@@ -78,6 +85,7 @@ class Readout:
             solved,
             f"user {link.rate_hz():.0f} Hz · |Fa| {fa_norm:.3g}"
             + (" · **penetrating**" if penetrating else ""),
+            *([contact] if contact else []),
             *([adapted_line(fb["adapted"])] if self.adaptive and "adapted" in fb else []),
             f"viewer: {tree.sent_nodes:,} nodes sent · {tree.scene_objects()} tree objects · frame {frames:,}",
         ]

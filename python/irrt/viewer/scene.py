@@ -23,6 +23,7 @@ from irrt.problem import Problem
 OBSTACLE = (170, 176, 186)
 FREE = (255, 153, 0)
 PENETRATING = (230, 30, 30)
+IN_BAND = (240, 210, 0)
 GOAL = (40, 190, 90)
 START = (70, 130, 230)
 
@@ -93,6 +94,7 @@ class SceneLayer:
         )
         self.user_mesh = scene.add_mesh_simple("/user/object", rv, rt, color=FREE, **MESH)
         self.penetrating = False
+        self._color = FREE
         self.dragging = False
         self._on_pose: Callable[[np.ndarray], None] | None = None
         self._draggable = draggable
@@ -152,11 +154,14 @@ class SceneLayer:
             self.gizmo.position = pos
             self.gizmo.wxyz = wxyz
 
-    def show_user(self, q: np.ndarray) -> bool:
-        """Places the object and colours it by penetration; returns whether it penetrates."""
+    def show_user(self, q: np.ndarray, in_band: bool = False) -> bool:
+        """Places the object and colours it: penetrating, within the contact band, or free;
+        returns whether it penetrates."""
         self.place(q)
         inside = not bool(self.problem.native.is_collision_free(q.reshape(1, -1), threads=1)[0])
-        if inside != self.penetrating:
-            self.penetrating = inside
-            self.user_mesh.color = PENETRATING if inside else FREE
+        color = PENETRATING if inside else IN_BAND if in_band else FREE
+        if color != self._color:
+            self._color = color
+            self.user_mesh.color = color
+        self.penetrating = inside
         return inside
