@@ -26,6 +26,7 @@ import viser
 from irrt.devices.contact import ContactSpring
 from irrt.devices.metric import Metric
 from irrt.problem import Problem
+from irrt.viewer.forces import add_arrow, add_lines
 
 SEGMENT_COLOR = (255, 170, 0)
 CONTACT_COLOR = (0, 170, 90)
@@ -54,25 +55,8 @@ class ContactLayer:
         self.clearance: float | None = None
         self.force = np.zeros(3)
         self._last: bytes | None = None
-        r = 0.004 * size
-        scene = server.scene
-        self.segment = scene.add_line_segments(
-            "/contact/closest",
-            np.zeros((1, 2, 3), np.float32),
-            SEGMENT_COLOR,
-            thickness=3.0,
-            thickness_units="screen",
-            visible=False,
-        )
-        self.arrow = scene.add_arrows(
-            "/contact/force",
-            np.zeros((1, 2, 3), np.float32),
-            CONTACT_COLOR,
-            shaft_radius=r,
-            head_radius=2.5 * r,
-            head_length=6 * r,
-            visible=False,
-        )
+        self.segment = add_lines(server.scene, "/contact/closest", SEGMENT_COLOR, thickness=3.0)
+        self.arrow = add_arrow(server.scene, "/contact/force", CONTACT_COLOR, size)
 
     def in_band(self) -> bool:
         """Within the contact band (touching or penetrating included)."""

@@ -15,6 +15,7 @@
 from __future__ import annotations
 
 import time
+from typing import Any
 
 import numpy as np
 import viser
@@ -62,6 +63,19 @@ def ellipse_segments(
     return np.concatenate(loops).astype(np.float32)
 
 
+def add_arrow(scene: Any, name: str, color: tuple[int, int, int], size: float) -> Any:
+    """A hidden one-arrow handle, its thickness scaled to the scene (``Fa``, the contact force)."""
+    r = 0.004 * size
+    return scene.add_arrows(name, np.zeros((1, 2, 3), np.float32), color, shaft_radius=r,
+                            head_radius=2.5 * r, head_length=6 * r, visible=False)  # fmt: skip
+
+
+def add_lines(scene: Any, name: str, color: tuple[int, int, int], thickness: float = 2.0) -> Any:
+    """A hidden line-segments handle of ``thickness`` screen pixels."""
+    return scene.add_line_segments(name, np.zeros((1, 2, 3), np.float32), color, thickness=thickness,
+                                   thickness_units="screen", visible=False)  # fmt: skip
+
+
 class ForcesLayer:
     """Owns ``/forces``; driven by the update thread only."""
 
@@ -73,35 +87,12 @@ class ForcesLayer:
         self.size = size
         self.overlay_z = overlay_z
         scene = server.scene
-        r = 0.004 * size
-        self.fa = scene.add_arrows(
-            "/forces/fa",
-            np.zeros((1, 2, 3), np.float32),
-            FA_COLOR,
-            shaft_radius=r,
-            head_radius=2.5 * r,
-            head_length=6 * r,
-            visible=False,
-        )
+        self.fa = add_arrow(scene, "/forces/fa", FA_COLOR, size)
         self.com = scene.add_icosphere(
             "/forces/com", radius=0.008 * size, color=COM_COLOR, visible=False
         )
-        self.ellipse = scene.add_line_segments(
-            "/forces/ellipse",
-            np.zeros((1, 2, 3), np.float32),
-            ELLIPSE_COLOR,
-            thickness=2.0,
-            thickness_units="screen",
-            visible=False,
-        )
-        self.trace = scene.add_line_segments(
-            "/forces/trace",
-            np.zeros((1, 2, 3), np.float32),
-            TRACE_COLOR,
-            thickness=2.0,
-            thickness_units="screen",
-            visible=False,
-        )
+        self.ellipse = add_lines(scene, "/forces/ellipse", ELLIPSE_COLOR)
+        self.trace = add_lines(scene, "/forces/trace", TRACE_COLOR)
         self._trace: list[np.ndarray] = []
         self._trace_dirty = False
         self._trace_sent = 0.0
