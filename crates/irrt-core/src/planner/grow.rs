@@ -144,8 +144,6 @@ pub trait GrowTrees {
     /// An extension from `near` was tried (I-RRT's labels count it); with
     /// `q_new`, the node it reached is added below `near`: its id.
     fn extended(&mut self, near: u32, ext: &Extension, q_new: Option<&[f64]>) -> Option<u32>;
-    /// The number of nodes of each side (`Balance`).
-    fn sizes(&mut self) -> [usize; 2];
 }
 
 /// A tree with nothing recorded besides its nodes (RRT, RRT-Connect).
@@ -164,9 +162,6 @@ impl GrowTrees for PlainTree<'_> {
     fn extended(&mut self, near: u32, _ext: &Extension, q_new: Option<&[f64]>) -> Option<u32> {
         q_new.map(|q| self.0.add(q, near, self.1))
     }
-    fn sizes(&mut self) -> [usize; 2] {
-        self.0.sizes()
-    }
 }
 
 /// Trees shared between threads: one lock per call (`sync::lock`).
@@ -181,9 +176,6 @@ impl<T: GrowTrees> GrowTrees for Locked<'_, T> {
     }
     fn extended(&mut self, near: u32, ext: &Extension, q_new: Option<&[f64]>) -> Option<u32> {
         crate::sync::lock(self.0).extended(near, ext, q_new)
-    }
-    fn sizes(&mut self) -> [usize; 2] {
-        crate::sync::lock(self.0).sizes()
     }
 }
 

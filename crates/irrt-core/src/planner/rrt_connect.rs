@@ -148,9 +148,6 @@ impl super::grow::GrowTrees for Shared {
     fn extended(&mut self, near: u32, ext: &super::extend::Extension, q_new: Option<&[f64]>) -> Option<u32> {
         PlainTree(&mut self.tree, &self.space).extended(near, ext, q_new)
     }
-    fn sizes(&mut self) -> [usize; 2] {
-        self.tree.sizes()
-    }
 }
 
 /// RRT-Connect's iterations on `config.threads` threads at once, on the

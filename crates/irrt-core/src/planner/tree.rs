@@ -144,11 +144,6 @@ impl Tree {
         }
     }
 
-    /// The number of nodes of `side` (of the whole tree when one-sided).
-    pub fn side_len(&self, side: usize) -> usize {
-        self.index(side).len()
-    }
-
     /// The number of nodes of each side (one-sided: all, and none).
     pub fn sizes(&self) -> [usize; 2] {
         [self.nn.len(), self.two.as_ref().map_or(0, |(goal_nn, _)| goal_nn.len())]

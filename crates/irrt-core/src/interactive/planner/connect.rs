@@ -238,8 +238,4 @@ impl GrowTrees for IrrtPlanner {
         }
         q_new.map(|q| self.add_node(q, near, ext.class))
     }
-
-    fn sizes(&mut self) -> [usize; 2] {
-        self.tree.sizes()
-    }
 }
