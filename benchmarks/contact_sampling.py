@@ -11,7 +11,7 @@ limit) per cell, and the median iterations. Every solved path is checked
 with `validate_path`.
 
     .venv/bin/python benchmarks/contact_sampling.py [--runs 10] [--time-limit 10] [--traverse 2000]
-        [--problems 3D/bugtrap.cfg silencer peg]
+        [--problems 3D/bugtrap.cfg silencer peg] [--sigma S]
 """
 
 from __future__ import annotations
@@ -41,7 +41,7 @@ def cell(case, sampler: str, user: bool, args) -> str:
             sim = irrt.SimulatedUser(case.path, speed=speed, clock="iterations", jitter=0.01 * size)
         r = irrt.plan(
             case.problem,
-            irrt.IRRT(sampler=sampler),
+            irrt.IRRT(sampler=sampler, sigma=args.sigma),
             user=sim,
             seed=seed,
             time_limit=args.time_limit,
@@ -61,12 +61,15 @@ def main() -> None:
         "--traverse", type=float, default=2000.0, help="iterations the user takes to walk the path"
     )
     ap.add_argument("--problems", nargs="*", default=["3D/bugtrap.cfg", "silencer", "peg"])
+    ap.add_argument("--sigma", type=float, default=None,
+                    help="σ in the problem's units (default: irrt.IRRT's; the peg scenes want about 0.02)")  # fmt: skip
     args = ap.parse_args()
     if any(p.endswith(".cfg") for p in args.problems):
         require_omplapp()
     heads = [f"{s}, {who}" for who in ("no user", f"user {args.traverse:g} it") for s in SAMPLERS]
+    sigma = "default σ" if args.sigma is None else f"σ {args.sigma:g}"
     print(
-        f"# I-RRT, {args.runs} seeds, {args.time_limit:g} s limit; solved/runs, censored median, median iterations"
+        f"# I-RRT, {sigma}, {args.runs} seeds, {args.time_limit:g} s limit; solved/runs, censored median, median iterations"
     )
     print("| problem | " + " | ".join(heads) + " |")
     print("|---" * (len(heads) + 1) + "|")
