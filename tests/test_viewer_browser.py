@@ -34,6 +34,13 @@ def app(tmp_path_factory):
                                  record_dir=str(tmp_path_factory.mktemp("traces")), max_frame_nodes=256))  # fmt: skip
     B.wait_for(lambda: a.tree.count > 300, SLOW, "a first tree")
     a.toggle_pause()  # the browser loads a small tree
+    # ... all at once when it connects: a browser still receiving the tree frame by frame
+    # (WebGL in software) missed the gizmo drag's presses.
+    B.wait_for(lambda: a.session.feedback()["paused"], SLOW, "the pause")
+    a.session.wait(0.2)  # the planner publishes its last iteration as it parks
+    B.wait_for(
+        lambda: a.tree.count == len(a.session.nodes()["parents"]), SLOW, "the viewer to catch up"
+    )
     yield a
     a.close()
 
@@ -69,12 +76,19 @@ def test_a_gizmo_drag_moves_the_user_and_grows_nodes_there(app, page):
     box = B.canvas_box(p)
     before = app.link.latest.q.copy()
     arrow = 0.6 * 0.12 * app.scene.size  # on the gizmo's x arrow (its length is 0.12 of the scene)
-    a = B.screen_point(client, np.asarray(app.scene.gizmo.position) + [arrow, 0, 0], box)
-    b = B.screen_point(client, np.asarray(app.scene.gizmo.position) + [arrow + 5.0, 0, 0], box)
-    B.drag(p, a, b, steps=10)
-    B.wait_for(
-        lambda: app.link.latest.q[0] > before[0] + 2.0, SLOW, "the object to follow the drag"
-    )
+    # Software WebGL may miss a press while it renders a frame: a person tries again, and so does
+    # this test (three drags at most); each must start on the handle where it is drawn now.
+    for attempt in range(3):
+        at = np.asarray(app.scene.gizmo.position)
+        a = B.screen_point(client, at + [arrow, 0, 0], box)
+        b = B.screen_point(client, at + [arrow + 5.0, 0, 0], box)
+        B.drag(p, a, b, steps=10)
+        try:
+            B.wait_for(lambda: app.link.latest.q[0] > before[0] + 2.0, SLOW / 3, "the drag")
+            break
+        except TimeoutError:
+            if attempt == 2:
+                raise
     target = app.link.latest.q.copy()
     assert abs(target[1] - before[1]) < 0.5  # along x only
     k = app.session.feedback()["nodes"]

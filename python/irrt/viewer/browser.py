@@ -105,7 +105,10 @@ def drag(page: Any, a: tuple[float, float], b: tuple[float, float], steps: int =
     of milliseconds, and the gizmo only takes the press once a frame has
     ray-cast the pointer onto its handle (a 10 ms-per-step drag was missed).
     """
-    page.mouse.move(*a)
+    # Arrive at `a` by a few pointer moves, as a hand does: the gizmo's hover
+    # state comes from pointermove events, which a jump straight there may not give.
+    page.mouse.move(a[0] - 6, a[1] - 6)
+    page.mouse.move(a[0], a[1], steps=6)
     time.sleep(0.5)
     page.mouse.down()
     time.sleep(0.3)
