@@ -81,7 +81,11 @@ class ContactLayer:
             self.segment.visible = True
         else:
             self.segment.visible = False
-        self.force, _ = self.spring.force(self.problem, q[0], self.force_gain)
+        # Beyond the band the spring is zero by definition: no second query for it.
+        if self.clearance > self.band:
+            self.force = np.zeros(3)
+        else:
+            self.force, _ = self.spring.force(self.problem, q[0], self.force_gain)
         if float(np.linalg.norm(self.force)) > 0.0:
             at = self.metric.pose(q[0])[0]
             self.arrow.points = np.array([[at, at + self.force]], dtype=np.float32)
