@@ -6,8 +6,9 @@
 //! Threads take chunks of `CHUNK` queries from a shared counter until none
 //! is left (queries differ in cost — a free state near obstacles costs many
 //! times a colliding one — so equal halves would leave a core idle);
-//! `are_valid` adds its checks to the shared counter once, not per query
-//! (its cache line would bounce between the cores).
+//! `are_valid` adds its checks to the shared counter once, not per query,
+//! and `check_motions` once per motion, not per state (its cache line
+//! would bounce between the cores).
 
 use std::sync::atomic::{AtomicUsize, Ordering};
 
@@ -60,7 +61,10 @@ impl SpaceInformation {
             || MotionValidator::new(self),
             |mv, i| {
                 let (a, b) = (&from[i * n..(i + 1) * n], &to[i * n..(i + 1) * n]);
-                self.is_valid(a) && mv.check_motion(self, a, b)
+                let (valid, checks) =
+                    if self.is_valid_uncounted(a) { mv.check_motion_uncounted(self, a, b) } else { (false, 0) };
+                self.count_checks(checks + 1);
+                valid
             },
         ))
     }
@@ -149,6 +153,7 @@ mod tests {
         let (from, to) = states.split_at(count / 2 * 3);
         let to = &to[..from.len()];
         let mut mv = crate::motion::MotionValidator::new(&si);
+        si.reset_checks();
         let motions: Vec<bool> = from
             .chunks_exact(3)
             .zip(to.chunks_exact(3))
@@ -156,8 +161,12 @@ mod tests {
             .collect();
         assert!(motions.iter().any(|v| *v), "some motions valid");
         assert!(motions.iter().any(|v| !*v), "some motions invalid");
+        let single_checks = si.checks();
         for threads in [Some(1), Some(3), None] {
+            si.reset_checks();
             assert_eq!(si.check_motions(from, to, threads).unwrap(), motions);
+            // Counted once per motion, as many as the single queries made.
+            assert_eq!(si.checks(), single_checks, "threads {threads:?}");
         }
         assert!(si.check_motions(from, &to[3..], None).is_err(), "unequal lengths are an input error");
     }

@@ -22,21 +22,28 @@ impl MotionValidator {
 
     /// Is the straight motion a→b valid at the space's resolution?
     pub fn check_motion(&mut self, si: &SpaceInformation, a: &[f64], b: &[f64]) -> bool {
-        if !si.is_valid(b) {
-            return false;
-        }
-        let n = si.segment_count(a, b);
-        self.check_interior(si, a, b, n)
+        let (valid, checks) = self.check_motion_uncounted(si, a, b);
+        si.count_checks(checks);
+        valid
     }
 
-    /// Interior states `i / n`, `0 < i < n`, in bisection order.
-    fn check_interior(&mut self, si: &SpaceInformation, a: &[f64], b: &[f64], n: usize) -> bool {
+    /// [`Self::check_motion`] and the validity queries it made, not yet
+    /// added to `si`'s count: one count per motion instead of one per state
+    /// (batches on several cores share the counter).
+    pub(crate) fn check_motion_uncounted(&mut self, si: &SpaceInformation, a: &[f64], b: &[f64]) -> (bool, u64) {
+        if !si.is_valid_uncounted(b) {
+            return (false, 1);
+        }
+        let n = si.segment_count(a, b);
         let nf = n as f64;
         let scratch = &mut self.scratch;
-        bisection_order(n, |i| {
+        let mut checks = 1;
+        let valid = bisection_order(n, |i| {
             si.space.interpolate(a, b, i as f64 / nf, scratch);
-            si.is_valid(scratch)
-        })
+            checks += 1;
+            si.is_valid_uncounted(scratch)
+        });
+        (valid, checks)
     }
 
     /// Walks a→b in order from `a` and returns the fraction of the motion

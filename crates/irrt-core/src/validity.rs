@@ -155,14 +155,29 @@ pub struct SpaceInformation {
     resolution: f64,
     /// `resolution` × maximum extent, as OMPL reports it.
     longest_valid_segment: f64,
-    checks: AtomicU64,
+    checks: CheckCount,
+}
+
+/// The validity-query count, on a cache line of its own: beside the
+/// fields every check reads (`space`, `checker`), each count from one core
+/// would evict them from the other core's cache (false sharing) when two
+/// threads check with one `SpaceInformation` (batches, two-thread planners).
+#[derive(Debug, Default)]
+#[repr(align(128))]
+struct CheckCount(AtomicU64);
+
+impl std::ops::Deref for CheckCount {
+    type Target = AtomicU64;
+    fn deref(&self) -> &AtomicU64 {
+        &self.0
+    }
 }
 
 impl SpaceInformation {
     /// `resolution`: fraction of the maximum extent (OMPL's default 0.01).
     pub fn new(space: Space, checker: Arc<dyn StateValidityChecker>, resolution: f64) -> Self {
         let longest_valid_segment = resolution * space.maximum_extent();
-        SpaceInformation { space, checker, resolution, longest_valid_segment, checks: AtomicU64::new(0) }
+        SpaceInformation { space, checker, resolution, longest_valid_segment, checks: CheckCount::default() }
     }
 
     pub fn longest_valid_segment(&self) -> f64 {
