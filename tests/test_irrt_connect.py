@@ -167,3 +167,24 @@ def test_a_recorded_trace_replays_under_irrt_connect_repeatably():
         rb["nodes"],
         rb["path_length"],
     )
+
+
+def test_the_authority_changes_live_and_bad_values_are_refused(slot):
+    session = irrt.Session(slot, irrt.IRRTConnect(authority=1.0), seed=2, max_iterations=10**8)
+    session.start()
+    try:
+        session.set_max_rate(5000.0)  # still running when the share changes
+        for bad in (-0.1, 1.01, float("nan")):
+            with pytest.raises(irrt.errors.InputError, match="authority") as e:
+                session.set_authority(bad)
+            assert e.value.field == "authority"
+        session.set_authority(0.0)
+        assert session.planner.authority == 0.0
+    finally:
+        session.stop()
+        session.wait(30)
+    one_tree = irrt.Session(slot, irrt.IRRT(), seed=2, max_iterations=100)
+    one_tree.start()
+    with pytest.raises(irrt.errors.InputError, match="I-RRT-Connect"):
+        one_tree.set_authority(0.5)
+    one_tree.wait(30)

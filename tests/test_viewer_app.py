@@ -249,3 +249,35 @@ def test_the_contact_layer_shows_clearance_closest_points_and_the_contact_force(
         assert not app.contact.in_band() and float(np.linalg.norm(app.contact.force)) == 0.0
     finally:
         app.close()
+
+
+def test_the_authority_slider_applies_at_once_and_keeps_the_trees(tmp_path):
+    problem = irrt.load("slot")
+    app = InteractiveApp(
+        # Capped, so that the run is still going when the slider moves.
+        AppConfig(problem=problem, planner=irrt.IRRTConnect(authority=1.0), port=0, record_dir=str(tmp_path),
+                  planner_rate=2000.0)
+    )  # fmt: skip
+    try:
+        panel = app.panel
+        assert "Authority applies at once" in panel.pending.content
+        wait_for(lambda: app.tree.count > 50, 20, "nodes of the first run")
+        panel.authority.value = 0.25
+        assert app.runs == 1, "no new run"
+        assert not panel.pending.content.startswith("**pending:**")
+        assert "authority 0.25" in app.readout.active
+        session = app.session
+        i0 = session.feedback()["iteration"]
+        wait_for(
+            lambda: session.feedback()["iteration"] > i0 + 100, 20, "iterations after the change"
+        )
+        session.pause()
+        wait_for(lambda: session.feedback()["paused"], 10, "the pause")
+        saved = session.save(tmp_path / "live.irrts")
+        assert saved["iterations"] > i0
+        resumed = irrt.Session.load(tmp_path / "live.irrts", problem)
+        assert resumed.planner.authority == 0.25, "the saved session holds the new share"
+        panel.reset.value = True  # the next run keeps the slider's value
+        assert app.runs == 2 and app.session.planner.authority == 0.25
+    finally:
+        app.close()

@@ -451,6 +451,11 @@ class NativeSession:
         r"""
         At most `rate` planner iterations per second (None: no cap), at once.
         """
+    def set_authority(self, authority: builtins.float) -> None:
+        r"""
+        I-RRT-Connect's authority (the computer's share while the user
+        moves), taken before the planner's next iteration; the trees are kept.
+        """
     def pause(self) -> None: ...
     def resume(self) -> None: ...
     def stop(self) -> None: ...

@@ -204,6 +204,14 @@ class Session:
             )
         self.native.set_max_rate(None if rate is None else float(rate))
 
+    def set_authority(self, authority: float) -> None:
+        """I-RRT-Connect's authority, the computer's share of the iterations while the user moves, live:
+        the planner takes it before its next iteration and keeps its trees; a saved session keeps it.
+
+        Raises :class:`irrt.errors.InputError` (field ``authority``) outside [0, 1] or for I-RRT."""
+        self.native.set_authority(float(authority))
+        self.planner = self.planner.replace(authority=float(authority))
+
     def set_user(self, q: Any, fu: Any | None = None) -> None:
         qa = self.problem.as_states(q, "q")[0]
         fa = None if fu is None else np.ascontiguousarray(fu, dtype=np.float64)

@@ -123,6 +123,12 @@ impl NativeSession {
         self.session.set_max_rate(rate).py_err()
     }
 
+    /// I-RRT-Connect's authority (the computer's share while the user
+    /// moves), taken before the planner's next iteration; the trees are kept.
+    fn set_authority(&self, authority: f64) -> PyResult<()> {
+        self.session.set_authority(authority).py_err()
+    }
+
     fn pause(&self) {
         self.session.pause();
     }

@@ -396,6 +396,20 @@ class InteractiveApp:
         if isinstance(self.device, AutopilotDevice):
             self.device.restart()
 
+    def set_authority(self, authority: float) -> str:
+        """The running session's authority, at once (its trees kept); the next runs' too."""
+        with self._lock:
+            self.planner = self.planner.replace(authority=authority)
+            session = self.session
+            if session is None:
+                return ""
+            try:
+                session.set_authority(authority)
+            except IrrtError as e:
+                return f"**not applied:** {e}"
+            self.readout.active = describe(self.planner, self._sigma)
+            return ""
+
     def nudge(self, axis: str, sign: float) -> None:
         if isinstance(self.device, ViewerDevice):
             q = self.device.nudge(axis, sign)

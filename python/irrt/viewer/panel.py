@@ -19,6 +19,7 @@ from irrt.interactive import IRRT, SAMPLERS
 from irrt.viewer.tree import MODES
 
 APPLIES = "_Changes apply on **Reset tree**._"
+APPLIES_CONNECT = "_Authority applies at once; the others on **Reset tree**._"
 
 
 def describe(planner: IRRT, sigma: float) -> str:
@@ -39,7 +40,6 @@ def _changes(old: IRRT, old_sigma: float, new: IRRT) -> list[str]:
     pairs = (
         ("α", old.alpha, new.alpha),
         ("σ", old_sigma, new_sigma),
-        ("authority", old.authority, new.authority),
     )
     for name, x, y in pairs:
         if not math.isclose(float(x), float(y), rel_tol=1e-9):
@@ -62,6 +62,7 @@ class Actions(Protocol):
     def set_autopilot_speed(self, speed: float) -> None: ...
     def restart_autopilot(self) -> None: ...
     def nudge(self, axis: str, sign: float) -> None: ...
+    def set_authority(self, authority: float) -> str: ...
 
 
 class Panel:
@@ -85,7 +86,7 @@ class Panel:
                 "σ", float(sigma), min=1e-6, step=round(sigma / 10, 6) or 1e-6
             )
             self.p = gui.add_slider("p (COM nodes)", 1, 50, 1, int(planner.p))
-            self.pending = gui.add_markdown(APPLIES)
+            self.pending = gui.add_markdown(APPLIES_CONNECT if planner.connect else APPLIES)
             self.pause = gui.add_button(
                 "Pause", icon=viser.Icon.PLAYER_PAUSE, hint="pause or resume the planner (space)"
             )
@@ -152,8 +153,11 @@ class Panel:
 
     def _wire(self, space: str, device: str) -> None:
         a = self.actions
-        for h in (self.sampler, self.alpha, self.sigma, self.p, self.authority):
+        for h in (self.sampler, self.alpha, self.sigma, self.p):
             h.on_update(lambda e: self._mark_pending())
+        # The authority is live (`Session.set_authority`): a person tunes how autonomous the
+        # computer is while it plans, without losing the trees.
+        self.authority.on_update(lambda e: self._set_authority())
 
         self.pause.on_click(lambda e: self.set_paused(a.toggle_pause()))
 
@@ -200,6 +204,14 @@ class Panel:
 
             cmd.on_trigger(nudge)
 
+    def _set_authority(self) -> None:
+        value = float(self.authority.value)
+        note = self.actions.set_authority(value)
+        self._planner = self._planner.replace(authority=value)
+        self._mark_pending()
+        if note:
+            self.pending.content = note
+
     def _mark_pending(self) -> None:
         try:
             shown = self.planner()
@@ -210,6 +222,8 @@ class Panel:
         self.pending.content = (
             f"**pending:** {', '.join(changes)} — press **Reset tree** to apply"
             if changes
+            else APPLIES_CONNECT
+            if self._planner.connect
             else APPLIES
         )
 

@@ -250,3 +250,63 @@ fn a_version_3_connect_session_resumes_with_its_tree() {
     assert!(r.solved(), "{:?}", r.status);
     assert!(crate::path::validate_path(&p.si, &r.path).is_ok());
 }
+
+#[test]
+fn a_new_authority_changes_the_share_from_the_next_iteration_and_keeps_the_trees() {
+    let p = problem();
+    let mut planner = IrrtPlanner::new(p.clone(), connect(1.0, 3)).unwrap();
+    planner.set_user(user_at([-6.0, 3.0, 0.0], true));
+    let s = shots(&mut planner, 200);
+    assert!(s[1..].iter().all(|s| *s == Shot::Computer), "authority 1: only the user's moves");
+    let nodes = planner.tree().len();
+    planner.set_authority(0.0).unwrap();
+    assert_eq!(planner.tree().len(), nodes, "the trees are kept");
+    assert!(shots(&mut planner, 50).iter().all(|s| *s != Shot::Computer), "authority 0: every iteration the user's");
+    planner.set_authority(0.5).unwrap();
+    let users = shots(&mut planner, 100).iter().filter(|s| **s != Shot::Computer).count();
+    assert_eq!(users, 50, "one in two, evenly");
+    for bad in [-0.1, 1.5, f64::NAN] {
+        assert!(planner.set_authority(bad).is_err(), "{bad}");
+    }
+    assert_eq!(planner.config().authority, 0.5, "a refused value changes nothing");
+    let mut one_tree = IrrtPlanner::new(p, IrrtConfig { seed: 3, ..IrrtConfig::default() }).unwrap();
+    assert!(one_tree.set_authority(0.5).is_err(), "I-RRT has no authority to share");
+}
+
+/// The goal `(7, 0)` inside a closed box with walls 1 thick (five motion-check steps): no run ends by solving.
+struct ClosedTrap;
+
+impl StateValidityChecker for ClosedTrap {
+    fn is_collision_free(&self, s: &[f64]) -> bool {
+        let (x, y) = (s[0], s[1]);
+        let outer = (4.0..=10.0).contains(&x) && y.abs() <= 3.0;
+        let inner = x > 5.0 && x < 9.0 && y.abs() < 2.0;
+        !outer || inner
+    }
+}
+
+#[test]
+fn a_session_takes_a_new_authority_live_and_saves_it() {
+    let space = Space::se2([-10.0, -10.0], [10.0, 10.0]).unwrap();
+    let si = Arc::new(SpaceInformation::new(space, Arc::new(ClosedTrap), 0.01));
+    let p = Problem::new(si, vec![-7.0, 4.0, 0.0], vec![7.0, 0.0, 0.0], 1e-6).unwrap();
+    let guard = Duration::from_secs(60);
+    let s = Session::start(p.clone(), connect(1.0, 5), None, budget(10_000_000)).unwrap();
+    assert!(s.wait_for_iteration(100, guard), "{:?}", s.result().map(|r| r.map(|r| r.result.status)));
+    for bad in [-0.5, 2.0, f64::NAN] {
+        assert!(s.set_authority(bad).is_err(), "{bad}");
+    }
+    s.set_authority(0.25).unwrap();
+    let i0 = s.iterations();
+    assert!(s.wait_for_iteration(i0 + 100, guard));
+    s.pause();
+    assert!(s.wait_paused(guard));
+    let snap = s.snapshot().unwrap();
+    assert_eq!(snap.planner.config.authority, 0.25, "taken, and what a saved session holds");
+    assert!(snap.planner.iterations > i0, "the run went on: no restart");
+    s.stop();
+    assert!(s.wait(guard));
+    let one_tree = Session::start(p, IrrtConfig { seed: 5, ..IrrtConfig::default() }, None, budget(1_000)).unwrap();
+    assert!(one_tree.set_authority(0.5).is_err(), "an I-RRT session has no authority to share");
+    one_tree.stop();
+}

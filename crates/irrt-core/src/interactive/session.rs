@@ -23,7 +23,7 @@ use super::planner::{IrrtPlanner, UserSource};
 use super::progress::{Progress, ThreadState};
 use super::publish::{Feedback, NodeBatch, Published};
 use super::session_file;
-use super::session_thread::{run_planner, Faults, Shared, PAUSE, RUN, STOP};
+use super::session_thread::{run_planner, Faults, Shared, NO_AUTHORITY, PAUSE, RUN, STOP};
 use super::snapshot::SessionSnapshot;
 use super::user::{UserInput, UserSlot};
 use super::UserModel;
@@ -45,6 +45,8 @@ pub struct Session {
     problem: Problem,
     scale: Vec<f64>,
     fingerprint: OnceLock<u64>,
+    /// An I-RRT-Connect session (`set_authority`).
+    connect: bool,
 }
 
 /// What `Session::save` wrote.
@@ -135,6 +137,7 @@ impl Session {
             last_position: Mutex::new(None),
             mailbox: Mailbox::default(),
             max_rate: AtomicU64::new(0),
+            authority: AtomicU64::new(NO_AUTHORITY),
         });
         // Readers see the whole (possibly resumed) tree at once.
         lock(&shared.published).sync(&planner, &mut Vec::new());
@@ -146,13 +149,14 @@ impl Session {
         };
         let mut planner = planner;
         planner.attach_user(&source)?;
+        let connect = planner.config().connect;
         let thread_shared = shared.clone();
         let handle = std::thread::Builder::new()
             .name("irrt-planner".into())
             .spawn(move || run_planner(thread_shared, planner, source, ptc, faults, threads))
             .map_err(|e| IrrtError::PlannerFailure(format!("cannot start the planner thread: {e}")))?;
         let scale = problem_metric_scale(&problem.si);
-        Ok(Session { shared, handle: Some(handle), problem, scale, fingerprint: OnceLock::new() })
+        Ok(Session { shared, handle: Some(handle), problem, scale, fingerprint: OnceLock::new(), connect })
     }
 
     /// The user's state from the interaction loop (any thread). Without
@@ -201,6 +205,21 @@ impl Session {
             Some(_) => return Err(IrrtError::input("max_rate", "must be a positive number of iterations per second")),
         };
         self.shared.max_rate.store(bits, Ordering::Relaxed);
+        Ok(())
+    }
+
+    /// I-RRT-Connect's authority (the computer's share of the iterations
+    /// while the user moves), from any thread: the planner takes it before
+    /// its next iteration (a paused one when resumed), keeping its trees;
+    /// a saved session keeps the new value.
+    pub fn set_authority(&self, authority: f64) -> Result<()> {
+        if !self.connect {
+            return Err(IrrtError::input("authority", "only I-RRT-Connect (connect = true) shares authority"));
+        }
+        if !(0.0..=1.0).contains(&authority) {
+            return Err(IrrtError::input("authority", format!("must be in [0, 1], got {authority}")));
+        }
+        self.shared.authority.store(authority.to_bits(), Ordering::Relaxed);
         Ok(())
     }
 

@@ -64,7 +64,13 @@ pub(super) struct Shared {
     pub mailbox: Mailbox,
     /// Iterations per second at most (`f64` bits; 0: as fast as it goes).
     pub max_rate: AtomicU64,
+    /// A new authority for the planner (`f64` bits, checked by
+    /// `Session::set_authority`; `NO_AUTHORITY`: none pending).
+    pub authority: AtomicU64,
 }
+
+/// `Shared::authority` when no change is pending (a NaN: never a valid authority).
+pub(super) const NO_AUTHORITY: u64 = u64::MAX;
 
 /// The commands the planner thread's loop handles, between two iterations.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -182,6 +188,12 @@ fn session_loop(
                         paused = false;
                         computer_paused.store(false, Ordering::Release);
                         shared.progress.set_state(ThreadState::Running);
+                    }
+                    // A load, not a swap, each iteration: no write to a line the other threads read.
+                    if shared.authority.load(Ordering::Relaxed) != NO_AUTHORITY {
+                        let bits = shared.authority.swap(NO_AUTHORITY, Ordering::Relaxed);
+                        // Checked by `Session::set_authority`: a refusal cannot happen here (it would keep the share).
+                        let _ = lock(&m).set_authority(f64::from_bits(bits));
                     }
                     let ended = if two {
                         run.iterate_shared(&m, &mut source, &mut mine)

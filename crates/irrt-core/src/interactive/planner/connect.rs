@@ -24,6 +24,7 @@
 //! random draw, so the computer's samples are those RRT-Connect draws).
 
 use super::{IrrtPlanner, StepOutcome};
+use crate::error::{IrrtError, Result};
 use crate::interactive::metric::{metric_log, norm};
 use crate::interactive::sampler::Shot;
 use crate::planner::extend::{Extension, ExtensionClass};
@@ -137,6 +138,21 @@ impl Bidirectional {
 }
 
 impl IrrtPlanner {
+    /// Changes the computer's share from the next iteration on, keeping
+    /// the trees and what the user is owed (`turn`): a person tunes how
+    /// autonomous the computer is while it plans (RO-MAN 2016, "Tuning
+    /// interaction in motion planning with contact"). I-RRT-Connect only.
+    pub fn set_authority(&mut self, authority: f64) -> Result<()> {
+        if !self.config.connect {
+            return Err(IrrtError::input("authority", "only I-RRT-Connect (connect = true) shares authority"));
+        }
+        if !(0.0..=1.0).contains(&authority) {
+            return Err(IrrtError::input("authority", format!("must be in [0, 1], got {authority}")));
+        }
+        self.config.authority = authority;
+        Ok(())
+    }
+
     /// Whether this iteration is the computer's (module doc).
     pub(super) fn computer_turn(&mut self) -> bool {
         let (Some(u), Some(bi)) = (&self.user, &mut self.bi) else { return true };
