@@ -7,12 +7,16 @@
 
 use std::time::Instant;
 
-use super::grow::{check_options, joined_path, rrt_connect_iteration, Balance, ExtendMode, Grower, Locked, PlainTree};
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+use std::sync::{Mutex, RwLock};
+
+use super::grow::{check_options, joined_path, rrt_connect_iteration, Balance, ExtendMode, Grower, PlainTree};
 use super::{PlannerResult, Status, Termination, Tree, DEFAULT_RANGE_FRACTION, INITIAL_CAPACITY};
 use crate::error::Result;
 use crate::problem::Problem;
 use crate::rng::Rng;
 use crate::space::StateSpace;
+use crate::sync::{lock, read, write};
 
 #[derive(Clone, Debug)]
 pub struct RrtConnectConfig {
@@ -130,28 +134,33 @@ impl RrtConnect {
 /// The most threads RRT-Connect uses.
 pub const MAX_THREADS: usize = 2;
 
-/// The trees and the run's counters, shared by the threads.
-struct Shared {
-    tree: Tree,
-    space: crate::space::Space,
-    iterations: u64,
-    end: Option<std::result::Result<(u32, u32), Status>>,
-}
+/// The two trees shared by the threads behind a read-write lock: nearest
+/// queries and node reads (most of a step's time under the lock: a k-d
+/// forest search) run on both threads at once, insertions one at a time.
+/// One mutex for everything serialised the searches (Twistycool: 1.23×
+/// the iterations/s on two threads).
+struct SharedTrees<'a>(&'a RwLock<Tree>, &'a crate::space::Space);
 
-impl super::grow::GrowTrees for Shared {
+impl super::grow::GrowTrees for SharedTrees<'_> {
     fn nearest(&mut self, side: usize, q: &[f64], out: &mut [f64]) -> Option<(u32, f64)> {
-        PlainTree(&mut self.tree, &self.space).nearest(side, q, out)
+        let tree = read(self.0);
+        let (id, d) = tree.nearest_on(side, q, self.1)?;
+        out.copy_from_slice(tree.state(id));
+        Some((id, d))
     }
     fn node(&mut self, id: u32, out: &mut [f64]) -> usize {
-        PlainTree(&mut self.tree, &self.space).node(id, out)
+        let tree = read(self.0);
+        out.copy_from_slice(tree.state(id));
+        tree.side(id)
     }
     fn extended(&mut self, near: u32, ext: &super::extend::Extension, q_new: Option<&[f64]>) -> Option<u32> {
-        PlainTree(&mut self.tree, &self.space).extended(near, ext, q_new)
+        q_new?;
+        PlainTree(&mut write(self.0), self.1).extended(near, ext, q_new)
     }
 }
 
 /// RRT-Connect's iterations on `config.threads` threads at once, on the
-/// same two trees: one lock per short step (`grow::Locked`), the motions
+/// same two trees: a read or write lock per short step (`SharedTrees`), the motions
 /// walked outside it. The joined pair or why the run ended, the
 /// iterations (all threads'), and the trees.
 fn solve_on_threads(
@@ -161,31 +170,41 @@ fn solve_on_threads(
     range: f64,
     ptc: &Termination,
 ) -> (std::result::Result<(u32, u32), Status>, u64, Tree) {
-    use std::sync::Mutex;
-    let shared = Mutex::new(Shared { tree, space: si.space.clone(), iterations: 0, end: None });
-    let lock = || crate::sync::lock(&shared);
+    let trees = RwLock::new(tree);
+    let iterations = AtomicU64::new(0);
+    // The first thread to end the run writes why; the others see it at their next iteration.
+    let end: Mutex<Option<std::result::Result<(u32, u32), Status>>> = Mutex::new(None);
+    let ended = AtomicBool::new(false);
+    let finish = |why| {
+        lock(&end).get_or_insert(why);
+        ended.store(true, Ordering::Release);
+    };
     let worker = |k: usize| {
         let mut grower = Grower::new(si, config.extend, range, config.min_valid_fraction);
         let mut rng = Rng::seed_from_u64(config.seed ^ (k as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15));
         let mut q_rand = vec![0.0; si.space.state_len()];
         let mut side = k % 2;
         loop {
-            let extended = {
-                let mut s = lock();
-                if s.end.is_some() {
-                    return;
-                }
-                if let Some(reason) = ptc.reason(s.iterations, s.tree.len()) {
-                    s.end = Some(Err(reason));
-                    return;
-                }
-                s.iterations += 1;
-                config.balance.side(s.tree.sizes(), side)
+            if ended.load(Ordering::Acquire) {
+                return;
+            }
+            let (len, sizes) = {
+                let t = read(&trees);
+                (t.len(), t.sizes())
             };
-            let joined = rrt_connect_iteration(&mut grower, si, &mut Locked(&shared), &mut rng, extended, &mut q_rand);
+            // Counted before it runs, and given back if the budget is spent: exactly N iterations at most.
+            let done = iterations.fetch_add(1, Ordering::Relaxed);
+            if let Some(reason) = ptc.reason(done, len) {
+                iterations.fetch_sub(1, Ordering::Relaxed);
+                finish(Err(reason));
+                return;
+            }
+            let extended = config.balance.side(sizes, side);
+            let mut shared = SharedTrees(&trees, &si.space);
+            let joined = rrt_connect_iteration(&mut grower, si, &mut shared, &mut rng, extended, &mut q_rand);
             side = 1 - extended;
             if let Some(j) = joined {
-                lock().end.get_or_insert(Ok(j));
+                finish(Ok(j));
                 return;
             }
         }
@@ -197,6 +216,7 @@ fn solve_on_threads(
         }
         worker(0);
     });
-    let s = shared.into_inner().unwrap_or_else(|e| e.into_inner());
-    (s.end.unwrap_or(Err(Status::Stopped)), s.iterations, s.tree)
+    let end = end.into_inner().unwrap_or_else(|e| e.into_inner());
+    let tree = trees.into_inner().unwrap_or_else(|e| e.into_inner());
+    (end.unwrap_or(Err(Status::Stopped)), iterations.into_inner(), tree)
 }

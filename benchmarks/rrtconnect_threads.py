@@ -1,0 +1,77 @@
+"""RRT-Connect on two threads against one (issue: the fastest automatic planner, item 5).
+
+For each problem, seeds 1..runs: irrt's RRT-Connect with its defaults
+(`to-obstacle` extensions, balanced trees) on `threads = 1` and on
+`threads = 2` (`irrt.plan(problem, "rrtconnect", threads=T)`: both trees
+grown at once, one thread each, `planner/rrt_connect.rs`), one time limit,
+the two alternating seed by seed so load falls on both alike. Printed per
+problem: solved runs, the censored median time (unsolved = the limit), the
+iterations per second (all runs' iterations over all runs' time), and the
+ratios one thread / two threads of the censored median time (the issue's
+target: at least 1.7 where one thread takes more than 1 s) and of the
+iterations per second. Every solved path is checked by `validate_path`.
+The second thread needs an idle core: on a loaded machine the ratios only
+show how much of one was free.
+
+    .venv/bin/python benchmarks/rrtconnect_threads.py [--runs 10] [--time-limit 30]
+        [--problems 3D/Home.cfg silencer ...]
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import tempfile
+
+import irrt
+from automatic import check_solution
+from irrt_claim import load_case
+from peer import PROBLEMS, require_omplapp
+from stats import censored_bound, fmt_bound, solved_count
+
+SCENES = ["labyrinth", "silencer", "analysis"]
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--runs", type=int, default=10)
+    ap.add_argument("--time-limit", type=float, default=30.0)
+    ap.add_argument("--problems", nargs="*", default=PROBLEMS + SCENES)
+    args = ap.parse_args()
+    if any(p.endswith(".cfg") for p in args.problems):
+        require_omplapp()
+    print(
+        f"# {args.runs} seeds, {args.time_limit:g} s limit, load average {os.getloadavg()[0]:.2f}"
+    )
+    print("| problem | 1 thread | 2 threads | time 1 / 2 | it/s 1 / 2 |")
+    print("|---|---|---|---|---|")
+    with tempfile.TemporaryDirectory() as tmp:
+        for rel in args.problems:
+            case = load_case(rel, tmp, with_path=False)
+            times: dict[int, list[float | None]] = {1: [], 2: []}
+            its, spent = {1: 0, 2: 0}, {1: 0.0, 2: 0.0}
+            for seed in range(1, args.runs + 1):
+                for threads in (1, 2):
+                    r = irrt.plan(case.problem, "rrtconnect", seed=seed, time_limit=args.time_limit,
+                                  threads=threads)  # fmt: skip
+                    check_solution(case, r, f"{threads} threads, seed {seed}")
+                    times[threads].append(r.time_s if r.solved else None)
+                    its[threads] += r.iterations
+                    spent[threads] += r.time_s
+            m = {t: censored_bound(times[t], args.time_limit) for t in (1, 2)}
+            rate = {t: its[t] / max(spent[t], 1e-9) for t in (1, 2)}
+            cells = [
+                f"{solved_count(times[t])}/{args.runs}, {fmt_bound(m[t])} s, {rate[t]:,.0f} it/s"
+                for t in (1, 2)
+            ]
+            ratio = (
+                "-" if m[1] is None or m[2] is None or not m[2][0] else f"{m[1][0] / m[2][0]:.2f}"
+            )
+            print(
+                f"| {case.name} | {cells[0]} | {cells[1]} | {ratio} | {rate[2] / rate[1]:.2f} |",
+                flush=True,
+            )
+
+
+if __name__ == "__main__":
+    main()
