@@ -17,7 +17,7 @@
 
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::sync::atomic::{AtomicBool, AtomicU64, AtomicU8, Ordering};
-use std::sync::{Arc, Condvar, Mutex};
+use std::sync::{Arc, Condvar, Mutex, RwLock};
 use std::time::{Duration, Instant};
 
 use super::mailbox::Mailbox;
@@ -28,7 +28,7 @@ use super::progress::{Progress, ThreadState};
 use super::publish::{Feedback, Published};
 use super::user::UserSlot;
 use crate::planner::{PlannerResult, Status, Termination};
-use crate::sync::lock;
+use crate::sync::{lock, write};
 
 /// What the interaction loop asks of the planner thread (`Shared::control`).
 pub(super) const RUN: u8 = 0;
@@ -159,7 +159,7 @@ fn session_loop(
     let two = threads > 1 && planner.config().connect;
     let (mut mine, theirs) = (Worker::new(&planner, 1), Worker::new(&planner, 2));
     let iterations0 = planner.iterations();
-    let m = Mutex::new(planner);
+    let m = RwLock::new(planner);
     let (stop, computer_paused) = (AtomicBool::new(false), AtomicBool::new(false));
     let status = std::thread::scope(|scope| {
         if two {
@@ -168,11 +168,11 @@ fn session_loop(
         let status = loop {
             match next_command(shared) {
                 Command::Stop => break Status::Stopped,
-                Command::Save => shared.mailbox.serve(&lock(&m), &source),
+                Command::Save => shared.mailbox.serve(&write(&m), &source),
                 Command::Pause => {
                     computer_paused.store(true, Ordering::Release);
                     // Every time, so that the feedback's clock goes on while paused.
-                    publish(shared, &mut lock(&m), &mut dirty, t0, Wait::Yes);
+                    publish(shared, &mut write(&m), &mut dirty, t0, Wait::Yes);
                     if !paused {
                         paused = true;
                         shared.progress.set_state(ThreadState::Paused);
@@ -193,17 +193,17 @@ fn session_loop(
                     if shared.authority.load(Ordering::Relaxed) != NO_AUTHORITY {
                         let bits = shared.authority.swap(NO_AUTHORITY, Ordering::Relaxed);
                         // Checked by `Session::set_authority`: a refusal cannot happen here (it would keep the share).
-                        let _ = lock(&m).set_authority(f64::from_bits(bits));
+                        let _ = write(&m).set_authority(f64::from_bits(bits));
                     }
                     let ended = if two {
                         run.iterate_shared(&m, &mut source, &mut mine)
                     } else {
-                        run.iterate(&mut lock(&m), &mut source)
+                        run.iterate(&mut write(&m), &mut source)
                     };
                     if let Some(status) = ended {
                         break status;
                     }
-                    let mut p = lock(&m);
+                    let mut p = write(&m);
                     faults.after_iteration(p.iterations());
                     publish(shared, &mut p, &mut dirty, t0, Wait::No);
                     shared.progress.set_iterations(p.iterations());

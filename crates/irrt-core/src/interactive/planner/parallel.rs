@@ -4,27 +4,51 @@
 //! `authority`), so a person's guidance does not take iterations from the
 //! computer's share.
 //!
-//! The planner is behind one mutex, held for each short step (a nearest
-//! query with a copy of the node, an extension's record and its node, the
-//! user's sample): the motions, where the time goes, are walked outside it.
+//! The planner is behind a read-write lock, held for each short step: a
+//! nearest query with a copy of the node under a read lock (both threads
+//! at once: with one mutex their k-d forest searches took turns), an
+//! extension's record and its node, the user's sample under the write
+//! lock. The motions, where the time goes, are walked outside it.
 //! Nodes are only ever added, so a `q_near` found under the lock is still
 //! the tree's after the walk. With two threads a run is not deterministic;
 //! with one (`IrrtPlanner::solve`) it is.
 
 use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::{Arc, Mutex};
+use std::sync::{Arc, RwLock};
 use std::time::Duration;
 
 use super::IrrtPlanner;
 use crate::planner::extend::Extender;
 use crate::planner::grow::{
-    join_within_range, rrt_connect_iteration, Balance, ExtendMode, Grower, Locked, DEFAULT_MIN_VALID_FRACTION,
+    join_within_range, rrt_connect_iteration, Balance, ExtendMode, GrowTrees, Grower, DEFAULT_MIN_VALID_FRACTION,
 };
 use crate::planner::Termination;
 use crate::rng::Rng;
 use crate::space::StateSpace;
-use crate::sync::lock;
+use crate::sync::{read, write};
 use crate::validity::SpaceInformation;
+
+/// The planner's trees seen from a thread: reads shared, records exclusive.
+struct SharedPlanner<'a>(&'a RwLock<IrrtPlanner>);
+
+impl GrowTrees for SharedPlanner<'_> {
+    fn nearest(&mut self, side: usize, q: &[f64], out: &mut [f64]) -> Option<(u32, f64)> {
+        let p = read(self.0);
+        let (id, d) = p.tree.nearest_on(side, q, &p.problem.si.space)?;
+        out.copy_from_slice(p.tree.state(id));
+        Some((id, d))
+    }
+
+    fn node(&mut self, id: u32, out: &mut [f64]) -> usize {
+        let p = read(self.0);
+        out.copy_from_slice(p.tree.state(id));
+        p.tree.side(id)
+    }
+
+    fn extended(&mut self, near: u32, ext: &crate::planner::extend::Extension, q_new: Option<&[f64]>) -> Option<u32> {
+        write(self.0).extended(near, ext, q_new)
+    }
+}
 
 /// The most threads a planner uses (its two trees' worth of work): RRT-Connect's.
 pub use crate::planner::rrt_connect::MAX_THREADS;
@@ -63,19 +87,19 @@ impl Worker {
 
     /// A computer iteration (RRT-Connect's) on the shared planner, whose
     /// trees have `sizes` nodes; the iteration is counted by the caller.
-    pub fn computer_iteration(&mut self, m: &Mutex<IrrtPlanner>, sizes: [usize; 2]) {
+    pub fn computer_iteration(&mut self, m: &RwLock<IrrtPlanner>, sizes: [usize; 2]) {
         let side = Balance::default().side(sizes, self.side);
         self.side = 1 - side;
         let joined =
-            rrt_connect_iteration(&mut self.grower, &self.si, &mut Locked(m), &mut self.rng, side, &mut self.q_rand);
+            rrt_connect_iteration(&mut self.grower, &self.si, &mut SharedPlanner(m), &mut self.rng, side, &mut self.q_rand);
         if let Some(j) = joined {
-            lock(m).set_joined(j);
+            write(m).set_joined(j);
         }
     }
 
     /// One iteration of the calling thread: the computer's or the user's, by `authority`.
-    pub fn shared_iteration(&mut self, m: &Mutex<IrrtPlanner>) {
-        let mut p = lock(m);
+    pub fn shared_iteration(&mut self, m: &RwLock<IrrtPlanner>) {
+        let mut p = write(m);
         p.iterations += 1;
         if p.computer_turn() {
             let sizes = p.tree.sizes();
@@ -92,20 +116,20 @@ impl Worker {
         let range = p.res.range;
         drop(p);
         let ext = self.extender.extend(&self.si, &self.from, &self.q_rand, range, &mut self.q_new);
-        let outcome = lock(m).finish_user_step(shot, near, ext, &self.q_new);
+        let outcome = write(m).finish_user_step(shot, near, ext, &self.q_new);
         if let Some(id) = outcome.new_node {
-            if let Some(j) = join_within_range(&mut self.grower, &self.si, &mut Locked(m), id) {
-                lock(m).set_joined(j);
+            if let Some(j) = join_within_range(&mut self.grower, &self.si, &mut SharedPlanner(m), id) {
+                write(m).set_joined(j);
             }
         }
-        lock(m).update_fa();
+        write(m).update_fa();
     }
 }
 
 /// The computer thread: iterations until `stop` is raised, the planner has
 /// solved, or `ptc` (iterations counted from `iterations0`, both threads') says stop.
 pub fn computer_thread(
-    m: &Mutex<IrrtPlanner>,
+    m: &RwLock<IrrtPlanner>,
     mut worker: Worker,
     ptc: &Termination,
     iterations0: u64,
@@ -121,7 +145,7 @@ pub fn computer_thread(
             continue;
         }
         let sizes = {
-            let mut p = lock(m);
+            let mut p = write(m);
             if p.solved() || ptc.reason(p.iterations - iterations0, p.tree.len()).is_some() {
                 return;
             }

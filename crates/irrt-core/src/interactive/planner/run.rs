@@ -3,13 +3,13 @@
 //! (pause, save; `session_thread`) between two iterations.
 
 use std::sync::atomic::AtomicBool;
-use std::sync::Mutex;
+use std::sync::RwLock;
 use std::time::Instant;
 
 use super::parallel::{computer_thread, Worker};
 use super::{IrrtPlanner, UserSource};
 use crate::planner::{PlannerResult, Status, Termination};
-use crate::sync::lock;
+use crate::sync::write;
 
 /// Where a run started: its budget counts from there, and a simulated
 /// user's seconds clock from `t0`.
@@ -48,12 +48,12 @@ impl SolveRun<'_> {
     /// `iterate` with the planner shared with a computer thread (`parallel`).
     pub fn iterate_shared(
         &mut self,
-        m: &Mutex<IrrtPlanner>,
+        m: &RwLock<IrrtPlanner>,
         source: &mut UserSource,
         worker: &mut Worker,
     ) -> Option<Status> {
         {
-            let mut p = lock(m);
+            let mut p = write(m);
             if p.goal_node.is_some() {
                 return Some(Status::ExactSolution);
             }
@@ -96,7 +96,7 @@ impl IrrtPlanner {
         let mut run = planner.begin(ptc);
         let (mut mine, theirs) = (Worker::new(&planner, 1), Worker::new(&planner, 2));
         let iterations0 = planner.iterations;
-        let m = Mutex::new(planner);
+        let m = RwLock::new(planner);
         let (stop, paused) = (AtomicBool::new(false), AtomicBool::new(false));
         let status = std::thread::scope(|scope| {
             scope.spawn(|| computer_thread(&m, theirs, ptc, iterations0, &stop, &paused));
