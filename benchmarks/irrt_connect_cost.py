@@ -16,7 +16,7 @@ issue's target: within 10 %) and the two-thread walk over the one-thread one
 rule are `irrt_claim.py`'s. Every solved path is checked with `validate_path`.
 
     .venv/bin/python benchmarks/irrt_connect_cost.py [--runs 10] [--time-limit 30] [--walk-seconds 10]
-        [--problems 3D/Twistycool.cfg labyrinth ...]
+        [--problems 3D/Twistycool.cfg labyrinth ...] [--make-paths]
 """
 
 from __future__ import annotations
@@ -74,6 +74,11 @@ def main() -> None:
         "--jitter", type=float, default=0.01, help="× the robot's size (irrt_claim.py's rule)"
     )
     ap.add_argument("--problems", nargs="*", default=PROBLEMS)
+    ap.add_argument(
+        "--make-paths",
+        action="store_true",
+        help="compute missing user paths (irrt_claim.py's cache)",
+    )
     args = ap.parse_args()
     if any(p.endswith(".cfg") for p in args.problems):
         require_omplapp()
@@ -88,7 +93,9 @@ def main() -> None:
     print("|---" * (len(labels) + 3) + "|")
     with tempfile.TemporaryDirectory() as tmp:
         for rel in args.problems:
-            case = load_case(rel, tmp)
+            case = load_case(rel, tmp, make_paths=args.make_paths)
+            if case.path is None:
+                raise SystemExit(f"{rel}: {case.origin}")
             cells, medians, rates = [], {}, {}
             for label in labels:
                 times, its = run_row(
