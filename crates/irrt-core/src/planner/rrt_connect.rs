@@ -172,11 +172,15 @@ fn solve_on_threads(
 ) -> (std::result::Result<(u32, u32), Status>, u64, Tree) {
     let trees = RwLock::new(tree);
     let iterations = AtomicU64::new(0);
-    // The first thread to end the run writes why; the others see it at their next iteration.
+    // The first thread to end the run writes why, the others see it at their next iteration;
+    // a join found by an iteration already under way still counts over a spent budget.
     let end: Mutex<Option<std::result::Result<(u32, u32), Status>>> = Mutex::new(None);
     let ended = AtomicBool::new(false);
-    let finish = |why| {
-        lock(&end).get_or_insert(why);
+    let finish = |why: std::result::Result<(u32, u32), Status>| {
+        let mut e = lock(&end);
+        if e.is_none() || (why.is_ok() && matches!(*e, Some(Err(_)))) {
+            *e = Some(why);
+        }
         ended.store(true, Ordering::Release);
     };
     let worker = |k: usize| {

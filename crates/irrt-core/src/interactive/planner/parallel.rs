@@ -90,8 +90,14 @@ impl Worker {
     pub fn computer_iteration(&mut self, m: &RwLock<IrrtPlanner>, sizes: [usize; 2]) {
         let side = Balance::default().side(sizes, self.side);
         self.side = 1 - side;
-        let joined =
-            rrt_connect_iteration(&mut self.grower, &self.si, &mut SharedPlanner(m), &mut self.rng, side, &mut self.q_rand);
+        let joined = rrt_connect_iteration(
+            &mut self.grower,
+            &self.si,
+            &mut SharedPlanner(m),
+            &mut self.rng,
+            side,
+            &mut self.q_rand,
+        );
         if let Some(j) = joined {
             write(m).set_joined(j);
         }
