@@ -92,7 +92,7 @@ fn authority_zero_gives_a_moving_user_every_iteration_and_one_only_its_moves() {
     assert_ne!(s[0], Shot::Computer);
     assert!(s[1..].iter().all(|s| *s == Shot::Computer));
 
-    let mut shared = IrrtPlanner::new(p, connect(0.75, 3)).unwrap();
+    let mut shared = IrrtPlanner::new(p.clone(), connect(0.75, 3)).unwrap();
     shared.set_user(user_at([-6.0, 3.0, 0.0], true));
     let users = shots(&mut shared, 400).iter().filter(|s| **s != Shot::Computer).count();
     assert_eq!(users, 1 + 99, "the first sample, then one in four of the 399 others, evenly");
@@ -309,4 +309,33 @@ fn a_session_takes_a_new_authority_live_and_saves_it() {
     let one_tree = Session::start(p, IrrtConfig { seed: 5, ..IrrtConfig::default() }, None, budget(1_000)).unwrap();
     assert!(one_tree.set_authority(0.5).is_err(), "an I-RRT session has no authority to share");
     one_tree.stop();
+}
+
+#[test]
+fn a_user_moving_where_the_trees_already_are_earns_no_iteration() {
+    let p = problem();
+    let mut planner = IrrtPlanner::new(p, connect(1.0, 4)).unwrap();
+    let users = |planner: &mut IrrtPlanner, q: [f64; 3]| {
+        planner.set_user(user_at(q, true));
+        shots(planner, 20).iter().filter(|s| **s != Shot::Computer).count()
+    };
+    // Ahead of the young trees (σ = 0.3), each move of 1 is sampled.
+    let ahead: usize = (0..5).map(|k| users(&mut planner, [-6.0, 3.0 - f64::from(k), 0.0])).sum();
+    assert_eq!(ahead, 5);
+    shots(&mut planner, 2_000);
+    // Then the user steps onto nodes of the trees, each at least 1 from the last: moves, behind the trees.
+    let mut stops: Vec<[f64; 3]> = Vec::new();
+    for id in 0..planner.tree().len() as u32 {
+        let s = planner.tree().state(id);
+        let q = [s[0], s[1], s[2]];
+        if stops.last().is_none_or(|l| (l[0] - q[0]).hypot(l[1] - q[1]) >= 1.0) {
+            stops.push(q);
+        }
+    }
+    assert!(stops.len() >= 10, "{} stops", stops.len());
+    let behind: usize = stops[..10].iter().map(|&q| users(&mut planner, q)).sum();
+    assert_eq!(behind, 0, "on the trees' nodes, moving earns nothing");
+    planner.set_authority(0.5).unwrap();
+    let shared: usize = stops[..10].iter().map(|&q| users(&mut planner, q)).sum();
+    assert_eq!(shared, 100, "the authority's share still goes to a moving user");
 }

@@ -19,9 +19,15 @@
 //! iteration to the computer, so that a user who does not move costs
 //! nothing (the paper: "if the user does not move the 3D-mouse, the
 //! computation time is the RRT time"). A moving user gets an iteration each
-//! time it has moved σ since its last one, and beyond that a share
+//! time it has moved σ since its last one while it is ahead of the trees
+//! (σ or more from the nearest node of each), and beyond that a share
 //! `1 − authority` of the iterations, spread evenly by an accumulator (no
 //! random draw, so the computer's samples are those RRT-Connect draws).
+//! A user walking where the trees already are earns nothing by moving: its
+//! nodes there only thicken the trees, and a thicker tree near the start
+//! draws the computer's extensions back to it (Twistycool, 40 seeds, the
+//! path walked in 10 s: 0.72 s guided against RRT-Connect's 0.53 s before
+//! this rule, 0.53 s with it; docs/irrt-connect.md).
 
 use super::{IrrtPlanner, StepOutcome};
 use crate::error::{IrrtError, Result};
@@ -159,11 +165,23 @@ impl IrrtPlanner {
         if norm(&u.fu) < STILL_USER * self.res.fu_unit {
             return true;
         }
+        let space = &self.problem.si.space;
         let moved = bi.last_user_sample.is_empty() || {
-            metric_log(&self.problem.si.space, &self.scale, &bi.last_user_sample, &u.q, &mut bi.tangent);
+            metric_log(space, &self.scale, &bi.last_user_sample, &u.q, &mut bi.tangent);
             norm(&bi.tangent) >= self.live.sigma
         };
-        if !moved {
+        // Two nearest queries per σ moved, not per iteration: a move behind the trees is spent.
+        let behind = moved
+            && !(0..2).all(|side| {
+                self.tree.nearest_on(side, &u.q, space).is_none_or(|(id, _)| {
+                    metric_log(space, &self.scale, self.tree.state(id), &u.q, &mut bi.tangent);
+                    norm(&bi.tangent) >= self.live.sigma
+                })
+            });
+        if behind {
+            bi.last_user_sample.clone_from(&u.q);
+        }
+        if !moved || behind {
             bi.turn += 1.0 - self.config.authority;
             if bi.turn < 1.0 {
                 return true;
