@@ -138,6 +138,18 @@ pub struct IrrtConfig {
     pub seed: u64,
 }
 
+/// A new authority for a running planner (`IrrtPlanner::set_authority`,
+/// `Session::set_authority`): I-RRT-Connect's only, in [0, 1].
+pub(crate) fn check_live_authority(connect: bool, authority: f64) -> Result<()> {
+    if !connect {
+        return Err(IrrtError::input("authority", "only I-RRT-Connect (connect = true) shares authority"));
+    }
+    if !(0.0..=1.0).contains(&authority) {
+        return Err(IrrtError::input("authority", format!("must be in [0, 1], got {authority}")));
+    }
+    Ok(())
+}
+
 /// The default `authority`: the computer takes every iteration but the
 /// one a moving user earns each time it has moved σ (`planner/connect.rs`).
 /// At a person's pace that already keeps the tree with the hand through a

@@ -16,7 +16,7 @@ use std::sync::{Arc, Condvar, Mutex, OnceLock};
 use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 
-use super::config::IrrtConfig;
+use super::config::{check_live_authority, IrrtConfig};
 use super::mailbox::Mailbox;
 use super::metric::{metric_log, problem_metric_scale};
 use super::planner::{IrrtPlanner, UserSource};
@@ -213,12 +213,7 @@ impl Session {
     /// its next iteration (a paused one when resumed), keeping its trees;
     /// a saved session keeps the new value.
     pub fn set_authority(&self, authority: f64) -> Result<()> {
-        if !self.connect {
-            return Err(IrrtError::input("authority", "only I-RRT-Connect (connect = true) shares authority"));
-        }
-        if !(0.0..=1.0).contains(&authority) {
-            return Err(IrrtError::input("authority", format!("must be in [0, 1], got {authority}")));
-        }
+        check_live_authority(self.connect, authority)?;
         self.shared.authority.store(authority.to_bits(), Ordering::Relaxed);
         Ok(())
     }

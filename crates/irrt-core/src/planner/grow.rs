@@ -164,21 +164,6 @@ impl GrowTrees for PlainTree<'_> {
     }
 }
 
-/// Trees shared between threads: one lock per call (`sync::lock`).
-pub struct Locked<'a, T>(pub &'a std::sync::Mutex<T>);
-
-impl<T: GrowTrees> GrowTrees for Locked<'_, T> {
-    fn nearest(&mut self, side: usize, q: &[f64], out: &mut [f64]) -> Option<(u32, f64)> {
-        crate::sync::lock(self.0).nearest(side, q, out)
-    }
-    fn node(&mut self, id: u32, out: &mut [f64]) -> usize {
-        crate::sync::lock(self.0).node(id, out)
-    }
-    fn extended(&mut self, near: u32, ext: &Extension, q_new: Option<&[f64]>) -> Option<u32> {
-        crate::sync::lock(self.0).extended(near, ext, q_new)
-    }
-}
-
 /// Checks the options RRT and RRT-Connect share: `range` (None: the default) and `min_valid_fraction`.
 pub fn check_options(range: Option<f64>, min_valid_fraction: f64) -> Result<()> {
     if let Some(r) = range {

@@ -30,7 +30,8 @@
 //! this rule, 0.53 s with it; docs/irrt-connect.md).
 
 use super::{IrrtPlanner, StepOutcome};
-use crate::error::{IrrtError, Result};
+use crate::error::Result;
+use crate::interactive::config::check_live_authority;
 use crate::interactive::metric::{metric_log, norm};
 use crate::interactive::sampler::Shot;
 use crate::planner::extend::{Extension, ExtensionClass};
@@ -149,12 +150,7 @@ impl IrrtPlanner {
     /// autonomous the computer is while it plans (RO-MAN 2016, "Tuning
     /// interaction in motion planning with contact"). I-RRT-Connect only.
     pub fn set_authority(&mut self, authority: f64) -> Result<()> {
-        if !self.config.connect {
-            return Err(IrrtError::input("authority", "only I-RRT-Connect (connect = true) shares authority"));
-        }
-        if !(0.0..=1.0).contains(&authority) {
-            return Err(IrrtError::input("authority", format!("must be in [0, 1], got {authority}")));
-        }
+        check_live_authority(self.config.connect, authority)?;
         self.config.authority = authority;
         Ok(())
     }
