@@ -18,8 +18,8 @@
 
 use super::kd_tree::KdTree;
 use super::{
-    embedding_scale, pruning_slack, push_embedded, rounding_slack, state_of, Best1, BestK, Collector, NearestNeighbors,
-    Query,
+    embedding_scale, pruning_slack, push_embedded, rounding_slack, state_of, translation_f32, Best1, BestK, Collector,
+    NearestNeighbors, Query,
 };
 use crate::space::{Space, StateSpace};
 
@@ -150,9 +150,7 @@ impl KdForest {
         emb.append(&mut self.buf_emb);
         let last = j.min(self.trees.len().saturating_sub(1));
         for t in self.trees.iter_mut().take(last + 1) {
-            let t = std::mem::take(t);
-            ids.extend_from_slice(&t.ids);
-            emb.extend_from_slice(&t.emb);
+            std::mem::take(t).append_rows(self.m, &mut ids, &mut emb);
         }
         let tree = KdTree::build(&ids, &emb, self.m);
         if j >= self.trees.len() {
@@ -182,6 +180,7 @@ impl KdForest {
                 row.iter_mut().for_each(|v| *v *= self.scale);
             }
         }
+        let (qt32, qt32_slack) = translation_f32(&qe[..m], self.split, self.max_abs * self.scale);
         let qy = Query {
             space,
             states,
@@ -194,6 +193,8 @@ impl KdForest {
             slack: self.slack + rounding_slack(m, self.max_abs, self.scale),
             scale: self.scale,
             unscale: 1.0 / self.scale,
+            qt32,
+            qt32_slack,
         };
         for t in self.trees.iter().rev() {
             t.search(&qy, off, col);

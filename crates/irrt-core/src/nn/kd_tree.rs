@@ -20,13 +20,17 @@ use super::{Collector, Query};
 /// descent. Measured on RRT trees of 10k to 1M SE(3) nodes: 32 rows beat 16
 /// by a fifth at 1M (a row's bound, in `f32`, is cheaper than a node's
 /// visit); bounding boxes per leaf, to skip leaves, cost more than they saved.
+/// A leaf's rows are stored column by column, so its scan bounds the
+/// translation part of all its rows at once (`Query::scan_columns`) and
+/// reads the rotation columns only for the rows that part does not reject.
 pub(crate) const LEAF: usize = 32;
 
 #[derive(Clone, Debug, Default)]
 pub(crate) struct KdTree {
-    pub ids: Vec<u32>,
-    /// Row `i` (embedding length `m`) belongs to `ids[i]`.
-    pub emb: Vec<f32>,
+    ids: Vec<u32>,
+    /// The embedded rows (length `m`) of `ids`, in the same order, each
+    /// leaf's block of rows stored column by column.
+    emb: Vec<f32>,
     dims: Vec<u16>,
     cuts: Vec<f32>,
 }
@@ -50,13 +54,31 @@ impl KdTree {
         let mut cuts = vec![0.0; inner / 2];
         let mut perm: Vec<u32> = (0..n as u32).collect();
         split(&mut perm, 0, 0, n, emb, m, &mut dims, &mut cuts);
-        let mut tree = KdTree { ids: Vec::with_capacity(n), emb: Vec::with_capacity(n * m), dims, cuts };
-        for &p in &perm {
-            let p = p as usize;
-            tree.ids.push(ids[p]);
-            tree.emb.extend_from_slice(&emb[p * m..(p + 1) * m]);
-        }
+        let mut tree = KdTree { ids: Vec::with_capacity(n), emb: vec![0.0; n * m], dims, cuts };
+        tree.ids.extend(perm.iter().map(|&p| ids[p as usize]));
+        // Each leaf's rows are stored column by column (see `LEAF`).
+        for_each_leaf(0, n, &mut |lo, hi| {
+            let k = hi - lo;
+            for (i, &p) in perm[lo..hi].iter().enumerate() {
+                let row = &emb[p as usize * m..(p as usize + 1) * m];
+                for (d, &v) in row.iter().enumerate() {
+                    tree.emb[lo * m + d * k + i] = v;
+                }
+            }
+        });
         tree
+    }
+
+    /// Appends the points (ids, and embedded rows in row order) to `ids` and `emb`, for merging trees.
+    pub fn append_rows(&self, m: usize, ids: &mut Vec<u32>, emb: &mut Vec<f32>) {
+        ids.extend_from_slice(&self.ids);
+        for_each_leaf(0, self.ids.len(), &mut |lo, hi| {
+            let k = hi - lo;
+            let cols = &self.emb[lo * m..hi * m];
+            for i in 0..k {
+                emb.extend((0..m).map(|d| cols[d * k + i]));
+            }
+        });
     }
 
     /// Bytes held (excluding the struct itself).
@@ -91,7 +113,7 @@ impl KdTree {
         }
         let m = qy.m;
         if hi - lo <= LEAF {
-            qy.scan(&self.ids[lo..hi], &self.emb[lo * m..hi * m], col);
+            qy.scan_columns(&self.ids[lo..hi], &self.emb[lo * m..hi * m], col);
             return;
         }
         let mid = lo + (hi - lo) / 2;
@@ -126,6 +148,19 @@ impl KdTree {
             off[s * m + d] = old[s];
         }
     }
+}
+
+/// Calls `f(lo, hi)` on every leaf's row range of a tree over rows `[lo, hi)`, in order.
+fn for_each_leaf(lo: usize, hi: usize, f: &mut impl FnMut(usize, usize)) {
+    if hi - lo <= LEAF {
+        if hi > lo {
+            f(lo, hi);
+        }
+        return;
+    }
+    let mid = lo + (hi - lo) / 2;
+    for_each_leaf(lo, mid, f);
+    for_each_leaf(mid, hi, f);
 }
 
 /// Group sums of squared offsets after replacing dimension `d` by `new`.

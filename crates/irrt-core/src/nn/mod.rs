@@ -175,6 +175,34 @@ pub(crate) struct Query<'a> {
     /// bounds computed on them are multiplied by `unscale = 1 / scale`.
     pub scale: f64,
     pub unscale: f64,
+    /// The translation part of the query's embedding rounded to `f32`, for
+    /// `scan_columns`'s first pass; `None` where that pass could not be
+    /// trusted (translation parts longer than `TRANSLATION_F32`, or
+    /// coordinates whose squares could overflow `f32`).
+    pub qt32: Option<[f32; TRANSLATION_F32]>,
+    /// How far (in stored, scaled units) `qt32` may lie from the `f64` query.
+    pub qt32_slack: f64,
+}
+
+/// The longest translation part `scan_columns` bounds in `f32`.
+pub(crate) const TRANSLATION_F32: usize = 16;
+
+/// The `f32` rounding of the query's translation part (`qe[..split]`), and
+/// how far it lies from it: `|round(a) - a| <= |a| 2^-24` per coordinate
+/// (plus subnormals' absolute half-ulp), so `sqrt(split) · max|a| · 2^-24`.
+/// `stored_max` bounds the stored rows' (scaled) coordinates: with both
+/// below 2^60, squared sums of differences stay far below `f32::MAX`.
+pub(crate) fn translation_f32(qe: &[f64], split: usize, stored_max: f64) -> (Option<[f32; TRANSLATION_F32]>, f64) {
+    let max_abs = qe[..split].iter().fold(0.0f64, |a, v| a.max(v.abs()));
+    let reach = 2f64.powi(60);
+    if split > TRANSLATION_F32 || !(max_abs < reach && stored_max < reach) {
+        return (None, 0.0);
+    }
+    let mut out = [0.0f32; TRANSLATION_F32];
+    for (o, &v) in out.iter_mut().zip(&qe[..split]) {
+        *o = v as f32;
+    }
+    (Some(out), (split as f64).sqrt() * (max_abs * f64::from(f32::EPSILON) * 0.5 + 1.5e-45))
 }
 
 impl Query<'_> {
@@ -205,6 +233,52 @@ impl Query<'_> {
             sr = sr.min(acc);
         }
         (st.sqrt() + sr.sqrt()) * self.unscale
+    }
+
+    /// `scan` for one k-d tree leaf, whose rows `cols` are stored column by
+    /// column (`ids.len() <= LEAF`). A first pass computes every row's
+    /// squared translation offset in `f32` (vectorised, and reading only the
+    /// translation columns); a row is rejected there only when that offset
+    /// exceeds the limit by more than its worst rounding, so exactly the rows
+    /// `point_lb` would keep go on to it. Bound on the first pass: rounding
+    /// the query moves the offset by at most `qt32_slack`, and the `f32`
+    /// differences, squares and sums add at most `(split + 2) 2^-24` relative
+    /// error (below 2e-7 for `split <= 16`); the factor `1 + 1e-5` covers it.
+    #[inline]
+    pub fn scan_columns<C: Collector>(&self, ids: &[u32], cols: &[f32], col: &mut C) {
+        let n = ids.len();
+        let mut st = [0.0f32; kd_tree::LEAF];
+        let st = &mut st[..n];
+        if let Some(qt) = &self.qt32 {
+            for (d, &q) in qt.iter().enumerate().take(self.split) {
+                for (acc, &v) in st.iter_mut().zip(&cols[d * n..(d + 1) * n]) {
+                    let t = q - v;
+                    *acc += t * t;
+                }
+            }
+        }
+        let m = self.m;
+        let mut row = [0.0f32; TRANSLATION_F32];
+        for (i, &id) in ids.iter().enumerate() {
+            let limit = col.bound() + self.slack;
+            let reach = (limit * self.scale + self.qt32_slack) * (1.0 + 1e-5);
+            if f64::from(st[i]) > reach * reach {
+                continue;
+            }
+            let lb = if m <= TRANSLATION_F32 {
+                for (d, r) in row.iter_mut().enumerate().take(m) {
+                    *r = cols[d * n + i];
+                }
+                self.point_lb(&row[..m], limit)
+            } else {
+                let row: Vec<f32> = (0..m).map(|d| cols[d * n + i]).collect();
+                self.point_lb(&row, limit)
+            };
+            if lb <= limit {
+                let d = self.space.distance(self.q, state_of(self.states, id, self.state_len));
+                col.offer(id, d);
+            }
+        }
     }
 
     /// Offers the points `ids` (embedded as consecutive rows of `emb`) whose
