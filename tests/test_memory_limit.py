@@ -22,8 +22,8 @@ def test_the_budget_is_the_limit_over_the_peak_bytes_of_a_node(labyrinth):
     budget, per_node = memory_node_budget(labyrinth, "rrt", 1.0)
     fixed = 4096 * (3 * 8 + 4)  # a tree's initial room for 4096 states and parents
     assert per_node == 2 * (
-        3 * 8 + 4 + 4 * 4 + 4
-    )  # SE(2): state and parent, index entry; twice, for the peak
+        3 * 8 + 4 + 2 * (4 * 4 + 4)
+    )  # SE(2): state and parent, index entry (twice: half-full leaves); twice, for the peak
     assert budget == ((1 << 20) - fixed) // per_node
     # RRT-Connect's two trees share one two-sided tree: a side byte more per node.
     assert memory_node_budget(labyrinth, "rrtconnect", 1.0) == (
@@ -35,8 +35,8 @@ def test_the_budget_is_the_limit_over_the_peak_bytes_of_a_node(labyrinth):
     assert per_node < irrt_node < session_node and budget > irrt_budget > session_budget
     keyhole = irrt.load("keyhole")
     assert memory_node_budget(keyhole, "rrtconnect", 1.0)[1] == 2 * (
-        60 + 1 + 32
-    )  # SE(3): 60 bytes a node, its side, 32 its index (f32)
+        60 + 1 + 64
+    )  # SE(3): 60 bytes a node, its side, 32 its index entry (f32) in half-full leaves
     with pytest.raises(irrt.InputError, match="unknown planner"):
         memory_node_budget(labyrinth, "prm", 1.0)
 

@@ -1,6 +1,6 @@
 //! Nearest-neighbour query rates on a built index: NODES uniform SE(3)
 //! states (default 100,000) in a cube of side 20, inserted one at a time
-//! into the k-d forest, then 20,000 nearest and 10-nearest queries (200 for
+//! into the incremental k-d tree (the default), then 20,000 nearest and 10-nearest queries (200 for
 //! brute force, which is that much slower). Prints insertions per second,
 //! queries per second for both structures and the index's bytes per point.
 //!
@@ -13,7 +13,7 @@
 
 use std::time::Instant;
 
-use irrt_core::nn::{KdForest, LinearNearest, NearestNeighbors};
+use irrt_core::nn::{IncrementalKd, LinearNearest, NearestNeighbors};
 use irrt_core::rng::Rng;
 use irrt_core::space::{Space, StateSpace};
 
@@ -42,7 +42,7 @@ fn main() {
     let mut rng = Rng::seed_from_u64(1);
     let mut states = vec![0.0; n * len];
     states.chunks_exact_mut(len).for_each(|x| s.sample_uniform(&mut rng, x));
-    let mut kd = KdForest::new(&s);
+    let mut kd = IncrementalKd::new(&s);
     let mut lin = LinearNearest::new();
     let t = Instant::now();
     for i in 0..n as u32 {

@@ -7,14 +7,15 @@
 //!
 //! States are uniform in a cube of side EXTENT (default 1000, the scale of
 //! OMPL.app's Home; translation then dominates the metric) or clustered near
-//! a line (a tree grown through a passage). Prints µs per query at
-//! 1k/10k/100k nodes for `KdForest` and, up to 10k, for brute force
-//! (`--kd-only` skips it: then `perf stat -e instructions` compares variants
-//! on a loaded machine).
+//! a line (a tree grown through a passage). Prints µs per query and per
+//! add, over the window since the previous milestone (1k/10k/100k/1M
+//! nodes), for `IncrementalKd` (the default), `KdForest` and, up to 10k,
+//! brute force (`--kd-only` skips it: then `perf stat -e instructions`
+//! compares variants on a loaded machine).
 
 use std::time::Instant;
 
-use irrt_core::nn::{KdForest, LinearNearest, NearestNeighbors};
+use irrt_core::nn::{IncrementalKd, KdForest, LinearNearest, NearestNeighbors};
 use irrt_core::rng::Rng;
 use irrt_core::space::{Space, StateSpace};
 
@@ -22,6 +23,7 @@ fn run(name: &str, space: &Space, states: &[f64], queries: &[f64], nn: &mut dyn 
     let len = space.state_len();
     let n = states.len() / len;
     let mut t_query = 0.0;
+    let mut t_add = 0.0;
     let mut checksum = 0u64;
     let mut next = 0;
     let mut since = 0usize;
@@ -35,14 +37,18 @@ fn run(name: &str, space: &Space, states: &[f64], queries: &[f64], nn: &mut dyn 
             t_query += t.elapsed().as_secs_f64();
             since += 1;
         }
+        let t = Instant::now();
         nn.add(i as u32, states, space);
+        t_add += t.elapsed().as_secs_f64();
         if next < stops.len() && i + 1 == stops[next] {
             println!(
-                "{name:<12} {:>8} nodes  {:>8.2} µs/query (last window)  checksum {checksum}",
+                "{name:<12} {:>8} nodes  {:>8.2} µs/query {:>6.2} µs/add (last window)  checksum {checksum}",
                 i + 1,
-                1e6 * t_query / since as f64
+                1e6 * t_query / since as f64,
+                1e6 * t_add / since as f64
             );
             t_query = 0.0;
+            t_add = 0.0;
             since = 0;
             next += 1;
         }
@@ -77,6 +83,7 @@ fn main() {
         }
         let stops: Vec<usize> = [1_000, 10_000, 100_000, 1_000_000].into_iter().filter(|&s| s <= nodes).collect();
         println!("-- {label}, SE(3), cube side {extent}");
+        run("incremental", &space, &states, &queries, &mut IncrementalKd::new(&space), &stops);
         run("kd-forest", &space, &states, &queries, &mut KdForest::new(&space), &stops);
         if args.iter().any(|a| a == "--kd-only") {
             continue;

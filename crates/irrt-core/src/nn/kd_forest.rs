@@ -1,5 +1,6 @@
-//! The default nearest-neighbour structure: Bentley–Saxe's logarithmic
-//! method over static k-d trees.
+//! Bentley–Saxe's logarithmic method over static k-d trees (the default
+//! before `IncrementalKd`, which answers faster from 10k points on; this one
+//! holds less memory: full leaves).
 //!
 //! New points go to a small linear buffer; when it holds `BUFFER` points it
 //! is merged into slot 0, and a slot that reaches `BUFFER · RADIX^(j+1)`
@@ -16,12 +17,10 @@
 //! plain k-d trees prune exactly, re-ranking survivors with
 //! `Space::distance`. SE(3) queries are embedded with both quaternion signs.
 
+use super::embedding::Embedding;
 use super::kd_tree::KdTree;
-use super::{
-    embedding_scale, pruning_slack, push_embedded, rounding_slack, state_of, translation_f32, Best1, BestK, Collector,
-    NearestNeighbors, Query,
-};
-use crate::space::{Space, StateSpace};
+use super::{k_nearest_by, nearest_by, state_of, Collector, NearestNeighbors, Search};
+use crate::space::Space;
 
 /// Points kept unindexed; also the size of the smallest tree.
 const BUFFER: usize = 32;
@@ -30,22 +29,10 @@ const BUFFER: usize = 32;
 /// fewer instructions a query than 2 and as much per insert+query as 2; 8
 /// saves 24 % a query but rebuilds 2.5× as much.
 const RADIX: usize = 4;
-/// Embedding lengths up to this use stack scratch for queries.
-const STACK_M: usize = 16;
 
 #[derive(Clone, Debug)]
 pub struct KdForest {
-    m: usize,
-    split: usize,
-    nsign: usize,
-    state_len: usize,
-    slack: f64,
-    /// The stored embeddings' factor (`embedding_scale`).
-    scale: f64,
-    /// Largest magnitude of a stored (unscaled) embedding coordinate, for `rounding_slack`.
-    max_abs: f64,
-    /// Room for one embedding in `f64` (`add`).
-    scratch: Vec<f64>,
+    e: Embedding,
     buf_ids: Vec<u32>,
     buf_emb: Vec<f32>,
     /// Slot `j`: fewer than `BUFFER · RADIX^(j+1)` points (possibly none).
@@ -56,16 +43,10 @@ pub struct KdForest {
 impl KdForest {
     /// An empty forest for states of `space` (the same space must be passed to every call).
     pub fn new(space: &Space) -> Self {
-        let m = space.embedding_len();
+        let e = Embedding::new(space);
+        let m = e.m;
         KdForest {
-            m,
-            split: space.embedding_split(),
-            nsign: if space.embedding_has_sign() { 2 } else { 1 },
-            state_len: space.state_len(),
-            slack: pruning_slack(space),
-            scale: embedding_scale(space),
-            max_abs: 0.0,
-            scratch: vec![0.0; m],
+            e,
             buf_ids: Vec::with_capacity(BUFFER),
             buf_emb: Vec::with_capacity(BUFFER * m),
             trees: Vec::new(),
@@ -81,10 +62,9 @@ impl KdForest {
     pub fn with_points(space: &Space, states: &[f64], count: usize) -> Self {
         let mut f = KdForest::new(space);
         let embed = |f: &mut KdForest, from: usize, to: usize| {
-            let mut emb = Vec::with_capacity((to - from) * f.m);
+            let mut emb = Vec::with_capacity((to - from) * f.e.m);
             for i in from..to {
-                let s = state_of(states, i as u32, f.state_len);
-                f.max_abs = f.max_abs.max(push_embedded(space, s, f.scale, &mut f.scratch, &mut emb));
+                f.e.push(space, state_of(states, i as u32, f.e.state_len), &mut emb);
             }
             ((from as u32..to as u32).collect::<Vec<u32>>(), emb)
         };
@@ -101,13 +81,13 @@ impl KdForest {
             let size = (full * BUFFER / unit[j]) % RADIX * unit[j];
             if size > 0 {
                 let (ids, emb) = embed(&mut f, start, start + size);
-                f.trees[j] = KdTree::build(&ids, &emb, f.m);
+                f.trees[j] = KdTree::build(&ids, &emb, f.e.m);
                 start += size;
             }
         }
         (f.buf_ids, f.buf_emb) = embed(&mut f, start, count);
         f.buf_ids.reserve(BUFFER);
-        f.buf_emb.reserve(BUFFER * f.m);
+        f.buf_emb.reserve(BUFFER * f.e.m);
         f.len = count;
         f
     }
@@ -123,7 +103,7 @@ impl KdForest {
     pub fn heap_bytes(&self) -> usize {
         self.buf_ids.capacity() * 4
             + self.buf_emb.capacity() * 4
-            + self.scratch.capacity() * 8
+            + self.e.heap_bytes()
             + self.trees.iter().map(KdTree::heap_bytes).sum::<usize>()
     }
 
@@ -145,90 +125,51 @@ impl KdForest {
         }
         // Slots 0..=j (those that exist) and the buffer go into slot j.
         let mut ids = Vec::with_capacity(total);
-        let mut emb = Vec::with_capacity(total * self.m);
+        let mut emb = Vec::with_capacity(total * self.e.m);
         ids.append(&mut self.buf_ids);
         emb.append(&mut self.buf_emb);
         let last = j.min(self.trees.len().saturating_sub(1));
         for t in self.trees.iter_mut().take(last + 1) {
-            std::mem::take(t).append_rows(self.m, &mut ids, &mut emb);
+            std::mem::take(t).append_rows(self.e.m, &mut ids, &mut emb);
         }
-        let tree = KdTree::build(&ids, &emb, self.m);
+        let tree = KdTree::build(&ids, &emb, self.e.m);
         if j >= self.trees.len() {
             self.trees.resize_with(j + 1, KdTree::default);
         }
         self.trees[j] = tree;
     }
+}
 
-    /// Embeds `q` (both signs where needed) and runs `col` over every tree and the buffer.
+impl Search for KdForest {
+    /// Runs `col` over every tree and the buffer.
     fn search<C: Collector>(&self, q: &[f64], states: &[f64], space: &Space, col: &mut C) {
-        let (m, ns) = (self.m, self.nsign);
-        // Query embeddings (ns · m) then offsets (2 · m), on the stack when small.
-        let mut stack = [0.0; 4 * STACK_M];
-        let mut heap = Vec::new();
-        let scratch: &mut [f64] = if m <= STACK_M {
-            &mut stack[..4 * m]
-        } else {
-            heap.resize(4 * m, 0.0);
-            &mut heap
-        };
-        let (qe, off) = scratch.split_at_mut(2 * m);
-        for s in 0..ns {
-            let sign = if s == 0 { 1.0 } else { -1.0 };
-            let row = &mut qe[s * m..(s + 1) * m];
-            space.embed(q, sign, row);
-            if self.scale != 1.0 {
-                row.iter_mut().for_each(|v| *v *= self.scale);
+        self.e.query(q, states, space, |qy, off| {
+            for t in self.trees.iter().rev() {
+                t.search(qy, off, col);
             }
-        }
-        let (qt32, qt32_slack) = translation_f32(&qe[..m], self.split, self.max_abs * self.scale);
-        let qy = Query {
-            space,
-            states,
-            state_len: self.state_len,
-            q,
-            qe: &qe[..ns * m],
-            m,
-            split: self.split,
-            nsign: ns,
-            slack: self.slack + rounding_slack(m, self.max_abs, self.scale),
-            scale: self.scale,
-            unscale: 1.0 / self.scale,
-            qt32,
-            qt32_slack,
-        };
-        for t in self.trees.iter().rev() {
-            t.search(&qy, off, col);
-        }
-        qy.scan(&self.buf_ids, &self.buf_emb, col);
+            qy.scan(&self.buf_ids, &self.buf_emb, col);
+        });
     }
 }
 
 impl NearestNeighbors for KdForest {
     fn add(&mut self, id: u32, states: &[f64], space: &Space) {
-        let s = state_of(states, id, self.state_len);
-        let e = push_embedded(space, s, self.scale, &mut self.scratch, &mut self.buf_emb);
-        self.max_abs = self.max_abs.max(e);
+        self.e.push(space, state_of(states, id, self.e.state_len), &mut self.buf_emb);
         self.buf_ids.push(id);
         self.len += 1;
         if self.buf_ids.len() >= BUFFER {
             self.flush();
             self.buf_ids.reserve(BUFFER);
-            self.buf_emb.reserve(BUFFER * self.m);
+            self.buf_emb.reserve(BUFFER * self.e.m);
         }
     }
 
     fn nearest(&self, q: &[f64], states: &[f64], space: &Space) -> Option<(u32, f64)> {
-        let mut col = Best1 { best: None };
-        self.search(q, states, space, &mut col);
-        col.best
+        nearest_by(self, q, states, space)
     }
 
     fn k_nearest(&self, q: &[f64], k: usize, states: &[f64], space: &Space, out: &mut Vec<(u32, f64)>) {
-        let mut col = BestK::new(k, out);
-        if k > 0 {
-            self.search(q, states, space, &mut col);
-        }
-        col.finish();
+        k_nearest_by(self, q, k, states, space, out);
     }
 
     fn len(&self) -> usize {
@@ -239,7 +180,7 @@ impl NearestNeighbors for KdForest {
         self.buf_ids.clear();
         self.buf_emb.clear();
         self.trees.clear();
-        self.max_abs = 0.0;
+        self.e.clear();
         self.len = 0;
     }
 }

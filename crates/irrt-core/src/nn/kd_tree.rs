@@ -107,46 +107,68 @@ impl KdTree {
         off: &mut [f64],
         col: &mut C,
     ) {
-        let lb = (st.sqrt() + sr[0].min(sr[1]).sqrt()) * qy.unscale;
-        if lb > col.bound() + qy.slack {
+        if qy.region_pruned(st, sr, col.bound()) {
             return;
         }
         let m = qy.m;
         if hi - lo <= LEAF {
-            qy.scan_columns(&self.ids[lo..hi], &self.emb[lo * m..hi * m], col);
+            let (trans, rot) = self.emb[lo * m..hi * m].split_at(qy.split * (hi - lo));
+            qy.scan_columns(&self.ids[lo..hi], trans, rot, hi - lo, col);
             return;
         }
         let mid = lo + (hi - lo) / 2;
-        let d = self.dims[node] as usize;
+        let children = [(2 * node + 1, lo, mid), (2 * node + 2, mid, hi)];
         let cut = f64::from(self.cuts[node]);
-        // Offsets of the two children along d, per sign; only the child on
-        // the far side of the cut (for that sign) moves away from the query.
-        let mut left = [0.0; 2];
-        let mut right = [0.0; 2];
-        let mut old = [0.0; 2];
-        for s in 0..qy.nsign {
-            let q = qy.qe[s * m + d];
-            let o = off[s * m + d];
-            old[s] = o;
-            left[s] = if q > cut { q - cut } else { o };
-            right[s] = if q < cut { cut - q } else { o };
-        }
-        let (st_l, sr_l) = sums(qy, off, d, &left, st, sr);
-        let (st_r, sr_r) = sums(qy, off, d, &right, st, sr);
-        let lb_l = st_l.sqrt() + sr_l[0].min(sr_l[1]).sqrt();
-        let lb_r = st_r.sqrt() + sr_r[0].min(sr_r[1]).sqrt();
-        let children = [(2 * node + 1, lo, mid, left, st_l, sr_l), (2 * node + 2, mid, hi, right, st_r, sr_r)];
-        let order = if lb_l <= lb_r { [0, 1] } else { [1, 0] };
-        for c in order {
-            let (child, clo, chi, o, cst, csr) = children[c];
-            for s in 0..qy.nsign {
-                off[s * m + d] = o[s];
-            }
+        descend(qy, off, self.dims[node] as usize, cut, st, sr, |c, cst, csr, off| {
+            let (child, clo, chi) = children[c];
             self.visit(child, clo, chi, cst, csr, qy, off, col);
-        }
+        });
+    }
+}
+
+/// One inner node's step of the branch and bound, for a node that splits
+/// dimension `d` at `cut` with group sums `st`, `sr`: visits both children
+/// (`visit(0 | 1, ...)`, left then right or the reverse, the lower bound
+/// first), each with `off` updated to its region and the group sums that
+/// go with it, and restores `off`.
+#[inline]
+pub(crate) fn descend(
+    qy: &Query,
+    off: &mut [f64],
+    d: usize,
+    cut: f64,
+    st: f64,
+    sr: [f64; 2],
+    mut visit: impl FnMut(usize, f64, [f64; 2], &mut [f64]),
+) {
+    let m = qy.m;
+    // Offsets of the two children along d, per sign; only the child on
+    // the far side of the cut (for that sign) moves away from the query.
+    let mut left = [0.0; 2];
+    let mut right = [0.0; 2];
+    let mut old = [0.0; 2];
+    for s in 0..qy.nsign {
+        let q = qy.qe[s * m + d];
+        let o = off[s * m + d];
+        old[s] = o;
+        left[s] = if q > cut { q - cut } else { o };
+        right[s] = if q < cut { cut - q } else { o };
+    }
+    let (st_l, sr_l) = sums(qy, off, d, &left, st, sr);
+    let (st_r, sr_r) = sums(qy, off, d, &right, st, sr);
+    let lb_l = st_l.sqrt() + sr_l[0].min(sr_l[1]).sqrt();
+    let lb_r = st_r.sqrt() + sr_r[0].min(sr_r[1]).sqrt();
+    let children = [(left, st_l, sr_l), (right, st_r, sr_r)];
+    let order = if lb_l <= lb_r { [0, 1] } else { [1, 0] };
+    for c in order {
+        let (o, cst, csr) = children[c];
         for s in 0..qy.nsign {
-            off[s * m + d] = old[s];
+            off[s * m + d] = o[s];
         }
+        visit(c, cst, csr, off);
+    }
+    for s in 0..qy.nsign {
+        off[s * m + d] = old[s];
     }
 }
 
@@ -211,23 +233,28 @@ fn split(
     if hi - lo <= LEAF {
         return;
     }
-    let mut best = (0usize, f32::NEG_INFINITY);
-    for d in 0..m {
-        let (mut mn, mut mx) = (f32::INFINITY, f32::NEG_INFINITY);
-        for &p in &perm[lo..hi] {
-            let v = emb[p as usize * m + d];
-            mn = mn.min(v);
-            mx = mx.max(v);
-        }
-        if mx - mn > best.1 {
-            best = (d, mx - mn);
-        }
-    }
-    let d = best.0;
+    let d = widest_dimension(&perm[lo..hi], emb, m);
     let mid = lo + (hi - lo) / 2;
     perm[lo..hi].select_nth_unstable_by(mid - lo, |&a, &b| emb[a as usize * m + d].total_cmp(&emb[b as usize * m + d]));
     dims[node] = d as u16;
     cuts[node] = emb[perm[mid] as usize * m + d];
     split(perm, 2 * node + 1, lo, mid, emb, m, dims, cuts);
     split(perm, 2 * node + 2, mid, hi, emb, m, dims, cuts);
+}
+
+/// The dimension along which rows `perm` of `rows` (length `m`) spread most (the first on ties).
+pub(crate) fn widest_dimension(perm: &[u32], rows: &[f32], m: usize) -> usize {
+    let mut best = (0usize, f32::NEG_INFINITY);
+    for d in 0..m {
+        let (mut lo, mut hi) = (f32::INFINITY, f32::NEG_INFINITY);
+        for &p in perm {
+            let v = rows[p as usize * m + d];
+            lo = lo.min(v);
+            hi = hi.max(v);
+        }
+        if hi - lo > best.1 {
+            best = (d, hi - lo);
+        }
+    }
+    best.0
 }

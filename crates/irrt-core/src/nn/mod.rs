@@ -12,15 +12,22 @@
 //! returns exactly what brute force (`LinearNearest`) returns.
 //!
 //! - `LinearNearest`: brute force, the reference, and fine for tiny trees.
-//! - `KdForest`: the default; static k-d trees over the spaces' embedding
-//!   (`StateSpace::embed`) maintained by the Bentley–Saxe logarithmic method.
+//! - `IncrementalKd`: the default; one k-d tree over the spaces' embedding
+//!   (`StateSpace::embed`), grown point by point and kept balanced by
+//!   partial rebuilding.
+//! - `KdForest`: static k-d trees over the same embedding, maintained by the
+//!   Bentley–Saxe logarithmic method (the default before; less memory,
+//!   slower queries from 10k points on).
 
+mod embedding;
+mod incremental_kd;
 mod kd_forest;
 mod kd_tree;
 mod linear;
 #[cfg(test)]
 mod tests;
 
+pub use incremental_kd::IncrementalKd;
 pub use kd_forest::KdForest;
 pub use linear::LinearNearest;
 
@@ -59,6 +66,33 @@ fn better(d: f64, id: u32, than_d: f64, than_id: u32) -> bool {
 pub(crate) trait Collector {
     fn bound(&self) -> f64;
     fn offer(&mut self, id: u32, d: f64);
+}
+
+/// A structure that offers its candidates for a query to a collector;
+/// `nearest_by` and `k_nearest_by` are its `NearestNeighbors` answers.
+pub(crate) trait Search {
+    fn search<C: Collector>(&self, q: &[f64], states: &[f64], space: &Space, col: &mut C);
+}
+
+pub(crate) fn nearest_by<S: Search>(s: &S, q: &[f64], states: &[f64], space: &Space) -> Option<(u32, f64)> {
+    let mut col = Best1 { best: None };
+    s.search(q, states, space, &mut col);
+    col.best
+}
+
+pub(crate) fn k_nearest_by<S: Search>(
+    s: &S,
+    q: &[f64],
+    k: usize,
+    states: &[f64],
+    space: &Space,
+    out: &mut Vec<(u32, f64)>,
+) {
+    let mut col = BestK::new(k, out);
+    if k > 0 {
+        s.search(q, states, space, &mut col);
+    }
+    col.finish();
 }
 
 /// Keeps the single best candidate.
@@ -184,6 +218,25 @@ pub(crate) struct Query<'a> {
     pub qt32_slack: f64,
 }
 
+/// A stored coordinate: an `f32`, or its bits in a block shared with ids.
+pub(crate) trait Stored: Copy {
+    fn value(self) -> f32;
+}
+
+impl Stored for f32 {
+    #[inline]
+    fn value(self) -> f32 {
+        self
+    }
+}
+
+impl Stored for u32 {
+    #[inline]
+    fn value(self) -> f32 {
+        f32::from_bits(self)
+    }
+}
+
 /// The longest translation part `scan_columns` bounds in `f32`.
 pub(crate) const TRANSLATION_F32: usize = 16;
 
@@ -235,8 +288,17 @@ impl Query<'_> {
         (st.sqrt() + sr.sqrt()) * self.unscale
     }
 
-    /// `scan` for one k-d tree leaf, whose rows `cols` are stored column by
-    /// column (`ids.len() <= LEAF`). A first pass computes every row's
+    /// Whether a region whose offsets from the query have group sums `st`
+    /// (translation) and `sr` (rotation, per sign) lies beyond `bound`.
+    #[inline]
+    pub fn region_pruned(&self, st: f64, sr: [f64; 2], bound: f64) -> bool {
+        (st.sqrt() + sr[0].min(sr[1]).sqrt()) * self.unscale > bound + self.slack
+    }
+
+    /// `scan` for one k-d tree leaf, whose rows are stored column by
+    /// column: column `d` at `trans[d * stride..]` for the translation
+    /// part (`d < split`), at `rot[(d - split) * stride..]` for the rest
+    /// (`ids.len() <= stride, LEAF`). A first pass computes every row's
     /// squared translation offset in `f32` (vectorised, and reading only the
     /// translation columns); a row is rejected there only when that offset
     /// exceeds the limit by more than its worst rounding, so exactly the rows
@@ -245,36 +307,47 @@ impl Query<'_> {
     /// differences, squares and sums add at most `(split + 2) 2^-24` relative
     /// error (below 2e-7 for `split <= 16`); the factor `1 + 1e-5` covers it.
     #[inline]
-    pub fn scan_columns<C: Collector>(&self, ids: &[u32], cols: &[f32], col: &mut C) {
+    pub fn scan_columns<C: Collector, T: Stored>(
+        &self,
+        ids: &[u32],
+        trans: &[T],
+        rot: &[T],
+        stride: usize,
+        col: &mut C,
+    ) {
         let n = ids.len();
+        let split = self.split;
         let mut st = [0.0f32; kd_tree::LEAF];
         let st = &mut st[..n];
         if let Some(qt) = &self.qt32 {
-            for (d, &q) in qt.iter().enumerate().take(self.split) {
-                for (acc, &v) in st.iter_mut().zip(&cols[d * n..(d + 1) * n]) {
-                    let t = q - v;
+            for (d, &q) in qt.iter().enumerate().take(split) {
+                for (acc, &v) in st.iter_mut().zip(&trans[d * stride..d * stride + n]) {
+                    let t = q - v.value();
                     *acc += t * t;
                 }
             }
         }
         let m = self.m;
         let mut row = [0.0f32; TRANSLATION_F32];
+        let mut long = Vec::new();
         for (i, &id) in ids.iter().enumerate() {
             let limit = col.bound() + self.slack;
             let reach = (limit * self.scale + self.qt32_slack) * (1.0 + 1e-5);
             if f64::from(st[i]) > reach * reach {
                 continue;
             }
-            let lb = if m <= TRANSLATION_F32 {
+            let at = |d: usize| if d < split { trans[d * stride + i] } else { rot[(d - split) * stride + i] }.value();
+            let e: &[f32] = if m <= TRANSLATION_F32 {
                 for (d, r) in row.iter_mut().enumerate().take(m) {
-                    *r = cols[d * n + i];
+                    *r = at(d);
                 }
-                self.point_lb(&row[..m], limit)
+                &row[..m]
             } else {
-                let row: Vec<f32> = (0..m).map(|d| cols[d * n + i]).collect();
-                self.point_lb(&row, limit)
+                long.clear();
+                long.extend((0..m).map(at));
+                &long
             };
-            if lb <= limit {
+            if self.point_lb(e, limit) <= limit {
                 let d = self.space.distance(self.q, state_of(self.states, id, self.state_len));
                 col.offer(id, d);
             }

@@ -1,6 +1,7 @@
-//! The k-d forest must return exactly what brute force returns (ids and
-//! distances, ties by smaller id) at every size, with inserts interleaved
-//! with queries, on uniform, clustered, duplicated and tie-heavy data.
+//! The k-d structures (the incremental tree and the forest) must return
+//! exactly what brute force returns (ids and distances, ties by smaller id)
+//! at every size, with inserts interleaved with queries, on uniform,
+//! clustered, duplicated, tie-heavy and sorted data.
 
 use super::*;
 use crate::rng::Rng;
@@ -76,7 +77,14 @@ fn make_query(s: &Space, rng: &mut Rng, states: &[f64], out: &mut [f64]) {
     }
 }
 
-fn compare(s: &Space, kd: &KdForest, lin: &LinearNearest, q: &[f64], states: &[f64]) -> Result<(), String> {
+type Make = fn(&Space) -> Box<dyn NearestNeighbors>;
+
+/// The structures under test, by name.
+fn structures() -> [(&'static str, Make); 2] {
+    [("incremental", |s| Box::new(IncrementalKd::new(s))), ("forest", |s| Box::new(KdForest::new(s)))]
+}
+
+fn compare(s: &Space, kd: &dyn NearestNeighbors, lin: &LinearNearest, q: &[f64], states: &[f64]) -> Result<(), String> {
     let a = kd.nearest(q, states, s);
     let b = lin.nearest(q, states, s);
     if a.map(|x| (x.0, x.1.to_bits())) != b.map(|x| (x.0, x.1.to_bits())) {
@@ -96,8 +104,23 @@ fn compare(s: &Space, kd: &KdForest, lin: &LinearNearest, q: &[f64], states: &[f
     Ok(())
 }
 
-/// Inserts `n` points, querying at the sizes in `checkpoints` (and after every insert up to 40).
+/// Inserts `n` points in every structure, querying at the sizes in `checkpoints` (and after every insert up to 40).
 fn run(s: &Space, data: Data, seed: u64, n: usize, checkpoints: &[usize], queries: usize) -> Result<(), String> {
+    for (name, make) in structures() {
+        run_one(make(s).as_mut(), s, data, seed, n, checkpoints, queries).map_err(|e| format!("{name}: {e}"))?;
+    }
+    Ok(())
+}
+
+fn run_one(
+    kd: &mut dyn NearestNeighbors,
+    s: &Space,
+    data: Data,
+    seed: u64,
+    n: usize,
+    checkpoints: &[usize],
+    queries: usize,
+) -> Result<(), String> {
     let mut rng = Rng::seed_from_u64(seed);
     let len = s.state_len();
     let centres: Vec<Vec<f64>> = (0..3)
@@ -108,7 +131,6 @@ fn run(s: &Space, data: Data, seed: u64, n: usize, checkpoints: &[usize], querie
         })
         .collect();
     let mut states: Vec<f64> = Vec::with_capacity(n * len);
-    let mut kd = KdForest::new(s);
     let mut lin = LinearNearest::new();
     let mut x = vec![0.0; len];
     let mut q = vec![0.0; len];
@@ -117,7 +139,7 @@ fn run(s: &Space, data: Data, seed: u64, n: usize, checkpoints: &[usize], querie
             let nq = if i < 40 { 3 } else { queries };
             for _ in 0..nq {
                 make_query(s, &mut rng, &states, &mut q);
-                compare(s, &kd, &lin, &q, &states).map_err(|e| format!("{s:?} {data:?} seed {seed}: {e}"))?;
+                compare(s, kd, &lin, &q, &states).map_err(|e| format!("{s:?} {data:?} seed {seed}: {e}"))?;
             }
         }
         if i == n {
@@ -154,8 +176,13 @@ fn matches_brute_force_on_tight_clusters_and_grids() {
 
 #[test]
 fn empty_and_small_cases() {
+    for (_, make) in structures() {
+        empty_and_small(make(&Space::se3([0.0; 3], [1.0; 3]).unwrap()).as_mut());
+    }
+}
+
+fn empty_and_small(kd: &mut dyn NearestNeighbors) {
     let s = Space::se3([0.0; 3], [1.0; 3]).unwrap();
-    let mut kd = KdForest::new(&s);
     let mut out = vec![(9, 9.0)];
     let q = [0.5, 0.5, 0.5, 0.0, 0.0, 0.0, 1.0];
     assert!(kd.is_empty());
@@ -177,9 +204,15 @@ fn empty_and_small_cases() {
 
 #[test]
 fn ties_go_to_the_smallest_id() {
-    let s = Space::real_vector(vec![-2.0], vec![2.0]).unwrap();
+    for (_, make) in structures() {
+        let s = Space::real_vector(vec![-2.0], vec![2.0]).unwrap();
+        ties(make(&s).as_mut(), &s);
+    }
+}
+
+fn ties(kd: &mut dyn NearestNeighbors, s: &Space) {
+    let s = s.clone();
     let states: Vec<f64> = (0..200).map(|i| if i % 2 == 0 { 1.0 } else { -1.0 }).collect();
-    let mut kd = KdForest::new(&s);
     for i in 0..200 {
         kd.add(i, &states, &s);
     }
@@ -252,4 +285,69 @@ fn matches_brute_force_beyond_f32_range() {
         }
     }
     assert_eq!(super::embedding_scale(&spaces()[2]), 1.0);
+}
+
+/// An RRT growing down a corridor inserts points in nearly sorted order,
+/// and a tree of one value piles every point on the cut: partial
+/// rebuilding must keep the incremental tree's depth logarithmic in both,
+/// and the answers brute force's.
+#[test]
+fn the_incremental_tree_stays_shallow_on_sorted_and_equal_points() {
+    let s = Space::se3([-1.0, -1.0, -1.0], [1000.0, 1.0, 1.0]).unwrap();
+    let len = s.state_len();
+    let mut rng = Rng::seed_from_u64(11);
+    let n = 20_000;
+    for equal in [false, true] {
+        let mut states = vec![0.0; n * len];
+        let mut kd = IncrementalKd::new(&s);
+        let mut lin = LinearNearest::new();
+        for i in 0..n {
+            let x = &mut states[i * len..(i + 1) * len];
+            s.sample_uniform(&mut rng, x);
+            if equal {
+                x.copy_from_slice(&[0.5, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0]);
+            } else {
+                x[0] = i as f64 * 0.05;
+            }
+            kd.add(i as u32, &states, &s);
+            lin.add(i as u32, &states, &s);
+        }
+        // Leaves of 16 to 32 points, children within 3:1 above 128 points.
+        let bound = (2.41 * ((n / 16) as f64).log2()).ceil() as usize + 4;
+        assert!(kd.depth() <= bound, "equal {equal}: depth {} > {bound}", kd.depth());
+        let mut q = vec![0.0; len];
+        for _ in 0..50 {
+            make_query(&s, &mut rng, &states, &mut q);
+            compare(&s, &kd, &lin, &q, &states).unwrap();
+        }
+    }
+}
+
+/// A restored tree is built in one pass with another layout; it must answer
+/// what the tree grown point by point answers.
+#[test]
+fn the_incremental_tree_restored_at_once_answers_the_same() {
+    let s = Space::se3([-1.0; 3], [1.0; 3]).unwrap();
+    let len = s.state_len();
+    let mut rng = Rng::seed_from_u64(3);
+    let n = 5_000;
+    let mut states = vec![0.0; n * len];
+    let mut kd = IncrementalKd::new(&s);
+    for i in 0..n {
+        s.sample_uniform(&mut rng, &mut states[i * len..(i + 1) * len]);
+        kd.add(i as u32, &states, &s);
+        let count = i + 1;
+        if [1, 32, 33, 500, 5000].contains(&count) {
+            let restored = IncrementalKd::with_points(&s, &states, count);
+            assert_eq!(restored.len(), count);
+            let mut q = vec![0.0; len];
+            let (mut a, mut b) = (Vec::new(), Vec::new());
+            for _ in 0..40 {
+                make_query(&s, &mut rng, &states[..count * len], &mut q);
+                kd.k_nearest(&q, 5, &states, &s, &mut a);
+                restored.k_nearest(&q, 5, &states, &s, &mut b);
+                assert_eq!(a, b, "{count} points");
+            }
+        }
+    }
 }

@@ -4,9 +4,11 @@
 //! killed by the kernel.
 //!
 //! Every per-node array is counted at its peak, not its steady size: the
-//! tree's vectors grow by doubling (up to twice their length allocated) and
-//! the k-d forest's merges build a new tree before the old ones are freed
-//! (up to twice the index for a moment). Hence `PEAK_FACTOR`. Each tree
+//! tree's vectors grow by doubling (up to twice their length allocated), and
+//! the incremental k-d tree's leaves are between half full and full and are
+//! copied out when the tree is laid out anew (its old leaves, at most
+//! `2 × 1.125` of its points' bytes, and the copy, one more). Hence
+//! `PEAK_FACTOR` over an index counted at half-full leaves. Each tree
 //! also starts with room for `INITIAL_CAPACITY` nodes, a fixed cost taken
 //! off the limit first (`fixed_bytes`). What the process holds besides (the
 //! problem's meshes, Python, a viewer's copies) is not counted.
@@ -37,8 +39,9 @@ pub enum Storage {
 pub fn node_bytes(space: &Space, storage: Storage) -> usize {
     let (n, m) = (space.state_len(), space.embedding_len());
     let tree = 8 * n + 4; // state, parent
-    let index = 4 * m + 4; // the k-d forest's embedded copy (f32) and id
-                           // Stats, extension class, distance to the goal (f32), the tree's side (I-RRT-Connect; counted for I-RRT too).
+                          // The k-d tree's embedded copy (f32) and id, in leaves at worst half full.
+    let index = 2 * (4 * m + 4);
+    // Stats, extension class, distance to the goal (f32), the tree's side (I-RRT-Connect; counted for I-RRT too).
     let labels = std::mem::size_of::<NodeStats>() + 1 + 4 + 1;
     let published = 8 * n + 4 + 1 + 4 + 4 + 1; // state, parent, class, two f32 labels, side
     match storage {
@@ -84,10 +87,10 @@ mod tests {
     #[test]
     fn an_se3_node_is_counted_with_its_index() {
         let space = Space::se3([-1.0; 3], [1.0; 3]).unwrap();
-        assert_eq!(node_bytes(&space, Storage::Rrt), 60 + 32); // the index: 7 f32 and an id
+        assert_eq!(node_bytes(&space, Storage::Rrt), 60 + 2 * 32); // the index: 7 f32 and an id, leaves half full
         assert!(node_bytes(&space, Storage::IrrtSession) > node_bytes(&space, Storage::Irrt));
         assert_eq!(fixed_bytes(&space, Storage::RrtConnect), fixed_bytes(&space, Storage::Rrt) + 4096);
-        assert_eq!(nodes_within(1 << 20, &space, Storage::Rrt), ((1 << 20) - 4096 * 60) / 184);
+        assert_eq!(nodes_within(1 << 20, &space, Storage::Rrt), ((1 << 20) - 4096 * 60) / 248);
         assert_eq!(nodes_within(0, &space, Storage::Rrt), 1);
     }
 

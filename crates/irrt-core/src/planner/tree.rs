@@ -8,7 +8,7 @@
 //! shared, each node has a side (0: the start's, 1: the goal's), and each
 //! side has its own nearest-neighbour index, so a query sees one tree only.
 
-use crate::nn::{KdForest, NearestNeighbors};
+use crate::nn::{IncrementalKd, NearestNeighbors};
 use crate::space::{Space, StateSpace};
 
 pub const NO_PARENT: u32 = u32::MAX;
@@ -17,9 +17,9 @@ pub struct Tree {
     state_len: usize,
     states: Vec<f64>,
     parents: Vec<u32>,
-    nn: KdForest,
+    nn: IncrementalKd,
     /// The goal side's index, and every node's side (empty when one-sided).
-    two: Option<(KdForest, Vec<u8>)>,
+    two: Option<(IncrementalKd, Vec<u8>)>,
 }
 
 impl Tree {
@@ -29,7 +29,7 @@ impl Tree {
             state_len,
             states: Vec::with_capacity(capacity * state_len),
             parents: Vec::with_capacity(capacity),
-            nn: KdForest::new(space),
+            nn: IncrementalKd::new(space),
             two: None,
         }
     }
@@ -37,7 +37,7 @@ impl Tree {
     /// An empty tree of two sides (see the module doc).
     pub fn two_sided(space: &Space, capacity: usize) -> Self {
         let mut t = Tree::new(space, capacity);
-        t.two = Some((KdForest::new(space), Vec::with_capacity(capacity)));
+        t.two = Some((IncrementalKd::new(space), Vec::with_capacity(capacity)));
         t
     }
 
@@ -71,10 +71,10 @@ impl Tree {
     }
 
     /// A tree of the given nodes (flat states, parents), indexed in one
-    /// pass (`KdForest::with_points`); the caller checks the parents.
+    /// pass (`IncrementalKd::with_points`); the caller checks the parents.
     pub fn from_parts(space: &Space, states: Vec<f64>, parents: Vec<u32>) -> Self {
         let state_len = space.state_len();
-        let nn = KdForest::with_points(space, &states, parents.len());
+        let nn = IncrementalKd::with_points(space, &states, parents.len());
         Tree { state_len, states, parents, nn, two: None }
     }
 
@@ -137,7 +137,7 @@ impl Tree {
         id
     }
 
-    fn index(&self, side: usize) -> &KdForest {
+    fn index(&self, side: usize) -> &IncrementalKd {
         match (&self.two, side) {
             (Some((goal_nn, _)), 1) => goal_nn,
             _ => &self.nn,

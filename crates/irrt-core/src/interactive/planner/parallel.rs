@@ -6,7 +6,7 @@
 //!
 //! The planner is behind a read-write lock, held for each short step: a
 //! nearest query with a copy of the node under a read lock (both threads
-//! at once: with one mutex their k-d forest searches took turns), an
+//! at once: with one mutex their nearest-neighbour searches took turns), an
 //! extension's record and its node, the user's sample under the write
 //! lock. The motions, where the time goes, are walked outside it.
 //! Nodes are only ever added, so a `q_near` found under the lock is still
