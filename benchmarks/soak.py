@@ -19,8 +19,11 @@ run's freed memory cannot hide the next one's:
   while the tree grows from N/10 to N nodes, per second of the planner
   process's CPU time (differences of wall times drown in a shared
   machine's load); **mean it/s** is the whole run's, per wall-clock second.
+  Each run is repeated (``--repeats``, default 3) and its median CPU time
+  taken: the 10k row's window lasts about 0.1 s, which one disturbance
+  on a shared machine moves by a third.
 
-    .venv/bin/python benchmarks/soak.py [--milestones 10000,100000,1000000] [--seed 1]
+    .venv/bin/python benchmarks/soak.py [--milestones 10000,100000,1000000] [--seed 1] [--repeats 3]
 
 Timings depend on the machine's load; the load average is printed with them.
 """
@@ -99,6 +102,9 @@ def main() -> None:
     )
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument(
+        "--repeats", type=int, default=3, help="runs of each milestone; the median CPU time is kept"
+    )
+    ap.add_argument(
         "--one", type=int, default=None, help=argparse.SUPPRESS
     )  # a child process's single run
     args = ap.parse_args()
@@ -113,10 +119,15 @@ def main() -> None:
     header = f"{'nodes':>9} {'iterations':>10} {'time s':>8} {'mean it/s':>9} {'it/s N/10→N':>11} " \
              f"{'RSS B/node':>10} {'tree B/node':>11} {'model B/node':>12}"  # fmt: skip
     print(header, flush=True)
-    runs = {
-        n: run_in_child(n, args.seed)
-        for n in sorted({m // 10 for m in milestones} | set(milestones))
-    }
+    runs = {}
+    for n in sorted({m // 10 for m in milestones} | set(milestones)):
+        tries = sorted(
+            (run_in_child(n, args.seed) for _ in range(max(1, args.repeats))),
+            key=lambda r: r["cpu_s"],
+        )
+        runs[n] = tries[
+            len(tries) // 2
+        ]  # the median by CPU time (the runs are the same run: one seed)
     for n in milestones:
         before, at = runs[n // 10], runs[n]
         rate = (at["iterations"] - before["iterations"]) / (at["cpu_s"] - before["cpu_s"])
