@@ -24,6 +24,7 @@ fn run(name: &str, space: &Space, states: &[f64], queries: &[f64], nn: &mut dyn 
     let n = states.len() / len;
     let mut t_query = 0.0;
     let mut t_add = 0.0;
+    let mut worst_add = 0.0f64;
     let mut checksum = 0u64;
     let mut next = 0;
     let mut since = 0usize;
@@ -39,16 +40,20 @@ fn run(name: &str, space: &Space, states: &[f64], queries: &[f64], nn: &mut dyn 
         }
         let t = Instant::now();
         nn.add(i as u32, states, space);
-        t_add += t.elapsed().as_secs_f64();
+        let dt = t.elapsed().as_secs_f64();
+        t_add += dt;
+        worst_add = worst_add.max(dt);
         if next < stops.len() && i + 1 == stops[next] {
             println!(
-                "{name:<12} {:>8} nodes  {:>8.2} µs/query {:>6.2} µs/add (last window)  checksum {checksum}",
+                "{name:<12} {:>8} nodes  {:>8.2} µs/query {:>6.2} µs/add, longest add {:>7.2} ms (last window)  checksum {checksum}",
                 i + 1,
                 1e6 * t_query / since as f64,
-                1e6 * t_add / since as f64
+                1e6 * t_add / since as f64,
+                1e3 * worst_add
             );
             t_query = 0.0;
             t_add = 0.0;
+            worst_add = 0.0;
             since = 0;
             next += 1;
         }
