@@ -9,6 +9,7 @@ pub mod memory;
 pub mod request;
 pub mod rrt;
 pub mod rrt_connect;
+mod shared_trees;
 pub mod simplify;
 pub mod termination;
 pub mod tree;

@@ -11,12 +11,13 @@ use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::sync::{Mutex, RwLock};
 
 use super::grow::{check_options, joined_path, rrt_connect_iteration, Balance, ExtendMode, Grower, PlainTree};
+use super::shared_trees::SharedTrees;
 use super::{PlannerResult, Status, Termination, Tree, DEFAULT_RANGE_FRACTION, INITIAL_CAPACITY};
 use crate::error::Result;
 use crate::problem::Problem;
 use crate::rng::Rng;
 use crate::space::StateSpace;
-use crate::sync::{lock, read, write};
+use crate::sync::{lock, read};
 
 #[derive(Clone, Debug)]
 pub struct RrtConnectConfig {
@@ -134,34 +135,9 @@ impl RrtConnect {
 /// The most threads RRT-Connect uses.
 pub const MAX_THREADS: usize = 2;
 
-/// The two trees shared by the threads behind a read-write lock: nearest
-/// queries and node reads (most of a step's time under the lock: a k-d
-/// forest search) run on both threads at once, insertions one at a time.
-/// One mutex for everything serialised the searches (Twistycool: 1.23×
-/// the iterations/s on two threads).
-struct SharedTrees<'a>(&'a RwLock<Tree>, &'a crate::space::Space);
-
-impl super::grow::GrowTrees for SharedTrees<'_> {
-    fn nearest(&mut self, side: usize, q: &[f64], out: &mut [f64]) -> Option<(u32, f64)> {
-        let tree = read(self.0);
-        let (id, d) = tree.nearest_on(side, q, self.1)?;
-        out.copy_from_slice(tree.state(id));
-        Some((id, d))
-    }
-    fn node(&mut self, id: u32, out: &mut [f64]) -> usize {
-        let tree = read(self.0);
-        out.copy_from_slice(tree.state(id));
-        tree.side(id)
-    }
-    fn extended(&mut self, near: u32, ext: &super::extend::Extension, q_new: Option<&[f64]>) -> Option<u32> {
-        q_new?;
-        PlainTree(&mut write(self.0), self.1).extended(near, ext, q_new)
-    }
-}
-
 /// RRT-Connect's iterations on `config.threads` threads at once, on the
-/// same two trees: a read or write lock per short step (`SharedTrees`), the motions
-/// walked outside it. The joined pair or why the run ended, the
+/// same two trees: a read lock per short step, one write per iteration
+/// (`shared_trees`), the motions walked outside the lock. The joined pair or why the run ended, the
 /// iterations (all threads'), and the trees.
 fn solve_on_threads(
     si: &crate::validity::SpaceInformation,
@@ -188,6 +164,7 @@ fn solve_on_threads(
         let mut rng = Rng::seed_from_u64(config.seed ^ (k as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15));
         let mut q_rand = vec![0.0; si.space.state_len()];
         let mut side = k % 2;
+        let mut shared = SharedTrees::new(&trees, &si.space);
         loop {
             if ended.load(Ordering::Acquire) {
                 return;
@@ -204,8 +181,8 @@ fn solve_on_threads(
                 return;
             }
             let extended = config.balance.side(sizes, side);
-            let mut shared = SharedTrees(&trees, &si.space);
             let joined = rrt_connect_iteration(&mut grower, si, &mut shared, &mut rng, extended, &mut q_rand);
+            let joined = shared.finish(joined);
             side = 1 - extended;
             if let Some(j) = joined {
                 finish(Ok(j));
