@@ -39,9 +39,8 @@ pub enum Storage {
 pub fn node_bytes(space: &Space, storage: Storage) -> usize {
     let (n, m) = (space.state_len(), space.embedding_len());
     let tree = 8 * n + 4; // state, parent
-                          // The k-d tree's embedded copy (f32) and id, in leaves at worst half full.
-    let index = 2 * (4 * m + 4);
-    // Stats, extension class, distance to the goal (f32), the tree's side (I-RRT-Connect; counted for I-RRT too).
+    let index = 2 * (4 * m + 4); // k-d tree: f32 embedding and id, leaves at worst half full
+                                 // Stats, extension class, distance to the goal (f32), the tree's side (I-RRT-Connect; counted for I-RRT too).
     let labels = std::mem::size_of::<NodeStats>() + 1 + 4 + 1;
     let published = 8 * n + 4 + 1 + 4 + 4 + 1; // state, parent, class, two f32 labels, side
     match storage {

@@ -137,8 +137,8 @@ pub const MAX_THREADS: usize = 2;
 
 /// RRT-Connect's iterations on `config.threads` threads at once, on the
 /// same two trees: a read lock per short step, one write per iteration
-/// (`shared_trees`), the motions walked outside the lock. The joined pair or why the run ended, the
-/// iterations (all threads'), and the trees.
+/// (`shared_trees`), the motions walked outside the lock. The joined pair
+/// or why the run ended, the iterations (all threads'), and the trees.
 fn solve_on_threads(
     si: &crate::validity::SpaceInformation,
     tree: Tree,
