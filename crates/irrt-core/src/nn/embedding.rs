@@ -12,13 +12,13 @@ const STACK_M: usize = 16;
 pub(crate) struct Embedding {
     pub m: usize,
     pub split: usize,
-    pub nsign: usize,
+    nsign: usize,
     pub state_len: usize,
     slack: f64,
     /// The stored embeddings' factor (`embedding_scale`).
-    pub scale: f64,
+    scale: f64,
     /// Largest magnitude of a stored (unscaled) embedding coordinate, for `rounding_slack`.
-    pub max_abs: f64,
+    max_abs: f64,
     /// Room for one embedding in `f64` (`push`).
     scratch: Vec<f64>,
 }
