@@ -14,9 +14,11 @@ the median distance (the early-exit query).
 `--contact`: time per contact-force evaluation (`Problem.contact_force`, one state per call, so
 the figures include Python's call overhead) on near-contact free states of alpha-1.5 and the
 built-in silencer: the band is the 2nd percentile of uniform free states' distances, the states
-those within it; p50 / p99 / max of the calling thread's CPU time in microseconds (target p99 <
-200 us, a 1 kHz haptic loop), and the wall-clock p99, which on a loaded machine also counts the
-time the thread was preempted.
+those within it; each state is evaluated once per pass, `--repeats` passes, and its time is its
+median over them (so that one disturbed call does not make a tail); p50 / p99 / max over the
+states of the calling thread's CPU time in microseconds (target p99 < 200 us, a 1 kHz haptic
+loop), and the wall-clock p99, which on a loaded machine also counts the time the thread was
+preempted.
 
     .venv/bin/python benchmarks/distance_throughput.py [--states N] [--problems 3D/alpha-1.5.cfg ...]
     .venv/bin/python benchmarks/distance_throughput.py --contact
@@ -69,19 +71,23 @@ def state_sets(problem: irrt.Problem, count: int, seed: int) -> dict[str, np.nda
     return {"uniform": uniform, "near": near}
 
 
-def contact_latency(problem: irrt.Problem, count: int, seed: int) -> str:
+def contact_latency(problem: irrt.Problem, count: int, seed: int, passes: int) -> str:
     pool = problem.sample_uniform(50 * count, seed)
     d = problem.distance(pool, threads=1)[0]
     band = float(np.percentile(d[d > 0], 2))
     near = pool[(d > 0) & (d < band)][:count]
     gain, saturation = 1.0 / band, 1.0  # full force at contact
-    cpu, wall = [], []
-    for s in near:
-        t0, w0 = time.thread_time_ns(), time.perf_counter_ns()
+    for s in near[:10]:  # the first calls warm the caches
         problem.contact_force(s, band, gain, saturation)
-        cpu.append((time.thread_time_ns() - t0) / 1000.0)
-        wall.append((time.perf_counter_ns() - w0) / 1000.0)
-    t, w = np.array(cpu[10:]), np.array(wall[10:])  # the first calls warm the caches
+    cpu, wall = np.zeros((passes, len(near))), np.zeros((passes, len(near)))
+    for k in range(passes):
+        for i, s in enumerate(near):
+            t0, w0 = time.thread_time_ns(), time.perf_counter_ns()
+            problem.contact_force(s, band, gain, saturation)
+            cpu[k, i] = (time.thread_time_ns() - t0) / 1000.0
+            wall[k, i] = (time.perf_counter_ns() - w0) / 1000.0
+    # Each state's median over the passes: one preempted or disturbed call does not make a tail.
+    t, w = np.median(cpu, axis=0), np.median(wall, axis=0)
     return (f"{problem.name:<12} {len(near):>6} {band:>10.4g} {np.percentile(t, 50):>8.1f} "
             f"{np.percentile(t, 99):>8.1f} {t.max():>8.1f} {np.percentile(w, 99):>12.1f}")  # fmt: skip
 
@@ -100,7 +106,7 @@ def main() -> None:
             f"{'problem':<12} {'states':>6} {'band':>10} {'p50 us':>8} {'p99 us':>8} {'max us':>8}"
         )
         for problem in (irrt.Problem.from_cfg(OMPLAPP / "3D/alpha-1.5.cfg"), irrt.load("silencer")):
-            print(contact_latency(problem, args.states, args.seed), flush=True)
+            print(contact_latency(problem, args.states, args.seed, args.repeats), flush=True)
         return
     have_peer = use_peer()
     print(f"{'problem':<12} {'states':<8} {'n':>6} {'free':>5} {'FCL dist/s':>11} {'irrt dist/s':>12} "

@@ -1,5 +1,6 @@
 """Robot-environment distance queries (issue 14): FCL's distance to 1e-9 relative on separated
-poses, the tolerance query consistent with it, penetration estimates by their properties."""
+poses (the contact force's band-limited search too), the tolerance query consistent with it,
+penetration estimates by their properties."""
 
 from __future__ import annotations
 
@@ -42,6 +43,13 @@ def _check_against_fcl(problem, states: np.ndarray) -> None:
         got = problem.clearance_ok(states, tol)
         assert np.array_equal(got[~near], expected[~near])
     assert np.array_equal(problem.clearance_ok(states, 0.0), free)
+    # The contact force's search, limited to its band, finds the same distances within it.
+    band = float(np.median(d[free]))
+    signed, _ = problem.contact_force(states[free], band, 1.0, 1.0)
+    inside = theirs[free] < band * (1 - 1e-9)
+    assert inside.sum() > 100
+    np.testing.assert_allclose(signed[inside], theirs[free][inside], rtol=1e-9)
+    assert np.all(np.isinf(signed[theirs[free] > band * (1 + 1e-9)]))
 
 
 def test_generated_scene_distance_agrees_with_fcl_on_10000_poses(keyhole):

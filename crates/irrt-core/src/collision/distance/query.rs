@@ -25,7 +25,7 @@ use std::collections::BinaryHeap;
 use nalgebra::{Matrix3, Vector3};
 
 use super::super::pose::Pose;
-use super::rss::{lower_bound, Rss};
+use super::rss::{lower_bound, Rss, REFINE_ROUNDS};
 use super::tree::DistanceTree;
 use super::tri_distance::{triangle_distance, Closest};
 
@@ -69,6 +69,8 @@ struct Query<'a> {
     pose: Pose,
     generation: u32,
     moved: &'a mut Vec<(u32, Rss)>,
+    /// Extra projection rounds per bound (`rss::lower_bound`).
+    refine: usize,
 }
 
 impl Query<'_> {
@@ -80,7 +82,7 @@ impl Query<'_> {
         if slot.0 != self.generation {
             *slot = (self.generation, self.robot.nodes[r as usize].rss.moved(&self.pose.rot, &self.pose.trans));
         }
-        lower_bound(&slot.1, &self.env.nodes[e as usize].rss, limit)
+        lower_bound(&slot.1, &self.env.nodes[e as usize].rss, limit, self.refine)
     }
 
     /// Squared distance and closest points (robot frame) of two leaves.
@@ -248,6 +250,7 @@ fn with_query<R>(
     rotation: &Matrix3<f64>,
     translation: &Vector3<f64>,
     env: &DistanceTree,
+    refine: usize,
     f: impl FnOnce(&mut Query<'_>, &mut Queues) -> R,
 ) -> R {
     let run = |s: &mut Scratch| {
@@ -259,8 +262,14 @@ fn with_query<R>(
         if s.moved.len() < robot.nodes.len() {
             s.moved.resize(robot.nodes.len(), (0, robot.nodes[0].rss));
         }
-        let mut q =
-            Query { robot, env, pose: Pose::new(rotation, translation), generation: s.generation, moved: &mut s.moved };
+        let mut q = Query {
+            robot,
+            env,
+            pose: Pose::new(rotation, translation),
+            generation: s.generation,
+            moved: &mut s.moved,
+            refine,
+        };
         f(&mut q, &mut s.queues)
     };
     SCRATCH.with(|cell| match cell.try_borrow_mut() {
@@ -294,7 +303,14 @@ pub fn distance_below(
     if robot.is_empty() || env.is_empty() || !rotation.iter().chain(translation.iter()).all(|v| v.is_finite()) {
         return None;
     }
-    let c = with_query(robot, rotation, translation, env, |q, b| q.nearest(&mut b.heap, limit))?;
+    // A search limited to a band meets mostly pairs near contact, where the
+    // cheap bound is loose: there more projection rounds pay (the contact
+    // force near contact: alpha-1.5's p99 255 → 205 µs, the silencer's p99
+    // 174 → 182 µs; `benchmarks/distance_throughput.py --contact`). A search
+    // from infinity meets mostly far pairs, where they only cost (alpha-1.5's
+    // uniform poses 40 % slower), as does the depth-first tolerance query.
+    let refine = if limit.is_finite() { REFINE_ROUNDS } else { 0 };
+    let c = with_query(robot, rotation, translation, env, refine, |q, b| q.nearest(&mut b.heap, limit))?;
     Some(Separation {
         distance: c.dd.sqrt(),
         robot_point: rotation * c.p + translation,
@@ -319,5 +335,5 @@ pub fn closer_than(
     if !rotation.iter().chain(translation.iter()).all(|v| v.is_finite()) {
         return true;
     }
-    with_query(robot, rotation, translation, env, |q, b| q.any_closer(&mut b.stack, tolerance)).is_some()
+    with_query(robot, rotation, translation, env, 0, |q, b| q.any_closer(&mut b.stack, tolerance)).is_some()
 }

@@ -142,11 +142,30 @@ impl Rss {
     }
 }
 
+/// Rounds of alternating projection a band-limited query adds while a
+/// bound is below its limit (`lower_bound`'s `refine`).
+pub(crate) const REFINE_ROUNDS: usize = 2;
+
+/// The gap between the projections of `a` and `b` (centres `d` apart) on
+/// the line through `p` and `q`; −∞ when they coincide (no direction).
+#[inline(always)]
+fn gap_along(a: &Rss, b: &Rss, d: &Vector3<f64>, p: &Vector3<f64>, q: &Vector3<f64>) -> f64 {
+    let w = q - p;
+    let len2 = w.norm_squared();
+    if len2 > 0.0 {
+        let w = w * (1.0 / len2.sqrt());
+        d.dot(&w).abs() - a.reach(&w) - b.reach(&w)
+    } else {
+        f64::NEG_INFINITY
+    }
+}
+
 /// A lower bound on the distance between `a` and `b` (same frame), 0 when
 /// they may touch. Once the cheap directions (the normals) show it is at
-/// least `limit`, that is returned without the others.
+/// least `limit`, that is returned without the others; while it is below,
+/// up to `refine` more rounds of the projections tighten it.
 #[inline(always)]
-pub(crate) fn lower_bound(a: &Rss, b: &Rss, limit: f64) -> f64 {
+pub(crate) fn lower_bound(a: &Rss, b: &Rss, limit: f64, refine: usize) -> f64 {
     let d = b.center - a.center;
     let radii = a.radius + b.radius;
     // Along a's normal (a's rectangle projects to a point).
@@ -161,13 +180,23 @@ pub(crate) fn lower_bound(a: &Rss, b: &Rss, limit: f64) -> f64 {
     let p = a.nearest(&b.center);
     let q = b.nearest(&p);
     let p = a.nearest(&q);
-    let q = b.nearest(&p);
-    let p = a.nearest(&q);
-    let w = q - p;
-    let len2 = w.norm_squared();
-    if len2 > 0.0 {
-        let w = w / len2.sqrt();
-        gap = gap.max(d.dot(&w).abs() - a.reach(&w) - b.reach(&w));
+    let mut q = b.nearest(&p);
+    let mut p = a.nearest(&q);
+    gap = gap.max(gap_along(a, b, &d, &p, &q));
+    // Each further round measured. Near-parallel rectangles converge slowly,
+    // and a loose bound keeps a pair and its subtrees in the search.
+    for _ in 0..refine {
+        if gap - radii >= limit {
+            break;
+        }
+        let (p0, q0) = (p, q);
+        q = b.nearest(&p);
+        p = a.nearest(&q);
+        if p == p0 && q == q0 {
+            // Converged (clamped onto the same corner or edge points).
+            break;
+        }
+        gap = gap.max(gap_along(a, b, &d, &p, &q));
     }
     (gap - radii).max(0.0)
 }
@@ -218,17 +247,20 @@ mod tests {
         for _ in 0..2000 {
             let (pa, pb) = (cloud(&mut rng, 20), cloud(&mut rng, 20));
             let (ra, rb) = (Rss::fit(&rotation(&mut rng), &pa), Rss::fit(&rotation(&mut rng), &pb));
-            let lb = lower_bound(&ra, &rb, f64::INFINITY);
-            assert!(lower_bound(&ra, &rb, 0.0) <= lb);
+            let lb = lower_bound(&ra, &rb, f64::INFINITY, 0);
+            assert!(lower_bound(&ra, &rb, 0.0, 0) <= lb);
+            // More rounds only tighten it, and it stays a lower bound.
+            let refined = lower_bound(&ra, &rb, f64::INFINITY, REFINE_ROUNDS);
+            assert!(lb <= refined, "{lb} > {refined}");
             let exact = pa.iter().flat_map(|p| pb.iter().map(move |q| (p - q).norm())).fold(f64::INFINITY, f64::min);
-            assert!(lb <= exact + 1e-12, "{lb} > {exact}");
+            assert!(refined <= exact + 1e-12, "{refined} > {exact}");
             positive += (lb > 0.0) as usize;
             // Symmetric enough in use; far apart it is close to the truth.
             let far = Vector3::new(50.0, 0.0, 0.0);
             let rb2 = rb.moved(&Matrix3::identity(), &far);
             let exact2 =
                 pa.iter().flat_map(|p| pb.iter().map(move |q| (p - (q + far)).norm())).fold(f64::INFINITY, f64::min);
-            let lb2 = lower_bound(&ra, &rb2, f64::INFINITY);
+            let lb2 = lower_bound(&ra, &rb2, f64::INFINITY, 0);
             assert!(lb2 <= exact2 + 1e-12 && lb2 > 0.8 * exact2, "{lb2} vs {exact2}");
         }
         assert!(positive > 200, "{positive}");

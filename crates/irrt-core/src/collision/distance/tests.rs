@@ -56,6 +56,10 @@ fn compare(robot: &TriMesh, env: &TriMesh, n: usize, reach: f64, seed: u64) -> (
             // Tolerance queries on both sides of the distance.
             assert!(closer_than(&rt, &r, &t, &et, want * 1.0001));
             assert!(!closer_than(&rt, &r, &t, &et, want * 0.9999));
+            // The band-limited search (its bounds refined): the same distance within its limit, none beyond.
+            let below = distance_below(&rt, &r, &t, &et, 2.0 * want).map(|s| s.distance);
+            assert_eq!(below, Some(want), "pose {i}: limited search {below:?}, brute force {want}");
+            assert_eq!(distance_below(&rt, &r, &t, &et, want * 0.9999), None, "pose {i}");
             close += (want < 0.1) as usize;
         } else {
             touching += 1;
