@@ -2,7 +2,8 @@
 
 For each problem, seeds 1..runs, one time limit, every run in this process:
 
-- `RRT-Connect`: irrt's automatic RRT-Connect (its defaults), one thread;
+- `RRT-Connect`, `RRT`, `I-RRT no user`: irrt's automatic planners (their
+  defaults), one thread: the set a still user is measured against;
 - `no user`: I-RRT-Connect with no user, one thread (RRT-Connect step for step);
 - `still user`: a simulated user standing at the path's start (speed ~0, the
   same jitter as a moving one: a hand resting on a device), one thread;
@@ -11,9 +12,11 @@ For each problem, seeds 1..runs, one time limit, every run in this process:
 It prints the censored median time (unsolved = the limit), the median
 iterations and the iterations per second (all runs' iterations over all
 runs' time), and, per problem, the still user's time over RRT-Connect's (the
-issue's target: within 10 %) and the two-thread walk over the one-thread one
-(iterations/s ratio and median-time ratio). User paths and the robot size
-rule are `irrt_claim.py`'s. Every solved path is checked with `validate_path`.
+computer's share is RRT-Connect step for step) and over the best automatic
+planner's (the issue's target: within 10 %, i.e. at most 1.10), and the
+two-thread walk over the one-thread one (iterations/s ratio and median-time
+ratio). User paths and the robot size rule are `irrt_claim.py`'s. Every
+solved path is checked with `validate_path`.
 
     .venv/bin/python benchmarks/irrt_connect_cost.py [--runs 10] [--time-limit 30] [--walk-seconds 10]
         [--problems 3D/Twistycool.cfg labyrinth ...] [--make-paths]
@@ -42,6 +45,10 @@ def run_row(case, label: str, runs: int, limit: float, walk: float, jitter: floa
     for seed in range(1, runs + 1):
         if label == "RRT-Connect":
             r = irrt.plan(case.problem, "rrtconnect", seed=seed, time_limit=limit)
+        elif label == "RRT":
+            r = irrt.plan(case.problem, "rrt", seed=seed, time_limit=limit)
+        elif label == "I-RRT no user":
+            r = irrt.plan(case.problem, irrt.IRRT(), seed=seed, time_limit=limit)
         else:
             user = None
             threads = 2 if label.endswith("2 threads") else 1
@@ -83,14 +90,17 @@ def main() -> None:
     if any(p.endswith(".cfg") for p in args.problems):
         require_omplapp()
     walk = f"walk {args.walk_seconds:g} s"
-    labels = ["RRT-Connect", "no user", "still user", f"{walk}, 1 thread", f"{walk}, 2 threads"]
+    automatic = ["RRT-Connect", "RRT", "I-RRT no user"]
+    labels = automatic + ["no user", "still user", f"{walk}, 1 thread", f"{walk}, 2 threads"]
     print(
         f"# {args.runs} seeds, {args.time_limit:g} s limit; censored median s | median iterations | iterations/s"
     )
     print(
-        "| problem | " + " | ".join(labels) + " | still / RRT-Connect | 2 / 1 threads: it/s, time |"
+        "| problem | "
+        + " | ".join(labels)
+        + " | still / RRT-Connect | still / best automatic | 2 / 1 threads: it/s, time |"
     )
-    print("|---" * (len(labels) + 3) + "|")
+    print("|---" * (len(labels) + 4) + "|")
     with tempfile.TemporaryDirectory() as tmp:
         for rel in args.problems:
             case = load_case(rel, tmp, make_paths=args.make_paths)
@@ -108,10 +118,13 @@ def main() -> None:
                     f"{fmt_bound(m)} s, {statistics.median(its):.0f} it, {rates[label]:,.0f}/s"
                 )
             still = medians["still user"][0] / medians["RRT-Connect"][0]  # type: ignore[index]
+            best = min(automatic, key=lambda k: medians[k][0])  # type: ignore[index]
+            still_best = medians["still user"][0] / medians[best][0]  # type: ignore[index]
             one, two = medians[f"{walk}, 1 thread"], medians[f"{walk}, 2 threads"]
             rate = rates[f"{walk}, 2 threads"] / rates[f"{walk}, 1 thread"]
             print(
-                f"| {case.name} | " + " | ".join(cells) + f" | {still:.2f} | {rate:.2f}, "
+                f"| {case.name} | " + " | ".join(cells) + f" | {still:.2f} | {still_best:.2f} "
+                f"({best}) | {rate:.2f}, "
                 f"{one[0] / two[0]:.2f}× |",  # type: ignore[index]
                 flush=True,
             )
