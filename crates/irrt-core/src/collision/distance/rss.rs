@@ -14,7 +14,8 @@
 //! rectangle distance PQP computes: the largest gap between the two
 //! volumes' projections on a few directions — both face normals and the
 //! direction between the rectangles' near points, found by three rounds of
-//! alternating projection. Any direction gives a lower bound (the distance
+//! alternating projection (up to two more in a search limited to a band,
+//! the contact force's: `lower_bound`'s `refine`). Any direction gives a lower bound (the distance
 //! is the largest such gap, over all directions); these are close to the
 //! best one, so the bound is nearly tight for the pairs a query looks at.
 
