@@ -243,16 +243,22 @@ proptest! {
     }
 }
 
+/// `n` uniform states of `s`, one after another.
+fn uniform_states(s: &Space, rng: &mut Rng, n: usize) -> Vec<f64> {
+    let len = s.state_len();
+    let mut states = vec![0.0; n * len];
+    for x in states.chunks_exact_mut(len) {
+        s.sample_uniform(rng, x);
+    }
+    states
+}
+
 #[test]
 fn restoring_all_points_at_once_gives_the_incremental_layout() {
     let s = Space::se3([-1.0; 3], [1.0; 3]).unwrap();
-    let len = s.state_len();
     let mut rng = Rng::seed_from_u64(7);
     let n = 9_000;
-    let mut states = vec![0.0; n * len];
-    for i in 0..n {
-        s.sample_uniform(&mut rng, &mut states[i * len..(i + 1) * len]);
-    }
+    let states = uniform_states(&s, &mut rng, n);
     let mut kd = KdForest::new(&s);
     for i in 0..n {
         kd.add(i as u32, &states, &s);
@@ -331,10 +337,9 @@ fn the_incremental_tree_restored_at_once_answers_the_same() {
     let len = s.state_len();
     let mut rng = Rng::seed_from_u64(3);
     let n = 5_000;
-    let mut states = vec![0.0; n * len];
+    let states = uniform_states(&s, &mut rng, n);
     let mut kd = IncrementalKd::new(&s);
     for i in 0..n {
-        s.sample_uniform(&mut rng, &mut states[i * len..(i + 1) * len]);
         kd.add(i as u32, &states, &s);
         let count = i + 1;
         if [1, 32, 33, 500, 5000].contains(&count) {
