@@ -18,6 +18,7 @@
 
 mod penetration;
 mod query;
+mod rect_gjk;
 mod rss;
 mod segment;
 mod tree;

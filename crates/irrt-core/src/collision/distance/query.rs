@@ -25,7 +25,7 @@ use std::collections::BinaryHeap;
 use nalgebra::{Matrix3, Vector3};
 
 use super::super::pose::Pose;
-use super::rss::{lower_bound, Rss, REFINE_ROUNDS};
+use super::rss::{lower_bound, Rss, REFINE_STEPS};
 use super::tree::DistanceTree;
 use super::tri_distance::{triangle_distance, Closest};
 
@@ -69,7 +69,7 @@ struct Query<'a> {
     pose: Pose,
     generation: u32,
     moved: &'a mut Vec<(u32, Rss)>,
-    /// Extra projection rounds per bound (`rss::lower_bound`).
+    /// GJK steps a bound may spend (`rss::lower_bound`).
     refine: usize,
 }
 
@@ -304,12 +304,12 @@ pub fn distance_below(
         return None;
     }
     // A search limited to a band meets mostly pairs near contact, where the
-    // cheap bound is loose: there more projection rounds pay (the contact
-    // force near contact: alpha-1.5's p99 255 → 205 µs, the silencer's p99
-    // 174 → 182 µs; `benchmarks/distance_throughput.py --contact`). A search
-    // from infinity meets mostly far pairs, where they only cost (alpha-1.5's
-    // uniform poses 40 % slower), as does the depth-first tolerance query.
-    let refine = if limit.is_finite() { REFINE_ROUNDS } else { 0 };
+    // cheap bound is loose: there GJK refinement pays (callgrind on the
+    // contact force's near-contact poses: alpha-1.5 −11 %, its slowest 5 %
+    // −42 %, the silencer's slowest −7 %). From infinity it does not: on
+    // near-contact poses alpha-1.5 −10 % but Home +4 %, cubicles +7 %; nor in
+    // the depth-first tolerance query (alpha-1.5 +1 %).
+    let refine = if limit.is_finite() { REFINE_STEPS } else { 0 };
     let c = with_query(robot, rotation, translation, env, refine, |q, b| q.nearest(&mut b.heap, limit))?;
     Some(Separation {
         distance: c.dd.sqrt(),

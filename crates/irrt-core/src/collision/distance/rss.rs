@@ -10,16 +10,20 @@
 //! up to `sqrt(r² − z²)` outside the rectangle (each side first set from
 //! its own axis, then grown where a point beyond a corner is out of reach).
 //!
-//! Distance: a lower bound on the distance between two RSS, not the exact
-//! rectangle distance PQP computes: the largest gap between the two
-//! volumes' projections on a few directions — both face normals and the
-//! direction between the rectangles' near points, found by three rounds of
-//! alternating projection (up to two more in a search limited to a band,
-//! the contact force's: `lower_bound`'s `refine`). Any direction gives a lower bound (the distance
-//! is the largest such gap, over all directions); these are close to the
-//! best one, so the bound is nearly tight for the pairs a query looks at.
+//! Distance: a lower bound on the distance between two RSS: the largest
+//! gap between the two volumes' projections on a few directions (any
+//! direction gives a lower bound; the distance is the largest such gap).
+//! The directions: both face normals, and the line between the
+//! rectangles' near points after three rounds of alternating projection.
+//! In a search limited to a band (the contact force's), a bound still
+//! below the limit whose near points are not (so the pair might yet be
+//! pruned) is refined by GJK on the two rectangles (`rect_gjk`), which
+//! reaches their exact distance, as PQP's `RectDist` computes it, in a few
+//! steps.
 
 use nalgebra::{Matrix3, Vector3};
+
+use super::rect_gjk::rect_gap;
 
 /// `center + s·axes[0] + t·axes[1]` for `|s| ≤ half[0]`, `|t| ≤ half[1]`,
 /// swept by a ball of `radius`; `axes[2]` is the rectangle's normal.
@@ -143,9 +147,9 @@ impl Rss {
     }
 }
 
-/// Rounds of alternating projection a band-limited query adds while a
-/// bound is below its limit (`lower_bound`'s `refine`).
-pub(crate) const REFINE_ROUNDS: usize = 2;
+/// GJK steps a band-limited query may spend on a bound below its limit
+/// (`lower_bound`'s `refine`): nearly every pair converges within 8.
+pub(crate) const REFINE_STEPS: usize = 8;
 
 /// The gap between the projections of `a` and `b` (centres `d` apart) on
 /// the line through `p` and `q`; −∞ when they coincide (no direction).
@@ -163,8 +167,8 @@ fn gap_along(a: &Rss, b: &Rss, d: &Vector3<f64>, p: &Vector3<f64>, q: &Vector3<f
 
 /// A lower bound on the distance between `a` and `b` (same frame), 0 when
 /// they may touch. Once the cheap directions (the normals) show it is at
-/// least `limit`, that is returned without the others; while it is below,
-/// up to `refine` more rounds of the projections tighten it.
+/// least `limit`, that is returned without the others; while it is below
+/// and the near points found are not, up to `refine` GJK steps tighten it.
 #[inline(always)]
 pub(crate) fn lower_bound(a: &Rss, b: &Rss, limit: f64, refine: usize) -> f64 {
     let d = b.center - a.center;
@@ -181,23 +185,15 @@ pub(crate) fn lower_bound(a: &Rss, b: &Rss, limit: f64, refine: usize) -> f64 {
     let p = a.nearest(&b.center);
     let q = b.nearest(&p);
     let p = a.nearest(&q);
-    let mut q = b.nearest(&p);
-    let mut p = a.nearest(&q);
+    let q = b.nearest(&p);
+    let p = a.nearest(&q);
     gap = gap.max(gap_along(a, b, &d, &p, &q));
-    // Each further round measured. Near-parallel rectangles converge slowly,
-    // and a loose bound keeps a pair and its subtrees in the search.
-    for _ in 0..refine {
-        if gap - radii >= limit {
-            break;
-        }
-        let (p0, q0) = (p, q);
-        q = b.nearest(&p);
-        p = a.nearest(&q);
-        if p == p0 && q == q0 {
-            // Converged (clamped onto the same corner or edge points).
-            break;
-        }
-        gap = gap.max(gap_along(a, b, &d, &p, &q));
+    if refine > 0 && gap - radii < limit && (p - q).norm() - radii >= limit {
+        // The pair might be pruned (its near points are at least `limit`
+        // apart), and a loose bound would keep it and its subtrees in the
+        // search. Near-parallel rectangles make alternating projections
+        // creep; GJK from the same points converges in a few steps.
+        gap = rect_gap(a, b, &p, &q, gap, limit + radii, refine);
     }
     (gap - radii).max(0.0)
 }
@@ -228,6 +224,13 @@ mod tests {
             .collect()
     }
 
+    /// The near points after `lower_bound`'s three rounds.
+    fn near_points(a: &Rss, b: &Rss) -> (Vector3<f64>, Vector3<f64>) {
+        let p = a.nearest(&b.center);
+        let q = b.nearest(&a.nearest(&b.nearest(&p)));
+        (a.nearest(&q), q)
+    }
+
     #[test]
     fn fit_contains_its_points() {
         let mut rng = Rng::seed_from_u64(31);
@@ -244,17 +247,24 @@ mod tests {
     #[test]
     fn bound_is_conservative_and_tight_far_away() {
         let mut rng = Rng::seed_from_u64(32);
-        let mut positive = 0;
+        let (mut positive, mut tightened) = (0, 0);
         for _ in 0..2000 {
             let (pa, pb) = (cloud(&mut rng, 20), cloud(&mut rng, 20));
             let (ra, rb) = (Rss::fit(&rotation(&mut rng), &pa), Rss::fit(&rotation(&mut rng), &pb));
             let lb = lower_bound(&ra, &rb, f64::INFINITY, 0);
             assert!(lower_bound(&ra, &rb, 0.0, 0) <= lb);
-            // More rounds only tighten it, and it stays a lower bound.
-            let refined = lower_bound(&ra, &rb, f64::INFINITY, REFINE_ROUNDS);
-            assert!(lb <= refined, "{lb} > {refined}");
             let exact = pa.iter().flat_map(|p| pb.iter().map(move |q| (p - q).norm())).fold(f64::INFINITY, f64::min);
-            assert!(refined <= exact + 1e-12, "{refined} > {exact}");
+            // GJK steps only tighten it, and it stays a lower bound (it runs
+            // when the bound is below the limit and the near points of the
+            // projections are not: limits between the two).
+            let (p, q) = near_points(&ra, &rb);
+            let upper = (p - q).norm() - ra.radius - rb.radius;
+            for limit in [0.5 * (lb + upper), upper, exact] {
+                let (plain, refined) = (lower_bound(&ra, &rb, limit, 0), lower_bound(&ra, &rb, limit, REFINE_STEPS));
+                assert!(plain <= refined, "{plain} > {refined}");
+                assert!(refined <= exact + 1e-12, "{refined} > {exact}");
+                tightened += (refined > plain) as usize;
+            }
             positive += (lb > 0.0) as usize;
             // Symmetric enough in use; far apart it is close to the truth.
             let far = Vector3::new(50.0, 0.0, 0.0);
@@ -264,6 +274,6 @@ mod tests {
             let lb2 = lower_bound(&ra, &rb2, f64::INFINITY, 0);
             assert!(lb2 <= exact2 + 1e-12 && lb2 > 0.8 * exact2, "{lb2} vs {exact2}");
         }
-        assert!(positive > 200, "{positive}");
+        assert!(positive > 200 && tightened > 100, "{positive} {tightened}");
     }
 }
