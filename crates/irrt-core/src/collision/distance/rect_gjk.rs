@@ -120,8 +120,9 @@ impl Simplex {
                 let mut best: Option<(f64, Vector3<f64>, [bool; 4])> = None;
                 for [i, j, k, o] in FACES {
                     let n = (p[j] - p[i]).cross(&(p[k] - p[i]));
-                    let (side_o, side_origin) = (n.dot(&(p[o] - p[i])), -n.dot(&p[i]));
-                    let flat = side_o.abs() <= 1e-12 * n.norm() * (p[o] - p[i]).norm();
+                    let (po, side_origin) = (p[o] - p[i], -n.dot(&p[i]));
+                    let side_o = n.dot(&po);
+                    let flat = side_o * side_o <= 1e-24 * n.norm_squared() * po.norm_squared();
                     if !flat && side_o * side_origin >= 0.0 {
                         continue;
                     }
@@ -146,8 +147,10 @@ impl Simplex {
 /// A lower bound on the distance between the rectangles of `a` and `b`
 /// (radii not subtracted), at least `gap`: GJK from the point `p − q`
 /// (`p` on a's rectangle, `q` on b's), at most `steps` support points,
-/// stopping once the bound reaches `limit` or is within a relative 1e-9 of
-/// the simplex's distance (converged).
+/// stopping once the bound reaches `limit`, the simplex is closer than
+/// `limit` (the distance is below it: no bound could prune the pair), or
+/// the bound is within a relative 1e-9 of the simplex's distance
+/// (converged).
 pub(crate) fn rect_gap(
     a: &Rss,
     b: &Rss,
@@ -175,8 +178,10 @@ pub(crate) fn rect_gap(
         s.pts[s.n] = w;
         s.n += 1;
         match s.closest() {
-            Some(next) => v = next,
-            None => break,
+            // Closer than `limit` (an upper bound on the distance): the pair
+            // cannot be pruned, and a tighter bound would only order it.
+            Some(next) if next.norm_squared() >= limit * limit => v = next,
+            _ => break,
         }
     }
     gap
@@ -271,15 +276,19 @@ mod tests {
             let q = nearest(&b, &p);
             let Some(want) = exact(&a, &b) else {
                 pierced += 1;
-                assert!(rect_gap(&a, &b, &p, &q, f64::NEG_INFINITY, f64::INFINITY, 16) <= 1e-12);
+                // Never a positive bound (it would stop at the first).
+                assert!(rect_gap(&a, &b, &p, &q, f64::NEG_INFINITY, f64::MIN_POSITIVE, 16) <= 1e-12);
                 continue;
             };
             separate += 1;
+            // The limit just below the distance: only reaching it stops the
+            // steps (the simplex is never closer).
+            let limit = want * (1.0 - 1e-6) - 1e-12;
             let k = (0..=16)
                 .find(|&k| {
-                    let g = rect_gap(&a, &b, &p, &q, f64::NEG_INFINITY, f64::INFINITY, k);
+                    let g = rect_gap(&a, &b, &p, &q, f64::NEG_INFINITY, limit, k);
                     assert!(g <= want + 1e-12, "{g} > {want} after {k} steps");
-                    g >= want * (1.0 - 1e-6) - 1e-12
+                    g >= limit
                 })
                 .unwrap_or_else(|| panic!("no convergence: {a:?} {b:?} {want}"));
             steps[k] += 1;
