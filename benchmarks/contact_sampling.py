@@ -1,17 +1,20 @@
 """Contact sampling against the sampler without it, with and without a user (issue: contact).
 
-For each problem, seeds 1..runs, one time limit: I-RRT with the `mag+cs`
-sampler and with `contact` (`mag+cs` with every other shot moved onto the
-obstacles' surface; with no user, around the most blocked nodes:
-crates/irrt-core/src/interactive/contact_sampler.rs), each with no user and
+For each problem, seeds 1..runs, one time limit: I-RRT (or `--planner
+irrt-connect`, one thread) with the `mag+cs` sampler and with `contact`
+(`mag+cs` with every other shot moved onto the obstacles' surface; with no
+user, around the most blocked nodes; a pressing user's blocked extensions
+slide: crates/irrt-core/src/interactive/contact_sampler.rs,
+planner/slide.rs), each with no user and
 with the simulated user of `irrt_claim.py` walking the problem's path in
 `--traverse` planner iterations (deterministic), jitter 1 % of the robot's
 size. It prints solved/runs and the censored median time (unsolved = the
-limit) per cell, and the median iterations. Every solved path is checked
-with `validate_path`.
+limit) per cell, and the median iterations; and irrt's RRT-Connect (its
+defaults) on the same seeds, the automatic baseline. Every solved path is
+checked with `validate_path`.
 
     .venv/bin/python benchmarks/contact_sampling.py [--runs 10] [--time-limit 10] [--traverse 2000]
-        [--problems 3D/bugtrap.cfg silencer peg] [--sigma S]
+        [--problems 3D/bugtrap.cfg silencer peg] [--sigma S] [--planner irrt-connect]
 """
 
 from __future__ import annotations
@@ -39,18 +42,32 @@ def cell(case, sampler: str, user: bool, args) -> str:
         if user:
             speed = case.problem.path_length(case.path) / args.traverse
             sim = irrt.SimulatedUser(case.path, speed=speed, clock="iterations", jitter=0.01 * size)
+        make = irrt.IRRTConnect if args.planner == "irrt-connect" else irrt.IRRT
         r = irrt.plan(
             case.problem,
-            irrt.IRRT(sampler=sampler, sigma=args.sigma),
+            make(sampler=sampler, sigma=args.sigma),
             user=sim,
             seed=seed,
             time_limit=args.time_limit,
+            threads=1,
         )
         check_solution(case, r, f"{sampler} seed {seed}")
         times.append(r.time_s if r.solved else None)
         iterations.append(r.iterations)
     m = censored_bound(times, args.time_limit)
     return f"{solved_count(times)}/{args.runs} {fmt_bound(m)} s, {statistics.median(iterations):.0f} it"
+
+
+def automatic(case, args) -> str:
+    """irrt's RRT-Connect (its defaults) on the same seeds: the automatic baseline."""
+    times: list[float | None] = []
+    for seed in range(1, args.runs + 1):
+        r = irrt.plan(case.problem, "rrtconnect", seed=seed, time_limit=args.time_limit)
+        check_solution(case, r, f"rrtconnect seed {seed}")
+        times.append(r.time_s if r.solved else None)
+    return (
+        f"{solved_count(times)}/{args.runs} {fmt_bound(censored_bound(times, args.time_limit))} s"
+    )
 
 
 def main() -> None:
@@ -63,13 +80,16 @@ def main() -> None:
     ap.add_argument("--problems", nargs="*", default=["3D/bugtrap.cfg", "silencer", "peg"])
     ap.add_argument("--sigma", type=float, default=None,
                     help="σ in the problem's units (default: irrt.IRRT's; the peg scenes want about 0.02)")  # fmt: skip
+    ap.add_argument("--planner", choices=("irrt", "irrt-connect"), default="irrt",
+                    help="the interactive planner (one thread)")  # fmt: skip
     args = ap.parse_args()
     if any(p.endswith(".cfg") for p in args.problems):
         require_omplapp()
     heads = [f"{s}, {who}" for who in ("no user", f"user {args.traverse:g} it") for s in SAMPLERS]
+    heads.append("RRT-Connect")
     sigma = "default σ" if args.sigma is None else f"σ {args.sigma:g}"
     print(
-        f"# I-RRT, {sigma}, {args.runs} seeds, {args.time_limit:g} s limit; solved/runs, censored median, median iterations"
+        f"# {args.planner}, {sigma}, {args.runs} seeds, {args.time_limit:g} s limit; solved/runs, censored median, median iterations"
     )
     print("| problem | " + " | ".join(heads) + " |")
     print("|---" * (len(heads) + 1) + "|")
@@ -77,6 +97,7 @@ def main() -> None:
         for rel in args.problems:
             case = load_case(rel, tmp)
             cells = [cell(case, s, user, args) for user in (False, True) for s in SAMPLERS]
+            cells.append(automatic(case, args))
             print(f"| {case.name} | " + " | ".join(cells) + " |", flush=True)
 
 

@@ -19,7 +19,9 @@
 //! obstacle: its clearance lies in the contact band [0, δ] with δ the
 //! longest valid segment, found with collision checks alone (no distance
 //! query per sample). Successive samples around a user pressing on a
-//! surface lie along it, so the extensions between them slide. With no
+//! surface lie along it, so the extensions between them slide; and an
+//! extension towards a user whose own pose collides, stopped short, goes on
+//! by translation along the surface (`planner/slide.rs`). With no
 //! user the centres are the nodes whose extensions collide most: the
 //! sampler feeds the passages the tree is stuck at. Both the centre's
 //! choice and the projection draw only from the planner's random stream

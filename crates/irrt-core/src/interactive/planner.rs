@@ -44,6 +44,7 @@ use crate::space::StateSpace;
 mod connect;
 pub mod parallel;
 mod run;
+mod slide;
 mod step;
 mod user_input;
 

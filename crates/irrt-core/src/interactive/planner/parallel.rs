@@ -122,7 +122,13 @@ impl Worker {
         let range = p.res.range;
         drop(p);
         let ext = self.extender.extend(&self.si, &self.from, &self.q_rand, range, &mut self.q_new);
-        let outcome = write(m).finish_user_step(shot, near, ext, &self.q_new);
+        let outcome = {
+            let mut p = write(m);
+            let mut outcome = p.finish_user_step(shot, near, ext, &self.q_new);
+            // Rare (a blocked user iteration with the contact sampler): walked under the lock.
+            p.slide_if_blocked(ext, near, &mut outcome);
+            outcome
+        };
         if let Some(id) = outcome.new_node {
             if let Some(j) = join_within_range(&mut self.grower, &self.si, &mut SharedPlanner(m), id) {
                 write(m).set_joined(j);

@@ -32,8 +32,9 @@ impl IrrtPlanner {
         }
         let ext = self.extender.extend(&si, self.tree.state(near), &self.q_rand, self.res.range, &mut self.q_new);
         let q_new = std::mem::take(&mut self.q_new);
-        let outcome = self.finish_user_step(shot, near, ext, &q_new);
+        let mut outcome = self.finish_user_step(shot, near, ext, &q_new);
         self.q_new = q_new;
+        self.slide_if_blocked(ext, near, &mut outcome);
         if let (Some(id), true) = (outcome.new_node, self.bi.is_some()) {
             self.join_from(id);
         }
