@@ -6,10 +6,13 @@
 //! clearance (0.06 mm in `peg-slide`): the user's poses collide, and an
 //! extension towards one stops at the first contact, often at its first
 //! step. What jams the part is mostly the pose's error across the slot and
-//! its orientation, not its direction of travel. So when an extension of a
-//! user iteration stops short (Obstacle or Collision), it goes on from the
-//! last free node by **translation only** (the node's orientation kept),
-//! towards the sample's position, in up to `SLIDE_LEGS` straight legs:
+//! its orientation, not its direction of travel. So when the extension of
+//! a shot around a user whose own pose collides (a hand pressing the part
+//! into an obstacle) stops short (Obstacle or Collision), it goes on from
+//! the last free node by **translation only** (the node's orientation
+//! kept), towards the sample's position, in up to `SLIDE_LEGS` straight
+//! legs. (Sliding every blocked extension made bugtrap's iterations 20×
+//! dearer.)
 //!
 //! ```text
 //! at = the extension's new node (or q_near when it collided at once)
