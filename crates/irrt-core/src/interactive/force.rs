@@ -7,7 +7,7 @@
 //!   (a pull towards what the tree knows, bounded so a far tree does not
 //!   yank the user);
 //! - `Fr = α Fu' + (1 − α) Fa'`, which shapes the sampler, from the two
-//!   forces in one unit (the paper's §VIII: "a normalization [of] forces,
+//!   forces in one unit (the paper's §VIII: "a normalization \[of\] forces,
 //!   in order to let the user decide"): `Fu' = Fu / fu_unit` (default σ: a
 //!   user moving σ over the `Fu` horizon pushes at full strength) and
 //!   `Fa' = Fa / fa_saturation` (the tree a whole range away pulls at full
