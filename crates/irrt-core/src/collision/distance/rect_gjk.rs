@@ -213,13 +213,6 @@ mod tests {
         [r.center - u - v, r.center + u - v, r.center + u + v, r.center - u + v]
     }
 
-    fn nearest(r: &Rss, p: &Vector3<f64>) -> Vector3<f64> {
-        let d = p - r.center;
-        let s = d.dot(&r.axes[0]).clamp(-r.half[0], r.half[0]);
-        let t = d.dot(&r.axes[1]).clamp(-r.half[1], r.half[1]);
-        r.center + r.axes[0] * s + r.axes[1] * t
-    }
-
     /// Does an edge of `a` pass through `b`'s rectangle?
     fn pierces(a: &Rss, b: &Rss) -> bool {
         let c = corners(a);
@@ -247,7 +240,7 @@ mod tests {
             for j in 0..4 {
                 best = best.min(closest_points(&ca[i], &ca[(i + 1) % 4], &cb[j], &cb[(j + 1) % 4]).0.sqrt());
             }
-            best = best.min((nearest(b, &ca[i]) - ca[i]).norm()).min((nearest(a, &cb[i]) - cb[i]).norm());
+            best = best.min((b.nearest(&ca[i]) - ca[i]).norm()).min((a.nearest(&cb[i]) - cb[i]).norm());
         }
         Some(best)
     }
@@ -272,8 +265,8 @@ mod tests {
             let (c0, c1) = (center(), center());
             let a = rect(&ra, c0, [rng.uniform(0.0, 1.0), rng.uniform(0.0, 1.0)]);
             let b = rect(&rb, c1, [rng.uniform(0.0, 1.0), rng.uniform(0.0, 1.0)]);
-            let p = nearest(&a, &b.center);
-            let q = nearest(&b, &p);
+            let p = a.nearest(&b.center);
+            let q = b.nearest(&p);
             let Some(want) = exact(&a, &b) else {
                 pierced += 1;
                 // Never a positive bound (it would stop at the first).

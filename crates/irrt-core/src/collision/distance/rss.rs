@@ -126,7 +126,7 @@ impl Rss {
 
     /// The point of the rectangle nearest `p`.
     #[inline(always)]
-    fn nearest(&self, p: &Vector3<f64>) -> Vector3<f64> {
+    pub(super) fn nearest(&self, p: &Vector3<f64>) -> Vector3<f64> {
         let d = p - self.center;
         let s = d.dot(&self.axes[0]).clamp(-self.half[0], self.half[0]);
         let t = d.dot(&self.axes[1]).clamp(-self.half[1], self.half[1]);
@@ -165,6 +165,18 @@ fn gap_along(a: &Rss, b: &Rss, d: &Vector3<f64>, p: &Vector3<f64>, q: &Vector3<f
     }
 }
 
+/// Near points of the two rectangles: three rounds of alternating
+/// projection from `b`'s centre (fewer measured looser bounds and slower
+/// queries near contact).
+#[inline(always)]
+fn near_points(a: &Rss, b: &Rss) -> (Vector3<f64>, Vector3<f64>) {
+    let p = a.nearest(&b.center);
+    let q = b.nearest(&p);
+    let p = a.nearest(&q);
+    let q = b.nearest(&p);
+    (a.nearest(&q), q)
+}
+
 /// A lower bound on the distance between `a` and `b` (same frame), 0 when
 /// they may touch. Once the cheap directions (the normals) show it is at
 /// least `limit`, that is returned without the others; while it is below
@@ -180,13 +192,8 @@ pub(crate) fn lower_bound(a: &Rss, b: &Rss, limit: f64, refine: usize) -> f64 {
     if gap - radii >= limit {
         return gap - radii;
     }
-    // Along the line between near points (alternating projections, three
-    // rounds: fewer measured looser bounds and slower queries near contact).
-    let p = a.nearest(&b.center);
-    let q = b.nearest(&p);
-    let p = a.nearest(&q);
-    let q = b.nearest(&p);
-    let p = a.nearest(&q);
+    // Along the line between near points.
+    let (p, q) = near_points(a, b);
     gap = gap.max(gap_along(a, b, &d, &p, &q));
     if refine > 0 && gap - radii < limit && (p - q).norm() - radii >= limit {
         // The pair might be pruned (its near points are at least `limit`
@@ -222,13 +229,6 @@ mod tests {
                 c + rot * Vector3::new(rng.uniform(-s[0], s[0]), rng.uniform(-s[1], s[1]), rng.uniform(-s[2], s[2]))
             })
             .collect()
-    }
-
-    /// The near points after `lower_bound`'s three rounds.
-    fn near_points(a: &Rss, b: &Rss) -> (Vector3<f64>, Vector3<f64>) {
-        let p = a.nearest(&b.center);
-        let q = b.nearest(&a.nearest(&b.nearest(&p)));
-        (a.nearest(&q), q)
     }
 
     #[test]
