@@ -9,9 +9,10 @@ planner/slide.rs), each with no user and
 with the simulated user of `irrt_claim.py` walking the problem's path in
 `--traverse` planner iterations (deterministic), jitter 1 % of the robot's
 size. It prints solved/runs and the censored median time (unsolved = the
-limit) per cell, and the median iterations; and irrt's RRT-Connect (its
-defaults) on the same seeds, the automatic baseline. Every solved path is
-checked with `validate_path`.
+limit) per cell, and the median iterations; and the best automatic planner
+on the same seeds (`automatic.run_automatic`: irrt's RRT, RRT-Connect and
+no-user I-RRT, and the OMPL + FCL peer's planners when the peer is built).
+Every solved path is checked with `validate_path`.
 
     .venv/bin/python benchmarks/contact_sampling.py [--runs 10] [--time-limit 10] [--traverse 2000]
         [--problems 3D/bugtrap.cfg silencer peg] [--sigma S] [--planner irrt-connect]
@@ -24,9 +25,9 @@ import statistics
 import tempfile
 
 import irrt
-from automatic import check_solution
+from automatic import RunStore, check_solution, run_automatic
 from irrt_claim import load_case, robot_size
-from peer import require_omplapp
+from peer import require_omplapp, use_peer
 from stats import censored_bound, fmt_bound, solved_count
 
 SAMPLERS = ("mag+cs", "contact")
@@ -58,16 +59,13 @@ def cell(case, sampler: str, user: bool, args) -> str:
     return f"{solved_count(times)}/{args.runs} {fmt_bound(m)} s, {statistics.median(iterations):.0f} it"
 
 
-def automatic(case, args) -> str:
-    """irrt's RRT-Connect (its defaults) on the same seeds: the automatic baseline."""
-    times: list[float | None] = []
-    for seed in range(1, args.runs + 1):
-        r = irrt.plan(case.problem, "rrtconnect", seed=seed, time_limit=args.time_limit)
-        check_solution(case, r, f"rrtconnect seed {seed}")
-        times.append(r.time_s if r.solved else None)
-    return (
-        f"{solved_count(times)}/{args.runs} {fmt_bound(censored_bound(times, args.time_limit))} s"
-    )
+def best_automatic(case, args, have_peer: bool) -> str:
+    """The best of the automatic set (`automatic.run_automatic`: irrt's RRT, RRT-Connect, the
+    no-user I-RRT and the peer's planners) on the same seeds and limit, and its cell."""
+    auto = run_automatic(case, irrt.IRRT(sigma=args.sigma), RunStore(args.time_limit), args.runs,
+                         3, have_peer)  # fmt: skip
+    best = auto.best()
+    return "-" if best is None else f"{auto.best_label()}: {auto.cell(best)} s"
 
 
 def main() -> None:
@@ -86,18 +84,19 @@ def main() -> None:
     if any(p.endswith(".cfg") for p in args.problems):
         require_omplapp()
     heads = [f"{s}, {who}" for who in ("no user", f"user {args.traverse:g} it") for s in SAMPLERS]
-    heads.append("RRT-Connect")
+    heads.append("best automatic")
     sigma = "default σ" if args.sigma is None else f"σ {args.sigma:g}"
     print(
         f"# {args.planner}, {sigma}, {args.runs} seeds, {args.time_limit:g} s limit; solved/runs, censored median, median iterations"
     )
+    have_peer = use_peer()
     print("| problem | " + " | ".join(heads) + " |")
     print("|---" * (len(heads) + 1) + "|")
     with tempfile.TemporaryDirectory() as tmp:
         for rel in args.problems:
             case = load_case(rel, tmp)
             cells = [cell(case, s, user, args) for user in (False, True) for s in SAMPLERS]
-            cells.append(automatic(case, args))
+            cells.append(best_automatic(case, args, have_peer))
             print(f"| {case.name} | " + " | ".join(cells) + " |", flush=True)
 
 
