@@ -27,6 +27,9 @@ from peer import PEER_PLANNERS, peer_benchmark
 from stats import censored_bound, fmt_bound, solved_count
 
 IRRT_AUTOMATIC = ["rrt", "rrtconnect", "irrt-nouser"]
+#: irrt's RRT and RRT-Connect with OMPL's all-or-nothing extension (`extend="ompl"`): the other
+#: extension mode, run by `best_vs_peer.py` beside the defaults.
+OMPL_EXTEND = {"rrt-ompl": "rrt", "rrtconnect-ompl": "rrtconnect"}
 #: irrt's RRT and RRT-Connect run with their default extension (kept in each run's config, so runs of
 #: files written before the mode existed, OMPL's all-or-nothing extension, are not reused as these).
 EXTEND = irrt._core.RrtConnectConfig().extend
@@ -36,6 +39,8 @@ NAMES = {
     "rrt": "RRT",
     "rrtconnect": "RRT-Connect",
     "irrt-nouser": "I-RRT no user",
+    "rrt-ompl": "RRT (ompl ext.)",
+    "rrtconnect-ompl": "RRT-Connect (ompl ext.)",
     "prm": "PRM",
     "kpiece": "KPIECE",
     "bkpiece": "BKPIECE",
@@ -186,12 +191,15 @@ def run_automatic(
     have_peer: bool,
     out: str | None = None,
     progress: bool = False,
+    irrt_planners: list[str] = IRRT_AUTOMATIC,
 ) -> Automatic:
     """The automatic set on `case` (an irrt_claim.Case): reused from `store` where it has the run, else run.
 
-    `cfg_irrt` None skips the no-user I-RRT. Every new run is added to `store`
+    `cfg_irrt` None skips the no-user I-RRT. `irrt_planners` may add the
+    `OMPL_EXTEND` variants, which are screened as the peer's planners are (the
+    defaults always get every seed). Every new run is added to `store`
     (written to `out` after each seed)."""
-    planners = [("irrt", p) for p in IRRT_AUTOMATIC if p != "irrt-nouser" or cfg_irrt is not None]
+    planners = [("irrt", p) for p in irrt_planners if p != "irrt-nouser" or cfg_irrt is not None]
     planners += [("peer", p) for p in PEER_PLANNERS] if have_peer else []
     times: dict[tuple[str, str], list[float | None]] = {p: [] for p in planners}
     screened: set[tuple[str, str]] = set()
@@ -200,15 +208,7 @@ def run_automatic(
         for tool, planner in planners:
             if (tool, planner) in screened:
                 continue
-            config = (
-                irrt_config_dict(cfg_irrt)
-                if planner == "irrt-nouser"
-                else {"extend": EXTEND, "balance": BALANCE}
-                if (tool, planner) == ("irrt", "rrtconnect")
-                else {"extend": EXTEND}
-                if tool == "irrt"
-                else {}
-            )
+            config = _irrt_config(tool, planner, cfg_irrt)
             run = store.get(case.rel, tool, planner, seed, config)
             if run is None:
                 run = store.add(_execute(case, tool, planner, seed, limit, cfg_irrt, config))
@@ -221,9 +221,25 @@ def run_automatic(
                     )
             times[tool, planner].append(run.time_s if run.solved else None)
         if seed == screen and screen < runs:
-            screened = {p for p in planners if p[0] == "peer" and solved_count(times[p]) == 0}
+            screened = {
+                p
+                for p in planners
+                if (p[0] == "peer" or p[1] in OMPL_EXTEND) and solved_count(times[p]) == 0
+            }
         store.write(out)
     return Automatic(times, screened, limit)
+
+
+def _irrt_config(tool: str, planner: str, cfg_irrt: irrt.IRRT | None) -> dict:
+    """What tells a stored run of this planner apart: the extension mode (and RRT-Connect's balance)."""
+    if tool != "irrt":
+        return {}
+    if planner == "irrt-nouser":
+        assert cfg_irrt is not None
+        return irrt_config_dict(cfg_irrt)
+    extend = "ompl" if planner in OMPL_EXTEND else EXTEND
+    base = OMPL_EXTEND.get(planner, planner)
+    return {"extend": extend, "balance": BALANCE} if base == "rrtconnect" else {"extend": extend}
 
 
 def _execute(
@@ -240,7 +256,7 @@ def _execute(
         return Run(tool, planner, case.rel, seed, p.solved, p.time_s, p.checks)
     r = irrt.plan(
         case.problem,
-        cfg_irrt if planner == "irrt-nouser" else planner,
+        cfg_irrt if planner == "irrt-nouser" else OMPL_EXTEND.get(planner, planner),
         seed=seed,
         time_limit=limit,
         extend=config.get("extend"),

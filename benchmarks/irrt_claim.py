@@ -123,11 +123,12 @@ def load_case(
         return Case(rel, cfg.stem, problem, cfg, path, origin)
     scene = irrt.load_scene(rel)
     problem = scene.problem()
-    # The scene's demonstration: 'success' or 'user' where it has one, else its first path.
-    name = next(
-        (n for n in ("success", "user") if n in problem.user_paths), next(iter(problem.user_paths))
-    )
     cfg = Path(irrt.scene.export_ompl(scene, Path(tmp) / rel).cfg)
+    # The scene's demonstration: 'success' or 'user' where it has one, else its first path.
+    name = next((n for n in ("success", "user") if n in problem.user_paths), None)
+    name = name or next(iter(problem.user_paths), None)
+    if not with_path or name is None:
+        return Case(rel, rel, problem, cfg, None, "-")
     return Case(rel, rel, problem, cfg, problem.user_paths[name], f"scene's '{name}' path")
 
 

@@ -1,0 +1,144 @@
+"""irrt's best automatic planner against the peer's best, problem by problem (issue: the fastest
+automatic planner for rigid parts, "Best automatic planner against the peer's best").
+
+On every shared OMPL.app problem and built-in scene (default: all), seeds 1..runs, one time
+limit, censored medians (unsolved = the limit):
+
+- irrt: RRT and RRT-Connect in both extension modes (`to-obstacle`, the default, and `ompl`),
+  and the I-RRT with no user (`irrt.IRRT()` defaults), whose extensions keep their free part;
+- the OMPL + FCL peer: RRT, RRT-Connect, KPIECE, BKPIECE, LBKPIECE, EST, SBL, PRM.
+
+Seed by seed every planner runs once, so background load falls on all alike. A peer planner,
+or an irrt `ompl`-mode variant, that solves none of the first `--screen` seeds is not run
+further (`0/N screened`); irrt's default planners get every seed. Every irrt path is checked
+with `validate_path`.
+
+Printed per problem: the best of each tool (lowest censored median, more solved runs breaking
+ties), the ratio irrt / peer, and the issue's two targets:
+- `<=0.1x`: irrt's best at most 0.1x the peer's best, where the peer's best needs over 0.1 s
+  (`n/a` below that; `yes*` when the peer's best is only a lower bound, so the ratio is an
+  upper bound);
+- `solves`: irrt's best solves at least as many runs as the peer planner solving most.
+The full table of every planner follows. `--out` keeps every run (after each seed) and
+`--peer-from` reuses the peer's stored runs (of this script or `irrt_claim.py`; irrt's planners
+are always run anew).
+
+    .venv/bin/python benchmarks/best_vs_peer.py [--runs 10] [--time-limit 30] [--screen 3]
+        [--problems 2D/Maze_planar.cfg labyrinth ...] [--out runs.json] [--peer-from runs.json]
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import tempfile
+
+import irrt
+from automatic import NAMES, OMPL_EXTEND, Automatic, RunStore, planner_label, run_automatic
+from irrt_claim import load_case
+from peer import PEER_PLANNERS, PROBLEMS, peer_binary, require_omplapp
+from stats import solved_count
+
+SCENES = ["slot", "keyhole", "labyrinth", "silencer", "analysis", "peg", "peg-slide"]
+IRRT_PLANNERS = ["rrt", "rrt-ompl", "rrtconnect", "rrtconnect-ompl", "irrt-nouser"]
+#: Below this the issue does not ask for 0.1x: fixed costs dominate.
+TARGET_FLOOR_S = 0.1
+TARGET_RATIO = 0.1
+
+
+def best_of(auto: Automatic, tool: str) -> tuple[str, str] | None:
+    sub = Automatic(
+        {p: t for p, t in auto.times.items() if p[0] == tool}, auto.screened, auto.limit
+    )
+    return sub.best()
+
+
+def verdicts(auto: Automatic) -> tuple[str, str, str]:
+    """(ratio irrt/peer, the 0.1x target, the solves target) of one problem's runs."""
+    mine, theirs = best_of(auto, "irrt"), best_of(auto, "peer")
+    if mine is None or theirs is None:
+        return "-", "-", "-"
+    (m, _), (t, t_exact) = auto.bound(mine), auto.bound(theirs)  # type: ignore[misc]
+    most = max(solved_count(auto.times[p]) for p in auto.times if p[0] == "peer")
+    solves = "yes" if solved_count(auto.times[mine]) >= most else "NO"
+    if solved_count(auto.times[theirs]) == 0:
+        return "-", "n/a (peer 0)", solves
+    r = m / t
+    if t <= TARGET_FLOOR_S:
+        target = "n/a"
+    else:
+        target = ("yes" if r <= TARGET_RATIO else "NO") + ("" if t_exact else "*")
+    return f"{r:.3f}", target, solves
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--runs", type=int, default=10, help="seeds 1..runs")
+    ap.add_argument("--time-limit", type=float, default=30.0)
+    ap.add_argument(
+        "--screen",
+        type=int,
+        default=3,
+        help="drop a non-default planner that solves none of these seeds",
+    )
+    ap.add_argument("--problems", nargs="*", default=PROBLEMS + SCENES)
+    ap.add_argument("--out", help="write every run to this JSON file (after each seed)")
+    ap.add_argument(
+        "--peer-from", nargs="*", default=[], help="reuse the peer's runs of these files"
+    )
+    ap.add_argument("--progress", action="store_true", help="one line per run on stderr")
+    args = ap.parse_args()
+    if any(p.endswith(".cfg") for p in args.problems):
+        require_omplapp()
+    if peer_binary() is None:
+        raise SystemExit("best_vs_peer.py: the peer tool is not built (make peer)")
+    store = RunStore(args.time_limit, args.peer_from)
+    store.runs = {k: r for k, r in store.runs.items() if r.tool == "peer"}
+    cfg_irrt = irrt.IRRT()
+    print(
+        f"# {args.runs} seeds, {args.time_limit:g} s limit, screen {args.screen}, "
+        f"load average {os.getloadavg()[0]:.2f}; censored medians s"
+    )
+    print("| problem | irrt's best | peer's best | irrt / peer | <=0.1x | solves |")
+    print("|---|---|---|---|---|---|")
+    results: list[tuple[str, Automatic]] = []
+    with tempfile.TemporaryDirectory() as tmp:
+        for rel in args.problems:
+            case = load_case(rel, tmp, with_path=False)
+            auto = run_automatic(
+                case, cfg_irrt, store, args.runs, args.screen, True, args.out, args.progress,
+                irrt_planners=IRRT_PLANNERS,
+            )  # fmt: skip
+            results.append((case.name, auto))
+            cells = []
+            for tool in ("irrt", "peer"):
+                b = best_of(auto, tool)
+                cells.append(f"{planner_label(*b)} {auto.cell(b)}" if b else "-")
+            print(
+                f"| {case.name} | {cells[0]} | {cells[1]} | " + " | ".join(verdicts(auto)) + " |",
+                flush=True,
+            )
+    print()
+    cols = [("irrt", p) for p in IRRT_PLANNERS] + [("peer", p) for p in PEER_PLANNERS]
+    short = {
+        "rrtconnect": "RRTC",
+        "irrt-nouser": "I-RRT0",
+        "rrt-ompl": "RRT/o",
+        "rrtconnect-ompl": "RRTC/o",
+    }
+    print("RRTC = RRT-Connect, /o = OMPL's all-or-nothing extension, I-RRT0 = I-RRT with no user")
+    print(
+        "| problem | " + " | ".join(f"{t} {short.get(p, NAMES.get(p, p))}" for t, p in cols) + " |"
+    )
+    print("|---|" + "---|" * len(cols))
+    for name, auto in results:
+        print(
+            f"| {name} | "
+            + " | ".join(auto.cell(p) if p in auto.times else "-" for p in cols)
+            + " |"
+        )
+    assert set(OMPL_EXTEND) <= set(IRRT_PLANNERS)
+
+
+if __name__ == "__main__":
+    main()
