@@ -58,7 +58,10 @@ def verdicts(auto: Automatic) -> tuple[str, str, str]:
     mine, theirs = best_of(auto, "irrt"), best_of(auto, "peer")
     if mine is None or theirs is None:
         return "-", "-", "-"
-    (m, _), (t, t_exact) = auto.bound(mine), auto.bound(theirs)  # type: ignore[misc]
+    mb, tb = auto.bound(mine), auto.bound(theirs)
+    if mb is None or tb is None:
+        return "-", "-", "-"
+    (m, _), (t, t_exact) = mb, tb
     most = max(solved_count(auto.times[p]) for p in auto.times if p[0] == "peer")
     solves = "yes" if solved_count(auto.times[mine]) >= most else "NO"
     if solved_count(auto.times[theirs]) == 0:
