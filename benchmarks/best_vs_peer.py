@@ -34,14 +34,14 @@ import os
 import tempfile
 
 import irrt
-from automatic import NAMES, OMPL_EXTEND, Automatic, RunStore, planner_label, run_automatic
+from automatic import NAMES, Automatic, RunStore, planner_label, run_automatic
 from irrt_claim import load_case
 from peer import PEER_PLANNERS, PROBLEMS, peer_binary, require_omplapp
 from stats import solved_count
 
 SCENES = ["slot", "keyhole", "labyrinth", "silencer", "analysis", "peg", "peg-slide"]
 IRRT_PLANNERS = ["rrt", "rrt-ompl", "rrtconnect", "rrtconnect-ompl", "irrt-nouser"]
-#: Below this the issue does not ask for 0.1x: fixed costs dominate.
+#: The issue asks for 0.1x only where the peer's best needs more than this.
 TARGET_FLOOR_S = 0.1
 TARGET_RATIO = 0.1
 
@@ -116,7 +116,12 @@ def main() -> None:
             cells = []
             for tool in ("irrt", "peer"):
                 b = best_of(auto, tool)
-                cells.append(f"{planner_label(*b)} {auto.cell(b)}" if b else "-")
+                if b is None:
+                    cells.append("-")
+                elif solved_count(auto.times[b]) == 0:  # the "best" of planners that all failed
+                    cells.append("none solves")
+                else:
+                    cells.append(f"{planner_label(*b)} {auto.cell(b)}")
             print(
                 f"| {case.name} | {cells[0]} | {cells[1]} | " + " | ".join(verdicts(auto)) + " |",
                 flush=True,
@@ -140,7 +145,6 @@ def main() -> None:
             + " | ".join(auto.cell(p) if p in auto.times else "-" for p in cols)
             + " |"
         )
-    assert set(OMPL_EXTEND) <= set(IRRT_PLANNERS)
 
 
 if __name__ == "__main__":
