@@ -77,8 +77,10 @@ def test_a_gizmo_drag_moves_the_user_and_grows_nodes_there(app, page):
     before = app.link.latest.q.copy()
     arrow = 0.6 * 0.12 * app.scene.size  # on the gizmo's x arrow (its length is 0.12 of the scene)
     # Software WebGL may miss a press while it renders a frame: a person tries again, and so does
-    # this test (three drags at most); each must start on the handle where it is drawn now.
+    # this test (three drags at most); each must start on the handle where it is drawn now, as
+    # seen by the camera a missed drag may have orbited.
     for attempt in range(3):
+        B.camera_settled(client, 1.0, SLOW)
         at = np.asarray(app.scene.gizmo.position)
         a = B.screen_point(client, at + [arrow, 0, 0], box)
         b = B.screen_point(client, at + [arrow + 5.0, 0, 0], box)
@@ -161,6 +163,7 @@ def test_a_browser_that_leaves_mid_run_comes_back_to_the_current_state(app, brow
     again, _ = B.open_viewer(
         browser, app, width=700, height=500, timeout=SLOW
     )  # ... and comes back
+    again.set_default_timeout(2 * SLOW * 1000)  # it draws the whole tree in software first
     try:
         B.wait_for(
             lambda: B.image_spread(again.screenshot())[0] > 50, SLOW, "the scene in the new page"

@@ -92,30 +92,61 @@ def screen_point(client: Any, point: np.ndarray, canvas: dict[str, float]) -> tu
     ] + f * c[1] / c[2]
 
 
+def camera_settled(client: Any, quiet: float, timeout: float) -> None:
+    """Returns once the browser has reported no camera change for ``quiet`` seconds.
+
+    A drag the gizmo missed orbits the camera instead; the next drag must be
+    aimed with the camera the browser ends with, not one it reported mid-orbit.
+    """
+    wait_for(
+        lambda: time.time() - client.camera.update_timestamp >= quiet,
+        timeout,
+        "the camera to settle",
+    )
+
+
 def canvas_box(page: Any) -> dict[str, float]:
     """The 3D canvas's bounding box in page pixels."""
     boxes = [b for b in (el.bounding_box() for el in page.query_selector_all("canvas")) if b]
     return max(boxes, key=lambda b: b["width"] * b["height"])
 
 
+def next_frames(page: Any, n: int = 2) -> None:
+    """Returns once the page has drawn ``n`` more animation frames.
+
+    With WebGL in software a frame can take from tens of milliseconds to
+    seconds on a loaded machine; waiting for frames rather than for a fixed
+    time lets the gizmo ray-cast the pointer whatever the load.
+    """
+    page.evaluate(
+        "n => new Promise(done => { const step = k => k ? requestAnimationFrame(() => step(k - 1)) : done(); step(n); })",
+        n,
+    )
+
+
 def drag(page: Any, a: tuple[float, float], b: tuple[float, float], steps: int = 20) -> None:
     """A left-button drag from page pixel ``a`` to ``b``.
 
-    Hovers first and moves slowly: with WebGL in software a frame takes tens
-    of milliseconds, and the gizmo only takes the press once a frame has
-    ray-cast the pointer onto its handle (a 10 ms-per-step drag was missed).
+    Hovers first and moves slowly: the gizmo only takes the press once a frame
+    has ray-cast the pointer onto its handle (a 10 ms-per-step drag was missed,
+    and fixed sleeps were missed under load), so every step waits for frames.
     """
     # Arrive at `a` by a few pointer moves, as a hand does: the gizmo's hover
     # state comes from pointermove events, which a jump straight there may not give.
     page.mouse.move(a[0] - 6, a[1] - 6)
+    next_frames(page)
     page.mouse.move(a[0], a[1], steps=6)
-    time.sleep(0.5)
+    next_frames(page, 3)
+    time.sleep(0.2)
     page.mouse.down()
-    time.sleep(0.3)
+    next_frames(page, 3)
+    time.sleep(0.1)
     for i in range(1, steps + 1):
         t = i / steps
         page.mouse.move(a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]))
-        time.sleep(0.1)
+        next_frames(page, 1)
+        time.sleep(0.05)
+    next_frames(page, 2)
     page.mouse.up()
 
 
