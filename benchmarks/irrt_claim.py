@@ -183,6 +183,16 @@ def simulated_user(
     )
 
 
+def walk_share(guided: list[float | None], limit: float, duration: float, clock: str) -> str:
+    """For a walk on the seconds clock, where along it the median guided run solved: a median
+    near the share of the path at its hardest passage means the walk, not the planner, set
+    the time. Empty for walks on the iterations clock."""
+    m = censored_bound(guided, limit)
+    if clock != "seconds" or m is None or not m[1]:
+        return ""
+    return f"solved at {m[0] / duration:.2f} of the walk; "
+
+
 def guided_runs(
     case: Case,
     cfg_irrt: irrt.IRRT,
@@ -396,7 +406,7 @@ def main() -> None:
                     shown = f"{name}/{threads}t" if name == "irrt-connect" else name
                     print(
                         f"{case.name:<12} {label:>8} {leash_name:>6} {shown:>15} {run_cell(guided, L):>13} "
-                        f"{best_cell:>32} {speed:>9}  {origin}",
+                        f"{best_cell:>32} {speed:>9}  {walk_share(guided, L, duration, clock)}{origin}",
                         flush=True,
                     )
     store.write(args.out)
