@@ -75,12 +75,15 @@ impl Extender {
         let mut free = 0;
         for i in 1..=steps {
             space.interpolate(from, &self.target, i as f64 / steps as f64, &mut self.step);
-            if !si.is_valid(&self.step) {
+            if !si.is_valid_uncounted(&self.step) {
                 break;
             }
             free = i;
             out.copy_from_slice(&self.step);
         }
+        // Counted once per extension, as motions are: one shared count per state cost two
+        // threads' planners a cache line bouncing between the cores at every check.
+        si.count_checks((if free == steps { steps } else { free + 1 }) as u64);
         let covered = free as f64 / steps as f64;
         let class = match free {
             0 => ExtensionClass::Collision,
