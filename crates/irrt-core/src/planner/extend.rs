@@ -81,8 +81,8 @@ impl Extender {
             free = i;
             out.copy_from_slice(&self.step);
         }
-        // Counted once per extension, as motions are: one shared count per state cost two
-        // threads' planners a cache line bouncing between the cores at every check.
+        // Counted once per extension, as motions are, so that the loop above does not write
+        // the count that two planner threads share at every state.
         si.count_checks((if free == steps { steps } else { free + 1 }) as u64);
         let covered = free as f64 / steps as f64;
         let class = match free {
