@@ -183,11 +183,10 @@ def simulated_user(
     )
 
 
-def walk_share(guided: list[float | None], limit: float, duration: float, clock: str) -> str:
-    """For a walk on the seconds clock, where along it the median guided run solved: a median
-    near the share of the path at its hardest passage means the walk, not the planner, set
-    the time. Empty for walks on the iterations clock."""
-    m = censored_bound(guided, limit)
+def walk_share(m: tuple[float, bool] | None, duration: float, clock: str) -> str:
+    """For a walk on the seconds clock, where along it the median guided run (censored
+    median `m`) solved: a median near the share of the path at its hardest passage means the
+    walk, not the planner, set the time. Empty for walks on the iterations clock."""
     if clock != "seconds" or m is None or not m[1]:
         return ""
     return f"solved at {m[0] / duration:.2f} of the walk; "
@@ -402,11 +401,12 @@ def main() -> None:
                     cfg = irrt_config(case, args.sampler, args.sigma, authority)
                     guided = guided_runs(case, cfg, user, args.runs, L, store, threads)
                     store.write(args.out)
-                    speed = speedup(auto.bound(best) if best else None, censored_bound(guided, L))
+                    median = censored_bound(guided, L)
+                    speed = speedup(auto.bound(best) if best else None, median)
                     shown = f"{name}/{threads}t" if name == "irrt-connect" else name
                     print(
                         f"{case.name:<12} {label:>8} {leash_name:>6} {shown:>15} {run_cell(guided, L):>13} "
-                        f"{best_cell:>32} {speed:>9}  {walk_share(guided, L, duration, clock)}{origin}",
+                        f"{best_cell:>32} {speed:>9}  {walk_share(median, duration, clock)}{origin}",
                         flush=True,
                     )
     store.write(args.out)

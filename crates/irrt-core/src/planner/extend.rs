@@ -83,7 +83,7 @@ impl Extender {
         }
         // Counted once per extension, as motions are, so that the loop above does not write
         // the count that two planner threads share at every state.
-        si.count_checks((if free == steps { steps } else { free + 1 }) as u64);
+        si.count_checks((free + 1).min(steps) as u64);
         let covered = free as f64 / steps as f64;
         let class = match free {
             0 => ExtensionClass::Collision,
