@@ -13,6 +13,7 @@ use nalgebra::{Matrix3, Vector3};
 
 use super::fit::{fit_node, split};
 use super::obb::Obb;
+use super::quad::Quad;
 use super::trimesh::TriMesh;
 use crate::error::Result;
 
@@ -24,7 +25,8 @@ pub(crate) struct Node {
     /// Index of the first of the two adjacent children; 0 marks a leaf (the
     /// root, index 0, is nobody's child).
     pub child: u32,
-    /// For a leaf: its triangle's index in `Bvh::tris`.
+    /// For a leaf: its triangle's index in `Bvh::tris`. For an inner node at
+    /// even depth: its index in `Bvh::quads` (other inner nodes: 0, unused).
     pub tri: u32,
 }
 
@@ -56,6 +58,9 @@ pub struct Bvh {
     pub(crate) source_ids: Vec<u32>,
     /// Number of nodes on the longest root-to-leaf path (0 when empty).
     pub(crate) depth: usize,
+    /// The boxes two levels below each inner node of even depth, for the
+    /// traversal's 4-wide tests (`quad.rs`).
+    pub(crate) quads: Vec<Quad>,
 }
 
 impl Bvh {
@@ -82,6 +87,7 @@ impl Bvh {
             tris: Vec::with_capacity(n),
             source_ids: Vec::with_capacity(n),
             depth: 0,
+            quads: Vec::new(),
         };
         if n == 0 {
             return bvh;
@@ -111,6 +117,7 @@ impl Bvh {
             work.push((child + 1, first + left, end, depth + 1, right_fit));
             work.push((child, first, first + left, depth + 1, left_fit));
         }
+        bvh.quads = Quad::build(&mut bvh.nodes);
         bvh
     }
 }

@@ -12,6 +12,8 @@
 //! - `traversal` (with `scratch`, `pose`): the simultaneous descent of both
 //!   trees, stopping at the first touching triangle pair (the thread's last
 //!   touching pair is tried before it);
+//! - `quad`: the boxes two levels below a node, tested four at a time in
+//!   `f32` lanes (undecided ones in `f64`), for the descent;
 //! - `triangle`: the separating-axis triangle test of RAPID / FCL, with the
 //!   same arithmetic, completed for zero-area triangles.
 //!
@@ -33,6 +35,7 @@ pub mod distance;
 mod fit;
 mod obb;
 mod pose;
+mod quad;
 mod scratch;
 mod traversal;
 mod triangle;

@@ -8,13 +8,13 @@
 //! leaves; stop at the first intersecting pair. Differences, all for speed,
 //! none changing the verdict:
 //! - an explicit stack instead of recursion, no allocation per query;
-//! - of the two children, the one whose box centre is nearer the other
-//!   node's is visited first (a contact, if any, is found sooner) and
-//!   entered at once; the other is stacked untested and tested only if the
-//!   search comes back to it, so a dive to a contact tests one box per level;
+//! - a split goes two levels down the split tree at once: the up to four
+//!   boxes there are tested against the other node's box in one 4-wide
+//!   `f32` test (`quad.rs`; a box it cannot decide goes to the `f64` test),
+//!   the nearest overlapping one (by box centre) is entered at once and the
+//!   others are stacked, so a contact, if any, is found sooner;
 //! - two leaves go straight to the triangle test, which rejects about as
-//!   fast as a box test would.
-//!
+//!   fast as a box test would;
 //! - the last touching pair found on the thread is tested first: a planner's
 //!   consecutive queries are near one another (along a motion, or a
 //!   connect step), so a colliding one often touches by the same pair. The
@@ -23,21 +23,24 @@
 //!   indices are only checked to be in range, so a pair from other meshes
 //!   costs one triangle test and nothing else.
 //!
-//! Boxes are compared in the environment frame (robot boxes moved there,
-//! each once per query), triangles in the robot frame (environment
-//! triangles moved there, as FCL does).
+//! A split of the environment tree compares boxes in the environment frame
+//! (robot boxes moved there, each once per query), a split of the robot tree
+//! in the robot frame (the environment box moved there); triangles are
+//! compared in the robot frame (environment triangles moved there, as FCL
+//! does).
 
 use nalgebra::{Matrix3, Vector3};
 
 use super::bvh::{Bvh, Node};
 use super::obb::{columns, overlap};
 use super::pose::Pose;
+use super::quad::{Quad, WideBox};
 use super::scratch::{MovedBox, Pair, Scratch};
 use super::triangle;
 
 /// Stack depth served from an array on the call stack (trees this shallow
 /// are the rule); deeper ones use the per-thread buffer.
-const INLINE_STACK: usize = 128;
+const INLINE_STACK: usize = 192;
 /// Marks a stacked pair whose boxes are not tested yet (on the robot index,
 /// which `TriMesh::validate` keeps below 2^31).
 const UNTESTED: u32 = 1 << 31;
@@ -66,9 +69,10 @@ pub(crate) fn collide_with_inline_stack(
     if !rotation.iter().chain(translation.iter()).all(|v| v.is_finite()) {
         return true;
     }
-    // Each step down the pair tree stacks one sibling pair, and a
-    // root-to-leaves pair path has fewer than depth(robot) + depth(env) steps.
-    let need = robot.depth + env.depth + 1;
+    // A step down either tree (two levels of it, or one to a leaf) stacks at
+    // most three pairs, and a root-to-leaves pair path has fewer than
+    // depth(robot) + depth(env) steps.
+    let need = 3 * (robot.depth + env.depth) + 1;
     let inline = need <= inline.min(INLINE_STACK);
     Scratch::with(robot.nodes.len(), if inline { 0 } else { need }, |scratch| {
         let pose = Pose::new(rotation, translation);
@@ -82,6 +86,8 @@ pub(crate) fn collide_with_inline_stack(
         let mut query = Query {
             robot: &robot.nodes,
             env: &env.nodes,
+            robot_quads: &robot.quads,
+            env_quads: &env.quads,
             robot_tris: &robot.tris,
             env_tris: &env.tris,
             pose,
@@ -101,6 +107,8 @@ pub(crate) fn collide_with_inline_stack(
 struct Query<'a> {
     robot: &'a [Node],
     env: &'a [Node],
+    robot_quads: &'a [Quad],
+    env_quads: &'a [Quad],
     robot_tris: &'a [[Vector3<f64>; 3]],
     env_tris: &'a [[Vector3<f64>; 3]],
     pose: Pose,
@@ -121,55 +129,67 @@ impl Query<'_> {
             top -= 1;
             let (flagged, e) = stack[top];
             let mut pair = (flagged & !UNTESTED, e);
-            if flagged & UNTESTED != 0 {
-                if self.both_leaves(pair) {
-                    if self.triangles_hit(pair) {
-                        return true;
-                    }
-                    continue;
+            if self.both_leaves(pair) {
+                if self.triangles_hit(pair) {
+                    return true;
                 }
-                if !self.boxes_overlap(pair) {
-                    continue;
-                }
+                continue;
+            }
+            if flagged & UNTESTED != 0 && !self.boxes_overlap(pair) {
+                continue;
             }
             // `pair` overlaps and is not two leaves: dive.
             loop {
                 let (r, e) = pair;
                 let (rn, en) = (&self.robot[r as usize], &self.env[e as usize]);
                 let split_robot = en.is_leaf() || (!rn.is_leaf() && rn.obb.cost() > en.obb.cost());
-                let (a, b) = if split_robot {
-                    let c = rn.child;
-                    let q = self.pose.env_to_robot(&en.obb.center);
-                    let da = (self.robot[c as usize].obb.center - q).norm_squared();
-                    let db = (self.robot[c as usize + 1].obb.center - q).norm_squared();
-                    if db < da {
-                        ((c + 1, e), (c, e))
-                    } else {
-                        ((c, e), (c + 1, e))
-                    }
+                // Two levels of the split tree at once: stack every box of
+                // its quad that overlaps the other node's, and go on with the
+                // nearest.
+                let (quad, wide) = if split_robot {
+                    (&self.robot_quads[rn.tri as usize], self.env_box_in_robot_frame(e))
                 } else {
-                    let c = en.child;
-                    let p = self.moved_box(r).center;
-                    let da = (self.env[c as usize].obb.center - p).norm_squared();
-                    let db = (self.env[c as usize + 1].obb.center - p).norm_squared();
-                    if db < da {
-                        ((r, c + 1), (r, c))
-                    } else {
-                        ((r, c), (r, c + 1))
-                    }
+                    let moved = self.moved_box(r);
+                    (&self.env_quads[en.tri as usize], WideBox::new(&moved.axes, &moved.center, &rn.obb.half))
                 };
-                stack[top] = (b.0 | UNTESTED, b.1);
-                top += 1;
-                if self.both_leaves(a) {
-                    if self.triangles_hit(a) {
+                let lanes = quad.overlap(&wide);
+                let (mut mask, dist) = (lanes.overlap, lanes.dist);
+                let with = |l: usize| if split_robot { (quad.entry[l], e) } else { (r, quad.entry[l]) };
+                let mut unsure = lanes.unsure;
+                while unsure != 0 {
+                    let l = unsure.trailing_zeros() as usize;
+                    if self.boxes_overlap(with(l)) {
+                        mask |= 1 << l;
+                    }
+                    unsure &= unsure - 1;
+                }
+                if mask == 0 {
+                    break;
+                }
+                let mut best = mask.trailing_zeros() as usize;
+                let mut rest = mask & (mask - 1);
+                while rest != 0 {
+                    let l = rest.trailing_zeros() as usize;
+                    if dist[l] < dist[best] {
+                        best = l;
+                    }
+                    rest &= rest - 1;
+                }
+                mask &= !(1 << best);
+                while mask != 0 {
+                    let l = mask.trailing_zeros() as usize;
+                    stack[top] = with(l);
+                    top += 1;
+                    mask &= mask - 1;
+                }
+                let next = with(best);
+                if self.both_leaves(next) {
+                    if self.triangles_hit(next) {
                         return true;
                     }
                     break;
                 }
-                if !self.boxes_overlap(a) {
-                    break;
-                }
-                pair = a;
+                pair = next;
             }
         }
         false
@@ -193,6 +213,15 @@ impl Query<'_> {
             };
         }
         *slot
+    }
+
+    /// Environment node `e`'s box in the robot frame, for the robot's quads.
+    #[inline(always)]
+    fn env_box_in_robot_frame(&self, e: u32) -> WideBox {
+        let b = &self.env[e as usize].obb;
+        let m = &self.pose.inv_rot;
+        let axes = [m * b.axes.column(0), m * b.axes.column(1), m * b.axes.column(2)];
+        WideBox::new(&axes, &self.pose.env_to_robot(&b.center), &b.half)
     }
 
     /// Do the two nodes' boxes overlap? Tested in the environment frame.
