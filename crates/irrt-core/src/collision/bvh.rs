@@ -124,6 +124,7 @@ impl Bvh {
 
 #[cfg(test)]
 mod tests {
+    use super::super::quad::NO_ENTRY;
     use super::super::testmesh;
     use super::*;
     use crate::error::IrrtError;
@@ -173,6 +174,35 @@ mod tests {
         // Leaves and nodes partition: every node is reached exactly once.
         let leaves = bvh.nodes.iter().filter(|x| x.is_leaf()).count();
         assert_eq!(leaves, n);
+        check_quads(&bvh);
+    }
+
+    /// Every inner node at even depth has its quad: its children, a leaf
+    /// child standing for itself and an inner one for its two children.
+    fn check_quads(bvh: &Bvh) {
+        let mut used = vec![false; bvh.quads.len()];
+        let mut work = vec![(0usize, 0usize)];
+        while let Some((node, depth)) = work.pop() {
+            let n = bvh.nodes[node];
+            if n.is_leaf() {
+                continue;
+            }
+            let c = n.child;
+            work.extend([(c as usize, depth + 1), (c as usize + 1, depth + 1)]);
+            if depth % 2 == 1 {
+                continue;
+            }
+            let q = &bvh.quads[n.tri as usize];
+            assert!(!std::mem::replace(&mut used[n.tri as usize], true), "quad {} shared", n.tri);
+            let mut want: Vec<u32> = Vec::new();
+            for child in [c, c + 1] {
+                let g = bvh.nodes[child as usize].child;
+                want.extend(if g == 0 { vec![child] } else { vec![g, g + 1] });
+            }
+            want.resize(4, NO_ENTRY);
+            assert_eq!(q.entry.to_vec(), want, "node {node}");
+        }
+        assert!(used.iter().all(|&u| u), "every quad belongs to a node");
     }
 
     #[test]
