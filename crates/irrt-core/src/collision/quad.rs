@@ -41,7 +41,7 @@ const EMPTY_HALF: f32 = -1e30;
 /// Entry of an unused lane.
 pub(crate) const NO_ENTRY: u32 = u32::MAX;
 
-/// Up to four boxes of the environment tree, lane by lane.
+/// Up to four boxes of one tree, lane by lane, in the tree's frame.
 #[derive(Clone, Debug)]
 #[repr(C, align(64))]
 pub(crate) struct Quad {
@@ -162,7 +162,7 @@ impl Quad {
                 near |= gap.simd_gt(zero);
             }};
         }
-        // The environment box's face normals, then the robot box's.
+        // The lane boxes' face normals, then the other box's.
         sep!(t0, a0 + b0 * f00 + b1 * f01 + b2 * f02);
         sep!(t1, a1 + b0 * f10 + b1 * f11 + b2 * f12);
         sep!(t2, a2 + b0 * f20 + b1 * f21 + b2 * f22);
