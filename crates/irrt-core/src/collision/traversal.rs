@@ -41,9 +41,6 @@ use super::triangle;
 /// Stack depth served from an array on the call stack (trees this shallow
 /// are the rule); deeper ones use the per-thread buffer.
 const INLINE_STACK: usize = 192;
-/// Marks a stacked pair whose boxes are not tested yet (on the robot index,
-/// which `TriMesh::validate` keeps below 2^31).
-const UNTESTED: u32 = 1 << 31;
 
 /// Does `robot`, placed at (`rotation`, `translation`) in the environment
 /// frame (`x_env = rotation * x_robot + translation`), intersect `env`?
@@ -119,23 +116,22 @@ struct Query<'a> {
 }
 
 impl Query<'_> {
-    /// `stack` must hold `depth(robot) + depth(env) + 1` pairs. Entries
-    /// flagged `UNTESTED` still need their box test; the others are known to
-    /// overlap.
+    /// `stack` must hold `3 (depth(robot) + depth(env)) + 1` pairs. Every
+    /// stacked pair's boxes are known to overlap: the roots' are tested here,
+    /// the others in their parent's four-box test.
     fn run(&mut self, stack: &mut [Pair]) -> bool {
-        stack[0] = (UNTESTED, 0);
+        if !self.both_leaves((0, 0)) && !self.boxes_overlap((0, 0)) {
+            return false;
+        }
+        stack[0] = (0, 0);
         let mut top = 1;
         while top > 0 {
             top -= 1;
-            let (flagged, e) = stack[top];
-            let mut pair = (flagged & !UNTESTED, e);
+            let mut pair = stack[top];
             if self.both_leaves(pair) {
                 if self.triangles_hit(pair) {
                     return true;
                 }
-                continue;
-            }
-            if flagged & UNTESTED != 0 && !self.boxes_overlap(pair) {
                 continue;
             }
             // `pair` overlaps and is not two leaves: dive.

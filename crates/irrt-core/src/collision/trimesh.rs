@@ -39,8 +39,8 @@ impl TriMesh {
             )));
         }
         let n = self.vertices.len();
-        // The tree numbers its 2n - 1 nodes below 2^31 (the top bit flags
-        // stacked pairs during a query).
+        // The tree numbers its 2n - 1 nodes in `u32`s, kept below 2^31 (a
+        // quad's `u32::MAX` marks an unused lane).
         if self.triangles.len() > 1 << 30 {
             return Err(invalid(format!("{} triangles is too many", self.triangles.len())));
         }
