@@ -127,7 +127,7 @@ impl Quad {
     /// Which lanes' boxes overlap `b`, which the `f32` test cannot decide,
     /// and each lane's squared centre distance to `b`'s (to visit the
     /// nearest first).
-    #[inline]
+    #[inline(always)]
     pub fn overlap(&self, b: &WideBox) -> Lanes {
         let d: [f32x4; 3] = [0, 1, 2].map(|k| {
             let c = &self.center[k];

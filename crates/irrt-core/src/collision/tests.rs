@@ -26,9 +26,13 @@ fn compare_on_random_poses(robot: &TriMesh, env: &TriMesh, n: usize, reach: f64,
         let t = Vector3::new(rng.uniform(-reach, reach), rng.uniform(-reach, reach), rng.uniform(-zreach, zreach));
         let expected = collide_brute_force(robot, &r, &t, env);
         assert_eq!(collide(&rb, &r, &t, &eb), expected, "pose {i}: R {r:?} t {t:?}");
-        // The per-thread stack path must agree too (used by deep trees).
+        // The per-thread stack path must agree too (used by deep trees), and
+        // the portable build with the one chosen at run time.
         if i % 8 == 0 {
-            assert_eq!(collide_with_inline_stack(&rb, &r, &t, &eb, 0), expected, "pose {i}, deep stack");
+            assert_eq!(collide_with_inline_stack(&rb, &r, &t, &eb, 0, false), expected, "pose {i}, deep stack");
+        }
+        if i % 8 == 4 {
+            assert_eq!(collide_with_inline_stack(&rb, &r, &t, &eb, usize::MAX, true), expected, "pose {i}, portable");
         }
         hits += expected as usize;
     }

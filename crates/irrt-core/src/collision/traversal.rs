@@ -21,7 +21,9 @@
 //!   verdict cannot change: any pair of the two meshes touching is a
 //!   collision, and the traversal would find one (maybe another). The
 //!   indices are only checked to be in range, so a pair from other meshes
-//!   costs one triangle test and nothing else.
+//!   costs one triangle test and nothing else;
+//! - on an x86-64 CPU with AVX2 and FMA the query runs a copy compiled for
+//!   them, chosen at run time (same arithmetic, so same verdicts).
 //!
 //! A split of the environment tree compares boxes in the environment frame
 //! (robot boxes moved there, each once per query), a split of the robot tree
@@ -47,18 +49,19 @@ const INLINE_STACK: usize = 192;
 /// Touching counts; an empty mesh never collides; a pose with a non-finite
 /// entry counts as colliding (never a false "free").
 pub fn collide(robot: &Bvh, rotation: &Matrix3<f64>, translation: &Vector3<f64>, env: &Bvh) -> bool {
-    collide_with_inline_stack(robot, rotation, translation, env, INLINE_STACK)
+    collide_with_inline_stack(robot, rotation, translation, env, INLINE_STACK, false)
 }
 
 /// [`collide`], with the call-stack array used only up to `inline` pairs
-/// (the tests pass 0 to exercise the per-thread buffer).
-#[inline(always)]
+/// (the tests pass 0 to exercise the per-thread buffer), and the portable
+/// build forced when `portable` (the tests compare the two builds).
 pub(crate) fn collide_with_inline_stack(
     robot: &Bvh,
     rotation: &Matrix3<f64>,
     translation: &Vector3<f64>,
     env: &Bvh,
     inline: usize,
+    portable: bool,
 ) -> bool {
     if robot.is_empty() || env.is_empty() {
         return false;
@@ -71,33 +74,78 @@ pub(crate) fn collide_with_inline_stack(
     // depth(robot) + depth(env) steps.
     let need = 3 * (robot.depth + env.depth) + 1;
     let inline = need <= inline.min(INLINE_STACK);
+    let pose = Pose::new(rotation, translation);
     Scratch::with(robot.nodes.len(), if inline { 0 } else { need }, |scratch| {
-        let pose = Pose::new(rotation, translation);
-        if let Some((r, e)) = scratch.last_hit {
-            if let (Some(p), Some(q)) = (robot.tris.get(r as usize), env.tris.get(e as usize)) {
-                if triangle::intersect(p, &pose.env_tri_to_robot(q)) {
-                    return true;
-                }
+        #[cfg(target_arch = "x86_64")]
+        if !portable && has_x86_64_v3() {
+            // SAFETY: the CPU has every feature `search_x86_64_v3` is compiled for.
+            return unsafe { search_x86_64_v3(robot, pose, env, scratch, inline) };
+        }
+        search(robot, pose, env, scratch, inline)
+    })
+}
+
+/// Whether the CPU has the x86-64-v3 features (AVX2, FMA, BMI), detected
+/// once, then a relaxed load.
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+fn has_x86_64_v3() -> bool {
+    use std::sync::atomic::{AtomicU8, Ordering};
+    static HAS: AtomicU8 = AtomicU8::new(0);
+    match HAS.load(Ordering::Relaxed) {
+        0 => {
+            let has = std::is_x86_feature_detected!("avx2")
+                && std::is_x86_feature_detected!("fma")
+                && std::is_x86_feature_detected!("bmi1")
+                && std::is_x86_feature_detected!("bmi2")
+                && std::is_x86_feature_detected!("lzcnt")
+                && std::is_x86_feature_detected!("popcnt");
+            HAS.store(if has { 2 } else { 1 }, Ordering::Relaxed);
+            has
+        }
+        h => h == 2,
+    }
+}
+
+/// [`search`] compiled for x86-64-v3, chosen at run time so that one build
+/// runs everywhere. Its arithmetic is the portable build's: Rust never fuses
+/// a multiply and an add unless asked, so the verdicts are the same to the
+/// bit (a test compares the two); the gain is the instruction set's
+/// encodings (three-operand vector operations, `tzcnt`).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx,avx2,fma,bmi1,bmi2,lzcnt,popcnt")]
+unsafe fn search_x86_64_v3(robot: &Bvh, pose: Pose, env: &Bvh, scratch: &mut Scratch, inline: bool) -> bool {
+    search(robot, pose, env, scratch, inline)
+}
+
+/// The query on this thread's buffers: the last touching pair first, then
+/// the descent. Always inlined, so that each build above has its own copy.
+#[inline(always)]
+fn search(robot: &Bvh, pose: Pose, env: &Bvh, scratch: &mut Scratch, inline: bool) -> bool {
+    if let Some((r, e)) = scratch.last_hit {
+        if let (Some(p), Some(q)) = (robot.tris.get(r as usize), env.tris.get(e as usize)) {
+            if triangle::intersect(p, &pose.env_tri_to_robot(q)) {
+                return true;
             }
         }
-        let mut query = Query {
-            robot: &robot.nodes,
-            env: &env.nodes,
-            robot_quads: &robot.quads,
-            env_quads: &env.quads,
-            robot_tris: &robot.tris,
-            env_tris: &env.tris,
-            pose,
-            moved: &mut scratch.moved,
-            generation: scratch.generation,
-            hit: None,
-        };
-        let hit = if inline { query.run(&mut [(0, 0); INLINE_STACK]) } else { query.run(&mut scratch.stack) };
-        if let Some((r, e)) = query.hit {
-            scratch.last_hit = Some((robot.nodes[r as usize].tri, env.nodes[e as usize].tri));
-        }
-        hit
-    })
+    }
+    let mut query = Query {
+        robot: &robot.nodes,
+        env: &env.nodes,
+        robot_quads: &robot.quads,
+        env_quads: &env.quads,
+        robot_tris: &robot.tris,
+        env_tris: &env.tris,
+        pose,
+        moved: &mut scratch.moved,
+        generation: scratch.generation,
+        hit: None,
+    };
+    let hit = if inline { query.run(&mut [(0, 0); INLINE_STACK]) } else { query.run(&mut scratch.stack) };
+    if let Some((r, e)) = query.hit {
+        scratch.last_hit = Some((robot.nodes[r as usize].tri, env.nodes[e as usize].tri));
+    }
+    hit
 }
 
 /// One query: both trees, the pose, and this thread's moved robot boxes.
@@ -118,7 +166,9 @@ struct Query<'a> {
 impl Query<'_> {
     /// `stack` must hold `3 (depth(robot) + depth(env)) + 1` pairs. Every
     /// stacked pair's boxes are known to overlap: the roots' are tested here,
-    /// the others in their parent's four-box test.
+    /// the others in their parent's four-box test. Always inlined (see
+    /// [`search`]).
+    #[inline(always)]
     fn run(&mut self, stack: &mut [Pair]) -> bool {
         if !self.both_leaves((0, 0)) && !self.boxes_overlap((0, 0)) {
             return false;
@@ -221,6 +271,7 @@ impl Query<'_> {
     }
 
     /// Do the two nodes' boxes overlap? Tested in the environment frame.
+    #[inline(always)]
     fn boxes_overlap(&mut self, (r, e): Pair) -> bool {
         let moved = self.moved_box(r);
         let (rb, eb) = (&self.robot[r as usize].obb, &self.env[e as usize].obb);

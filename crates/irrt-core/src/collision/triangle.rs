@@ -57,7 +57,7 @@ pub fn triangles_intersect(a: [V; 3], b: [V; 3]) -> bool {
 /// The test, with both triangles already in one frame. Like FCL, the
 /// coordinates are taken relative to `a[0]` first, which keeps the cross
 /// products small for meshes far from the origin.
-#[inline]
+#[inline(always)]
 pub(crate) fn intersect(a: &[V; 3], b: &[V; 3]) -> bool {
     let o = a[0];
     let p = [V::zeros(), a[1] - o, a[2] - o];
