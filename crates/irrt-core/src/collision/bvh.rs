@@ -9,11 +9,14 @@
 //! node needs a single child index and a traversal touches contiguous memory;
 //! the leaves' triangles are copied out in leaf order for the same reason.
 
+use std::sync::OnceLock;
+
 use nalgebra::{Matrix3, Vector3};
 
 use super::fit::{fit_node, split};
 use super::obb::Obb;
 use super::quad::Quad;
+use super::triangle::Prepared;
 use super::trimesh::TriMesh;
 use crate::error::Result;
 
@@ -61,6 +64,9 @@ pub struct Bvh {
     /// The boxes two levels below each inner node of even depth, for the
     /// traversal's 4-wide tests (`quad.rs`).
     pub(crate) quads: Vec<Quad>,
+    /// `tris` prepared as the first triangle of a triangle test, made on the
+    /// first query that moves this tree (an environment's are never needed).
+    prepared: OnceLock<Vec<Prepared>>,
 }
 
 impl Bvh {
@@ -80,6 +86,11 @@ impl Bvh {
         self.tris.is_empty()
     }
 
+    /// Each of `tris` prepared as the robot's triangle of a triangle test.
+    pub(crate) fn prepared(&self) -> &[Prepared] {
+        self.prepared.get_or_init(|| self.tris.iter().map(Prepared::new).collect())
+    }
+
     fn from_corners(corners: &[[Vector3<f64>; 3]]) -> Bvh {
         let n = corners.len();
         let mut bvh = Bvh {
@@ -88,6 +99,7 @@ impl Bvh {
             source_ids: Vec::with_capacity(n),
             depth: 0,
             quads: Vec::new(),
+            prepared: OnceLock::new(),
         };
         if n == 0 {
             return bvh;

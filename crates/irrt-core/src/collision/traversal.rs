@@ -38,7 +38,7 @@ use super::obb::{columns, overlap};
 use super::pose::Pose;
 use super::quad::{Quad, WideBox};
 use super::scratch::{MovedBox, Pair, Scratch};
-use super::triangle;
+use super::triangle::{self, Prepared};
 
 /// Stack depth served from an array on the call stack (trees this shallow
 /// are the rule); deeper ones use the per-thread buffer.
@@ -122,9 +122,10 @@ unsafe fn search_x86_64_v3(robot: &Bvh, pose: Pose, env: &Bvh, scratch: &mut Scr
 /// the descent. Always inlined, so that each build above has its own copy.
 #[inline(always)]
 fn search(robot: &Bvh, pose: Pose, env: &Bvh, scratch: &mut Scratch, inline: bool) -> bool {
+    let robot_tris = robot.prepared();
     if let Some((r, e)) = scratch.last_hit {
-        if let (Some(p), Some(q)) = (robot.tris.get(r as usize), env.tris.get(e as usize)) {
-            if triangle::intersect(p, &pose.env_tri_to_robot(q)) {
+        if let (Some(p), Some(q)) = (robot_tris.get(r as usize), env.tris.get(e as usize)) {
+            if triangle::intersect_prepared(p, &pose.env_tri_to_robot(q)) {
                 return true;
             }
         }
@@ -134,7 +135,7 @@ fn search(robot: &Bvh, pose: Pose, env: &Bvh, scratch: &mut Scratch, inline: boo
         env: &env.nodes,
         robot_quads: &robot.quads,
         env_quads: &env.quads,
-        robot_tris: &robot.tris,
+        robot_tris,
         env_tris: &env.tris,
         pose,
         moved: &mut scratch.moved,
@@ -154,7 +155,7 @@ struct Query<'a> {
     env: &'a [Node],
     robot_quads: &'a [Quad],
     env_quads: &'a [Quad],
-    robot_tris: &'a [[Vector3<f64>; 3]],
+    robot_tris: &'a [Prepared],
     env_tris: &'a [[Vector3<f64>; 3]],
     pose: Pose,
     moved: &'a mut [MovedBox],
@@ -282,7 +283,7 @@ impl Query<'_> {
     fn triangles_hit(&mut self, (r, e): Pair) -> bool {
         let p = &self.robot_tris[self.robot[r as usize].tri as usize];
         let q = self.pose.env_tri_to_robot(&self.env_tris[self.env[e as usize].tri as usize]);
-        let hit = triangle::intersect(p, &q);
+        let hit = triangle::intersect_prepared(p, &q);
         if hit {
             self.hit = Some((r, e));
         }

@@ -38,13 +38,17 @@ fn cross(a: &V, b: &V) -> V {
 #[inline(always)]
 fn overlap_on(axis: &V, p: &[V; 3], q: &[V; 3]) -> bool {
     let (p0, p1, p2) = (dot(axis, &p[0]), dot(axis, &p[1]), dot(axis, &p[2]));
+    overlap_with(p0.min(p1).min(p2), p0.max(p1).max(p2), axis, q)
+}
+
+/// [`overlap_on`] with `p`'s interval `[min_p, max_p]` already projected.
+#[inline(always)]
+fn overlap_with(min_p: f64, max_p: f64, axis: &V, q: &[V; 3]) -> bool {
     let (q0, q1, q2) = (dot(axis, &q[0]), dot(axis, &q[1]), dot(axis, &q[2]));
-    let min_p = p0.min(p1).min(p2);
     let max_q = q0.max(q1).max(q2);
     if min_p > max_q {
         return false;
     }
-    let max_p = p0.max(p1).max(p2);
     let min_q = q0.min(q1).min(q2);
     min_q <= max_p
 }
@@ -54,47 +58,76 @@ pub fn triangles_intersect(a: [V; 3], b: [V; 3]) -> bool {
     intersect(&a, &b)
 }
 
-/// The test, with both triangles already in one frame. Like FCL, the
-/// coordinates are taken relative to `a[0]` first, which keeps the cross
-/// products small for meshes far from the origin.
+/// The test, with both triangles already in one frame.
 #[inline(always)]
 pub(crate) fn intersect(a: &[V; 3], b: &[V; 3]) -> bool {
-    let o = a[0];
-    let p = [V::zeros(), a[1] - o, a[2] - o];
-    let q = [b[0] - o, b[1] - o, b[2] - o];
+    intersect_prepared(&Prepared::new(a), b)
+}
 
-    let e = [p[1] - p[0], p[2] - p[1], p[0] - p[2]];
-    let n = cross(&e[0], &e[1]);
-    if !overlap_on(&n, &p, &q) {
+/// The first triangle's own part of the test, which does not depend on the
+/// second: its corners relative to its first, its edges, its normal, and its
+/// interval on the normal. A robot triangle is tested against many
+/// environment triangles, so the traversal prepares each once (the same
+/// arithmetic, so the same verdicts to the bit).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Prepared {
+    o: V,
+    p: [V; 3],
+    e: [V; 3],
+    n: V,
+    n_min: f64,
+    n_max: f64,
+}
+
+impl Prepared {
+    /// Like FCL, the coordinates are taken relative to `a[0]`, which keeps
+    /// the cross products small for meshes far from the origin.
+    #[inline(always)]
+    pub fn new(a: &[V; 3]) -> Prepared {
+        let o = a[0];
+        let p = [V::zeros(), a[1] - o, a[2] - o];
+        let e = [p[1] - p[0], p[2] - p[1], p[0] - p[2]];
+        let n = cross(&e[0], &e[1]);
+        let (p0, p1, p2) = (dot(&n, &p[0]), dot(&n, &p[1]), dot(&n, &p[2]));
+        Prepared { o, p, e, n, n_min: p0.min(p1).min(p2), n_max: p0.max(p1).max(p2) }
+    }
+}
+
+/// [`intersect`] with the first triangle prepared.
+#[inline(always)]
+pub(crate) fn intersect_prepared(a: &Prepared, b: &[V; 3]) -> bool {
+    let (o, p, e, n) = (a.o, &a.p, &a.e, &a.n);
+    let q = [b[0] - o, b[1] - o, b[2] - o];
+    if !overlap_with(a.n_min, a.n_max, n, &q) {
         return false;
     }
     let f = [q[1] - q[0], q[2] - q[1], q[0] - q[2]];
     let m = cross(&f[0], &f[1]);
-    if !overlap_on(&m, &p, &q) {
+    if !overlap_on(&m, p, &q) {
         return false;
     }
-    for ei in &e {
+    for ei in e {
         for fj in &f {
-            if !overlap_on(&cross(ei, fj), &p, &q) {
+            if !overlap_on(&cross(ei, fj), p, &q) {
                 return false;
             }
         }
     }
     // In-plane edge normals: only these can separate coplanar triangles.
-    for ei in &e {
-        if !overlap_on(&cross(ei, &n), &p, &q) {
+    for ei in e {
+        if !overlap_on(&cross(ei, n), p, &q) {
             return false;
         }
     }
     for fj in &f {
-        if !overlap_on(&cross(fj, &m), &p, &q) {
+        if !overlap_on(&cross(fj, &m), p, &q) {
             return false;
         }
     }
     // The 17 axes are complete for two proper triangles. A zero-area one
     // needs the axes its lost normal would have given.
-    if is_zero(&n) || is_zero(&m) {
-        return !degenerate_separated(&p, &q, &n, &m, &e, &f);
+    if is_zero(n) || is_zero(&m) {
+        return !degenerate_separated(p, &q, n, &m, e, &f);
     }
     true
 }
