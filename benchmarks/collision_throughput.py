@@ -16,7 +16,9 @@ Both sets are written in .path layout and read back, so both tools check the
 very same numbers; the peer checks them with `--states` (checks/s timed inside
 the tool, after a warm-up), irrt on one thread (timed around the native batch
 call, after a warm-up); each figure is the best of `--repeats` passes, the
-tools alternating pass by pass. Validity =
+tools alternating pass by pass, both pinned to one core (`--cpu`; on this VM one
+core's speed can drop by a third for seconds at a time, so both tools see the same
+core). Validity =
 in bounds and collision-free for both; `agree` is the share of identical verdicts.
 The ratio is irrt's rate over the peer's, measured in the same run; the last
 line is the worst ratio. `--near-path SIGMA` adds the older third set: states
@@ -161,12 +163,22 @@ def main() -> None:
         metavar="SIGMA",
         help="also states near the problem's stored .path (jitter SIGMA x extent)",
     )
-    ap.add_argument("--repeats", type=int, default=3, help="timing: best of N passes (each tool)")
+    ap.add_argument("--repeats", type=int, default=5, help="timing: best of N passes (each tool)")
+    ap.add_argument(
+        "--cpu",
+        type=int,
+        default=max(os.sched_getaffinity(0)),
+        help="core both tools are pinned to (default: the last this process may use)",
+    )
     args = ap.parse_args()
+    os.sched_setaffinity(0, {args.cpu})  # the peer's process inherits it
     require_omplapp()
     have_peer = use_peer()
     load = os.getloadavg()
-    print(f"collision checks/s, one thread each; load average {load[0]:.2f} {load[1]:.2f}")
+    print(
+        f"collision checks/s, one thread each, both on core {args.cpu}; "
+        f"load average {load[0]:.2f} {load[1]:.2f}"
+    )
     print(
         f"{'problem':<22} {'states':<12} {'count':>6} {'colliding':>9} {'peer checks/s':>14} "
         f"{'irrt checks/s':>14} {'ratio':>6} {'agree':>8}"
