@@ -8,7 +8,8 @@ limit, censored medians (unsolved = the limit):
   and the I-RRT with no user (`irrt.IRRT()` defaults), whose extensions keep their free part;
 - the OMPL + FCL peer: RRT, RRT-Connect, KPIECE, BKPIECE, LBKPIECE, EST, SBL, PRM.
 
-Seed by seed every planner runs once, so background load falls on all alike. A peer planner,
+Seed by seed every planner runs once, so background load falls on all alike, all on one
+core (`--cpu`, see `peer.pin_to_core`). A peer planner,
 or an irrt `ompl`-mode variant, that solves none of the first `--screen` seeds is not run
 further (`0/N screened`); irrt's default planners get every seed. Every irrt path is checked
 with `validate_path`.
@@ -36,7 +37,14 @@ import tempfile
 import irrt
 from automatic import NAMES, Automatic, RunStore, planner_label, run_automatic
 from irrt_claim import load_case
-from peer import PEER_PLANNERS, PROBLEMS, peer_binary, require_omplapp
+from peer import (
+    PEER_PLANNERS,
+    PROBLEMS,
+    add_cpu_option,
+    peer_binary,
+    pin_to_core,
+    require_omplapp,
+)
 from stats import solved_count
 
 SCENES = ["slot", "keyhole", "labyrinth", "silencer", "analysis", "peg", "peg-slide"]
@@ -90,7 +98,9 @@ def main() -> None:
         "--peer-from", nargs="*", default=[], help="reuse the peer's runs of these files"
     )
     ap.add_argument("--progress", action="store_true", help="one line per run on stderr")
+    add_cpu_option(ap)
     args = ap.parse_args()
+    pin_to_core(args.cpu)
     if any(p.endswith(".cfg") for p in args.problems):
         require_omplapp()
     if peer_binary() is None:
@@ -100,7 +110,7 @@ def main() -> None:
     cfg_irrt = irrt.IRRT()
     print(
         f"# {args.runs} seeds, {args.time_limit:g} s limit, screen {args.screen}, "
-        f"load average {os.getloadavg()[0]:.2f}; censored medians s"
+        f"core {args.cpu}, load average {os.getloadavg()[0]:.2f}; censored medians s"
     )
     print("| problem | irrt's best | peer's best | irrt / peer | <=0.1x | solves |")
     print("|---|---|---|---|---|---|")

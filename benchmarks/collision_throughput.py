@@ -16,9 +16,8 @@ Both sets are written in .path layout and read back, so both tools check the
 very same numbers; the peer checks them with `--states` (checks/s timed inside
 the tool, after a warm-up), irrt on one thread (timed around the native batch
 call, after a warm-up); each figure is the best of `--repeats` passes, the
-tools alternating pass by pass, both pinned to one core (`--cpu`; on this VM one
-core's speed can drop by a third for seconds at a time, so both tools see the same
-core). Validity =
+tools alternating pass by pass, both pinned to one core (`--cpu`, see
+`peer.pin_to_core`). Validity =
 in bounds and collision-free for both; `agree` is the share of identical verdicts.
 The ratio is irrt's rate over the peer's, measured in the same run; the last
 line is the worst ratio. `--near-path SIGMA` adds the older third set: states
@@ -39,7 +38,16 @@ import numpy as np
 
 import irrt
 from irrt.io.pathfile import read_path, write_path
-from peer import HERE, OMPLAPP, PROBLEMS, peer_states, require_omplapp, use_peer
+from peer import (
+    HERE,
+    OMPLAPP,
+    PROBLEMS,
+    add_cpu_option,
+    peer_states,
+    pin_to_core,
+    require_omplapp,
+    use_peer,
+)
 
 #: Bisection steps of the near-contact states: the gap halves each step.
 BISECTIONS = 20
@@ -164,14 +172,9 @@ def main() -> None:
         help="also states near the problem's stored .path (jitter SIGMA x extent)",
     )
     ap.add_argument("--repeats", type=int, default=5, help="timing: best of N passes (each tool)")
-    ap.add_argument(
-        "--cpu",
-        type=int,
-        default=max(os.sched_getaffinity(0)),
-        help="core both tools are pinned to (default: the last this process may use)",
-    )
+    add_cpu_option(ap)
     args = ap.parse_args()
-    os.sched_setaffinity(0, {args.cpu})  # the peer's process inherits it
+    pin_to_core(args.cpu)
     require_omplapp()
     have_peer = use_peer()
     load = os.getloadavg()

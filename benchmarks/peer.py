@@ -17,6 +17,7 @@ and PRM with their default parameters (and the cfg's, as OMPL.app applies them).
 
 from __future__ import annotations
 
+import argparse
 import os
 import re
 import subprocess
@@ -47,6 +48,23 @@ PROBLEMS = [
 
 #: The planners `ompl_fcl_bench CFG PLANNER ...` accepts (its main.cpp, makePlanner).
 PEER_PLANNERS = ["rrt", "rrtconnect", "kpiece", "bkpiece", "lbkpiece", "est", "sbl", "prm"]
+
+
+def add_cpu_option(ap: argparse.ArgumentParser) -> None:
+    """`--cpu`: the one core both tools run on (`pin_to_core`)."""
+    ap.add_argument(
+        "--cpu",
+        type=int,
+        default=max(os.sched_getaffinity(0)),
+        help="core both tools are pinned to (default: the last this process may use)",
+    )
+
+
+def pin_to_core(cpu: int) -> None:
+    """Pins this process, and the peer processes it starts after, to `cpu`. On this VM
+    (firecracker, 2 vCPUs) a core's speed can drop by about a third for seconds at a
+    time; tools alternating on whichever core saw such drops unequally."""
+    os.sched_setaffinity(0, {cpu})
 
 
 def peer_binary() -> Path | None:
