@@ -21,7 +21,9 @@ import threading
 import time
 
 import irrt
+import numpy as np
 import pytest
+import trimesh
 from irrt.geometry.primitives import box
 from irrt.experiments.store import DB_NAME
 
@@ -83,10 +85,35 @@ def pty_reader(master: int):
     return read
 
 
+def caged_goal_cfg(tmp_path) -> str:
+    """An SE(2) OMPL.app-style problem whose goal sits inside a closed box surface that is
+    taller than the robot (collision is between surfaces, so the inside is free but no motion
+    leaves it): no planner solves it, however fast the machine."""
+    trimesh.creation.box((0.5, 0.5, 0.5)).export(tmp_path / "robot.stl")
+    cage = trimesh.creation.box((3.0, 3.0, 3.0))
+    cage.apply_translation((7.0, 7.0, 0.0))
+    cage.export(tmp_path / "cage.stl")
+    keys = {"robot": "robot.stl", "world": "cage.stl", "start.x": -7, "start.y": -7, "start.theta": 0,
+            "goal.x": 7, "goal.y": 7, "goal.theta": 0, "volume.min.x": -10, "volume.min.y": -10,
+            "volume.max.x": 10, "volume.max.y": 10}  # fmt: skip
+    cfg = tmp_path / "caged.cfg"
+    cfg.write_text("[problem]\n" + "".join(f"{k} = {v}\n" for k, v in keys.items()))
+    return str(cfg)
+
+
+def test_caged_goal_cfg_is_unsolvable(tmp_path):
+    problem = irrt.Problem.from_cfg(caged_goal_cfg(tmp_path))
+    assert problem.is_valid(np.array([problem.start, problem.goal])).all()
+    result = irrt.plan(problem, "rrt", seed=0, max_iterations=100_000)
+    assert not result.solved and result.nodes > 1_000
+
+
 def test_plan_is_stopped_through_its_stop_flag_and_prints_the_result(tmp_path):
     master, slave = pty.openpty()  # stderr on a terminal: `irrt plan` says it is planning there
     out = tmp_path / "never.path"
-    proc = subprocess.Popen(irrt_cmd("plan", "labyrinth", "--planner", "rrt", "--time-limit", "600", "--json",
+    # An unsolvable problem: the labyrinth, solved by RRT in about 0.4 s, raced the signal.
+    cfg = caged_goal_cfg(tmp_path)
+    proc = subprocess.Popen(irrt_cmd("plan", cfg, "--planner", "rrt", "--time-limit", "600", "--json",
                                      "--path-out", str(out)),
                             stdout=subprocess.PIPE, stderr=slave, stdin=subprocess.DEVNULL, text=True,
                             start_new_session=True)  # fmt: skip
