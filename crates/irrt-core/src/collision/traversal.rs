@@ -81,6 +81,8 @@ pub(crate) fn collide_with_inline_stack(
             // SAFETY: the CPU has every feature `search_x86_64_v3` is compiled for.
             return unsafe { search_x86_64_v3(robot, pose, env, scratch, inline) };
         }
+        #[cfg(not(target_arch = "x86_64"))]
+        let _ = portable; // one build only
         search(robot, pose, env, scratch, inline)
     })
 }
