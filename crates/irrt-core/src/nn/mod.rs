@@ -330,9 +330,21 @@ impl Query<'_> {
         let m = self.m;
         let mut row = [0.0f32; TRANSLATION_F32];
         let mut long = Vec::new();
-        for (i, &id) in ids.iter().enumerate() {
+        // Rows out at the bound the leaf is entered with are out at any later
+        // (smaller) one: they are dropped in one pass against an `f32`
+        // threshold rounded up, so only rows the exact test below would drop.
+        let reach0 = self.reach(col.bound() + self.slack);
+        let threshold = f32_at_least(reach0 * reach0);
+        let mut keep = 0u64;
+        for (i, &v) in st.iter().enumerate() {
+            keep |= u64::from(v <= threshold || v.is_nan()) << i; // NaN kept, as below
+        }
+        while keep != 0 {
+            let i = keep.trailing_zeros() as usize;
+            keep &= keep - 1;
+            let id = ids[i];
             let limit = col.bound() + self.slack;
-            let reach = (limit * self.scale + self.qt32_slack) * (1.0 + 1e-5);
+            let reach = self.reach(limit);
             if f64::from(st[i]) > reach * reach {
                 continue;
             }
@@ -352,6 +364,13 @@ impl Query<'_> {
                 col.offer(id, d);
             }
         }
+    }
+
+    /// How far a row's `f32` translation offset may be from the query's and
+    /// still be within `limit` (the first pass's rounding bound; see `scan_columns`).
+    #[inline(always)]
+    fn reach(&self, limit: f64) -> f64 {
+        (limit * self.scale + self.qt32_slack) * (1.0 + 1e-5)
     }
 
     /// Offers the points `ids` (embedded as consecutive rows of `emb`) whose
@@ -408,4 +427,21 @@ pub(crate) fn push_embedded(space: &Space, s: &[f64], scale: f64, scratch: &mut 
     space.embed(s, 1.0, scratch);
     emb.extend(scratch.iter().map(|&v| (v * scale) as f32));
     scratch.iter().fold(0.0, |a: f64, v| a.max(v.abs()))
+}
+
+// `scan_columns` keeps a leaf's rows in a 64-bit mask.
+const _: () = assert!(kd_tree::LEAF <= 64);
+
+/// The least `f32` not below `x` (infinite for NaN: drops nothing).
+#[inline(always)]
+fn f32_at_least(x: f64) -> f32 {
+    if x.is_nan() {
+        return f32::INFINITY;
+    }
+    let t = x as f32;
+    if f64::from(t) < x {
+        t.next_up()
+    } else {
+        t
+    }
 }

@@ -356,3 +356,20 @@ fn the_incremental_tree_restored_at_once_answers_the_same() {
         }
     }
 }
+
+/// The leaf scan's first cut may drop a row only when the exact test would:
+/// its `f32` threshold is never below the `f64` one, and is the nearest such.
+#[test]
+fn f32_threshold_rounds_up_to_the_nearest_f32() {
+    let mut rng = Rng::seed_from_u64(5);
+    for _ in 0..20_000 {
+        let x = rng.uniform(0.0, 1.0) * 10f64.powf(rng.uniform(-30.0, 30.0));
+        let t = f32_at_least(x);
+        assert!(f64::from(t) >= x && f64::from(t.next_down()) < x, "{x} -> {t}");
+    }
+    assert_eq!(f32_at_least(1.5), 1.5);
+    assert_eq!(f32_at_least(0.0), 0.0);
+    assert_eq!(f32_at_least(1e300), f32::INFINITY);
+    assert_eq!(f32_at_least(f64::INFINITY), f32::INFINITY);
+    assert_eq!(f32_at_least(f64::NAN), f32::INFINITY);
+}
