@@ -73,3 +73,12 @@ def export(mesh: trimesh.Trimesh, path) -> None:
         path.write_text(dae(np.asarray(mesh.vertices), np.asarray(mesh.faces)))
     else:
         mesh.export(path)
+
+
+def write_cfg(tmp_path, meshes: dict[str, trimesh.Trimesh], keys: dict[str, object]):
+    """An OMPL.app-style ``p.cfg`` in ``tmp_path``: each of ``meshes`` exported under its file
+    name, and a [problem] section of ``keys`` (a ``None`` value leaves its key out)."""
+    for name, mesh in meshes.items():
+        export(mesh, tmp_path / name)
+    body = "[problem]\n" + "".join(f"{k} = {v}\n" for k, v in keys.items() if v is not None)
+    return write(tmp_path, "p.cfg", body)

@@ -12,6 +12,7 @@ import pytest
 import trimesh
 
 from fcl_reference import FclChecker
+from mesh_files import write_cfg
 
 
 def run(*args: str) -> subprocess.CompletedProcess:
@@ -77,9 +78,7 @@ def _write_cfg(tmp_path: Path, **overrides: str) -> Path:
     robot = trimesh.creation.box((1.0, 0.5, 0.5))
     world = trimesh.creation.box((1.0, 1.0, 1.0))
     world.apply_translation((0.0, 5.0, 0.0))
-    robot.export(tmp_path / "robot.stl")
-    world.export(tmp_path / "world.stl")
-    keys = {
+    keys: dict[str, object] = {
         "robot": "robot.stl",
         "world": "world.stl",
         "start.x": "0",
@@ -94,10 +93,7 @@ def _write_cfg(tmp_path: Path, **overrides: str) -> Path:
         "volume.max.y": "10",
     }
     keys.update(overrides)
-    body = "[problem]\n" + "".join(f"{k} = {v}\n" for k, v in keys.items() if v is not None)
-    cfg = tmp_path / "p.cfg"
-    cfg.write_text(body)
-    return cfg
+    return write_cfg(tmp_path, {"robot.stl": robot, "world.stl": world}, keys)
 
 
 def test_generated_cfg_plans(tmp_path):

@@ -26,6 +26,7 @@ import pytest
 import trimesh
 from irrt.geometry.primitives import box
 from irrt.experiments.store import DB_NAME
+from mesh_files import write_cfg
 
 SAFETY = 120.0  # seconds
 
@@ -89,16 +90,13 @@ def caged_goal_cfg(tmp_path) -> str:
     """An SE(2) OMPL.app-style problem whose goal sits inside a closed box surface that is
     taller than the robot (collision is between surfaces, so the inside is free but no motion
     leaves it): no planner solves it, however fast the machine."""
-    trimesh.creation.box((0.5, 0.5, 0.5)).export(tmp_path / "robot.stl")
     cage = trimesh.creation.box((3.0, 3.0, 3.0))
     cage.apply_translation((7.0, 7.0, 0.0))
-    cage.export(tmp_path / "cage.stl")
     keys = {"robot": "robot.stl", "world": "cage.stl", "start.x": -7, "start.y": -7, "start.theta": 0,
             "goal.x": 7, "goal.y": 7, "goal.theta": 0, "volume.min.x": -10, "volume.min.y": -10,
             "volume.max.x": 10, "volume.max.y": 10}  # fmt: skip
-    cfg = tmp_path / "caged.cfg"
-    cfg.write_text("[problem]\n" + "".join(f"{k} = {v}\n" for k, v in keys.items()))
-    return str(cfg)
+    meshes = {"robot.stl": trimesh.creation.box((0.5, 0.5, 0.5)), "cage.stl": cage}
+    return str(write_cfg(tmp_path, meshes, keys))
 
 
 def test_caged_goal_cfg_is_unsolvable(tmp_path):
