@@ -87,26 +87,17 @@ pub(crate) fn collide_with_inline_stack(
     })
 }
 
-/// Whether the CPU has the x86-64-v3 features (AVX2, FMA, BMI), detected
-/// once, then a relaxed load.
+/// Whether the CPU has the x86-64-v3 features (AVX2, FMA, BMI); the standard
+/// library detects them once and caches the answer.
 #[cfg(target_arch = "x86_64")]
 #[inline(always)]
 fn has_x86_64_v3() -> bool {
-    use std::sync::atomic::{AtomicU8, Ordering};
-    static HAS: AtomicU8 = AtomicU8::new(0);
-    match HAS.load(Ordering::Relaxed) {
-        0 => {
-            let has = std::is_x86_feature_detected!("avx2")
-                && std::is_x86_feature_detected!("fma")
-                && std::is_x86_feature_detected!("bmi1")
-                && std::is_x86_feature_detected!("bmi2")
-                && std::is_x86_feature_detected!("lzcnt")
-                && std::is_x86_feature_detected!("popcnt");
-            HAS.store(if has { 2 } else { 1 }, Ordering::Relaxed);
-            has
-        }
-        h => h == 2,
-    }
+    std::is_x86_feature_detected!("avx2")
+        && std::is_x86_feature_detected!("fma")
+        && std::is_x86_feature_detected!("bmi1")
+        && std::is_x86_feature_detected!("bmi2")
+        && std::is_x86_feature_detected!("lzcnt")
+        && std::is_x86_feature_detected!("popcnt")
 }
 
 /// [`search`] compiled for x86-64-v3, chosen at run time so that one build
