@@ -2,7 +2,7 @@
 //! (rounded to `f32`, scaled where `f32`'s range needs it) and the query
 //! built against them.
 
-use super::{embedding_scale, pruning_slack, push_embedded, rounding_slack, translation_f32, Query};
+use super::{embedding_scale, pruning_slack, push_embedded, rounding_slack, Query, QueryF32};
 use crate::space::{Space, StateSpace};
 
 /// Embedding lengths up to this use stack scratch for queries.
@@ -75,7 +75,6 @@ impl Embedding {
                 row.iter_mut().for_each(|v| *v *= self.scale);
             }
         }
-        let (qt32, qt32_slack) = translation_f32(&qe[..m], self.split, self.max_abs * self.scale);
         let qy = Query {
             space,
             states,
@@ -88,8 +87,7 @@ impl Embedding {
             slack: self.slack + rounding_slack(m, self.max_abs, self.scale),
             scale: self.scale,
             unscale: 1.0 / self.scale,
-            qt32,
-            qt32_slack,
+            f32: QueryF32::new(&qe[..ns * m], m, self.split, ns, self.max_abs * self.scale),
         };
         f(&qy, off)
     }

@@ -60,9 +60,8 @@ pub struct IncrementalKd {
     counts: Vec<u32>,
     /// One block of `(m + 1) · LEAF` words a leaf (`block_len`): the
     /// translation columns, the ids, then the rotation columns, each `LEAF`
-    /// long; coordinates are `f32` bits. A scan reads the translation
-    /// columns in order and then, for the rows they do not reject, the ids:
-    /// next in memory, so the prefetcher already has them.
+    /// long; coordinates are `f32` bits. A scan reads the whole block in
+    /// order (the ids for the rows its bounds keep).
     blocks: Vec<u32>,
     free_leaves: Vec<u32>,
     root: u32,
@@ -285,10 +284,8 @@ impl IncrementalKd {
         }
     }
 
+    /// Searches below `c`, whose region `col`'s bound does not prune (`descend`).
     fn visit<C: Collector>(&self, c: u32, st: f64, sr: [f64; 2], qy: &Query, off: &mut [f64], col: &mut C) {
-        if qy.region_pruned(st, sr, col.bound()) {
-            return;
-        }
         if c & LEAF_BIT != 0 {
             let l = (c & !LEAF_BIT) as usize;
             let (k, split) = (self.counts[l] as usize, self.e.split * LEAF);
@@ -299,7 +296,7 @@ impl IncrementalKd {
             return;
         }
         let n = &self.inner[c as usize];
-        descend(qy, off, n.dim as usize, f64::from(n.cut), st, sr, |side, cst, csr, off| {
+        descend(qy, off, n.dim as usize, f64::from(n.cut), st, sr, col, |side, cst, csr, off, col| {
             self.visit(n.child[side], cst, csr, qy, off, col);
         });
     }

@@ -20,9 +20,8 @@ use super::{Collector, Query};
 /// descent. Measured on RRT trees of 10k to 1M SE(3) nodes: 32 rows beat 16
 /// by a fifth at 1M (a row's bound, in `f32`, is cheaper than a node's
 /// visit); bounding boxes per leaf, to skip leaves, cost more than they saved.
-/// A leaf's rows are stored column by column, so its scan bounds the
-/// translation part of all its rows at once (`Query::scan_columns`) and
-/// reads the rotation columns only for the rows that part does not reject.
+/// A leaf's rows are stored column by column, so its scan bounds all its
+/// rows at once, column after column, in `f32` (`Query::scan_columns`).
 pub(crate) const LEAF: usize = 32;
 
 #[derive(Clone, Debug, Default)]
@@ -95,6 +94,7 @@ impl KdTree {
         self.visit(0, 0, self.ids.len(), 0.0, [0.0; 2], qy, off, col);
     }
 
+    /// Searches below `node`, whose region `col`'s bound does not prune (`descend`).
     #[allow(clippy::too_many_arguments)]
     fn visit<C: Collector>(
         &self,
@@ -107,9 +107,6 @@ impl KdTree {
         off: &mut [f64],
         col: &mut C,
     ) {
-        if qy.region_pruned(st, sr, col.bound()) {
-            return;
-        }
         let m = qy.m;
         if hi - lo <= LEAF {
             let (trans, rot) = self.emb[lo * m..hi * m].split_at(qy.split * (hi - lo));
@@ -119,7 +116,7 @@ impl KdTree {
         let mid = lo + (hi - lo) / 2;
         let children = [(2 * node + 1, lo, mid), (2 * node + 2, mid, hi)];
         let cut = f64::from(self.cuts[node]);
-        descend(qy, off, self.dims[node] as usize, cut, st, sr, |c, cst, csr, off| {
+        descend(qy, off, self.dims[node] as usize, cut, st, sr, col, |c, cst, csr, off, col| {
             let (child, clo, chi) = children[c];
             self.visit(child, clo, chi, cst, csr, qy, off, col);
         });
@@ -127,19 +124,27 @@ impl KdTree {
 }
 
 /// One inner node's step of the branch and bound, for a node that splits
-/// dimension `d` at `cut` with group sums `st`, `sr`: visits both children
-/// (`visit(0 | 1, ...)`, left then right or the reverse, the lower bound
-/// first), each with `off` updated to its region and the group sums that
-/// go with it, and restores `off`.
+/// dimension `d` at `cut` with group sums `st`, `sr`: visits the children
+/// that `col`'s bound does not prune (`visit(0 | 1, ...)`, left then right
+/// or the reverse, the lower bound first), each with `off` updated to its
+/// region and the group sums that go with it, and restores `off`.
+///
+/// The node itself must not be pruned. Its child on the query's side of the
+/// cut (for every sign) has the node's offsets, so the node's bound: it is
+/// visited first and without a test (nothing was offered since the node's
+/// test), and only the other child's bound is computed, once the first
+/// child's search has tightened `col`'s bound.
 #[inline]
-pub(crate) fn descend(
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn descend<C: Collector>(
     qy: &Query,
     off: &mut [f64],
     d: usize,
     cut: f64,
     st: f64,
     sr: [f64; 2],
-    mut visit: impl FnMut(usize, f64, [f64; 2], &mut [f64]),
+    col: &mut C,
+    mut visit: impl FnMut(usize, f64, [f64; 2], &mut [f64], &mut C),
 ) {
     let m = qy.m;
     // Offsets of the two children along d, per sign; only the child on
@@ -147,25 +152,46 @@ pub(crate) fn descend(
     let mut left = [0.0; 2];
     let mut right = [0.0; 2];
     let mut old = [0.0; 2];
+    let mut near = [0usize; 2];
     for s in 0..qy.nsign {
         let q = qy.qe[s * m + d];
         let o = off[s * m + d];
         old[s] = o;
         left[s] = if q > cut { q - cut } else { o };
         right[s] = if q < cut { cut - q } else { o };
+        near[s] = usize::from(q > cut);
     }
-    let (st_l, sr_l) = sums(qy, off, d, &left, st, sr);
-    let (st_r, sr_r) = sums(qy, off, d, &right, st, sr);
-    let lb_l = st_l.sqrt() + sr_l[0].min(sr_l[1]).sqrt();
-    let lb_r = st_r.sqrt() + sr_r[0].min(sr_r[1]).sqrt();
-    let children = [(left, st_l, sr_l), (right, st_r, sr_r)];
-    let order = if lb_l <= lb_r { [0, 1] } else { [1, 0] };
-    for c in order {
-        let (o, cst, csr) = children[c];
-        for s in 0..qy.nsign {
-            off[s * m + d] = o[s];
+    let children = [left, right];
+    if qy.nsign == 1 || near[0] == near[1] {
+        let first = near[0];
+        visit(first, st, sr, off, col);
+        let o = children[1 - first];
+        let (cst, csr) = sums(qy, off, d, &o, st, sr);
+        if !qy.region_pruned(cst, csr, col.bound()) {
+            for s in 0..qy.nsign {
+                off[s * m + d] = o[s];
+            }
+            visit(1 - first, cst, csr, off, col);
         }
-        visit(c, cst, csr, off);
+    } else {
+        // The signs disagree on the side (a rotation coordinate of SE(3)):
+        // both children may be farther than the node.
+        let (st_l, sr_l) = sums(qy, off, d, &left, st, sr);
+        let (st_r, sr_r) = sums(qy, off, d, &right, st, sr);
+        let lb_l = st_l.sqrt() + sr_l[0].min(sr_l[1]).sqrt();
+        let lb_r = st_r.sqrt() + sr_r[0].min(sr_r[1]).sqrt();
+        let sums = [(st_l, sr_l), (st_r, sr_r)];
+        let order = if lb_l <= lb_r { [0, 1] } else { [1, 0] };
+        for c in order {
+            let (cst, csr) = sums[c];
+            if qy.region_pruned(cst, csr, col.bound()) {
+                continue;
+            }
+            for s in 0..qy.nsign {
+                off[s * m + d] = children[c][s];
+            }
+            visit(c, cst, csr, off, col);
+        }
     }
     for s in 0..qy.nsign {
         off[s * m + d] = old[s];

@@ -24,12 +24,14 @@ mod incremental_kd;
 mod kd_forest;
 mod kd_tree;
 mod linear;
+mod query;
 #[cfg(test)]
 mod tests;
 
 pub use incremental_kd::IncrementalKd;
 pub use kd_forest::KdForest;
 pub use linear::LinearNearest;
+pub(crate) use query::{Query, QueryF32};
 
 use crate::space::{Space, StateSpace};
 
@@ -190,204 +192,6 @@ impl Collector for BestK<'_> {
     }
 }
 
-/// One query against embedded points: the query state, its embedding for
-/// each sign (`nsign * m` values), and how to re-rank exactly.
-pub(crate) struct Query<'a> {
-    pub space: &'a Space,
-    pub states: &'a [f64],
-    pub state_len: usize,
-    pub q: &'a [f64],
-    pub qe: &'a [f64],
-    pub m: usize,
-    pub split: usize,
-    pub nsign: usize,
-    /// Pruning margin: the space's `embedding_slack` plus floating-point
-    /// room, plus the stored points' rounding (`rounding_slack`).
-    pub slack: f64,
-    /// `qe` and the stored points are the embeddings times `scale` (a power
-    /// of two, 1 unless the space's coordinates would leave `f32`'s range):
-    /// bounds computed on them are multiplied by `unscale = 1 / scale`.
-    pub scale: f64,
-    pub unscale: f64,
-    /// The translation part of the query's embedding rounded to `f32`, for
-    /// `scan_columns`'s first pass; `None` where that pass could not be
-    /// trusted (translation parts longer than `TRANSLATION_F32`, or
-    /// coordinates whose squares could overflow `f32`).
-    pub qt32: Option<[f32; TRANSLATION_F32]>,
-    /// How far (in stored, scaled units) `qt32` may lie from the `f64` query.
-    pub qt32_slack: f64,
-}
-
-/// A stored coordinate: an `f32`, or its bits in a block shared with ids.
-pub(crate) trait Stored: Copy {
-    fn value(self) -> f32;
-}
-
-impl Stored for f32 {
-    #[inline]
-    fn value(self) -> f32 {
-        self
-    }
-}
-
-impl Stored for u32 {
-    #[inline]
-    fn value(self) -> f32 {
-        f32::from_bits(self)
-    }
-}
-
-/// The longest translation part `scan_columns` bounds in `f32`.
-pub(crate) const TRANSLATION_F32: usize = 16;
-
-/// The `f32` rounding of the query's translation part (`qe[..split]`), and
-/// how far it lies from it: `|round(a) - a| <= |a| 2^-24` per coordinate
-/// (plus subnormals' absolute half-ulp), so `sqrt(split) · max|a| · 2^-24`.
-/// `stored_max` bounds the stored rows' (scaled) coordinates: with both
-/// below 2^60, squared sums of differences stay far below `f32::MAX`.
-pub(crate) fn translation_f32(qe: &[f64], split: usize, stored_max: f64) -> (Option<[f32; TRANSLATION_F32]>, f64) {
-    let max_abs = qe[..split].iter().fold(0.0f64, |a, v| a.max(v.abs()));
-    let reach = 2f64.powi(60);
-    if split > TRANSLATION_F32 || !(max_abs < reach && stored_max < reach) {
-        return (None, 0.0);
-    }
-    let mut out = [0.0f32; TRANSLATION_F32];
-    for (o, &v) in out.iter_mut().zip(&qe[..split]) {
-        *o = v as f32;
-    }
-    (Some(out), (split as f64).sqrt() * (max_abs * f64::from(f32::EPSILON) * 0.5 + 1.5e-45))
-}
-
-impl Query<'_> {
-    /// The embed contract's lower bound on `distance(q, p)` for a point
-    /// embedded as `e`: `|Δ_T| + min_sign |Δ_R(sign)|`.
-    /// Returns early (with the translation part alone, already a lower
-    /// bound) once that part exceeds `limit`: the common rejection.
-    #[inline]
-    pub fn point_lb(&self, e: &[f32], limit: f64) -> f64 {
-        let (m, split) = (self.m, self.split);
-        let mut st = 0.0;
-        for (a, &b) in self.qe[..split].iter().zip(&e[..split]) {
-            let b = f64::from(b);
-            st += (a - b) * (a - b);
-        }
-        let scaled = limit * self.scale;
-        if st > scaled * scaled {
-            return st.sqrt() * self.unscale;
-        }
-        let mut sr = f64::INFINITY;
-        for s in 0..self.nsign {
-            let qs = &self.qe[s * m + split..(s + 1) * m];
-            let mut acc = 0.0;
-            for (a, &b) in qs.iter().zip(&e[split..m]) {
-                let b = f64::from(b);
-                acc += (a - b) * (a - b);
-            }
-            sr = sr.min(acc);
-        }
-        (st.sqrt() + sr.sqrt()) * self.unscale
-    }
-
-    /// Whether a region whose offsets from the query have group sums `st`
-    /// (translation) and `sr` (rotation, per sign) lies beyond `bound`.
-    #[inline]
-    pub fn region_pruned(&self, st: f64, sr: [f64; 2], bound: f64) -> bool {
-        (st.sqrt() + sr[0].min(sr[1]).sqrt()) * self.unscale > bound + self.slack
-    }
-
-    /// `scan` for one k-d tree leaf, whose rows are stored column by
-    /// column: column `d` at `trans[d * stride..]` for the translation
-    /// part (`d < split`), at `rot[(d - split) * stride..]` for the rest
-    /// (`ids.len() <= stride, LEAF`). A first pass computes every row's
-    /// squared translation offset in `f32` (vectorised, and reading only the
-    /// translation columns); a row is rejected there only when that offset
-    /// exceeds the limit by more than its worst rounding, so exactly the rows
-    /// `point_lb` would keep go on to it. Bound on the first pass: rounding
-    /// the query moves the offset by at most `qt32_slack`, and the `f32`
-    /// differences, squares and sums add at most `(split + 2) 2^-24` relative
-    /// error (below 2e-7 for `split <= 16`); the factor `1 + 1e-5` covers it.
-    #[inline]
-    pub fn scan_columns<C: Collector, T: Stored>(
-        &self,
-        ids: &[u32],
-        trans: &[T],
-        rot: &[T],
-        stride: usize,
-        col: &mut C,
-    ) {
-        let n = ids.len();
-        let split = self.split;
-        let mut st = [0.0f32; kd_tree::LEAF];
-        let st = &mut st[..n];
-        if let Some(qt) = &self.qt32 {
-            for (d, &q) in qt.iter().enumerate().take(split) {
-                for (acc, &v) in st.iter_mut().zip(&trans[d * stride..d * stride + n]) {
-                    let t = q - v.value();
-                    *acc += t * t;
-                }
-            }
-        }
-        let m = self.m;
-        let mut row = [0.0f32; TRANSLATION_F32];
-        let mut long = Vec::new();
-        // Rows out at the bound the leaf is entered with are out at any later
-        // (smaller) one: they are dropped in one pass against an `f32`
-        // threshold rounded up, so only rows the exact test below would drop.
-        let reach0 = self.reach(col.bound() + self.slack);
-        let threshold = f32_at_least(reach0 * reach0);
-        let mut keep = 0u64;
-        for (i, &v) in st.iter().enumerate() {
-            keep |= u64::from(v <= threshold || v.is_nan()) << i; // NaN kept, as below
-        }
-        while keep != 0 {
-            let i = keep.trailing_zeros() as usize;
-            keep &= keep - 1;
-            let id = ids[i];
-            let limit = col.bound() + self.slack;
-            let reach = self.reach(limit);
-            if f64::from(st[i]) > reach * reach {
-                continue;
-            }
-            let at = |d: usize| if d < split { trans[d * stride + i] } else { rot[(d - split) * stride + i] }.value();
-            let e: &[f32] = if m <= TRANSLATION_F32 {
-                for (d, r) in row.iter_mut().enumerate().take(m) {
-                    *r = at(d);
-                }
-                &row[..m]
-            } else {
-                long.clear();
-                long.extend((0..m).map(at));
-                &long
-            };
-            if self.point_lb(e, limit) <= limit {
-                let d = self.space.distance(self.q, state_of(self.states, id, self.state_len));
-                col.offer(id, d);
-            }
-        }
-    }
-
-    /// How far a row's `f32` translation offset may be from the query's and
-    /// still be within `limit` (the first pass's rounding bound; see `scan_columns`).
-    #[inline(always)]
-    fn reach(&self, limit: f64) -> f64 {
-        (limit * self.scale + self.qt32_slack) * (1.0 + 1e-5)
-    }
-
-    /// Offers the points `ids` (embedded as consecutive rows of `emb`) whose
-    /// lower bound does not rule them out.
-    #[inline]
-    pub fn scan<C: Collector>(&self, ids: &[u32], emb: &[f32], col: &mut C) {
-        for (i, &id) in ids.iter().enumerate() {
-            let e = &emb[i * self.m..(i + 1) * self.m];
-            let limit = col.bound() + self.slack;
-            if self.point_lb(e, limit) <= limit {
-                let d = self.space.distance(self.q, state_of(self.states, id, self.state_len));
-                col.offer(id, d);
-            }
-        }
-    }
-}
-
 /// Floating-point room added to the embedding slack when pruning: rounding
 /// in embeddings and distances is a few ulps of the coordinates' magnitude.
 pub(crate) fn pruning_slack(space: &Space) -> f64 {
@@ -427,21 +231,4 @@ pub(crate) fn push_embedded(space: &Space, s: &[f64], scale: f64, scratch: &mut 
     space.embed(s, 1.0, scratch);
     emb.extend(scratch.iter().map(|&v| (v * scale) as f32));
     scratch.iter().fold(0.0, |a: f64, v| a.max(v.abs()))
-}
-
-// `scan_columns` keeps a leaf's rows in a 64-bit mask.
-const _: () = assert!(kd_tree::LEAF <= 64);
-
-/// The least `f32` not below `x` (infinite for NaN: drops nothing).
-#[inline(always)]
-fn f32_at_least(x: f64) -> f32 {
-    if x.is_nan() {
-        return f32::INFINITY;
-    }
-    let t = x as f32;
-    if f64::from(t) < x {
-        t.next_up()
-    } else {
-        t
-    }
 }

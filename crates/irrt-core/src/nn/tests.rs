@@ -3,6 +3,7 @@
 //! at every size, with inserts interleaved with queries, on uniform,
 //! clustered, duplicated, tie-heavy and sorted data.
 
+use super::query::f32_at_least;
 use super::*;
 use crate::rng::Rng;
 use proptest::prelude::*;
@@ -13,6 +14,8 @@ fn spaces() -> Vec<Space> {
         Space::se2([-2.0, 0.0], [2.0, 3.0]).unwrap(),
         Space::se3([-1.0, -2.0, 0.0], [1.0, 2.0, 4.0]).unwrap(),
         Space::se3_weighted([-10.0, -10.0, -10.0], [10.0, 10.0, 10.0], 5.0).unwrap(),
+        // Longer than the leaves' `f32` pass takes: their rows' exact bounds.
+        Space::real_vector(vec![-1.0; 20], vec![1.0; 20]).unwrap(),
     ]
 }
 
