@@ -12,6 +12,7 @@ pub mod binio;
 pub mod clearance;
 pub mod collision;
 pub mod contact;
+mod cpu;
 pub mod error;
 pub mod hash;
 pub mod interactive;

@@ -39,6 +39,8 @@ use super::pose::Pose;
 use super::quad::{Quad, WideBox};
 use super::scratch::{MovedBox, Pair, Scratch};
 use super::triangle::{self, Prepared};
+#[cfg(target_arch = "x86_64")]
+use crate::cpu::has_x86_64_v3;
 
 /// Stack depth served from an array on the call stack (trees this shallow
 /// are the rule); deeper ones use the per-thread buffer.
@@ -85,19 +87,6 @@ pub(crate) fn collide_with_inline_stack(
         let _ = portable; // one build only
         search(robot, pose, env, scratch, inline)
     })
-}
-
-/// Whether the CPU has the x86-64-v3 features (AVX2, FMA, BMI); the standard
-/// library detects them once and caches the answer.
-#[cfg(target_arch = "x86_64")]
-#[inline(always)]
-fn has_x86_64_v3() -> bool {
-    std::is_x86_feature_detected!("avx2")
-        && std::is_x86_feature_detected!("fma")
-        && std::is_x86_feature_detected!("bmi1")
-        && std::is_x86_feature_detected!("bmi2")
-        && std::is_x86_feature_detected!("lzcnt")
-        && std::is_x86_feature_detected!("popcnt")
 }
 
 /// [`search`] compiled for x86-64-v3, chosen at run time so that one build

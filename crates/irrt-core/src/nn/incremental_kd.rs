@@ -24,9 +24,11 @@
 //! so the layout (which depends on the insertion order) never shows in them.
 
 use super::embedding::Embedding;
-use super::kd_tree::{descend, widest_dimension, LEAF};
-use super::{k_nearest_by, nearest_by, state_of, Collector, NearestNeighbors, Query, Search};
+use super::kd_tree::{widest_dimension, LEAF};
+use super::{k_nearest_by, nearest_by, state_of, NearestNeighbors};
 use crate::space::Space;
+
+mod search;
 
 /// A child reference: an inner node's index, or a leaf's index with this bit set.
 const LEAF_BIT: u32 = 1 << 31;
@@ -282,35 +284,6 @@ impl IncrementalKd {
             let side = usize::from(p.child[1] == old);
             p.child[side] = new;
         }
-    }
-
-    /// Searches below `c`, whose region `col`'s bound does not prune (`descend`).
-    fn visit<C: Collector>(&self, c: u32, st: f64, sr: [f64; 2], qy: &Query, off: &mut [f64], col: &mut C) {
-        if c & LEAF_BIT != 0 {
-            let l = (c & !LEAF_BIT) as usize;
-            let (k, split) = (self.counts[l] as usize, self.e.split * LEAF);
-            let block = &self.blocks[l * self.block_len()..(l + 1) * self.block_len()];
-            let (trans, rest) = block.split_at(split);
-            let (ids, rot) = rest.split_at(LEAF);
-            qy.scan_columns(&ids[..k], trans, rot, LEAF, col);
-            return;
-        }
-        let n = &self.inner[c as usize];
-        descend(qy, off, n.dim as usize, f64::from(n.cut), st, sr, col, |side, cst, csr, off, col| {
-            self.visit(n.child[side], cst, csr, qy, off, col);
-        });
-    }
-}
-
-impl Search for IncrementalKd {
-    fn search<C: Collector>(&self, q: &[f64], states: &[f64], space: &Space, col: &mut C) {
-        if self.len == 0 {
-            return;
-        }
-        self.e.query(q, states, space, |qy, off| {
-            off.fill(0.0);
-            self.visit(self.root, 0.0, [0.0; 2], qy, off, col);
-        });
     }
 }
 

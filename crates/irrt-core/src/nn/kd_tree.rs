@@ -134,7 +134,7 @@ impl KdTree {
 /// visited first and without a test (nothing was offered since the node's
 /// test), and only the other child's bound is computed, once the first
 /// child's search has tightened `col`'s bound.
-#[inline]
+#[inline(always)]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn descend<C: Collector>(
     qy: &Query,
@@ -214,7 +214,7 @@ fn for_each_leaf(lo: usize, hi: usize, f: &mut impl FnMut(usize, usize)) {
 /// Group sums of squared offsets after replacing dimension `d` by `new`.
 /// Recomputed over the group rather than updated by subtraction, which
 /// could cancel and overstate the bound.
-#[inline]
+#[inline(always)]
 fn sums(qy: &Query, off: &[f64], d: usize, new: &[f64; 2], st: f64, sr: [f64; 2]) -> (f64, [f64; 2]) {
     let (m, split) = (qy.m, qy.split);
     if d < split {

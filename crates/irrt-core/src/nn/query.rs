@@ -133,7 +133,7 @@ impl Query<'_> {
 
     /// Whether a region whose offsets from the query have group sums `st`
     /// (translation) and `sr` (rotation, per sign) lies beyond `bound`.
-    #[inline]
+    #[inline(always)]
     pub fn region_pruned(&self, st: f64, sr: [f64; 2], bound: f64) -> bool {
         (st.sqrt() + sr[0].min(sr[1]).sqrt()) * self.unscale > bound + self.slack
     }
@@ -152,7 +152,7 @@ impl Query<'_> {
     /// `(len + 4) 2^-24` relative error (below 2e-6 for parts of up to 16
     /// coordinates), which the factor `1 + 1e-5` covers. A NaN bound keeps
     /// its row.
-    #[inline]
+    #[inline(always)]
     pub fn scan_columns<C: Collector, T: Stored>(
         &self,
         ids: &[u32],

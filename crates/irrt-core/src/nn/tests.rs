@@ -376,3 +376,27 @@ fn f32_threshold_rounds_up_to_the_nearest_f32() {
     assert_eq!(f32_at_least(f64::INFINITY), f32::INFINITY);
     assert_eq!(f32_at_least(f64::NAN), f32::INFINITY);
 }
+
+/// The search's portable copy (the one a CPU without AVX2 runs) answers as
+/// brute force does, as the copy this CPU runs is checked to above.
+#[test]
+fn the_portable_search_matches_brute_force() {
+    for s in spaces() {
+        let mut rng = Rng::seed_from_u64(11);
+        let n = 3000;
+        let states = uniform_states(&s, &mut rng, n);
+        let mut kd = IncrementalKd::new(&s);
+        let mut lin = LinearNearest::new();
+        for i in 0..n as u32 {
+            kd.add(i, &states, &s);
+            lin.add(i, &states, &s);
+        }
+        let mut q = vec![0.0; s.state_len()];
+        for _ in 0..300 {
+            make_query(&s, &mut rng, &states, &mut q);
+            let mut col = Best1 { best: None };
+            kd.search_with(&q, &states, &s, &mut col, true);
+            assert_eq!(col.best, lin.nearest(&q, &states, &s), "{s:?}");
+        }
+    }
+}
