@@ -2,7 +2,8 @@
 //! compiled twice: portable, and for x86-64-v3 (AVX2 and FMA), chosen at
 //! run time as `collision::traversal`'s descent is, so one build runs on
 //! every x86-64. The leaves' `f32` scans are most of a query; AVX's eight
-//! lanes take them in half the instructions. Rust never fuses a multiply
+//! lanes take them in fewer instructions (13–15 % fewer in the search on
+//! slot and silencer, callgrind). Rust never fuses a multiply
 //! and an add unless asked, so both copies compute the same bounds to the
 //! bit, and the answers are exact either way (the bounds only prune).
 
