@@ -6,10 +6,10 @@
 pub mod extend;
 pub mod grow;
 pub mod memory;
+mod mirrored_trees;
 pub mod request;
 pub mod rrt;
 pub mod rrt_connect;
-mod shared_trees;
 pub mod simplify;
 pub mod termination;
 pub mod tree;

@@ -8,16 +8,16 @@
 use std::time::Instant;
 
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
-use std::sync::{Mutex, RwLock};
+use std::sync::Mutex;
 
 use super::grow::{check_options, joined_path, rrt_connect_iteration, Balance, ExtendMode, Grower, PlainTree};
-use super::shared_trees::SharedTrees;
+use super::mirrored_trees::{Mailboxes, MirroredTrees};
 use super::{PlannerResult, Status, Termination, Tree, DEFAULT_RANGE_FRACTION, INITIAL_CAPACITY};
 use crate::error::Result;
 use crate::problem::Problem;
 use crate::rng::Rng;
 use crate::space::StateSpace;
-use crate::sync::{lock, read};
+use crate::sync::lock;
 
 #[derive(Clone, Debug)]
 pub struct RrtConnectConfig {
@@ -135,69 +135,78 @@ impl RrtConnect {
 /// The most threads RRT-Connect uses.
 pub const MAX_THREADS: usize = 2;
 
-/// RRT-Connect's iterations on `config.threads` threads at once, on the
-/// same two trees: a read lock per short step, one write per iteration
-/// (`shared_trees`), the motions walked outside the lock. The joined pair
-/// or why the run ended, the iterations (all threads'), and the trees.
+/// The joined pair, or why a run ended without one.
+type Outcome = std::result::Result<(u32, u32), Status>;
+
+/// RRT-Connect's iterations on `config.threads` threads at once, each on
+/// its own copy of the two trees, sending the other the nodes it adds at
+/// the end of each iteration (`mirrored_trees`). The joined pair (ids in
+/// the returned copy) or why the run ended, the iterations (all threads'),
+/// and the copy of the thread that ended the run, with every node the other
+/// sent.
 fn solve_on_threads(
     si: &crate::validity::SpaceInformation,
     tree: Tree,
     config: &RrtConnectConfig,
     range: f64,
     ptc: &Termination,
-) -> (std::result::Result<(u32, u32), Status>, u64, Tree) {
-    let trees = RwLock::new(tree);
+) -> (Outcome, u64, Tree) {
+    let mail = Mailboxes::new(config.threads);
     let iterations = AtomicU64::new(0);
-    // The first thread to end the run writes why, the others see it at their next iteration;
-    // a join found by an iteration already under way still counts over a spent budget.
-    let end: Mutex<Option<std::result::Result<(u32, u32), Status>>> = Mutex::new(None);
+    // The first thread to end the run writes why (and which it was), the others see it at their next
+    // iteration; a join found by an iteration already under way still counts over a spent budget.
+    let end: Mutex<Option<(usize, Outcome)>> = Mutex::new(None);
     let ended = AtomicBool::new(false);
-    let finish = |why: std::result::Result<(u32, u32), Status>| {
+    let finish = |k: usize, why: Outcome| {
         let mut e = lock(&end);
-        if e.is_none() || (why.is_ok() && matches!(*e, Some(Err(_)))) {
-            *e = Some(why);
+        if e.is_none() || (why.is_ok() && matches!(*e, Some((_, Err(_))))) {
+            *e = Some((k, why));
         }
         ended.store(true, Ordering::Release);
     };
-    let worker = |k: usize| {
+    let worker = |k: usize, tree: Tree| {
         let mut grower = Grower::new(si, config.extend, range, config.min_valid_fraction);
         let mut rng = Rng::seed_from_u64(config.seed ^ (k as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15));
         let mut q_rand = vec![0.0; si.space.state_len()];
         let mut side = k % 2;
-        let mut shared = SharedTrees::new(&trees, &si.space);
+        let mut trees = MirroredTrees::new(k, tree, &si.space, &mail);
         loop {
             if ended.load(Ordering::Acquire) {
-                return;
+                return trees;
             }
-            let (len, sizes) = {
-                let t = read(&trees);
-                (t.len(), t.sizes())
-            };
             // Counted before it runs, and given back if the budget is spent: exactly N iterations at most.
             let done = iterations.fetch_add(1, Ordering::Relaxed);
-            if let Some(reason) = ptc.reason(done, len) {
+            if let Some(reason) = ptc.reason(done, trees.tree().len()) {
                 iterations.fetch_sub(1, Ordering::Relaxed);
-                finish(Err(reason));
-                return;
+                finish(k, Err(reason));
+                return trees;
             }
-            let extended = config.balance.side(sizes, side);
-            let joined = rrt_connect_iteration(&mut grower, si, &mut shared, &mut rng, extended, &mut q_rand);
-            let joined = shared.finish(joined);
+            let extended = config.balance.side(trees.tree().sizes(), side);
+            let joined = rrt_connect_iteration(&mut grower, si, &mut trees, &mut rng, extended, &mut q_rand);
+            trees.exchange();
             side = 1 - extended;
             if let Some(j) = joined {
-                finish(Ok(j));
-                return;
+                finish(k, Ok(j));
+                return trees;
             }
         }
     };
-    std::thread::scope(|scope| {
-        for k in 1..config.threads {
-            let w = &worker;
-            scope.spawn(move || w(k));
-        }
-        worker(0);
+    let mut copies: Vec<MirroredTrees> = std::thread::scope(|scope| {
+        let helpers: Vec<_> = (1..config.threads)
+            .map(|k| {
+                let (w, t) = (&worker, tree.clone());
+                scope.spawn(move || w(k, t))
+            })
+            .collect();
+        let mut copies = vec![worker(0, tree)];
+        // A helper that panicked has already reported it; the run goes on with the copies left.
+        copies.extend(helpers.into_iter().filter_map(|h| h.join().ok()));
+        copies
     });
     let end = end.into_inner().unwrap_or_else(|e| e.into_inner());
-    let tree = trees.into_inner().unwrap_or_else(|e| e.into_inner());
-    (end.unwrap_or(Err(Status::Stopped)), iterations.into_inner(), tree)
+    let (k, why) = end.unwrap_or((0, Err(Status::Stopped)));
+    // Every thread has sent all it added: the ender's copy takes the rest.
+    let mut trees = copies.swap_remove(copies.iter().position(|c| c.me() == k).unwrap_or(0));
+    trees.receive();
+    (why, iterations.into_inner(), trees.into_tree())
 }

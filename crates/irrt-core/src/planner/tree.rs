@@ -13,6 +13,7 @@ use crate::space::{Space, StateSpace};
 
 pub const NO_PARENT: u32 = u32::MAX;
 
+#[derive(Clone)]
 pub struct Tree {
     state_len: usize,
     states: Vec<f64>,
