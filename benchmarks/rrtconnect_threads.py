@@ -13,13 +13,17 @@ iterations per second. Every solved path is checked by `validate_path`.
 The second thread needs an idle core: on a loaded machine the ratios only
 show how much of one was free.
 
-    .venv/bin/python benchmarks/rrtconnect_threads.py [--runs 10] [--time-limit 30]
-        [--problems 3D/Home.cfg silencer ...]
+    .venv/bin/python benchmarks/rrtconnect_threads.py [--runs 10] [--first-seed 1]
+        [--time-limit 30] [--problems 3D/Home.cfg silencer ...] [--out runs.json]
+
+`--out` writes every run (problem, threads, seed, solved, time, iterations), so runs of
+other seeds (`--first-seed`) can be pooled.
 """
 
 from __future__ import annotations
 
 import argparse
+import json
 import os
 import tempfile
 
@@ -35,7 +39,9 @@ SCENES = ["labyrinth", "silencer", "analysis"]
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--runs", type=int, default=10)
+    ap.add_argument("--first-seed", type=int, default=1)
     ap.add_argument("--time-limit", type=float, default=30.0)
+    ap.add_argument("--out", help="write every run to this JSON file")
     ap.add_argument("--problems", nargs="*", default=PROBLEMS + SCENES)
     args = ap.parse_args()
     if any(p.endswith(".cfg") for p in args.problems):
@@ -45,16 +51,19 @@ def main() -> None:
     )
     print("| problem | 1 thread | 2 threads | time 1 / 2 | it/s 1 / 2 |")
     print("|---|---|---|---|---|")
+    runs: list[dict[str, object]] = []
     with tempfile.TemporaryDirectory() as tmp:
         for rel in args.problems:
             case = load_case(rel, tmp, with_path=False)
             times: dict[int, list[float | None]] = {1: [], 2: []}
             its, spent = {1: 0, 2: 0}, {1: 0.0, 2: 0.0}
-            for seed in range(1, args.runs + 1):
+            for seed in range(args.first_seed, args.first_seed + args.runs):
                 for threads in (1, 2):
                     r = irrt.plan(case.problem, "rrtconnect", seed=seed, time_limit=args.time_limit,
                                   threads=threads)  # fmt: skip
                     check_solution(case, r, f"{threads} threads, seed {seed}")
+                    runs.append({"problem": rel, "threads": threads, "seed": seed, "solved": r.solved,
+                                 "time_s": r.time_s, "iterations": r.iterations})  # fmt: skip
                     times[threads].append(r.time_s if r.solved else None)
                     its[threads] += r.iterations
                     spent[threads] += r.time_s
@@ -71,6 +80,9 @@ def main() -> None:
                 f"| {case.name} | {cells[0]} | {cells[1]} | {ratio} | {rate[2] / rate[1]:.2f} |",
                 flush=True,
             )
+    if args.out:
+        with open(args.out, "w") as f:
+            json.dump({"time_limit": args.time_limit, "runs": runs}, f, indent=1)
 
 
 if __name__ == "__main__":

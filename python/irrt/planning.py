@@ -87,7 +87,9 @@ def plan(
     ``threads``: I-RRT-Connect grows its computer's share on a thread of its
     own with 2 (default: the cores this process may use, at most 2);
     RRT-Connect grows its trees on 1 (the default) or 2; a seed gives the
-    same run only with 1.
+    same run only with 1. On 2, each thread grows its own copy of the trees
+    and sends the other its new nodes, so the trees take twice the memory
+    (``max_memory_mb`` counts both copies).
 
     ``tree``: I-RRT only; the result's ``tree`` is then the final tree
     (a :class:`irrt._core.NodeBatch`: states, parents, labels, classes), copied out of the

@@ -58,7 +58,11 @@ pub fn plan(
         seed,
     )?;
     let p = &problem.problem;
-    let storage = if matches!(choice, PlannerChoice::RrtConnect(_)) { Storage::RrtConnect } else { Storage::Rrt };
+    let storage = match &choice {
+        PlannerChoice::RrtConnect(c) if c.threads > 1 => Storage::RrtConnectThreads(c.threads),
+        PlannerChoice::RrtConnect(_) => Storage::RrtConnect,
+        _ => Storage::Rrt,
+    };
     let ptc = bounded(p, storage, (time_limit, max_iterations, max_nodes), stop, max_memory_mb)?;
     let (result, tree_bytes) = py.detach(|| solve_measured(p, &choice, &ptc, simplify)).py_err()?;
     Ok(plan_result(py, problem, result, (choice.name(), seed), None)?.with_tree(tree_bytes, None))

@@ -29,6 +29,10 @@ pub enum Storage {
     Rrt,
     /// RRT-Connect: two trees in one two-sided tree (a side byte per node).
     RrtConnect,
+    /// RRT-Connect on this many threads (more than one): a copy of both
+    /// trees per thread, each with the two ids that name a node across the
+    /// copies (`mirrored_trees`).
+    RrtConnectThreads(usize),
     /// I-RRT run in the calling thread (`plan_irrt`): the tree plus node labels.
     Irrt,
     /// I-RRT in a `Session`: as `Irrt`, plus the copy published for readers.
@@ -46,6 +50,7 @@ pub fn node_bytes(space: &Space, storage: Storage) -> usize {
     match storage {
         Storage::Rrt => tree + index,
         Storage::RrtConnect => tree + 1 + index,
+        Storage::RrtConnectThreads(n) => n.max(1) * (tree + 1 + index + 4 + 4),
         Storage::Irrt => tree + index + labels,
         Storage::IrrtSession => tree + index + labels + published,
     }
@@ -56,7 +61,8 @@ pub fn node_bytes(space: &Space, storage: Storage) -> usize {
 /// I-RRT-Connect's, counted for I-RRT too).
 pub fn fixed_bytes(space: &Space, storage: Storage) -> usize {
     let side = usize::from(storage != Storage::Rrt);
-    INITIAL_CAPACITY * (8 * space.state_len() + 4 + side)
+    let copies = if let Storage::RrtConnectThreads(n) = storage { n.max(1) } else { 1 };
+    copies * INITIAL_CAPACITY * (8 * space.state_len() + 4 + side)
 }
 
 /// The node budget that keeps `storage` under `bytes` at its peak: what is
@@ -89,6 +95,10 @@ mod tests {
         assert_eq!(node_bytes(&space, Storage::Rrt), 60 + 2 * 32); // the index: 7 f32 and an id, leaves half full
         assert!(node_bytes(&space, Storage::IrrtSession) > node_bytes(&space, Storage::Irrt));
         assert_eq!(fixed_bytes(&space, Storage::RrtConnect), fixed_bytes(&space, Storage::Rrt) + 4096);
+        // Two threads: two copies, each node named by two ids across them.
+        let two = Storage::RrtConnectThreads(2);
+        assert_eq!(node_bytes(&space, two), 2 * (node_bytes(&space, Storage::RrtConnect) + 8));
+        assert_eq!(fixed_bytes(&space, two), 2 * fixed_bytes(&space, Storage::RrtConnect));
         assert_eq!(nodes_within(1 << 20, &space, Storage::Rrt), ((1 << 20) - 4096 * 60) / 248);
         assert_eq!(nodes_within(0, &space, Storage::Rrt), 1);
     }
