@@ -3,7 +3,8 @@
 For each problem, seeds 1..runs: irrt's RRT-Connect with its defaults
 (`to-obstacle` extensions, balanced trees) on `threads = 1` and on
 `threads = 2` (`irrt.plan(problem, "rrtconnect", threads=T)`: both trees
-grown at once, one thread each, `planner/rrt_connect.rs`), one time limit,
+grown at once from two threads, each on its own copy of them,
+`planner/mirrored_trees.rs`), one time limit,
 the two alternating seed by seed so load falls on both alike. Printed per
 problem: solved runs, the censored median time (unsolved = the limit), the
 iterations per second (all runs' iterations over all runs' time), and the
@@ -33,7 +34,7 @@ from irrt_claim import load_case
 from peer import PROBLEMS, require_omplapp
 from stats import censored_bound, fmt_bound, solved_count
 
-SCENES = ["labyrinth", "silencer", "analysis"]
+SCENES = ["slot", "keyhole", "labyrinth", "silencer", "analysis", "peg", "peg-slide"]
 
 
 def main() -> None:
