@@ -30,8 +30,12 @@ def app(tmp_path_factory):
     from irrt.viewer import AppConfig, InteractiveApp
 
     problem = irrt.load("labyrinth")
+    # At most 500 iterations/s: at full speed the tree had some 40,000 nodes by the pause below,
+    # and a page drawing that many in software missed every press of the gizmo drag (about one
+    # run in four) or took more than 30 s to catch up.
     a = InteractiveApp(AppConfig(problem=problem, planner=irrt.IRRT(sampler="mag"), seed=4, port=0,
-                                 record_dir=str(tmp_path_factory.mktemp("traces")), max_frame_nodes=256))  # fmt: skip
+                                 record_dir=str(tmp_path_factory.mktemp("traces")), max_frame_nodes=256,
+                                 planner_rate=500.0))  # fmt: skip
     B.wait_for(lambda: a.tree.count > 300, SLOW, "a first tree")
     a.toggle_pause()  # the browser loads a small tree
     # ... all at once when it connects: a browser still receiving the tree frame by frame
