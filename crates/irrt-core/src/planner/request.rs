@@ -103,7 +103,7 @@ pub fn solve_measured(
         PlannerChoice::RrtConnect(c) => {
             let mut rc = RrtConnect::new(problem.clone(), c.clone());
             let r = rc.solve(ptc)?;
-            (r, c.seed, bytes(rc.tree()))
+            (r, c.seed, rc.held_bytes())
         }
     };
     if simplify_path && result.solved() {

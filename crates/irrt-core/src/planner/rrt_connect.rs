@@ -59,17 +59,26 @@ pub struct RrtConnect {
     problem: Problem,
     config: RrtConnectConfig,
     tree: Tree,
+    /// What the other threads' copies of the trees held when the last run
+    /// on threads ended (they are dropped then; `held_bytes`).
+    other_copies_bytes: usize,
 }
 
 impl RrtConnect {
     pub fn new(problem: Problem, config: RrtConnectConfig) -> Self {
         let tree = Tree::two_sided(&problem.si.space, INITIAL_CAPACITY);
-        RrtConnect { problem, config, tree }
+        RrtConnect { problem, config, tree, other_copies_bytes: 0 }
     }
 
     /// Both trees: side 0 grows from the start, side 1 from the goal.
     pub fn tree(&self) -> &Tree {
         &self.tree
+    }
+
+    /// What the trees and their nearest-neighbour indexes held at the end of
+    /// the last run: on threads, every thread's copy.
+    pub fn held_bytes(&self) -> usize {
+        self.tree.node_bytes() + self.tree.index_bytes() + self.other_copies_bytes
     }
 
     pub fn solve(&mut self, ptc: &Termination) -> Result<PlannerResult> {
@@ -89,8 +98,9 @@ impl RrtConnect {
         }
         if self.config.threads > 1 {
             let tree = std::mem::replace(&mut self.tree, Tree::two_sided(space, 0));
-            let (status, iterations, tree) = solve_on_threads(si, tree, &self.config, range, ptc);
+            let (status, iterations, tree, others) = solve_on_threads(si, tree, &self.config, range, ptc);
             self.tree = tree;
+            self.other_copies_bytes = others;
             let path = match status {
                 Ok((a, b)) => joined_path(&self.tree, a, b),
                 Err(_) => Vec::new(),
@@ -142,15 +152,15 @@ type Outcome = std::result::Result<(u32, u32), Status>;
 /// its own copy of the two trees, sending the other the nodes it adds at
 /// the end of each iteration (`mirrored_trees`). The joined pair (ids in
 /// the returned copy) or why the run ended, the iterations (all threads'),
-/// and the copy of the thread that ended the run, with every node the other
-/// sent.
+/// the copy of the thread that ended the run, with every node the other
+/// sent, and the bytes the other copies held.
 fn solve_on_threads(
     si: &crate::validity::SpaceInformation,
     tree: Tree,
     config: &RrtConnectConfig,
     range: f64,
     ptc: &Termination,
-) -> (Outcome, u64, Tree) {
+) -> (Outcome, u64, Tree, usize) {
     let mail = Mailboxes::new(config.threads);
     let iterations = AtomicU64::new(0);
     // The first thread to end the run writes why (and which it was), the others see it at their next
@@ -208,5 +218,6 @@ fn solve_on_threads(
     // Every thread has sent all it added: the ender's copy takes the rest.
     let mut trees = copies.swap_remove(copies.iter().position(|c| c.me() == k).unwrap_or(0));
     trees.receive();
-    (why, iterations.into_inner(), trees.into_tree())
+    let others = copies.iter().map(|c| c.tree().node_bytes() + c.tree().index_bytes()).sum();
+    (why, iterations.into_inner(), trees.into_tree(), others)
 }
