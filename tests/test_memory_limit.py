@@ -61,7 +61,9 @@ def test_two_threads_count_both_copies_of_the_trees(labyrinth):
     # Each thread grows its own copy of both trees: half the nodes fit, and the
     # result's tree_bytes counts both copies.
     one, _ = memory_node_budget(labyrinth, "rrtconnect", 2.0)
-    r = irrt.plan(labyrinth, "rrtconnect", seed=1, max_memory_mb=2.0, max_iterations=10_000_000, threads=2)
+    r = irrt.plan(
+        labyrinth, "rrtconnect", seed=1, max_memory_mb=2.0, max_iterations=10_000_000, threads=2
+    )
     assert r.status == "memory_limit" and not r.solved
     assert 0.35 * one <= r.nodes <= 0.5 * one and 0 < r.tree_bytes <= 2.0 * (1 << 20)
     alone = irrt.plan(labyrinth, "rrtconnect", seed=1, max_nodes=r.nodes)
