@@ -151,13 +151,10 @@ pub struct PlainTree<'a>(pub &'a mut Tree, pub &'a crate::space::Space);
 
 impl GrowTrees for PlainTree<'_> {
     fn nearest(&mut self, side: usize, q: &[f64], out: &mut [f64]) -> Option<(u32, f64)> {
-        let (id, d) = self.0.nearest_on(side, q, self.1)?;
-        out.copy_from_slice(self.0.state(id));
-        Some((id, d))
+        self.0.nearest_state_on(side, q, self.1, out)
     }
     fn node(&mut self, id: u32, out: &mut [f64]) -> usize {
-        out.copy_from_slice(self.0.state(id));
-        self.0.side(id)
+        self.0.copy_node(id, out)
     }
     fn extended(&mut self, near: u32, _ext: &Extension, q_new: Option<&[f64]>) -> Option<u32> {
         q_new.map(|q| self.0.add(q, near, self.1))

@@ -163,14 +163,11 @@ impl<'a> MirroredTrees<'a> {
 
 impl GrowTrees for MirroredTrees<'_> {
     fn nearest(&mut self, side: usize, q: &[f64], out: &mut [f64]) -> Option<(u32, f64)> {
-        let (id, d) = self.tree.nearest_on(side, q, self.space)?;
-        out.copy_from_slice(self.tree.state(id));
-        Some((id, d))
+        self.tree.nearest_state_on(side, q, self.space, out)
     }
 
     fn node(&mut self, id: u32, out: &mut [f64]) -> usize {
-        out.copy_from_slice(self.tree.state(id));
-        self.tree.side(id)
+        self.tree.copy_node(id, out)
     }
 
     fn extended(&mut self, near: u32, _ext: &Extension, q_new: Option<&[f64]>) -> Option<u32> {

@@ -162,6 +162,22 @@ impl Tree {
         self.index(side).nearest(q, &self.states, space)
     }
 
+    /// [`Tree::nearest_on`] with the node's state copied into `out` (what
+    /// the planners' `GrowTrees::nearest` returns).
+    #[inline]
+    pub fn nearest_state_on(&self, side: usize, q: &[f64], space: &Space, out: &mut [f64]) -> Option<(u32, f64)> {
+        let (id, d) = self.nearest_on(side, q, space)?;
+        out.copy_from_slice(self.state(id));
+        Some((id, d))
+    }
+
+    /// Node `id`'s state copied into `out`; its side (`GrowTrees::node`).
+    #[inline]
+    pub fn copy_node(&self, id: u32, out: &mut [f64]) -> usize {
+        out.copy_from_slice(self.state(id));
+        self.side(id)
+    }
+
     pub fn k_nearest(&self, q: &[f64], k: usize, space: &Space, out: &mut Vec<(u32, f64)>) {
         self.nn.k_nearest(q, k, &self.states, space, out)
     }

@@ -248,14 +248,11 @@ impl IrrtPlanner {
 
 impl GrowTrees for IrrtPlanner {
     fn nearest(&mut self, side: usize, q: &[f64], out: &mut [f64]) -> Option<(u32, f64)> {
-        let (id, d) = self.tree.nearest_on(side, q, &self.problem.si.space)?;
-        out.copy_from_slice(self.tree.state(id));
-        Some((id, d))
+        self.tree.nearest_state_on(side, q, &self.problem.si.space, out)
     }
 
     fn node(&mut self, id: u32, out: &mut [f64]) -> usize {
-        out.copy_from_slice(self.tree.state(id));
-        self.tree.side(id)
+        self.tree.copy_node(id, out)
     }
 
     /// The computer's extensions count in the labels as the user's do.

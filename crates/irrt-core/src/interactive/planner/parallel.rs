@@ -34,15 +34,11 @@ struct SharedPlanner<'a>(&'a RwLock<IrrtPlanner>);
 impl GrowTrees for SharedPlanner<'_> {
     fn nearest(&mut self, side: usize, q: &[f64], out: &mut [f64]) -> Option<(u32, f64)> {
         let p = read(self.0);
-        let (id, d) = p.tree.nearest_on(side, q, &p.problem.si.space)?;
-        out.copy_from_slice(p.tree.state(id));
-        Some((id, d))
+        p.tree.nearest_state_on(side, q, &p.problem.si.space, out)
     }
 
     fn node(&mut self, id: u32, out: &mut [f64]) -> usize {
-        let p = read(self.0);
-        out.copy_from_slice(p.tree.state(id));
-        p.tree.side(id)
+        read(self.0).tree.copy_node(id, out)
     }
 
     fn extended(&mut self, near: u32, ext: &crate::planner::extend::Extension, q_new: Option<&[f64]>) -> Option<u32> {
