@@ -77,26 +77,27 @@ def main() -> None:
         help="print the table of these files' runs (pooled; nothing is run)",
     )  # fmt: skip
     args = ap.parse_args()
-    header = "| problem | 1 thread | 2 threads | time 1 / 2 | it/s 2 / 1 | iterations 2 / 1 |"
+    header = "| problem | 1 thread | 2 threads | time 1 / 2 | it/s 2 / 1 | iterations 2 / 1 |\n" + (
+        "|---" * 6 + "|"
+    )
     if args.stored:
         docs = [json.load(open(f)) for f in args.stored]
         limits = {d["time_limit"] for d in docs}
         if len(limits) != 1:
             raise SystemExit(f"--from: the files have different time limits {sorted(limits)}")
+        limit = limits.pop()
         pooled = [r for d in docs for r in d["runs"]]
-        print(
-            f"# {len(args.stored)} files, {limits.pop():g} s limit\n{header}\n|---|---|---|---|---|---|"
-        )
+        print(f"# {len(args.stored)} files, {limit:g} s limit\n{header}")
         for name in dict.fromkeys(r["problem"] for r in pooled):
             short = os.path.splitext(os.path.basename(name))[0]  # as load_case names it
-            print(row(short, [r for r in pooled if r["problem"] == name], docs[0]["time_limit"]))
+            print(row(short, [r for r in pooled if r["problem"] == name], limit))
         return
     if any(p.endswith(".cfg") for p in args.problems):
         require_omplapp()
     print(
         f"# {args.runs} seeds, {args.time_limit:g} s limit, load average {os.getloadavg()[0]:.2f}"
     )
-    print(f"{header}\n|---|---|---|---|---|---|")
+    print(header)
     runs: list[dict[str, object]] = []
     with tempfile.TemporaryDirectory() as tmp:
         for rel in args.problems:
