@@ -51,3 +51,17 @@ def keyhole():
     import irrt
 
     return irrt.load("keyhole")
+
+
+@pytest.fixture(scope="session")
+def caged():
+    """An SE(3) box whose goal sits inside a closed box surface (collision is between
+    surfaces, so the inside is free but no motion leaves it): no planner can solve it,
+    however fast, so a run ends only at its limit."""
+    import irrt
+    from irrt.geometry.primitives import box
+
+    return irrt.Problem.from_arrays(
+        space="se3", bounds_low=(-10, -10, -10), bounds_high=(10, 10, 10), robot=box((-0.25,) * 3, (0.25,) * 3),
+        environment=box((5.5,) * 3, (8.5,) * 3), start=(-7, -7, -7, 0, 0, 0, 1), goal=(7, 7, 7, 0, 0, 0, 1),
+    )  # fmt: skip

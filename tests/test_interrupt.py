@@ -24,7 +24,6 @@ import irrt
 import numpy as np
 import pytest
 import trimesh
-from irrt.geometry.primitives import box
 from irrt.experiments.store import DB_NAME
 from mesh_files import write_cfg
 
@@ -138,20 +137,9 @@ def test_plan_is_stopped_through_its_stop_flag_and_prints_the_result(tmp_path):
     assert "interrupted" in text and "no path for" in text and "Traceback" not in text
 
 
-def caged_goal() -> irrt.Problem:
-    """An SE(3) box whose goal sits inside a closed box surface (collision is between
-    surfaces, so the inside is free but no motion leaves it): no planner can solve it,
-    however fast."""
-    return irrt.Problem.from_arrays(
-        space="se3", bounds_low=(-10, -10, -10), bounds_high=(10, 10, 10), robot=box((-0.25,) * 3, (0.25,) * 3),
-        environment=box((5.5,) * 3, (8.5,) * 3), start=(-7, -7, -7, 0, 0, 0, 1), goal=(7, 7, 7, 0, 0, 0, 1),
-    )  # fmt: skip
-
-
-def test_a_stop_flag_ends_plan_and_plan_irrt_from_another_thread():
+def test_a_stop_flag_ends_plan_and_plan_irrt_from_another_thread(caged):
     # An unsolvable problem: on one the planners can solve, a fast machine
     # solved before the flag was set (the labyrinth, with I-RRT, in 0.28 s).
-    caged = caged_goal()
     flag = irrt.StopFlag()
     flag.set()
     before = irrt.plan(caged, "rrt", time_limit=600, stop=flag)

@@ -57,16 +57,18 @@ def test_a_tiny_limit_stops_each_planner_at_its_budget(labyrinth, planner):
     )  # the trees' own byte count (with spare capacity) is under the limit
 
 
-def test_two_threads_count_both_copies_of_the_trees(labyrinth):
+def test_two_threads_count_both_copies_of_the_trees(caged):
     # Each thread grows its own copy of both trees: half the nodes fit, and the
-    # result's tree_bytes counts both copies.
-    one, _ = memory_node_budget(labyrinth, "rrtconnect", 2.0)
+    # result's tree_bytes counts both copies. Two threads are not deterministic, so
+    # the problem is one no run can solve: on the labyrinth about 1 run in 30 at
+    # seed 1 solved inside 1 MB (11 in 40 inside 2 MB) and never reached the limit.
+    one, _ = memory_node_budget(caged, "rrtconnect", 2.0)
     r = irrt.plan(
-        labyrinth, "rrtconnect", seed=1, max_memory_mb=2.0, max_iterations=10_000_000, threads=2
+        caged, "rrtconnect", seed=1, max_memory_mb=2.0, max_iterations=10_000_000, threads=2
     )
     assert r.status == "memory_limit" and not r.solved
     assert 0.35 * one <= r.nodes <= 0.5 * one and 0 < r.tree_bytes <= 2.0 * (1 << 20)
-    alone = irrt.plan(labyrinth, "rrtconnect", seed=1, max_nodes=r.nodes)
+    alone = irrt.plan(caged, "rrtconnect", seed=1, max_nodes=r.nodes)
     assert alone.status == "node_limit" and r.tree_bytes >= 1.8 * alone.tree_bytes
 
 
