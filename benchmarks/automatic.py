@@ -16,6 +16,7 @@ writes them, with the new ones, to `--out`.
 
 from __future__ import annotations
 
+import contextlib
 import json
 import sys
 from dataclasses import asdict, dataclass, field
@@ -23,13 +24,16 @@ from pathlib import Path
 from typing import Any
 
 import irrt
-from peer import PEER_PLANNERS, peer_benchmark
+from peer import PEER_PLANNERS, on_all_cores, peer_benchmark
 from stats import censored_bound, fmt_bound, solved_count
 
 IRRT_AUTOMATIC = ["rrt", "rrtconnect", "irrt-nouser"]
 #: irrt's RRT and RRT-Connect with OMPL's all-or-nothing extension (`extend="ompl"`): the other
 #: extension mode, run by `best_vs_peer.py` beside the defaults.
 OMPL_EXTEND = {"rrt-ompl": "rrt", "rrtconnect-ompl": "rrtconnect"}
+#: irrt's RRT-Connect on two threads (`threads=2`, each on its own copy of the trees), in both
+#: extension modes: the variant each stands for. `_execute` lifts the one-core pin for them.
+TWO_THREADS = {"rrtconnect-2t": "rrtconnect", "rrtconnect-ompl-2t": "rrtconnect-ompl"}
 #: irrt's RRT and RRT-Connect run with their default extension (kept in each run's config, so runs of
 #: files written before the mode existed, OMPL's all-or-nothing extension, are not reused as these).
 EXTEND = irrt._core.RrtConnectConfig().extend
@@ -41,6 +45,8 @@ NAMES = {
     "irrt-nouser": "I-RRT no user",
     "rrt-ompl": "RRT (ompl ext.)",
     "rrtconnect-ompl": "RRT-Connect (ompl ext.)",
+    "rrtconnect-2t": "RRT-Connect, 2 threads",
+    "rrtconnect-ompl-2t": "RRT-Connect (ompl ext.), 2 threads",
     "prm": "PRM",
     "kpiece": "KPIECE",
     "bkpiece": "BKPIECE",
@@ -224,7 +230,8 @@ def run_automatic(
             screened = {
                 p
                 for p in planners
-                if (p[0] == "peer" or p[1] in OMPL_EXTEND) and solved_count(times[p]) == 0
+                if (p[0] == "peer" or TWO_THREADS.get(p[1], p[1]) in OMPL_EXTEND)
+                and solved_count(times[p]) == 0
             }
         store.write(out)
     return Automatic(times, screened, limit)
@@ -234,6 +241,8 @@ def _irrt_config(tool: str, planner: str, cfg_irrt: irrt.IRRT | None) -> dict:
     """What tells a stored run of this planner apart: the extension mode (and RRT-Connect's balance)."""
     if tool != "irrt":
         return {}
+    if planner in TWO_THREADS:
+        return _irrt_config(tool, TWO_THREADS[planner], cfg_irrt) | {"threads": 2}
     if planner == "irrt-nouser":
         assert cfg_irrt is not None
         return irrt_config_dict(cfg_irrt)
@@ -254,14 +263,18 @@ def _execute(
     if tool == "peer":
         (p,) = peer_benchmark(case.cfg, planner, 1, limit, seed)
         return Run(tool, planner, case.rel, seed, p.solved, p.time_s, p.checks)
-    r = irrt.plan(
-        case.problem,
-        cfg_irrt if planner == "irrt-nouser" else OMPL_EXTEND.get(planner, planner),
-        seed=seed,
-        time_limit=limit,
-        extend=config.get("extend"),
-        **({"balance": config["balance"]} if "balance" in config else {}),
-    )
+    base = TWO_THREADS.get(planner, planner)
+    threads = config.get("threads", 1)
+    with on_all_cores() if threads > 1 else contextlib.nullcontext():
+        r = irrt.plan(
+            case.problem,
+            cfg_irrt if planner == "irrt-nouser" else OMPL_EXTEND.get(base, base),
+            seed=seed,
+            time_limit=limit,
+            extend=config.get("extend"),
+            **({"balance": config["balance"]} if "balance" in config else {}),
+            **({"threads": threads} if threads > 1 else {}),
+        )
     check_solution(case, r, f"{planner} seed {seed}")
     return Run(tool, planner, case.rel, seed, r.solved, r.time_s, r.checks, config)
 

@@ -20,22 +20,39 @@ ties), the ratio irrt / peer, and the issue's two targets:
   (`n/a` below that; `yes*` when the peer's best is only a lower bound, so the ratio is an
   upper bound);
 - `solves`: irrt's best solves at least as many runs as the peer planner solving most.
+
+`--two-threads` adds irrt's RRT-Connect on two threads in both extension modes (`threads=2`,
+the one-core pin lifted for these runs only) and three columns: irrt's best with those allowed,
+its ratio to the peer's best (whose planners use one core) and, for a fair use of the same two
+cores, to the peer's best raced on two cores: per peer planner the median over every pair of
+seeds of the faster of the two (what OMPL's `ParallelPlan` gets from two instances at once,
+assuming the two do not slow each other), the lowest of these.
 The full table of every planner follows. `--out` keeps every run (after each seed) and
 `--peer-from` reuses the peer's stored runs (of this script or `irrt_claim.py`; irrt's planners
 are always run anew).
 
     .venv/bin/python benchmarks/best_vs_peer.py [--runs 10] [--time-limit 30] [--screen 3]
         [--problems 2D/Maze_planar.cfg labyrinth ...] [--out runs.json] [--peer-from runs.json]
+        [--two-threads]
 """
 
 from __future__ import annotations
 
 import argparse
+import itertools
 import os
+import statistics
 import tempfile
 
 import irrt
-from automatic import NAMES, Automatic, RunStore, planner_label, run_automatic
+from automatic import (
+    NAMES,
+    TWO_THREADS,
+    Automatic,
+    RunStore,
+    planner_label,
+    run_automatic,
+)
 from irrt_claim import load_case
 from peer import (
     PEER_PLANNERS,
@@ -54,16 +71,47 @@ TARGET_FLOOR_S = 0.1
 TARGET_RATIO = 0.1
 
 
-def best_of(auto: Automatic, tool: str) -> tuple[str, str] | None:
+def best_of(auto: Automatic, tool: str, two_threads: bool = False) -> tuple[str, str] | None:
+    """`tool`'s best planner: on one thread, or with the two-thread runs allowed."""
     sub = Automatic(
-        {p: t for p, t in auto.times.items() if p[0] == tool}, auto.screened, auto.limit
+        {
+            p: t
+            for p, t in auto.times.items()
+            if p[0] == tool and (two_threads or p[1] not in TWO_THREADS)
+        },
+        auto.screened,
+        auto.limit,
     )
     return sub.best()
 
 
-def verdicts(auto: Automatic) -> tuple[str, str, str]:
-    """(ratio irrt/peer, the 0.1x target, the solves target) of one problem's runs."""
-    mine, theirs = best_of(auto, "irrt"), best_of(auto, "peer")
+def race_of_two(times: list[float | None], limit: float) -> float:
+    """The median over every pair of seeds of the faster run (unsolved = the limit)."""
+    t = [limit if x is None else x for x in times]
+    return statistics.median(min(a, b) for a, b in itertools.combinations(t, 2))
+
+
+def two_thread_cells(auto: Automatic) -> list[str]:
+    """irrt's best with two threads allowed, its ratio to the peer's best, the 0.1x target, the
+    peer's best raced on two cores and the ratio to that."""
+    mine, theirs = best_of(auto, "irrt", two_threads=True), best_of(auto, "peer")
+    if mine is None or theirs is None or not solved_count(auto.times[mine]):
+        return ["-"] * 5
+    ratio, target, _ = verdicts(auto, mine)
+    m = auto.bound(mine)
+    raced = min(
+        race_of_two(t, auto.limit)
+        for p, t in auto.times.items()
+        if p[0] == "peer" and p not in auto.screened and len(t) > 1
+    )
+    vs_raced = f"{m[0] / raced:.3f}" if m is not None and m[1] else "-"
+    return [f"{planner_label(*mine)} {auto.cell(mine)}", ratio, target, f"{raced:.3f}", vs_raced]
+
+
+def verdicts(auto: Automatic, mine: tuple[str, str] | None = None) -> tuple[str, str, str]:
+    """(ratio irrt/peer, the 0.1x target, the solves target) of one problem's runs, for irrt's
+    best on one thread or the planner `mine`."""
+    mine, theirs = mine or best_of(auto, "irrt"), best_of(auto, "peer")
     if mine is None or theirs is None:
         return "-", "-", "-"
     mb, tb = auto.bound(mine), auto.bound(theirs)
@@ -98,6 +146,11 @@ def main() -> None:
         "--peer-from", nargs="*", default=[], help="reuse the peer's runs of these files"
     )
     ap.add_argument("--progress", action="store_true", help="one line per run on stderr")
+    ap.add_argument(
+        "--two-threads",
+        action="store_true",
+        help="also run irrt's RRT-Connect on two threads (both extension modes)",
+    )
     add_cpu_option(ap)
     args = ap.parse_args()
     pin_to_core(args.cpu)
@@ -112,15 +165,19 @@ def main() -> None:
         f"# {args.runs} seeds, {args.time_limit:g} s limit, screen {args.screen}, "
         f"core {args.cpu}, load average {os.getloadavg()[0]:.2f}; censored medians s"
     )
-    print("| problem | irrt's best | peer's best | irrt / peer | <=0.1x | solves |")
-    print("|---|---|---|---|---|---|")
+    planners = IRRT_PLANNERS + (list(TWO_THREADS) if args.two_threads else [])
+    head = "| problem | irrt's best | peer's best | irrt / peer | <=0.1x | solves |"
+    if args.two_threads:
+        head += " irrt's best, 2 threads | / peer | <=0.1x | peer raced on 2 cores | / raced |"
+    print(head)
+    print("|---" * head.count(" | ") + "|---|")
     results: list[tuple[str, Automatic]] = []
     with tempfile.TemporaryDirectory() as tmp:
         for rel in args.problems:
             case = load_case(rel, tmp, with_path=False)
             auto = run_automatic(
                 case, cfg_irrt, store, args.runs, args.screen, True, args.out, args.progress,
-                irrt_planners=IRRT_PLANNERS,
+                irrt_planners=planners,
             )  # fmt: skip
             results.append((case.name, auto))
             cells = []
@@ -132,19 +189,24 @@ def main() -> None:
                     cells.append("none solves")
                 else:
                     cells.append(f"{planner_label(*b)} {auto.cell(b)}")
-            print(
-                f"| {case.name} | {cells[0]} | {cells[1]} | " + " | ".join(verdicts(auto)) + " |",
-                flush=True,
-            )
+            cells += verdicts(auto)
+            if args.two_threads:
+                cells += two_thread_cells(auto)
+            print(f"| {case.name} | " + " | ".join(cells) + " |", flush=True)
     print()
-    cols = [("irrt", p) for p in IRRT_PLANNERS] + [("peer", p) for p in PEER_PLANNERS]
+    cols = [("irrt", p) for p in planners] + [("peer", p) for p in PEER_PLANNERS]
     short = {
         "rrtconnect": "RRTC",
         "irrt-nouser": "I-RRT0",
         "rrt-ompl": "RRT/o",
         "rrtconnect-ompl": "RRTC/o",
+        "rrtconnect-2t": "RRTC x2",
+        "rrtconnect-ompl-2t": "RRTC/o x2",
     }
-    print("RRTC = RRT-Connect, /o = OMPL's all-or-nothing extension, I-RRT0 = I-RRT with no user")
+    print(
+        "RRTC = RRT-Connect, /o = OMPL's all-or-nothing extension, I-RRT0 = I-RRT with no user"
+        + (", x2 = on two threads" if args.two_threads else "")
+    )
     print(
         "| problem | " + " | ".join(f"{t} {short.get(p, NAMES.get(p, p))}" for t, p in cols) + " |"
     )

@@ -18,9 +18,11 @@ and PRM with their default parameters (and the cfg's, as OMPL.app applies them).
 from __future__ import annotations
 
 import argparse
+import contextlib
 import os
 import re
 import subprocess
+from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -65,6 +67,18 @@ def pin_to_core(cpu: int) -> None:
     (firecracker, 2 vCPUs) a core's speed can drop by about a third for seconds at a
     time; tools alternating on whichever core saw such drops unequally."""
     os.sched_setaffinity(0, {cpu})
+
+
+@contextlib.contextmanager
+def on_all_cores() -> Iterator[None]:
+    """Lifts `pin_to_core` for a run on more than one thread (threads started inside inherit
+    the caller's cores), then puts the pin back."""
+    before = os.sched_getaffinity(0)
+    os.sched_setaffinity(0, range(os.cpu_count() or 1))
+    try:
+        yield
+    finally:
+        os.sched_setaffinity(0, before)
 
 
 def peer_binary() -> Path | None:
