@@ -26,7 +26,10 @@ the one-core pin lifted for these runs only) and three columns: irrt's best with
 its ratio to the peer's best (whose planners use one core) and, for a fair use of the same two
 cores, to the peer's best raced on two cores: per peer planner the median over every pair of
 seeds of the faster of the two (what OMPL's `ParallelPlan` gets from two instances at once,
-assuming the two do not slow each other), the lowest of these.
+assuming the two do not slow each other), the lowest of these. The last column is the same
+two cores for both tools: irrt's best on two cores (its two-thread runs, or a one-thread
+planner raced the same way, whichever is lower) over the peer's best raced.
+`--reuse-irrt` also reuses irrt's runs of the `--peer-from` files (to print their tables again).
 The full table of every planner follows. `--out` keeps every run (after each seed) and
 `--peer-from` reuses the peer's stored runs (of this script or `irrt_claim.py`; irrt's planners
 are always run anew).
@@ -91,21 +94,28 @@ def race_of_two(times: list[float | None], limit: float) -> float:
     return statistics.median(min(a, b) for a, b in itertools.combinations(t, 2))
 
 
+def raced_best(auto: Automatic, tool: str) -> float:
+    """`tool`'s lowest one-thread median raced on two cores (see `race_of_two`)."""
+    return min(
+        race_of_two(t, auto.limit)
+        for p, t in auto.times.items()
+        if p[0] == tool and p[1] not in TWO_THREADS and p not in auto.screened and len(t) > 1
+    )
+
+
 def two_thread_cells(auto: Automatic) -> list[str]:
     """irrt's best with two threads allowed, its ratio to the peer's best, the 0.1x target, the
-    peer's best raced on two cores and the ratio to that."""
+    peer's best raced on two cores, and irrt's best on two cores over that."""
     mine, theirs = best_of(auto, "irrt", two_threads=True), best_of(auto, "peer")
     if mine is None or theirs is None or not solved_count(auto.times[mine]):
         return ["-"] * 5
     ratio, target, _ = verdicts(auto, mine)
-    m = auto.bound(mine)
-    raced = min(
-        race_of_two(t, auto.limit)
-        for p, t in auto.times.items()
-        if p[0] == "peer" and p not in auto.screened and len(t) > 1
-    )
-    vs_raced = f"{m[0] / raced:.3f}" if m is not None and m[1] else "-"
-    return [f"{planner_label(*mine)} {auto.cell(mine)}", ratio, target, f"{raced:.3f}", vs_raced]
+    raced = raced_best(auto, "peer")
+    two = [b[0] for p in TWO_THREADS if ("irrt", p) in auto.times
+           if (b := auto.bound(("irrt", p))) is not None and b[1]]  # fmt: skip
+    mine_2 = min(two + [raced_best(auto, "irrt")])
+    return [f"{planner_label(*mine)} {auto.cell(mine)}", ratio, target, f"{raced:.3f}",
+            f"{mine_2 / raced:.3f}"]  # fmt: skip
 
 
 def verdicts(auto: Automatic, mine: tuple[str, str] | None = None) -> tuple[str, str, str]:
@@ -147,6 +157,9 @@ def main() -> None:
     )
     ap.add_argument("--progress", action="store_true", help="one line per run on stderr")
     ap.add_argument(
+        "--reuse-irrt", action="store_true", help="also reuse irrt's runs of --peer-from"
+    )
+    ap.add_argument(
         "--two-threads",
         action="store_true",
         help="also run irrt's RRT-Connect on two threads (both extension modes)",
@@ -159,7 +172,8 @@ def main() -> None:
     if peer_binary() is None:
         raise SystemExit("best_vs_peer.py: the peer tool is not built (make peer)")
     store = RunStore(args.time_limit, args.peer_from)
-    store.runs = {k: r for k, r in store.runs.items() if r.tool == "peer"}
+    if not args.reuse_irrt:
+        store.runs = {k: r for k, r in store.runs.items() if r.tool == "peer"}
     cfg_irrt = irrt.IRRT()
     print(
         f"# {args.runs} seeds, {args.time_limit:g} s limit, screen {args.screen}, "
@@ -168,7 +182,10 @@ def main() -> None:
     planners = IRRT_PLANNERS + (list(TWO_THREADS) if args.two_threads else [])
     head = "| problem | irrt's best | peer's best | irrt / peer | <=0.1x | solves |"
     if args.two_threads:
-        head += " irrt's best, 2 threads | / peer | <=0.1x | peer raced on 2 cores | / raced |"
+        head += (
+            " irrt's best, 2 threads | / peer | <=0.1x | peer raced on 2 cores"
+            " | irrt on 2 cores / peer raced |"
+        )
     print(head)
     print("|---" * head.count(" | ") + "|---|")
     results: list[tuple[str, Automatic]] = []
