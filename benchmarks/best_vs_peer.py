@@ -21,22 +21,22 @@ ties), the ratio irrt / peer, and the issue's two targets:
   upper bound);
 - `solves`: irrt's best solves at least as many runs as the peer planner solving most.
 
+The full table of every planner follows. `--out` keeps every run (after each seed) and
+`--peer-from` reuses the peer's stored runs (of this script or `irrt_claim.py`; irrt's planners
+are always run anew, unless `--reuse-irrt`, which serves to print stored runs' tables again).
+
 `--two-threads` adds irrt's RRT-Connect on two threads in both extension modes (`threads=2`,
-the one-core pin lifted for these runs only) and three columns: irrt's best with those allowed,
-its ratio to the peer's best (whose planners use one core) and, for a fair use of the same two
-cores, to the peer's best raced on two cores: per peer planner the median over every pair of
+the one-core pin lifted for these runs only) and five columns: irrt's best with those allowed,
+its ratio to the peer's best (whose planners use one core) and the 0.1x target on it, the
+peer's best raced on two cores: per peer planner the median over every pair of
 seeds of the faster of the two (what OMPL's `ParallelPlan` gets from two instances at once,
 assuming the two do not slow each other), the lowest of these. The last column is the same
 two cores for both tools: irrt's best on two cores (its two-thread runs, or a one-thread
 planner raced the same way, whichever is lower) over the peer's best raced.
-`--reuse-irrt` also reuses irrt's runs of the `--peer-from` files (to print their tables again).
-The full table of every planner follows. `--out` keeps every run (after each seed) and
-`--peer-from` reuses the peer's stored runs (of this script or `irrt_claim.py`; irrt's planners
-are always run anew).
 
     .venv/bin/python benchmarks/best_vs_peer.py [--runs 10] [--time-limit 30] [--screen 3]
         [--problems 2D/Maze_planar.cfg labyrinth ...] [--out runs.json] [--peer-from runs.json]
-        [--two-threads]
+        [--two-threads] [--reuse-irrt]
 """
 
 from __future__ import annotations
@@ -94,13 +94,15 @@ def race_of_two(times: list[float | None], limit: float) -> float:
     return statistics.median(min(a, b) for a, b in itertools.combinations(t, 2))
 
 
-def raced_best(auto: Automatic, tool: str) -> float:
-    """`tool`'s lowest one-thread median raced on two cores (see `race_of_two`)."""
-    return min(
+def raced_best(auto: Automatic, tool: str) -> float | None:
+    """`tool`'s lowest one-thread median raced on two cores (see `race_of_two`); None when
+    every planner of it was screened."""
+    raced = [
         race_of_two(t, auto.limit)
         for p, t in auto.times.items()
         if p[0] == tool and p[1] not in TWO_THREADS and p not in auto.screened and len(t) > 1
-    )
+    ]
+    return min(raced, default=None)
 
 
 def two_thread_cells(auto: Automatic) -> list[str]:
@@ -109,13 +111,15 @@ def two_thread_cells(auto: Automatic) -> list[str]:
     mine, theirs = best_of(auto, "irrt", two_threads=True), best_of(auto, "peer")
     if mine is None or theirs is None or not solved_count(auto.times[mine]):
         return ["-"] * 5
-    ratio, target, _ = verdicts(auto, mine)
+    cells = [f"{planner_label(*mine)} {auto.cell(mine)}", *verdicts(auto, mine)[:2]]
     raced = raced_best(auto, "peer")
+    if raced is None or not solved_count(auto.times[theirs]):
+        return cells + ["-", "-"]  # the peer solves nothing: no race to compare with
     two = [b[0] for p in TWO_THREADS if ("irrt", p) in auto.times
            if (b := auto.bound(("irrt", p))) is not None and b[1]]  # fmt: skip
-    mine_2 = min(two + [raced_best(auto, "irrt")])
-    return [f"{planner_label(*mine)} {auto.cell(mine)}", ratio, target, f"{raced:.3f}",
-            f"{mine_2 / raced:.3f}"]  # fmt: skip
+    mine_raced = raced_best(auto, "irrt")
+    mine_2 = min(two + ([] if mine_raced is None else [mine_raced]), default=None)
+    return cells + [f"{raced:.3f}", "-" if mine_2 is None else f"{mine_2 / raced:.3f}"]
 
 
 def verdicts(auto: Automatic, mine: tuple[str, str] | None = None) -> tuple[str, str, str]:

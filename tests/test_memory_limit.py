@@ -60,8 +60,8 @@ def test_a_tiny_limit_stops_each_planner_at_its_budget(labyrinth, planner):
 def test_two_threads_count_both_copies_of_the_trees(caged):
     # Each thread grows its own copy of both trees: half the nodes fit, and the
     # result's tree_bytes counts both copies. Two threads are not deterministic, so
-    # the problem is one no run can solve: on the labyrinth about 1 run in 30 at
-    # seed 1 solved inside 1 MB (11 in 40 inside 2 MB) and never reached the limit.
+    # the problem is one no run can solve: on the labyrinth some runs solved before
+    # reaching the limit (11 of 40 inside 2 MB, seeds 1-5; 6 of 200 inside 1 MB, seed 1).
     one, _ = memory_node_budget(caged, "rrtconnect", 2.0)
     r = irrt.plan(
         caged, "rrtconnect", seed=1, max_memory_mb=2.0, max_iterations=10_000_000, threads=2
