@@ -135,8 +135,10 @@ impl RigidBodyProblem {
             RigidBodySpace::Se3 => (Space::Se3(Se3Space::new(self.bounds, weight)?), false),
         };
         let [robot, environment] = &self.meshes;
-        let checker =
-            RigidBodyChecker::new(Bvh::build(robot, "robot")?, Bvh::build(environment, "environment")?, planar);
+        // An SE(2) robot only turns about z: boxes with an axis on z test
+        // on 5 axes instead of 15 (`collision::Bvh::build_z_aligned`).
+        let build = if planar { Bvh::build_z_aligned } else { Bvh::build };
+        let checker = RigidBodyChecker::new(build(robot, "robot")?, build(environment, "environment")?, planar);
         let si = Arc::new(SpaceInformation::new(space, Arc::new(checker), resolution));
         let [start, goal] = self.states;
         Problem::new(si, start, goal, self.goal_threshold)

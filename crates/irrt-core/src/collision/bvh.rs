@@ -13,7 +13,7 @@ use std::sync::OnceLock;
 
 use nalgebra::{Matrix3, Vector3};
 
-use super::fit::{fit_node, split};
+use super::fit::{fit_node, split, Fit};
 use super::obb::Obb;
 use super::quad::Quad;
 use super::triangle::Prepared;
@@ -67,15 +67,31 @@ pub struct Bvh {
     /// `tris` prepared as the first triangle of a triangle test, made on the
     /// first query that moves this tree (an environment's are never needed).
     prepared: OnceLock<Vec<Prepared>>,
+    /// Every box has its third axis on `+z` and its others in the x y plane
+    /// ([`Bvh::build_z_aligned`]).
+    pub(crate) z_aligned: bool,
 }
 
 impl Bvh {
     /// Validates `mesh` (errors name it `name`) and builds its tree.
     pub fn build(mesh: &TriMesh, name: &str) -> Result<Bvh> {
+        Self::build_with(mesh, name, Fit::Free)
+    }
+
+    /// [`Bvh::build`] with every box's third axis on `+z`: for a robot that
+    /// only moves in the x y plane and turns about z, and its environment.
+    /// Queries between two such trees at such a pose test boxes on 5 axes
+    /// instead of 15; the verdicts are those of [`Bvh::build`]'s trees (the
+    /// boxes only prune, the triangle tests decide).
+    pub fn build_z_aligned(mesh: &TriMesh, name: &str) -> Result<Bvh> {
+        Self::build_with(mesh, name, Fit::ZAligned)
+    }
+
+    fn build_with(mesh: &TriMesh, name: &str, fit: Fit) -> Result<Bvh> {
         mesh.validate(name)?;
         let corners: Vec<[Vector3<f64>; 3]> =
             (0..mesh.triangles.len()).map(|i| mesh.corners(i).map(Vector3::from)).collect();
-        Ok(Self::from_corners(&corners))
+        Ok(Self::from_corners(&corners, fit))
     }
 
     pub fn triangle_count(&self) -> usize {
@@ -91,7 +107,7 @@ impl Bvh {
         self.prepared.get_or_init(|| self.tris.iter().map(Prepared::new).collect())
     }
 
-    fn from_corners(corners: &[[Vector3<f64>; 3]]) -> Bvh {
+    fn from_corners(corners: &[[Vector3<f64>; 3]], fit: Fit) -> Bvh {
         let n = corners.len();
         let mut bvh = Bvh {
             nodes: Vec::with_capacity((2 * n).saturating_sub(1)),
@@ -100,6 +116,7 @@ impl Bvh {
             depth: 0,
             quads: Vec::new(),
             prepared: OnceLock::new(),
+            z_aligned: fit == Fit::ZAligned,
         };
         if n == 0 {
             return bvh;
@@ -110,7 +127,7 @@ impl Bvh {
         bvh.nodes.push(Node::PLACEHOLDER);
         // Explicit work list: a mean split can make deep trees on odd meshes.
         // Items: (node, first id, end id, depth, the fit of those triangles).
-        let mut work = vec![(0usize, 0usize, n, 1usize, fit_node(&ids, corners))];
+        let mut work = vec![(0usize, 0usize, n, 1usize, fit_node(&ids, corners, fit))];
         while let Some((node, first, end, depth, fitted)) = work.pop() {
             bvh.depth = bvh.depth.max(depth);
             let part = &mut ids[first..end];
@@ -120,7 +137,7 @@ impl Bvh {
                 bvh.source_ids.push(t);
                 continue;
             }
-            let (left, left_fit, right_fit) = split(part, &centroids, corners, &fitted.covariance);
+            let (left, left_fit, right_fit) = split(part, &centroids, corners, &fitted.covariance, fit);
             let child = bvh.nodes.len();
             bvh.nodes.push(Node::PLACEHOLDER);
             bvh.nodes.push(Node::PLACEHOLDER);
@@ -228,6 +245,34 @@ mod tests {
         // Many identical triangles: every split falls back to halving.
         let same = TriMesh::new(one.vertices.clone(), vec![[0, 1, 2]; 37]);
         check_invariants(&same);
+    }
+
+    /// Every box of a z-aligned tree has the exact frame the planar test
+    /// needs, and bounds its triangles; on walls extruded from a plan its
+    /// boxes are no larger in total than the free fit's.
+    #[test]
+    fn z_aligned_boxes_have_an_exact_z_axis() {
+        for mesh in
+            [testmesh::walls(30, 4.0, 1.0, 5), testmesh::ring(1.0, 3.0, 0.4, 24, 8, 6, 2), testmesh::soup(200, 4)]
+        {
+            let bvh = Bvh::build_z_aligned(&mesh, "m").unwrap_or_else(|e| panic!("{e}"));
+            assert!(bvh.z_aligned);
+            for n in &bvh.nodes {
+                let a = &n.obb.axes;
+                assert_eq!(a.column(2).into_owned(), Vector3::z());
+                assert_eq!((a[(2, 0)], a[(2, 1)]), (0.0, 0.0));
+                assert!((a.determinant() - 1.0).abs() < 1e-12);
+            }
+            let mut seen = vec![0u32; mesh.triangles.len()];
+            check_subtree(&bvh, &mesh, 0, 1, &mut seen);
+            check_quads(&bvh);
+        }
+        let walls = testmesh::walls(60, 4.0, 1.0, 6);
+        let volume = |b: &Bvh| b.nodes.iter().map(|n| n.obb.cost()).sum::<f64>();
+        let z = Bvh::build_z_aligned(&walls, "m").unwrap_or_else(|e| panic!("{e}"));
+        let free = Bvh::build(&walls, "m").unwrap_or_else(|e| panic!("{e}"));
+        assert!(!free.z_aligned);
+        assert!(volume(&z) <= volume(&free) * 1.05, "{} vs {}", volume(&z), volume(&free));
     }
 
     #[test]

@@ -16,10 +16,27 @@
 //! MacDonald, Booth 1990), here without triangle counts, which measured
 //! better. On the OMPL.app problems these choices cut the box tests per
 //! query by a quarter to a half against FCL's tree.
+//!
+//! A tree for a robot that only moves in the plane and turns about z, or
+//! for its environment, can instead have every box with its last axis on z
+//! (`Fit::ZAligned`), which the query then tests on 5 axes instead of 15
+//! (`quad.rs`). The candidates are the same, taken in the plane: the
+//! principal directions of the vertices' and of the surfaces' spread in x y,
+//! and for a single triangle its edges' directions in x y (the smallest
+//! rectangle around a convex polygon has a side on one of its edges).
 
 use nalgebra::{Matrix3, Vector3};
 
 use super::obb::{covariance_axes, principal_axes, Obb};
+
+/// Which boxes the tree builder may fit.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Fit {
+    /// Any orientation: the smallest candidate.
+    Free,
+    /// Only boxes whose axes are exactly `(c, s, 0)`, `(-s, c, 0)` and `+z`.
+    ZAligned,
+}
 
 /// A node's box and the covariance frame its split axes come from.
 pub(crate) struct Fitted {
@@ -28,7 +45,65 @@ pub(crate) struct Fitted {
 }
 
 /// Fits the box of the triangles `ids` (indices into `corners`).
-pub(crate) fn fit_node(ids: &[u32], corners: &[[Vector3<f64>; 3]]) -> Fitted {
+pub(crate) fn fit_node(ids: &[u32], corners: &[[Vector3<f64>; 3]], fit: Fit) -> Fitted {
+    match fit {
+        Fit::Free => fit_free(ids, corners),
+        Fit::ZAligned => fit_z_aligned(ids, corners),
+    }
+}
+
+fn fit_z_aligned(ids: &[u32], corners: &[[Vector3<f64>; 3]]) -> Fitted {
+    let points = || ids.iter().flat_map(|&t| corners[t as usize].iter().copied());
+    let (mut n, mut sum) = (0.0, Vector3::zeros());
+    for p in points() {
+        sum += p;
+        n += 1.0;
+    }
+    let mean = if n > 0.0 { sum / n } else { sum };
+    let mut spread = Matrix3::zeros();
+    for p in points() {
+        let d = p - mean;
+        spread += d * d.transpose();
+    }
+    let covariance = z_frame(principal_xy(&spread).unwrap_or((1.0, 0.0)));
+    let mut best = Obb::with_axes(covariance, points);
+    let mut consider = |dir: Option<(f64, f64)>| {
+        if let Some(dir) = dir {
+            let b = Obb::with_axes(z_frame(dir), points);
+            if b.cost() < best.cost() {
+                best = b;
+            }
+        }
+    };
+    if let Some(moment) = area_second_moment(ids, corners) {
+        consider(principal_xy(&moment));
+    }
+    if let [one] = ids {
+        let t = &corners[*one as usize];
+        for k in 0..3 {
+            let e = t[(k + 1) % 3] - t[k];
+            let len = e.x.hypot(e.y);
+            consider((len > 0.0).then(|| (e.x / len, e.y / len)));
+        }
+    }
+    Fitted { obb: best, covariance }
+}
+
+/// The unit direction in x y of the largest spread of a symmetric matrix's
+/// x y block; `None` when it is not finite.
+fn principal_xy(m: &Matrix3<f64>) -> Option<(f64, f64)> {
+    let angle = 0.5 * (2.0 * m[(0, 1)]).atan2(m[(0, 0)] - m[(1, 1)]);
+    angle.is_finite().then(|| (angle.cos(), angle.sin()))
+}
+
+/// The right-handed frame `(c, s, 0)`, `(-s, c, 0)`, `(0, 0, 1)` of a unit
+/// direction `(c, s)`: its zeros and its one exact, which the planar box
+/// test relies on.
+fn z_frame((c, s): (f64, f64)) -> Matrix3<f64> {
+    Matrix3::new(c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0)
+}
+
+fn fit_free(ids: &[u32], corners: &[[Vector3<f64>; 3]]) -> Fitted {
     let points = || ids.iter().flat_map(|&t| corners[t as usize].iter().copied());
     let covariance = covariance_axes(&points);
     let mut best = Obb::with_axes(covariance, points);
@@ -38,8 +113,8 @@ pub(crate) fn fit_node(ids: &[u32], corners: &[[Vector3<f64>; 3]]) -> Fitted {
             best = b;
         }
     };
-    if let Some(axes) = area_moment_axes(ids, corners) {
-        consider(axes);
+    if let Some(moment) = area_second_moment(ids, corners) {
+        consider(principal_axes(&moment));
     }
     if let [one] = ids {
         let t = &corners[*one as usize];
@@ -54,8 +129,10 @@ pub(crate) fn fit_node(ids: &[u32], corners: &[[Vector3<f64>; 3]]) -> Fitted {
     Fitted { obb: best, covariance }
 }
 
-/// Principal axes of the triangles as surfaces; `None` when they have no area.
-fn area_moment_axes(ids: &[u32], corners: &[[Vector3<f64>; 3]]) -> Option<Matrix3<f64>> {
+/// Second moments of the triangles as surfaces, about their centroid (their
+/// eigenvectors are the surfaces' principal axes); `None` when they have no
+/// area.
+pub(crate) fn area_second_moment(ids: &[u32], corners: &[[Vector3<f64>; 3]]) -> Option<Matrix3<f64>> {
     let area_of = |t: &[Vector3<f64>; 3]| 0.5 * (t[1] - t[0]).cross(&(t[2] - t[0])).norm();
     let mut area = 0.0;
     let mut first = Vector3::zeros();
@@ -77,7 +154,7 @@ fn area_moment_axes(ids: &[u32], corners: &[[Vector3<f64>; 3]]) -> Option<Matrix
         // Second moment of a triangle: A/12 (m m' + p p' + q q' + r r'), m = 3 x centroid.
         second += (m * m.transpose() + p * p.transpose() + q * q.transpose() + r * r.transpose()) * (area_of(t) / 12.0);
     }
-    Some(principal_axes(&(second / area)))
+    Some(second / area)
 }
 
 /// Reorders `ids` (at least two) into a left and a right part; returns the
@@ -87,6 +164,7 @@ pub(crate) fn split(
     centroids: &[Vector3<f64>],
     corners: &[[Vector3<f64>; 3]],
     covariance: &Matrix3<f64>,
+    fit: Fit,
 ) -> (usize, Fitted, Fitted) {
     let surface = |f: &Fitted| {
         let h = f.obb.half;
@@ -97,7 +175,7 @@ pub(crate) fn split(
     for k in 0..3 {
         trial.copy_from_slice(ids);
         let left = split_at_mean(&mut trial, centroids, &covariance.column(k).into_owned());
-        let (l, r) = (fit_node(&trial[..left], corners), fit_node(&trial[left..], corners));
+        let (l, r) = (fit_node(&trial[..left], corners, fit), fit_node(&trial[left..], corners, fit));
         let cost = surface(&l) + surface(&r);
         if best.as_ref().is_none_or(|b| cost < b.0) {
             best = Some((cost, k, left, l, r));
@@ -110,14 +188,14 @@ pub(crate) fn split(
             let left = split_at_mean(ids, centroids, &covariance.column(k).into_owned());
             (left, l, r)
         }
-        None => unreachable_split(ids, corners),
+        None => unreachable_split(ids, corners, fit),
     }
 }
 
 /// `split` always evaluates three candidates; this keeps the function total.
-fn unreachable_split(ids: &mut [u32], corners: &[[Vector3<f64>; 3]]) -> (usize, Fitted, Fitted) {
+fn unreachable_split(ids: &mut [u32], corners: &[[Vector3<f64>; 3]], fit: Fit) -> (usize, Fitted, Fitted) {
     let left = ids.len() / 2;
-    (left, fit_node(&ids[..left], corners), fit_node(&ids[left..], corners))
+    (left, fit_node(&ids[..left], corners, fit), fit_node(&ids[left..], corners, fit))
 }
 
 /// FCL's mean split: triangles whose centroid projects on `axis` at or
@@ -151,7 +229,7 @@ mod tests {
     fn single_triangle_box_is_flat_and_tight() {
         // A right triangle: its smallest rectangle is along the legs, area 1 x 1.
         let corners = [tri([0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0])];
-        let b = fit_node(&[0], &corners).obb;
+        let b = fit_node(&[0], &corners, Fit::Free).obb;
         let mut h = [b.half[0], b.half[1], b.half[2]];
         h.sort_by(f64::total_cmp);
         assert!(h[0] < 1e-9 && (h[1] - 0.5).abs() < 1e-9 && (h[2] - 0.5).abs() < 1e-9, "{h:?}");
@@ -166,12 +244,12 @@ mod tests {
         }
         let centroids: Vec<_> = corners.iter().map(|t| (t[0] + t[1] + t[2]) / 3.0).collect();
         let mut ids: Vec<u32> = (0..10).collect();
-        let cov = fit_node(&ids, &corners).covariance;
-        let (left, l, r) = split(&mut ids, &centroids, &corners, &cov);
+        let cov = fit_node(&ids, &corners, Fit::Free).covariance;
+        let (left, l, r) = split(&mut ids, &centroids, &corners, &cov, Fit::Free);
         assert_eq!(left, 5);
         // The fits returned are those of the two parts.
-        assert_eq!(l.obb, fit_node(&ids[..5], &corners).obb);
-        assert_eq!(r.obb, fit_node(&ids[5..], &corners).obb);
+        assert_eq!(l.obb, fit_node(&ids[..5], &corners, Fit::Free).obb);
+        assert_eq!(r.obb, fit_node(&ids[5..], &corners, Fit::Free).obb);
         let mut l: Vec<u32> = ids[..5].to_vec();
         l.sort();
         assert!(l == vec![0, 1, 2, 3, 4] || l == vec![5, 6, 7, 8, 9], "{ids:?}");
@@ -179,7 +257,7 @@ mod tests {
         let same = vec![corners[0]; 6];
         let c: Vec<_> = same.iter().map(|t| (t[0] + t[1] + t[2]) / 3.0).collect();
         let mut ids: Vec<u32> = (0..6).collect();
-        let cov = fit_node(&ids, &same).covariance;
-        assert_eq!(split(&mut ids, &c, &same, &cov).0, 3);
+        let cov = fit_node(&ids, &same, Fit::Free).covariance;
+        assert_eq!(split(&mut ids, &c, &same, &cov, Fit::Free).0, 3);
     }
 }

@@ -124,24 +124,29 @@ impl Quad {
         quads
     }
 
-    /// Which lanes' boxes overlap `b`, which the `f32` test cannot decide,
-    /// and each lane's squared centre distance to `b`'s (to visit the
-    /// nearest first).
+    /// `b`'s centre minus each lane's (in `f64`, then rounded), and its square.
     #[inline(always)]
-    pub fn overlap(&self, b: &WideBox) -> Lanes {
+    fn offsets(&self, b: &WideBox) -> ([f32x4; 3], [f32; 4]) {
         let d: [f32x4; 3] = [0, 1, 2].map(|k| {
             let c = &self.center[k];
             let o = b.center[k];
             f32x4::from([(o - c[0]) as f32, (o - c[1]) as f32, (o - c[2]) as f32, (o - c[3]) as f32])
         });
-        let dist = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).to_array();
+        (d, (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).to_array())
+    }
+
+    /// Which lanes' boxes overlap `b`, which the `f32` test cannot decide,
+    /// and each lane's squared centre distance to `b`'s (to visit the
+    /// nearest first).
+    #[inline(always)]
+    pub fn overlap(&self, b: &WideBox) -> Lanes {
+        let (d, dist) = self.offsets(b);
         let (x, y, a, bh) = (&self.axes, &b.axes, &self.half, &b.half);
         let dot = |i: usize, v: &[f32x4; 3]| x[3 * i] * v[0] + x[3 * i + 1] * v[1] + x[3 * i + 2] * v[2];
         let yj = |j: usize| [y[3 * j], y[3 * j + 1], y[3 * j + 2]];
         let (y0, y1, y2) = (yj(0), yj(1), yj(2));
         let eps = f32x4::splat(ROTATION_EPS);
-        let tol =
-            (d[0].abs() + d[1].abs() + d[2].abs() + a[0] + a[1] + a[2] + bh[0] + bh[1] + bh[2]) * f32x4::splat(SLACK);
+        let mut sep = Separation::new(&d, a, bh);
         let (t0, t1, t2) = (dot(0, &d), dot(1, &d), dot(2, &d));
         let row = |i: usize| (dot(i, &y0), dot(i, &y1), dot(i, &y2));
         let (c00, c01, c02) = row(0);
@@ -150,42 +155,102 @@ impl Quad {
         let [f00, f01, f02, f10, f11, f12, f20, f21, f22] =
             [c00, c01, c02, c10, c11, c12, c20, c21, c22].map(|c| c.abs() + eps);
         let (a0, a1, a2, b0, b1, b2) = (a[0], a[1], a[2], bh[0], bh[1], bh[2]);
-        // Per axis, `far`: separated by more than the slack (certainly
-        // separated), and `near`: separated in `f32` but within the slack.
-        let mut far = f32x4::splat(0.0).simd_gt(f32x4::splat(0.0));
-        let mut near = far;
-        let zero = f32x4::splat(0.0);
-        macro_rules! sep {
-            ($lhs:expr, $rhs:expr) => {{
-                let gap = ($lhs).abs() - ($rhs);
-                far |= gap.simd_gt(tol);
-                near |= gap.simd_gt(zero);
-            }};
-        }
         // The lane boxes' face normals, then the other box's.
-        sep!(t0, a0 + b0 * f00 + b1 * f01 + b2 * f02);
-        sep!(t1, a1 + b0 * f10 + b1 * f11 + b2 * f12);
-        sep!(t2, a2 + b0 * f20 + b1 * f21 + b2 * f22);
-        if far.all() {
+        sep.axis(t0, a0 + b0 * f00 + b1 * f01 + b2 * f02);
+        sep.axis(t1, a1 + b0 * f10 + b1 * f11 + b2 * f12);
+        sep.axis(t2, a2 + b0 * f20 + b1 * f21 + b2 * f22);
+        if sep.all_far() {
             return Lanes { overlap: 0, unsure: 0, dist };
         }
-        sep!(t0 * c00 + t1 * c10 + t2 * c20, b0 + a0 * f00 + a1 * f10 + a2 * f20);
-        sep!(t0 * c01 + t1 * c11 + t2 * c21, b1 + a0 * f01 + a1 * f11 + a2 * f21);
-        sep!(t0 * c02 + t1 * c12 + t2 * c22, b2 + a0 * f02 + a1 * f12 + a2 * f22);
-        if far.all() {
+        sep.axis(t0 * c00 + t1 * c10 + t2 * c20, b0 + a0 * f00 + a1 * f10 + a2 * f20);
+        sep.axis(t0 * c01 + t1 * c11 + t2 * c21, b1 + a0 * f01 + a1 * f11 + a2 * f21);
+        sep.axis(t0 * c02 + t1 * c12 + t2 * c22, b2 + a0 * f02 + a1 * f12 + a2 * f22);
+        if sep.all_far() {
             return Lanes { overlap: 0, unsure: 0, dist };
         }
         // The nine edge-edge axes: A_i x B_j, in A's frame e_i x C_j.
-        sep!(t2 * c10 - t1 * c20, a1 * f20 + a2 * f10 + b1 * f02 + b2 * f01);
-        sep!(t2 * c11 - t1 * c21, a1 * f21 + a2 * f11 + b0 * f02 + b2 * f00);
-        sep!(t2 * c12 - t1 * c22, a1 * f22 + a2 * f12 + b0 * f01 + b1 * f00);
-        sep!(t0 * c20 - t2 * c00, a0 * f20 + a2 * f00 + b1 * f12 + b2 * f11);
-        sep!(t0 * c21 - t2 * c01, a0 * f21 + a2 * f01 + b0 * f12 + b2 * f10);
-        sep!(t0 * c22 - t2 * c02, a0 * f22 + a2 * f02 + b0 * f11 + b1 * f10);
-        sep!(t1 * c00 - t0 * c10, a0 * f10 + a1 * f00 + b1 * f22 + b2 * f21);
-        sep!(t1 * c01 - t0 * c11, a0 * f11 + a1 * f01 + b0 * f22 + b2 * f20);
-        sep!(t1 * c02 - t0 * c12, a0 * f12 + a1 * f02 + b0 * f21 + b1 * f20);
-        let (far, near) = (far.to_bitmask() & 0xf, near.to_bitmask() & 0xf);
+        sep.axis(t2 * c10 - t1 * c20, a1 * f20 + a2 * f10 + b1 * f02 + b2 * f01);
+        sep.axis(t2 * c11 - t1 * c21, a1 * f21 + a2 * f11 + b0 * f02 + b2 * f00);
+        sep.axis(t2 * c12 - t1 * c22, a1 * f22 + a2 * f12 + b0 * f01 + b1 * f00);
+        sep.axis(t0 * c20 - t2 * c00, a0 * f20 + a2 * f00 + b1 * f12 + b2 * f11);
+        sep.axis(t0 * c21 - t2 * c01, a0 * f21 + a2 * f01 + b0 * f12 + b2 * f10);
+        sep.axis(t0 * c22 - t2 * c02, a0 * f22 + a2 * f02 + b0 * f11 + b1 * f10);
+        sep.axis(t1 * c00 - t0 * c10, a0 * f10 + a1 * f00 + b1 * f22 + b2 * f21);
+        sep.axis(t1 * c01 - t0 * c11, a0 * f11 + a1 * f01 + b0 * f22 + b2 * f20);
+        sep.axis(t1 * c02 - t0 * c12, a0 * f12 + a1 * f02 + b0 * f21 + b1 * f20);
+        sep.lanes(dist)
+    }
+}
+
+impl Quad {
+    /// [`Quad::overlap`] when every box here and `b` has its third axis on
+    /// `+z` and its others in the x y plane (trees fitted `Fit::ZAligned`,
+    /// at a pose that turns about z). The boxes' relative rotation is then a
+    /// turn in the plane, and the 15 axes reduce to 5: each box's two in the
+    /// plane, and z (the two boxes' third face normals coincide; an edge
+    /// axis is z again, or one of the in-plane normals). Each of the five is
+    /// the 15-axis test's own, with its zero terms left out: the same sums to
+    /// the bit, so every lane this test separates (far or near) that one
+    /// separates too.
+    #[inline(always)]
+    pub fn overlap_planar(&self, b: &WideBox) -> Lanes {
+        let (d, dist) = self.offsets(b);
+        let (x, y, a, bh) = (&self.axes, &b.axes, &self.half, &b.half);
+        let eps = f32x4::splat(ROTATION_EPS);
+        let mut sep = Separation::new(&d, a, bh);
+        // Axis i of a box is (axes[3 i], axes[3 i + 1], 0).
+        let (t0, t1) = (x[0] * d[0] + x[1] * d[1], x[3] * d[0] + x[4] * d[1]);
+        let (c00, c01) = (x[0] * y[0] + x[1] * y[1], x[0] * y[3] + x[1] * y[4]);
+        let (c10, c11) = (x[3] * y[0] + x[4] * y[1], x[3] * y[3] + x[4] * y[4]);
+        let [f00, f01, f10, f11] = [c00, c01, c10, c11].map(|c| c.abs() + eps);
+        let (a0, a1, a2, b0, b1, b2) = (a[0], a[1], a[2], bh[0], bh[1], bh[2]);
+        // The lane boxes' normals in the plane, and z (`c22 = 1`, the other
+        // entries with z are 0, `|0| + eps = eps`).
+        sep.axis(t0, a0 + b0 * f00 + b1 * f01 + b2 * eps);
+        sep.axis(t1, a1 + b0 * f10 + b1 * f11 + b2 * eps);
+        sep.axis(d[2], a2 + b0 * eps + b1 * eps + b2 * (f32x4::splat(1.0) + eps));
+        // The other box's normals in the plane.
+        sep.axis(t0 * c00 + t1 * c10, b0 + a0 * f00 + a1 * f10 + a2 * eps);
+        sep.axis(t0 * c01 + t1 * c11, b1 + a0 * f01 + a1 * f11 + a2 * eps);
+        sep.lanes(dist)
+    }
+}
+
+/// The lanes' verdicts so far, axis by axis: `far`, separated by more than
+/// the slack (certainly separated), and `near`, separated in `f32` but
+/// perhaps only by rounding.
+struct Separation {
+    far: f32x4,
+    near: f32x4,
+    tol: f32x4,
+}
+
+impl Separation {
+    /// The slack for offsets `d` between boxes of half extents `a` and `b`.
+    #[inline(always)]
+    fn new(d: &[f32x4; 3], a: &[f32x4; 3], b: &[f32x4; 3]) -> Separation {
+        let no = f32x4::splat(0.0).simd_gt(f32x4::splat(0.0));
+        let tol =
+            (d[0].abs() + d[1].abs() + d[2].abs() + a[0] + a[1] + a[2] + b[0] + b[1] + b[2]) * f32x4::splat(SLACK);
+        Separation { far: no, near: no, tol }
+    }
+
+    /// One axis: the offset's projection `lhs` against the boxes' radii `rhs`.
+    #[inline(always)]
+    fn axis(&mut self, lhs: f32x4, rhs: f32x4) {
+        let gap = lhs.abs() - rhs;
+        self.far |= gap.simd_gt(self.tol);
+        self.near |= gap.simd_gt(f32x4::splat(0.0));
+    }
+
+    #[inline(always)]
+    fn all_far(&self) -> bool {
+        self.far.all()
+    }
+
+    #[inline(always)]
+    fn lanes(self, dist: [f32; 4]) -> Lanes {
+        let (far, near) = (self.far.to_bitmask() & 0xf, self.near.to_bitmask() & 0xf);
         Lanes { overlap: !near & 0xf, unsure: near & !far, dist }
     }
 }
@@ -235,6 +300,24 @@ mod tests {
         !overlap(&columns(&a.axes), &columns(&b.axes), &(b.center - a.center), &a.half, &b.half)
     }
 
+    /// Slides `b` along its offset from `a` until the two barely overlap
+    /// (`overlapping`) or barely separate, by bisection.
+    fn slide_to_contact(a: &Obb, b: &mut Obb, overlapping: bool) {
+        let dir = b.center - a.center;
+        let (mut lo, mut hi) = (0.0, 8.0);
+        for _ in 0..60 {
+            let mid = 0.5 * (lo + hi);
+            let mut t = *b;
+            t.center = a.center + dir * mid;
+            if separated(a, &t) {
+                hi = mid;
+            } else {
+                lo = mid;
+            }
+        }
+        b.center = a.center + dir * if overlapping { lo } else { hi };
+    }
+
     /// The `f32` lanes never call a pair separated that the `f64` test calls
     /// overlapping, and leave few to it: far from the origin too, and for
     /// pairs moved to within a hair of touching.
@@ -247,21 +330,7 @@ mod tests {
             let boxes: Vec<Obb> = (0..4).map(|_| random_box(&mut rng, far)).collect();
             let mut b = random_box(&mut rng, far);
             if round % 2 == 1 {
-                // Slide `b` along the offset to the first lane's box until the
-                // two barely separate or barely overlap (bisection).
-                let dir = b.center - boxes[0].center;
-                let (mut lo, mut hi) = (0.0, 8.0);
-                for _ in 0..60 {
-                    let mid = 0.5 * (lo + hi);
-                    let mut t = b;
-                    t.center = boxes[0].center + dir * mid;
-                    if separated(&boxes[0], &t) {
-                        hi = mid;
-                    } else {
-                        lo = mid;
-                    }
-                }
-                b.center = boxes[0].center + dir * if round % 4 == 1 { lo } else { hi };
+                slide_to_contact(&boxes[0], &mut b, round % 4 == 1);
             }
             let q = quad_of(&boxes);
             let wide = WideBox::new(&columns(&b.axes), &b.center, &b.half);
@@ -283,6 +352,51 @@ mod tests {
         }
         assert!(unsure * 100 < decided, "{unsure} unsure of {}", unsure + decided);
         assert!(agree_sep > 10_000, "{agree_sep}");
+    }
+
+    /// A box turned about z only, near `far` in x and y, thin to large.
+    fn random_z_box(rng: &mut Rng, far: f64) -> Obb {
+        let h = |rng: &mut Rng| 10f64.powf(rng.uniform(-4.0, 0.0));
+        let (sn, cs) = rng.uniform(-4.0, 4.0).sin_cos();
+        Obb {
+            axes: Matrix3::new(cs, -sn, 0.0, sn, cs, 0.0, 0.0, 0.0, 1.0),
+            center: Vector3::new(far + rng.uniform(-1.0, 1.0), far + rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0)),
+            half: Vector3::new(h(rng), h(rng), h(rng)),
+        }
+    }
+
+    /// On z-aligned boxes the 5-axis test separates, far or near, only lanes
+    /// the 15-axis test separates the same way, hence never a pair the `f64`
+    /// test overlaps; and it loses next to none of its separations.
+    #[test]
+    fn planar_lanes_separate_what_the_15_axes_do() {
+        let mut rng = Rng::seed_from_u64(6);
+        let (mut separated_15, mut separated_5) = (0, 0);
+        for round in 0..40_000 {
+            let far = [0.0, 1e3, 1e5][round % 3];
+            let boxes: Vec<Obb> = (0..4).map(|_| random_z_box(&mut rng, far)).collect();
+            let mut b = random_z_box(&mut rng, far);
+            if round % 2 == 1 {
+                slide_to_contact(&boxes[0], &mut b, round % 4 == 1);
+            }
+            let q = quad_of(&boxes);
+            let wide = WideBox::new(&columns(&b.axes), &b.center, &b.half);
+            let (l15, l5) = (q.overlap(&wide), q.overlap_planar(&wide));
+            // Sure separation is `!(overlap | unsure)`; overlap means "near" on no axis.
+            let sure = |l: &Lanes| !(l.overlap | l.unsure) & 0xf;
+            assert_eq!(sure(&l5) & !sure(&l15), 0, "round {round}");
+            assert_eq!(l15.overlap & !l5.overlap, 0, "round {round}");
+            assert_eq!(l5.dist, l15.dist);
+            for (l, a) in boxes.iter().enumerate() {
+                if !separated(a, &b) {
+                    assert!(l5.overlap >> l & 1 == 1 || l5.unsure >> l & 1 == 1, "round {round} lane {l}");
+                }
+            }
+            separated_15 += sure(&l15).count_ones();
+            separated_5 += sure(&l5).count_ones();
+        }
+        assert!(separated_15 > 40_000, "{separated_15}");
+        assert!(separated_5 * 1000 >= separated_15 * 999, "{separated_5} of {separated_15}");
     }
 
     /// Unused lanes are never reported.

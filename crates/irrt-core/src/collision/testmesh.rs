@@ -1,6 +1,7 @@
 //! Generated meshes for the tests: a torus-like ring (the environment), a
 //! key-like bar (the robot) and random soups, each with some zero-area and
-//! duplicate triangles mixed in.
+//! duplicate triangles mixed in; and walls extruded from a plan, as the
+//! OMPL.app 2D problems are (every triangle horizontal or vertical).
 
 use super::trimesh::TriMesh;
 use crate::rng::Rng;
@@ -137,6 +138,36 @@ pub fn soup(n: usize, seed: u64) -> TriMesh {
         let (ia, ib) = (push(&mut m, a), push(&mut m, b));
         let ic = push(&mut m, third);
         m.triangles.push([ia, ib, ic]);
+    }
+    m
+}
+
+/// `n` walls standing on z = 0, each a box `height` tall extruded from a
+/// random rectangle of the x y square `[-reach, reach]^2` turned by a random
+/// angle (12 triangles, 8 vertices; caps at z = 0 and z = `height`).
+pub fn walls(n: usize, reach: f64, height: f64, seed: u64) -> TriMesh {
+    let mut rng = Rng::seed_from_u64(seed);
+    let mut m = TriMesh::default();
+    for _ in 0..n {
+        let (cx, cy) = (rng.uniform(-reach, reach), rng.uniform(-reach, reach));
+        let (hx, hy) = (rng.uniform(0.02, 0.4) * reach, rng.uniform(0.005, 0.05) * reach);
+        let (sn, cs) = rng.uniform(0.0, TAU).sin_cos();
+        let base = m.vertices.len() as u32;
+        for z in [0.0, height] {
+            for (u, v) in [(-hx, -hy), (hx, -hy), (hx, hy), (-hx, hy)] {
+                push(&mut m, [cx + cs * u - sn * v, cy + sn * u + cs * v, z]);
+            }
+        }
+        let quad = |m: &mut TriMesh, [a, b, c, d]: [u32; 4]| {
+            m.triangles.push([base + a, base + b, base + c]);
+            m.triangles.push([base + a, base + c, base + d]);
+        };
+        quad(&mut m, [0, 3, 2, 1]);
+        quad(&mut m, [4, 5, 6, 7]);
+        for k in 0..4 {
+            let k1 = (k + 1) % 4;
+            quad(&mut m, [k, k1, k1 + 4, k + 4]);
+        }
     }
     m
 }

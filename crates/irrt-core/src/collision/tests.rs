@@ -159,3 +159,36 @@ fn remembered_pair_never_changes_a_verdict() {
     }
     assert!(hits > n / 5 && hits < 3 * n - n / 5, "{hits} of {}", 3 * n);
 }
+
+/// Trees fitted with every box on z (`Bvh::build_z_aligned`) answer as brute
+/// force does: at turns about z, where the query tests boxes on 5 axes, and
+/// at general poses, where it uses the 15. Both the robot's base and the
+/// walls' lie in z = 0, so many pairs there are coplanar and touch at the
+/// edge.
+#[test]
+fn z_aligned_trees_match_brute_force() {
+    let env = testmesh::walls(40, 4.0, 1.0, 31);
+    let robot = testmesh::walls(3, 0.6, 1.0, 32);
+    let z_tree = |m: &TriMesh| Bvh::build_z_aligned(m, "test").unwrap_or_else(|e| panic!("{e}"));
+    let (rz, ez) = (z_tree(&robot), z_tree(&env));
+    let (rf, ef) = (build(&robot), build(&env));
+    let mut rng = Rng::seed_from_u64(33);
+    let (mut hits, n) = (0, 4000);
+    for i in 0..n {
+        let (sn, cs) = rng.uniform(-3.2, 3.2).sin_cos();
+        let planar = Matrix3::new(cs, -sn, 0.0, sn, cs, 0.0, 0.0, 0.0, 1.0);
+        let r = if i % 4 == 3 { rotation(rng.unit_quaternion()) } else { planar };
+        let z = if i % 4 == 2 { rng.uniform(-1.0, 1.0) } else { 0.0 };
+        let t = Vector3::new(rng.uniform(-4.5, 4.5), rng.uniform(-4.5, 4.5), z);
+        let expected = collide_brute_force(&robot, &r, &t, &env);
+        assert_eq!(collide(&rz, &r, &t, &ez), expected, "pose {i}: R {r:?} t {t:?}");
+        assert_eq!(collide(&rf, &r, &t, &ef), expected, "pose {i}, free trees");
+        if i % 8 == 4 {
+            assert_eq!(collide_with_inline_stack(&rz, &r, &t, &ez, usize::MAX, true), expected, "pose {i}, portable");
+        }
+        // One z-aligned tree and one free: the 15-axis test.
+        assert_eq!(collide(&rz, &r, &t, &ef), expected, "pose {i}, mixed trees");
+        hits += expected as usize;
+    }
+    assert!(hits > n / 10 && hits < 9 * n / 10, "{hits} of {n}");
+}

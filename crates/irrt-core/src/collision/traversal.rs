@@ -22,6 +22,9 @@
 //!   collision, and the traversal would find one (maybe another). The
 //!   indices are only checked to be in range, so a pair from other meshes
 //!   costs one triangle test and nothing else;
+//! - when both trees' boxes have their third axis on z (`Bvh::build_z_aligned`)
+//!   and the pose only turns about z, the four-box tests use the 5 of the 15
+//!   axes that are distinct then (`Quad::overlap_planar`);
 //! - on an x86-64 CPU with AVX2 and FMA the query runs a copy compiled for
 //!   them, chosen at run time (same arithmetic, so same verdicts).
 //!
@@ -77,16 +80,23 @@ pub(crate) fn collide_with_inline_stack(
     let need = 3 * (robot.depth + env.depth) + 1;
     let inline = need <= inline.min(INLINE_STACK);
     let pose = Pose::new(rotation, translation);
+    let planar = robot.z_aligned && env.z_aligned && turns_about_z(rotation);
     Scratch::with(robot.nodes.len(), if inline { 0 } else { need }, |scratch| {
         #[cfg(target_arch = "x86_64")]
         if !portable && has_x86_64_v3() {
             // SAFETY: the CPU has every feature `search_x86_64_v3` is compiled for.
-            return unsafe { search_x86_64_v3(robot, pose, env, scratch, inline) };
+            return unsafe { search_x86_64_v3(robot, pose, env, scratch, inline, planar) };
         }
         #[cfg(not(target_arch = "x86_64"))]
         let _ = portable; // one build only
-        search(robot, pose, env, scratch, inline)
+        search(robot, pose, env, scratch, inline, planar)
     })
+}
+
+/// Is `r` exactly a turn about z (what SE(2) poses are), so that it keeps
+/// z-aligned boxes z-aligned to the last bit?
+fn turns_about_z(r: &Matrix3<f64>) -> bool {
+    r[(0, 2)] == 0.0 && r[(1, 2)] == 0.0 && r[(2, 0)] == 0.0 && r[(2, 1)] == 0.0 && r[(2, 2)] == 1.0
 }
 
 /// [`search`] compiled for x86-64-v3, chosen at run time so that one build
@@ -96,14 +106,21 @@ pub(crate) fn collide_with_inline_stack(
 /// encodings (three-operand vector operations, `tzcnt`).
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx,avx2,fma,bmi1,bmi2,lzcnt,popcnt")]
-unsafe fn search_x86_64_v3(robot: &Bvh, pose: Pose, env: &Bvh, scratch: &mut Scratch, inline: bool) -> bool {
-    search(robot, pose, env, scratch, inline)
+unsafe fn search_x86_64_v3(
+    robot: &Bvh,
+    pose: Pose,
+    env: &Bvh,
+    scratch: &mut Scratch,
+    inline: bool,
+    planar: bool,
+) -> bool {
+    search(robot, pose, env, scratch, inline, planar)
 }
 
 /// The query on this thread's buffers: the last touching pair first, then
 /// the descent. Always inlined, so that each build above has its own copy.
 #[inline(always)]
-fn search(robot: &Bvh, pose: Pose, env: &Bvh, scratch: &mut Scratch, inline: bool) -> bool {
+fn search(robot: &Bvh, pose: Pose, env: &Bvh, scratch: &mut Scratch, inline: bool, planar: bool) -> bool {
     let robot_tris = robot.prepared();
     if let Some((r, e)) = scratch.last_hit {
         if let (Some(p), Some(q)) = (robot_tris.get(r as usize), env.tris.get(e as usize)) {
@@ -122,6 +139,7 @@ fn search(robot: &Bvh, pose: Pose, env: &Bvh, scratch: &mut Scratch, inline: boo
         pose,
         moved: &mut scratch.moved,
         generation: scratch.generation,
+        planar,
         hit: None,
     };
     let hit = if inline { query.run(&mut [(0, 0); INLINE_STACK]) } else { query.run(&mut scratch.stack) };
@@ -142,6 +160,8 @@ struct Query<'a> {
     pose: Pose,
     moved: &'a mut [MovedBox],
     generation: u32,
+    /// Every box z-aligned, in both frames: the four-box tests need 5 axes.
+    planar: bool,
     /// The touching pair of leaves, once found.
     hit: Option<Pair>,
 }
@@ -181,7 +201,7 @@ impl Query<'_> {
                     let moved = self.moved_box(r);
                     (&self.env_quads[en.tri as usize], WideBox::new(&moved.axes, &moved.center, &rn.obb.half))
                 };
-                let lanes = quad.overlap(&wide);
+                let lanes = if self.planar { quad.overlap_planar(&wide) } else { quad.overlap(&wide) };
                 let (mut mask, dist) = (lanes.overlap, lanes.dist);
                 let with = |l: usize| if split_robot { (quad.entry[l], e) } else { (r, quad.entry[l]) };
                 let mut unsure = lanes.unsure;
