@@ -164,10 +164,14 @@ fn main() -> AnyResult<()> {
     let (robot_mesh, env_mesh) = (parse_obj(&args[1])?, parse_obj(&args[2])?);
     let states = parse_states(&args[3])?;
 
+    // SE(2) states only turn about z: trees with every box on z, as
+    // `irrt-core` builds them for SE(2) problems (`Bvh::build_z_aligned`).
+    let planar = states.iter().all(|s| matches!(s, State::Se2(_)));
+    let build = if planar { Bvh::build_z_aligned } else { Bvh::build };
     let t0 = Instant::now();
-    let robot = Bvh::build(&robot_mesh, "robot")?;
+    let robot = build(&robot_mesh, "robot")?;
     let t1 = Instant::now();
-    let env = Bvh::build(&env_mesh, "environment")?;
+    let env = build(&env_mesh, "environment")?;
     let t2 = Instant::now();
     println!(
         "robot {} triangles (tree {:.1} ms), environment {} triangles (tree {:.1} ms), {} states",
