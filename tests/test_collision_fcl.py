@@ -46,6 +46,47 @@ def test_omplapp_problem_agrees_with_fcl_on_10000_poses(rel):
     assert np.array_equal(ours, theirs), f"{np.count_nonzero(ours != theirs)} disagreements"
 
 
+def _near_contact(problem, n: int, seed: int) -> np.ndarray:
+    """States within about 1e-9 of the extent of contact, half free and half colliding: the
+    position bisected between a free and a colliding uniform state, the free one's rotation
+    kept, where the trees' boxes prune least."""
+    pool = problem.sample_uniform(4 * n, seed)
+    free = problem.is_collision_free(pool)
+    a, b = pool[free][: n // 2], pool[~free][: n // 2]
+    k = min(len(a), len(b))
+    lo, hi = a[:k].copy(), a[:k].copy()
+    hi[:, :2] = b[:k, :2]
+    for _ in range(34):
+        mid = lo.copy()
+        mid[:, :2] = 0.5 * (lo[:, :2] + hi[:, :2])
+        ok = problem.is_collision_free(mid)
+        lo[ok], hi[~ok] = mid[ok], mid[~ok]
+    return np.concatenate([lo, hi])
+
+
+@pytest.mark.parametrize(
+    "rel", ["2D/Maze_planar.cfg", "2D/UniqueSolutionMaze.cfg", "2D/BugTrap_planar.cfg"]
+)
+def test_se2_problem_agrees_with_fcl_uniform_and_near_contact(rel):
+    """SE(2) problems' trees have every box on z and test boxes on 5 axes (`Bvh::build_z_aligned`);
+    the verdicts must still be FCL's, most of all where robot and walls graze (the mazes' robots
+    and walls share the plane z = 0, so many of those pairs are coplanar)."""
+    import irrt
+
+    problem = irrt.Problem.from_cfg(omplapp_cfg(rel))
+    assert problem.space == "se2"
+    uniform = problem.sample_uniform(4_000, seed=7)
+    near = _near_contact(problem, 4_000, seed=8)
+    for name, states in [("uniform", uniform), ("near-contact", near)]:
+        ours, theirs = _agreement(problem, states)
+        assert 0.0 < theirs.mean() < 1.0, name
+        disagree = np.flatnonzero(ours != theirs)
+        assert (
+            disagree.size == 0
+        ), f"{name}: {disagree.size} disagreements, first {states[disagree[:3]]}"
+    assert len(near) > 1_000
+
+
 def test_bounds_are_part_of_validity(slot):
     inside = np.array([[-6.0, -5.0, np.pi / 2]])
     outside = np.array([[-60.0, -5.0, 0.0]])

@@ -292,3 +292,21 @@ impl Query<'_> {
         hit
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::turns_about_z;
+    use nalgebra::{Matrix3, Rotation3};
+
+    /// Every SE(2) pose takes the 5-axis test; a rotation that tilts z, by however little, does not.
+    #[test]
+    fn only_turns_about_z_take_the_planar_test() {
+        for angle in [0.0, 1e-300, 0.3, -2.9, std::f64::consts::PI] {
+            let (sn, cs) = f64::sin_cos(angle);
+            assert!(turns_about_z(&Matrix3::new(cs, -sn, 0.0, sn, cs, 0.0, 0.0, 0.0, 1.0)), "{angle}");
+        }
+        assert!(turns_about_z(&Matrix3::identity()));
+        assert!(!turns_about_z(&Rotation3::from_euler_angles(1e-9, 0.0, 0.4).into_inner()));
+        assert!(!turns_about_z(&Rotation3::from_euler_angles(0.0, 0.2, 0.0).into_inner()));
+    }
+}
