@@ -272,7 +272,7 @@ mod tests {
         let z = Bvh::build_z_aligned(&walls, "m").unwrap_or_else(|e| panic!("{e}"));
         let free = Bvh::build(&walls, "m").unwrap_or_else(|e| panic!("{e}"));
         assert!(!free.z_aligned);
-        assert!(volume(&z) <= volume(&free) * 1.05, "{} vs {}", volume(&z), volume(&free));
+        assert!(volume(&z) <= volume(&free), "{} vs {}", volume(&z), volume(&free));
     }
 
     #[test]
