@@ -143,6 +143,27 @@ proptest! {
     }
 }
 
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 4000, failure_persistence: None, ..ProptestConfig::default() })]
+
+    /// Both triangles in one plane z = c, where the triangle test skips the
+    /// 11 axes that cannot separate them (an SE(2) robot's base on its
+    /// floor); and z-aligned trees at a quarter turn about z, where the box
+    /// test uses 5 axes: the exact verdict.
+    #[test]
+    fn pairs_coplanar_in_z_get_the_exact_verdict((a, b) in pair(), c in -4i64..=4, turn in 0usize..4) {
+        let flat = |t: [P; 3]| t.map(|p| [p[0], p[1], 2 * c]);
+        let (a, b) = (flat(a), flat(b));
+        prop_assert_eq!(collides(&[a], &[b], 1.0), triangles_meet(&a, &b), "robot {:?} env {:?}", a, b);
+        let (cs, sn) = [(1, 0), (0, 1), (-1, 0), (0, -1)][turn];
+        let moved = a.map(|p| [cs * p[0] - sn * p[1], sn * p[0] + cs * p[1], p[2]]);
+        let rot = Matrix3::new(cs as f64, -sn as f64, 0.0, sn as f64, cs as f64, 0.0, 0.0, 0.0, 1.0);
+        let z_tree = |t: [P; 3]| Bvh::build_z_aligned(&mesh(&[t], 1.0), "test").unwrap_or_else(|e| panic!("{e}"));
+        let hit = collide(&z_tree(a), &rot, &Vector3::zeros(), &z_tree(b));
+        prop_assert_eq!(hit, triangles_meet(&moved, &b), "robot {:?} turned {}, env {:?}", a, turn, b);
+    }
+}
+
 /// `Bvh::build` refuses `m` with InvalidMesh naming "env" and saying each of `says`.
 fn refused(m: &TriMesh, says: &[&str]) {
     match Bvh::build(m, "env") {

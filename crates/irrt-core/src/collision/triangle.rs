@@ -77,6 +77,8 @@ pub(crate) struct Prepared {
     n: V,
     n_min: f64,
     n_max: f64,
+    /// Its corners share one z (`coplanar_in_z`).
+    flat_z: bool,
 }
 
 impl Prepared {
@@ -89,7 +91,8 @@ impl Prepared {
         let e = [p[1] - p[0], p[2] - p[1], p[0] - p[2]];
         let n = cross(&e[0], &e[1]);
         let (p0, p1, p2) = (dot(&n, &p[0]), dot(&n, &p[1]), dot(&n, &p[2]));
-        Prepared { o, p, e, n, n_min: p0.min(p1).min(p2), n_max: p0.max(p1).max(p2) }
+        let flat_z = p[1][2] == 0.0 && p[2][2] == 0.0;
+        Prepared { o, p, e, n, n_min: p0.min(p1).min(p2), n_max: p0.max(p1).max(p2), flat_z }
     }
 }
 
@@ -98,18 +101,26 @@ impl Prepared {
 pub(crate) fn intersect_prepared(a: &Prepared, b: &[V; 3]) -> bool {
     let (o, p, e, n) = (a.o, &a.p, &a.e, &a.n);
     let q = [b[0] - o, b[1] - o, b[2] - o];
-    if !overlap_with(a.n_min, a.n_max, n, &q) {
+    // Both triangles in one plane z = c (an SE(2) robot's base on its
+    // floor): every corner's z is then 0 here, the normals and the nine edge
+    // cross products are (±0, ±0, k), every corner projects on them to ±0,
+    // and none of those 11 axes can separate; only the in-plane ones below
+    // can, so the others are skipped (the same verdict to the bit).
+    let coplanar_in_z = a.flat_z && q[0][2] == 0.0 && q[1][2] == 0.0 && q[2][2] == 0.0;
+    if !coplanar_in_z && !overlap_with(a.n_min, a.n_max, n, &q) {
         return false;
     }
     let f = [q[1] - q[0], q[2] - q[1], q[0] - q[2]];
     let m = cross(&f[0], &f[1]);
-    if !overlap_on(&m, p, &q) {
-        return false;
-    }
-    for ei in e {
-        for fj in &f {
-            if !overlap_on(&cross(ei, fj), p, &q) {
-                return false;
+    if !coplanar_in_z {
+        if !overlap_on(&m, p, &q) {
+            return false;
+        }
+        for ei in e {
+            for fj in &f {
+                if !overlap_on(&cross(ei, fj), p, &q) {
+                    return false;
+                }
             }
         }
     }
