@@ -47,9 +47,10 @@ def test_omplapp_problem_agrees_with_fcl_on_10000_poses(rel):
 
 
 def _near_contact(problem, n: int, seed: int) -> np.ndarray:
-    """States within about 1e-9 of the extent of contact, half free and half colliding: the
-    position bisected between a free and a colliding uniform state, the free one's rotation
-    kept, where the trees' boxes prune least."""
+    """States near contact, where the trees' boxes prune least: from a free uniform state to a
+    colliding one's position (the free one's rotation kept), the position bisected 34 times,
+    both ends returned; where the far end collides, the two close in on a contact to 2^-34 of
+    their first distance."""
     pool = problem.sample_uniform(4 * n, seed)
     free = problem.is_collision_free(pool)
     a, b = pool[free][: n // 2], pool[~free][: n // 2]
