@@ -31,6 +31,9 @@ IRRT_AUTOMATIC = ["rrt", "rrtconnect", "irrt-nouser"]
 #: irrt's RRT and RRT-Connect with OMPL's all-or-nothing extension (`extend="ompl"`): the other
 #: extension mode, run by `best_vs_peer.py` beside the defaults.
 OMPL_EXTEND = {"rrt-ompl": "rrt", "rrtconnect-ompl": "rrtconnect"}
+#: irrt's planners beyond the claim's set that are screened as the peer's are (`best_vs_peer.py`):
+#: its KPIECE, which always keeps a motion's free part (no extension mode).
+SCREENED_EXTRAS = {"kpiece"}
 #: irrt's RRT-Connect on two threads (`threads=2`, each on its own copy of the trees), in both
 #: extension modes: the variant each stands for. `_execute` lifts the one-core pin for them.
 TWO_THREADS = {"rrtconnect-2t": "rrtconnect", "rrtconnect-ompl-2t": "rrtconnect-ompl"}
@@ -230,7 +233,11 @@ def run_automatic(
             screened = {
                 p
                 for p in planners
-                if (p[0] == "peer" or TWO_THREADS.get(p[1], p[1]) in OMPL_EXTEND)
+                if (
+                    p[0] == "peer"
+                    or TWO_THREADS.get(p[1], p[1]) in OMPL_EXTEND
+                    or p[1] in SCREENED_EXTRAS
+                )
                 and solved_count(times[p]) == 0
             }
         store.write(out)
@@ -246,6 +253,8 @@ def _irrt_config(tool: str, planner: str, cfg_irrt: irrt.IRRT | None) -> dict:
     if planner == "irrt-nouser":
         assert cfg_irrt is not None
         return irrt_config_dict(cfg_irrt)
+    if planner in SCREENED_EXTRAS:
+        return {}
     extend = "ompl" if planner in OMPL_EXTEND else EXTEND
     base = OMPL_EXTEND.get(planner, planner)
     return {"extend": extend, "balance": BALANCE} if base == "rrtconnect" else {"extend": extend}

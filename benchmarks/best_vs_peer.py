@@ -5,12 +5,13 @@ On every shared OMPL.app problem and built-in scene (default: all), seeds 1..run
 limit, censored medians (unsolved = the limit):
 
 - irrt: RRT and RRT-Connect in both extension modes (`to-obstacle`, the default, and `ompl`),
-  and the I-RRT with no user (`irrt.IRRT()` defaults), whose extensions keep their free part;
+  the I-RRT with no user (`irrt.IRRT()` defaults), whose extensions keep their free part, and
+  KPIECE (OMPL's KPIECE1 rules, `irrt.plan(..., "kpiece")`);
 - the OMPL + FCL peer: RRT, RRT-Connect, KPIECE, BKPIECE, LBKPIECE, EST, SBL, PRM.
 
 Seed by seed every planner runs once, so background load falls on all alike, all on one
 core (`--cpu`, see `peer.pin_to_core`). A peer planner,
-or an irrt `ompl`-mode variant, that solves none of the first `--screen` seeds is not run
+or an irrt `ompl`-mode variant or irrt's KPIECE, that solves none of the first `--screen` seeds is not run
 further (`0/N screened`); irrt's default planners get every seed. Every irrt path is checked
 with `validate_path`.
 
@@ -68,7 +69,7 @@ from peer import (
 from stats import solved_count
 
 SCENES = ["slot", "keyhole", "labyrinth", "silencer", "analysis", "peg", "peg-slide"]
-IRRT_PLANNERS = ["rrt", "rrt-ompl", "rrtconnect", "rrtconnect-ompl", "irrt-nouser"]
+IRRT_PLANNERS = ["rrt", "rrt-ompl", "rrtconnect", "rrtconnect-ompl", "irrt-nouser", "kpiece"]
 #: The issue asks for 0.1x only where the peer's best needs more than this.
 TARGET_FLOOR_S = 0.1
 TARGET_RATIO = 0.1

@@ -41,6 +41,24 @@ def test_same_seed_same_path_other_seed_other_path(slot, planner):
     assert a.iterations != c.iterations or not np.array_equal(a.path, c.path)
 
 
+@pytest.mark.parametrize("where", ["keyhole", "2D/UniqueSolutionMaze.cfg"])
+def test_kpiece_solves_and_its_path_is_valid_under_fcl(keyhole, where):
+    """KPIECE on an SE(3) scene and the SE(2) maze where the peer's KPIECE is its best planner:
+    the path checked by FCL, one run per seed, and no extension mode to choose."""
+    problem = keyhole if where == "keyhole" else irrt.Problem.from_cfg(omplapp_cfg(where))
+    a = irrt.plan(problem, "kpiece", seed=4, max_iterations=BUDGET)
+    assert a.solved, a.status
+    assert a.planner == "kpiece"
+    np.testing.assert_allclose(a.path[0], problem.start)
+    assert problem.native.distance(a.path[-1], problem.goal) <= 1e-6
+    assert FclChecker(problem).path_is_valid(problem, a.path)
+    b = irrt.plan(problem, "kpiece", seed=4, max_iterations=BUDGET)
+    assert a.iterations == b.iterations and np.array_equal(a.path, b.path)
+    with pytest.raises(irrt.InputError) as e:
+        irrt.plan(problem, "kpiece", seed=4, max_iterations=10, extend="ompl")
+    assert e.value.field == "extend"
+
+
 def test_simplified_path_is_no_longer_and_valid(slot):
     raw = irrt.plan(slot, "rrt", seed=5, max_iterations=BUDGET)
     short = irrt.plan(slot, "rrt", seed=5, max_iterations=BUDGET, simplify=True)

@@ -723,9 +723,10 @@ def memory_node_budget(problem: NativeProblem, planner: builtins.str, max_memory
 
 def plan(problem: NativeProblem, planner: typing.Optional[typing.Any] = None, *, seed: builtins.int = 0, time_limit: typing.Optional[builtins.float] = None, max_iterations: typing.Optional[builtins.int] = None, max_nodes: typing.Optional[builtins.int] = None, range: typing.Optional[builtins.float] = None, goal_bias: typing.Optional[builtins.float] = None, extend: typing.Optional[builtins.str] = None, balance: typing.Optional[builtins.str] = None, simplify: builtins.bool = False, stop: typing.Optional[StopFlag] = None, max_memory_mb: typing.Optional[builtins.float] = None, threads: typing.Optional[builtins.int] = None) -> Result:
     r"""
-    RRT or RRT-Connect (`planner`: a name or an `RrtConfig` /
-    `RrtConnectConfig`, default RRT-Connect; `range`, `goal_bias` and
-    `extend` ("to-obstacle" or "ompl") and `balance` (RRT-Connect: "balanced" or "alternate") override it; `threads`: RRT-Connect
+    RRT, RRT-Connect or KPIECE (`planner`: a name, "rrt", "rrtconnect" or
+    "kpiece", or an `RrtConfig` / `RrtConnectConfig`, default RRT-Connect;
+    `range`, `goal_bias` and `extend` ("to-obstacle" or "ompl"; not KPIECE,
+    which keeps a motion's free part) and `balance` (RRT-Connect: "balanced" or "alternate") override it; `threads`: RRT-Connect
     grows its trees on this many threads, 1 or 2). The `Result`
     has `tree_bytes` (held by the trees and their nearest-neighbour indexes
     at the end). `stop`: a `StopFlag` that ends

@@ -11,8 +11,9 @@ from irrt import _core
 from irrt.errors import InputError
 from irrt.problem import Problem
 
-#: Planner names: OMPL's two baselines, the paper's interactive planner and its bidirectional form.
-PLANNERS = ("rrt", "rrtconnect", "irrt", "irrt-connect")
+#: Planner names: OMPL's two baselines, OMPL's KPIECE, the paper's interactive planner and its
+#: bidirectional form.
+PLANNERS = ("rrt", "rrtconnect", "kpiece", "irrt", "irrt-connect")
 #: The interactive planners (an :class:`irrt.IRRT` config; ``connect=True`` for I-RRT-Connect).
 INTERACTIVE = ("irrt", "irrt-connect")
 
@@ -66,7 +67,9 @@ def plan(
 ) -> Result:
     """Plans from the problem's start to its goal; the GIL is released meanwhile.
 
-    ``planner``: ``"rrt"``, ``"rrtconnect"``, ``"irrt"``, ``"irrt-connect"`` or an
+    ``planner``: ``"rrt"``, ``"rrtconnect"``, ``"kpiece"`` (OMPL's KPIECE1: a grid over the
+    position, exterior cells expanded first; it always keeps the free part of a blocked
+    motion, so ``extend`` does not apply), ``"irrt"``, ``"irrt-connect"`` or an
     :class:`irrt.IRRT` / :func:`irrt.IRRTConnect` (with ``user``, an optional
     :class:`irrt.SimulatedUser`).
     ``range`` defaults to the problem file's option for this planner, else

@@ -1,4 +1,4 @@
-//! `plan()`: run RRT or RRT-Connect on a `NativeProblem` without the GIL.
+//! `plan()`: run RRT, RRT-Connect or KPIECE on a `NativeProblem` without the GIL.
 
 use std::time::Duration;
 
@@ -21,9 +21,10 @@ use crate::stop::StopFlag;
 use crate::tree::{copy_tree, NodeBatch};
 use crate::user::user_model;
 
-/// RRT or RRT-Connect (`planner`: a name or an `RrtConfig` /
-/// `RrtConnectConfig`, default RRT-Connect; `range`, `goal_bias` and
-/// `extend` ("to-obstacle" or "ompl") and `balance` (RRT-Connect: "balanced" or "alternate") override it; `threads`: RRT-Connect
+/// RRT, RRT-Connect or KPIECE (`planner`: a name, "rrt", "rrtconnect" or
+/// "kpiece", or an `RrtConfig` / `RrtConnectConfig`, default RRT-Connect;
+/// `range`, `goal_bias` and `extend` ("to-obstacle" or "ompl"; not KPIECE,
+/// which keeps a motion's free part) and `balance` (RRT-Connect: "balanced" or "alternate") override it; `threads`: RRT-Connect
 /// grows its trees on this many threads, 1 or 2). The `Result`
 /// has `tree_bytes` (held by the trees and their nearest-neighbour indexes
 /// at the end). `stop`: a `StopFlag` that ends

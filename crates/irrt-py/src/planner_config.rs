@@ -164,7 +164,7 @@ pub(crate) fn choice(planner: Option<&Bound<'_, PyAny>>, o: &Overrides<'_>, seed
             } else {
                 return Err(input_error(
                     "planner",
-                    "expected 'rrt', 'rrtconnect', an RrtConfig or an RrtConnectConfig",
+                    "expected 'rrt', 'rrtconnect', 'kpiece', an RrtConfig or an RrtConnectConfig",
                 ));
             }
         }

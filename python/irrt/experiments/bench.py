@@ -28,6 +28,7 @@ from irrt.errors import InputError
 BASE_PLANNERS = {
     "rrt": "RRT",
     "rrtconnect": "RRTConnect",
+    "kpiece": "KPIECE1",
     "irrt": "IRRT",
     "irrt-connect": "IRRTConnect",
 }
@@ -37,6 +38,7 @@ INTERACTIVE = ("irrt", "irrt-connect")
 OPTIONS: dict[str, dict[str, type]] = {
     "rrt": {"range": float, "goal_bias": float, "extend": str},
     "rrtconnect": {"range": float, "extend": str, "balance": str},
+    "kpiece": {"range": float, "goal_bias": float},
     "irrt": {"sampler": str, "sigma": float, "alpha": float, "p": int, "range": float, "goal_bias": float,
              "sigma_rotation": float, "k": int, "collision_cost": float, "adaptive": int,
              "speed": float, "path": str, "jitter": float, "leash": float},
@@ -232,7 +234,7 @@ def common_properties(
         common["extend"] = str(o.get("extend", _core.RrtConnectConfig().extend))
     if planner.kind == "rrtconnect":
         common["balance"] = str(o.get("balance", _core.RrtConnectConfig().balance))
-    if planner.kind in ("rrt", *INTERACTIVE):
+    if planner.kind in ("rrt", "kpiece", *INTERACTIVE):
         common["goal_bias"] = f"{o.get('goal_bias', 0.05):g}"
     if planner.kind == "irrt-connect":
         common["authority"] = f"{o.get('authority', _core.IrrtConfig().authority):g}"

@@ -5,6 +5,8 @@
 
 pub mod extend;
 pub mod grow;
+pub mod kpiece;
+mod kpiece_grid;
 pub mod memory;
 mod mirrored_trees;
 pub mod request;
@@ -18,6 +20,7 @@ pub mod tree;
 mod tests;
 
 pub use grow::{Balance, ExtendMode};
+pub use kpiece::{Kpiece, KpieceConfig};
 pub use memory::{fixed_bytes, node_bytes, nodes_within, Storage};
 pub use request::{solve, solve_measured, PlannerChoice, PlannerOptions};
 pub use rrt::{Rrt, RrtConfig};

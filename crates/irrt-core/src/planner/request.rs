@@ -1,7 +1,10 @@
 //! One entry point for the bindings and the CLI: run a named planner on a
 //! problem, optionally simplify the path.
 
-use super::{simplify::simplify, PlannerResult, Rrt, RrtConfig, RrtConnect, RrtConnectConfig, Termination, Tree};
+use super::{
+    simplify::simplify, Kpiece, KpieceConfig, PlannerResult, Rrt, RrtConfig, RrtConnect, RrtConnectConfig, Termination,
+    Tree,
+};
 use crate::error::{IrrtError, Result};
 use crate::problem::Problem;
 
@@ -9,6 +12,7 @@ use crate::problem::Problem;
 pub enum PlannerChoice {
     Rrt(RrtConfig),
     RrtConnect(RrtConnectConfig),
+    Kpiece(KpieceConfig),
 }
 
 /// Options given by name (the CLI, the bindings); `None`: the planner's default.
@@ -27,7 +31,7 @@ pub struct PlannerOptions {
 }
 
 impl PlannerChoice {
-    /// `name`: `rrt` or `rrtconnect` (OMPL's names), checked with its options.
+    /// `name`: `rrt`, `rrtconnect` or `kpiece` (OMPL's names), checked with its options.
     pub fn from_name(name: &str, o: &PlannerOptions) -> Result<Self> {
         let choice = match name {
             "rrt" => {
@@ -57,13 +61,39 @@ impl PlannerChoice {
                     seed: o.seed,
                 })
             }
+            "kpiece" => {
+                if o.threads.is_some_and(|t| t != 1) {
+                    return Err(IrrtError::input("threads", "KPIECE grows one tree from one thread: use rrtconnect"));
+                }
+                if o.balance.is_some() {
+                    return Err(IrrtError::input("balance", "KPIECE grows one tree: use rrtconnect"));
+                }
+                if o.extend.is_some() {
+                    return Err(IrrtError::input(
+                        "extend",
+                        "KPIECE always keeps the free part of a motion (min_valid_fraction)",
+                    ));
+                }
+                let d = KpieceConfig::default();
+                PlannerChoice::Kpiece(KpieceConfig {
+                    range: o.range,
+                    goal_bias: o.goal_bias.unwrap_or(d.goal_bias),
+                    min_valid_fraction: o.min_valid_fraction.unwrap_or(d.min_valid_fraction),
+                    seed: o.seed,
+                    ..d
+                })
+            }
             other => {
-                return Err(IrrtError::input("planner", format!("unknown planner '{other}' (known: rrt, rrtconnect)")))
+                return Err(IrrtError::input(
+                    "planner",
+                    format!("unknown planner '{other}' (known: rrt, rrtconnect, kpiece)"),
+                ))
             }
         };
         match &choice {
             PlannerChoice::Rrt(c) => c.validate()?,
             PlannerChoice::RrtConnect(c) => c.validate()?,
+            PlannerChoice::Kpiece(c) => c.validate()?,
         }
         Ok(choice)
     }
@@ -72,6 +102,7 @@ impl PlannerChoice {
         match self {
             PlannerChoice::Rrt(_) => "rrt",
             PlannerChoice::RrtConnect(_) => "rrtconnect",
+            PlannerChoice::Kpiece(_) => "kpiece",
         }
     }
 }
@@ -104,6 +135,10 @@ pub fn solve_measured(
             let mut rc = RrtConnect::new(problem.clone(), c.clone());
             let r = rc.solve(ptc)?;
             (r, c.seed, rc.held_bytes())
+        }
+        PlannerChoice::Kpiece(c) => {
+            let mut k = Kpiece::new(problem.clone(), c.clone());
+            (k.solve(ptc)?, c.seed, bytes(k.tree()))
         }
     };
     if simplify_path && result.solved() {

@@ -215,3 +215,69 @@ fn balanced_trees_extend_the_stuck_tree_and_alternate_ones_do_not() {
     let [start, goal] = sizes(Balance::Alternate);
     assert!(goal > super::grow::BALANCE_RATIO * start + 50, "alternate: {start} and {goal} nodes");
 }
+
+/// KPIECE on the wall and on the narrow passage: valid paths from start to
+/// goal, every tree edge a valid motion, the same run for a seed and another
+/// for another seed; without goal samples (whose motions run to the goal from
+/// anywhere), every edge within the near sampler's box.
+#[test]
+fn kpiece_solves_both_problems_with_valid_edges_deterministically() {
+    use super::{Kpiece, KpieceConfig};
+    for p in [problem(), narrow_problem()] {
+        let run = |seed, goal_bias, ptc: &Termination| {
+            let mut k = Kpiece::new(p.clone(), KpieceConfig { seed, goal_bias, ..KpieceConfig::default() });
+            let r = k.solve(ptc).unwrap();
+            (r, k.tree().clone())
+        };
+        let mut mv = crate::motion::MotionValidator::new(&p.si);
+        let (a, tree) = run(5, 0.05, &budget());
+        assert_eq!(a.status, Status::ExactSolution);
+        assert_eq!(&a.path[..3], &p.start[..]);
+        assert!(p.si.space.distance(&a.path[a.path.len() - 3..], &p.goal) <= 1e-6);
+        assert!(validate_path(&p.si, &a.path).is_ok());
+        for i in 1..tree.len() as u32 {
+            assert!(mv.check_motion(&p.si, tree.state(tree.parent(i)), tree.state(i)), "edge {i} crosses the wall");
+        }
+        let (b, _) = run(5, 0.05, &budget());
+        assert_eq!((a.iterations, &a.path), (b.iterations, &b.path), "same seed, same run");
+        assert_ne!(a.path, run(6, 0.05, &budget()).0.path);
+
+        let range = 0.2 * p.si.space.maximum_extent();
+        let w = match &p.si.space {
+            Space::Se2(s) => s.rotation_weight(),
+            _ => unreachable!("an SE(2) problem"),
+        };
+        let (r, tree) = run(5, 0.0, &Termination::new().with_max_iterations(3000));
+        assert_eq!(r.status, Status::IterationLimit);
+        assert!(tree.len() > 100, "{}", tree.len());
+        for i in 1..tree.len() as u32 {
+            let (from, to) = (tree.state(tree.parent(i)), tree.state(i));
+            assert!(mv.check_motion(&p.si, from, to), "edge {i} crosses the wall");
+            for k in 0..2 {
+                assert!((to[k] - from[k]).abs() <= range / (1.0 + w) + 1e-9, "edge {i}");
+            }
+        }
+    }
+}
+
+/// KPIECE's options by name: OMPL's defaults, and no extension mode, balance or threads.
+#[test]
+fn kpiece_by_name_refuses_options_it_has_no_use_for() {
+    use super::{ExtendMode, KpieceConfig, PlannerOptions};
+    let named = |o: PlannerOptions| PlannerChoice::from_name("kpiece", &o);
+    match named(PlannerOptions { seed: 3, goal_bias: Some(0.1), ..PlannerOptions::default() }) {
+        Ok(PlannerChoice::Kpiece(c)) => {
+            let d = KpieceConfig::default();
+            assert_eq!((c.seed, c.goal_bias, c.border_fraction, c.min_valid_fraction), (3, 0.1, 0.9, 0.2));
+            assert_eq!(c.failed_expansion_factor, d.failed_expansion_factor);
+        }
+        other => panic!("{other:?}"),
+    }
+    let field = |o: PlannerOptions| match named(o) {
+        Err(crate::error::IrrtError::InvalidInput { field, .. }) => field,
+        other => panic!("{other:?}"),
+    };
+    assert_eq!(field(PlannerOptions { extend: Some(ExtendMode::Ompl), ..PlannerOptions::default() }), "extend");
+    assert_eq!(field(PlannerOptions { threads: Some(2), ..PlannerOptions::default() }), "threads");
+    assert_eq!(field(PlannerOptions { goal_bias: Some(1.5), ..PlannerOptions::default() }), "goal_bias");
+}
