@@ -77,12 +77,16 @@ pub struct Kpiece {
     problem: Problem,
     config: KpieceConfig,
     tree: Tree,
+    /// The tree's nodes by cell; kept with the tree, so that another
+    /// `solve` goes on growing both.
+    grid: Grid,
 }
 
 impl Kpiece {
     pub fn new(problem: Problem, config: KpieceConfig) -> Self {
         let tree = Tree::new(&problem.si.space, INITIAL_CAPACITY);
-        Kpiece { problem, config, tree }
+        let grid = Grid::new(&problem.si.space);
+        Kpiece { problem, config, tree, grid }
     }
 
     pub fn tree(&self) -> &Tree {
@@ -101,7 +105,7 @@ impl Kpiece {
         let range = c.range.unwrap_or(DEFAULT_RANGE_FRACTION * space.maximum_extent());
         let mut rng = Rng::seed_from_u64(c.seed);
         let mut validator = MotionValidator::new(si);
-        let mut grid = Grid::new(space);
+        let grid = &mut self.grid;
         let (mut target, mut reached) = (vec![0.0; space.state_len()], vec![0.0; space.state_len()]);
         let mut tangent = vec![0.0; space.dimension()];
         let near = NearSampler::new(space, range);
@@ -117,7 +121,7 @@ impl Kpiece {
             }
             iterations += 1;
             let Some((cell, from)) = grid.select(&mut rng, c.border_fraction) else {
-                break Status::Timeout; // unreachable: the root's cell always exists
+                return Err(IrrtError::PlannerFailure("KPIECE: no cell to expand (the root's is missing)".into()));
             };
             let from_state = self.tree.state(from);
             if rng.uniform01() < c.goal_bias {

@@ -260,6 +260,20 @@ fn kpiece_solves_both_problems_with_valid_edges_deterministically() {
     }
 }
 
+/// A second `solve` goes on from the first's tree and grid.
+#[test]
+fn kpiece_resumes_its_tree_on_a_second_solve() {
+    use super::{Kpiece, KpieceConfig};
+    let mut k = Kpiece::new(narrow_problem(), KpieceConfig { seed: 2, ..KpieceConfig::default() });
+    let first = k.solve(&Termination::new().with_max_iterations(3)).unwrap();
+    assert_eq!(first.status, Status::IterationLimit);
+    let grown = k.tree().len();
+    assert!(grown > 1);
+    let second = k.solve(&budget()).unwrap();
+    assert_eq!(second.status, Status::ExactSolution);
+    assert!(k.tree().len() > grown && validate_path(&narrow_problem().si, &second.path).is_ok());
+}
+
 /// KPIECE's options by name: OMPL's defaults, and no extension mode, balance or threads.
 #[test]
 fn kpiece_by_name_refuses_options_it_has_no_use_for() {
