@@ -19,10 +19,10 @@
 //! Solved when a kept state is within the goal threshold. Deterministic for a
 //! seed.
 
-use std::time::Instant;
-
 use super::kpiece_grid::Grid;
-use super::{PlannerResult, Status, Termination, Tree, DEFAULT_RANGE_FRACTION, INITIAL_CAPACITY, NO_PARENT};
+use super::{
+    PlannerResult, SolveClock, Status, Termination, Tree, DEFAULT_RANGE_FRACTION, INITIAL_CAPACITY, NO_PARENT,
+};
 use crate::error::{IrrtError, Result};
 use crate::motion::MotionValidator;
 use crate::problem::Problem;
@@ -96,9 +96,8 @@ impl Kpiece {
     pub fn solve(&mut self, ptc: &Termination) -> Result<PlannerResult> {
         self.config.validate()?;
         self.problem.check_start_goal()?;
-        let t0 = Instant::now();
         let si = &self.problem.si;
-        let checks0 = si.checks();
+        let clock = SolveClock::start(si);
         let space = &si.space;
         let goal = &self.problem.goal;
         let c = &self.config;
@@ -148,14 +147,8 @@ impl Kpiece {
                 break Status::ExactSolution;
             }
         };
-        Ok(PlannerResult {
-            status,
-            path: solution.map(|id| self.tree.path_to(id)).unwrap_or_default(),
-            iterations,
-            nodes: self.tree.len(),
-            checks: si.checks() - checks0,
-            elapsed: t0.elapsed(),
-        })
+        let path = solution.map(|id| self.tree.path_to(id)).unwrap_or_default();
+        Ok(clock.result(si, status, path, iterations, self.tree.len()))
     }
 }
 

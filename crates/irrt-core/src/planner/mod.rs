@@ -76,6 +76,38 @@ impl PlannerResult {
     }
 }
 
+/// A solve's clock and the validity checks counted before it began: what a
+/// planner's `PlannerResult` measures from.
+pub(crate) struct SolveClock {
+    t0: std::time::Instant,
+    checks0: u64,
+}
+
+impl SolveClock {
+    pub fn start(si: &crate::validity::SpaceInformation) -> Self {
+        SolveClock { t0: std::time::Instant::now(), checks0: si.checks() }
+    }
+
+    /// The result of the solve ended now with `status`.
+    pub fn result(
+        &self,
+        si: &crate::validity::SpaceInformation,
+        status: Status,
+        path: Vec<f64>,
+        iterations: u64,
+        nodes: usize,
+    ) -> PlannerResult {
+        PlannerResult {
+            status,
+            path,
+            iterations,
+            nodes,
+            checks: si.checks() - self.checks0,
+            elapsed: self.t0.elapsed(),
+        }
+    }
+}
+
 /// OMPL's default range: 20 % of the space's maximum extent
 /// (`magic::MAX_MOTION_LENGTH_AS_SPACE_EXTENT_FRACTION`).
 pub const DEFAULT_RANGE_FRACTION: f64 = 0.2;

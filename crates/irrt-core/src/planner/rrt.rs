@@ -4,10 +4,10 @@
 //! when a node lies within the goal threshold. The extension is OMPL's
 //! all-or-nothing one or keeps the free part up to the obstacle (`grow`).
 
-use std::time::Instant;
-
 use super::grow::{check_options, ExtendMode, Grow, Grower, PlainTree};
-use super::{PlannerResult, Status, Termination, Tree, DEFAULT_RANGE_FRACTION, INITIAL_CAPACITY, NO_PARENT};
+use super::{
+    PlannerResult, SolveClock, Status, Termination, Tree, DEFAULT_RANGE_FRACTION, INITIAL_CAPACITY, NO_PARENT,
+};
 use crate::error::{IrrtError, Result};
 use crate::problem::Problem;
 use crate::rng::Rng;
@@ -65,9 +65,8 @@ impl Rrt {
     pub fn solve(&mut self, ptc: &Termination) -> Result<PlannerResult> {
         self.config.validate()?;
         self.problem.check_start_goal()?;
-        let t0 = Instant::now();
-        let checks0 = self.problem.si.checks();
         let si = &self.problem.si;
+        let clock = SolveClock::start(si);
         let space = &si.space;
         let goal = &self.problem.goal;
         let range = self.config.range.unwrap_or(DEFAULT_RANGE_FRACTION * space.maximum_extent());
@@ -99,13 +98,7 @@ impl Rrt {
                 break Status::ExactSolution;
             }
         };
-        Ok(PlannerResult {
-            status,
-            path: solution.map(|id| self.tree.path_to(id)).unwrap_or_default(),
-            iterations,
-            nodes: self.tree.len(),
-            checks: si.checks() - checks0,
-            elapsed: t0.elapsed(),
-        })
+        let path = solution.map(|id| self.tree.path_to(id)).unwrap_or_default();
+        Ok(clock.result(si, status, path, iterations, self.tree.len()))
     }
 }

@@ -5,14 +5,12 @@
 //! the trees swap roles. The steps and the two extension modes are in
 //! `grow`; the two trees share one two-sided `Tree`.
 
-use std::time::Instant;
-
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::sync::Mutex;
 
 use super::grow::{check_options, joined_path, rrt_connect_iteration, Balance, ExtendMode, Grower, PlainTree};
 use super::mirrored_trees::{Mailboxes, MirroredTrees};
-use super::{PlannerResult, Status, Termination, Tree, DEFAULT_RANGE_FRACTION, INITIAL_CAPACITY};
+use super::{PlannerResult, SolveClock, Status, Termination, Tree, DEFAULT_RANGE_FRACTION, INITIAL_CAPACITY};
 use crate::error::Result;
 use crate::problem::Problem;
 use crate::rng::Rng;
@@ -84,9 +82,8 @@ impl RrtConnect {
     pub fn solve(&mut self, ptc: &Termination) -> Result<PlannerResult> {
         self.config.validate()?;
         self.problem.check_start_goal()?;
-        let t0 = Instant::now();
         let si = &self.problem.si;
-        let checks0 = si.checks();
+        let clock = SolveClock::start(si);
         let space = &si.space;
         let range = self.config.range.unwrap_or(DEFAULT_RANGE_FRACTION * space.maximum_extent());
         let mut rng = Rng::seed_from_u64(self.config.seed);
@@ -105,14 +102,8 @@ impl RrtConnect {
                 Ok((a, b)) => joined_path(&self.tree, a, b),
                 Err(_) => Vec::new(),
             };
-            return Ok(PlannerResult {
-                status: status.map_or_else(|s| s, |_| Status::ExactSolution),
-                path,
-                iterations,
-                nodes: self.tree.len(),
-                checks: si.checks() - checks0,
-                elapsed: t0.elapsed(),
-            });
+            let status = status.map_or_else(|s| s, |_| Status::ExactSolution);
+            return Ok(clock.result(si, status, path, iterations, self.tree.len()));
         }
         let mut trees = PlainTree(&mut self.tree, space);
         let mut side = 0;
@@ -131,14 +122,7 @@ impl RrtConnect {
                 break Status::ExactSolution;
             }
         };
-        Ok(PlannerResult {
-            status,
-            path,
-            iterations,
-            nodes: self.tree.len(),
-            checks: si.checks() - checks0,
-            elapsed: t0.elapsed(),
-        })
+        Ok(clock.result(si, status, path, iterations, self.tree.len()))
     }
 }
 
