@@ -27,7 +27,7 @@
 
 use nalgebra::{Matrix3, Vector3};
 
-use super::obb::{covariance_axes, principal_axes, Obb};
+use super::obb::{covariance, covariance_axes, principal_axes, Obb};
 
 /// Which boxes the tree builder may fit.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -54,18 +54,7 @@ pub(crate) fn fit_node(ids: &[u32], corners: &[[Vector3<f64>; 3]], fit: Fit) -> 
 
 fn fit_z_aligned(ids: &[u32], corners: &[[Vector3<f64>; 3]]) -> Fitted {
     let points = || ids.iter().flat_map(|&t| corners[t as usize].iter().copied());
-    let (mut n, mut sum) = (0.0, Vector3::zeros());
-    for p in points() {
-        sum += p;
-        n += 1.0;
-    }
-    let mean = if n > 0.0 { sum / n } else { sum };
-    let mut spread = Matrix3::zeros();
-    for p in points() {
-        let d = p - mean;
-        spread += d * d.transpose();
-    }
-    let covariance = z_frame(principal_xy(&spread).unwrap_or((1.0, 0.0)));
+    let covariance = z_frame(covariance(&points).and_then(|c| principal_xy(&c)).unwrap_or((1.0, 0.0)));
     let mut best = Obb::with_axes(covariance, points);
     let mut consider = |dir: Option<(f64, f64)>| {
         if let Some(dir) = dir {

@@ -76,6 +76,14 @@ pub(crate) fn covariance_axes<I>(points: &impl Fn() -> I) -> Matrix3<f64>
 where
     I: Iterator<Item = Vector3<f64>>,
 {
+    covariance(points).map_or_else(Matrix3::identity, |c| principal_axes(&c))
+}
+
+/// The covariance of `points`; `None` for an empty set.
+pub(crate) fn covariance<I>(points: &impl Fn() -> I) -> Option<Matrix3<f64>>
+where
+    I: Iterator<Item = Vector3<f64>>,
+{
     let mut n = 0usize;
     let mut sum = Vector3::zeros();
     for p in points() {
@@ -83,7 +91,7 @@ where
         n += 1;
     }
     if n == 0 {
-        return Matrix3::identity();
+        return None;
     }
     let mean = sum / n as f64;
     // Two-pass covariance: the one-pass form FCL uses loses the spread of
@@ -93,7 +101,7 @@ where
         let d = p - mean;
         cov += d * d.transpose();
     }
-    principal_axes(&(cov / n as f64))
+    Some(cov / n as f64)
 }
 
 /// Orthonormal right-handed eigenvector frame of a symmetric matrix, largest

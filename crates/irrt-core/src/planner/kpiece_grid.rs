@@ -118,18 +118,24 @@ impl Grid {
         d.score / ((f64::from(d.neighbors) + 1.0) * d.coverage * d.selections)
     }
 
-    /// Files cell `c` again under its current importance and side.
+    /// Files cell `c` again under its current importance and side, its older
+    /// entries made stale.
     fn push(&mut self, c: u32) {
         let cell = &mut self.cells[c as usize];
         cell.version = cell.version.wrapping_add(1);
+        self.file(c);
+        if self.exterior.len() + self.interior.len() > 4 * self.cells.len() + 64 {
+            self.rebuild();
+        }
+    }
+
+    /// An entry for cell `c`, at its current version, on its side's heap.
+    fn file(&mut self, c: u32) {
         let entry = Entry { importance: self.importance(c), cell: c, version: self.cells[c as usize].version };
         if self.interior(c) {
             self.interior.push(entry);
         } else {
             self.exterior.push(entry);
-        }
-        if self.exterior.len() + self.interior.len() > 4 * self.cells.len() + 64 {
-            self.rebuild();
         }
     }
 
@@ -138,12 +144,7 @@ impl Grid {
         self.exterior.clear();
         self.interior.clear();
         for c in 0..self.cells.len() as u32 {
-            let entry = Entry { importance: self.importance(c), cell: c, version: self.cells[c as usize].version };
-            if self.interior(c) {
-                self.interior.push(entry);
-            } else {
-                self.exterior.push(entry);
-            }
+            self.file(c);
         }
     }
 
