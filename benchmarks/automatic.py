@@ -32,8 +32,9 @@ IRRT_AUTOMATIC = ["rrt", "rrtconnect", "irrt-nouser"]
 #: extension mode, run by `best_vs_peer.py` beside the defaults.
 OMPL_EXTEND = {"rrt-ompl": "rrt", "rrtconnect-ompl": "rrtconnect"}
 #: irrt's planners beyond the claim's set that are screened as the peer's are (`best_vs_peer.py`):
-#: its KPIECE, which always keeps a motion's free part (no extension mode).
-SCREENED_EXTRAS = {"kpiece"}
+#: its KPIECE, which always keeps a motion's free part (no extension mode), and the dynamic-domain
+#: RRT (`ddrrt`, default extension and domains).
+SCREENED_EXTRAS = {"kpiece", "ddrrt"}
 #: irrt's RRT-Connect on two threads (`threads=2`, each on its own copy of the trees), in both
 #: extension modes: the variant each stands for. `_execute` lifts the one-core pin for them.
 TWO_THREADS = {"rrtconnect-2t": "rrtconnect", "rrtconnect-ompl-2t": "rrtconnect-ompl"}
@@ -52,6 +53,7 @@ NAMES = {
     "rrtconnect-ompl-2t": "RRT-Connect (ompl ext.), 2 threads",
     "prm": "PRM",
     "kpiece": "KPIECE",
+    "ddrrt": "DD-RRT",
     "bkpiece": "BKPIECE",
     "lbkpiece": "LBKPIECE",
     "est": "EST",
@@ -253,7 +255,7 @@ def _irrt_config(tool: str, planner: str, cfg_irrt: irrt.IRRT | None) -> dict:
     if planner == "irrt-nouser":
         assert cfg_irrt is not None
         return irrt_config_dict(cfg_irrt)
-    if planner in SCREENED_EXTRAS:
+    if planner == "kpiece":
         return {}
     extend = "ompl" if planner in OMPL_EXTEND else EXTEND
     base = OMPL_EXTEND.get(planner, planner)

@@ -6,12 +6,13 @@ limit, censored medians (unsolved = the limit):
 
 - irrt: RRT and RRT-Connect in both extension modes (`to-obstacle`, the default, and `ompl`),
   the I-RRT with no user (`irrt.IRRT()` defaults), whose extensions keep their free part, and
-  KPIECE (OMPL's KPIECE1 rules, `irrt.plan(..., "kpiece")`);
+  KPIECE (OMPL's KPIECE1 rules, `irrt.plan(..., "kpiece")`), and the dynamic-domain RRT
+  (`irrt.plan(..., "ddrrt")`: RRT that rejects samples outside its nodes' domains);
 - the OMPL + FCL peer: RRT, RRT-Connect, KPIECE, BKPIECE, LBKPIECE, EST, SBL, PRM.
 
 Seed by seed every planner runs once, so background load falls on all alike, all on one
 core (`--cpu`, see `peer.pin_to_core`). A peer planner,
-or an irrt `ompl`-mode variant or irrt's KPIECE, that solves none of the first `--screen` seeds is not run
+or an irrt `ompl`-mode variant, irrt's KPIECE or DD-RRT, that solves none of the first `--screen` seeds is not run
 further (`0/N screened`); irrt's default planners get every seed. Every irrt path is checked
 with `validate_path`.
 
@@ -69,7 +70,7 @@ from peer import (
 from stats import solved_count
 
 SCENES = ["slot", "keyhole", "labyrinth", "silencer", "analysis", "peg", "peg-slide"]
-IRRT_PLANNERS = ["rrt", "rrt-ompl", "rrtconnect", "rrtconnect-ompl", "irrt-nouser", "kpiece"]
+IRRT_PLANNERS = ["rrt", "rrt-ompl", "rrtconnect", "rrtconnect-ompl", "irrt-nouser", "kpiece", "ddrrt"]
 #: The issue asks for 0.1x only where the peer's best needs more than this.
 TARGET_FLOOR_S = 0.1
 TARGET_RATIO = 0.1

@@ -229,3 +229,21 @@ def test_interact_points_a_user_leash_at_the_autopilot():
     assert (
         p.returncode == 2 and "--autopilot-leash" in p.stderr and "Traceback" not in p.stderr
     ), p.stderr
+
+
+def test_plan_and_bench_take_the_dynamic_domain_rrt(tmp_path, slot):
+    """`--planner ddrrt` plans a path FCL accepts; `irrt bench` logs it with its domain settings."""
+    out = tmp_path / "dd.path"
+    p = run("plan", "slot", "--planner", "ddrrt", "--extend", "ompl", "--seed", "3",
+            "--max-iterations", "200000", "--json", "--path-out", str(out))  # fmt: skip
+    assert p.returncode == 0, p.stderr
+    doc = json.loads(p.stdout)
+    assert doc["planner"] == "ddrrt" and doc["solved"]
+    assert FclChecker(slot).path_is_valid(slot, np.loadtxt(out))
+    log = tmp_path / "bench.log"
+    p = run("bench", "slot", "--planners", "rrt,ddrrt:extend=ompl", "--runs", "2",
+            "--max-iterations", "200000", "--log", str(log))  # fmt: skip
+    assert p.returncode == 0, p.stderr
+    text = log.read_text()
+    assert "geometric_DDRRT[extend=ompl]" in text
+    assert "domain_alpha = 0.1" in text and "extend = ompl" in text

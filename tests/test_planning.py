@@ -59,6 +59,46 @@ def test_kpiece_solves_and_its_path_is_valid_under_fcl(keyhole, where):
     assert e.value.field == "extend"
 
 
+@pytest.mark.parametrize("extend", ["to-obstacle", "ompl"])
+def test_ddrrt_solves_the_bug_trap_and_its_path_is_valid_under_fcl(extend):
+    """The dynamic-domain RRT on the bug trap it was made for, in both extension modes: the path
+    checked by FCL, one run per seed, the config's fields as the core's defaults."""
+    problem = irrt.Problem.from_cfg(omplapp_cfg("2D/BugTrap_planar.cfg"))
+    a = irrt.plan(problem, "ddrrt", seed=2, max_iterations=BUDGET, extend=extend)
+    assert a.solved, a.status
+    assert a.planner == "ddrrt"
+    np.testing.assert_allclose(a.path[0], problem.start)
+    assert problem.native.distance(a.path[-1], problem.goal) <= 1e-6
+    assert FclChecker(problem).path_is_valid(problem, a.path)
+    b = irrt.plan(problem, "ddrrt", seed=2, max_iterations=BUDGET, extend=extend)
+    assert a.iterations == b.iterations and np.array_equal(a.path, b.path)
+    # The same planner as a config; fixed radii (alpha 0) extend other samples (the samples
+    # themselves are the same, one draw an iteration whether rejected or not).
+    config = irrt._core.RrtConfig(dynamic_domain=True, extend=extend)
+    assert (config.name, config.domain_radius, config.domain_alpha) == ("ddrrt", None, 0.1)
+    c = irrt._core.plan(problem.native, config, seed=2, max_iterations=BUDGET)
+    assert c.iterations == a.iterations and np.array_equal(c.path, a.path)
+    fixed = irrt._core.plan(problem.native, config.replace(domain_alpha=0.0), seed=2, max_iterations=BUDGET)
+    assert fixed.solved and (fixed.nodes, fixed.checks) != (a.nodes, a.checks)
+    assert irrt._core.RrtConfig().name == "rrt"
+
+
+@pytest.mark.parametrize(
+    ("change", "field"),
+    [({"domain_radius": -1.0}, "domain_radius"), ({"domain_alpha": 1.0}, "domain_alpha")],
+)
+def test_ddrrt_refuses_bad_domains_naming_the_field(change, field):
+    with pytest.raises(irrt.InputError) as e:
+        irrt._core.RrtConfig(dynamic_domain=True, **change)
+    assert e.value.field == field
+
+
+def test_ddrrt_by_name_refuses_rrt_connect_options(slot):
+    with pytest.raises(irrt.InputError) as e:
+        irrt.plan(slot, "ddrrt", seed=1, max_iterations=10, balance="alternate")
+    assert e.value.field == "balance"
+
+
 def test_simplified_path_is_no_longer_and_valid(slot):
     raw = irrt.plan(slot, "rrt", seed=5, max_iterations=BUDGET)
     short = irrt.plan(slot, "rrt", seed=5, max_iterations=BUDGET, simplify=True)

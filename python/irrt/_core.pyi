@@ -638,6 +638,10 @@ class RrtConfig:
     maximum extent), `goal_bias` the probability of sampling the goal,
     `extend` "to-obstacle" (keep the free part of a blocked motion, when it
     covers at least `min_valid_fraction` of it) or "ompl" (all or nothing).
+    `dynamic_domain`: reject a sample farther from its nearest node than
+    that node's radius, infinite until an extension from the node fails,
+    then `domain_radius` (None: the range), scaled by `1 ± domain_alpha` at
+    each later success or failure (the dynamic-domain RRT, named "ddrrt").
     """
     @property
     def range(self) -> typing.Optional[builtins.float]: ...
@@ -648,9 +652,18 @@ class RrtConfig:
     @property
     def min_valid_fraction(self) -> builtins.float: ...
     @property
-    def name(self) -> builtins.str: ...
+    def dynamic_domain(self) -> builtins.bool: ...
+    @property
+    def domain_radius(self) -> typing.Optional[builtins.float]: ...
+    @property
+    def domain_alpha(self) -> builtins.float: ...
+    @property
+    def name(self) -> builtins.str:
+        r"""
+        "ddrrt" with `dynamic_domain`, else "rrt".
+        """
     def __eq__(self, other: builtins.object, /) -> builtins.bool: ...
-    def __new__(cls, *, range: typing.Optional[builtins.float] = None, goal_bias: builtins.float = 0.05, extend: builtins.str = 'to-obstacle', min_valid_fraction: builtins.float = 0.0) -> RrtConfig: ...
+    def __new__(cls, *, range: typing.Optional[builtins.float] = None, goal_bias: builtins.float = 0.05, extend: builtins.str = 'to-obstacle', min_valid_fraction: builtins.float = 0.0, dynamic_domain: builtins.bool = False, domain_radius: typing.Optional[builtins.float] = None, domain_alpha: builtins.float = 0.1) -> RrtConfig: ...
     def replace(self, **changes: typing.Any) -> typing.Any:
         r"""
         A copy with some fields changed (checked as a new value is).
@@ -716,15 +729,16 @@ class StopFlag:
 
 def memory_node_budget(problem: NativeProblem, planner: builtins.str, max_memory_mb: builtins.float) -> tuple[builtins.int, builtins.int]:
     r"""
-    The node budget `max_memory_mb` gives `planner` ("rrt", "rrtconnect",
-    "irrt" or "session") on `problem`, and the peak bytes per node it assumes
+    The node budget `max_memory_mb` gives `planner` ("rrt", "ddrrt",
+    "rrtconnect", "irrt" or "session") on `problem`, and the peak bytes per node it assumes
     (after the trees' fixed initial capacity, `planner::memory::fixed_bytes`).
     """
 
 def plan(problem: NativeProblem, planner: typing.Optional[typing.Any] = None, *, seed: builtins.int = 0, time_limit: typing.Optional[builtins.float] = None, max_iterations: typing.Optional[builtins.int] = None, max_nodes: typing.Optional[builtins.int] = None, range: typing.Optional[builtins.float] = None, goal_bias: typing.Optional[builtins.float] = None, extend: typing.Optional[builtins.str] = None, balance: typing.Optional[builtins.str] = None, simplify: builtins.bool = False, stop: typing.Optional[StopFlag] = None, max_memory_mb: typing.Optional[builtins.float] = None, threads: typing.Optional[builtins.int] = None) -> Result:
     r"""
-    RRT, RRT-Connect or KPIECE (`planner`: a name, "rrt", "rrtconnect" or
-    "kpiece", or an `RrtConfig` / `RrtConnectConfig`, default RRT-Connect;
+    RRT, RRT-Connect, KPIECE or the dynamic-domain RRT (`planner`: a name,
+    "rrt", "rrtconnect", "kpiece" or "ddrrt", or an `RrtConfig` /
+    `RrtConnectConfig`, default RRT-Connect;
     `range`, `goal_bias` and `extend` ("to-obstacle" or "ompl"; not KPIECE,
     which keeps a motion's free part) and `balance` (RRT-Connect: "balanced" or "alternate") override it; `threads`: RRT-Connect
     grows its trees on this many threads, 1 or 2). The `Result`

@@ -11,9 +11,9 @@ from irrt import _core
 from irrt.errors import InputError
 from irrt.problem import Problem
 
-#: Planner names: OMPL's two baselines, OMPL's KPIECE, the paper's interactive planner and its
-#: bidirectional form.
-PLANNERS = ("rrt", "rrtconnect", "kpiece", "irrt", "irrt-connect")
+#: Planner names: OMPL's two baselines, OMPL's KPIECE, the dynamic-domain RRT, the paper's
+#: interactive planner and its bidirectional form.
+PLANNERS = ("rrt", "rrtconnect", "kpiece", "ddrrt", "irrt", "irrt-connect")
 #: The interactive planners (an :class:`irrt.IRRT` config; ``connect=True`` for I-RRT-Connect).
 INTERACTIVE = ("irrt", "irrt-connect")
 
@@ -69,10 +69,13 @@ def plan(
 
     ``planner``: ``"rrt"``, ``"rrtconnect"``, ``"kpiece"`` (OMPL's KPIECE1: a grid over the
     position, exterior cells expanded first; it always keeps the free part of a blocked
-    motion, so ``extend`` does not apply), ``"irrt"``, ``"irrt-connect"`` or an
+    motion, so ``extend`` does not apply), ``"ddrrt"`` (RRT with dynamic domains: a sample
+    farther from its nearest node than that node's radius is rejected unchecked; a node's
+    radius is set when an extension from it fails, and adapts; see :class:`irrt._core.RrtConfig`),
+    ``"irrt"``, ``"irrt-connect"`` or an
     :class:`irrt.IRRT` / :func:`irrt.IRRTConnect` (with ``user``, an optional
     :class:`irrt.SimulatedUser`).
-    ``range`` defaults to the problem file's option for this planner, else
+    ``range`` defaults to the problem file's option for this planner (RRT's for ``"ddrrt"``), else
     OMPL's 20 % of the space's maximum extent. ``extend`` (RRT, RRT-Connect):
     ``"to-obstacle"`` (the default: a blocked motion keeps its free part) or
     ``"ompl"`` (all or nothing, as OMPL). ``balance`` (RRT-Connect): which tree
@@ -143,7 +146,8 @@ def plan(
         raise InputError("a simulated user needs the irrt planner", field="user")
     if tree:
         raise InputError("the final tree needs the irrt planner", field="tree")
-    range = _positive("range", range if range is not None else _option(problem, planner, "range"))
+    file_planner = "rrt" if planner == "ddrrt" else planner
+    range = _positive("range", range if range is not None else _option(problem, file_planner, "range"))
     if goal_bias is not None and not (0.0 <= float(goal_bias) <= 1.0):
         raise InputError(f"must be in [0, 1], got {goal_bias}", field="goal_bias")
     return _core.plan(

@@ -67,5 +67,6 @@ pub mod name {
     // The I-RRT config's fields (`irrt_config::IrrtConfig`), in the order of its keywords.
     names!(IRRT_CONFIG: sampler, alpha, p, sigma, sigma_rotation, k, collision_cost, adaptive, range, goal_bias,
            uniform_period_min, uniform_period_max, fa_gain, fa_saturation, fu_unit, connect, authority);
-    names!(seed, time_limit, max_iterations, max_nodes, simplify, max_memory_mb, tree, extend, min_valid_fraction, balance, threads);
+    names!(seed, time_limit, max_iterations, max_nodes, simplify, max_memory_mb, tree, extend, min_valid_fraction, balance, threads,
+           dynamic_domain, domain_radius, domain_alpha);
 }

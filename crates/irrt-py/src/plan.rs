@@ -21,8 +21,9 @@ use crate::stop::StopFlag;
 use crate::tree::{copy_tree, NodeBatch};
 use crate::user::user_model;
 
-/// RRT, RRT-Connect or KPIECE (`planner`: a name, "rrt", "rrtconnect" or
-/// "kpiece", or an `RrtConfig` / `RrtConnectConfig`, default RRT-Connect;
+/// RRT, RRT-Connect, KPIECE or the dynamic-domain RRT (`planner`: a name,
+/// "rrt", "rrtconnect", "kpiece" or "ddrrt", or an `RrtConfig` /
+/// `RrtConnectConfig`, default RRT-Connect;
 /// `range`, `goal_bias` and `extend` ("to-obstacle" or "ompl"; not KPIECE,
 /// which keeps a motion's free part) and `balance` (RRT-Connect: "balanced" or "alternate") override it; `threads`: RRT-Connect
 /// grows its trees on this many threads, 1 or 2). The `Result`
@@ -62,6 +63,7 @@ pub fn plan(
     let storage = match &choice {
         PlannerChoice::RrtConnect(c) if c.threads > 1 => Storage::RrtConnectThreads(c.threads),
         PlannerChoice::RrtConnect(_) => Storage::RrtConnect,
+        PlannerChoice::Rrt(c) if c.dynamic_domain.is_some() => Storage::DynamicDomainRrt,
         _ => Storage::Rrt,
     };
     let ptc = bounded(p, storage, (time_limit, max_iterations, max_nodes), stop, max_memory_mb)?;
@@ -101,21 +103,22 @@ pub(crate) fn memory_budget(p: &irrt_core::Problem, storage: Storage, mb: f64) -
     Ok(nodes_within((mb * 1_048_576.0) as u64, &p.si.space, storage))
 }
 
-/// The node budget `max_memory_mb` gives `planner` ("rrt", "rrtconnect",
-/// "irrt" or "session") on `problem`, and the peak bytes per node it assumes
+/// The node budget `max_memory_mb` gives `planner` ("rrt", "ddrrt",
+/// "rrtconnect", "irrt" or "session") on `problem`, and the peak bytes per node it assumes
 /// (after the trees' fixed initial capacity, `planner::memory::fixed_bytes`).
 #[cfg_attr(feature = "stub-gen", pyo3_stub_gen::derive::gen_stub_pyfunction)]
 #[pyfunction]
 pub fn memory_node_budget(problem: &NativeProblem, planner: &str, max_memory_mb: f64) -> PyResult<(usize, usize)> {
     let storage = match planner {
         "rrt" => Storage::Rrt,
+        "ddrrt" => Storage::DynamicDomainRrt,
         "rrtconnect" => Storage::RrtConnect,
         "irrt" => Storage::Irrt,
         "session" => Storage::IrrtSession,
         other => {
             return Err(IrrtError::input(
                 "planner",
-                format!("unknown planner '{other}' (known: rrt, rrtconnect, irrt, session)"),
+                format!("unknown planner '{other}' (known: rrt, ddrrt, rrtconnect, irrt, session)"),
             ))
             .py_err()
         }

@@ -3,7 +3,8 @@
 //! checked when built; `plan` takes one or a planner's name.
 
 use irrt_core::planner::{
-    Balance, ExtendMode, PlannerChoice, PlannerOptions, RrtConfig as CoreRrt, RrtConnectConfig as CoreRrtConnect,
+    Balance, DynamicDomain, ExtendMode, PlannerChoice, PlannerOptions, RrtConfig as CoreRrt,
+    RrtConnectConfig as CoreRrtConnect,
 };
 use pyo3::prelude::*;
 
@@ -11,11 +12,16 @@ use crate::args::{arg, name};
 use crate::errors::{input_error, IntoPyResult};
 use crate::mapping::pymethods_with_value;
 
-const RRT_FIELDS: &[&str] = &["range", "goal_bias", "extend", "min_valid_fraction"];
+const RRT_FIELDS: &[&str] =
+    &["range", "goal_bias", "extend", "min_valid_fraction", "dynamic_domain", "domain_radius", "domain_alpha"];
 const RRT_CONNECT_FIELDS: &[&str] = &["range", "extend", "min_valid_fraction", "balance"];
 
 fn rrt() -> CoreRrt {
     CoreRrt::default()
+}
+
+fn domain() -> DynamicDomain {
+    DynamicDomain::default()
 }
 
 fn rrt_connect() -> CoreRrtConnect {
@@ -36,6 +42,10 @@ fn balance(name: &str) -> PyResult<Balance> {
 /// maximum extent), `goal_bias` the probability of sampling the goal,
 /// `extend` "to-obstacle" (keep the free part of a blocked motion, when it
 /// covers at least `min_valid_fraction` of it) or "ompl" (all or nothing).
+/// `dynamic_domain`: reject a sample farther from its nearest node than
+/// that node's radius, infinite until an extension from the node fails,
+/// then `domain_radius` (None: the range), scaled by `1 ± domain_alpha` at
+/// each later success or failure (the dynamic-domain RRT, named "ddrrt").
 #[cfg_attr(feature = "stub-gen", pyo3_stub_gen::derive::gen_stub_pyclass)]
 #[pyclass(module = "irrt._core", frozen, eq)]
 #[derive(Clone, PartialEq)]
@@ -48,25 +58,41 @@ pub struct RrtConfig {
     extend: String,
     #[pyo3(get)]
     min_valid_fraction: f64,
+    #[pyo3(get)]
+    dynamic_domain: bool,
+    #[pyo3(get)]
+    domain_radius: Option<f64>,
+    #[pyo3(get)]
+    domain_alpha: f64,
 }
 
 pymethods_with_value!(RrtConfig, "RrtConfig", RRT_FIELDS, {
     #[new]
     #[pyo3(signature = (*, range=rrt().range, goal_bias=rrt().goal_bias, extend=rrt().extend.name().to_string(),
-                        min_valid_fraction=rrt().min_valid_fraction))]
+                        min_valid_fraction=rrt().min_valid_fraction, dynamic_domain=rrt().dynamic_domain.is_some(),
+                        domain_radius=domain().radius, domain_alpha=domain().alpha))]
+    #[allow(clippy::too_many_arguments)]
     fn new(
         #[pyo3(from_py_with = arg::<name::range, _>)] range: Option<f64>,
         #[pyo3(from_py_with = arg::<name::goal_bias, _>)] goal_bias: f64,
         #[pyo3(from_py_with = arg::<name::extend, _>)] extend: String,
         #[pyo3(from_py_with = arg::<name::min_valid_fraction, _>)] min_valid_fraction: f64,
+        #[pyo3(from_py_with = arg::<name::dynamic_domain, _>)] dynamic_domain: bool,
+        #[pyo3(from_py_with = arg::<name::domain_radius, _>)] domain_radius: Option<f64>,
+        #[pyo3(from_py_with = arg::<name::domain_alpha, _>)] domain_alpha: f64,
     ) -> PyResult<Self> {
-        let c = RrtConfig { range, goal_bias, extend, min_valid_fraction };
-        c.options(0).and_then(|o| PlannerChoice::from_name("rrt", &o).py_err())?;
+        let c = RrtConfig { range, goal_bias, extend, min_valid_fraction, dynamic_domain, domain_radius, domain_alpha };
+        c.options(0).and_then(|o| PlannerChoice::from_name(c.name(), &o).py_err())?;
         Ok(c)
     }
+    /// "ddrrt" with `dynamic_domain`, else "rrt".
     #[getter]
     fn name(&self) -> &'static str {
-        "rrt"
+        if self.dynamic_domain {
+            "ddrrt"
+        } else {
+            "rrt"
+        }
     }
 });
 
@@ -79,6 +105,9 @@ impl RrtConfig {
             min_valid_fraction: Some(self.min_valid_fraction),
             balance: None,
             threads: None,
+            dynamic_domain: self
+                .dynamic_domain
+                .then_some(DynamicDomain { radius: self.domain_radius, alpha: self.domain_alpha }),
             seed,
         })
     }
@@ -133,6 +162,7 @@ impl RrtConnectConfig {
             min_valid_fraction: Some(self.min_valid_fraction),
             balance: Some(balance(&self.balance)?),
             threads: None,
+            dynamic_domain: None,
             seed,
         })
     }
@@ -156,7 +186,7 @@ pub(crate) fn choice(planner: Option<&Bound<'_, PyAny>>, o: &Overrides<'_>, seed
         None => ("rrtconnect".to_string(), PlannerOptions { seed, ..PlannerOptions::default() }),
         Some(p) => {
             if let Ok(c) = p.cast::<RrtConfig>() {
-                ("rrt".to_string(), c.get().options(seed)?)
+                (c.get().name().to_string(), c.get().options(seed)?)
             } else if let Ok(c) = p.cast::<RrtConnectConfig>() {
                 ("rrtconnect".to_string(), c.get().options(seed)?)
             } else if let Ok(name) = p.extract::<String>() {
@@ -164,7 +194,7 @@ pub(crate) fn choice(planner: Option<&Bound<'_, PyAny>>, o: &Overrides<'_>, seed
             } else {
                 return Err(input_error(
                     "planner",
-                    "expected 'rrt', 'rrtconnect', 'kpiece', an RrtConfig or an RrtConnectConfig",
+                    "expected 'rrt', 'rrtconnect', 'kpiece', 'ddrrt', an RrtConfig or an RrtConnectConfig",
                 ));
             }
         }

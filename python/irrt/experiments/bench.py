@@ -29,6 +29,7 @@ BASE_PLANNERS = {
     "rrt": "RRT",
     "rrtconnect": "RRTConnect",
     "kpiece": "KPIECE1",
+    "ddrrt": "DDRRT",
     "irrt": "IRRT",
     "irrt-connect": "IRRTConnect",
 }
@@ -39,6 +40,7 @@ OPTIONS: dict[str, dict[str, type]] = {
     "rrt": {"range": float, "goal_bias": float, "extend": str},
     "rrtconnect": {"range": float, "extend": str, "balance": str},
     "kpiece": {"range": float, "goal_bias": float},
+    "ddrrt": {"range": float, "goal_bias": float, "extend": str},
     "irrt": {"sampler": str, "sigma": float, "alpha": float, "p": int, "range": float, "goal_bias": float,
              "sigma_rotation": float, "k": int, "collision_cost": float, "adaptive": int,
              "speed": float, "path": str, "jitter": float, "leash": float},
@@ -226,16 +228,21 @@ def common_properties(
     from irrt.planning import _option
 
     o = planner.opts
-    # plan() reads the problem file's range for RRT and RRT-Connect only; I-RRT has its own default.
-    from_file = _option(problem, planner.kind, "range") if planner.kind not in INTERACTIVE else None
+    # plan() reads the problem file's range (RRT's for ddrrt); I-RRT has its own default.
+    file_kind = "rrt" if planner.kind == "ddrrt" else planner.kind
+    from_file = _option(problem, file_kind, "range") if planner.kind not in INTERACTIVE else None
     rng = o.get("range") or from_file or 0.2 * problem.maximum_extent
     common = {"range": f"{rng:g}"}
-    if planner.kind in ("rrt", "rrtconnect"):
+    if planner.kind in ("rrt", "rrtconnect", "ddrrt"):
         common["extend"] = str(o.get("extend", _core.RrtConnectConfig().extend))
     if planner.kind == "rrtconnect":
         common["balance"] = str(o.get("balance", _core.RrtConnectConfig().balance))
-    if planner.kind in ("rrt", "kpiece", *INTERACTIVE):
+    if planner.kind in ("rrt", "kpiece", "ddrrt", *INTERACTIVE):
         common["goal_bias"] = f"{o.get('goal_bias', 0.05):g}"
+    if planner.kind == "ddrrt":
+        domain = _core.RrtConfig(dynamic_domain=True)
+        common["domain_radius"] = f"{domain.domain_radius or rng:g}"
+        common["domain_alpha"] = f"{domain.domain_alpha:g}"
     if planner.kind == "irrt-connect":
         common["authority"] = f"{o.get('authority', _core.IrrtConfig().authority):g}"
         common["threads"] = str(o.get("threads", 1))

@@ -27,6 +27,8 @@ pub const PEAK_FACTOR: usize = 2;
 pub enum Storage {
     /// RRT: one tree.
     Rrt,
+    /// RRT with dynamic domains: one tree and a radius (`f32`) per node.
+    DynamicDomainRrt,
     /// RRT-Connect: two trees in one two-sided tree (a side byte per node).
     RrtConnect,
     /// RRT-Connect on this many threads (more than one): a copy of both
@@ -49,6 +51,7 @@ pub fn node_bytes(space: &Space, storage: Storage) -> usize {
     let published = 8 * n + 4 + 1 + 4 + 4 + 1; // state, parent, class, two f32 labels, side
     match storage {
         Storage::Rrt => tree + index,
+        Storage::DynamicDomainRrt => tree + index + 4,
         Storage::RrtConnect => tree + 1 + index,
         Storage::RrtConnectThreads(n) => n.max(1) * (tree + 1 + index + 4 + 4),
         Storage::Irrt => tree + index + labels,
@@ -60,7 +63,7 @@ pub fn node_bytes(space: &Space, storage: Storage) -> usize {
 /// `INITIAL_CAPACITY` states and parents (and sides, when two-sided: RRT-Connect's,
 /// I-RRT-Connect's, counted for I-RRT too).
 pub fn fixed_bytes(space: &Space, storage: Storage) -> usize {
-    let side = usize::from(storage != Storage::Rrt);
+    let side = usize::from(!matches!(storage, Storage::Rrt | Storage::DynamicDomainRrt));
     let copies = if let Storage::RrtConnectThreads(n) = storage { n.max(1) } else { 1 };
     copies * INITIAL_CAPACITY * (8 * space.state_len() + 4 + side)
 }
@@ -94,6 +97,8 @@ mod tests {
         let space = Space::se3([-1.0; 3], [1.0; 3]).unwrap();
         assert_eq!(node_bytes(&space, Storage::Rrt), 60 + 2 * 32); // the index: 7 f32 and an id, leaves half full
         assert!(node_bytes(&space, Storage::IrrtSession) > node_bytes(&space, Storage::Irrt));
+        assert_eq!(node_bytes(&space, Storage::DynamicDomainRrt), node_bytes(&space, Storage::Rrt) + 4);
+        assert_eq!(fixed_bytes(&space, Storage::DynamicDomainRrt), fixed_bytes(&space, Storage::Rrt));
         assert_eq!(fixed_bytes(&space, Storage::RrtConnect), fixed_bytes(&space, Storage::Rrt) + 4096);
         // Two threads: two copies, each node named by two ids across them.
         let two = Storage::RrtConnectThreads(2);

@@ -3,6 +3,7 @@
 //! machinery (trees in flat arrays, motion checks, termination) lives in
 //! the sibling modules.
 
+pub mod dynamic_domain;
 pub mod extend;
 pub mod grow;
 pub mod kpiece;
@@ -19,6 +20,7 @@ pub mod tree;
 #[cfg(test)]
 mod tests;
 
+pub use dynamic_domain::DynamicDomain;
 pub use grow::{Balance, ExtendMode};
 pub use kpiece::{Kpiece, KpieceConfig};
 pub use memory::{fixed_bytes, node_bytes, nodes_within, Storage};

@@ -27,14 +27,20 @@ pub struct PlannerOptions {
     pub balance: Option<super::Balance>,
     /// RRT-Connect only.
     pub threads: Option<usize>,
+    /// `ddrrt` only (`None`: `DynamicDomain::default()`).
+    pub dynamic_domain: Option<super::DynamicDomain>,
     pub seed: u64,
 }
 
 impl PlannerChoice {
-    /// `name`: `rrt`, `rrtconnect` or `kpiece` (OMPL's names), checked with its options.
+    /// `name`: `rrt`, `rrtconnect` or `kpiece` (OMPL's names) or `ddrrt`
+    /// (RRT with dynamic domains), checked with its options.
     pub fn from_name(name: &str, o: &PlannerOptions) -> Result<Self> {
+        if o.dynamic_domain.is_some() && name != "ddrrt" {
+            return Err(IrrtError::input("dynamic_domain", format!("only ddrrt has sampling domains, not {name}")));
+        }
         let choice = match name {
-            "rrt" => {
+            "rrt" | "ddrrt" => {
                 if o.threads.is_some_and(|t| t != 1) {
                     return Err(IrrtError::input("threads", "RRT grows one tree from one thread: use rrtconnect"));
                 }
@@ -47,6 +53,7 @@ impl PlannerChoice {
                     goal_bias: o.goal_bias.unwrap_or(d.goal_bias),
                     extend: o.extend.unwrap_or(d.extend),
                     min_valid_fraction: o.min_valid_fraction.unwrap_or(d.min_valid_fraction),
+                    dynamic_domain: (name == "ddrrt").then(|| o.dynamic_domain.unwrap_or_default()),
                     seed: o.seed,
                 })
             }
@@ -86,7 +93,7 @@ impl PlannerChoice {
             other => {
                 return Err(IrrtError::input(
                     "planner",
-                    format!("unknown planner '{other}' (known: rrt, rrtconnect, kpiece)"),
+                    format!("unknown planner '{other}' (known: rrt, rrtconnect, kpiece, ddrrt)"),
                 ))
             }
         };
@@ -100,7 +107,7 @@ impl PlannerChoice {
 
     pub fn name(&self) -> &'static str {
         match self {
-            PlannerChoice::Rrt(_) => "rrt",
+            PlannerChoice::Rrt(c) => c.name(),
             PlannerChoice::RrtConnect(_) => "rrtconnect",
             PlannerChoice::Kpiece(_) => "kpiece",
         }
@@ -118,7 +125,8 @@ pub fn solve(
 }
 
 /// `solve`, and the bytes the planner's trees and their nearest-neighbour
-/// indexes held when it returned (`Tree::node_bytes` + `Tree::index_bytes`).
+/// indexes held when it returned (`Tree::node_bytes` + `Tree::index_bytes`,
+/// and a dynamic-domain RRT's radii).
 pub fn solve_measured(
     problem: &Problem,
     choice: &PlannerChoice,
@@ -129,7 +137,7 @@ pub fn solve_measured(
     let (mut result, seed, held) = match choice {
         PlannerChoice::Rrt(c) => {
             let mut rrt = Rrt::new(problem.clone(), c.clone());
-            (rrt.solve(ptc)?, c.seed, bytes(rrt.tree()))
+            (rrt.solve(ptc)?, c.seed, bytes(rrt.tree()) + rrt.domain_bytes())
         }
         PlannerChoice::RrtConnect(c) => {
             let mut rc = RrtConnect::new(problem.clone(), c.clone());

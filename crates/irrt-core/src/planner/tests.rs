@@ -295,3 +295,52 @@ fn kpiece_by_name_refuses_options_it_has_no_use_for() {
     assert_eq!(field(PlannerOptions { threads: Some(2), ..PlannerOptions::default() }), "threads");
     assert_eq!(field(PlannerOptions { goal_bias: Some(1.5), ..PlannerOptions::default() }), "goal_bias");
 }
+
+/// The start in a bug trap: a square cell around the origin with its mouth
+/// at `x = 1.5`, `|y| < 0.2`; the goal far on the other side.
+struct BugTrap;
+
+impl StateValidityChecker for BugTrap {
+    fn is_collision_free(&self, s: &[f64]) -> bool {
+        let (x, y) = (s[0], s[1]);
+        let wall = x.abs().max(y.abs());
+        !((1.5..=1.7).contains(&wall) && !(x > 0.0 && y.abs() < 0.2))
+    }
+}
+
+fn bug_trap() -> Problem {
+    let space = Space::se2([-10.0, -10.0], [10.0, 10.0]).unwrap();
+    let si = Arc::new(SpaceInformation::new(space, Arc::new(BugTrap), 0.005));
+    Problem::new(si, vec![0.0, 0.0, 0.0], vec![-8.0, 0.0, 0.0], 1e-6).unwrap()
+}
+
+/// The dynamic-domain RRT solves the bug trap in both extension modes with
+/// valid paths, the same run for a seed; rejecting the samples that its
+/// trapped nodes would waste, it makes fewer checks an iteration than RRT
+/// (0.47× all or nothing, 0.80× to the obstacle, where a failed extension
+/// costs one check).
+#[test]
+fn ddrrt_solves_a_bug_trap_deterministically_with_fewer_checks_an_iteration() {
+    use super::{DynamicDomain, ExtendMode};
+    for extend in [ExtendMode::Ompl, ExtendMode::ToObstacle] {
+        let config = |seed, dynamic_domain| RrtConfig { seed, extend, dynamic_domain, ..RrtConfig::default() };
+        let p = bug_trap();
+        let dd = |seed| solve(&p, &PlannerChoice::Rrt(config(seed, Some(DynamicDomain::default()))), &budget(), false);
+        let a = dd(7).unwrap();
+        assert_eq!(a.status, Status::ExactSolution, "{extend:?}");
+        assert!(validate_path(&p.si, &a.path).is_ok(), "{extend:?}");
+        let b = dd(7).unwrap();
+        assert_eq!((a.iterations, &a.path), (b.iterations, &b.path), "same seed, same run");
+        let per_iteration = |domain: Option<DynamicDomain>| {
+            let (mut checks, mut iterations) = (0, 0);
+            for seed in 1..=5 {
+                let mut rrt = Rrt::new(bug_trap(), config(seed, domain));
+                let r = rrt.solve(&Termination::new().with_max_iterations(2000)).unwrap();
+                (checks, iterations) = (checks + r.checks, iterations + r.iterations);
+            }
+            checks as f64 / iterations as f64
+        };
+        let (with, without) = (per_iteration(Some(DynamicDomain::default())), per_iteration(None));
+        assert!(with < 0.9 * without, "{extend:?}: {with:.1} against RRT's {without:.1} checks an iteration");
+    }
+}
