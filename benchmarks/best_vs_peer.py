@@ -70,7 +70,15 @@ from peer import (
 from stats import solved_count
 
 SCENES = ["slot", "keyhole", "labyrinth", "silencer", "analysis", "peg", "peg-slide"]
-IRRT_PLANNERS = ["rrt", "rrt-ompl", "rrtconnect", "rrtconnect-ompl", "irrt-nouser", "kpiece", "ddrrt"]
+IRRT_PLANNERS = [
+    "rrt",
+    "rrt-ompl",
+    "rrtconnect",
+    "rrtconnect-ompl",
+    "irrt-nouser",
+    "kpiece",
+    "ddrrt",
+]
 #: The issue asks for 0.1x only where the peer's best needs more than this.
 TARGET_FLOOR_S = 0.1
 TARGET_RATIO = 0.1

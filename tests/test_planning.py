@@ -78,7 +78,9 @@ def test_ddrrt_solves_the_bug_trap_and_its_path_is_valid_under_fcl(extend):
     assert (config.name, config.domain_radius, config.domain_alpha) == ("ddrrt", None, 0.1)
     c = irrt._core.plan(problem.native, config, seed=2, max_iterations=BUDGET)
     assert c.iterations == a.iterations and np.array_equal(c.path, a.path)
-    fixed = irrt._core.plan(problem.native, config.replace(domain_alpha=0.0), seed=2, max_iterations=BUDGET)
+    fixed = irrt._core.plan(
+        problem.native, config.replace(domain_alpha=0.0), seed=2, max_iterations=BUDGET
+    )
     assert fixed.solved and (fixed.nodes, fixed.checks) != (a.nodes, a.checks)
     assert irrt._core.RrtConfig().name == "rrt"
 

@@ -147,7 +147,9 @@ def plan(
     if tree:
         raise InputError("the final tree needs the irrt planner", field="tree")
     file_planner = "rrt" if planner == "ddrrt" else planner
-    range = _positive("range", range if range is not None else _option(problem, file_planner, "range"))
+    range = _positive(
+        "range", range if range is not None else _option(problem, file_planner, "range")
+    )
     if goal_bias is not None and not (0.0 <= float(goal_bias) <= 1.0):
         raise InputError(f"must be in [0, 1], got {goal_bias}", field="goal_bias")
     return _core.plan(

@@ -11,12 +11,13 @@
 //! extension from a boundary node scales its radius by `1 + alpha` when it
 //! adds a node and by `1 - alpha` (down to `MIN_RADIUS_FRACTION` of
 //! `radius`) when it does not, so a radius that is too small for the
-//! problem grows back: a fixed radius cost up to 1.7× on Maze_planar and
-//! Barriers where the adaptive one is within noise (docs/benchmarks.md,
-//! "Dynamic domains").
+//! problem grows back.
 //!
 //! The domains only decide which samples are extended; the extensions are
-//! RRT's own (`grow`), in either extension mode.
+//! RRT's own (`grow`), in either extension mode. They win on bug traps and
+//! lose on some open problems (`benchmarks/dynamic_domain.py`;
+//! docs/benchmarks.md, "irrt's DD-RRT"), so they are a planner of their
+//! own (`ddrrt`), not RRT's default.
 
 use super::extend::Extension;
 use super::grow::{GrowTrees, PlainTree};
