@@ -1,4 +1,4 @@
-//! `plan()`: run RRT, RRT-Connect or KPIECE on a `NativeProblem` without the GIL.
+//! `plan()`: run RRT, RRT-Connect, KPIECE or DD-RRT on a `NativeProblem` without the GIL.
 
 use std::time::Duration;
 

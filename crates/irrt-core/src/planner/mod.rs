@@ -1,5 +1,6 @@
-//! Planners (OMPL's `Planner`): RRT and RRT-Connect with OMPL's defaults,
-//! and path simplification. Each planner reads like its pseudocode; the
+//! Planners (OMPL's `Planner`): RRT, RRT-Connect and KPIECE with OMPL's
+//! defaults, RRT with dynamic domains (`dynamic_domain`), and path
+//! simplification. Each planner reads like its pseudocode; the
 //! machinery (trees in flat arrays, motion checks, termination) lives in
 //! the sibling modules.
 
