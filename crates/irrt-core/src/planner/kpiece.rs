@@ -84,7 +84,8 @@ pub struct Kpiece {
 
 impl Kpiece {
     pub fn new(problem: Problem, config: KpieceConfig) -> Self {
-        let tree = Tree::new(&problem.si.space, INITIAL_CAPACITY);
+        // KPIECE picks the node to extend by its cells: its tree needs no nearest-neighbour index.
+        let tree = Tree::unindexed(&problem.si.space, INITIAL_CAPACITY);
         let grid = Grid::new(&problem.si.space);
         Kpiece { problem, config, tree, grid }
     }

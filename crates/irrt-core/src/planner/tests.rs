@@ -272,6 +272,10 @@ fn kpiece_resumes_its_tree_on_a_second_solve() {
     let second = k.solve(&budget()).unwrap();
     assert_eq!(second.status, Status::ExactSolution);
     assert!(k.tree().len() > grown && validate_path(&narrow_problem().si, &second.path).is_ok());
+    // KPIECE's tree has no nearest-neighbour index: it holds what an empty one does.
+    let space = &narrow_problem().si.space;
+    assert_eq!(k.tree().index_bytes(), Tree::new(space, 1).index_bytes());
+    assert_eq!(k.tree().sizes(), [k.tree().len(), 0]);
 }
 
 /// KPIECE's options by name: OMPL's defaults, and no extension mode, balance or threads.

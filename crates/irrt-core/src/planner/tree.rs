@@ -21,6 +21,8 @@ pub struct Tree {
     nn: IncrementalKd,
     /// The goal side's index, and every node's side (empty when one-sided).
     two: Option<(IncrementalKd, Vec<u8>)>,
+    /// Whether nodes go into `nn` (`Tree::unindexed`: not).
+    indexed: bool,
 }
 
 impl Tree {
@@ -32,7 +34,15 @@ impl Tree {
             parents: Vec::with_capacity(capacity),
             nn: IncrementalKd::new(space),
             two: None,
+            indexed: true,
         }
+    }
+
+    /// A one-sided tree without a nearest-neighbour index, for a planner
+    /// that picks the node to extend by other means (KPIECE's cells): no
+    /// index memory or insertion cost. Its nearest-node queries find nothing.
+    pub fn unindexed(space: &Space, capacity: usize) -> Self {
+        Tree { indexed: false, ..Tree::new(space, capacity) }
     }
 
     /// An empty tree of two sides (see the module doc).
@@ -76,7 +86,7 @@ impl Tree {
     pub fn from_parts(space: &Space, states: Vec<f64>, parents: Vec<u32>) -> Self {
         let state_len = space.state_len();
         let nn = IncrementalKd::with_points(space, &states, parents.len());
-        Tree { state_len, states, parents, nn, two: None }
+        Tree { state_len, states, parents, nn, two: None, indexed: true }
     }
 
     #[inline]
@@ -133,7 +143,8 @@ impl Tree {
                 sides.push(1);
                 goal_nn.add(id, &self.states, space);
             }
-            (None, _) => self.nn.add(id, &self.states, space),
+            (None, _) if self.indexed => self.nn.add(id, &self.states, space),
+            (None, _) => {}
         }
         id
     }
@@ -147,18 +158,23 @@ impl Tree {
 
     /// The number of nodes of each side (one-sided: all, and none).
     pub fn sizes(&self) -> [usize; 2] {
-        [self.nn.len(), self.two.as_ref().map_or(0, |(goal_nn, _)| goal_nn.len())]
+        match &self.two {
+            Some((goal_nn, _)) => [self.nn.len(), goal_nn.len()],
+            None => [self.len(), 0],
+        }
     }
 
     /// The nearest node of side 0 (of the whole tree when one-sided).
     #[inline]
     pub fn nearest(&self, q: &[f64], space: &Space) -> Option<(u32, f64)> {
+        debug_assert!(self.indexed, "a nearest query on an unindexed tree");
         self.nn.nearest(q, &self.states, space)
     }
 
     /// The nearest node of `side`.
     #[inline]
     pub fn nearest_on(&self, side: usize, q: &[f64], space: &Space) -> Option<(u32, f64)> {
+        debug_assert!(self.indexed, "a nearest query on an unindexed tree");
         self.index(side).nearest(q, &self.states, space)
     }
 
@@ -179,6 +195,7 @@ impl Tree {
     }
 
     pub fn k_nearest(&self, q: &[f64], k: usize, space: &Space, out: &mut Vec<(u32, f64)>) {
+        debug_assert!(self.indexed, "a nearest query on an unindexed tree");
         self.nn.k_nearest(q, k, &self.states, space, out)
     }
 
