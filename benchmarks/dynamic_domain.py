@@ -33,8 +33,8 @@ DEFAULT_PROBLEMS = [
 ]
 
 
-def variants(extend: str) -> dict[str, irrt._core.RrtConfig]:
-    rrt = irrt._core.RrtConfig(extend=extend)
+def variants(extend: str) -> dict[str, irrt.RrtConfig]:
+    rrt = irrt.RrtConfig(extend=extend)
     adapted = rrt.replace(dynamic_domain=True)
     return {
         "RRT": rrt,
@@ -67,9 +67,7 @@ def main() -> None:
             checks: dict[str, list[int]] = {name: [] for name in configs}
             for seed in range(1, args.runs + 1):
                 for name, config in configs.items():
-                    r = irrt._core.plan(
-                        case.problem.native, config, seed=seed, time_limit=args.time_limit
-                    )
+                    r = irrt.plan(case.problem, config, seed=seed, time_limit=args.time_limit)
                     if r.solved:
                         check = case.problem.validate_path(r.path)
                         assert check.valid, f"{rel} {name} seed {seed}: {check.describe()}"

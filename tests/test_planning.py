@@ -74,15 +74,14 @@ def test_ddrrt_solves_the_bug_trap_and_its_path_is_valid_under_fcl(extend):
     assert a.iterations == b.iterations and np.array_equal(a.path, b.path)
     # The same planner as a config; fixed radii (alpha 0) extend other samples (the samples
     # themselves are the same, one draw an iteration whether rejected or not).
-    config = irrt._core.RrtConfig(dynamic_domain=True, extend=extend)
+    config = irrt.RrtConfig(dynamic_domain=True, extend=extend)
     assert (config.name, config.domain_radius, config.domain_alpha) == ("ddrrt", None, 0.1)
-    c = irrt._core.plan(problem.native, config, seed=2, max_iterations=BUDGET)
+    c = irrt.plan(problem, config, seed=2, max_iterations=BUDGET)
+    assert c.planner == "ddrrt"
     assert c.iterations == a.iterations and np.array_equal(c.path, a.path)
-    fixed = irrt._core.plan(
-        problem.native, config.replace(domain_alpha=0.0), seed=2, max_iterations=BUDGET
-    )
+    fixed = irrt.plan(problem, config.replace(domain_alpha=0.0), seed=2, max_iterations=BUDGET)
     assert fixed.solved and (fixed.nodes, fixed.checks) != (a.nodes, a.checks)
-    assert irrt._core.RrtConfig().name == "rrt"
+    assert irrt.RrtConfig().name == "rrt"
 
 
 @pytest.mark.parametrize(
@@ -91,8 +90,31 @@ def test_ddrrt_solves_the_bug_trap_and_its_path_is_valid_under_fcl(extend):
 )
 def test_ddrrt_refuses_bad_domains_naming_the_field(change, field):
     with pytest.raises(irrt.InputError) as e:
-        irrt._core.RrtConfig(dynamic_domain=True, **change)
+        irrt.RrtConfig(dynamic_domain=True, **change)
     assert e.value.field == field
+
+
+def test_a_config_s_range_holds_unless_a_keyword_overrides_it(tmp_path):
+    """`irrt.plan` with a config: the problem file's planner range applies only where the config
+    leaves the range unset, and a keyword overrides both (the path's edges show the range)."""
+    shared = omplapp_cfg("2D/RandomPolygons_planar.cfg")
+    d = 0.2 * irrt.Problem.from_cfg(shared).maximum_extent  # OMPL's default range
+    cfg = tmp_path / "RandomPolygons_range.cfg"
+    cfg.write_text(shared.read_text().replace("rrt=", f"rrt.range={d / 4}"))
+    for mesh in shared.parent.glob("*.dae"):
+        (tmp_path / mesh.name).symlink_to(mesh)
+    problem = irrt.Problem.from_cfg(cfg)
+
+    def longest_edge(planner, **kw) -> float:
+        r = irrt.plan(problem, planner, seed=1, max_iterations=BUDGET, **kw)
+        assert r.solved, r.status
+        return max(problem.native.distance(a, b) for a, b in zip(r.path, r.path[1:]))
+
+    eps = 1e-9 * d
+    assert longest_edge("ddrrt") <= d / 4 + eps
+    assert longest_edge(irrt.RrtConfig(dynamic_domain=True)) <= d / 4 + eps
+    assert 1.5 * d / 4 < longest_edge(irrt.RrtConfig(range=d / 2)) <= d / 2 + eps
+    assert longest_edge(irrt.RrtConfig(range=d / 2), range=d / 8) <= d / 8 + eps
 
 
 def test_ddrrt_by_name_refuses_rrt_connect_options(slot):

@@ -27,7 +27,7 @@ from irrt.errors import (
     SessionFileError,
 )
 from irrt.interactive import IRRT, IRRTConnect, Session, SimulatedUser, UserTrace
-from irrt.planning import PLANNERS, Result, plan, simplify
+from irrt.planning import PLANNERS, Result, RrtConfig, RrtConnectConfig, plan, simplify
 from irrt.problem import PathCheck, Problem
 from irrt.resolve import load, load_scene, load_session
 from irrt.scene import Scene
@@ -46,6 +46,8 @@ __all__ = [
     "PathCheck",
     "Problem",
     "Result",
+    "RrtConfig",
+    "RrtConnectConfig",
     "Scene",
     "Session",
     "SessionFileError",

@@ -17,6 +17,11 @@ PLANNERS = ("rrt", "rrtconnect", "kpiece", "ddrrt", "irrt", "irrt-connect")
 #: The interactive planners (an :class:`irrt.IRRT` config; ``connect=True`` for I-RRT-Connect).
 INTERACTIVE = ("irrt", "irrt-connect")
 
+#: RRT's and the dynamic-domain RRT's parameters (``RrtConfig(dynamic_domain=True)`` is
+#: ``"ddrrt"``), and RRT-Connect's, with the core's defaults: ``irrt.plan`` takes either.
+RrtConfig = _core.RrtConfig
+RrtConnectConfig = _core.RrtConnectConfig
+
 
 #: What a planner returns (the native ``irrt._core.Result``): ``path`` is (n, state_len), start first,
 #: goal last; ``extensions`` (I-RRT), ``tree_bytes`` (``plan`` only) and ``tree`` (I-RRT with
@@ -71,8 +76,9 @@ def plan(
     position, exterior cells expanded first; it always keeps the free part of a blocked
     motion, so ``extend`` does not apply), ``"ddrrt"`` (RRT with dynamic domains: a sample
     farther from its nearest node than that node's radius is rejected unchecked; a node's
-    radius is set when an extension from it fails, and adapts; see :class:`irrt._core.RrtConfig`),
-    ``"irrt"``, ``"irrt-connect"`` or an
+    radius is set when an extension from it fails, and adapts), ``"irrt"``, ``"irrt-connect"``,
+    an :class:`irrt.RrtConfig` or :class:`irrt.RrtConnectConfig` (every parameter, e.g.
+    ``RrtConfig(dynamic_domain=True, domain_radius=5.0)``; the keywords below override it) or an
     :class:`irrt.IRRT` / :func:`irrt.IRRTConnect` (with ``user``, an optional
     :class:`irrt.SimulatedUser`).
     ``range`` defaults to the problem file's option for this planner (RRT's for ``"ddrrt"``), else
@@ -103,7 +109,8 @@ def plan(
     """
     if planner in INTERACTIVE:
         planner = _core.IrrtConfig(connect=planner == "irrt-connect")
-    if not isinstance(planner, _core.IrrtConfig) and planner not in PLANNERS:
+    configured = isinstance(planner, (_core.RrtConfig, _core.RrtConnectConfig))
+    if not (configured or isinstance(planner, _core.IrrtConfig)) and planner not in PLANNERS:
         raise InputError(
             f"unknown planner {planner!r} (known: {', '.join(PLANNERS)})", field="planner"
         )
@@ -146,10 +153,14 @@ def plan(
         raise InputError("a simulated user needs the irrt planner", field="user")
     if tree:
         raise InputError("the final tree needs the irrt planner", field="tree")
-    file_planner = "rrt" if planner == "ddrrt" else planner
-    range = _positive(
-        "range", range if range is not None else _option(problem, file_planner, "range")
-    )
+    if isinstance(planner, (_core.RrtConfig, _core.RrtConnectConfig)):
+        name, config_range = planner.name, planner.range
+    else:
+        name, config_range = planner, None
+    # The problem file's range applies where neither the keyword nor the config sets one.
+    if range is None and config_range is None:
+        range = _option(problem, "rrt" if name == "ddrrt" else name, "range")
+    range = _positive("range", range)
     if goal_bias is not None and not (0.0 <= float(goal_bias) <= 1.0):
         raise InputError(f"must be in [0, 1], got {goal_bias}", field="goal_bias")
     return _core.plan(
