@@ -245,7 +245,7 @@ impl IrrtConfig {
     /// Defaults resolved for a problem's space and robot (radius `None`: no robot).
     pub fn resolve(&self, space: &crate::space::Space, robot_radius: Option<f64>) -> Resolved {
         let extent = space.maximum_extent();
-        let range = self.range.unwrap_or(crate::planner::DEFAULT_RANGE_FRACTION * extent);
+        let range = crate::planner::range_or_default(self.range, space);
         let by_extent = DEFAULT_SIGMA_FRACTION * extent;
         let sigma = self.sigma.unwrap_or(match robot_radius {
             Some(r) if r > 0.0 => by_extent.min(DEFAULT_SIGMA_ROBOT_FRACTION * r),

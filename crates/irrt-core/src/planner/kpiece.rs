@@ -20,9 +20,7 @@
 //! seed.
 
 use super::kpiece_grid::Grid;
-use super::{
-    PlannerResult, SolveClock, Status, Termination, Tree, DEFAULT_RANGE_FRACTION, INITIAL_CAPACITY, NO_PARENT,
-};
+use super::{range_or_default, PlannerResult, SolveClock, Status, Termination, Tree, INITIAL_CAPACITY, NO_PARENT};
 use crate::error::{IrrtError, Result};
 use crate::motion::MotionValidator;
 use crate::problem::Problem;
@@ -102,7 +100,7 @@ impl Kpiece {
         let space = &si.space;
         let goal = &self.problem.goal;
         let c = &self.config;
-        let range = c.range.unwrap_or(DEFAULT_RANGE_FRACTION * space.maximum_extent());
+        let range = range_or_default(c.range, space);
         let mut rng = Rng::seed_from_u64(c.seed);
         let mut validator = MotionValidator::new(si);
         let grid = &mut self.grid;

@@ -115,6 +115,13 @@ impl SolveClock {
 /// (`magic::MAX_MOTION_LENGTH_AS_SPACE_EXTENT_FRACTION`).
 pub const DEFAULT_RANGE_FRACTION: f64 = 0.2;
 
+/// `range`, or OMPL's default for `space` when unset (every planner's rule,
+/// and the dynamic-domain RRT's first radius through it).
+pub fn range_or_default(range: Option<f64>, space: &crate::space::Space) -> f64 {
+    use crate::space::StateSpace;
+    range.unwrap_or(DEFAULT_RANGE_FRACTION * space.maximum_extent())
+}
+
 /// Trees start with room for this many nodes and grow by doubling.
 pub(crate) const INITIAL_CAPACITY: usize = 4096;
 

@@ -8,9 +8,7 @@
 
 use super::dynamic_domain::{DomainTree, DynamicDomain};
 use super::grow::{check_options, ExtendMode, Grow, GrowTrees, Grower, PlainTree};
-use super::{
-    PlannerResult, SolveClock, Status, Termination, Tree, DEFAULT_RANGE_FRACTION, INITIAL_CAPACITY, NO_PARENT,
-};
+use super::{range_or_default, PlannerResult, SolveClock, Status, Termination, Tree, INITIAL_CAPACITY, NO_PARENT};
 use crate::error::{IrrtError, Result};
 use crate::problem::Problem;
 use crate::rng::Rng;
@@ -93,7 +91,7 @@ impl Rrt {
         let si = &self.problem.si;
         let clock = SolveClock::start(si);
         let space = &si.space;
-        let range = self.config.range.unwrap_or(DEFAULT_RANGE_FRACTION * space.maximum_extent());
+        let range = range_or_default(self.config.range, space);
         let mut rng = Rng::seed_from_u64(self.config.seed);
         let mut grower = Grower::new(si, self.config.extend, range, self.config.min_valid_fraction);
         if self.tree.is_empty() {

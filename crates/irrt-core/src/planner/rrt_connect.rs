@@ -10,7 +10,7 @@ use std::sync::Mutex;
 
 use super::grow::{check_options, joined_path, rrt_connect_iteration, Balance, ExtendMode, Grower, PlainTree};
 use super::mirrored_trees::{Mailboxes, MirroredTrees};
-use super::{PlannerResult, SolveClock, Status, Termination, Tree, DEFAULT_RANGE_FRACTION, INITIAL_CAPACITY};
+use super::{range_or_default, PlannerResult, SolveClock, Status, Termination, Tree, INITIAL_CAPACITY};
 use crate::error::Result;
 use crate::problem::Problem;
 use crate::rng::Rng;
@@ -85,7 +85,7 @@ impl RrtConnect {
         let si = &self.problem.si;
         let clock = SolveClock::start(si);
         let space = &si.space;
-        let range = self.config.range.unwrap_or(DEFAULT_RANGE_FRACTION * space.maximum_extent());
+        let range = range_or_default(self.config.range, space);
         let mut rng = Rng::seed_from_u64(self.config.seed);
         let mut grower = Grower::new(si, self.config.extend, range, self.config.min_valid_fraction);
         let mut q_rand = vec![0.0; space.state_len()];
